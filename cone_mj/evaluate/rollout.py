@@ -1,0 +1,83 @@
+"""Roll out B epochs at once on mujoco.batch: the fast evaluator's engine.
+
+Each simulation is one epoch, fixed by its own seed sequence (start positions
+and controller noise), so results never depend on batching or workers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from cone_mj.behaviour import DefaultLabeller, SwitchCounter
+from cone_mj.tasks.spec import Scorer, TaskSpec
+from cone_mj.world import iteration
+from cone_mj.world.sim import BatchSim
+from cone_mj.world.world import World, epoch_seed_sequence
+
+TRACE_FIELDS = ("ir", "light", "pose", "command", "touching", "captured", "qpos")
+
+
+def epoch_streams(seed: int, epoch: int) -> tuple[np.random.Generator, np.uint64]:
+    """Start-position generator and controller noise seed of one epoch."""
+    ss = epoch_seed_sequence(seed, epoch)
+    placement = np.random.Generator(np.random.PCG64(ss))
+    noise_seed = np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key + (1,)).generate_state(1, np.uint64)[0]
+    return placement, noise_seed
+
+
+@dataclasses.dataclass
+class EpochResults:
+    """Per-simulation outcome of a batch of epochs."""
+
+    fitness: np.ndarray  # (B, n_pred) per-predator epoch fitness
+    team: np.ndarray  # (B,) capture score (before the idle penalty)
+    capture_time: np.ndarray  # (B,) first capture iteration (end_on_capture tasks), -1 if none
+    switches: np.ndarray  # (B, n_pred)
+    possible: np.ndarray  # (B, n_pred)
+    label_counts: np.ndarray  # (B, n_pred, n_labels)
+    iterations: int  # simulated robot-world iterations (sum over simulations)
+    trace: dict | None = None  # field -> (T, B, ...) when requested
+
+
+def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray, epochs: np.ndarray,
+               *, trace: bool = False, nthread: int = 1, labeller=None) -> EpochResults:
+    """Simulate epoch `epochs[b]` of evaluation seed `seeds[b]` for every b, in one batch."""
+    labeller = labeller or DefaultLabeller()
+    n_sims, npred = len(seeds), task.n_predators
+    streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
+    starts = np.stack([world.sample_starts(rng) for rng, _ in streams])
+    noise_seeds = np.array([n for _, n in streams], dtype=np.uint64)
+    sim = BatchSim(world.model, n_sims, nthread=nthread)
+    world.place(sim, starts)
+    predators.reset(noise_seeds)
+    prey.reset(noise_seeds ^ np.uint64(0x5EED))
+    scorer = Scorer(task, n_sims)
+    counter = SwitchCounter((n_sims, npred), len(labeller.labels))
+    rec = {f: [] for f in TRACE_FIELDS} if trace else None
+    obs = world.observe(sim)
+    steps = 0
+    for t in range(task.iterations):
+        live = ~scorer.done
+        ids = None if live.all() else np.flatnonzero(live)
+        pred_cmd, prey_cmd = predators.act(obs, t), prey.act(obs, t)
+        start = iteration.begin(world, sim, pred_cmd, prey_cmd)
+        sim.step(world.cfg.n_substeps, ids)
+        info = iteration.finish(world, sim, start, task.rule, task.k, task.capture_eps)
+        counter.update(labeller.classify(pred_cmd, obs.light), live)
+        scorer.update(t, info.captured, info.moved)
+        steps += int(live.sum())
+        if rec is not None:
+            for f, v in (("ir", obs.ir), ("light", obs.light), ("pose", obs.pose),
+                         ("command", np.concatenate([pred_cmd, prey_cmd], axis=1)),
+                         ("touching", info.touching), ("captured", info.captured), ("qpos", sim.qpos)):
+                rec[f].append(np.array(v, copy=True))
+        obs = world.observe(sim)
+        if scorer.done.all():
+            break
+    return EpochResults(
+        fitness=scorer.per_predator, team=scorer.team.copy(), capture_time=scorer.capture_time.copy(),
+        switches=counter.switches, possible=counter.possible, label_counts=counter.counts,
+        iterations=steps, trace=None if rec is None else {f: np.stack(v) for f, v in rec.items()},
+    )

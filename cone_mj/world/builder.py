@@ -1,0 +1,113 @@
+"""Assemble any team (n predators, m prey, arena side) from the two MJCF files."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import mujoco
+import numpy as np
+
+from cone_mj import paths
+from cone_mj.world.config import N_IR, WorldConfig
+
+PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
+PREY_RGBA = (0.85, 0.15, 0.10, 1.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class Layout:
+    """Indices into MjData arrays for every robot (predators first, then prey)."""
+
+    names: tuple[str, ...]
+    qpos_adr: np.ndarray  # (R,) start of each robot's free joint in qpos
+    dof_adr: np.ndarray  # (R,) start of each robot's free joint in qvel
+    ctrl_idx: np.ndarray  # (R, 2) actuator ids, (left, right)
+    ir_adr: np.ndarray  # (R, 8) sensordata index of each IR rangefinder
+    contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey contact counts
+    body_id: np.ndarray  # (R,) root body ids
+    shell_geom: np.ndarray  # (R,) body cylinder geom ids
+
+
+def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
+    spec = mujoco.MjSpec.from_file(str(paths.mjcf("khepera.xml")))
+    spec.geom("body").rgba = PREY_RGBA if prey else PREDATOR_RGBA
+    if not prey:
+        spec.delete(spec.geom("marker"))  # only the prey carries the light
+    top = cfg.wheel_speed(prey)
+    for name in ("left_motor", "right_motor"):
+        act = spec.actuator(name)
+        act.ctrlrange = [-top, top]
+        act.forcerange = [-cfg.wheel_torque, cfg.wheel_torque]
+        act.gainprm[0] = cfg.wheel_kv
+        act.biasprm[2] = -cfg.wheel_kv
+    return spec
+
+
+def _resize_arena(spec: mujoco.MjSpec, side: float) -> None:
+    half = side / 2
+    wall_t = 0.05  # half thickness
+    spec.geom("floor").size = [half, half, 0.05]
+    for name, pos, size in (
+        ("wall_north", [0, half + wall_t, 0.05], [half + 2 * wall_t, wall_t, 0.05]),
+        ("wall_south", [0, -half - wall_t, 0.05], [half + 2 * wall_t, wall_t, 0.05]),
+        ("wall_east", [half + wall_t, 0, 0.05], [wall_t, half + 2 * wall_t, 0.05]),
+        ("wall_west", [-half - wall_t, 0, 0.05], [wall_t, half + 2 * wall_t, 0.05]),
+    ):
+        geom = spec.geom(name)
+        geom.pos, geom.size = pos, size
+    spec.material("floor").texrepeat = [max(side, 1.0), max(side, 1.0)]
+    fovy = spec.camera("top").fovy
+    spec.camera("top").pos = [0, 0, 1.08 * half / np.tan(np.radians(fovy / 2))]
+    spec.camera("oblique").pos = [0, -0.9 * side, 0.8 * side]
+
+
+def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
+    """The arena with cfg.n_predators predators and cfg.n_prey prey attached."""
+    spec = mujoco.MjSpec.from_file(str(paths.mjcf("arena.xml")))
+    spec.option.timestep = cfg.timestep
+    _resize_arena(spec, cfg.arena_side)
+    names = cfg.robot_names()
+    for k, name in enumerate(names):
+        prey = name.startswith("prey")
+        child = _robot_spec(cfg, prey)
+        # Compile-time default pose: a row along x; every epoch re-places robots.
+        frame = spec.worldbody.add_frame(pos=[(k - len(names) / 2) * 0.1, 0, 0])
+        body = frame.attach_body(child.body("robot"), f"{name}/", "")
+        body.name = name
+    for i in range(cfg.n_predators):
+        for j in range(cfg.n_prey):
+            spec.add_sensor(
+                name=f"contact/predator_{i}/prey_{j}",
+                type=mujoco.mjtSensor.mjSENS_CONTACT,
+                objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=f"predator_{i}/shell",
+                reftype=mujoco.mjtObj.mjOBJ_GEOM, refname=f"prey_{j}/shell",
+                intprm=[1, 0, 1],  # data = found, no reduction, one slot
+            )
+    return spec
+
+
+def _layout(model: mujoco.MjModel, cfg: WorldConfig) -> Layout:
+    names = tuple(cfg.robot_names())
+    jnt = [model.joint(f"{n}/root").id for n in names]
+    ctrl = [[model.actuator(f"{n}/{side}_motor").id for side in ("left", "right")] for n in names]
+    ir = [[model.sensor_adr[model.sensor(f"{n}/ir_{k}").id] for k in range(N_IR)] for n in names]
+    contact = [[model.sensor_adr[model.sensor(f"contact/predator_{i}/prey_{j}").id]
+                for j in range(cfg.n_prey)] for i in range(cfg.n_predators)]
+    return Layout(
+        names=names,
+        qpos_adr=np.array([model.jnt_qposadr[j] for j in jnt]),
+        dof_adr=np.array([model.jnt_dofadr[j] for j in jnt]),
+        ctrl_idx=np.array(ctrl),
+        ir_adr=np.array(ir),
+        contact_adr=np.array(contact, dtype=int).reshape(cfg.n_predators, cfg.n_prey),
+        body_id=np.array([model.body(n).id for n in names]),
+        shell_geom=np.array([model.geom(f"{n}/shell").id for n in names]),
+    )
+
+
+@functools.lru_cache(maxsize=32)
+def build(cfg: WorldConfig) -> tuple[mujoco.MjModel, Layout]:
+    """Compile the world for cfg (cached: the same cfg gives the same model object)."""
+    model = build_spec(cfg).compile()
+    return model, _layout(model, cfg)

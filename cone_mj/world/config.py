@@ -1,0 +1,76 @@
+"""Physical settings of the world, validated once, shared by every face."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+ROBOT_RADIUS = 0.0275  # m, Khepera I body
+WHEEL_RADIUS = 0.008  # m
+SENSOR_RANGE = 0.22  # m, IR and light (paper Table 3)
+N_IR = 8
+N_LIGHT = 8
+# IR rangefinder angles (deg, counter-clockwise from forward), Khepera layout;
+# the same numbers are written in assets/mjcf/khepera.xml.
+IR_ANGLES_DEG = (90.0, 45.0, 10.0, -10.0, -45.0, -90.0, -165.0, 165.0)
+# Light sensors: an evenly spaced ring so that the 8 apertures cover 360 deg.
+LIGHT_ANGLES_DEG = (90.0, 45.0, 0.0, -45.0, -90.0, -135.0, 180.0, 135.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class WorldConfig:
+    """Everything that fixes the compiled MuJoCo model and the iteration."""
+
+    n_predators: int = 3
+    n_prey: int = 1
+    arena_side: float = 10.0  # m (the paper's 1,000 cm)
+    predator_speed: float = 0.5  # m/s, top speed of a predator
+    prey_speed_ratio: float = 1.2  # prey is 20 % faster (paper Sect. 3.2.2)
+    iteration_time: float = 0.1  # s simulated per control iteration
+    n_substeps: int = 5  # MuJoCo steps per iteration
+    wheel_kv: float = 1.6e-4  # velocity-actuator gain (N m s / rad)
+    wheel_torque: float = 0.003  # N m, actuator force limit
+    sensor_range: float = SENSOR_RANGE
+    light_aperture: float = 2 * math.pi / N_LIGHT
+    wall_margin: float = 0.1  # m kept free between start positions and walls
+    start_spacing: float = 0.1  # m minimum gap between robots at the start
+
+    def __post_init__(self):
+        _check_int("n_predators", self.n_predators, 1, 16)
+        _check_int("n_prey", self.n_prey, 1, 4)
+        _check_int("n_substeps", self.n_substeps, 1, 1000)
+        for name in ("arena_side", "predator_speed", "prey_speed_ratio", "iteration_time",
+                     "wheel_kv", "wheel_torque", "sensor_range", "light_aperture"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name}={value!r} is not allowed: it must be a positive number")
+        min_side = 2 * (self.wall_margin + ROBOT_RADIUS) + 0.1
+        if self.arena_side < min_side:
+            raise ValueError(f"arena_side={self.arena_side!r} is not allowed: it must be at least {min_side:.2f} m")
+        if self.light_aperture > 2 * math.pi:
+            raise ValueError(f"light_aperture={self.light_aperture!r} is not allowed: at most 2*pi")
+
+    @property
+    def n_robots(self) -> int:
+        return self.n_predators + self.n_prey
+
+    @property
+    def timestep(self) -> float:
+        """MuJoCo timestep: one iteration split into n_substeps steps."""
+        return self.iteration_time / self.n_substeps
+
+    @property
+    def prey_speed(self) -> float:
+        return self.predator_speed * self.prey_speed_ratio
+
+    def wheel_speed(self, prey: bool) -> float:
+        """Top wheel angular speed (rad/s) of a predator or a prey."""
+        return (self.prey_speed if prey else self.predator_speed) / WHEEL_RADIUS
+
+    def robot_names(self) -> list[str]:
+        return [f"predator_{i}" for i in range(self.n_predators)] + [f"prey_{j}" for j in range(self.n_prey)]
+
+
+def _check_int(name, value, lo, hi):
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        raise ValueError(f"{name}={value!r} is not allowed: it must be an integer in [{lo}, {hi}]")

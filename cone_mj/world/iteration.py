@@ -1,0 +1,37 @@
+"""One control iteration, split so both faces run exactly the same code around the physics step.
+
+The evaluator calls begin, sim.step(n_substeps), finish; the dm_control
+environment calls begin in Task.before_step and finish in Task.after_step,
+with dm_control stepping the physics in between.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from cone_mj.world import capture
+
+
+@dataclasses.dataclass
+class IterationInfo:
+    touching: np.ndarray  # (B, n_pred, n_prey) bool
+    captured: np.ndarray  # (B, n_prey) bool
+    moved: np.ndarray  # (B, R) distance travelled during the iteration (m)
+
+
+def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndarray:
+    """Apply wheel commands; return the positions (B, R, 2) at the start of the iteration."""
+    start = world.poses(sim)[..., :2]
+    world.command(sim, np.concatenate([predator_cmd, prey_cmd], axis=1))
+    return start
+
+
+def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float) -> IterationInfo:
+    """Contacts, displacement and the capture decision after the physics step."""
+    end = world.poses(sim)[..., :2]
+    moved = np.hypot(*np.moveaxis(end - start_xy, -1, 0))
+    touching = world.touching(sim)
+    caught = capture.captured(rule, k, touching, moved[:, world.cfg.n_predators:], eps)
+    return IterationInfo(touching=touching, captured=caught, moved=moved)

@@ -1,0 +1,44 @@
+"""IR proximity (from MuJoCo rangefinders) and emulated light sensors, vectorised."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cone_mj.world.config import LIGHT_ANGLES_DEG, ROBOT_RADIUS
+
+LIGHT_ANGLES = np.radians(np.array(LIGHT_ANGLES_DEG))
+
+
+def ir_readings(distances: np.ndarray, sensor_range: float) -> np.ndarray:
+    """Rangefinder distances (-1 = nothing hit) -> 1 - d/range within range, else 0."""
+    d = np.asarray(distances)
+    seen = (d >= 0.0) & (d < sensor_range)
+    return np.where(seen, 1.0 - np.clip(d, 0.0, None) / sensor_range, 0.0)
+
+
+def wrap_angle(a: np.ndarray) -> np.ndarray:
+    """Angles into [-pi, pi)."""
+    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+def prey_geometry(pred_pose: np.ndarray, prey_xy: np.ndarray):
+    """Surface distance (B, n, m) and bearing relative to heading (B, n, m) of each prey."""
+    delta = prey_xy[:, None, :, :] - pred_pose[:, :, None, :2]
+    dist = np.hypot(delta[..., 0], delta[..., 1]) - 2 * ROBOT_RADIUS
+    bearing = wrap_angle(np.arctan2(delta[..., 1], delta[..., 0]) - pred_pose[:, :, None, 2])
+    return dist, bearing
+
+
+def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: float,
+                   aperture: float) -> np.ndarray:
+    """Light sensors (B, n_pred, 8): 1 - d/r for a prey within range inside the sensor's aperture.
+
+    pred_pose: (B, n_pred, 3) x, y, heading; prey_xy: (B, n_prey, 2). The maximum
+    over prey is taken; occlusion by other robots is ignored.
+    """
+    dist, bearing = prey_geometry(pred_pose, prey_xy)
+    off = wrap_angle(bearing[..., None] - LIGHT_ANGLES)  # (B, n, m, 8)
+    inside = np.abs(off) <= aperture / 2
+    value = np.where(inside & (dist[..., None] < sensor_range),
+                     1.0 - np.clip(dist[..., None], 0.0, None) / sensor_range, 0.0)
+    return value.max(axis=2)

@@ -1,0 +1,81 @@
+"""Batched views over MuJoCo state: many simulations (mujoco.batch) or one MjData.
+
+Both expose (B, ...) arrays and step/forward, so every world function is
+written once and serves the fast evaluator and the dm_control environment.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from mujoco import batch as mj_batch
+
+_NONE = mujoco.mjtStage.mjSTAGE_NONE.value
+
+
+class BatchSim:
+    """nsim simulations of one model, stepped on `nthread` threads by mujoco.batch."""
+
+    def __init__(self, model: mujoco.MjModel, nsim: int, nthread: int = 1):
+        self.model = model
+        self.nsim = nsim
+        self._batch = mj_batch.Batch(model, nsim=nsim, nthread=nthread)
+        self.qpos = self._batch.bind("qpos")
+        self.qvel = self._batch.bind("qvel")
+        self.ctrl = self._batch.bind("ctrl")
+        self._sensordata = self._batch.bind("sensordata")
+
+    @property
+    def sensordata(self) -> np.ndarray:
+        return self._sensordata
+
+    def reset(self) -> None:
+        """Every simulation back to the model defaults (state only, no forward)."""
+        self._batch.reset(stage=_NONE)
+
+    def forward(self) -> None:
+        self._batch.forward()
+
+    def step(self, nstep: int, ids: np.ndarray | None = None) -> None:
+        self._batch.step(ids=ids, nstep=nstep)
+
+    def data(self, sim: int) -> mujoco.MjData:
+        """One simulation materialised as an MjData (for rendering)."""
+        return self._batch.get_data(sim)
+
+
+class DataSim:
+    """One MjData seen as a batch of one; the arrays are live views."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData):
+        self.model, self._data = model, data
+        self.nsim = 1
+
+    @property
+    def qpos(self) -> np.ndarray:
+        return self._data.qpos[None]
+
+    @property
+    def qvel(self) -> np.ndarray:
+        return self._data.qvel[None]
+
+    @property
+    def ctrl(self) -> np.ndarray:
+        return self._data.ctrl[None]
+
+    @property
+    def sensordata(self) -> np.ndarray:
+        return self._data.sensordata[None]
+
+    def reset(self) -> None:
+        mujoco.mj_resetData(self.model, self._data)
+
+    def forward(self) -> None:
+        mujoco.mj_forward(self.model, self._data)
+
+    def step(self, nstep: int, ids: np.ndarray | None = None) -> None:
+        if ids is None or len(ids):
+            mujoco.mj_step(self.model, self._data, nstep)
+
+    def data(self, sim: int = 0) -> mujoco.MjData:
+        return self._data

@@ -1,0 +1,126 @@
+"""The world: one compiled model and the operations every face shares.
+
+Every method takes a sim (BatchSim or DataSim) and works on (B, ...) arrays:
+start placement, observation (IR, light, poses), wheel commands, contacts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from cone_mj.world import sensors
+from cone_mj.world.builder import build
+from cone_mj.world.config import ROBOT_RADIUS, WorldConfig
+
+
+@dataclasses.dataclass
+class Observation:
+    """What the robots sense at one iteration, for a batch of simulations."""
+
+    ir: np.ndarray  # (B, R, 8) IR readings of every robot, predators first
+    light: np.ndarray  # (B, n_pred, 8) light readings of the predators
+    pose: np.ndarray  # (B, R, 3) x, y, heading
+    velocity: np.ndarray  # (B, R, 3) vx, vy, yaw rate
+    n_predators: int
+
+    @property
+    def predator_ir(self) -> np.ndarray:
+        return self.ir[:, : self.n_predators]
+
+    @property
+    def prey_ir(self) -> np.ndarray:
+        return self.ir[:, self.n_predators:]
+
+    @property
+    def predator_pose(self) -> np.ndarray:
+        return self.pose[:, : self.n_predators]
+
+    @property
+    def prey_pose(self) -> np.ndarray:
+        return self.pose[:, self.n_predators:]
+
+
+def epoch_seed_sequence(seed: int, epoch: int) -> np.random.SeedSequence:
+    """The seed sequence of epoch `epoch` of the evaluation (or episode stream) `seed`."""
+    return np.random.SeedSequence(entropy=int(seed), spawn_key=(int(epoch),))
+
+
+class World:
+    """A compiled arena with a team, and the shared world operations."""
+
+    def __init__(self, cfg: WorldConfig):
+        self.cfg = cfg
+        self.model, self.layout = build(cfg)
+        lay = self.layout
+        self._xy = lay.qpos_adr[:, None] + np.arange(2)  # (R, 2)
+        self._quat = lay.qpos_adr[:, None] + np.arange(3, 7)  # (R, 4)
+        self._lin = lay.dof_adr[:, None] + np.arange(2)
+        self._yawrate = lay.dof_adr + 5
+        top = np.array([cfg.wheel_speed(prey=n.startswith("prey")) for n in lay.names])
+        self._top = top[:, None]  # (R, 1) rad/s
+
+    # -- placement ---------------------------------------------------------
+    def sample_starts(self, rng: np.random.Generator) -> np.ndarray:
+        """Non-overlapping positions and uniform headings (R, 3) for one epoch."""
+        cfg, n = self.cfg, self.cfg.n_robots
+        half = cfg.arena_side / 2 - cfg.wall_margin - ROBOT_RADIUS
+        min_gap = 2 * ROBOT_RADIUS + cfg.start_spacing
+        xy = np.empty((n, 2))
+        for i in range(n):
+            for _ in range(10_000):
+                p = rng.uniform(-half, half, size=2)
+                if i == 0 or np.min(np.hypot(*(xy[:i] - p).T)) >= min_gap:
+                    break
+            else:
+                raise ValueError(f"arena_side={cfg.arena_side} is too small to place {n} robots apart")
+            xy[i] = p
+        heading = rng.uniform(-np.pi, np.pi, size=n)
+        return np.column_stack([xy, heading])
+
+    def place(self, sim, starts: np.ndarray) -> None:
+        """Reset every simulation and put robots at starts (B, R, 3), at rest."""
+        sim.reset()
+        qpos = sim.qpos
+        qpos[:, self._xy] = starts[..., :2]
+        half = starts[..., 2] / 2
+        quat = np.zeros(starts.shape[:-1] + (4,))
+        quat[..., 0], quat[..., 3] = np.cos(half), np.sin(half)
+        qpos[:, self._quat] = quat
+        sim.qvel[:] = 0.0
+        sim.ctrl[:] = 0.0
+        sim.forward()
+
+    # -- observation -------------------------------------------------------
+    def poses(self, sim) -> np.ndarray:
+        """x, y, heading of every robot, (B, R, 3)."""
+        qpos = sim.qpos
+        q = qpos[:, self._quat]
+        w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+        yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+        return np.concatenate([qpos[:, self._xy], yaw[..., None]], axis=-1)
+
+    def observe(self, sim) -> Observation:
+        pose = self.poses(sim)
+        qvel = sim.qvel
+        vel = np.concatenate([qvel[:, self._lin], qvel[:, self._yawrate][..., None]], axis=-1)
+        ir = sensors.ir_readings(sim.sensordata[:, self.layout.ir_adr], self.cfg.sensor_range)
+        npred = self.cfg.n_predators
+        light = sensors.light_readings(pose[:, :npred], pose[:, npred:, :2], self.cfg.sensor_range,
+                                       self.cfg.light_aperture)
+        return Observation(ir=ir, light=light, pose=pose, velocity=vel, n_predators=npred)
+
+    def touching(self, sim) -> np.ndarray:
+        """Predator-prey shell contacts at the last substep, (B, n_pred, n_prey) bool."""
+        return sim.sensordata[:, self.layout.contact_adr] > 0
+
+    # -- actuation ---------------------------------------------------------
+    def command(self, sim, commands: np.ndarray) -> None:
+        """Wheel commands (B, R, 2) as fractions of each robot's top speed, clipped to [-1, 1]."""
+        sim.ctrl[:, self.layout.ctrl_idx] = np.clip(commands, -1.0, 1.0) * self._top
+
+    def upright(self, sim) -> np.ndarray:
+        """Cosine of each robot's tilt, (B, R): 1 is flat."""
+        q = sim.qpos[:, self._quat]
+        return 1 - 2 * (q[..., 1] ** 2 + q[..., 2] ** 2)
