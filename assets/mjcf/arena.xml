@@ -8,16 +8,16 @@
   <visual>
     <global offwidth="1024" offheight="1024"/>
     <quality shadowsize="2048"/>
-    <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5"/>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.35 0.35 0.35"/>
   </visual>
   <asset>
     <texture name="grid" type="2d" builtin="checker" width="512" height="512"
-             rgb1="0.82 0.82 0.80" rgb2="0.74 0.74 0.72"/>
+             rgb1="0.78 0.78 0.76" rgb2="0.66 0.66 0.64"/>
     <material name="floor" texture="grid" texrepeat="10 10" texuniform="false"/>
     <material name="wall" rgba="0.45 0.35 0.30 1"/>
   </asset>
   <worldbody>
-    <light name="sun" pos="0 0 20" dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
+    <light name="sun" pos="0 0 20" dir="0 0 -1" directional="true" diffuse="0.45 0.45 0.45"/>
     <geom name="floor" type="plane" size="5 5 0.05" material="floor" contype="2" conaffinity="2"
           friction="1 0.005 0.0001"/>
     <geom name="wall_north" type="box" size="5.1 0.05 0.05" pos="0 5.05 0.05" material="wall"/>
