@@ -30,7 +30,6 @@ from cone_mj.tasks import get_task
 from cone_mj.world.sim import DataSim
 from cone_mj.world.world import World
 
-
 CONSTANT = np.array([0.8, 0.6])  # wheel commands of the bare runs: wide circles
 
 

@@ -11,6 +11,8 @@ N_INPUTS = 22  # 8 IR + 8 light + 6 previous hidden activations
 NEURON_GENES = N_INPUTS + 2
 GENOME_GENES = N_HIDDEN * NEURON_GENES  # 144
 PREY_HIDDEN = 5
+PREY_NEURON_GENES = 8 + 2
+PREY_GENES = PREY_HIDDEN * PREY_NEURON_GENES  # 50
 PREY_SHAPES = {"w_hidden": (PREY_HIDDEN, 8), "w_out": (2, PREY_HIDDEN)}
 
 
@@ -45,29 +47,43 @@ class PredatorNet:
 
 
 class PreyNet:
-    """Feed-forward prey net 8 IR -> 5 sigmoid -> 2 sigmoid, shared by every prey."""
+    """Feed-forward prey net 8 IR -> 5 sigmoid -> 2 sigmoid (no biases).
+
+    Weights (5, 8) and (2, 5) are shared by every prey of every simulation;
+    batched weights (B, 5, 8) and (B, 2, 5) give each simulation its own net
+    (prey evolution).
+    """
 
     def __init__(self, w_hidden: np.ndarray, w_out: np.ndarray):
         self.w_hidden = np.asarray(w_hidden, dtype=np.float64)
         self.w_out = np.asarray(w_out, dtype=np.float64)
         for name, arr in (("w_hidden", self.w_hidden), ("w_out", self.w_out)):
-            if arr.shape != PREY_SHAPES[name]:
+            if arr.shape[-2:] != PREY_SHAPES[name] or arr.ndim not in (2, 3):
                 raise ValueError(f"prey weights {name} of shape {arr.shape} are not allowed: expected {PREY_SHAPES[name]}")
 
     @classmethod
-    def from_genome(cls, genome: np.ndarray) -> PreyNet:
-        g = np.asarray(genome, dtype=np.float64).ravel()
-        n = PREY_HIDDEN * 8
-        if g.size != n + 2 * PREY_HIDDEN:
-            raise ValueError(f"prey genome of {g.size} genes is not allowed: expected {n + 2 * PREY_HIDDEN}")
-        return cls(g[:n].reshape(PREY_HIDDEN, 8), g[n:].reshape(2, PREY_HIDDEN))
+    def from_genomes(cls, genomes: np.ndarray) -> PreyNet:
+        """Nets from genomes (..., 50): neuron k is genes [10k, 10k+10), 8 input then 2 output weights."""
+        g = np.asarray(genomes, dtype=np.float64)
+        if g.shape[-1] != PREY_GENES:
+            raise ValueError(f"prey genome of {g.shape[-1]} genes is not allowed: expected {PREY_GENES}")
+        neurons = g.reshape(g.shape[:-1] + (PREY_HIDDEN, PREY_NEURON_GENES))
+        return cls(neurons[..., :8], np.swapaxes(neurons[..., 8:], -1, -2))
+
+    def genome(self) -> np.ndarray:
+        """The 50 genes of an unbatched net, in from_genomes' layout."""
+        return np.concatenate([self.w_hidden, self.w_out.T], axis=-1).ravel()
 
     def reset(self, seeds: np.ndarray | None = None) -> None:
         pass
 
     def act(self, obs, t: int) -> np.ndarray:
-        h = sigmoid(obs.prey_ir @ self.w_hidden.T)
-        return 2.0 * sigmoid(h @ self.w_out.T) - 1.0
+        ir = obs.prey_ir  # (B, m, 8)
+        if self.w_hidden.ndim == 2:
+            h = sigmoid(ir @ self.w_hidden.T)
+            return 2.0 * sigmoid(h @ self.w_out.T) - 1.0
+        h = sigmoid(np.einsum("bhi,bmi->bmh", self.w_hidden, ir))
+        return 2.0 * sigmoid(np.einsum("boh,bmh->bmo", self.w_out, h)) - 1.0
 
 
 def load_prey_weights(path: str | Path) -> PreyNet:
@@ -85,4 +101,7 @@ def load_prey_weights(path: str | Path) -> PreyNet:
     missing = [k for k in PREY_SHAPES if k not in arrays]
     if missing:
         raise ValueError(f"prey weights file {str(path)!r} lacks {missing}: expected arrays {list(PREY_SHAPES)}")
-    return PreyNet(arrays["w_hidden"], arrays["w_out"])
+    net = PreyNet(arrays["w_hidden"], arrays["w_out"])
+    if net.w_hidden.ndim != 2:
+        raise ValueError(f"prey weights file {str(path)!r} holds a batch of nets: expected one (5, 8) and (2, 5)")
+    return net

@@ -1,0 +1,59 @@
+"""Fitness of the tasks (SPEC §3) on hand-made capture sequences."""
+
+import numpy as np
+import pytest
+
+from cone_mj.tasks import ALL_TASKS, TEAM_TYPES, Scorer, get_task
+
+
+def test_team_types_match_table_1():
+    assert [TEAM_TYPES[t] for t in range(1, 11)] == [(2, 1), (3, 1), (4, 1), (5, 1), (6, 1),
+                                                      (2, 2), (3, 2), (4, 2), (5, 2), (6, 2)]
+    assert len(ALL_TASKS) == 13
+
+
+def test_pursuit_counts_captured_prey_iterations_summed_over_prey():
+    task = get_task("pursuit", team_type=6, iterations=4)
+    sc = Scorer(task, 1)
+    moving = np.ones((1, 4))
+    for t, caught in enumerate(([1, 0], [1, 1], [0, 0], [0, 1])):
+        assert not sc.done.any()
+        sc.update(t, np.array([caught], bool), moving)
+    assert sc.team[0] == 4 and sc.done.all()
+    assert np.array_equal(sc.per_predator, [[4, 4]])
+
+
+@pytest.mark.parametrize("task_id", [1, 2])
+def test_validation_fitness_is_iterations_left_after_capture(task_id):
+    task = get_task("validation", task_id=task_id, iterations=10)
+    sc = Scorer(task, 2)
+    moving = np.ones((2, 3))
+    for t in range(10):
+        caught = np.array([[t == 3], [False]])
+        sc.update(t, caught, moving)
+        if t == 3:
+            assert sc.done[0] and not sc.done[1]
+    assert np.array_equal(sc.team, [10 - 3 - 1, 0])
+    assert np.array_equal(sc.capture_time, [3, -1])
+
+
+def test_validation_3_counts_iterations_immobilized():
+    task = get_task("validation", task_id=3, iterations=5)
+    assert task.rule == "immobilized" and task.k == 3 and not task.end_on_capture
+    sc = Scorer(task, 1)
+    for t, c in enumerate([0, 1, 1, 0, 1]):
+        sc.update(t, np.array([[c]], bool), np.ones((1, 4)))
+    assert sc.team[0] == 3
+
+
+def test_idle_exclusion_charges_each_stationary_predator():
+    task = get_task("pursuit", team_type=1, iterations=3, idle_exclusion=True)
+    sc = Scorer(task, 1)
+    still, moving = 0.0, 1.0
+    r = sc.update(0, np.array([[True]]), np.array([[still, moving, moving]]))
+    assert np.array_equal(r, [[0.0, 1.0]])
+    sc.update(1, np.array([[True]]), np.array([[still, still, moving]]))
+    sc.update(2, np.array([[False]]), np.array([[moving, moving, moving]]))
+    assert np.array_equal(sc.per_predator, [[2 - 2, 2 - 1]])
+    plain = get_task("pursuit", team_type=1, iterations=3)
+    assert not plain.idle_exclusion and plain.min_reward == 0.0
