@@ -1,0 +1,251 @@
+"""A process pool that evaluates batches of teams with any evaluator factory.
+
+Each worker is a spawned process that builds its evaluator once from a
+picklable factory, with BLAS pinned to one thread (the variables are set
+before the worker's numpy loads). A batch is cut into contiguous chunks handed
+to idle workers; each evaluation carries its own seed, so results are the same
+on any number of workers. A worker that dies or raises stops the batch with a
+RuntimeError naming the teams it held, never a hang. This module does not
+import MuJoCo; a factory that builds the MuJoCo evaluator imports it in the worker.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import time
+import traceback
+from collections.abc import Callable
+from contextlib import contextmanager
+from multiprocessing.connection import wait
+
+import numpy as np
+
+from cone_mj.evaluate.result import EvalResult, concatenate
+
+BLAS_VARS = (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+    "NUMEXPR_NUM_THREADS",
+)
+
+
+def default_workers() -> int:
+    """One worker per core this process may run on."""
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except AttributeError:  # not on Linux
+        return max(os.cpu_count() or 1, 1)
+
+
+@contextmanager
+def _single_threaded_env():
+    """BLAS thread variables = 1 while workers start (spawned children inherit them)."""
+    saved = {k: os.environ.get(k) for k in BLAS_VARS}
+    os.environ.update({k: "1" for k in BLAS_VARS})
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def _worker(conn, factory) -> None:
+    """Worker loop: build the evaluator once, then evaluate chunks until told to stop."""
+    try:
+        evaluator = factory()
+        conn.send(("ready", int(evaluator.n_predators), int(evaluator.n_epochs)))
+    except BaseException:
+        conn.send(("error", traceback.format_exc()))
+        return
+    while True:
+        msg = conn.recv()
+        if msg[0] == "stop":
+            return
+        _, job, teams, seeds = msg
+        try:
+            conn.send(("ok", job, evaluator.evaluate(teams, seeds)))
+        except BaseException:
+            conn.send(("error", job, traceback.format_exc()))
+
+
+class EvaluationPool:
+    """Evaluator over worker processes: `evaluate(teams, seeds, context=...) -> EvalResult`.
+
+    n_workers: processes (default one per core); 0 evaluates in this process.
+    chunks_per_worker: a batch is cut into about n_workers x this many chunks.
+    timeout: seconds a batch may take before the pool gives up (None: no limit).
+    """
+
+    accepts_context = True
+
+    def __init__(
+        self,
+        factory: Callable[[], object],
+        n_workers: int | None = None,
+        *,
+        chunks_per_worker: int = 2,
+        start_method: str = "spawn",
+        startup_timeout: float = 300.0,
+        timeout: float | None = None,
+    ):
+        self.n_workers = default_workers() if n_workers is None else int(n_workers)
+        if self.n_workers < 0:
+            raise ValueError(f"n_workers={n_workers!r} is not allowed: it must be >= 0 (0 = in this process)")
+        if chunks_per_worker < 1:
+            raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
+        self.chunks_per_worker, self.timeout = int(chunks_per_worker), timeout
+        self.last_stats: dict = {}
+        self._workers: list[tuple[mp.Process, object]] = []
+        self._closed = False
+        if self.n_workers == 0:
+            self._local = factory()
+            self.n_predators, self.n_epochs = int(self._local.n_predators), int(self._local.n_epochs)
+            return
+        ctx = mp.get_context(start_method)
+        with _single_threaded_env():
+            for _ in range(self.n_workers):
+                parent, child = ctx.Pipe()
+                proc = ctx.Process(target=_worker, args=(child, factory), daemon=True)
+                proc.start()
+                child.close()
+                self._workers.append((proc, parent))
+        shapes = {self._handshake(w, startup_timeout) for w in range(self.n_workers)}
+        if len(shapes) != 1:
+            self.close()
+            raise RuntimeError(
+                f"workers built evaluators of different shapes (n_predators, n_epochs): {shapes}"
+            )
+        self.n_predators, self.n_epochs = shapes.pop()
+
+    def _handshake(self, w: int, timeout: float) -> tuple[int, int]:
+        proc, conn = self._workers[w]
+        ready = wait([conn, proc.sentinel], timeout)
+        try:
+            msg = conn.recv() if conn in ready else None
+        except (EOFError, OSError):
+            msg = None
+        if msg is None or msg[0] != "ready":
+            proc.join(timeout=1.0)
+            if msg is not None:
+                tb = msg[1].strip()
+                detail = f"{tb.splitlines()[-1]}\n{tb}"
+            elif ready:
+                detail = (
+                    f"it exited with code {proc.exitcode} (a spawned worker re-imports __main__: guard it)"
+                )
+            else:
+                detail = f"no answer within {timeout} s"
+            self.close()
+            raise RuntimeError(f"evaluation worker {w} failed to build its evaluator: {detail}")
+        return msg[1], msg[2]
+
+    def evaluate(self, teams: np.ndarray, seeds: np.ndarray, context: str | None = None) -> EvalResult:
+        """Evaluate a batch; `context` (e.g. "generation 3 (genotypes)") names it in errors."""
+        if self._closed:
+            raise RuntimeError("the evaluation pool is closed")
+        teams, seeds = np.asarray(teams), np.asarray(seeds, dtype=np.uint64)
+        started = time.perf_counter()
+        if self.n_workers == 0:
+            result = self._local.evaluate(teams, seeds)
+        else:
+            result = self._evaluate_chunks(teams, seeds, context or "the batch")
+        seconds = time.perf_counter() - started
+        self.last_stats = {
+            "evaluations": len(teams),
+            "seconds": seconds,
+            "evals_per_second": len(teams) / seconds if seconds > 0 else float("nan"),
+        }
+        return result
+
+    def _evaluate_chunks(self, teams, seeds, context: str) -> EvalResult:
+        n_chunks = max(1, min(len(teams), self.n_workers * self.chunks_per_worker))
+        bounds = np.linspace(0, len(teams), n_chunks + 1).astype(int)
+        todo = list(range(n_chunks))[::-1]
+        busy: dict[int, int] = {}  # worker -> chunk
+        deadline = None if self.timeout is None else time.monotonic() + self.timeout
+        results: dict[int, EvalResult] = {}
+        while todo or busy:
+            for w in range(self.n_workers):
+                if todo and w not in busy:
+                    c = todo.pop()
+                    part = slice(bounds[c], bounds[c + 1])
+                    self._send(w, c, teams[part], seeds[part], bounds, context)
+                    busy[w] = c
+            waiting = {self._workers[w][1]: w for w in busy} | {self._workers[w][0].sentinel: w for w in busy}
+            left = None if deadline is None else max(deadline - time.monotonic(), 0.0)
+            ready_list = wait(list(waiting), left)
+            if not ready_list:
+                w = min(busy)
+                self._fail(w, busy[w], bounds, context, f"timed out after {self.timeout} s")
+            for ready in ready_list:
+                w = waiting[ready]
+                if w not in busy:
+                    continue
+                results[busy[w]] = self._receive(w, busy[w], bounds, context)
+                del busy[w]
+        if len(teams) == 0:
+            return results[0]
+        return concatenate([results[c] for c in range(n_chunks)])
+
+    def _send(self, w, c, teams, seeds, bounds, context) -> None:
+        try:
+            self._workers[w][1].send(("eval", c, teams, seeds))
+        except (BrokenPipeError, EOFError, OSError):
+            self._fail(w, c, bounds, context, "died")
+
+    def _receive(self, w, c, bounds, context) -> EvalResult:
+        proc, conn = self._workers[w]
+        try:
+            if not conn.poll():
+                raise EOFError
+            msg = conn.recv()
+        except (EOFError, OSError):
+            proc.join(timeout=1.0)
+            self._fail(w, c, bounds, context, f"died (exit code {proc.exitcode})")
+        if msg[0] != "ok":
+            last = msg[-1].strip().splitlines()[-1]
+            self._fail(w, c, bounds, context, "raised", reason=last, detail=msg[-1])
+        return msg[2]
+
+    def _fail(self, w, c, bounds, context, what, reason: str = "", detail: str = ""):
+        self.close(force=True)
+        message = f"evaluation worker {w} {what} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} of {context}"
+        raise RuntimeError(message + (f": {reason}" if reason else "") + (f"\n{detail}" if detail else ""))
+
+    def close(self, force: bool = False) -> None:
+        """Stop the workers (idempotent); `force` terminates them without waiting (after a failure)."""
+        if self._closed:
+            return
+        self._closed = True
+        for proc, conn in self._workers:
+            try:
+                if force:
+                    proc.terminate()
+                else:
+                    conn.send(("stop",))
+            except (BrokenPipeError, EOFError, OSError):
+                pass
+        for proc, conn in self._workers:
+            proc.join(timeout=2.0)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join(timeout=2.0)
+            conn.close()
+
+    def __enter__(self) -> EvaluationPool:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass

@@ -1,0 +1,111 @@
+"""CCGA, the cooperative co-evolutionary GA (Potter & De Jong), as used by
+Nitschke, Schut & Eiben (2012), Sects. 3.3.3, 3.3.6 and 3.7.
+
+n populations of complete 144-gene controllers. Each genotype of population i
+plays predator i next to one random genotype of every other population; the
+team is the fittest genotype of each population. Optionally (Sect. 3.7, on by
+default) elite genotypes are re-evaluated next to random elites of the other
+populations, as many teams as CONE's elite controller evaluation uses, so both
+spend the same evaluations per generation. Recombination inside each
+population: elite x random elite.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import ClassVar
+
+import numpy as np
+
+from cone_mj.evo.base import EvoParams, Method, check_int
+from cone_mj.evo.genome import CONTROLLER_GENES, N_HIDDEN
+from cone_mj.evo.operators import breed_within, n_elite, rank
+
+
+@dataclasses.dataclass(frozen=True)
+class CCGAParams(EvoParams):
+    """CCGA settings: the shared ones plus the Sect. 3.7 elite evaluation."""
+
+    elite_evaluation: bool = True  # Sect. 3.7: re-evaluate elite genotypes next to random elites
+    elite_evaluations: int | None = None  # teams per generation; None: CONE's count, floor(f * (P // 6))
+    elite_evaluation_overwrites: bool = True  # the re-evaluation replaces the elite genotype's fitness
+
+    method: ClassVar[str] = "ccga"
+
+    def __post_init__(self):
+        super().__post_init__()
+        for name in ("elite_evaluation", "elite_evaluation_overwrites"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
+        if self.elite_evaluations is None:
+            object.__setattr__(
+                self, "elite_evaluations", n_elite(self.population_size // N_HIDDEN, self.elite_fraction)
+            )
+        most = self.n_predators * self.n_elite
+        check_int("elite_evaluations", self.elite_evaluations, 0)
+        if self.elite_evaluations > most:
+            raise ValueError(
+                f"elite_evaluations={self.elite_evaluations} is not allowed: at most n_predators x elite = {most}"
+            )
+
+
+class CCGA(Method):
+    """Cooperative co-evolution of n complete controllers, one population per predator."""
+
+    name = "ccga"
+    Params = CCGAParams
+
+    def _genome_shape(self):
+        return (self.params.n_predators, self.params.population_size, CONTROLLER_GENES)
+
+    def _request(self, phase):
+        st, p = self.state, self.params
+        n, size = p.n_predators, p.population_size
+        pops = np.arange(n)
+        if phase == 0:
+            # team t = i * P + r evaluates genotype r of population i as predator i
+            idx = st.rng.integers(size, size=(n * size, n))
+            t = np.arange(n * size)
+            idx[t, t // size] = t % size
+            self._idx = idx
+            return "genotypes", st.genomes[pops[None, :], idx]
+        if phase == 1 and p.elite_evaluation and p.elite_evaluations > 0:
+            e, t = p.n_elite, np.arange(p.elite_evaluations)
+            elite = np.stack([rank(st.fitness[i])[:e] for i in range(n)])  # (n, E)
+            # team t re-evaluates the (t // n)-th ranked elite of population (t + generation) % n
+            # next to random elites of the others (the rotation shares the teams fairly)
+            self._focus = (t + st.generation) % n
+            choice = st.rng.integers(e, size=(len(t), n))
+            choice[t, self._focus] = t // n
+            self._idx = elite[pops[None, :], choice]
+            return "elites", st.genomes[pops[None, :], self._idx]
+        return None
+
+    def _receive(self, phase, result):
+        t = np.arange(len(self._idx))
+        if phase == 0:
+            pop = t // self.params.population_size
+            self._assign((pop, self._idx[t, pop]), result, t, pop)
+        elif self.params.elite_evaluation_overwrites:
+            self._assign((self._focus, self._idx[t, self._focus]), result, t, self._focus)
+
+    def _summarize(self):
+        st = self.state
+        best = [int(rank(st.fitness[i])[0]) for i in range(self.params.n_predators)]
+        fit = np.array([st.fitness[i, b] for i, b in enumerate(best)])
+        specs = [self._genotype_spec((i, b)) for i, b in enumerate(best)]
+        return {
+            "team": np.stack([st.genomes[i, b] for i, b in enumerate(best)]),
+            "best_fitness": float(fit.mean()),
+            "pop_fitness": fit,
+            "pop_S": np.array([s for s, _ in specs]),
+            "pop_label": [lab for _, lab in specs],
+        }
+
+    def _breed(self, summary):
+        st, p = self.state, self.params
+        st.genomes = np.stack([
+            self._next_group(g, f, breed_within(st.rng, g, f, p.n_elite, self.n_children))
+            for g, f in zip(st.genomes, st.fitness, strict=True)
+        ])  # fmt: skip
+        return {}

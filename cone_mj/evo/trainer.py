@@ -1,0 +1,81 @@
+"""Run a method for G generations on an evaluator (Nitschke, Schut & Eiben 2012, Sect. 3.6).
+
+The trainer wires a method (ask/tell) to any evaluator with
+`evaluate(teams, seeds) -> EvalResult` (the world's, the synthetic one, or an
+EvaluationPool) and collects one record per generation. It never imports MuJoCo.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from cone_mj.evo.base import Method, check_int
+
+
+@dataclasses.dataclass
+class TrainResult:
+    """Best team over the run and the per-generation history."""
+
+    best_team: np.ndarray  # (n_predators, 144)
+    best_fitness: float
+    best_generation: int
+    history: list[dict]
+    evaluations: int  # total over the method's life (resumed runs included)
+
+
+def _evaluate(evaluator, request):
+    if getattr(evaluator, "accepts_context", False):
+        context = f"generation {request.generation} ({request.phase})"
+        return evaluator.evaluate(request.teams, request.seeds, context=context)
+    return evaluator.evaluate(request.teams, request.seeds)
+
+
+def train(
+    method: Method,
+    evaluator,
+    generations: int,
+    callback: Callable[[dict, Method], None] | None = None,
+) -> TrainResult:
+    """Run `generations` more generations of `method` on `evaluator`.
+
+    `callback(record, method)` runs after every generation (metrics flushing,
+    checkpoints through `method.state_dict()`). A method restored with
+    `load_state_dict` continues exactly where it stopped.
+    """
+    check_int("generations", generations, 0)
+    n = getattr(evaluator, "n_predators", method.params.n_predators)
+    if n != method.params.n_predators:
+        raise ValueError(
+            f"evaluator has n_predators={n} but the method was built for n_predators={method.params.n_predators}"
+        )
+    history = []
+    for _ in range(generations):
+        started = time.perf_counter()
+        while (request := method.ask()) is not None:
+            method.tell(_evaluate(evaluator, request))
+        record = method.advance()
+        record["seconds"] = time.perf_counter() - started
+        history.append(record)
+        if callback is not None:
+            callback(record, method)
+    st = method.state
+    best = st.run_best_fitness
+    return TrainResult(
+        best_team=st.run_best_team.copy(),
+        best_fitness=float("nan") if best is None else float(best),
+        best_generation=st.run_best_generation,
+        history=history,
+        evaluations=st.total_evaluations,
+    )
+
+
+def run(name: str, evaluator, generations: int, seed: int = 0, **params) -> TrainResult:
+    """Build method `name` (cne, ccga, mesp, cone, cone-1..4) for the evaluator's team size and train it."""
+    from cone_mj.evo import make_method  # the registry lives in the package root
+
+    params.setdefault("n_predators", evaluator.n_predators)
+    return train(make_method(name, seed=seed, **params), evaluator, generations)
