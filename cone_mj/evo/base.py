@@ -18,11 +18,12 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from cone_mj.evo.genome import CONTROLLER_GENES, default_population_size
+from cone_mj.evo.genome import N_HIDDEN, NEURON_GENES, default_population_size
 from cone_mj.evo.operators import BEYOND, burst_mutate, n_elite, rank
 from cone_mj.evo.specialization import check_bst, specialization
 
 _METHOD_KEY, _EVAL_KEY = 0, 1  # spawn keys of the method Generator and of the evaluation seeds
+_LAYOUT_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES}
 
 
 def method_rng(seed: int) -> np.random.Generator:
@@ -80,15 +81,28 @@ class EvoParams:
     init_high: float = 1.0
     bst: float = 0.5  # behavioural specialization threshold (Table 3)
     keep_elite: bool = False  # paper: children replace the (sub-)population completely
+    hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
+    neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
 
     method: ClassVar[str] = ""
-    subpopulations: ClassVar[int] = 1  # the elite is drawn from population_size // subpopulations
+    neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
 
     def __post_init__(self):
         check_int("n_predators", self.n_predators, 1)
+        for name in ("hidden_units", "neuron_genes"):
+            check_int(name, getattr(self, name), 1)
+            object.__setattr__(self, name, int(getattr(self, name)))  # numpy integers -> int (JSON state)
+        if self.genotype_genes < 2:  # one-point crossover cuts a genotype in two
+            unit = "neuron" if self.neuron_subpopulations else "controller (hidden_units x neuron_genes)"
+            raise ValueError(
+                f"hidden_units={self.hidden_units}, neuron_genes={self.neuron_genes} is not allowed for "
+                f"{self.method or type(self).__name__}: a {unit} genotype needs >= 2 genes for one-point crossover"
+            )
         if self.population_size is None:
             object.__setattr__(
-                self, "population_size", default_population_size(self.method, self.n_predators)
+                self,
+                "population_size",
+                default_population_size(self.method, self.n_predators, self.hidden_units),
             )
         check_int("population_size", self.population_size, 1)
         check_real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
@@ -122,12 +136,27 @@ class EvoParams:
             where = (
                 ""
                 if self.subpopulations == 1
-                else f" (sub-populations of {group} = {self.population_size} // 6)"
+                else f" (sub-populations of {group} = {self.population_size} // {self.subpopulations})"
             )
             raise ValueError(
                 f"population_size={self.population_size} is smaller than the elite{where}: elite_fraction="
                 f"{self.elite_fraction} keeps no genotype; need population_size >= {need}"
             )
+
+    @property
+    def controller_genes(self) -> int:
+        """Genes of one complete controller: hidden_units x neuron_genes (predator 144, prey 50)."""
+        return self.hidden_units * self.neuron_genes
+
+    @property
+    def subpopulations(self) -> int:
+        """Sub-populations per population: hidden_units for MESP/CONE, 1 for CNE/CCGA."""
+        return self.hidden_units if self.neuron_subpopulations else 1
+
+    @property
+    def genotype_genes(self) -> int:
+        """Genes of one genotype: a neuron (MESP/CONE) or a complete controller (CNE/CCGA)."""
+        return self.neuron_genes if self.neuron_subpopulations else self.controller_genes
 
     @property
     def group_size(self) -> int:
@@ -146,7 +175,7 @@ class EvoParams:
 
 @dataclasses.dataclass(frozen=True)
 class EvalRequest:
-    """One batch of teams to evaluate: (n_teams, n_predators, 144) with a uint64 seed each."""
+    """One batch of teams to evaluate: (n_teams, n_predators, controller_genes) with a uint64 seed each."""
 
     phase: str
     generation: int
@@ -160,16 +189,16 @@ class State:
 
     generation: int
     rng: np.random.Generator
-    genomes: np.ndarray  # CNE (P, 144), CCGA (n, P, 144), MESP/CONE (n, 6, m, 24)
+    genomes: np.ndarray  # CNE (P, G), CCGA (n, P, G), MESP/CONE (n, u, m, L); G = u L (default 6 x 24)
     fitness: np.ndarray  # genomes.shape[:-1]
     switches: np.ndarray  # A of the evaluation that gave each genotype its fitness
     possible: np.ndarray  # N of that evaluation
     label: np.ndarray  # label index of that evaluation
     labels: tuple
     total_evaluations: int
-    best_team: np.ndarray  # (n, 144) the team of the last evaluated generation
+    best_team: np.ndarray  # (n, G) the team of the last evaluated generation
     best_fitness: float | None
-    run_best_team: np.ndarray  # (n, 144) best team over the run so far
+    run_best_team: np.ndarray  # (n, G) best team over the run so far
     run_best_fitness: float | None
     run_best_generation: int
     fitness_history: np.ndarray  # (generations, n_pop) fitness of each population's fittest controller
@@ -300,7 +329,7 @@ class Method:
         p = self.params
         shape = self._genome_shape()
         genomes = rng.uniform(p.init_low, p.init_high, size=shape)
-        team = np.zeros((p.n_predators, CONTROLLER_GENES))
+        team = np.zeros((p.n_predators, p.controller_genes))
         return self._make_state(
             generation=0, rng=rng, genomes=genomes, fitness=np.full(shape[:-1], np.nan),
             switches=np.zeros(shape[:-1], np.int64), possible=np.zeros(shape[:-1], np.int64),
@@ -378,7 +407,8 @@ class Method:
         if d.get("method") != self.name:
             raise ValueError(f"state of method {d.get('method')!r} cannot be loaded into {self.name!r}")
         mine = json.loads(json.dumps(dataclasses.asdict(self.params)))
-        theirs = json.loads(json.dumps(d["params"]))
+        # states saved before the layout fields existed had the default layout
+        theirs = {**_LAYOUT_DEFAULTS, **json.loads(json.dumps(d["params"]))}
         if mine != theirs:
             diff = sorted(k for k in mine if mine.get(k) != theirs.get(k))
             raise ValueError(f"state was saved with different parameters: {', '.join(diff)}")

@@ -1,13 +1,14 @@
 """CCGA, the cooperative co-evolutionary GA (Potter & De Jong), as used by
 Nitschke, Schut & Eiben (2012), Sects. 3.3.3, 3.3.6 and 3.7.
 
-n populations of complete 144-gene controllers. Each genotype of population i
-plays predator i next to one random genotype of every other population; the
-team is the fittest genotype of each population. Optionally (Sect. 3.7, on by
-default) elite genotypes are re-evaluated next to random elites of the other
-populations, as many teams as CONE's elite controller evaluation uses, so both
-spend the same evaluations per generation. Recombination inside each
-population: elite x random elite.
+n populations of complete controllers (hidden_units x neuron_genes genes,
+default 6 x 24 = 144). Each genotype of population i plays predator i next to
+one random genotype of every other population; the team is the fittest
+genotype of each population. Optionally (Sect. 3.7, on by default) elite
+genotypes are re-evaluated next to random elites of the other populations, as
+many teams as CONE's elite controller evaluation uses, so both spend the same
+evaluations per generation. Recombination inside each population: elite x
+random elite.
 """
 
 from __future__ import annotations
@@ -18,7 +19,6 @@ from typing import ClassVar
 import numpy as np
 
 from cone_mj.evo.base import EvoParams, Method, check_int
-from cone_mj.evo.genome import CONTROLLER_GENES, N_HIDDEN
 from cone_mj.evo.operators import breed_within, n_elite, rank
 
 
@@ -27,7 +27,7 @@ class CCGAParams(EvoParams):
     """CCGA settings: the shared ones plus the Sect. 3.7 elite evaluation."""
 
     elite_evaluation: bool = True  # Sect. 3.7: re-evaluate elite genotypes next to random elites
-    elite_evaluations: int | None = None  # teams per generation; None: CONE's count, floor(f * (P // 6))
+    elite_evaluations: int | None = None  # teams per generation; None: CONE's count, floor(f * (P // u))
     elite_evaluation_overwrites: bool = True  # the re-evaluation replaces the elite genotype's fitness
 
     method: ClassVar[str] = "ccga"
@@ -39,7 +39,9 @@ class CCGAParams(EvoParams):
                 raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
         if self.elite_evaluations is None:
             object.__setattr__(
-                self, "elite_evaluations", n_elite(self.population_size // N_HIDDEN, self.elite_fraction)
+                self,
+                "elite_evaluations",
+                n_elite(self.population_size // self.hidden_units, self.elite_fraction),
             )
         most = self.n_predators * self.n_elite
         check_int("elite_evaluations", self.elite_evaluations, 0)
@@ -56,7 +58,8 @@ class CCGA(Method):
     Params = CCGAParams
 
     def _genome_shape(self):
-        return (self.params.n_predators, self.params.population_size, CONTROLLER_GENES)
+        p = self.params
+        return (p.n_predators, p.population_size, p.controller_genes)
 
     def _request(self, phase):
         st, p = self.state, self.params

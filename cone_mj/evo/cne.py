@@ -1,7 +1,8 @@
 """CNE, conventional neuro-evolution (Nitschke, Schut & Eiben 2012, Sects. 3.3.2, 3.3.4).
 
-One population of complete 144-gene controllers; the team is homogeneous: the
-genotype under evaluation drives every predator. Elite x random elite one-point
+One population of complete controllers (hidden_units x neuron_genes genes,
+default 6 x 24 = 144); the team is homogeneous: the genotype under evaluation
+drives every predator. Elite x random elite one-point
 crossover, children replace the population, burst mutation.
 """
 
@@ -13,7 +14,6 @@ from typing import ClassVar
 import numpy as np
 
 from cone_mj.evo.base import EvoParams, Method
-from cone_mj.evo.genome import CONTROLLER_GENES
 from cone_mj.evo.operators import breed_within, rank
 from cone_mj.evo.specialization import specialization
 
@@ -36,7 +36,7 @@ class CNE(Method):
         return 1
 
     def _genome_shape(self):
-        return (self.params.population_size, CONTROLLER_GENES)
+        return (self.params.population_size, self.params.controller_genes)
 
     def _request(self, phase):
         if phase > 0:

@@ -26,7 +26,6 @@ from cone_mj.evo.cone_metrics import (
     gdm_match,
     sdm_candidates,
 )
-from cone_mj.evo.genome import N_HIDDEN
 from cone_mj.evo.mesp import MESP, MESPParams
 from cone_mj.evo.operators import breed_between, rank
 from cone_mj.evo.specialization import specialization
@@ -106,9 +105,10 @@ class CONE(MESP):
         if phase == 0:
             return super()._request(0)
         if phase == 1 and self.params.elite_evaluation:
-            st, n, e = self.state, self.params.n_predators, self.params.n_elite
-            elite = np.array([[rank(st.fitness[i, j])[:e] for j in range(N_HIDDEN)] for i in range(n)])
-            self._idx = elite.transpose(2, 0, 1)  # (E, n, 6): team k = k-th ranked elites everywhere
+            st, p = self.state, self.params
+            n, u, e = p.n_predators, p.hidden_units, p.n_elite
+            elite = np.array([[rank(st.fitness[i, j])[:e] for j in range(u)] for i in range(n)])
+            self._idx = elite.transpose(2, 0, 1)  # (E, n, u): team k = k-th ranked elites everywhere
             self._elite_teams = self._controllers(self._idx)
             return "elites", self._elite_teams
         return None
@@ -116,9 +116,9 @@ class CONE(MESP):
     def _receive(self, phase, result):
         if phase == 0:
             return super()._receive(0, result)
-        e, n = self._idx.shape[:2]
+        e, n, u = self._idx.shape
         k, pop, sub = np.broadcast_arrays(
-            np.arange(e)[:, None, None], np.arange(n)[None, :, None], np.arange(N_HIDDEN)[None, None, :]
+            np.arange(e)[:, None, None], np.arange(n)[None, :, None], np.arange(u)[None, None, :]
         )
         self._assign((pop, sub, self._idx), result, k, pop)  # utility overwrites every participant
         self._elite_result = result
@@ -160,7 +160,7 @@ class CONE(MESP):
             new[j, b] = self._next_group(g[j, b], f[j, b], cb)
             paired.update({(i, a), (j, b)})
         for i in range(n):
-            for j in range(N_HIDDEN):
+            for j in range(p.hidden_units):
                 if (i, j) not in paired:
                     new[i, j] = self._breed_subpopulation(i, j)
         st.genomes = new

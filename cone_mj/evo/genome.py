@@ -2,8 +2,10 @@
 
 A neuron genotype is 24 genes (22 input weights: 8 IR, 8 light, 6 recurrent,
 then 2 output weights); a complete controller is 6 neurons = 144 genes with
-neuron k at genes [24k, 24k + 24). Population sizes follow Table 3 of
-Nitschke, Schut & Eiben (2012).
+neuron k at genes [24k, 24k + 24). These are the defaults; the methods take
+the layout as `EvoParams.hidden_units` / `neuron_genes` (the prey's net of
+Sect. 3.5.1 is 5 neurons of 10 genes: 8 IR weights then 2 output weights,
+50 genes). Population sizes follow Table 3 of Nitschke, Schut & Eiben (2012).
 """
 
 from __future__ import annotations
@@ -21,20 +23,24 @@ TOTAL_GENOTYPES = 600  # Table 3: "Total number of genotypes 600"
 _MESP_SIZE = 100  # Table 3: 100 per population for MESP
 
 
-def neurons_to_controller(neurons: np.ndarray) -> np.ndarray:
-    """(..., 6, 24) neuron genotypes -> (..., 144) controller genomes."""
+def neurons_to_controller(
+    neurons: np.ndarray, hidden_units: int = N_HIDDEN, neuron_genes: int = NEURON_GENES
+) -> np.ndarray:
+    """(..., u, L) neuron genotypes -> (..., u L) controller genomes (default u, L = 6, 24 -> 144)."""
     neurons = np.asarray(neurons)
-    if neurons.shape[-2:] != (N_HIDDEN, NEURON_GENES):
-        raise ValueError(f"neurons must end in ({N_HIDDEN}, {NEURON_GENES}), got shape {neurons.shape}")
-    return neurons.reshape(neurons.shape[:-2] + (CONTROLLER_GENES,))
+    if neurons.shape[-2:] != (hidden_units, neuron_genes):
+        raise ValueError(f"neurons must end in ({hidden_units}, {neuron_genes}), got shape {neurons.shape}")
+    return neurons.reshape(neurons.shape[:-2] + (hidden_units * neuron_genes,))
 
 
-def controller_to_neurons(genome: np.ndarray) -> np.ndarray:
-    """(..., 144) controller genomes -> (..., 6, 24) neuron genotypes."""
+def controller_to_neurons(
+    genome: np.ndarray, hidden_units: int = N_HIDDEN, neuron_genes: int = NEURON_GENES
+) -> np.ndarray:
+    """(..., u L) controller genomes -> (..., u, L) neuron genotypes (neuron k at genes [kL, kL + L))."""
     genome = np.asarray(genome)
-    if genome.shape[-1] != CONTROLLER_GENES:
-        raise ValueError(f"genome must end in {CONTROLLER_GENES} genes, got shape {genome.shape}")
-    return genome.reshape(genome.shape[:-1] + (N_HIDDEN, NEURON_GENES))
+    if genome.shape[-1] != hidden_units * neuron_genes:
+        raise ValueError(f"genome must end in {hidden_units * neuron_genes} genes, got shape {genome.shape}")
+    return genome.reshape(genome.shape[:-1] + (hidden_units, neuron_genes))
 
 
 def random_genomes(rng: np.random.Generator, shape: tuple[int, ...], low: float, high: float) -> np.ndarray:
@@ -42,12 +48,13 @@ def random_genomes(rng: np.random.Generator, shape: tuple[int, ...], low: float,
     return rng.uniform(low, high, size=shape)
 
 
-def default_population_size(method: str, n_predators: int) -> int:
+def default_population_size(method: str, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
     """Genotypes per population (Table 3 and Sect. 3.3).
 
     CCGA/CONE: 300/200/150/120/100 for 2..6 predators, i.e. 600 // n (600 for
-    one predator as in validation task 1); MESP: 100 per population (600 for
-    one predator, validation task 1); CNE: one population of 600 (the total).
+    one predator as in validation task 1), at least hidden_units; MESP: 100 per
+    population (600 for one predator, validation task 1); CNE: one population
+    of 600 (the total).
     """
     if isinstance(n_predators, bool) or not isinstance(n_predators, (int, np.integer)) or n_predators < 1:
         raise ValueError(f"n_predators={n_predators!r} is not allowed: it must be an integer >= 1")
@@ -57,5 +64,5 @@ def default_population_size(method: str, n_predators: int) -> int:
     if name == "mesp":
         return TOTAL_GENOTYPES if n_predators == 1 else _MESP_SIZE
     if name in ("ccga", "cone", "cone-1", "cone-2", "cone-3", "cone-4"):
-        return max(TOTAL_GENOTYPES // int(n_predators), N_HIDDEN)
+        return max(TOTAL_GENOTYPES // int(n_predators), int(hidden_units))
     raise ValueError(f"unknown method {method!r}; allowed: cne, ccga, mesp, cone, cone-1..cone-4")

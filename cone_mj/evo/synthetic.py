@@ -1,9 +1,10 @@
 """A cheap pure-numpy team task with the world evaluator's interface (for tests and docs).
 
-Each predator's 144 genes map linearly to a point in a 2-D "role" space; the
-team scores sum_r 1 / (1 + distance from role target r to its nearest
-predator), with one target per predator, so the best team needs members that
-cover different targets (complementary roles). Each iteration's behaviour
+Each predator's genes (144 by default, `genes=50` for the prey's layout) map
+linearly to a point in a 2-D "role" space; the team scores
+sum_r 1 / (1 + distance from role target r to its nearest predator), with one
+target per predator, so the best team needs members that cover different
+targets (complementary roles). Each iteration's behaviour
 label is a Gumbel-argmax over gene-driven logits, which gives real A, N and
 label counts. Everything an evaluation draws comes from
 SeedSequence(seeds[i]), team by team, so a result depends only on (team, seed).
@@ -23,7 +24,10 @@ from cone_mj.evo.genome import CONTROLLER_GENES
 
 
 class SyntheticTeamEvaluator:
-    """Evaluator of teams (n_teams, n_predators, 144) on the synthetic role-coverage task.
+    """Evaluator of teams (n_teams, n_predators, genes) on the synthetic role-coverage task.
+
+    genes: controller genes per predator (default 144, the predator layout;
+    50 for the prey's 5 x 10).
 
     idle_penalty: each predator loses idle_penalty x (its fraction of idle
     iterations), like the world's idle-exclusion penalty. kill_seed: the worker
@@ -43,7 +47,11 @@ class SyntheticTeamEvaluator:
         kill_seed: int | None = None,
         fail_seed: int | None = None,
         labels: tuple[str, ...] = LABELS,
+        genes: int = CONTROLLER_GENES,
     ):
+        if isinstance(genes, bool) or not isinstance(genes, (int, np.integer)) or genes < 1:
+            raise ValueError(f"genes={genes!r} is not allowed: it must be an integer >= 1")
+        self.genes = int(genes)
         self.n_predators, self.n_epochs, self.n_iterations = (
             int(n_predators),
             int(n_epochs),
@@ -52,9 +60,9 @@ class SyntheticTeamEvaluator:
         self.noise, self.idle_penalty, self.labels = float(noise), float(idle_penalty), tuple(labels)
         self.kill_seed, self.fail_seed = kill_seed, fail_seed
         rng = np.random.default_rng(task_seed)
-        scale = 1.0 / np.sqrt(CONTROLLER_GENES)
-        self._w_role = rng.normal(size=(CONTROLLER_GENES, 2)) * scale
-        self._w_label = rng.normal(size=(CONTROLLER_GENES, len(self.labels))) * 2.0 * scale
+        scale = 1.0 / np.sqrt(self.genes)
+        self._w_role = rng.normal(size=(self.genes, 2)) * scale
+        self._w_label = rng.normal(size=(self.genes, len(self.labels))) * 2.0 * scale
         start = 0.5 * self._w_role.sum(axis=0)  # where U[0, 1] genomes land on average
         angle = 2 * np.pi * np.arange(self.n_predators) / self.n_predators
         self.targets = start + radius * np.stack([np.cos(angle), np.sin(angle)], axis=1)
@@ -65,7 +73,7 @@ class SyntheticTeamEvaluator:
         return functools.partial(cls, **kwargs)
 
     def coverage(self, team: np.ndarray) -> float:
-        """Noise-free team score of one team (n_predators, 144); the optimum is n_predators."""
+        """Noise-free team score of one team (n_predators, genes); the optimum is n_predators."""
         points = team @ self._w_role
         dist = np.linalg.norm(points[:, None, :] - self.targets[None, :, :], axis=-1).min(axis=0)
         return float(np.sum(1.0 / (1.0 + dist)))
@@ -90,10 +98,8 @@ class SyntheticTeamEvaluator:
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
         teams = np.asarray(teams, dtype=float)
         seeds = np.asarray(seeds, dtype=np.uint64)
-        if teams.ndim != 3 or teams.shape[1:] != (self.n_predators, CONTROLLER_GENES):
-            raise ValueError(
-                f"teams must be (n_teams, {self.n_predators}, {CONTROLLER_GENES}), got {teams.shape}"
-            )
+        if teams.ndim != 3 or teams.shape[1:] != (self.n_predators, self.genes):
+            raise ValueError(f"teams must be (n_teams, {self.n_predators}, {self.genes}), got {teams.shape}")
         if seeds.shape != (len(teams),):
             raise ValueError(f"seeds must be ({len(teams)},), got {seeds.shape}")
         out = [self._one(team, int(seed)) for team, seed in zip(teams, seeds, strict=True)]

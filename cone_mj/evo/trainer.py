@@ -20,7 +20,7 @@ from cone_mj.evo.base import Method, check_int
 class TrainResult:
     """Best team over the run and the per-generation history."""
 
-    best_team: np.ndarray  # (n_predators, 144)
+    best_team: np.ndarray  # (n_predators, controller_genes), default 144
     best_fitness: float
     best_generation: int
     history: list[dict]

@@ -1,0 +1,46 @@
+"""Picklable recipes that build an evaluator inside a worker process (the pool's factories)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from cone_mj.tasks.registry import get_task
+
+
+@dataclasses.dataclass(frozen=True)
+class EvaluatorFactory:
+    """Builds Evaluator (kind="team") or PreyEvaluator (kind="prey") for a registered task.
+
+    Everything is plain data, so the factory pickles into spawned workers and
+    each worker compiles its own world once.
+    """
+
+    task: str = "pursuit"
+    team_type: int | None = None
+    task_id: int | None = None
+    overrides: tuple = ()  # sorted (key, value) pairs of task/world options
+    n_epochs: int = 10
+    prey: str | None = None
+    kind: str = "team"
+    max_sims: int = 2048
+
+    @classmethod
+    def make(cls, task: str = "pursuit", *, team_type=None, task_id=None, n_epochs=10, prey=None,
+             kind="team", max_sims=2048, **overrides) -> EvaluatorFactory:
+        factory = cls(task, team_type, task_id, tuple(sorted(overrides.items())), n_epochs, prey, kind, max_sims)
+        factory.spec()  # validate now, in the parent, with a clear error
+        if kind not in ("team", "prey"):
+            raise ValueError(f"evaluator kind={kind!r} is not allowed: choose team or prey")
+        return factory
+
+    def spec(self):
+        return get_task(self.task, team_type=self.team_type, task_id=self.task_id, **dict(self.overrides))
+
+    def __call__(self):
+        if self.kind == "prey":
+            from cone_mj.evaluate.prey_evaluator import PreyEvaluator
+
+            return PreyEvaluator(self.spec(), n_epochs=self.n_epochs, max_sims=self.max_sims)
+        from cone_mj.evaluate.evaluator import Evaluator
+
+        return Evaluator(self.spec(), n_epochs=self.n_epochs, prey=self.prey, max_sims=self.max_sims)

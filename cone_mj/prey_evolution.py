@@ -1,0 +1,111 @@
+"""Evolve the prey's 8-5-2 net with CONE against two heuristic predators (paper Sect. 3.5.1).
+
+    python -m cone_mj.prey_evolution --generations 100 --workers 2 --out assets/prey
+
+One population of 5 sub-populations (one per hidden neuron, 10 genes each);
+fitness = iterations of an epoch in which the prey was not captured
+(immobilized by both predators), averaged over the epochs of a lifetime.
+Writes <out>/evolved_prey.npz (w_hidden (5, 8), w_out (2, 5)) and
+<out>/evolved_prey.json (command, configuration, seed, per-generation
+history, and the evasion figures on held-out epochs against the Braitenberg
+prey on the same seeds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cone_mj.control.nets import PREY_HIDDEN, PREY_NEURON_GENES, PreyNet
+
+
+def evasion(genome_or_name, factory, seeds: np.ndarray, n_epochs: int) -> float:
+    """Share of iterations the prey is free against heuristic predators, over held-out epochs."""
+    from cone_mj.control import HeuristicPredator
+    from cone_mj.control.prey import make_prey
+    from cone_mj.evaluate.rollout import run_epochs
+    from cone_mj.world.world import World
+
+    task = factory.spec()
+    prey = make_prey(genome_or_name) if isinstance(genome_or_name, str) else PreyNet.from_genomes(genome_or_name)
+    s = np.repeat(np.asarray(seeds, np.uint64), n_epochs)
+    e = np.tile(np.arange(n_epochs), len(seeds))
+    res = run_epochs(World(task.world), task, HeuristicPredator(), prey, s, e)
+    return float(1.0 - res.team.sum() / (len(s) * task.iterations))
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m cone_mj.prey_evolution", description=__doc__.splitlines()[0])
+    p.add_argument("--generations", type=int, default=100)
+    p.add_argument("--population", type=int, default=100, help="genotypes in the one population (5 sub-populations)")
+    p.add_argument("--epochs", type=int, default=10, help="epochs per lifetime")
+    p.add_argument("--iterations", type=int, default=500, help="iterations per epoch")
+    p.add_argument("--arena-side", type=float, default=1.0)
+    p.add_argument("--team-type", type=int, default=1, help="one-prey team type: 1 = two heuristic predators")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=None, help="evaluation processes (default: one per core)")
+    p.add_argument("--test-seeds", type=int, default=50, help="held-out lifetimes for the evasion figures")
+    p.add_argument("--out", default="assets/prey")
+    args = p.parse_args(argv)
+
+    from cone_mj.evaluate.factory import EvaluatorFactory
+    from cone_mj.evaluate.pool import EvaluationPool
+    from cone_mj.evo import make_method
+    from cone_mj.evo.trainer import train
+
+    try:
+        factory = EvaluatorFactory.make("pursuit", team_type=args.team_type, n_epochs=args.epochs, kind="prey",
+                                        arena_side=args.arena_side, iterations=args.iterations)
+        method = make_method("cone", seed=args.seed, n_predators=1, population_size=args.population,
+                             hidden_units=PREY_HIDDEN, neuron_genes=PREY_NEURON_GENES)
+    except ValueError as e:
+        print(f"prey_evolution: error: {e}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    progress = out / "evolved_prey.progress.jsonl"
+    started = time.time()
+
+    def log(record, _method):
+        row = {k: record[k] for k in ("generation", "best_fitness", "mean_fitness", "evaluations",
+                                      "evals_per_second", "seconds") if k in record}
+        with progress.open("a") as f:
+            f.write(json.dumps(row) + "\n")
+        print(f"gen {row['generation']:4d}  best {row['best_fitness']:7.1f}  mean {row['mean_fitness']:7.1f}  "
+              f"{row.get('evals_per_second', 0):6.1f} evals/s  {time.time() - started:7.0f} s", flush=True)
+
+    progress.write_text("")
+    with EvaluationPool(factory, n_workers=args.workers) as pool:
+        result = train(method, pool, args.generations, callback=log)
+    genome = result.best_team[0]
+    test = np.random.SeedSequence([args.seed, 2**31]).generate_state(args.test_seeds, np.uint64)
+    figures = {
+        "held_out_lifetimes": args.test_seeds, "epochs_per_lifetime": args.epochs,
+        "evolved_free_share": evasion(genome, factory, test, args.epochs),
+        "braitenberg_free_share": evasion("braitenberg", factory, test, args.epochs),
+    }
+    net = PreyNet.from_genomes(genome)
+    np.savez(out / "evolved_prey.npz", w_hidden=net.w_hidden, w_out=net.w_out)
+    meta = {
+        "command": "python -m cone_mj.prey_evolution " + shlex.join(argv if argv is not None else sys.argv[1:]),
+        "config": vars(args), "method": "cone", "layout": {"hidden_units": PREY_HIDDEN, "neuron_genes": PREY_NEURON_GENES},
+        "task": factory.spec().name, "rule": factory.spec().rule, "k": factory.spec().k,
+        "best_fitness": result.best_fitness, "best_generation": result.best_generation,
+        "evaluations": result.evaluations, "wall_seconds": time.time() - started,
+        "evasion": figures, "history": [
+            {k: r[k] for k in ("generation", "best_fitness", "mean_fitness") if k in r} for r in result.history],
+    }
+    (out / "evolved_prey.json").write_text(json.dumps(meta, indent=2, default=float) + "\n")
+    print(f"evolved prey free {figures['evolved_free_share']:.3f} of iterations vs Braitenberg "
+          f"{figures['braitenberg_free_share']:.3f} on {args.test_seeds} held-out lifetimes; wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
