@@ -40,6 +40,39 @@ def evasion(genome_or_name, factory, seeds: np.ndarray, n_epochs: int) -> float:
     return float(1.0 - res.team.sum() / (len(s) * task.iterations))
 
 
+def _readme(meta: dict) -> str:
+    """A human-readable card for the shipped weights, from the run's metadata."""
+    ev, cfg = meta["evasion"], meta["config"]
+    return f"""# The evolved prey
+
+`evolved_prey.npz` holds the prey controller of the paper's Sect. 3.5.1: a
+feed-forward net 8 IR -> 5 sigmoid -> 2 sigmoid, no biases (`w_hidden` (5, 8),
+`w_out` (2, 5)). It is the environment's default prey (`prey="evolved"`).
+
+Made by
+
+    {meta["command"]}
+
+(seed {cfg["seed"]}, {meta["wall_seconds"] / 60:.0f} min on {cfg["workers"] or "all"} workers): CONE with one
+population of {cfg["population"]} neuron genotypes in 5 sub-populations, {cfg["generations"]} generations,
+lifetimes of {cfg["epochs"]} epochs x {cfg["iterations"]} iterations, against two heuristic predators
+({meta["task"]}, capture = {meta["rule"]} by k = {meta["k"]}) in a {cfg["arena_side"]} m arena. Fitness =
+iterations free (not captured). The last {cfg["select_last"]} generations' best controllers were compared
+on {cfg["select_seeds"]} common lifetimes; generation {meta["chosen_generation"]}'s won
+({meta["chosen_selection_fitness"]:.1f} of {cfg["iterations"]} iterations free).
+
+## Evasion on {ev["held_out_lifetimes"]} held-out lifetimes ({ev["epochs_per_lifetime"]} epochs each), same seeds for both prey
+
+| prey | share of iterations free |
+|---|---|
+| evolved | {ev["evolved_free_share"]:.3f} |
+| Braitenberg | {ev["braitenberg_free_share"]:.3f} |
+
+`evolved_prey.json` has the full configuration, the per-generation history
+and these figures; `evolved_prey.progress.jsonl` the generations as they ended.
+"""
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m cone_mj.prey_evolution", description=__doc__.splitlines()[0])
     p.add_argument("--generations", type=int, default=100)
@@ -50,7 +83,9 @@ def main(argv=None) -> int:
     p.add_argument("--team-type", type=int, default=1, help="one-prey team type: 1 = two heuristic predators")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=None, help="evaluation processes (default: one per core)")
-    p.add_argument("--test-seeds", type=int, default=50, help="held-out lifetimes for the evasion figures")
+    p.add_argument("--select-last", type=int, default=10, help="candidates: best team of each of the last N generations")
+    p.add_argument("--select-seeds", type=int, default=10, help="lifetimes on which the candidates are compared")
+    p.add_argument("--test-seeds", type=int, default=30, help="held-out lifetimes for the evasion figures")
     p.add_argument("--out", default="assets/prey")
     args = p.parse_args(argv)
 
@@ -81,9 +116,22 @@ def main(argv=None) -> int:
               f"{row.get('evals_per_second', 0):6.1f} evals/s  {time.time() - started:7.0f} s", flush=True)
 
     progress.write_text("")
+    candidates = []
+
+    def keep(record, method_):
+        log(record, method_)
+        candidates.append(method_.state.best_team[0].copy())
+        del candidates[: -args.select_last]
+
     with EvaluationPool(factory, n_workers=args.workers) as pool:
-        result = train(method, pool, args.generations, callback=log)
-    genome = result.best_team[0]
+        result = train(method, pool, args.generations, callback=keep)
+        # a generation's best is a noisy estimate: compare the last candidates on common lifetimes
+        select = np.random.SeedSequence([args.seed, 2**30]).generate_state(args.select_seeds, np.uint64)
+        cand = np.stack(candidates)
+        scores = pool.evaluate(np.repeat(cand[:, None], args.select_seeds, axis=0),
+                               np.tile(select, len(cand))).team_fitness.reshape(len(cand), -1).mean(axis=1)
+    chosen = int(np.argmax(scores))
+    genome = cand[chosen]
     test = np.random.SeedSequence([args.seed, 2**31]).generate_state(args.test_seeds, np.uint64)
     figures = {
         "held_out_lifetimes": args.test_seeds, "epochs_per_lifetime": args.epochs,
@@ -96,12 +144,16 @@ def main(argv=None) -> int:
         "command": "python -m cone_mj.prey_evolution " + shlex.join(argv if argv is not None else sys.argv[1:]),
         "config": vars(args), "method": "cone", "layout": {"hidden_units": PREY_HIDDEN, "neuron_genes": PREY_NEURON_GENES},
         "task": factory.spec().name, "rule": factory.spec().rule, "k": factory.spec().k,
+        "chosen_generation": args.generations - len(cand) + chosen,
+        "chosen_selection_fitness": float(scores[chosen]),
+        "selection_fitness_of_candidates": [float(x) for x in scores],
         "best_fitness": result.best_fitness, "best_generation": result.best_generation,
         "evaluations": result.evaluations, "wall_seconds": time.time() - started,
         "evasion": figures, "history": [
             {k: r[k] for k in ("generation", "best_fitness", "mean_fitness") if k in r} for r in result.history],
     }
     (out / "evolved_prey.json").write_text(json.dumps(meta, indent=2, default=float) + "\n")
+    (out / "README.md").write_text(_readme(meta))
     print(f"evolved prey free {figures['evolved_free_share']:.3f} of iterations vs Braitenberg "
           f"{figures['braitenberg_free_share']:.3f} on {args.test_seeds} held-out lifetimes; wrote {out}")
     return 0
