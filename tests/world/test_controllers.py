@@ -51,3 +51,15 @@ def test_prey_weights_of_the_wrong_shape_are_refused(tmp_path):
     good = tmp_path / "good.npz"
     np.savez(good, w_hidden=np.zeros((5, 8)), w_out=np.zeros((2, 5)))
     assert isinstance(load_prey_weights(good), PreyNet)
+
+
+def test_the_shipped_evolved_prey_is_the_default():
+    import cone_mj
+    from cone_mj.control.prey import default_prey, evolved_prey_path
+
+    assert evolved_prey_path().is_file()
+    assert default_prey() == "evolved"
+    env = cone_mj.load("pursuit", team_type=1, seed=0, iterations=5)
+    assert isinstance(env.task.prey, PreyNet)
+    shipped = load_prey_weights(evolved_prey_path())
+    assert np.array_equal(env.task.prey.w_hidden, shipped.w_hidden)
