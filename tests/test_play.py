@@ -1,11 +1,10 @@
-"""`python -m cone_mj` (make run): one epoch, a run directory with trajectory, top view and summary."""
+"""`python -m cone_mj.play`: one epoch, a run directory with trajectory, top view and summary."""
 
 import json
 
 import numpy as np
 
-from cone_mj.__main__ import main
-from cone_mj.play import play
+from cone_mj.play import main, play
 
 
 def test_play_writes_trajectory_png_and_summary(tmp_path):

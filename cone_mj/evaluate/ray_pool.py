@@ -1,0 +1,157 @@
+"""EvaluationPool on Ray: actors that each build the evaluator once from the same picklable factory.
+
+`RayEvaluationPool(factory, n_workers, address=...)` has the interface of
+`cone_mj.evaluate.pool.EvaluationPool` (`evaluate(teams, seeds, context=)`,
+`n_predators`, `n_epochs`, `last_stats`, `close()`). A batch is cut into
+contiguous team ranges handed to idle actors and joined in order; each
+evaluation carries its own seed, so results equal the local pool's on any
+number of actors. `address=None` starts a local Ray with `num_cpus=n_workers`
+(shut down again by `close()`); an address (`auto`, `ray://head:10001`)
+connects to a running cluster, whose every node needs cone_mj installed.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from cone_mj.evaluate.pool import BLAS_VARS, default_workers
+from cone_mj.evaluate.result import EvalResult, concatenate
+
+
+class _Actor:
+    """Holds one evaluator built from the factory."""
+
+    def __init__(self, factory):
+        self.evaluator = factory()
+
+    def shape(self) -> tuple[int, int]:
+        return int(self.evaluator.n_predators), int(self.evaluator.n_epochs)
+
+    def evaluate(self, teams, seeds):
+        return self.evaluator.evaluate(teams, seeds)
+
+
+class RayEvaluationPool:
+    """Evaluator over Ray actors: `evaluate(teams, seeds, context=...) -> EvalResult`."""
+
+    accepts_context = True
+
+    def __init__(self, factory, n_workers: int | None = None, *, address: str | None = None,
+                 chunks_per_worker: int = 2, startup_timeout: float = 300.0, timeout: float | None = None):  # fmt: skip
+        try:
+            import ray
+        except ImportError:
+            raise RuntimeError("eval=ray needs Ray: pip install 'cone_mj[ray]' (or pip install 'ray>=2.9')") from None
+        if n_workers is not None and (isinstance(n_workers, bool) or int(n_workers) < 1):
+            raise ValueError(f"n_workers={n_workers!r} is not allowed for Ray: it must be >= 1 (or None: one per CPU)")
+        if chunks_per_worker < 1:
+            raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
+        self._ray, self.timeout, self.chunks_per_worker = ray, timeout, int(chunks_per_worker)
+        self.last_stats: dict = {}
+        self._closed, self._started_ray, self._actors = False, False, []
+        env = {"env_vars": {k: "1" for k in BLAS_VARS}}  # one BLAS thread per actor, as in the local pool
+        actor_env = None
+        if not ray.is_initialized():  # the job's runtime env: every worker starts single-threaded
+            quiet = {"include_dashboard": False, "log_to_driver": False, "logging_level": "ERROR"}
+            if address is None:
+                cpus = default_workers() if n_workers is None else int(n_workers)
+                ray.init(num_cpus=cpus, runtime_env=env, **quiet)
+            else:
+                ray.init(address=address, runtime_env=env, **{k: v for k, v in quiet.items() if k != "include_dashboard"})
+            self._started_ray = True
+        else:  # Ray started by the caller: give the actors the variables themselves
+            actor_env = env
+        if n_workers is None:
+            n_workers = max(int(ray.cluster_resources().get("CPU", 1)), 1)
+        self.n_workers = int(n_workers)
+        actor_cls = ray.remote(num_cpus=1)(_Actor)
+        options = {} if actor_env is None else {"runtime_env": actor_env}
+        try:
+            self._actors = [actor_cls.options(**options).remote(factory) for _ in range(self.n_workers)]
+            shapes = set(ray.get([a.shape.remote() for a in self._actors], timeout=startup_timeout))
+        except Exception as e:
+            self.close()
+            raise RuntimeError(f"Ray evaluation actors failed to build their evaluators: {_last_line(e)}") from e
+        if len(shapes) != 1:
+            self.close()
+            raise RuntimeError(f"Ray actors built evaluators of different shapes (n_predators, n_epochs): {shapes}")
+        self.n_predators, self.n_epochs = shapes.pop()
+
+    def evaluate(self, teams: np.ndarray, seeds: np.ndarray, context: str | None = None) -> EvalResult:
+        """Evaluate a batch; `context` (e.g. "generation 3 (genotypes)") names it in errors."""
+        if self._closed:
+            raise RuntimeError("the Ray evaluation pool is closed")
+        ray = self._ray
+        teams, seeds = np.asarray(teams), np.asarray(seeds, dtype=np.uint64)
+        started = time.perf_counter()
+        n_chunks = max(1, min(len(teams), self.n_workers * self.chunks_per_worker))
+        bounds = np.linspace(0, len(teams), n_chunks + 1).astype(int)
+        todo = list(range(n_chunks))[::-1]
+        idle = list(range(self.n_workers))
+        running: dict = {}  # object ref -> (actor, chunk)
+        results: dict[int, EvalResult] = {}
+        deadline = None if self.timeout is None else time.monotonic() + self.timeout
+        while todo or running:
+            while todo and idle:
+                c, a = todo.pop(), idle.pop(0)
+                part = slice(bounds[c], bounds[c + 1])
+                running[self._actors[a].evaluate.remote(teams[part], seeds[part])] = (a, c)
+            left = None if deadline is None else max(deadline - time.monotonic(), 0.0)
+            ready, _ = ray.wait(list(running), num_returns=1, timeout=left)
+            if not ready:
+                a, c = next(iter(running.values()))
+                self._fail(c, bounds, context, f"timed out after {self.timeout} s")
+            for ref in ready:
+                a, c = running.pop(ref)
+                try:
+                    results[c] = ray.get(ref)
+                except Exception as e:
+                    self._fail(c, bounds, context, "failed", _last_line(e), e)
+                idle.append(a)
+        result = results[0] if len(teams) == 0 else concatenate([results[c] for c in range(n_chunks)])
+        seconds = time.perf_counter() - started
+        self.last_stats = {
+            "evaluations": len(teams),
+            "seconds": seconds,
+            "evals_per_second": len(teams) / seconds if seconds > 0 else float("nan"),
+        }
+        return result
+
+    def _fail(self, c, bounds, context, what, reason: str = "", cause=None):
+        self.close()
+        message = f"Ray evaluation actor {what} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} of {context or 'the batch'}"
+        raise RuntimeError(message + (f": {reason}" if reason else "")) from cause
+
+    def close(self) -> None:
+        """Release the actors and, if this pool started Ray, shut it down (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        ray = self._ray
+        for actor in self._actors:
+            try:
+                ray.kill(actor)
+            except Exception:
+                pass
+        self._actors = []
+        if self._started_ray and ray.is_initialized():
+            ray.shutdown()
+
+    def __enter__(self) -> RayEvaluationPool:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+
+def _last_line(error: BaseException) -> str:
+    lines = [line for line in str(error).strip().splitlines() if line.strip()]
+    return lines[-1].strip() if lines else type(error).__name__

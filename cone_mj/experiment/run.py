@@ -1,0 +1,212 @@
+"""One run: evaluator pool + method + trainer, writing the run directory (SPEC §8).
+
+Files of a run directory (see `rundir`): `config.yaml` (resolved config),
+`metrics.csv` (a row per generation, flushed as it ends), `best_team.npz`
+(the run's best team so far, rewritten each generation), `checkpoint/`
+(state.npz + state.json, every generation) and, at the end, `summary.json`.
+After each generation the checkpoint is committed first, then the metrics row
+is appended, so a run killed at any instant resumes from its last complete
+generation and ends with the same metrics and best team as an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cone_mj.experiment import checkpoint, metrics, rundir
+from cone_mj.experiment.progress import Progress, duration
+from cone_mj.experiment.schema import Plan
+
+
+def make_pool(plan: Plan):
+    """The evaluation backend of the plan: the local process pool or Ray actors."""
+    if plan.backend == "ray":
+        from cone_mj.evaluate.ray_pool import RayEvaluationPool
+
+        return RayEvaluationPool(plan.factory, n_workers=plan.workers, address=plan.address,
+                                 chunks_per_worker=plan.chunks_per_worker)  # fmt: skip
+    from cone_mj.evaluate.pool import EvaluationPool
+
+    return EvaluationPool(plan.factory, n_workers=plan.workers, chunks_per_worker=plan.chunks_per_worker)
+
+
+def _atomic_npz(path: Path, **arrays) -> None:
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    rundir.atomic_write_bytes(path, buf.getvalue())
+
+
+def write_best_team(run_dir: Path, plan: Plan, method) -> None:
+    st, p = method.state, method.params
+    _atomic_npz(
+        run_dir / rundir.BEST_TEAM,
+        team=np.asarray(st.run_best_team, dtype=float),
+        fitness=np.float64(np.nan if st.run_best_fitness is None else st.run_best_fitness),
+        generation=np.int64(st.run_best_generation),
+        method=np.array(plan.method), task=np.array(plan.factory.spec().name), seed=np.int64(plan.seed),
+        hidden_units=np.int64(p.hidden_units), neuron_genes=np.int64(p.neuron_genes),
+    )  # fmt: skip
+
+
+def _check_fresh(run_dir: Path) -> None:
+    if rundir.holds_run(run_dir):
+        raise ValueError(
+            f"run directory {run_dir} already holds a run; a new run never reuses one (continue it with resume={run_dir})"
+        )
+
+
+def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out=None, progress: bool | None = None):
+    """Run (or, with resume=True, continue) the planned run in `run_dir`; return the summary dict.
+
+    `out` receives the start line (default stdout); `progress` forces the progress bar on or off
+    (None: only when stderr is a terminal).
+    """
+    out = sys.stdout if out is None else out
+    run_dir = Path(run_dir)
+    started = time.perf_counter()
+    ck_dir = run_dir / rundir.CHECKPOINT
+    method = plan.make_method()
+    runner: dict = {"generation": 0, "metrics_rows": 0, "columns": None, "last_row": "", "elapsed": 0.0,
+                    "segments": 0}  # fmt: skip
+    if resume:
+        saved = rundir.read_config(run_dir)
+        diff = checkpoint.first_difference({k: saved.get(k) for k in plan.fingerprint}, plan.fingerprint)
+        if diff:
+            raise checkpoint.CheckpointError(f"run directory {run_dir}: config.yaml differs from the run's plan at {diff}")
+        loaded = checkpoint.load(ck_dir)
+        if loaded is not None:
+            state, runner = loaded
+            theirs = runner.get("fingerprint")
+            diff = checkpoint.first_difference(theirs, plan.fingerprint) if isinstance(theirs, dict) else "<missing>"
+            if diff:
+                raise checkpoint.CheckpointError(
+                    f"checkpoint {ck_dir} belongs to another run (its config differs at {diff})"
+                )
+            try:
+                method.load_state_dict(state)
+            except (ValueError, KeyError, TypeError) as e:
+                raise checkpoint.CheckpointError(f"checkpoint {ck_dir} does not fit this run: {e}") from None
+            if method.state.generation != runner.get("generation"):
+                raise checkpoint.CheckpointError(f"checkpoint {ck_dir} is damaged: generation counters disagree")
+        elif (run_dir / rundir.METRICS).exists() and len(metrics.read(run_dir / rundir.METRICS)) > 0:
+            raise checkpoint.CheckpointError(
+                f"run directory {run_dir} is damaged: metrics.csv has generations but there is no checkpoint"
+            )
+    else:
+        _check_fresh(run_dir)
+        rundir.write_config(run_dir, plan.config)
+
+    done = method.state.generation
+    metrics_file = None
+    if runner["columns"] is not None:
+        try:
+            metrics_file = metrics.MetricsFile.reopen(run_dir / rundir.METRICS, runner["columns"],
+                                                      runner["metrics_rows"], runner["last_row"])  # fmt: skip
+        except ValueError as e:
+            raise checkpoint.CheckpointError(str(e)) from None
+    prior_elapsed = float(runner.get("elapsed", 0.0))
+    segments = int(runner.get("segments", 0)) + 1
+    left = plan.generations - done
+    p = method.params
+    task_name = plan.factory.spec().name
+    if left <= 0:
+        print(f"cone-mj: {run_dir} already finished all {plan.generations} generations", file=out)
+        return finish(plan, run_dir, method, prior_elapsed, segments - 1)
+
+    what = "resuming" if resume else "running"
+    print(
+        f"cone-mj: {what} {plan.method} on {task_name} (protocol {plan.config['protocol']['name']}, "
+        f"{plan.config['prey']['name'] if plan.config['prey']['file'] is None else plan.config['prey']['file']} prey), "
+        f"{'idle exclusion on, ' if plan.factory.spec().idle_exclusion else ''}"
+        f"seed {plan.seed}, population {p.population_size} x {p.n_predators}, generations {done}-{plan.generations - 1}, "
+        f"eval={plan.backend}, workers={'auto' if plan.workers is None else plan.workers}",
+        file=out, flush=True,
+    )  # fmt: skip
+    bar = Progress(plan.generations, done, enabled=progress)
+    state = {"columns": runner["columns"], "metrics": metrics_file}
+
+    def on_generation(record: dict, m) -> None:
+        record["run_best_fitness"] = m.state.run_best_fitness
+        record["elapsed"] = prior_elapsed + (time.perf_counter() - started)
+        flat = metrics.flatten(record, m.n_populations)
+        if state["columns"] is None:
+            state["columns"] = list(flat)
+        line = metrics.format_row(flat, state["columns"])
+        rows = (state["metrics"].rows if state["metrics"] is not None else 0) + 1
+        checkpoint.save(ck_dir, m.state_dict(), {
+            "generation": m.state.generation, "metrics_rows": rows, "columns": state["columns"],
+            "last_row": line, "elapsed": record["elapsed"], "segments": segments,
+            "fingerprint": plan.fingerprint,
+        })  # fmt: skip
+        if state["metrics"] is None:
+            state["metrics"] = metrics.MetricsFile.create(run_dir / rundir.METRICS, state["columns"])
+        state["metrics"].append(line)
+        write_best_team(run_dir, plan, m)
+        rate = record["evaluations"] / record["seconds"] if record["seconds"] > 0 else None
+        bar.update(m.state.generation, record["best_fitness"], rate, m.state.run_best_fitness)
+
+    from cone_mj.evo.trainer import train
+
+    pool = make_pool(plan)
+    try:
+        train(method, pool, left, callback=on_generation)
+    finally:
+        bar.close()
+        pool.close()
+    return finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments)
+
+
+def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> dict:
+    """Write best_team.npz and summary.json from the finished run; return the summary."""
+    write_best_team(run_dir, plan, method)
+    rows = metrics.read(run_dir / rundir.METRICS) if (run_dir / rundir.METRICS).exists() else []
+    best = [float(r["best_fitness"]) for r in rows]
+    st, p = method.state, method.params
+    summary = {
+        "method": plan.method,
+        "task": plan.factory.spec().name,
+        "protocol": plan.config["protocol"]["name"],
+        "prey": plan.config["prey"]["file"] or plan.config["prey"]["name"],
+        "seed": plan.seed,
+        "idle_exclusion": bool(plan.factory.spec().idle_exclusion),
+        "population_size": p.population_size,
+        "n_predators": p.n_predators,
+        "generations": plan.generations,
+        "generations_done": st.generation,
+        "complete": st.generation >= plan.generations,
+        "best_fitness": None if st.run_best_fitness is None else float(st.run_best_fitness),
+        "best_generation": int(st.run_best_generation),
+        "first_best_fitness": best[0] if best else None,
+        "last_best_fitness": best[-1] if best else None,
+        "evaluations": int(st.total_evaluations),
+        "evaluations_per_generation": int(rows[-1]["evaluations"]) if rows else None,
+        "iterations": int(sum(int(r["iterations"]) for r in rows)),
+        "wall_seconds": float(elapsed),
+        "segments": int(segments),
+        "run_dir": str(run_dir),
+        "files": [rundir.CONFIG, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
+    }
+    rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
+    return summary
+
+
+def format_summary(summary: dict) -> str:
+    """The lines printed at the end of a run."""
+    lines = [
+        f"{summary['method']} on {summary['task']}, protocol {summary['protocol']}, {summary['prey']} prey, "
+        f"seed {summary['seed']}: {summary['generations_done']}/{summary['generations']} generations, "
+        f"{summary['evaluations']} evaluations in {duration(summary['wall_seconds'])}",
+    ]
+    if summary["best_fitness"] is not None:
+        lines.append(
+            f"best fitness {summary['best_fitness']:.4g} (generation {summary['best_generation']}); "
+            f"generation best: first {summary['first_best_fitness']:.4g}, last {summary['last_best_fitness']:.4g}"
+        )
+    lines.append(f"run directory: {summary['run_dir']}")
+    return "\n".join(lines)

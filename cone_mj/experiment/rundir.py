@@ -1,0 +1,104 @@
+"""Run directories under runs/: names, reservation, the files of a run, cleanup of empty Hydra dirs."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import shutil
+from pathlib import Path
+
+import yaml
+
+CONFIG = "config.yaml"  # the resolved config (everything but Hydra's node)
+METRICS = "metrics.csv"  # one row per generation
+BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
+SUMMARY = "summary.json"
+CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
+HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
+RUN_FILES = (CONFIG, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
+
+
+def stamp() -> str:
+    return _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+
+
+def reserve(base: str | Path) -> Path:
+    """Create and return a fresh directory `base` (or `base-1`, `base-2`, ...); an existing one is never reused."""
+    base = Path(base)
+    base.parent.mkdir(parents=True, exist_ok=True)
+    path, k = base, 1
+    while True:
+        try:
+            path.mkdir()
+            return path
+        except FileExistsError:
+            path, k = Path(f"{base}-{k}"), k + 1
+
+
+def only_hydra_files(path: str | Path) -> bool:
+    """True when `path` holds nothing but what Hydra writes (.hydra/, the job log), or nothing."""
+    path = Path(path)
+    return path.is_dir() and all(p.name in HYDRA_FILES for p in path.iterdir())
+
+
+def remove_if_empty_run(path: str | Path) -> bool:
+    """Remove a run directory that holds nothing but Hydra's own files; return whether it was removed."""
+    path = Path(path)
+    if not only_hydra_files(path):
+        return False
+    shutil.rmtree(path)
+    return True
+
+
+def holds_run(path: str | Path) -> bool:
+    """True when `path` already holds (part of) a cone_mj run."""
+    path = Path(path)
+    return path.is_dir() and any((path / name).exists() for name in RUN_FILES)
+
+
+def write_config(run_dir: Path, config: dict) -> None:
+    """Write the resolved config; refuses to replace an existing one."""
+    target = Path(run_dir) / CONFIG
+    with open(target, "x") as f:  # "x": never overwrite
+        yaml.safe_dump(config, f, sort_keys=False)
+
+
+def read_config(run_dir: str | Path) -> dict:
+    """The resolved config of an existing run directory; ValueError when it is not one."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise ValueError(f"resume={str(run_dir)!r} is not allowed: no such run directory")
+    target = run_dir / CONFIG
+    if not target.is_file():
+        raise ValueError(f"resume={str(run_dir)!r} is not allowed: it is not a cone_mj run directory (no {CONFIG})")
+    try:
+        data = yaml.safe_load(target.read_text())
+    except yaml.YAMLError as e:
+        raise ValueError(f"{target} is damaged: {str(e).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{target} is damaged: it is not a mapping")
+    return data
+
+
+def atomic_write_bytes(target: Path, data: bytes) -> None:
+    """Write `data` to `target` through a temporary file and os.replace (readers never see half a file)."""
+    target = Path(target)
+    tmp = target.with_name(target.name + ".tmp")
+    with open(tmp, "wb") as f:
+        f.write(data)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, target)
+
+
+def fsync_dir(path: Path) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)

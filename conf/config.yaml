@@ -1,0 +1,70 @@
+# cone-mj: evolve a predator team with one method on one task (SPEC §7-8). `cone-mj --help` lists the overrides.
+defaults:
+  - config_schema   # the structured schema (cone_mj.experiment.schema.Config): unknown keys and bad types fail
+  - method: cone
+  - task: pursuit
+  - protocol: quick
+  - prey: braitenberg
+  - eval: local
+  - _self_
+  # cone-mj prints its own lines; Hydra's logging setup would replace every logging handler of the process
+  - override hydra/job_logging: none
+  - override hydra/hydra_logging: none
+
+seed: 0               # run seed: populations, evaluation start positions, everything
+workers: null         # evaluation processes (eval=ray: actors); null = one per core, 0 = in the main process
+idle_exclusion: null  # paper Sect. 4.7: -1 per predator per stationary iteration; null = the protocol's choice
+resume: null          # runs/<dir>: continue that run from its last complete generation
+
+hydra:
+  job:
+    name: cone_mj
+    chdir: false
+  run:
+    dir: runs/${now:%Y%m%d-%H%M%S}_${method.name}_${cone_mj_task_tag:${task.name},${task.team_type},${task.task_id}}_${protocol.name}_seed${seed}
+  sweep:
+    dir: runs/multirun/${now:%Y%m%d-%H%M%S}
+    subdir: ${hydra.job.num}_${method.name}_${cone_mj_task_tag:${task.name},${task.team_type},${task.task_id}}_seed${seed}
+  help:
+    app_name: cone-mj
+    template: |-
+      cone-mj: evolve a team of simulated Khepera predators with CNE, CCGA, MESP or CONE (Nitschke, Schut & Eiben 2012).
+
+      Usage: cone-mj [override ...]          one run, written to runs/<time>_<method>_<task>_<protocol>_seed<seed>/
+             cone-mj -m [override ...]       a sweep (comma lists), written to runs/multirun/<time>/<job>/
+             cone-mj resume=runs/<dir>       continue a run from its last complete generation
+             (python -m cone_mj is the same program; python -m cone_mj.play plays one heuristic epoch)
+
+      Overrides (name=value):
+        method=NAME            cne | ccga | mesp | cone | cone1 | cone2 | cone3 | cone4   (default cone)
+        task=NAME              pursuit | validation                                        (default pursuit)
+        task.team_type=N       pursuit team type 1-10 (paper Table 1)                      (default 2)
+        task.task_id=N         validation task 1-3                                          (default 1)
+        protocol=NAME          smoke | quick | lab | paper  (scale of the run, SPEC §7)    (default quick)
+        prey=NAME              braitenberg | evolved                                        (default braitenberg)
+        eval=NAME              local | ray  (process pool, or Ray actors)                  (default local)
+        seed=N                 run seed >= 0                                                (default 0)
+        workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
+        idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: the paper's
+                               fitness alone; null: the protocol's choice (quick true, others false) (default null)
+        resume=DIR             continue runs/<dir>; only workers= and eval= may be given with it
+
+      Finer settings (key=value):
+        protocol.generations=N  protocol.n_epochs=N  protocol.iterations=N  protocol.arena_side=M
+        protocol.population_scale=X (0, 1]   method.population_size=N (null = paper size x scale)
+        +method.params.NAME=VALUE  (e.g. +method.params.bst=0.4; docs/algorithms.md)
+        +task.options.NAME=VALUE   (e.g. +task.options.predator_speed=0.4)   prey.file=FILE.npz
+        eval.address=ADDR (eval=ray: a cluster, e.g. auto)   eval.chunks_per_worker=N
+
+      Examples:
+        cone-mj method=cone task=pursuit task.team_type=2 protocol=quick seed=3
+        cone-mj -m method=cone,mesp,ccga task.team_type=1,2 seed=0,1,2 protocol=smoke
+        cone-mj protocol=lab eval=ray eval.address=auto
+
+      == Configuration groups ==
+      $APP_CONFIG_GROUPS
+
+      == Config ==
+      $CONFIG
+
+      Hydra's own flags: --cfg job|hydra|all, --info, -m/--multirun, --hydra-help (hydra/launcher=joblib etc.: docs/scaling.md).

@@ -1,0 +1,4 @@
+# CONE (docs/algorithms.md). population_size: null = the paper's size (Table 3) x protocol.population_scale.
+name: cone
+population_size: null
+params: {}

@@ -1,0 +1,138 @@
+"""Every config group option composes and validates; a bad override gives one line, exit 2, no run dir."""
+
+import pytest
+
+from cone_mj.control.prey import evolved_prey_path
+from cone_mj.experiment.cli import validate
+from cone_mj.experiment.schema import GROUPS, METHOD_OPTIONS, population_size
+from cone_mj.paths import conf_dir
+
+from .helpers import cli, run_dirs
+
+
+def test_the_config_groups_on_disk_are_the_schema_options():
+    for group, options in GROUPS.items():
+        assert sorted(p.stem for p in (conf_dir() / group).glob("*.yaml")) == sorted(options), group
+
+
+@pytest.mark.parametrize("group,option", [(g, o) for g, opts in GROUPS.items() for o in opts])
+def test_every_group_option_composes_and_validates(group, option):
+    overrides = [f"{group}={option}"]
+    if group == "prey" and option == "evolved" and not evolved_prey_path().is_file():
+        with pytest.raises(ValueError, match="prey='evolved' is not available"):
+            validate(overrides)
+        return
+    cfg, plan = validate(overrides)
+    assert cfg[group].name == option if group in ("task", "protocol", "prey") else True
+    if group == "method":
+        assert plan.method == METHOD_OPTIONS[option]
+        assert plan.make_method().params.population_size == plan.method_params["population_size"]
+    if group == "eval":
+        assert plan.backend == option
+
+
+def test_defaults_are_cone_team_type_2_quick():
+    cfg, plan = validate([])
+    assert (plan.method, cfg.task.name, cfg.task.team_type, cfg.protocol.name) == ("cone", "pursuit", 2, "quick")
+    assert plan.factory.spec().name == "pursuit/team_type_2"
+
+
+@pytest.mark.parametrize("team_type", range(1, 11))
+def test_every_team_type_validates(team_type):
+    _, plan = validate([f"task.team_type={team_type}", "protocol=smoke"])
+    assert plan.method_params["n_predators"] == plan.factory.spec().n_predators
+
+
+@pytest.mark.parametrize("task_id", [1, 2, 3])
+def test_every_validation_task_validates(task_id):
+    _, plan = validate(["task=validation", f"task.task_id={task_id}", "method=mesp"])
+    assert plan.factory.spec().name == f"validation/task_{task_id}"
+
+
+def test_protocols_scale_populations_and_the_paper_uses_table_3():
+    _, paper = validate(["protocol=paper"])
+    assert paper.method_params["population_size"] == 200  # CONE, 3 predators: 600 // 3
+    _, smoke = validate(["protocol=smoke"])
+    assert smoke.method_params["population_size"] == 24  # the smallest with a non-empty elite per sub-population
+    _, explicit = validate(["protocol=smoke", "method.population_size=36"])
+    assert explicit.method_params["population_size"] == 36
+    assert population_size("cne", 3, 0.05) == 30 and population_size("mesp", 2, 1.0) == 100
+
+
+def test_quick_adds_idle_exclusion_and_the_override_wins():
+    assert validate([])[1].factory.spec().idle_exclusion is True
+    assert validate(["idle_exclusion=false"])[1].factory.spec().idle_exclusion is False
+    assert validate(["protocol=lab"])[1].factory.spec().idle_exclusion is False
+    assert validate(["protocol=lab", "idle_exclusion=true"])[1].factory.spec().idle_exclusion is True
+
+
+def test_method_params_and_task_options_reach_the_method_and_the_world():
+    _, plan = validate(["+method.params.bst=0.4", "+task.options.predator_speed=0.4", "idle_exclusion=true"])
+    assert plan.make_method().params.bst == 0.4
+    spec = plan.factory.spec()
+    assert spec.world.predator_speed == 0.4 and spec.idle_exclusion is True
+
+
+BAD = [
+    (["method=foo"], "method=foo is not allowed: choose one of cne, ccga, mesp, cone, cone1"),
+    (["task=chase"], "task=chase is not allowed: choose one of pursuit, validation"),
+    (["protocol=huge"], "protocol=huge is not allowed: choose one of smoke, quick, lab, paper"),
+    (["prey=wolf"], "prey=wolf is not allowed: choose one of evolved, braitenberg"),
+    (["eval=spark"], "eval=spark is not allowed: choose one of local, ray"),
+    (["foo=1"], "unknown key foo: the keys are method, task"),
+    (["+foo=1"], "unknown key foo"),
+    (["task.foo=1"], "unknown key task.foo: the keys of task are name, team_type, task_id, options"),
+    (["methd=cone"], "unknown key methd (did you mean method?)"),
+    (["task.team_type=11"], "task.team_type=11 is not allowed: it must be an integer in 1-10"),
+    (["task.team_type=0"], "task.team_type=0 is not allowed: it must be an integer in 1-10"),
+    (["task=validation", "task.task_id=4"], "task.task_id=4 is not allowed: it must be an integer in 1-3"),
+    (["task=validation", "task.team_type=2"], "task.team_type=2 is not allowed for task=validation"),
+    (["method.population_size=-5"], "method.population_size=-5 is not allowed: it must be an integer >= 1"),
+    (["seed=abc"], "seed=abc is not allowed: it must be an integer"),
+    (["seed=-1"], "seed=-1 is not allowed: it must be an integer >= 0"),
+    (["workers=-1"], "workers=-1 is not allowed"),
+    (["idle_exclusion=maybe"], "idle_exclusion=maybe is not allowed: it must be true or false"),
+    (["protocol.idle_exclusion=null"], "protocol.idle_exclusion=null is not allowed: it must not be null"),
+    (["protocol.generations=0"], "protocol.generations=0 is not allowed: it must be an integer >= 1"),
+    (["protocol.population_scale=2"], "protocol.population_scale=2.0 is not allowed: it must lie in (0, 1]"),
+    (["+method.params.zzz=1"], "method.params.zzz is not a parameter of cone"),
+    (["method.params.bst=0.4"], "add a new entry with +method.params.bst=0.4"),
+    (["method=cone1", "+method.params.use_gdm=true"], "cone-1 fixes use_gdm"),
+    (["+task.options.speed=2"], "unknown task option 'speed'"),
+    (["eval.address=auto"], "eval.address='auto' is not allowed with eval=local"),
+    (["task.team_type=1,2"], "sweep it with -m"),
+    (["seed=[1"], "cannot read the overrides"),
+    (["-m", "seed=0,1", "task.team_type=1,12"], "task.team_type=12 is not allowed"),
+    (["resume=runs/nowhere"], "no such run directory"),
+]
+
+
+@pytest.mark.parametrize("args,message", BAD, ids=[" ".join(a) for a, _ in BAD])
+def test_a_bad_override_gives_one_line_exit_2_and_no_run_directory(tmp_path, monkeypatch, capsys, args, message):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, *args)
+    assert code == 2
+    assert err.startswith("cone-mj: error: ") and err.count("\n") == 1, err
+    assert message in err
+    assert out == ""
+    assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").rglob("*"))
+
+
+def test_help_lists_every_override(capsys):
+    code, out, _ = cli(capsys, "--help")
+    assert code == 0
+    for name in ("method=", "task=", "task.team_type=", "task.task_id=", "protocol=", "prey=", "eval=", "seed=",
+                 "workers=", "idle_exclusion=", "resume="):
+        assert name in out, name
+    for option in ("cone1", "cone4", "validation", "smoke", "paper", "braitenberg", "evolved", "ray"):
+        assert option in out
+
+
+def test_a_new_run_never_reuses_a_directory(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "old").mkdir()
+    (tmp_path / "old" / "metrics.csv").write_text("generation\n0\n")
+    code, _, err = cli(capsys, "protocol=smoke", "hydra.run.dir=old")
+    assert code == 2 and "never reuses a directory" in err and err.count("\n") == 1
+    assert (tmp_path / "old" / "metrics.csv").read_text() == "generation\n0\n"
+    assert run_dirs(tmp_path) == []

@@ -1,0 +1,185 @@
+"""Smoke runs write every file; kill-and-resume equals an uninterrupted run; damaged checkpoints; sweeps."""
+
+import json
+import shutil
+import signal
+import time
+
+import numpy as np
+import yaml
+
+from cone_mj.experiment import checkpoint
+from cone_mj.experiment.metrics import MetricsFile, header
+from cone_mj.experiment.progress import Progress
+
+from .helpers import SMOKE, cli, cli_process, metrics_without_wall_time, run_dirs, same_results
+
+
+def test_a_smoke_run_writes_every_file(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, *SMOKE, "protocol.generations=2", "seed=5")
+    assert code == 0, err
+    (run,) = run_dirs(tmp_path)
+    assert run.name.endswith("_cone_team2_smoke_seed5")
+    assert f"run directory: {run}" in out and "best fitness" in out
+    assert err == ""  # no progress bar off a terminal
+    for name in ("config.yaml", "metrics.csv", "best_team.npz", "summary.json", "checkpoint/state.npz",
+                 "checkpoint/state.json", ".hydra/config.yaml"):
+        assert (run / name).is_file(), name
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["method"]["name"] == "cone" and config["seed"] == 5 and config["eval"]["workers"] == 0
+    rows = metrics_without_wall_time(run)
+    assert [r["generation"] for r in rows] == ["0", "1"]
+    assert {"best_fitness", "mean_fitness", "pop0_S", "pop2_label", "gst", "sst", "n_between_recombinations",
+            "evaluations", "run_best_fitness"} <= set(rows[0])
+    with np.load(run / "best_team.npz", allow_pickle=False) as f:
+        assert f["team"].shape == (3, 144) and str(f["method"]) == "cone"
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["complete"] and summary["generations_done"] == 2 and summary["evaluations"] == 2 * 73
+    assert summary["best_fitness"] == float(f_best(run))
+    state = json.loads((run / "checkpoint" / "state.json").read_text())
+    assert state["runner"]["generation"] == 2 and "rng" in state["state"]
+
+
+def f_best(run):
+    with np.load(run / "best_team.npz", allow_pickle=False) as f:
+        return f["fitness"]
+
+
+def _wait_for_checkpoint(path, generation, proc, timeout=120.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()
+        try:
+            if json.loads(path.read_text())["runner"]["generation"] >= generation:
+                return
+        except (OSError, ValueError, KeyError):
+            pass
+        time.sleep(0.02)
+    raise AssertionError("the run did not reach its checkpoint in time")
+
+
+def test_a_run_killed_mid_generation_and_resumed_equals_an_uninterrupted_run(tmp_path, capsys):
+    args = [*SMOKE, "protocol.generations=4", "seed=3"]
+    full = tmp_path / "full"
+    proc = cli_process(tmp_path, *args, f"hydra.run.dir={full}")
+    assert proc.wait(timeout=300) == 0, proc.communicate()
+
+    killed = tmp_path / "killed"
+    proc = cli_process(tmp_path, *args, f"hydra.run.dir={killed}")
+    _wait_for_checkpoint(killed / "checkpoint" / "state.json", 2, proc)
+    time.sleep(0.3)  # well inside generation 2 (a generation takes about a second)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    assert not (killed / "summary.json").exists()
+    assert len(metrics_without_wall_time(killed)) in (2, 3)
+
+    code, out, err = cli(capsys, f"resume={killed}", "workers=1")  # the worker count does not change results
+    assert code == 0, err
+    assert "resuming cone" in out and "workers=1" in out and f"run directory: {killed}" in out
+    same_results(full, killed)
+    summary = json.loads((killed / "summary.json").read_text())
+    assert summary["complete"] and summary["segments"] == 2
+    # resuming a finished run changes nothing
+    before = (killed / "metrics.csv").read_text()
+    code, out, _ = cli(capsys, f"resume={killed}")
+    assert code == 0 and "already finished" in out
+    assert (killed / "metrics.csv").read_text() == before
+
+
+def test_damaged_or_foreign_checkpoints_give_one_line_and_touch_nothing(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert cli(capsys, *SMOKE, "protocol.generations=1", "hydra.run.dir=a", "seed=1")[0] == 0
+    assert cli(capsys, *SMOKE, "protocol.generations=1", "hydra.run.dir=b", "seed=2")[0] == 0
+    a, b = tmp_path / "a", tmp_path / "b"
+
+    def files(d):
+        return {p.relative_to(d): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+    # foreign: b's checkpoint copied into a
+    shutil.rmtree(a / "checkpoint")
+    shutil.copytree(b / "checkpoint", a / "checkpoint")
+    before = files(a)
+    code, _, err = cli(capsys, "resume=a")
+    assert code == 2 and err.count("\n") == 1 and "belongs to another run" in err and "seed" in err
+    assert files(a) == before
+
+    # damaged: a flipped byte in the arrays
+    data = bytearray((b / "checkpoint" / "state.npz").read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (b / "checkpoint" / "state.npz").write_bytes(bytes(data))
+    before = files(b)
+    code, _, err = cli(capsys, "resume=b")
+    assert code == 2 and err.count("\n") == 1 and "is damaged" in err
+    assert files(b) == before
+
+    # not a checkpoint at all
+    (b / "checkpoint" / "state.json").write_text('{"hello": 1}')
+    code, _, err = cli(capsys, "resume=b")
+    assert code == 2 and "not a cone_mj checkpoint" in err
+
+    # resume keeps the run's own config
+    code, _, err = cli(capsys, "resume=a", "seed=4")
+    assert code == 2 and "seed=4 is not allowed with resume=" in err
+
+
+def test_a_kill_between_commit_and_rename_still_loads(tmp_path):
+    state = {"genomes": np.arange(6.0), "rng": '{"x": 1}', "generation": 3}
+    checkpoint.save(tmp_path, state, {"generation": 3})
+    state2 = {"genomes": np.arange(6.0) + 1, "rng": '{"x": 2}', "generation": 4}
+    checkpoint.save(tmp_path, state2, {"generation": 4})
+    # re-create the moment after the commit of generation 4, before the rename
+    (tmp_path / "state.npz").rename(tmp_path / "state.next.npz")
+    checkpoint.save.__globals__["np"].savez(tmp_path / "state.npz", genomes=np.zeros(6))  # stale arrays
+    loaded, runner = checkpoint.load(tmp_path)
+    assert runner["generation"] == 4 and np.array_equal(loaded["genomes"], state2["genomes"])
+    assert not (tmp_path / "state.next.npz").exists()
+
+
+def test_metrics_recover_a_missing_last_row_and_a_half_written_line(tmp_path):
+    path = tmp_path / "metrics.csv"
+    cols = ["generation", "best_fitness"]
+    path.write_text(header(cols) + "0,1.0\n1,2.")  # killed while writing row 1
+    m = MetricsFile.reopen(path, cols, rows=2, last_row="1,2.5\n")
+    assert path.read_text() == header(cols) + "0,1.0\n1,2.5\n" and m.rows == 2
+
+
+def test_a_two_job_multirun_completes(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, "-m", "method=cone,mesp", *SMOKE, "protocol.generations=1")
+    assert code == 0, err
+    (sweep,) = (tmp_path / "runs" / "multirun").iterdir()
+    jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
+    assert [j.name for j in jobs] == ["0_cone_team2_seed0", "1_mesp_team2_seed0"]
+    for job in jobs:
+        assert json.loads((job / "summary.json").read_text())["complete"]
+    assert out.count("run directory:") == 2
+
+
+class _Tty:
+    def __init__(self):
+        self.text = ""
+
+    def isatty(self):
+        return True
+
+    def write(self, s):
+        self.text += s
+
+    def flush(self):
+        pass
+
+
+class _Pipe(_Tty):
+    def isatty(self):
+        return False
+
+
+def test_the_progress_bar_shows_on_a_terminal_only():
+    tty, pipe = _Tty(), _Pipe()
+    for stream in (tty, pipe):
+        bar = Progress(10, 0, stream=stream)
+        bar.update(4, 12.5, 33.0)
+        bar.close()
+    assert "gen 4/10" in tty.text and "best 12.5" in tty.text and "33.0 eval/s" in tty.text and "ETA" in tty.text
+    assert pipe.text == ""
