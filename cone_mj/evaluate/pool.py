@@ -74,7 +74,23 @@ def _worker(conn, factory) -> None:
             conn.send(("error", job, traceback.format_exc()))
 
 
-class EvaluationPool:
+class Closing:
+    """Context manager and finaliser for pools: `with Pool(...) as pool:` closes it."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+
+class EvaluationPool(Closing):
     """Evaluator over worker processes: `evaluate(teams, seeds, context=...) -> EvalResult`.
 
     n_workers: processes (default one per core); 0 evaluates in this process.
@@ -237,15 +253,3 @@ class EvaluationPool:
                 proc.terminate()
                 proc.join(timeout=2.0)
             conn.close()
-
-    def __enter__(self) -> EvaluationPool:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:
-            pass

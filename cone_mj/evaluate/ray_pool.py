@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from cone_mj.evaluate.pool import BLAS_VARS, default_workers
+from cone_mj.evaluate.pool import BLAS_VARS, Closing, default_workers
 from cone_mj.evaluate.result import EvalResult, concatenate
 
 
@@ -33,7 +33,7 @@ class _Actor:
         return self.evaluator.evaluate(teams, seeds)
 
 
-class RayEvaluationPool:
+class RayEvaluationPool(Closing):
     """Evaluator over Ray actors: `evaluate(teams, seeds, context=...) -> EvalResult`."""
 
     accepts_context = True
@@ -138,18 +138,6 @@ class RayEvaluationPool:
         self._actors = []
         if self._started_ray and ray.is_initialized():
             ray.shutdown()
-
-    def __enter__(self) -> RayEvaluationPool:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:
-            pass
 
 
 def _last_line(error: BaseException) -> str:
