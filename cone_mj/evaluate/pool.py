@@ -74,6 +74,18 @@ def _worker(conn, factory) -> None:
             conn.send(("error", job, traceback.format_exc()))
 
 
+def chunk_bounds(n_teams: int, n_workers: int, chunks_per_worker: int) -> np.ndarray:
+    """Contiguous chunk edges of a batch (shared by every pool, so all cut batches alike)."""
+    n_chunks = max(1, min(n_teams, n_workers * chunks_per_worker))
+    return np.linspace(0, n_teams, n_chunks + 1).astype(int)
+
+
+def batch_stats(n_teams: int, seconds: float) -> dict:
+    """The `last_stats` record of one evaluated batch."""
+    return {"evaluations": n_teams, "seconds": seconds,
+            "evals_per_second": n_teams / seconds if seconds > 0 else float("nan")}
+
+
 class Closing:
     """Context manager and finaliser for pools: `with Pool(...) as pool:` closes it."""
 
@@ -171,17 +183,12 @@ class EvaluationPool(Closing):
             result = self._local.evaluate(teams, seeds)
         else:
             result = self._evaluate_chunks(teams, seeds, context or "the batch")
-        seconds = time.perf_counter() - started
-        self.last_stats = {
-            "evaluations": len(teams),
-            "seconds": seconds,
-            "evals_per_second": len(teams) / seconds if seconds > 0 else float("nan"),
-        }
+        self.last_stats = batch_stats(len(teams), time.perf_counter() - started)
         return result
 
     def _evaluate_chunks(self, teams, seeds, context: str) -> EvalResult:
-        n_chunks = max(1, min(len(teams), self.n_workers * self.chunks_per_worker))
-        bounds = np.linspace(0, len(teams), n_chunks + 1).astype(int)
+        bounds = chunk_bounds(len(teams), self.n_workers, self.chunks_per_worker)
+        n_chunks = len(bounds) - 1
         todo = list(range(n_chunks))[::-1]
         busy: dict[int, int] = {}  # worker -> chunk
         deadline = None if self.timeout is None else time.monotonic() + self.timeout

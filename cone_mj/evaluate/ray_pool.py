@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from cone_mj.evaluate.pool import BLAS_VARS, Closing, default_workers
+from cone_mj.evaluate.pool import BLAS_VARS, Closing, batch_stats, chunk_bounds, default_workers
 from cone_mj.evaluate.result import EvalResult, concatenate
 
 
@@ -86,8 +86,8 @@ class RayEvaluationPool(Closing):
         ray = self._ray
         teams, seeds = np.asarray(teams), np.asarray(seeds, dtype=np.uint64)
         started = time.perf_counter()
-        n_chunks = max(1, min(len(teams), self.n_workers * self.chunks_per_worker))
-        bounds = np.linspace(0, len(teams), n_chunks + 1).astype(int)
+        bounds = chunk_bounds(len(teams), self.n_workers, self.chunks_per_worker)
+        n_chunks = len(bounds) - 1
         todo = list(range(n_chunks))[::-1]
         idle = list(range(self.n_workers))
         running: dict = {}  # object ref -> (actor, chunk)
@@ -111,12 +111,7 @@ class RayEvaluationPool(Closing):
                     self._fail(c, bounds, context, "failed", _last_line(e), e)
                 idle.append(a)
         result = results[0] if len(teams) == 0 else concatenate([results[c] for c in range(n_chunks)])
-        seconds = time.perf_counter() - started
-        self.last_stats = {
-            "evaluations": len(teams),
-            "seconds": seconds,
-            "evals_per_second": len(teams) / seconds if seconds > 0 else float("nan"),
-        }
+        self.last_stats = batch_stats(len(teams), time.perf_counter() - started)
         return result
 
     def _fail(self, c, bounds, context, what, reason: str = "", cause=None):
