@@ -55,23 +55,45 @@ def _single_threaded_env():
                 os.environ[k] = v
 
 
-def _worker(conn, factory) -> None:
-    """Worker loop: build the evaluator once, then evaluate chunks until told to stop."""
+def _die_with_parent(parent_pid: int) -> None:
+    """Linux: the kernel ends this worker when the run's process dies (even by SIGKILL), mid-chunk or not."""
     try:
-        evaluator = factory()
-        conn.send(("ready", int(evaluator.n_predators), int(evaluator.n_epochs)))
-    except BaseException:
-        conn.send(("error", traceback.format_exc()))
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux: the worker still ends at its next message
         return
-    while True:
-        msg = conn.recv()
-        if msg[0] == "stop":
-            return
-        _, job, teams, seeds = msg
+    if os.getppid() != parent_pid:  # the parent died before prctl took effect
+        os._exit(0)
+
+
+def _worker(conn, factory, parent_pid: int | None = None) -> None:
+    """Worker loop: build the evaluator once, then evaluate chunks until told to stop or the parent is gone."""
+    if parent_pid is not None:
+        _die_with_parent(parent_pid)
+    try:
         try:
-            conn.send(("ok", job, evaluator.evaluate(teams, seeds)))
+            evaluator = factory()
+            conn.send(("ready", int(evaluator.n_predators), int(evaluator.n_epochs)))
+        except (BrokenPipeError, EOFError):
+            raise
         except BaseException:
-            conn.send(("error", job, traceback.format_exc()))
+            conn.send(("error", traceback.format_exc()))
+            return
+        while True:
+            msg = conn.recv()
+            if msg[0] == "stop":
+                return
+            _, job, teams, seeds = msg
+            try:
+                result = ("ok", job, evaluator.evaluate(teams, seeds))
+            except BaseException:
+                result = ("error", job, traceback.format_exc())
+            conn.send(result)
+    except (BrokenPipeError, EOFError, ConnectionResetError):
+        return  # the pool's process is gone: nothing to report to
 
 
 def chunk_bounds(n_teams: int, n_workers: int, chunks_per_worker: int) -> np.ndarray:
@@ -139,7 +161,7 @@ class EvaluationPool(Closing):
         with _single_threaded_env():
             for _ in range(self.n_workers):
                 parent, child = ctx.Pipe()
-                proc = ctx.Process(target=_worker, args=(child, factory), daemon=True)
+                proc = ctx.Process(target=_worker, args=(child, factory, os.getpid()), daemon=True)
                 proc.start()
                 child.close()
                 self._workers.append((proc, parent))
