@@ -11,7 +11,7 @@ from cone_mj.env import as_observation
 from cone_mj.tasks import ALL_TASKS
 
 # a small arena and short epochs, so that every sensor is exercised in seconds
-OPTS = dict(arena_side=0.8, iterations=150)
+OPTS = dict(arena_side=0.85, iterations=150)
 IDS = [f"{name}-{next(iter(kw.values()))}" for name, kw in ALL_TASKS]
 
 
