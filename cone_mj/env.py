@@ -74,7 +74,8 @@ class PursuitTask(control.Task):
         sim = physics.sim()
         s = self.spec
         self._info = iteration.finish(self.world, sim, self._start, s.rule, s.k, s.capture_eps)
-        self._reward = float(self._scorer.update(self.t, self._info.captured, self._info.moved).mean())
+        self._reward = float(self._scorer.update(self.t, self._info.captured, self._info.moved,
+                                                  self._info.proximity).mean())
         self._obs = self.world.observe(sim)
         self.t += 1
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from cone_mj.behaviour import LABELS
 
-_PER_TEAM = ("fitness", "team_fitness", "epoch_fitness", "switches", "possible", "label_counts")
+_PER_TEAM = ("fitness", "team_fitness", "epoch_fitness", "switches", "possible", "label_counts", "capture_fitness")
 
 
 @dataclasses.dataclass
@@ -29,9 +29,14 @@ class EvalResult:
     label_counts: np.ndarray  # (n_teams, n_predators, n_labels) int, iterations per label
     labels: tuple[str, ...] = LABELS
     iterations: int = 0  # robot-world iterations simulated (for speed reports)
+    # (n_teams,) the paper's fitness alone (capture score, mean over epochs), without the approach term
+    # and the idle penalty; None: the same as team_fitness (evaluators without such extras)
+    capture_fitness: np.ndarray | None = None
 
     def __post_init__(self):
         self.labels = tuple(self.labels)
+        if self.capture_fitness is None:
+            self.capture_fitness = np.array(self.team_fitness, dtype=np.float64, copy=True)
         if np.ndim(self.fitness) != 2:
             raise ValueError(f"fitness must be (n_teams, n_predators), got shape {np.shape(self.fitness)}")
         n_teams, n_pred = np.shape(self.fitness)
@@ -40,6 +45,7 @@ class EvalResult:
             "switches": (n_teams, n_pred),
             "possible": (n_teams, n_pred),
             "label_counts": (n_teams, n_pred, len(self.labels)),
+            "capture_fitness": (n_teams,),
         }
         for name, shape in expected.items():
             if np.shape(getattr(self, name)) != shape:

@@ -22,6 +22,7 @@ class TaskSpec:
     end_on_capture: bool = False  # validation tasks 1-2: the epoch ends at capture
     idle_exclusion: bool = False  # paper Sect. 4.7: -1 per predator per stationary iteration
     eps_fraction: float = 0.1  # immobile / idle: moved < this x top speed x iteration time
+    approach_weight: float = 0.0  # beyond the paper: + this x mean predator closeness to the prey per iteration
 
     def __post_init__(self):
         check_rule(self.rule, self.k)
@@ -29,6 +30,9 @@ class TaskSpec:
             raise ValueError(f"iterations={self.iterations!r} is not allowed: it must be an integer >= 1")
         if not 0 < self.eps_fraction < 1:
             raise ValueError(f"eps_fraction={self.eps_fraction!r} is not allowed: it must lie in (0, 1)")
+        w = self.approach_weight
+        if isinstance(w, bool) or not isinstance(w, (int, float)) or not 0 <= w <= 1:
+            raise ValueError(f"approach_weight={w!r} is not allowed: it must be a number in [0, 1] (0: the paper's fitness)")
 
     @property
     def n_predators(self) -> int:
@@ -51,7 +55,8 @@ class TaskSpec:
     @property
     def max_reward(self) -> float:
         """Largest reward one iteration can give (for the reward spec)."""
-        return float(self.iterations if self.end_on_capture else self.n_prey)
+        capture = float(self.iterations if self.end_on_capture else self.n_prey)
+        return capture + self.approach_weight
 
     @property
     def min_reward(self) -> float:
@@ -64,18 +69,25 @@ class Scorer:
     Pursuit: +1 per captured prey per iteration (captured prey stay in play).
     end_on_capture: at the first capture at iteration t (0-based) the epoch ends
     and scores T - t - 1, the iterations remaining. Idle exclusion subtracts 1
-    from a predator for each iteration it stayed stationary.
+    from a predator for each iteration it stayed stationary. The approach term
+    (approach_weight > 0, beyond the paper) adds approach_weight x the mean
+    over predators of their closeness to the nearest prey, every live iteration,
+    to the team score; `team` stays the capture score alone.
     """
 
     def __init__(self, task: TaskSpec, n_sims: int):
         self.task = task
         self.team = np.zeros(n_sims)  # capture score, shared by the team
+        self.approach = np.zeros(n_sims)  # approach term, shared by the team
         self.idle = np.zeros((n_sims, task.n_predators))  # stationary iterations per predator
         self.done = np.zeros(n_sims, dtype=bool)
         self.capture_time = np.full(n_sims, -1)
 
-    def update(self, t: int, captured: np.ndarray, moved: np.ndarray) -> np.ndarray:
-        """Score iteration t; returns the per-predator reward (B, n_pred) of this iteration."""
+    def update(self, t: int, captured: np.ndarray, moved: np.ndarray, proximity: np.ndarray | None = None) -> np.ndarray:
+        """Score iteration t; returns the per-predator reward (B, n_pred) of this iteration.
+
+        proximity (B, n_pred) is needed when the task's approach_weight > 0.
+        """
         task, live = self.task, ~self.done
         if task.end_on_capture:
             first = captured.any(axis=1) & live
@@ -84,6 +96,12 @@ class Scorer:
         else:
             gain = np.where(live, captured.sum(axis=1).astype(float), 0.0)
         self.team += gain
+        if task.approach_weight > 0:
+            if proximity is None:
+                raise ValueError("the task has approach_weight > 0: pass the predators' proximity to update()")
+            near = np.where(live, task.approach_weight * np.asarray(proximity).mean(axis=1), 0.0)
+            self.approach += near
+            gain = gain + near
         reward = np.repeat(gain[:, None], task.n_predators, axis=1)
         if task.idle_exclusion:
             still = (moved[:, : task.n_predators] < task.idle_eps) & live[:, None]
@@ -98,6 +116,7 @@ class Scorer:
     @property
     def per_predator(self) -> np.ndarray:
         """Fitness of each predator for the epoch so far, (B, n_pred)."""
+        team = self.team + self.approach
         if self.task.idle_exclusion:
-            return self.team[:, None] - self.idle
-        return np.repeat(self.team[:, None], self.task.n_predators, axis=1)
+            return team[:, None] - self.idle
+        return np.repeat(team[:, None], self.task.n_predators, axis=1)

@@ -11,7 +11,7 @@ import dataclasses
 
 import numpy as np
 
-from cone_mj.world import capture
+from cone_mj.world import capture, sensors
 
 
 @dataclasses.dataclass
@@ -19,6 +19,7 @@ class IterationInfo:
     touching: np.ndarray  # (B, n_pred, n_prey) bool
     captured: np.ndarray  # (B, n_prey) bool
     moved: np.ndarray  # (B, R) distance travelled during the iteration (m)
+    proximity: np.ndarray  # (B, n_pred) closeness to the nearest prey after the iteration, in [0, 1]
 
 
 def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndarray:
@@ -33,5 +34,7 @@ def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float) -> I
     end = world.poses(sim)[..., :2]
     moved = np.hypot(*np.moveaxis(end - start_xy, -1, 0))
     touching = world.touching(sim)
-    caught = capture.captured(rule, k, touching, moved[:, world.cfg.n_predators:], eps)
-    return IterationInfo(touching=touching, captured=caught, moved=moved)
+    n = world.cfg.n_predators
+    caught = capture.captured(rule, k, touching, moved[:, n:], eps)
+    near = sensors.prey_proximity(end[:, :n], end[:, n:], world.cfg.sensor_range)
+    return IterationInfo(touching=touching, captured=caught, moved=moved, proximity=near)

@@ -29,6 +29,17 @@ def prey_geometry(pred_pose: np.ndarray, prey_xy: np.ndarray):
     return dist, bearing
 
 
+def prey_proximity(pred_xy: np.ndarray, prey_xy: np.ndarray, sensor_range: float) -> np.ndarray:
+    """Each predator's closeness to its nearest prey, (B, n_pred): 1 - d/r within range, else 0.
+
+    d is the surface distance, so this is the strongest light reading a full
+    ring of sensors would give; the approach term of the fitness uses it.
+    """
+    delta = prey_xy[:, None, :, :] - pred_xy[:, :, None, :]
+    dist = np.hypot(delta[..., 0], delta[..., 1]) - 2 * ROBOT_RADIUS
+    return np.clip(1.0 - np.clip(dist, 0.0, None) / sensor_range, 0.0, None).max(axis=2)
+
+
 def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: float,
                    aperture: float) -> np.ndarray:
     """Light sensors (B, n_pred, 8): 1 - d/r for a prey within range inside the sensor's aperture.

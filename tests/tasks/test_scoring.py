@@ -57,3 +57,35 @@ def test_idle_exclusion_charges_each_stationary_predator():
     assert np.array_equal(sc.per_predator, [[2 - 2, 2 - 1]])
     plain = get_task("pursuit", team_type=1, iterations=3)
     assert not plain.idle_exclusion and plain.min_reward == 0.0
+
+
+def test_approach_term_adds_weighted_mean_closeness_and_keeps_capture_apart():
+    task = get_task("pursuit", team_type=1, iterations=2, approach_weight=0.1)
+    sc = Scorer(task, 1)
+    moving = np.ones((1, 3))
+    r = sc.update(0, np.array([[True]]), moving, np.array([[1.0, 0.0]]))
+    assert np.allclose(r, [[1.05, 1.05]])
+    sc.update(1, np.array([[False]]), moving, np.array([[0.5, 0.5]]))
+    assert sc.team[0] == 1.0  # the capture score alone
+    assert np.allclose(sc.per_predator, [[1.0 + 0.05 + 0.05] * 2])
+    assert task.max_reward == pytest.approx(1.1)
+    with pytest.raises(ValueError, match="proximity"):
+        Scorer(task, 1).update(0, np.array([[True]]), moving)
+    paper = get_task("pursuit", team_type=1, iterations=2)
+    sc = Scorer(paper, 1)
+    sc.update(0, np.array([[True]]), moving, np.array([[1.0, 1.0]]))
+    assert np.array_equal(sc.per_predator, [[1.0, 1.0]])  # weight 0: the paper's fitness
+
+
+def test_evaluator_capture_fitness_ignores_the_approach_term():
+    """Same teams and seeds with and without the approach term: same capture fitness, larger fitness."""
+    from cone_mj.evaluate.evaluator import Evaluator
+
+    teams = np.random.default_rng(0).uniform(-1, 1, (6, 2, 144))
+    seeds = np.arange(6, dtype=np.uint64)
+    results = [Evaluator(get_task("pursuit", team_type=1, arena_side=0.7, iterations=60, approach_weight=w),
+                         n_epochs=1, prey="braitenberg").evaluate(teams, seeds) for w in (0.0, 0.1)]
+    plain, shaped = results
+    assert np.array_equal(plain.capture_fitness, shaped.capture_fitness)
+    assert np.array_equal(plain.capture_fitness, plain.team_fitness)
+    assert np.all(shaped.team_fitness >= plain.team_fitness) and np.any(shaped.team_fitness > plain.team_fitness)

@@ -24,6 +24,8 @@ def _one_line(excinfo):
     (lambda: cone_mj.load("pursuit", team_type=2, prey="wolf"), r"prey='wolf' .*braitenberg"),
     (lambda: cone_mj.load("pursuit", team_type=2, seed=-3), r"seed=-3 .*non-negative"),
     (lambda: cone_mj.load("pursuit", team_type=2, iterations=0), r"iterations=0 .*>= 1"),
+    (lambda: cone_mj.load("pursuit", team_type=2, arena_side=0.5), r"arena_side=0.5 .*4 robots: .*at least 0.66 m"),
+    (lambda: cone_mj.load("pursuit", team_type=2, approach_weight=2.0), r"approach_weight=2.0 .*\[0, 1\]"),
 ])
 def test_bad_input_names_value_and_allowed(call, expect):
     with pytest.raises(ValueError, match=expect) as excinfo:
@@ -39,3 +41,21 @@ def test_prey_weights_file_of_wrong_shape(tmp_path):
     _one_line(e)
     with pytest.raises(ValueError, match=r"is not allowed: choose one of braitenberg, evolved or an \.npz file"):
         cone_mj.load("pursuit", team_type=2, prey=str(tmp_path / "prey.json.npz.txt"))
+
+
+@pytest.mark.parametrize("team_type", [1, 2, 5, 10])
+def test_every_allowed_arena_places_its_robots(team_type):
+    """At the smallest allowed side, random start placement succeeds for many epoch seeds."""
+    from cone_mj.tasks import get_task
+    from cone_mj.world.config import WorldConfig
+    from cone_mj.world.world import World
+
+    cfg = get_task("pursuit", team_type=team_type).world
+    side = cfg.min_arena_side
+    world = World(WorldConfig(n_predators=cfg.n_predators, n_prey=cfg.n_prey, arena_side=side))
+    for seed in range(300):
+        starts = world.sample_starts(np.random.default_rng(seed))
+        gaps = np.hypot(*(starts[:, None, :2] - starts[None, :, :2]).T)[np.triu_indices(len(starts), 1)]
+        assert gaps.min() >= 2 * 0.0275 + cfg.start_spacing
+    with pytest.raises(ValueError, match="arena_side"):
+        WorldConfig(n_predators=cfg.n_predators, n_prey=cfg.n_prey, arena_side=side - 0.01)

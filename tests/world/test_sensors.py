@@ -57,3 +57,12 @@ def test_light_takes_the_nearest_prey():
     prey = np.array([[[0.1, 0.0], [0.15, 0.0]]])
     value = light_readings(pred, prey, SENSOR_RANGE, np.pi / 4)[0, 0, 2]
     assert value == pytest.approx(1 - (0.1 - 2 * ROBOT_RADIUS) / SENSOR_RANGE)
+
+
+def test_prey_proximity_is_one_at_contact_and_zero_beyond_range():
+    from cone_mj.world.sensors import prey_proximity
+
+    pred = np.array([[[0.0, 0.0], [1.0, 0.0]]])
+    prey = np.array([[[0.055, 0.0], [1.0, 0.055 + 0.11]]])  # touching predator 0; 0.11 m from predator 1
+    assert np.allclose(prey_proximity(pred, prey, 0.22), [[1.0, 0.5]])
+    assert np.allclose(prey_proximity(pred, prey + [[[5.0, 5.0]]], 0.22), [[0.0, 0.0]])
