@@ -81,6 +81,9 @@ class EvoParams:
     init_high: float = 1.0
     bst: float = 0.5  # behavioural specialization threshold (Table 3)
     keep_elite: bool = False  # paper: children replace the (sub-)population completely
+    # beyond the paper: every evaluation of a generation uses the same seed (start positions), so selection
+    # compares teams on the same epochs instead of on their luck; False: each evaluation has its own seed
+    shared_starts: bool = False
     hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
     neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
 
@@ -125,8 +128,9 @@ class EvoParams:
                 f"inside the gene range [{self.gene_low!r}, {self.gene_high!r}]"
             )
         check_bst(self.bst)
-        if not isinstance(self.keep_elite, bool):
-            raise ValueError(f"keep_elite={self.keep_elite!r} is not allowed: it must be True or False")
+        for name in ("keep_elite", "shared_starts"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
         self._check_elite()
 
     def _check_elite(self) -> None:
@@ -258,7 +262,10 @@ class Method:
             self._evaluated = True
             return None
         phase_name, teams = built
-        seeds = evaluation_seeds(self.seed, self.state.generation, self._phase, len(teams))
+        if self.params.shared_starts:  # one seed for the whole generation, every phase
+            seeds = np.repeat(evaluation_seeds(self.seed, self.state.generation, 0, 1), len(teams))
+        else:
+            seeds = evaluation_seeds(self.seed, self.state.generation, self._phase, len(teams))
         self._pending = EvalRequest(phase_name, self.state.generation, np.ascontiguousarray(teams), seeds)
         self._asked_at = time.perf_counter()
         return self._pending
@@ -274,8 +281,14 @@ class Method:
         self._eval_seconds += time.perf_counter() - self._asked_at
         self._evaluations += len(req.teams)
         self._iterations += int(result.iterations)
+        capture = getattr(result, "capture_fitness", None)  # the task's own fitness, without shaping terms
+        capture = result.team_fitness if capture is None else capture
         if self._phase == 0:
             self._mean_fitness = float(np.mean(result.team_fitness)) if len(req.teams) else float("nan")
+            self._mean_capture = float(np.mean(capture)) if len(req.teams) else float("nan")
+        if len(req.teams):
+            top = float(np.max(capture))
+            self._max_capture = top if math.isnan(self._max_capture) else max(self._max_capture, top)
         self.state.labels = tuple(result.labels)
         self._receive(self._phase, result)
         self._pending = None
@@ -304,6 +317,8 @@ class Method:
             "generation": st.generation,
             "best_fitness": st.best_fitness,
             "mean_fitness": self._mean_fitness,
+            "max_capture_fitness": self._max_capture,
+            "mean_capture_fitness": self._mean_capture,
             "pop_best_fitness": [float(x) for x in summary["pop_fitness"]],
             "pop_S": [float(x) for x in summary["pop_S"]],
             "pop_label": [self._label_name(i) for i in summary["pop_label"]],
@@ -346,6 +361,7 @@ class Method:
         self._phase, self._pending, self._evaluated = 0, None, False
         self._evaluations = self._iterations = 0
         self._eval_seconds, self._mean_fitness = 0.0, float("nan")
+        self._mean_capture, self._max_capture = float("nan"), float("nan")
 
     def _assign(self, index: tuple, result, teams, predators) -> None:
         """Genotypes at `index` take fitness and summaries of result[teams, predators]."""

@@ -164,6 +164,25 @@ def test_evaluation_seeds_are_derived_per_generation_and_phase():
     assert not np.array_equal(s[:10], evaluation_seeds(2, 0, 0, 10))
 
 
+@pytest.mark.parametrize("name", ["cne", "ccga", "cone"])
+def test_shared_starts_give_every_evaluation_of_a_generation_one_seed(name):
+    m = make_method(name, seed=4, n_predators=2, population_size=48, shared_starts=True)
+    task, generations = SyntheticTeamEvaluator(n_predators=2), []
+    for _ in range(2):
+        seeds = []
+        while (req := m.ask()) is not None:
+            seeds.append(req.seeds)
+            m.tell(task.evaluate(req.teams, req.seeds))
+        m.advance()
+        generations.append(np.unique(np.concatenate(seeds)))
+    assert [len(g) for g in generations] == [1, 1] and generations[0][0] != generations[1][0]
+    assert generations[0][0] == evaluation_seeds(4, 0, 0, 1)[0]
+    default = make_method(name, seed=4, n_predators=2, population_size=48).ask()
+    assert len(np.unique(default.seeds)) == len(default.seeds)  # the paper's way: a seed per evaluation
+    with pytest.raises(ValueError, match="shared_starts=1 is not allowed: it must be True or False"):
+        make_method(name, seed=4, n_predators=2, population_size=48, shared_starts=1)
+
+
 def _save_load(state: dict) -> dict:
     """Round trip through .npz (allow_pickle=False) + JSON, as a checkpoint would."""
     arrays = {k: v for k, v in state.items() if isinstance(v, np.ndarray)}
