@@ -4,7 +4,7 @@ defaults:
   - method: cone
   - task: pursuit
   - protocol: quick
-  - prey: braitenberg
+  - prey: evolved
   - eval: local
   - _self_
   # cone-mj prints its own lines; Hydra's logging setup would replace every logging handler of the process
@@ -41,17 +41,19 @@ hydra:
         task.team_type=N       pursuit team type 1-10 (paper Table 1)                      (default 2)
         task.task_id=N         validation task 1-3                                          (default 1)
         protocol=NAME          smoke | quick | lab | paper  (scale of the run, SPEC §7)    (default quick)
-        prey=NAME              braitenberg | evolved                                        (default braitenberg)
+        prey=NAME              evolved | braitenberg  (the shipped evolved prey, as the paper) (default evolved)
         eval=NAME              local | ray  (process pool, or Ray actors)                  (default local)
         seed=N                 run seed >= 0                                                (default 0)
         workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
-        idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: the paper's
-                               fitness alone; null: the protocol's choice (quick true, others false) (default null)
+        idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: off;
+                               null: the protocol's choice (quick true, others false)            (default null)
         resume=DIR             continue runs/<dir>; only workers= and eval= may be given with it
 
       Finer settings (key=value):
         protocol.generations=N  protocol.n_epochs=N  protocol.iterations=N  protocol.arena_side=M
         protocol.population_scale=X (0, 1]   method.population_size=N (null = paper size x scale)
+        protocol.approach_weight=W [0, 1]  (beyond the paper: + W x closeness to the prey per iteration;
+                               quick and lab 0.1, smoke and paper 0; docs/protocols.md)
         +method.params.NAME=VALUE  (e.g. +method.params.bst=0.4; docs/algorithms.md)
         +task.options.NAME=VALUE   (e.g. +task.options.predator_speed=0.4)   prey.file=FILE.npz
         eval.address=ADDR (eval=ray: a cluster, e.g. auto)   eval.chunks_per_worker=N

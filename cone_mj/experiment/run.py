@@ -124,6 +124,7 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
         f"cone-mj: {what} {plan.method} on {task_name} (protocol {plan.config['protocol']['name']}, "
         f"{plan.config['prey']['name'] if plan.config['prey']['file'] is None else plan.config['prey']['file']} prey), "
         f"{'idle exclusion on, ' if plan.factory.spec().idle_exclusion else ''}"
+        f"{f'approach weight {w:g}, ' if (w := plan.factory.spec().approach_weight) else ''}"
         f"seed {plan.seed}, population {p.population_size} x {p.n_predators}, generations {done}-{plan.generations - 1}, "
         f"eval={plan.backend}, workers={'auto' if plan.workers is None else plan.workers}",
         file=out, flush=True,
@@ -162,19 +163,49 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     return finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments)
 
 
+TEST_LIFETIMES = 10  # held-out lifetimes on which summary.json reports the best team
+
+
+def heldout_seeds(seed: int, n: int = TEST_LIFETIMES) -> np.ndarray:
+    """Evaluation seeds of the held-out test, from the run seed, apart from every evolution seed."""
+    return np.random.SeedSequence(entropy=int(seed), spawn_key=(0x7E57,)).generate_state(n, np.uint64)
+
+
+def heldout_test(plan: Plan, method) -> dict | None:
+    """The run's best team on TEST_LIFETIMES held-out lifetimes (in this process): fitness and capture fitness."""
+    st = method.state
+    if st.run_best_fitness is None:
+        return None
+    evaluator = plan.factory()
+    seeds = heldout_seeds(plan.seed)
+    teams = np.repeat(np.asarray(st.run_best_team, dtype=float)[None], len(seeds), axis=0)
+    res = evaluator.evaluate(teams, seeds)
+    capture = np.asarray(res.capture_fitness, dtype=float)
+    return {
+        "lifetimes": len(seeds),
+        "fitness": float(np.mean(res.team_fitness)),
+        "capture_fitness": float(capture.mean()),
+        "capture_fitness_sd": float(capture.std()),
+        "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
+    }
+
+
 def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> dict:
-    """Write best_team.npz and summary.json from the finished run; return the summary."""
+    """Write best_team.npz and summary.json (with the held-out test of the best team); return the summary."""
     write_best_team(run_dir, plan, method)
     rows = metrics.read(run_dir / rundir.METRICS) if (run_dir / rundir.METRICS).exists() else []
     best = [float(r["best_fitness"]) for r in rows]
+    mean_capture = [float(r["mean_capture_fitness"]) for r in rows]
     st, p = method.state, method.params
+    spec = plan.factory.spec()
     summary = {
         "method": plan.method,
         "task": plan.factory.spec().name,
         "protocol": plan.config["protocol"]["name"],
         "prey": plan.config["prey"]["file"] or plan.config["prey"]["name"],
         "seed": plan.seed,
-        "idle_exclusion": bool(plan.factory.spec().idle_exclusion),
+        "idle_exclusion": bool(spec.idle_exclusion),
+        "approach_weight": float(spec.approach_weight),
         "population_size": p.population_size,
         "n_predators": p.n_predators,
         "generations": plan.generations,
@@ -184,6 +215,10 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "best_generation": int(st.run_best_generation),
         "first_best_fitness": best[0] if best else None,
         "last_best_fitness": best[-1] if best else None,
+        "max_capture_fitness": max((float(r["max_capture_fitness"]) for r in rows), default=None),
+        "first_mean_capture_fitness": mean_capture[0] if rows else None,
+        "last_mean_capture_fitness": mean_capture[-1] if rows else None,
+        "test": heldout_test(plan, method),
         "evaluations": int(st.total_evaluations),
         "evaluations_per_generation": int(rows[-1]["evaluations"]) if rows else None,
         "iterations": int(sum(int(r["iterations"]) for r in rows)),
@@ -207,6 +242,13 @@ def format_summary(summary: dict) -> str:
         lines.append(
             f"best fitness {summary['best_fitness']:.4g} (generation {summary['best_generation']}); "
             f"generation best: first {summary['first_best_fitness']:.4g}, last {summary['last_best_fitness']:.4g}"
+        )
+    test = summary.get("test")
+    if test is not None:
+        lines.append(
+            f"best team on {test['lifetimes']} held-out lifetimes: fitness {test['fitness']:.4g}, "
+            f"capture fitness (iterations immobilized, the paper's) {test['capture_fitness']:.4g} "
+            f"+- {test['capture_fitness_sd']:.3g}, captures in {test['lifetimes_with_capture']}/{test['lifetimes']}"
         )
     lines.append(f"run directory: {summary['run_dir']}")
     return "\n".join(lines)

@@ -34,7 +34,7 @@ GROUPS = {
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 # task options that other config entries own
 _OWNED_TASK_OPTIONS = {"arena_side": "protocol.arena_side", "iterations": "protocol.iterations",
-                       "idle_exclusion": "idle_exclusion"}  # fmt: skip
+                       "idle_exclusion": "idle_exclusion", "approach_weight": "protocol.approach_weight"}  # fmt: skip
 
 
 class ConfigError(ValueError):
@@ -65,11 +65,13 @@ class ProtocolConfig:
     arena_side: float = MISSING  # m (the paper: 10)
     population_scale: float = 1.0  # x the paper's population size when method.population_size is null
     idle_exclusion: bool = False  # the protocol's choice when the top-level idle_exclusion is null
+    approach_weight: float = 0.0  # beyond the paper: + this x predators' closeness to the prey per iteration (docs/protocols.md)
+    method_params: dict[str, Any] = field(default_factory=dict)  # method parameters of this scale; method.params win
 
 
 @dataclass
 class PreyConfig:
-    name: str = "braitenberg"  # braitenberg | evolved
+    name: str = "evolved"  # evolved (assets/prey, the paper's choice) | braitenberg
     file: str | None = None  # an .npz of prey weights (w_hidden (5, 8), w_out (2, 5)) instead of the named prey
 
 
@@ -202,6 +204,10 @@ def plan(cfg) -> Plan:
     scale = p["population_scale"]
     if not (isinstance(scale, (int, float)) and math.isfinite(scale) and 0 < scale <= 1):
         raise ConfigError(f"protocol.population_scale={scale!r} is not allowed: it must lie in (0, 1]")
+    approach = p["approach_weight"]
+    if isinstance(approach, bool) or not (isinstance(approach, (int, float)) and 0 <= approach <= 1):
+        raise ConfigError(f"protocol.approach_weight={approach!r} is not allowed: it must be a number in [0, 1] "
+                          "(0: the paper's fitness alone)")
 
     # top level
     _int("seed", data["seed"], 0)
@@ -254,28 +260,34 @@ def plan(cfg) -> Plan:
     try:
         factory = EvaluatorFactory.make(
             t["name"], **{selector: value}, n_epochs=p["n_epochs"], prey=str(prey_arg),
-            arena_side=float(side), iterations=p["iterations"], idle_exclusion=idle, **options,
+            arena_side=float(side), iterations=p["iterations"], idle_exclusion=idle,
+            approach_weight=float(approach), **options,
         )  # fmt: skip
         n_predators = factory.spec().n_predators
     except (ValueError, TypeError) as e:
-        raise ConfigError(one_line(e)) from None
+        message = one_line(e)
+        for key in ("arena_side", "iterations", "approach_weight"):  # name them as the protocol's keys
+            if message.startswith(f"{key}="):
+                message = f"protocol.{message}"
+        raise ConfigError(message) from None
 
     # method
     _choice("method.name", m["name"], tuple(METHOD_OPTIONS.values()))
     _int("method.population_size", m["population_size"], 1, null="the paper default x protocol.population_scale")
-    params = dict(m["params"])
+    params = {**dict(p["method_params"]), **dict(m["params"])}
     name = m["name"]
     from cone_mj.evo import ALGORITHMS, VARIANTS
 
     params_cls = ALGORITHMS["cone" if name in VARIANTS else name].Params
     fields = sorted(f.name for f in dataclasses.fields(params_cls))
     for key in params:
+        where = "method.params" if key in m["params"] else "protocol.method_params"
         if key in ("n_predators", "population_size"):
             owner = "task" if key == "n_predators" else "method.population_size"
-            raise ConfigError(f"method.params.{key} is not allowed: it is set by {owner}")
+            raise ConfigError(f"{where}.{key} is not allowed: it is set by {owner}")
         if key not in fields:
             allowed_params = ", ".join(f for f in fields if f not in ("n_predators", "population_size"))
-            raise ConfigError(f"method.params.{key} is not a parameter of {name}: allowed are {allowed_params}")
+            raise ConfigError(f"{where}.{key} is not a parameter of {name}: allowed are {allowed_params}")
     size = m["population_size"]
     if size is None:
         size = population_size(name, n_predators, float(scale), float(params.get("elite_fraction", 0.25)))

@@ -73,6 +73,26 @@ def test_method_params_and_task_options_reach_the_method_and_the_world():
     assert spec.world.predator_speed == 0.4 and spec.idle_exclusion is True
 
 
+def test_protocol_method_params_reach_the_method_and_method_params_win():
+    _, plan = validate(["protocol=smoke", "+protocol.method_params.shared_starts=true",
+                        "+protocol.method_params.bst=0.3"])
+    params = plan.make_method().params
+    assert params.shared_starts is True and params.bst == 0.3
+    _, plan = validate(["protocol=smoke", "+protocol.method_params.bst=0.3", "+method.params.bst=0.4"])
+    assert plan.make_method().params.bst == 0.4
+    quick = validate([])[1].make_method().params  # quick and lab set these two
+    assert quick.shared_starts is True and quick.init_low == -1.0
+    _, plan = validate(["protocol.method_params.shared_starts=false", "+method.params.init_low=0.0"])
+    assert plan.make_method().params.shared_starts is False and plan.make_method().params.init_low == 0.0
+    paper = validate(["protocol=paper"])[1].make_method().params  # the paper's setting throughout
+    assert paper.shared_starts is False and paper.init_low == 0.0
+
+
+def test_the_default_prey_is_the_evolved_one_as_in_the_environment():
+    cfg, plan = validate([])
+    assert cfg.prey.name == "evolved" and plan.factory.prey == "evolved"
+
+
 BAD = [
     (["method=foo"], "method=foo is not allowed: choose one of cne, ccga, mesp, cone, cone1"),
     (["task=chase"], "task=chase is not allowed: choose one of pursuit, validation"),
@@ -99,6 +119,10 @@ BAD = [
     (["method.params.bst=0.4"], "add a new entry with +method.params.bst=0.4"),
     (["method=cone1", "+method.params.use_gdm=true"], "cone-1 fixes use_gdm"),
     (["+task.options.speed=2"], "unknown task option 'speed'"),
+    (["+task.options.approach_weight=0.1"], "task.options.approach_weight is not allowed: set protocol.approach_weight="),
+    (["protocol.approach_weight=2"], "protocol.approach_weight=2.0 is not allowed: it must be a number in [0, 1]"),
+    (["protocol.arena_side=0.5"], "protocol.arena_side=0.5 is not allowed for 4 robots: it must be at least 0.66 m"),
+    (["+protocol.method_params.zzz=1"], "protocol.method_params.zzz is not a parameter of cone"),
     (["eval.address=auto"], "eval.address='auto' is not allowed with eval=local"),
     (["task.team_type=1,2"], "sweep it with -m"),
     (["seed=[1"], "cannot read the overrides"),

@@ -31,12 +31,17 @@ def test_a_smoke_run_writes_every_file(tmp_path, monkeypatch, capsys):
     rows = metrics_without_wall_time(run)
     assert [r["generation"] for r in rows] == ["0", "1"]
     assert {"best_fitness", "mean_fitness", "pop0_S", "pop2_label", "gst", "sst", "n_between_recombinations",
-            "evaluations", "run_best_fitness"} <= set(rows[0])
+            "evaluations", "run_best_fitness", "max_capture_fitness", "mean_capture_fitness"} <= set(rows[0])
     with np.load(run / "best_team.npz", allow_pickle=False) as f:
         assert f["team"].shape == (3, 144) and str(f["method"]) == "cone"
     summary = json.loads((run / "summary.json").read_text())
     assert summary["complete"] and summary["generations_done"] == 2 and summary["evaluations"] == 2 * 73
     assert summary["best_fitness"] == float(f_best(run))
+    assert summary["prey"] == "evolved" and summary["approach_weight"] == 0.0
+    test = summary["test"]  # the best team on held-out lifetimes
+    assert test["lifetimes"] == 10 and 0 <= test["lifetimes_with_capture"] <= 10
+    assert test["capture_fitness"] == test["fitness"]  # smoke: the paper's fitness alone
+    assert "held-out lifetimes" in out
     state = json.loads((run / "checkpoint" / "state.json").read_text())
     assert state["runner"]["generation"] == 2 and "rng" in state["state"]
 
@@ -183,3 +188,15 @@ def test_the_progress_bar_shows_on_a_terminal_only():
         bar.close()
     assert "gen 4/10" in tty.text and "best 12.5" in tty.text and "33.0 eval/s" in tty.text and "ETA" in tty.text
     assert pipe.text == ""
+
+
+def test_the_approach_term_shapes_fitness_but_capture_fitness_stays_the_papers(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, *SMOKE, "protocol.generations=1", "protocol.approach_weight=0.1")
+    assert code == 0, err
+    (run,) = run_dirs(tmp_path)
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["approach_weight"] == 0.1 and "approach weight 0.1" in out
+    row = metrics_without_wall_time(run)[0]
+    assert float(row["mean_fitness"]) > float(row["mean_capture_fitness"])  # closeness adds to the fitness
+    assert summary["test"]["fitness"] > summary["test"]["capture_fitness"]
