@@ -25,9 +25,10 @@ class UsageError(ValueError):
     """A bad command line (one line)."""
 
 
-def _error(message: str) -> int:
+def _error(message: str, code: int = 2) -> int:
+    """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
     print(f"{PROG}: error: {message}", file=sys.stderr)
-    return 2
+    return code
 
 
 # -- composing and validating ----------------------------------------------------------------
@@ -181,7 +182,7 @@ def _job(cfg) -> None:
     from hydra.core.hydra_config import HydraConfig
 
     from cone_mj.experiment import rundir
-    from cone_mj.experiment.run import format_summary, run_experiment
+    from cone_mj.experiment.run import RunError, format_summary, run_experiment
     from cone_mj.experiment.schema import ConfigError, plan
 
     hc = HydraConfig.get()
@@ -197,6 +198,9 @@ def _job(cfg) -> None:
         raise SystemExit(_error(str(e))) from None
     try:
         summary = run_experiment(p, run_dir)
+    except RunError as e:
+        rundir.remove_if_empty_run(run_dir)
+        raise SystemExit(_error(str(e), 1)) from None
     except KeyboardInterrupt:
         print(f"\n{PROG}: interrupted; continue with: {PROG} resume={run_dir}", file=sys.stderr)
         raise SystemExit(130) from None
@@ -227,7 +231,7 @@ def _hydra(argv: list[str]) -> int:
 def resume(path: str, others: list[str]) -> int:
     from cone_mj.experiment import rundir
     from cone_mj.experiment.checkpoint import CheckpointError
-    from cone_mj.experiment.run import format_summary, run_experiment
+    from cone_mj.experiment.run import RunError, format_summary, run_experiment
     from cone_mj.experiment.schema import ConfigError, plan, to_plain
 
     for o in others:
@@ -255,6 +259,8 @@ def resume(path: str, others: list[str]) -> int:
         summary = run_experiment(p, Path(path), resume=True)
     except (CheckpointError, ValueError) as e:
         raise UsageError(str(e)) from None
+    except RunError as e:
+        return _error(str(e), 1)
     except KeyboardInterrupt:
         print(f"\n{PROG}: interrupted; continue with: {PROG} resume={path}", file=sys.stderr)
         return 130

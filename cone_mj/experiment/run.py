@@ -24,6 +24,15 @@ from cone_mj.experiment.progress import Progress, duration
 from cone_mj.experiment.schema import Plan
 
 
+class RunError(RuntimeError):
+    """A run that could not start its evaluation backend, or stopped part-way (one line, for the user)."""
+
+
+def _lines(error: BaseException) -> str:
+    """An exception message on one line (a worker's failure spans several)."""
+    return "; ".join(line.strip() for line in str(error).splitlines() if line.strip()) or type(error).__name__
+
+
 def make_pool(plan: Plan):
     """The evaluation backend of the plan: the local process pool or Ray actors."""
     if plan.backend == "ray":
@@ -100,7 +109,6 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
             )
     else:
         _check_fresh(run_dir)
-        rundir.write_config(run_dir, plan.config)
 
     done = method.state.generation
     metrics_file = None
@@ -112,13 +120,30 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
             raise checkpoint.CheckpointError(str(e)) from None
     prior_elapsed = float(runner.get("elapsed", 0.0))
     segments = int(runner.get("segments", 0)) + 1
-    left = plan.generations - done
-    p = method.params
-    task_name = plan.factory.spec().name
-    if left <= 0:
+    if plan.generations - done <= 0:
         print(f"cone-mj: {run_dir} already finished all {plan.generations} generations", file=out)
         return finish(plan, run_dir, method, prior_elapsed, segments - 1)
 
+    try:  # before anything is written: a backend that cannot start leaves no run behind
+        pool = make_pool(plan)
+    except Exception as e:
+        raise RunError(f"eval={plan.backend}: the evaluation backend did not start: {_lines(e)}") from e
+    try:
+        if not resume:
+            rundir.write_config(run_dir, plan.config)
+        _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
+               progress)
+    finally:
+        pool.close()
+    return finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments)
+
+
+def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, metrics_file, started: float,
+           prior_elapsed: float, segments: int, out, progress) -> None:
+    """The generations left, each committed (checkpoint, metrics row, best team) as it ends."""
+    ck_dir = run_dir / rundir.CHECKPOINT
+    done, p = method.state.generation, method.params
+    task_name = plan.factory.spec().name
     what = "resuming" if resume else "running"
     print(
         f"cone-mj: {what} {plan.method} on {task_name} (protocol {plan.config['protocol']['name']}, "
@@ -154,13 +179,15 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
 
     from cone_mj.evo.trainer import train
 
-    pool = make_pool(plan)
     try:
-        train(method, pool, left, callback=on_generation)
+        train(method, pool, plan.generations - done, callback=on_generation)
+    except RunError:
+        raise
+    except RuntimeError as e:  # a worker died or raised: the last complete generation is kept
+        raise RunError(f"{_lines(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
+                       f"(continue it with cone-mj resume={run_dir})") from e
     finally:
         bar.close()
-        pool.close()
-    return finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments)
 
 
 TEST_LIFETIMES = 10  # held-out lifetimes on which summary.json reports the best team

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,6 +36,9 @@ RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 # task options that other config entries own
 _OWNED_TASK_OPTIONS = {"arena_side": "protocol.arena_side", "iterations": "protocol.iterations",
                        "idle_exclusion": "idle_exclusion", "approach_weight": "protocol.approach_weight"}  # fmt: skip
+
+# what ray.init(address=...) accepts: an existing cluster (auto, local), its GCS (host:port) or a Ray client
+_RAY_ADDRESS = re.compile(r"auto|local|(ray://)?(\[[0-9A-Fa-f:]+\]|[A-Za-z0-9][A-Za-z0-9._-]*):[0-9]{1,5}")
 
 
 class ConfigError(ValueError):
@@ -226,6 +230,11 @@ def plan(cfg) -> Plan:
     _int("eval.chunks_per_worker", ev["chunks_per_worker"], 1)
     if ev["address"] is not None and ev["backend"] != "ray":
         raise ConfigError(f"eval.address={ev['address']!r} is not allowed with eval=local: it is for eval=ray")
+    if ev["address"] is not None and not _RAY_ADDRESS.fullmatch(str(ev["address"])):
+        raise ConfigError(
+            f"eval.address={ev['address']!r} is not allowed: it must be auto, local, HOST:PORT or ray://HOST:PORT "
+            "(or null: start a local Ray)"
+        )
 
     # task
     _choice("task.name", t["name"], TASK_OPTIONS)

@@ -124,6 +124,8 @@ BAD = [
     (["protocol.arena_side=0.5"], "protocol.arena_side=0.5 is not allowed for 4 robots: it must be at least 0.66 m"),
     (["+protocol.method_params.zzz=1"], "protocol.method_params.zzz is not a parameter of cone"),
     (["eval.address=auto"], "eval.address='auto' is not allowed with eval=local"),
+    (["eval=ray", "eval.address="], "eval.address='' is not allowed: it must be auto, local, HOST:PORT or ray://"),
+    (["eval=ray", "eval.address=http://head"], "eval.address='http://head' is not allowed"),
     (["task.team_type=1,2"], "sweep it with -m"),
     (["seed=[1"], "cannot read the overrides"),
     (["-m", "seed=0,1", "task.team_type=1,12"], "task.team_type=12 is not allowed"),

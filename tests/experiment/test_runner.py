@@ -200,3 +200,54 @@ def test_the_approach_term_shapes_fitness_but_capture_fitness_stays_the_papers(t
     row = metrics_without_wall_time(run)[0]
     assert float(row["mean_fitness"]) > float(row["mean_capture_fitness"])  # closeness adds to the fitness
     assert summary["test"]["fitness"] > summary["test"]["capture_fitness"]
+
+
+def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(tmp_path, monkeypatch, capsys):
+    from cone_mj.experiment import run
+
+    def unreachable(plan):
+        raise ConnectionError("Could not find any running Ray instance.\nPlease specify the one to connect to.")
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(run, "make_pool", unreachable)
+    code, out, err = cli(capsys, *SMOKE)
+    assert code == 1
+    assert err == ("cone-mj: error: eval=local: the evaluation backend did not start: Could not find any running "
+                   "Ray instance.; Please specify the one to connect to.\n")
+    assert run_dirs(tmp_path) == []
+
+
+def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, monkeypatch, capsys):
+    from cone_mj.experiment import run
+
+    real = run.make_pool
+
+    class Failing:
+        """The real pool, until its third batch (generation 1 of CONE's two batches per generation)."""
+
+        def __init__(self, plan):
+            self.pool, self.calls = real(plan), 0
+            self.n_predators, self.n_epochs = self.pool.n_predators, self.pool.n_epochs
+
+        def __getattr__(self, name):
+            return getattr(self.pool, name)
+
+        def evaluate(self, *args, **kwargs):
+            self.calls += 1
+            if self.calls == 3:
+                raise RuntimeError("evaluation worker 1 died (exit code -9) while evaluating teams 0-9\nMemoryError")
+            return self.pool.evaluate(*args, **kwargs)
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(run, "make_pool", Failing)
+    code, out, err = cli(capsys, *SMOKE, "protocol.generations=3")
+    (path,) = run_dirs(tmp_path)
+    assert code == 1 and err.count("\n") == 1, err
+    assert err.startswith("cone-mj: error: evaluation worker 1 died (exit code -9) while evaluating teams 0-9; "
+                          "MemoryError; the run stopped with 1 of 3 generations done")
+    assert f"resume={path}" in err
+    assert len(metrics_without_wall_time(path)) == 1
+    monkeypatch.setattr(run, "make_pool", real)
+    code, out, err = cli(capsys, f"resume={path}")
+    assert code == 0, err
+    assert json.loads((path / "summary.json").read_text())["generations_done"] == 3
