@@ -10,6 +10,7 @@ Hydra's main (its config comes from the run's config.yaml).
 from __future__ import annotations
 
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -272,6 +273,8 @@ def resume(path: str, others: list[str]) -> int:
 def main(argv: list[str] | None = None) -> int:
     """`cone-mj [overrides]`: validate every job, then hand over to Hydra (or resume in place)."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    flags = [a for a in argv if a in ("-m", "--multirun")]  # allowed anywhere, as in `cone-mj seed=1 -m method=a,b`
+    argv = flags + [a for a in argv if a not in flags]
     from hydra._internal.utils import get_args_parser
 
     from cone_mj.experiment import rundir
@@ -303,11 +306,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.cfg or args.info:
         return _hydra(argv)
     extra: list[str] = []
-    reserved = None
+    reserved, made = None, []
     if args.multirun:
         sweep_dir = _override_value(overrides, "hydra.sweep.dir")
         if sweep_dir is None:
-            reserved = rundir.reserve(Path("runs") / "multirun" / rundir.stamp())
+            made = rundir.missing_parents(target := Path("runs") / "multirun" / rundir.stamp())
+            reserved = rundir.reserve(target)
             extra.append(f"hydra.sweep.dir={_quote(reserved)}")
         print(f"{PROG}: a sweep of {len(jobs)} jobs in {sweep_dir or reserved}/", flush=True)
     else:
@@ -317,15 +321,18 @@ def main(argv: list[str] | None = None) -> int:
                 return _error(f"hydra.run.dir={given} is not allowed: it exists and a new run never reuses a directory")
         else:
             cfg, p = plans[0]
-            reserved = rundir.reserve(Path("runs") / f"{rundir.stamp()}_{p.label}_{p.config['protocol']['name']}_seed{p.seed}")
+            target = Path("runs") / f"{rundir.stamp()}_{p.label}_{p.config['protocol']['name']}_seed{p.seed}"
+            made = rundir.missing_parents(target)
+            reserved = rundir.reserve(target)
             extra.append(f"hydra.run.dir={_quote(reserved)}")
     try:
         return _hydra([*argv, *extra])
     finally:
         if reserved is not None and reserved.exists() and not args.multirun:
             rundir.remove_if_empty_run(reserved)
-        elif reserved is not None and reserved.exists() and not any(reserved.iterdir()):
-            reserved.rmdir()
+        elif reserved is not None and reserved.exists() and {q.name for q in reserved.iterdir()} <= {"multirun.yaml"}:
+            shutil.rmtree(reserved)  # a sweep none of whose jobs got a run directory
+        rundir.remove_empty(made)
 
 
 def _quote(path: Path) -> str:

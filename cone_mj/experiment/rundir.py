@@ -35,6 +35,18 @@ def reserve(base: str | Path) -> Path:
             path, k = Path(f"{base}-{k}"), k + 1
 
 
+def missing_parents(path: str | Path) -> list[Path]:
+    """The ancestors of `path` that do not exist yet, innermost first (what `reserve` will create)."""
+    return [d for d in Path(path).parents if not d.exists() and d != Path(".")]
+
+
+def remove_empty(dirs: list[Path]) -> None:
+    """Remove those of `dirs` (innermost first) that are empty, so a run that never started leaves no trace."""
+    for d in dirs:
+        if d.is_dir() and not any(d.iterdir()):
+            d.rmdir()
+
+
 def only_hydra_files(path: str | Path) -> bool:
     """True when `path` holds nothing but what Hydra writes (.hydra/, the job log), or nothing."""
     path = Path(path)

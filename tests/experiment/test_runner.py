@@ -6,6 +6,7 @@ import signal
 import time
 
 import numpy as np
+import pytest
 import yaml
 
 from cone_mj.experiment import checkpoint
@@ -202,7 +203,8 @@ def test_the_approach_term_shapes_fitness_but_capture_fitness_stays_the_papers(t
     assert summary["test"]["fitness"] > summary["test"]["capture_fitness"]
 
 
-def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize("sweep", [[], ["-m", "seed=0,1"]], ids=["run", "multirun"])
+def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(sweep, tmp_path, monkeypatch, capsys):
     from cone_mj.experiment import run
 
     def unreachable(plan):
@@ -210,11 +212,11 @@ def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(run, "make_pool", unreachable)
-    code, out, err = cli(capsys, *SMOKE)
+    code, out, err = cli(capsys, *SMOKE, *sweep)
     assert code == 1
     assert err == ("cone-mj: error: eval=local: the evaluation backend did not start: Could not find any running "
                    "Ray instance.; Please specify the one to connect to.\n")
-    assert run_dirs(tmp_path) == []
+    assert list(tmp_path.iterdir()) == []  # not even an empty runs/
 
 
 def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, monkeypatch, capsys):
