@@ -28,9 +28,13 @@ class RunError(RuntimeError):
     """A run that could not start its evaluation backend, or stopped part-way (one line, for the user)."""
 
 
-def _lines(error: BaseException) -> str:
-    """An exception message on one line (a worker's failure spans several)."""
-    return "; ".join(line.strip() for line in str(error).splitlines() if line.strip()) or type(error).__name__
+def _one_line(error: BaseException) -> str:
+    """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    if not lines:
+        return type(error).__name__
+    first, last = lines[0], lines[-1]
+    return first if last in first else f"{first}; {last}"
 
 
 def make_pool(plan: Plan):
@@ -127,7 +131,7 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     try:  # before anything is written: a backend that cannot start leaves no run behind
         pool = make_pool(plan)
     except Exception as e:
-        raise RunError(f"eval={plan.backend}: the evaluation backend did not start: {_lines(e)}") from e
+        raise RunError(f"eval={plan.backend}: the evaluation backend did not start: {_one_line(e)}") from e
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
@@ -181,10 +185,8 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
 
     try:
         train(method, pool, plan.generations - done, callback=on_generation)
-    except RunError:
-        raise
     except RuntimeError as e:  # a worker died or raised: the last complete generation is kept
-        raise RunError(f"{_lines(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
+        raise RunError(f"{_one_line(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
                        f"(continue it with cone-mj resume={run_dir})") from e
     finally:
         bar.close()
