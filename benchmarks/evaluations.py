@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.evaluate.factory import EvaluatorFactory
-from cone_mj.evaluate.pool import EvaluationPool
+from cone_mj.evaluate.pools.local import EvaluationPool
 
 
 def main(argv=None):

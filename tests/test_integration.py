@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cone_mj.evaluate.factory import EvaluatorFactory
-from cone_mj.evaluate.pool import EvaluationPool
+from cone_mj.evaluate.pools.local import EvaluationPool
 from cone_mj.evo import make_method
 from cone_mj.evo.trainer import train
 
@@ -77,7 +77,7 @@ class SlowFactory(EvaluatorFactory):
 _PARENT = """
 import numpy as np
 from cone_mj.evaluate.factory import EvaluatorFactory
-from cone_mj.evaluate.pool import EvaluationPool
+from cone_mj.evaluate.pools.local import EvaluationPool
 from tests.test_integration import SlowFactory, TINY
 base = EvaluatorFactory.make("validation", task_id=1, n_epochs=1, prey="braitenberg", **TINY)
 pool = EvaluationPool(SlowFactory(**{f: getattr(base, f) for f in base.__dataclass_fields__}), n_workers=2)

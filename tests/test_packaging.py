@@ -22,7 +22,7 @@ def test_wheel_contains_assets_and_conf(tmp_path):
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target),
                     str(wheel)], check=True, capture_output=True)
-    probe = ("import cone_mj.paths as p; from cone_mj.world.builder import build; "
+    probe = ("import cone_mj.core.paths as p; from cone_mj.world.builder import build; "
              "from cone_mj.world.config import WorldConfig; build(WorldConfig()); print(p.mjcf('arena.xml'))")
     out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, check=True, capture_output=True, text=True,
                          env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"})

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cone_mj import paths
 from cone_mj.control.braitenberg import BraitenbergPrey
 from cone_mj.control.nets import PreyNet, load_prey_weights
+from cone_mj.core import paths
 
 EVOLVED_PREY_FILE = "prey/evolved_prey.npz"
 

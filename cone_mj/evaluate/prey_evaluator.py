@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from cone_mj.behaviour import LABELS
 from cone_mj.control import HeuristicPredator
 from cone_mj.control.nets import PREY_GENES, PreyNet
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.evaluate.rollout import run_epochs
+from cone_mj.tasks.behaviour import LABELS
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world.world import World
 

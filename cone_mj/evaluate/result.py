@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from cone_mj.behaviour import LABELS
+from cone_mj.tasks.behaviour import LABELS
 
 _PER_TEAM = ("fitness", "team_fitness", "epoch_fitness", "switches", "possible", "label_counts", "capture_fitness")
 

@@ -10,21 +10,14 @@ import dataclasses
 
 import numpy as np
 
-from cone_mj.behaviour import DefaultLabeller, SwitchCounter
-from cone_mj.tasks.spec import Scorer, TaskSpec
+from cone_mj.tasks.behaviour import DefaultLabeller, SwitchCounter
+from cone_mj.tasks.fitness import Scorer
+from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import BatchSim
-from cone_mj.world.world import World, epoch_seed_sequence
+from cone_mj.world.world import World, epoch_streams
 
 TRACE_FIELDS = ("ir", "light", "pose", "command", "touching", "captured", "qpos")
-
-
-def epoch_streams(seed: int, epoch: int) -> tuple[np.random.Generator, np.uint64]:
-    """Start-position generator and controller noise seed of one epoch."""
-    ss = epoch_seed_sequence(seed, epoch)
-    placement = np.random.Generator(np.random.PCG64(ss))
-    noise_seed = np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key + (1,)).generate_state(1, np.uint64)[0]
-    return placement, noise_seed
 
 
 @dataclasses.dataclass

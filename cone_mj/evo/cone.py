@@ -17,7 +17,9 @@ from typing import ClassVar
 import numpy as np
 
 from cone_mj.evo.base import State, check_int, check_real
-from cone_mj.evo.cone_metrics import (
+from cone_mj.evo.mesp import MESP, MESPParams
+from cone_mj.evo.operators import breed_between, rank
+from cone_mj.evo.regulation import (
     adapt_gst,
     adapt_sst,
     all_pairs,
@@ -26,8 +28,6 @@ from cone_mj.evo.cone_metrics import (
     gdm_match,
     sdm_candidates,
 )
-from cone_mj.evo.mesp import MESP, MESPParams
-from cone_mj.evo.operators import breed_between, rank
 from cone_mj.evo.specialization import specialization
 
 VARIANTS = {  # Sect. 4.6 ablations as CONEParams overrides (SPEC §5, §10)

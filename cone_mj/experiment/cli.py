@@ -110,8 +110,8 @@ def compose(overrides: list[str]):
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
+    from cone_mj.core.paths import conf_dir
     from cone_mj.experiment.schema import register
-    from cone_mj.paths import conf_dir
 
     register()
     GlobalHydra.instance().clear()
@@ -212,8 +212,8 @@ def _hydra(argv: list[str]) -> int:
     """Run the Hydra app with this command line (Hydra reads sys.argv)."""
     import hydra
 
+    from cone_mj.core.paths import conf_dir
     from cone_mj.experiment.schema import register
-    from cone_mj.paths import conf_dir
 
     register()
     app = hydra.main(config_path=str(conf_dir()), config_name=CONFIG_NAME, version_base="1.3")(_job)

@@ -40,11 +40,11 @@ def _one_line(error: BaseException) -> str:
 def make_pool(plan: Plan):
     """The evaluation backend of the plan: the local process pool or Ray actors."""
     if plan.backend == "ray":
-        from cone_mj.evaluate.ray_pool import RayEvaluationPool
+        from cone_mj.evaluate.pools.ray import RayEvaluationPool
 
         return RayEvaluationPool(plan.factory, n_workers=plan.workers, address=plan.address,
                                  chunks_per_worker=plan.chunks_per_worker)  # fmt: skip
-    from cone_mj.evaluate.pool import EvaluationPool
+    from cone_mj.evaluate.pools.local import EvaluationPool
 
     return EvaluationPool(plan.factory, n_workers=plan.workers, chunks_per_worker=plan.chunks_per_worker)
 

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
-
 from cone_mj.world.capture import check_rule
 from cone_mj.world.config import WorldConfig
 
@@ -61,62 +59,3 @@ class TaskSpec:
     @property
     def min_reward(self) -> float:
         return -1.0 if self.idle_exclusion else 0.0
-
-
-class Scorer:
-    """Running fitness of B epochs: per-predator score, team score, end of epoch.
-
-    Pursuit: +1 per captured prey per iteration (captured prey stay in play).
-    end_on_capture: at the first capture at iteration t (0-based) the epoch ends
-    and scores T - t - 1, the iterations remaining. Idle exclusion subtracts 1
-    from a predator for each iteration it stayed stationary. The approach term
-    (approach_weight > 0, beyond the paper) adds approach_weight x the mean
-    over predators of their closeness to the nearest prey, every live iteration,
-    to the team score; `team` stays the capture score alone.
-    """
-
-    def __init__(self, task: TaskSpec, n_sims: int):
-        self.task = task
-        self.team = np.zeros(n_sims)  # capture score, shared by the team
-        self.approach = np.zeros(n_sims)  # approach term, shared by the team
-        self.idle = np.zeros((n_sims, task.n_predators))  # stationary iterations per predator
-        self.done = np.zeros(n_sims, dtype=bool)
-        self.capture_time = np.full(n_sims, -1)
-
-    def update(self, t: int, captured: np.ndarray, moved: np.ndarray, proximity: np.ndarray | None = None) -> np.ndarray:
-        """Score iteration t; returns the per-predator reward (B, n_pred) of this iteration.
-
-        proximity (B, n_pred) is needed when the task's approach_weight > 0.
-        """
-        task, live = self.task, ~self.done
-        if task.end_on_capture:
-            first = captured.any(axis=1) & live
-            gain = np.where(first, float(task.iterations - t - 1), 0.0)
-            self.capture_time[first] = t
-        else:
-            gain = np.where(live, captured.sum(axis=1).astype(float), 0.0)
-        self.team += gain
-        if task.approach_weight > 0:
-            if proximity is None:
-                raise ValueError("the task has approach_weight > 0: pass the predators' proximity to update()")
-            near = np.where(live, task.approach_weight * np.asarray(proximity).mean(axis=1), 0.0)
-            self.approach += near
-            gain = gain + near
-        reward = np.repeat(gain[:, None], task.n_predators, axis=1)
-        if task.idle_exclusion:
-            still = (moved[:, : task.n_predators] < task.idle_eps) & live[:, None]
-            self.idle += still
-            reward = reward - still
-        if task.end_on_capture:
-            self.done |= captured.any(axis=1)
-        if t + 1 >= task.iterations:
-            self.done[:] = True
-        return reward
-
-    @property
-    def per_predator(self) -> np.ndarray:
-        """Fitness of each predator for the epoch so far, (B, n_pred)."""
-        team = self.team + self.approach
-        if self.task.idle_exclusion:
-            return team[:, None] - self.idle
-        return np.repeat(team[:, None], self.task.n_predators, axis=1)

@@ -8,7 +8,7 @@ import functools
 import mujoco
 import numpy as np
 
-from cone_mj import paths
+from cone_mj.core import paths
 from cone_mj.world.config import N_IR, WorldConfig
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)

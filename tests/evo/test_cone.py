@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from cone_mj.evo import make_method
-from cone_mj.evo.cone_metrics import (
+from cone_mj.evo.regulation import (
     adapt_gst,
     adapt_sst,
     elite_means,

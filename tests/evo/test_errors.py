@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
+from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo import CCGA, CONE, MESP, default_population_size, make_method, train
 from cone_mj.evo.operators import burst_mutate
 from cone_mj.evo.specialization import check_bst, is_specialized
-from cone_mj.evo.synthetic import SyntheticTeamEvaluator
 
 
 def _one_line(excinfo):

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo.specialization import (
     is_specialized,
     specialization,
@@ -10,7 +11,6 @@ from cone_mj.evo.specialization import (
     summarize,
     switch_summary,
 )
-from cone_mj.evo.synthetic import SyntheticTeamEvaluator
 
 
 def test_one_action_all_lifetime_is_a_perfect_specialist():

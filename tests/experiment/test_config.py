@@ -3,9 +3,9 @@
 import pytest
 
 from cone_mj.control.prey import evolved_prey_path
+from cone_mj.core.paths import conf_dir
 from cone_mj.experiment.cli import validate
 from cone_mj.experiment.schema import GROUPS, METHOD_OPTIONS, population_size
-from cone_mj.paths import conf_dir
 
 from .helpers import cli, run_dirs
 

@@ -17,12 +17,12 @@ from dm_control.rl import control
 from dm_env import specs
 
 from cone_mj.control.prey import make_prey
-from cone_mj.evaluate.rollout import epoch_streams
+from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
-from cone_mj.tasks.spec import Scorer, TaskSpec
+from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import DataSim
-from cone_mj.world.world import Observation, World
+from cone_mj.world.world import Observation, World, epoch_streams
 
 
 class Physics(engine.Physics):

@@ -1,7 +1,7 @@
 """EvaluationPool on Ray: actors that each build the evaluator once from the same picklable factory.
 
 `RayEvaluationPool(factory, n_workers, address=...)` has the interface of
-`cone_mj.evaluate.pool.EvaluationPool` (`evaluate(teams, seeds, context=)`,
+`cone_mj.evaluate.pools.local.EvaluationPool` (`evaluate(teams, seeds, context=)`,
 `n_predators`, `n_epochs`, `last_stats`, `close()`). A batch is cut into
 contiguous team ranges handed to idle actors and joined in order; each
 evaluation carries its own seed, so results equal the local pool's on any
@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from cone_mj.evaluate.pool import BLAS_VARS, Closing, batch_stats, chunk_bounds, default_workers
+from cone_mj.evaluate.pools.local import BLAS_VARS, Closing, batch_stats, chunk_bounds, default_workers
 from cone_mj.evaluate.result import EvalResult, concatenate
 
 

@@ -3,7 +3,7 @@
 import json
 
 from cone_mj.control import load_prey_weights
-from cone_mj.prey_evolution import main
+from cone_mj.experiment.prey_evolution import main
 
 
 def test_tiny_prey_evolution_writes_weights_and_figures(tmp_path):
@@ -14,7 +14,7 @@ def test_tiny_prey_evolution_writes_weights_and_figures(tmp_path):
     net = load_prey_weights(tmp_path / "evolved_prey.npz")
     assert net.w_hidden.shape == (5, 8)
     meta = json.loads((tmp_path / "evolved_prey.json").read_text())
-    assert meta["command"].startswith("python -m cone_mj.prey_evolution --generations 2")
+    assert meta["command"].startswith("python -m cone_mj.experiment.prey_evolution --generations 2")
     assert len(meta["history"]) == 2 and 0.0 <= meta["evasion"]["evolved_free_share"] <= 1.0
     assert "Braitenberg" in (tmp_path / "README.md").read_text()
     assert len((tmp_path / "evolved_prey.progress.jsonl").read_text().splitlines()) == 2

@@ -1,6 +1,6 @@
 """Evolve the prey's 8-5-2 net with CONE against two heuristic predators (paper Sect. 3.5.1).
 
-    python -m cone_mj.prey_evolution --generations 100 --workers 2 --out assets/prey
+    python -m cone_mj.experiment.prey_evolution --generations 100 --workers 2 --out assets/prey
 
 One population of 5 sub-populations (one per hidden neuron, 10 genes each);
 fitness = iterations of an epoch in which the prey was not captured
@@ -74,7 +74,7 @@ and these figures; `evolved_prey.progress.jsonl` the generations as they ended.
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m cone_mj.prey_evolution", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m cone_mj.experiment.prey_evolution", description=__doc__.splitlines()[0])
     p.add_argument("--generations", type=int, default=100)
     p.add_argument("--population", type=int, default=100, help="genotypes in the one population (5 sub-populations)")
     p.add_argument("--epochs", type=int, default=10, help="epochs per lifetime")
@@ -90,7 +90,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     from cone_mj.evaluate.factory import EvaluatorFactory
-    from cone_mj.evaluate.pool import EvaluationPool
+    from cone_mj.evaluate.pools.local import EvaluationPool
     from cone_mj.evo import make_method
     from cone_mj.evo.trainer import train
 
@@ -141,7 +141,7 @@ def main(argv=None) -> int:
     net = PreyNet.from_genomes(genome)
     np.savez(out / "evolved_prey.npz", w_hidden=net.w_hidden, w_out=net.w_out)
     meta = {
-        "command": "python -m cone_mj.prey_evolution " + shlex.join(argv if argv is not None else sys.argv[1:]),
+        "command": "python -m cone_mj.experiment.prey_evolution " + shlex.join(argv if argv is not None else sys.argv[1:]),
         "config": vars(args), "method": "cone", "layout": {"hidden_units": PREY_HIDDEN, "neuron_genes": PREY_NEURON_GENES},
         "task": factory.spec().name, "rule": factory.spec().rule, "k": factory.spec().k,
         "chosen_generation": args.generations - len(cand) + chosen,

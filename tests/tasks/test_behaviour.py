@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from cone_mj.behaviour import LABELS, DefaultLabeller, SwitchCounter
+from cone_mj.tasks.behaviour import LABELS, DefaultLabeller, SwitchCounter
 
 IDLE, SEARCH, PURSUE, ORBIT, POSITION = range(5)
 

@@ -18,9 +18,9 @@ import signal
 
 import numpy as np
 
-from cone_mj.behaviour import LABELS
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.evo.genome import CONTROLLER_GENES
+from cone_mj.tasks.behaviour import LABELS
 
 
 class SyntheticTeamEvaluator:

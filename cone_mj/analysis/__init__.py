@@ -1,0 +1,1 @@
+"""The read side of run directories (reports, statistics, figures): room for the report issue."""

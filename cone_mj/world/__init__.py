@@ -1,0 +1,1 @@
+"""The physical world: MJCF model building, batched simulation, sensors, capture contacts, rendering."""
