@@ -6,14 +6,19 @@ from pathlib import Path
 
 import numpy as np
 
-N_HIDDEN = 6
-N_INPUTS = 22  # 8 IR + 8 light + 6 previous hidden activations
-NEURON_GENES = N_INPUTS + 2
-GENOME_GENES = N_HIDDEN * NEURON_GENES  # 144
-PREY_HIDDEN = 5
-PREY_NEURON_GENES = 8 + 2
-PREY_GENES = PREY_HIDDEN * PREY_NEURON_GENES  # 50
-PREY_SHAPES = {"w_hidden": (PREY_HIDDEN, 8), "w_out": (2, PREY_HIDDEN)}
+from cone_mj.core.layout import CONTROLLER_GENES as GENOME_GENES
+from cone_mj.core.layout import (
+    N_HIDDEN,
+    N_INPUTS,
+    N_IR,
+    N_OUTPUTS,
+    NEURON_GENES,
+    PREY_GENES,
+    PREY_HIDDEN,
+    PREY_NEURON_GENES,
+)
+
+PREY_SHAPES = {"w_hidden": (PREY_HIDDEN, N_IR), "w_out": (N_OUTPUTS, PREY_HIDDEN)}
 
 
 def sigmoid(x: np.ndarray) -> np.ndarray:

@@ -18,8 +18,8 @@ import signal
 
 import numpy as np
 
+from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.evaluate.result import EvalResult
-from cone_mj.evo.genome import CONTROLLER_GENES
 from cone_mj.tasks.behaviour import LABELS
 
 

@@ -18,8 +18,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from cone_mj.evo.base import EvoParams, Method, check_int
+from cone_mj.core import checks
+from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, n_elite, rank
+from cone_mj.evo.params import EvoParams
 
 
 @dataclasses.dataclass(frozen=True)
@@ -35,8 +37,7 @@ class CCGAParams(EvoParams):
     def __post_init__(self):
         super().__post_init__()
         for name in ("elite_evaluation", "elite_evaluation_overwrites"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
+            checks.boolean(name, getattr(self, name))
         if self.elite_evaluations is None:
             object.__setattr__(
                 self,
@@ -44,17 +45,17 @@ class CCGAParams(EvoParams):
                 n_elite(self.population_size // self.hidden_units, self.elite_fraction),
             )
         most = self.n_predators * self.n_elite
-        check_int("elite_evaluations", self.elite_evaluations, 0)
+        checks.integer("elite_evaluations", self.elite_evaluations, 0)
         if self.elite_evaluations > most:
-            raise ValueError(
-                f"elite_evaluations={self.elite_evaluations} is not allowed: at most n_predators x elite = {most}"
-            )
+            raise checks.CheckError("elite_evaluations", self.elite_evaluations,
+                                    f"at most n_predators x elite = {most}")
 
 
 class CCGA(Method):
     """Cooperative co-evolution of n complete controllers, one population per predator."""
 
     name = "ccga"
+    order = 1
     Params = CCGAParams
 
     def _genome_shape(self):

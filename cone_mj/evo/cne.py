@@ -13,8 +13,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from cone_mj.evo.base import EvoParams, Method
+from cone_mj.core.layout import N_HIDDEN
+from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, rank
+from cone_mj.evo.params import TOTAL_GENOTYPES, EvoParams
 from cone_mj.evo.specialization import specialization
 
 
@@ -24,11 +26,18 @@ class CNEParams(EvoParams):
 
     method: ClassVar[str] = "cne"
 
+    @classmethod
+    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
+        """One population of the whole total, 600 (Table 3)."""
+        super().default_population_size(n_predators, hidden_units)  # checks n_predators
+        return TOTAL_GENOTYPES
+
 
 class CNE(Method):
     """Conventional neuro-evolution of one homogeneous team controller."""
 
     name = "cne"
+    order = 0
     Params = CNEParams
 
     @property

@@ -16,9 +16,12 @@ from typing import ClassVar
 
 import numpy as np
 
-from cone_mj.evo.base import State, check_int, check_real
+from cone_mj.core import checks
+from cone_mj.core.layout import N_HIDDEN
 from cone_mj.evo.mesp import MESP, MESPParams
+from cone_mj.evo.method import State
 from cone_mj.evo.operators import breed_between, rank
+from cone_mj.evo.params import EvoParams
 from cone_mj.evo.regulation import (
     adapt_gst,
     adapt_sst,
@@ -57,15 +60,19 @@ class CONEParams(MESPParams):
     def __post_init__(self):
         super().__post_init__()
         for name in ("elite_evaluation", "use_gdm", "use_sdm"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
-        check_int("gst_window", self.gst_window, 1)
-        check_int("sst_window", self.sst_window, 1)
+            checks.boolean(name, getattr(self, name))
+        checks.integer("gst_window", self.gst_window, 1)
+        checks.integer("sst_window", self.sst_window, 1)
         for name in ("delta_gst", "delta_sst"):
-            check_real(name, getattr(self, name), 0.0, 1.0)
+            checks.real(name, getattr(self, name), 0.0, 1.0)
         for name in ("initial_gst", "initial_sst"):
             if getattr(self, name) is not None:
-                check_real(name, getattr(self, name), 0.0, 1.0)
+                checks.real(name, getattr(self, name), 0.0, 1.0)
+
+    @classmethod
+    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
+        """600 // n per population, as CCGA (Table 3), not MESP's 100."""
+        return EvoParams.default_population_size.__func__(cls, n_predators, hidden_units)
 
     @property
     def between_recombination(self) -> bool:
@@ -88,6 +95,8 @@ class CONE(MESP):
     """Collective neuro-evolution; CONE-1..4 through CONEParams flags (see VARIANTS)."""
 
     name = "cone"
+    order = 3
+    variants = VARIANTS
     Params = CONEParams
 
     def _make_state(self, **fields) -> CONEState:

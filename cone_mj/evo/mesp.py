@@ -17,9 +17,12 @@ from typing import ClassVar
 
 import numpy as np
 
-from cone_mj.evo.base import EvoParams, Method
-from cone_mj.evo.genome import neurons_to_controller
+from cone_mj.core.layout import N_HIDDEN, neurons_to_controller
+from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, rank
+from cone_mj.evo.params import TOTAL_GENOTYPES, EvoParams
+
+MESP_POPULATION = 100  # Table 3: genotypes per population for MESP
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,11 +32,18 @@ class MESPParams(EvoParams):
     method: ClassVar[str] = "mesp"
     neuron_subpopulations: ClassVar[bool] = True
 
+    @classmethod
+    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
+        """100 per population (Table 3); 600 for one predator (validation task 1)."""
+        super().default_population_size(n_predators, hidden_units)  # checks n_predators
+        return TOTAL_GENOTYPES if n_predators == 1 else MESP_POPULATION
+
 
 class MESP(Method):
     """Enforced sub-populations of neurons, one population per predator."""
 
     name = "mesp"
+    order = 2
     Params = MESPParams
 
     def _genome_shape(self):

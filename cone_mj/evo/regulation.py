@@ -13,6 +13,9 @@ from itertools import combinations
 import numpy as np
 
 from cone_mj.evo.operators import rank
+from cone_mj.evo.params import EvoParams
+
+DEFAULT_SPAN = EvoParams.gene_high - EvoParams.gene_low  # the default gene range (Table 3)
 
 
 def sdm_candidates(S, labels, specialized, sst: float) -> list[tuple[int, int]]:
@@ -41,13 +44,13 @@ def elite_means(genomes: np.ndarray, fitness: np.ndarray, n_elite: int) -> np.nd
     return out
 
 
-def genotype_distance(a, b, gene_span: float = 20.0):
+def genotype_distance(a, b, gene_span: float = DEFAULT_SPAN):
     """Mean absolute gene difference divided by the gene range, so it lies in [0, 1]."""
     return np.mean(np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)), axis=-1) / gene_span
 
 
 def gdm_match(
-    means: np.ndarray, pop_pairs, gene_span: float = 20.0, gst: float | None = None
+    means: np.ndarray, pop_pairs, gene_span: float = DEFAULT_SPAN, gst: float | None = None
 ) -> list[tuple[int, int, int, int, float]]:
     """Greedy matching of sub-populations of candidate population pairs.
 

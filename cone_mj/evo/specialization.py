@@ -14,16 +14,14 @@ from itertools import pairwise
 
 import numpy as np
 
+from cone_mj.core import checks
+
 BST = 0.5  # Table 3: behavioural specialization threshold
 
 
 def check_bst(bst: float) -> float:
     """`bst` as a float, or ValueError when it lies outside [0, 1]."""
-    if isinstance(bst, bool) or not isinstance(bst, (int, float, np.number)) or not 0.0 <= float(bst) <= 1.0:
-        raise ValueError(
-            f"bst={bst!r} is not allowed: the behavioural specialization threshold must lie in [0, 1]"
-        )
-    return float(bst)
+    return checks.real("bst", bst, 0.0, 1.0, what="the behavioural specialization threshold")
 
 
 def _is_epoch_list(seq) -> bool:

@@ -13,7 +13,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cone_mj.evo.base import Method, check_int
+from cone_mj.core import checks
+from cone_mj.evo.method import Method
 
 
 @dataclasses.dataclass
@@ -46,7 +47,7 @@ def train(
     checkpoints through `method.state_dict()`). A method restored with
     `load_state_dict` continues exactly where it stopped.
     """
-    check_int("generations", generations, 0)
+    checks.integer("generations", generations, 0)
     n = getattr(evaluator, "n_predators", method.params.n_predators)
     if n != method.params.n_predators:
         raise ValueError(

@@ -1,9 +1,10 @@
-"""A task: team composition, capture rule, epoch length, and its fitness (SPEC §3)."""
+"""A task: team composition, capture rule and epoch length (SPEC §3); its fitness is cone_mj.tasks.fitness."""
 
 from __future__ import annotations
 
 import dataclasses
 
+from cone_mj.core import checks
 from cone_mj.world.capture import check_rule
 from cone_mj.world.config import WorldConfig
 
@@ -24,13 +25,9 @@ class TaskSpec:
 
     def __post_init__(self):
         check_rule(self.rule, self.k)
-        if isinstance(self.iterations, bool) or not isinstance(self.iterations, int) or self.iterations < 1:
-            raise ValueError(f"iterations={self.iterations!r} is not allowed: it must be an integer >= 1")
-        if not 0 < self.eps_fraction < 1:
-            raise ValueError(f"eps_fraction={self.eps_fraction!r} is not allowed: it must lie in (0, 1)")
-        w = self.approach_weight
-        if isinstance(w, bool) or not isinstance(w, (int, float)) or not 0 <= w <= 1:
-            raise ValueError(f"approach_weight={w!r} is not allowed: it must be a number in [0, 1] (0: the paper's fitness)")
+        checks.integer("iterations", self.iterations, 1)
+        checks.real("eps_fraction", self.eps_fraction, 0.0, 1.0, open_low=True, open_high=True)
+        checks.real("approach_weight", self.approach_weight, 0.0, 1.0, what="0: the paper's fitness alone")
 
     @property
     def n_predators(self) -> int:

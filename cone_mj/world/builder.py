@@ -9,7 +9,8 @@ import mujoco
 import numpy as np
 
 from cone_mj.core import paths
-from cone_mj.world.config import N_IR, WorldConfig
+from cone_mj.core.layout import N_IR
+from cone_mj.world.config import WorldConfig
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
 PREY_RGBA = (0.85, 0.15, 0.10, 1.0)

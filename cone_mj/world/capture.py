@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from cone_mj.core import checks
+
 RULES = ("collision", "contact_k", "immobilized")
 
 
 def check_rule(rule: str, k: int) -> None:
-    if rule not in RULES:
-        raise ValueError(f"capture rule {rule!r} is not allowed: choose one of {', '.join(RULES)}")
-    if isinstance(k, bool) or not isinstance(k, int) or k < 1:
-        raise ValueError(f"capture k={k!r} is not allowed: it must be an integer >= 1")
+    """A capture rule and its k, or one line naming the bad value."""
+    checks.choice("rule", rule, RULES)
+    checks.integer("k", k, 1)
 
 
 def captured(rule: str, k: int, touching: np.ndarray, prey_moved: np.ndarray, eps: float) -> np.ndarray:

@@ -5,11 +5,12 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from cone_mj.core import checks
+from cone_mj.core.layout import N_LIGHT
+
 ROBOT_RADIUS = 0.0275  # m, Khepera I body
 WHEEL_RADIUS = 0.008  # m
 SENSOR_RANGE = 0.22  # m, IR and light (paper Table 3)
-N_IR = 8
-N_LIGHT = 8
 # IR rangefinder angles (deg, counter-clockwise from forward), Khepera layout;
 # the same numbers are written in assets/mjcf/khepera.xml.
 IR_ANGLES_DEG = (90.0, 45.0, 10.0, -10.0, -45.0, -90.0, -165.0, 165.0)
@@ -37,20 +38,19 @@ class WorldConfig:
     start_spacing: float = 0.1  # m minimum gap between robots at the start
 
     def __post_init__(self):
-        _check_int("n_predators", self.n_predators, 1, 16)
-        _check_int("n_prey", self.n_prey, 1, 4)
-        _check_int("n_substeps", self.n_substeps, 1, 1000)
+        checks.integer("n_predators", self.n_predators, 1, 16)
+        checks.integer("n_prey", self.n_prey, 1, 4)
+        checks.integer("n_substeps", self.n_substeps, 1, 1000)
         for name in ("arena_side", "predator_speed", "prey_speed_ratio", "iteration_time",
                      "wheel_kv", "wheel_torque", "sensor_range", "light_aperture"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name}={value!r} is not allowed: it must be a positive number")
+            checks.positive(name, getattr(self, name))
         min_side = self.min_arena_side
         if self.arena_side < min_side:
-            raise ValueError(f"arena_side={self.arena_side!r} is not allowed for {self.n_robots} robots: "
-                             f"it must be at least {min_side:.2f} m")
+            raise checks.CheckError("arena_side", self.arena_side, f"it must be at least {min_side:.2f} m",
+                                    f"arena_side={self.arena_side!r} is not allowed for {self.n_robots} robots: "
+                                    f"it must be at least {min_side:.2f} m")
         if self.light_aperture > 2 * math.pi:
-            raise ValueError(f"light_aperture={self.light_aperture!r} is not allowed: at most 2*pi")
+            raise checks.CheckError("light_aperture", self.light_aperture, "at most 2*pi")
 
     @property
     def n_robots(self) -> int:
@@ -85,7 +85,3 @@ class WorldConfig:
     def robot_names(self) -> list[str]:
         return [f"predator_{i}" for i in range(self.n_predators)] + [f"prey_{j}" for j in range(self.n_prey)]
 
-
-def _check_int(name, value, lo, hi):
-    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
-        raise ValueError(f"{name}={value!r} is not allowed: it must be an integer in [{lo}, {hi}]")

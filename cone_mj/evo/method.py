@@ -1,11 +1,7 @@
-"""Shared skeleton of the neuro-evolution methods of Nitschke, Schut & Eiben (2012).
+"""`Method`: one generation of a neuro-evolution method as ask/tell phases, then `advance()` breeds the next.
 
-`EvoParams` holds the static settings every method shares (SPEC §5 defaults,
-validated); `Method` runs one generation as ask/tell phases (one batch of teams
-per phase, so the world evaluator always sees large batches), then `advance()`
-breeds the next generation. All randomness comes from one run seed through
-SeedSequence: the method's Generator and a uint64 seed per evaluation, so
-results do not depend on batching or on how many workers evaluate.
+One batch of teams per phase, so the world evaluator always sees large
+batches; the whole state round-trips through `state_dict()` without pickle.
 """
 
 from __future__ import annotations
@@ -18,163 +14,14 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from cone_mj.evo.genome import N_HIDDEN, NEURON_GENES, default_population_size
-from cone_mj.evo.operators import BEYOND, burst_mutate, n_elite, rank
-from cone_mj.evo.specialization import check_bst, specialization
+from cone_mj.core import checks
+from cone_mj.core.layout import N_HIDDEN, NEURON_GENES
+from cone_mj.evo.operators import burst_mutate, rank
+from cone_mj.evo.params import EvoParams
+from cone_mj.evo.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json
+from cone_mj.evo.specialization import specialization
 
-_METHOD_KEY, _EVAL_KEY = 0, 1  # spawn keys of the method Generator and of the evaluation seeds
-_LAYOUT_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES}
-
-
-def method_rng(seed: int) -> np.random.Generator:
-    """The Generator a method draws everything from, derived from the run seed."""
-    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(_METHOD_KEY,))))
-
-
-def evaluation_seeds(seed: int, generation: int, phase: int, n: int) -> np.ndarray:
-    """uint64 seeds of the `n` evaluations of one phase of one generation (SeedSequence-derived)."""
-    ss = np.random.SeedSequence(seed, spawn_key=(_EVAL_KEY, int(generation), int(phase)))
-    return ss.generate_state(n, dtype=np.uint64) if n else np.zeros(0, dtype=np.uint64)
-
-
-def rng_to_json(rng: np.random.Generator) -> str:
-    """A Generator's exact state as JSON text (no pickle)."""
-    return json.dumps(rng.bit_generator.state)
-
-
-def rng_from_json(text: str) -> np.random.Generator:
-    """The Generator whose state `rng_to_json` wrote."""
-    state = json.loads(text)
-    bit_generator = getattr(np.random, state["bit_generator"])()
-    bit_generator.state = state
-    return np.random.Generator(bit_generator)
-
-
-def check_int(name: str, value, minimum: int) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name}={value!r} is not allowed: it must be an integer >= {minimum}")
-
-
-def check_real(name: str, value, low: float, high: float, open_low: bool = False) -> None:
-    ok = not isinstance(value, bool) and isinstance(value, (int, float, np.number)) and math.isfinite(value)
-    ok = ok and (low < value if open_low else low <= value) and value <= high
-    if not ok:
-        raise ValueError(
-            f"{name}={value!r} is not allowed: it must lie in {'(' if open_low else '['}{low}, {high}]"
-        )
-
-
-@dataclasses.dataclass(frozen=True)
-class EvoParams:
-    """Static settings shared by all methods; every default is SPEC §5 / Table 3."""
-
-    n_predators: int
-    population_size: int | None = None  # genotypes per population; None -> default_population_size
-    elite_fraction: float = 0.25  # Table 3 (Sect. 3.3.4 says 20 %)
-    mutation_p: float = 0.05  # burst mutation probability per gene
-    mutation_scale: float = 0.3  # Cauchy scale
-    mutation_bound: float = 1.0  # Table 3 mutation range [-1, 1]
-    mutation_beyond: str = "redraw"  # Cauchy draws beyond the bound: redraw | clip
-    gene_low: float = -10.0  # Table 3 weight range
-    gene_high: float = 10.0
-    init_low: float = 0.0  # initialisation U[0, 1] (Sects. 3.3.4.1, 3.3.7.1)
-    init_high: float = 1.0
-    bst: float = 0.5  # behavioural specialization threshold (Table 3)
-    keep_elite: bool = False  # paper: children replace the (sub-)population completely
-    # beyond the paper: every evaluation of a generation uses the same seed (start positions), so selection
-    # compares teams on the same epochs instead of on their luck; False: each evaluation has its own seed
-    shared_starts: bool = False
-    hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
-    neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
-
-    method: ClassVar[str] = ""
-    neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
-
-    def __post_init__(self):
-        check_int("n_predators", self.n_predators, 1)
-        for name in ("hidden_units", "neuron_genes"):
-            check_int(name, getattr(self, name), 1)
-            object.__setattr__(self, name, int(getattr(self, name)))  # numpy integers -> int (JSON state)
-        if self.genotype_genes < 2:  # one-point crossover cuts a genotype in two
-            unit = "neuron" if self.neuron_subpopulations else "controller (hidden_units x neuron_genes)"
-            raise ValueError(
-                f"hidden_units={self.hidden_units}, neuron_genes={self.neuron_genes} is not allowed for "
-                f"{self.method or type(self).__name__}: a {unit} genotype needs >= 2 genes for one-point crossover"
-            )
-        if self.population_size is None:
-            object.__setattr__(
-                self,
-                "population_size",
-                default_population_size(self.method, self.n_predators, self.hidden_units),
-            )
-        check_int("population_size", self.population_size, 1)
-        check_real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
-        check_real("mutation_p", self.mutation_p, 0.0, 1.0)
-        check_real("mutation_scale", self.mutation_scale, 0.0, math.inf, open_low=True)
-        check_real("mutation_bound", self.mutation_bound, 0.0, math.inf, open_low=True)
-        if self.mutation_beyond not in BEYOND:
-            raise ValueError(
-                f"mutation_beyond={self.mutation_beyond!r} is not allowed; allowed: {', '.join(BEYOND)}"
-            )
-        for name in ("gene_low", "gene_high", "init_low", "init_high"):
-            check_real(name, getattr(self, name), -math.inf, math.inf)
-        if not self.gene_low < self.gene_high:
-            raise ValueError(
-                f"gene range inverted: gene_low={self.gene_low!r} must be < gene_high={self.gene_high!r}"
-            )
-        if not self.gene_low <= self.init_low <= self.init_high <= self.gene_high:
-            raise ValueError(
-                f"init range [{self.init_low!r}, {self.init_high!r}] is not allowed: it must be ordered and lie "
-                f"inside the gene range [{self.gene_low!r}, {self.gene_high!r}]"
-            )
-        check_bst(self.bst)
-        for name in ("keep_elite", "shared_starts"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
-        self._check_elite()
-
-    def _check_elite(self) -> None:
-        group = self.group_size
-        if n_elite(group, self.elite_fraction) < 1:
-            need = self.subpopulations * math.ceil(1.0 / self.elite_fraction - 1e-9)
-            where = (
-                ""
-                if self.subpopulations == 1
-                else f" (sub-populations of {group} = {self.population_size} // {self.subpopulations})"
-            )
-            raise ValueError(
-                f"population_size={self.population_size} is smaller than the elite{where}: elite_fraction="
-                f"{self.elite_fraction} keeps no genotype; need population_size >= {need}"
-            )
-
-    @property
-    def controller_genes(self) -> int:
-        """Genes of one complete controller: hidden_units x neuron_genes (predator 144, prey 50)."""
-        return self.hidden_units * self.neuron_genes
-
-    @property
-    def subpopulations(self) -> int:
-        """Sub-populations per population: hidden_units for MESP/CONE, 1 for CNE/CCGA."""
-        return self.hidden_units if self.neuron_subpopulations else 1
-
-    @property
-    def genotype_genes(self) -> int:
-        """Genes of one genotype: a neuron (MESP/CONE) or a complete controller (CNE/CCGA)."""
-        return self.neuron_genes if self.neuron_subpopulations else self.controller_genes
-
-    @property
-    def group_size(self) -> int:
-        """Genotypes in one (sub-)population, the unit that selection works on."""
-        return self.population_size // self.subpopulations
-
-    @property
-    def n_elite(self) -> int:
-        """Genotypes in the elite portion of one (sub-)population."""
-        return n_elite(self.group_size, self.elite_fraction)
-
-    @property
-    def gene_span(self) -> float:
-        return float(self.gene_high - self.gene_low)
+_LAYOUT_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES}  # states saved before these fields
 
 
 @dataclasses.dataclass(frozen=True)
@@ -212,7 +59,9 @@ class State:
 class Method:
     """A neuro-evolution method: ask() batches, tell() results, advance() breeds."""
 
-    name: ClassVar[str] = ""
+    name: ClassVar[str] = ""  # the registry name (cone_mj.evo.registry); "" for an abstract base
+    order: ClassVar[int] = 100  # place in listings (the paper's order: CNE, CCGA, MESP, CONE)
+    variants: ClassVar[dict[str, dict]] = {}  # further registry names: this method with fixed parameters
     Params: ClassVar[type] = EvoParams
 
     def __init__(self, params: EvoParams | None = None, *, seed: int = 0, **overrides):
@@ -222,7 +71,7 @@ class Method:
             params = dataclasses.replace(params, **overrides)
         if not isinstance(params, self.Params):
             raise ValueError(f"{self.name} needs {self.Params.__name__}, got {type(params).__name__}")
-        check_int("seed", seed, 0)
+        checks.integer("seed", seed, 0)
         self.params, self.seed = params, int(seed)
         self.state = self._initial_state(method_rng(self.seed))
         self._reset_generation()

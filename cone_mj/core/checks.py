@@ -1,0 +1,89 @@
+"""One-line value checks shared by every owner of a setting (WorldConfig, TaskSpec, method Params, the runner).
+
+Each check raises `CheckError`, a ValueError whose message is one line
+`name=value is not allowed: <reason>` and which keeps `name`, `value` and
+`reason` apart, so a caller (the runner) can name the key the user typed
+without parsing the text.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+
+class CheckError(ValueError):
+    """A value that is not allowed: `name=value is not allowed: reason`."""
+
+    def __init__(self, name: str, value, reason: str, message: str | None = None):
+        self.name, self.value, self.reason = name, value, reason
+        super().__init__(message or f"{name}={value!r} is not allowed: {reason}")
+
+    def renamed(self, name: str) -> CheckError:
+        """The same error under another name (e.g. the config key the user typed)."""
+        return CheckError(name, self.value, self.reason)
+
+
+def _is_int(value) -> bool:
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(float(value))
+
+
+def integer(name: str, value, low: int | None = None, high: int | None = None, *, null: str | None = None) -> int | None:
+    """`value` as an int in [low, high] (either bound may be None); None allowed only when `null` says what it means."""
+    if value is None and null is not None:
+        return None
+    if not _is_int(value) or (low is not None and value < low) or (high is not None and value > high):
+        if low is not None and high is not None:
+            reason = f"it must be an integer in {low}-{high}"
+        elif low is not None:
+            reason = f"it must be an integer >= {low}"
+        elif high is not None:
+            reason = f"it must be an integer <= {high}"
+        else:
+            reason = "it must be an integer"
+        raise CheckError(name, value, reason + (f" or null ({null})" if null else ""))
+    return int(value)
+
+
+def real(name: str, value, low: float = -math.inf, high: float = math.inf, *, open_low: bool = False,
+         open_high: bool = False, what: str = "") -> float:
+    """`value` as a finite float in the interval (open or closed at either end); `what` adds why."""
+    ok = _is_real(value)
+    ok = ok and (low < value if open_low else low <= value) and (value < high if open_high else value <= high)
+    if not ok:
+        if low == -math.inf and high == math.inf:
+            reason = "it must be a finite number"
+        elif high == math.inf:
+            reason = f"it must be a number {'>' if open_low else '>='} {low:g}"
+        else:
+            reason = f"it must lie in {'(' if open_low else '['}{low:g}, {high:g}{')' if open_high else ']'}"
+        raise CheckError(name, value, reason + (f" ({what})" if what else ""))
+    return float(value)
+
+
+def positive(name: str, value, *, what: str = "") -> float:
+    """`value` as a finite float > 0."""
+    if not (_is_real(value) and value > 0):
+        raise CheckError(name, value, "it must be a positive number" + (f" ({what})" if what else ""))
+    return float(value)
+
+
+def boolean(name: str, value, *, null: str | None = None) -> bool | None:
+    """`value` when it is True or False (not a string such as "false"); None only when `null` says what it means."""
+    if value is None and null is not None:
+        return None
+    if not isinstance(value, bool):
+        raise CheckError(name, value, "it must be True or False" + (f" or None ({null})" if null else ""))
+    return value
+
+
+def choice(name: str, value, allowed) -> object:
+    """`value` when it is one of `allowed`."""
+    allowed = tuple(allowed)
+    if value not in allowed:
+        raise CheckError(name, value, f"choose one of {', '.join(map(str, allowed))}")
+    return value

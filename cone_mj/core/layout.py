@@ -1,0 +1,40 @@
+"""The robot's controller interface and the genome layouts built on it (docs/interfaces.md).
+
+Predator: 8 IR + 8 light inputs, 6 recurrent sigmoid hidden units, 2 wheel
+outputs, no biases: a neuron genotype is 24 genes (22 input weights: IR,
+light, previous hidden activations; then 2 output weights); a controller is
+6 neurons = 144 genes, neuron k at genes [24k, 24k + 24). Prey (Sect. 3.5.1):
+8 IR inputs, 5 hidden, 2 outputs: 5 neurons of 10 genes = 50 genes. The one
+copy of these numbers: the world, the controllers and the methods read them here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+N_IR, N_LIGHT, N_OUTPUTS = 8, 8, 2  # sensors per robot, wheels
+N_HIDDEN = 6  # predator hidden units
+N_INPUTS = N_IR + N_LIGHT + N_HIDDEN  # 22: sensors then the previous hidden activations
+NEURON_GENES = N_INPUTS + N_OUTPUTS  # 24
+CONTROLLER_GENES = N_HIDDEN * NEURON_GENES  # 144
+PREY_HIDDEN = 5
+PREY_NEURON_GENES = N_IR + N_OUTPUTS  # 10
+PREY_GENES = PREY_HIDDEN * PREY_NEURON_GENES  # 50
+
+
+def neurons_to_controller(neurons: np.ndarray, hidden_units: int = N_HIDDEN,
+                          neuron_genes: int = NEURON_GENES) -> np.ndarray:
+    """(..., u, L) neuron genotypes -> (..., u L) controller genomes (default u, L = 6, 24 -> 144)."""
+    neurons = np.asarray(neurons)
+    if neurons.shape[-2:] != (hidden_units, neuron_genes):
+        raise ValueError(f"neurons must end in ({hidden_units}, {neuron_genes}), got shape {neurons.shape}")
+    return neurons.reshape(neurons.shape[:-2] + (hidden_units * neuron_genes,))
+
+
+def controller_to_neurons(genome: np.ndarray, hidden_units: int = N_HIDDEN,
+                          neuron_genes: int = NEURON_GENES) -> np.ndarray:
+    """(..., u L) controller genomes -> (..., u, L) neuron genotypes (neuron k at genes [kL, kL + L))."""
+    genome = np.asarray(genome)
+    if genome.shape[-1] != hidden_units * neuron_genes:
+        raise ValueError(f"genome must end in {hidden_units * neuron_genes} genes, got shape {genome.shape}")
+    return genome.reshape(genome.shape[:-1] + (hidden_units, neuron_genes))

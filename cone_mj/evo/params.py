@@ -1,0 +1,142 @@
+"""`EvoParams`: the static settings every method shares (SPEC §5 / Table 3), each checked once, here."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import ClassVar
+
+from cone_mj.core import checks
+from cone_mj.core.layout import N_HIDDEN, NEURON_GENES
+from cone_mj.evo.operators import BEYOND, n_elite
+from cone_mj.evo.specialization import check_bst
+
+TOTAL_GENOTYPES = 600  # Table 3: "Total number of genotypes 600"
+
+
+@dataclasses.dataclass(frozen=True)
+class EvoParams:
+    """Static settings shared by all methods; every default is SPEC §5 / Table 3."""
+
+    n_predators: int
+    population_size: int | None = None  # genotypes per population; None -> default_population_size()
+    elite_fraction: float = 0.25  # Table 3 (Sect. 3.3.4 says 20 %)
+    mutation_p: float = 0.05  # burst mutation probability per gene
+    mutation_scale: float = 0.3  # Cauchy scale
+    mutation_bound: float = 1.0  # Table 3 mutation range [-1, 1]
+    mutation_beyond: str = "redraw"  # Cauchy draws beyond the bound: redraw | clip
+    gene_low: float = -10.0  # Table 3 weight range
+    gene_high: float = 10.0
+    init_low: float = 0.0  # initialisation U[0, 1] (Sects. 3.3.4.1, 3.3.7.1)
+    init_high: float = 1.0
+    bst: float = 0.5  # behavioural specialization threshold (Table 3)
+    keep_elite: bool = False  # paper: children replace the (sub-)population completely
+    # beyond the paper: every evaluation of a generation uses the same seed (start positions), so selection
+    # compares teams on the same epochs instead of on their luck; False: each evaluation has its own seed
+    shared_starts: bool = False
+    hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
+    neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
+
+    method: ClassVar[str] = ""
+    neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
+
+    def __post_init__(self):
+        object.__setattr__(self, "n_predators", checks.integer("n_predators", self.n_predators, 1))
+        for name in ("hidden_units", "neuron_genes"):  # numpy integers -> int (JSON state)
+            object.__setattr__(self, name, checks.integer(name, getattr(self, name), 1))
+        if self.genotype_genes < 2:  # one-point crossover cuts a genotype in two
+            unit = "neuron" if self.neuron_subpopulations else "controller (hidden_units x neuron_genes)"
+            raise ValueError(
+                f"hidden_units={self.hidden_units}, neuron_genes={self.neuron_genes} is not allowed for "
+                f"{self.method or type(self).__name__}: a {unit} genotype needs >= 2 genes for one-point crossover"
+            )
+        if self.population_size is None:
+            object.__setattr__(self, "population_size",
+                               type(self).default_population_size(self.n_predators, self.hidden_units))
+        checks.integer("population_size", self.population_size, 1)
+        checks.real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
+        checks.real("mutation_p", self.mutation_p, 0.0, 1.0)
+        checks.real("mutation_scale", self.mutation_scale, 0.0, math.inf, open_low=True)
+        checks.real("mutation_bound", self.mutation_bound, 0.0, math.inf, open_low=True)
+        checks.choice("mutation_beyond", self.mutation_beyond, BEYOND)
+        for name in ("gene_low", "gene_high", "init_low", "init_high"):
+            checks.real(name, getattr(self, name))
+        if not self.gene_low < self.gene_high:
+            raise ValueError(
+                f"gene range inverted: gene_low={self.gene_low!r} must be < gene_high={self.gene_high!r}"
+            )
+        if not self.gene_low <= self.init_low <= self.init_high <= self.gene_high:
+            raise ValueError(
+                f"init range [{self.init_low!r}, {self.init_high!r}] is not allowed: it must be ordered and lie "
+                f"inside the gene range [{self.gene_low!r}, {self.gene_high!r}]"
+            )
+        check_bst(self.bst)
+        for name in ("keep_elite", "shared_starts"):
+            checks.boolean(name, getattr(self, name))
+        self._check_elite()
+
+    # -- population sizes (Table 3 and Sect. 3.3): each method's rule lives on its Params ----------------
+    @classmethod
+    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
+        """Genotypes per population: the total (600, Table 3) shared by the populations, at least hidden_units."""
+        n = checks.integer("n_predators", n_predators, 1)
+        return max(TOTAL_GENOTYPES // n, int(hidden_units))
+
+    @classmethod
+    def subpopulations_of(cls, hidden_units: int = N_HIDDEN) -> int:
+        """Sub-populations per population: hidden_units for MESP/CONE, 1 for CNE/CCGA."""
+        return hidden_units if cls.neuron_subpopulations else 1
+
+    @classmethod
+    def scaled_population_size(cls, n_predators: int, scale: float, elite_fraction: float = 0.25,
+                               hidden_units: int = N_HIDDEN) -> int:
+        """The default size x scale, rounded to whole sub-populations, never smaller than the elite needs."""
+        default = cls.default_population_size(n_predators, hidden_units)
+        if scale == 1.0:
+            return default
+        subpops = cls.subpopulations_of(hidden_units)
+        minimum = subpops * math.ceil(1.0 / elite_fraction - 1e-9)
+        return max(int(round(default * scale / subpops)) * subpops, minimum)
+
+    def _check_elite(self) -> None:
+        group = self.group_size
+        if n_elite(group, self.elite_fraction) < 1:
+            need = self.subpopulations * math.ceil(1.0 / self.elite_fraction - 1e-9)
+            where = (
+                ""
+                if self.subpopulations == 1
+                else f" (sub-populations of {group} = {self.population_size} // {self.subpopulations})"
+            )
+            raise ValueError(
+                f"population_size={self.population_size} is smaller than the elite{where}: elite_fraction="
+                f"{self.elite_fraction} keeps no genotype; need population_size >= {need}"
+            )
+
+    @property
+    def controller_genes(self) -> int:
+        """Genes of one complete controller: hidden_units x neuron_genes (predator 144, prey 50)."""
+        return self.hidden_units * self.neuron_genes
+
+    @property
+    def subpopulations(self) -> int:
+        """Sub-populations per population: hidden_units for MESP/CONE, 1 for CNE/CCGA."""
+        return self.subpopulations_of(self.hidden_units)
+
+    @property
+    def genotype_genes(self) -> int:
+        """Genes of one genotype: a neuron (MESP/CONE) or a complete controller (CNE/CCGA)."""
+        return self.neuron_genes if self.neuron_subpopulations else self.controller_genes
+
+    @property
+    def group_size(self) -> int:
+        """Genotypes in one (sub-)population, the unit that selection works on."""
+        return self.population_size // self.subpopulations
+
+    @property
+    def n_elite(self) -> int:
+        """Genotypes in the elite portion of one (sub-)population."""
+        return n_elite(self.group_size, self.elite_fraction)
+
+    @property
+    def gene_span(self) -> float:
+        return float(self.gene_high - self.gene_low)
