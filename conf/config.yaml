@@ -17,6 +17,9 @@ idle_exclusion: null  # paper Sect. 4.7: -1 per predator per stationary iteratio
 resume: null          # runs/<dir>: continue that run from its last complete generation
 
 hydra:
+  callbacks:
+    validate_jobs:  # plans every job before Hydra writes anything (cone_mj/experiment/callbacks.py)
+      _target_: cone_mj.experiment.callbacks.ValidateJobs
   job:
     name: cone_mj
     chdir: false
@@ -36,7 +39,7 @@ hydra:
              (python -m cone_mj is the same program; python -m cone_mj.play plays one heuristic epoch)
 
       Overrides (name=value):
-        method=NAME            cne | ccga | mesp | cone | cone1 | cone2 | cone3 | cone4   (default cone)
+        method=NAME            cne | ccga | mesp | cone | cone-1 | cone-2 | cone-3 | cone-4  (default cone)
         task=NAME              pursuit | validation                                        (default pursuit)
         task.team_type=N       pursuit team type 1-10 (paper Table 1)                      (default 2)
         task.task_id=N         validation task 1-3                                          (default 1)

@@ -22,7 +22,7 @@ def _evolved() -> PreyNet:
     return load_prey_weights(path)
 
 
-PREY_POLICIES = {"braitenberg": BraitenbergPrey, "evolved": _evolved}
+PREY_POLICIES = {"evolved": _evolved, "braitenberg": BraitenbergPrey}  # the prey registry; the default first
 
 
 def default_prey() -> str:

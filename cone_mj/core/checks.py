@@ -20,8 +20,10 @@ class CheckError(ValueError):
         super().__init__(message or f"{name}={value!r} is not allowed: {reason}")
 
     def renamed(self, name: str) -> CheckError:
-        """The same error under another name (e.g. the config key the user typed)."""
-        return CheckError(name, self.value, self.reason)
+        """The same error under another name (e.g. the config key the user typed), wording kept."""
+        text = str(self)
+        message = name + text[len(self.name):] if text.startswith(f"{self.name}=") else text
+        return CheckError(name, self.value, self.reason, message)
 
 
 def _is_int(value) -> bool:
@@ -37,7 +39,9 @@ def integer(name: str, value, low: int | None = None, high: int | None = None, *
     if value is None and null is not None:
         return None
     if not _is_int(value) or (low is not None and value < low) or (high is not None and value > high):
-        if low is not None and high is not None:
+        if low is not None and high is not None and high >= 2**31 - 1:  # a storage limit, not a range
+            reason = f"it must be an integer >= {low} and < 2**{high.bit_length()}"
+        elif low is not None and high is not None:
             reason = f"it must be an integer in {low}-{high}"
         elif low is not None:
             reason = f"it must be an integer >= {low}"
@@ -60,7 +64,7 @@ def real(name: str, value, low: float = -math.inf, high: float = math.inf, *, op
         elif high == math.inf:
             reason = f"it must be a number {'>' if open_low else '>='} {low:g}"
         else:
-            reason = f"it must lie in {'(' if open_low else '['}{low:g}, {high:g}{')' if open_high else ']'}"
+            reason = f"it must be a number in {'(' if open_low else '['}{low:g}, {high:g}{')' if open_high else ']'}"
         raise CheckError(name, value, reason + (f" ({what})" if what else ""))
     return float(value)
 

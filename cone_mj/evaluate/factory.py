@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 from cone_mj.tasks.registry import get_task
 
@@ -34,7 +35,15 @@ class EvaluatorFactory:
         return factory
 
     def spec(self):
+        """The factory's TaskSpec, built and checked once (workers build it again after unpickling)."""
+        return self._spec
+
+    @functools.cached_property
+    def _spec(self):
         return get_task(self.task, team_type=self.team_type, task_id=self.task_id, **dict(self.overrides))
+
+    def __getstate__(self):  # the cached TaskSpec stays behind: workers rebuild it from plain data
+        return {k: v for k, v in self.__dict__.items() if k != "_spec"}
 
     def __call__(self):
         if self.kind == "prey":

@@ -91,10 +91,16 @@ class EvoParams:
     def scaled_population_size(cls, n_predators: int, scale: float, elite_fraction: float = 0.25,
                                hidden_units: int = N_HIDDEN) -> int:
         """The default size x scale, rounded to whole sub-populations, never smaller than the elite needs."""
+        checks.real("elite_fraction", elite_fraction, 0.0, 1.0, open_low=True)
+        checks.real("population_scale", scale, 0.0, 1.0, open_low=True)
         default = cls.default_population_size(n_predators, hidden_units)
         if scale == 1.0:
             return default
         subpops = cls.subpopulations_of(hidden_units)
+        group = default // subpops
+        if elite_fraction * group < 1:  # not even the unscaled (sub-)population keeps an elite
+            raise checks.CheckError("elite_fraction", elite_fraction,
+                                    f"it keeps no genotype of a (sub-)population of {group}; it must be >= 1/{group}")
         minimum = subpops * math.ceil(1.0 / elite_fraction - 1e-9)
         return max(int(round(default * scale / subpops)) * subpops, minimum)
 

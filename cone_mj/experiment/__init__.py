@@ -1,6 +1,8 @@
 """The experiment runner: the `cone-mj` Hydra app, protocols, run directories, exact resume, sweeps.
 
-- `schema`: the structured configs (registered in Hydra's ConfigStore) and their validation;
+- `schema`: the structured configs (registered in Hydra's ConfigStore);
+- `plan`: a composed config checked (through the owners of its values) and resolved into a `Plan`;
+- `groups`: the config groups and the registries they mirror; `callbacks`: the Hydra callback that plans jobs;
 - `cli`: the command line (`cone-mj`, `python -m cone_mj`);
 - `run`: one run (evaluator pool + method + trainer + files);
 - `rundir`, `checkpoint`, `metrics`, `progress`: the files of a run directory and the progress bar.
@@ -8,6 +10,7 @@
 
 from __future__ import annotations
 
-from cone_mj.experiment.schema import Config, ConfigError, Plan, plan
+from cone_mj.experiment.plan import ConfigError, Plan, plan
+from cone_mj.experiment.schema import Config
 
 __all__ = ["Config", "ConfigError", "Plan", "plan"]

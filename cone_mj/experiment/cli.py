@@ -1,25 +1,25 @@
 """`cone-mj` / `python -m cone_mj`: the Hydra app (conf/ groups method, task, protocol, prey, eval).
 
-Before Hydra's main runs (and creates a run directory) every job of the
-command line is composed with Hydra's compose API and checked against the
-schema: a bad override ends with one line `cone-mj: error: ...`, exit code 2,
-and nothing written. `resume=runs/<dir>` continues a run in place without
-Hydra's main (its config comes from the run's config.yaml).
+Hydra composes and runs every job itself (so --config-dir, search-path groups,
+launchers and sweepers work); the `ValidateJobs` callback of conf/config.yaml
+plans each job before Hydra writes anything. Any bad value ends with one line
+`cone-mj: error: ...`, exit code 2, and no run directory: Hydra's composition
+errors are read from the exceptions' own fields (the group's options, the
+key, the schema's type), never from their text. `resume=runs/<dir>` continues
+a run in place without Hydra's main (its config comes from config.yaml).
 """
 
 from __future__ import annotations
 
-import re
+import os
 import shutil
 import sys
 from pathlib import Path
 
 PROG = "cone-mj"
 CONFIG_NAME = "config"
-# Hydra flags that only print something: handed to Hydra as they are
-_PRINT_FLAGS = ("help", "hydra_help", "version", "shell_completion")
-# overrides allowed next to resume= (they do not change results)
-_RESUME_KEYS = re.compile(r"^(workers|eval(\..+)?)$")
+_MULTIRUN = ("-m", "--multirun")
+_RESUME_KEYS = ("workers", "eval")  # overrides allowed next to resume= (they do not change results)
 
 
 class UsageError(ValueError):
@@ -32,80 +32,95 @@ def _error(message: str, code: int = 2) -> int:
     return code
 
 
-# -- composing and validating ----------------------------------------------------------------
-def _hydra_message(e: BaseException, override_list: list[str]) -> str:
-    """One line for Hydra's and OmegaConf's (multi-line) composition errors."""
-    from cone_mj.experiment.schema import GROUPS, one_line
+def version_line() -> str:
+    """cone_mj's version and the versions its results depend on."""
+    import platform
 
-    text = str(e)
-    found = re.search(r"Could not find '([^']+)'", text)
-    if found:
-        path = found.group(1)
-        group, _, option = path.rpartition("/")
-        options = re.findall(r"^\t(\S+)$", text, flags=re.M)
-        if group in GROUPS:
-            options = list(GROUPS[group])
+    import mujoco
+    import numpy
+
+    from cone_mj import __version__
+
+    return f"{PROG} {__version__} (mujoco {mujoco.__version__}, numpy {numpy.__version__}, python {platform.python_version()})"
+
+
+# -- one line for every way a command line can be wrong ------------------------------------------
+def _override_value(overrides: list[str], key: str) -> str | None:
+    for o in overrides:
+        k, sep, v = o.partition("=")
+        if sep and k.lstrip("+~") == key:
+            return v
+    return None
+
+
+def _type_reason(key: str, value: str | None) -> str:
+    """Why a value does not fit the schema's type of `key`, from the schema itself."""
+    from cone_mj.experiment.schema import field_type
+
+    kind = field_type(key) or ""
+    if value in ("null", "~") and "None" not in kind:
+        return "it must not be null"
+    for name, reason in (("bool", "it must be true or false"), ("int", "it must be an integer"),
+                         ("float", "it must be a number"), ("str", "it must be text")):
+        if name in kind:
+            return reason
+    return "it does not fit the schema"
+
+
+def hydra_error(e: BaseException, overrides: list[str]) -> str:
+    """One line for an exception of Hydra's composition or of the planner, from its attributes."""
+    from hydra.errors import HydraException, MissingConfigException, OverrideParseException
+    from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
+
+    from cone_mj.experiment.groups import ordered
+    from cone_mj.experiment.plan import ConfigError, _unknown_key, one_line
+    from cone_mj.experiment.schema import allowed_keys
+
+    if isinstance(e, ConfigError):
+        return str(e)
+    if isinstance(e, OverrideParseException):
+        return f"cannot read the overrides: {one_line(e)}"
+    if isinstance(e, MissingConfigException) and e.missing_cfg_file and "/" in e.missing_cfg_file:
+        group, _, option = e.missing_cfg_file.rpartition("/")
+        options = ordered(group, e.options or [])
         allowed = f"choose one of {', '.join(options)}" if options else f"there is no config group {group!r}"
         if group.startswith("hydra/"):
-            allowed += " (other launchers are plugins to install: see docs/scaling.md)"
+            allowed += " (other launchers and sweepers are plugins to install: see docs/scaling.md)"
         return f"{group}={option} is not allowed: {allowed}"
-    found = re.search(r"Could not override '([^']+)'", text) or re.search(r"Key '([^']+)' not in", text)
-    if found:
-        return _unknown_key(found.group(1), override_list)
     cause = e.__cause__
-    found = re.search(r"Error merging override (.+)", text)
-    if found and cause is not None:
-        key = getattr(cause, "full_key", None) or found.group(1).split("=")[0]
-        reason = one_line(cause)
-        found_type = re.match(r"^Value '.*' of type '\w+' could not be converted to (\w+)$", reason)
-        if found_type:
-            kind = {"Integer": "an integer", "Float": "a number", "Boolean": "true or false"}
-            reason = f"it must be {kind.get(found_type.group(1), found_type.group(1))}"
-        reason = re.sub(r"^Value '(.*)' is not a valid bool \(type \w+\)$", "it must be true or false", reason)
-        reason = re.sub(r"^field '(.+)' is not Optional$", "it must not be null", reason)
-        return f"{found.group(1)} is not allowed: {reason}" if key else one_line(cause)
-    if "Ambiguous value for argument" in text:
-        found = re.search(r"argument '([^']+)'", text)
-        return f"{found.group(1) if found else 'a value'} is a list: sweep it with -m (or write key=[a,b] / quote it)"
-    return one_line(e)
+    if isinstance(cause, (ConfigAttributeError, ConfigKeyError)) and getattr(cause, "full_key", None):
+        key = str(cause.full_key)
+        if allowed_keys(key.rpartition(".")[0]) is None:  # method.params / task.options: a new entry needs +
+            value = _override_value(overrides, key) or "VALUE"
+            return f"{key} is not set: add a new entry with +{key}={value}"
+        return str(_unknown_key(cause))
+    if isinstance(cause, ValidationError) and getattr(cause, "full_key", None):
+        key = str(cause.full_key)
+        value = _override_value(overrides, key)
+        shown = value if value is not None else repr(cause.value)
+        return f"{key}={shown} is not allowed: {_type_reason(key, value)}"
+    if isinstance(e, HydraException):
+        return one_line(e)
+    raise e
 
 
-def _allowed_keys(path: str) -> list[str] | None:
-    """Keys the schema allows under dotted `path` ('' = top level), or None when the path is free-form."""
-    import dataclasses
+def _check_not_a_sweep(overrides: list[str]) -> None:
+    """Without -m a comma list is a mistake: say so in one line (Hydra's own message spans five)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import OverrideParseException
 
-    from cone_mj.experiment.schema import Config
-
-    node = Config
-    for part in [p for p in path.split(".") if p]:
-        fields = {f.name: f for f in dataclasses.fields(node)}
-        if part not in fields:
-            return []
-        f = fields[part]
-        if f.default_factory is dataclasses.MISSING or not dataclasses.is_dataclass(f.default_factory):
-            return None
-        node = f.default_factory
-    return [f.name for f in dataclasses.fields(node)]
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except OverrideParseException as e:
+        raise UsageError(hydra_error(e, overrides)) from None
+    for o in parsed:
+        if o.is_sweep_override():
+            raise UsageError(f"{o.input_line} is a list: sweep it with -m (or write key=[a,b] / quote it)")
 
 
-def _unknown_key(key: str, override_list: list[str]) -> str:
-    key = key.lstrip("+~")
-    parent, _, leaf = key.rpartition(".")
-    allowed = _allowed_keys(parent)
-    given = next((o for o in override_list if o.lstrip("+~").split("=")[0] == key), None)
-    if allowed is None:  # method.params / task.options: a new entry needs +
-        value = given.split("=", 1)[1] if given and "=" in given else "VALUE"
-        return f"{key} is not set: add a new entry with +{key}={value}"
-    where = f"of {parent} " if parent else ""
-    import difflib
-
-    close = difflib.get_close_matches(leaf, allowed, n=1)
-    hint = f" (did you mean {(parent + '.') if parent else ''}{close[0]}?)" if close else ""
-    return f"unknown key {key}{hint}: the keys {where}are {', '.join(allowed)}"
-
-
+# -- composing without running (tests, notebooks) ----------------------------------------------
 def compose(overrides: list[str]):
-    """The composed config (DictConfig) of one job; UsageError (one line) when it cannot be composed."""
+    """The composed config (DictConfig) of one job, with Hydra's compose API; UsageError (one line) otherwise."""
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
@@ -119,79 +134,39 @@ def compose(overrides: list[str]):
         with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3", job_name="cone_mj"):
             return hydra_compose(CONFIG_NAME, overrides=list(overrides))
     except Exception as e:
-        raise UsageError(_hydra_message(e, list(overrides))) from None
+        raise UsageError(hydra_error(e, list(overrides))) from None
     finally:
         GlobalHydra.instance().clear()
 
 
 def validate(overrides: list[str]):
-    """Compose one job and check it against the schema; returns (DictConfig, Plan)."""
-    from cone_mj.experiment.schema import ConfigError, plan
+    """Compose one job and plan it; returns (DictConfig, Plan), UsageError (one line) on a bad value."""
+    from cone_mj.experiment.plan import ConfigError, plan
 
+    _check_not_a_sweep(list(overrides))
     cfg = compose(overrides)
     try:
         return cfg, plan(cfg)
     except ConfigError as e:
-        raise UsageError(_rewrite_schema_error(str(e), overrides)) from None
+        raise UsageError(str(e)) from None
 
 
-def _rewrite_schema_error(message: str, overrides: list[str]) -> str:
-    found = re.search(r"Key '([^']+)' not in '(\w+)'", message)
-    if found:
-        return _unknown_key(found.group(1), overrides)
-    return message
-
-
-def _parse(overrides: list[str]):
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    try:
-        return OverridesParser.create().parse_overrides(overrides)
-    except Exception as e:
-        from cone_mj.experiment.schema import one_line
-
-        raise UsageError(f"cannot read the overrides: {one_line(e)}") from None
-
-
-def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
-    """The override list of every job (one job without -m)."""
-    parsed = _parse(overrides)
-    if not multirun:
-        return [list(overrides)]
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-
-    try:
-        batches = BasicSweeper.split_arguments(parsed, max_batch_size=None)
-    except Exception as e:
-        from cone_mj.experiment.schema import one_line
-
-        raise UsageError(one_line(e)) from None
-    return [job for batch in batches for job in batch]
-
-
-def _override_value(overrides: list[str], key: str) -> str | None:
-    for o in overrides:
-        k, sep, v = o.partition("=")
-        if sep and k.lstrip("+~") == key:
-            return v
-    return None
-
-
-# -- the Hydra app ----------------------------------------------------------------------------
-def _job(cfg) -> None:
-    """Hydra's task function: one run in Hydra's output directory."""
+# -- the Hydra app --------------------------------------------------------------------------------
+def _job(cfg) -> float:
+    """Hydra's task function: one run in Hydra's output directory; returns its best fitness (for sweepers)."""
     from hydra.core.hydra_config import HydraConfig
 
     from cone_mj.experiment import rundir
+    from cone_mj.experiment.callbacks import CREATED
+    from cone_mj.experiment.plan import ConfigError, plan
     from cone_mj.experiment.run import RunError, format_summary, run_experiment
-    from cone_mj.experiment.schema import ConfigError, plan
 
     hc = HydraConfig.get()
     run_dir = Path(hc.runtime.output_dir)
     if str(hc.mode) == "RunMode.MULTIRUN":
         print(f"{PROG}: job {hc.job.num}: {' '.join(hc.overrides.task)}", flush=True)
     try:
-        p = plan(cfg)
+        p = plan(cfg)  # the callback planned it already, unless a sweeper chose its values
         if rundir.holds_run(run_dir):
             raise ConfigError(f"run directory {run_dir} already holds a run; continue it with resume={run_dir}")
     except ConfigError as e:
@@ -201,55 +176,77 @@ def _job(cfg) -> None:
         summary = run_experiment(p, run_dir)
     except RunError as e:
         rundir.remove_if_empty_run(run_dir)
+        rundir.remove_empty(CREATED)
         raise SystemExit(_error(str(e), 1)) from None
     except KeyboardInterrupt:
         print(f"\n{PROG}: interrupted; continue with: {PROG} resume={run_dir}", file=sys.stderr)
         raise SystemExit(130) from None
     print(format_summary(summary), flush=True)
+    return float(summary["best_fitness"])
 
 
 def _hydra(argv: list[str]) -> int:
-    """Run the Hydra app with this command line (Hydra reads sys.argv)."""
+    """Run the Hydra app with this command line; Hydra's errors come back as exceptions, told in one line."""
     import hydra
 
     from cone_mj.core.paths import conf_dir
+    from cone_mj.experiment import rundir
+    from cone_mj.experiment.callbacks import CREATED, RESERVED, Refused
     from cone_mj.experiment.schema import register
 
     register()
     app = hydra.main(config_path=str(conf_dir()), config_name=CONFIG_NAME, version_base="1.3")(_job)
-    saved = sys.argv
+    saved_argv, saved_env = sys.argv, os.environ.get("HYDRA_FULL_ERROR")
     sys.argv = [PROG, *argv]
+    os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra raises instead of printing many lines (hydra.cc: debugging)
+    RESERVED.clear()
+    CREATED.clear()
     try:
         app()
-    except SystemExit as e:  # --help, a job's one-line error, or Hydra's own report of a failure
+    except Refused as e:  # the callback refused a job before anything was written
+        return _error(e.message)
+    except SystemExit as e:  # --help, argparse's usage line, or a job's one-line error
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+    except Exception as e:
+        return _error(hydra_error(e, [a for a in argv if "=" in a]))
     finally:
-        sys.argv = saved
+        sys.argv = saved_argv
+        if saved_env is None:
+            os.environ.pop("HYDRA_FULL_ERROR", None)
+        else:
+            os.environ["HYDRA_FULL_ERROR"] = saved_env
+        for reserved in RESERVED:  # a sweep none of whose jobs got a run directory leaves nothing
+            if reserved.is_dir() and {q.name for q in reserved.iterdir()} <= {"multirun.yaml"}:
+                shutil.rmtree(reserved)
+        rundir.remove_empty(CREATED)
     return 0
 
 
-# -- resume -----------------------------------------------------------------------------------
+# -- resume -------------------------------------------------------------------------------------
 def resume(path: str, others: list[str]) -> int:
     from cone_mj.experiment import rundir
     from cone_mj.experiment.checkpoint import CheckpointError
+    from cone_mj.experiment.plan import ConfigError, plan
     from cone_mj.experiment.run import RunError, format_summary, run_experiment
-    from cone_mj.experiment.schema import ConfigError, plan, to_plain
+    from cone_mj.experiment.schema import migrate, to_plain
 
+    if not path.strip():
+        raise UsageError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")
     for o in others:
         key = o.partition("=")[0].lstrip("+~")
-        if not _RESUME_KEYS.match(key):
+        if key.split(".")[0] not in _RESUME_KEYS:
             raise UsageError(
                 f"{o} is not allowed with resume=: the run keeps its own config ({path}/config.yaml); "
                 "only workers= and eval= may be given"
             )
     try:
-        saved = rundir.read_config(path)
+        saved = migrate(rundir.read_config(path))
     except ValueError as e:
         raise UsageError(str(e)) from None
-    if others:  # new evaluation settings: compose them on top of the run's evaluation backend
-        backend = (saved.get("eval") or {}).get("backend", "local")
+    if others:  # new evaluation settings: compose them on top of the run's evaluation pool
+        pool = (saved.get("eval") or {}).get("pool", "local")
         given = [o for o in others if o.partition("=")[0] == "eval"]
-        fresh = to_plain(compose(([] if given else [f"eval={backend}"]) + others))
+        fresh = to_plain(compose(([] if given else [f"eval={pool}"]) + others))
         saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
     saved["resume"] = str(path)
     try:
@@ -269,74 +266,27 @@ def resume(path: str, others: list[str]) -> int:
     return 0
 
 
-# -- entry --------------------------------------------------------------------------------------
+# -- entry ----------------------------------------------------------------------------------------
 def main(argv: list[str] | None = None) -> int:
-    """`cone-mj [overrides]`: validate every job, then hand over to Hydra (or resume in place)."""
+    """`cone-mj [overrides]`: a run, a sweep (-m) or a resume; every bad value ends in one line."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    flags = [a for a in argv if a in ("-m", "--multirun")]  # allowed anywhere, as in `cone-mj seed=1 -m method=a,b`
+    if "--version" in argv:
+        print(version_line())
+        return 0
+    flags = [a for a in argv if a in _MULTIRUN]  # allowed anywhere, as in `cone-mj seed=1 -m method=a,b`
     argv = flags + [a for a in argv if a not in flags]
-    from hydra._internal.utils import get_args_parser
-
-    from cone_mj.experiment import rundir
-    from cone_mj.experiment.schema import register
-
-    register()
-    try:
-        args, unknown = get_args_parser().parse_known_args(argv)
-    except SystemExit as e:  # argparse already printed its usage line
-        return int(e.code or 2)
-    if unknown:
-        return _error(f"unknown option {unknown[0]}: see {PROG} --help")
-    if any(getattr(args, flag, None) for flag in _PRINT_FLAGS):
-        return _hydra(argv)
-    overrides = list(args.overrides)
+    overrides = [a for a in argv if "=" in a and not a.startswith("-")]
     try:
         path = _override_value(overrides, "resume")
-        if path is not None and path not in ("null", ""):
-            if args.multirun:
+        if path is not None and path != "null":
+            if flags:
                 raise UsageError("resume= continues one run: do not combine it with -m")
-            if args.cfg or args.info:
+            if "--cfg" in argv or "-c" in argv or "--info" in argv or "-i" in argv:
                 raise UsageError("resume= cannot be combined with --cfg or --info")
-            _parse(overrides)
+            _check_not_a_sweep(overrides)
             return resume(path, [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"])
-        jobs = expand(overrides, args.multirun)
-        plans = [validate(job) for job in jobs]
+        if not flags:
+            _check_not_a_sweep(overrides)
     except UsageError as e:
         return _error(str(e))
-    if args.cfg or args.info:
-        return _hydra(argv)
-    extra: list[str] = []
-    reserved, made = None, []
-    if args.multirun:
-        sweep_dir = _override_value(overrides, "hydra.sweep.dir")
-        if sweep_dir is None:
-            made = rundir.missing_parents(target := Path("runs") / "multirun" / rundir.stamp())
-            reserved = rundir.reserve(target)
-            extra.append(f"hydra.sweep.dir={_quote(reserved)}")
-        print(f"{PROG}: a sweep of {len(jobs)} jobs in {sweep_dir or reserved}/", flush=True)
-    else:
-        given = _override_value(overrides, "hydra.run.dir")
-        if given is not None:
-            if rundir.holds_run(given) or (Path(given).exists() and not rundir.only_hydra_files(given)):
-                return _error(f"hydra.run.dir={given} is not allowed: it exists and a new run never reuses a directory")
-        else:
-            cfg, p = plans[0]
-            target = Path("runs") / f"{rundir.stamp()}_{p.label}_{p.config['protocol']['name']}_seed{p.seed}"
-            made = rundir.missing_parents(target)
-            reserved = rundir.reserve(target)
-            extra.append(f"hydra.run.dir={_quote(reserved)}")
-    try:
-        return _hydra([*argv, *extra])
-    finally:
-        if reserved is not None and reserved.exists() and not args.multirun:
-            rundir.remove_if_empty_run(reserved)
-        elif reserved is not None and reserved.exists() and {q.name for q in reserved.iterdir()} <= {"multirun.yaml"}:
-            shutil.rmtree(reserved)  # a sweep none of whose jobs got a run directory
-        rundir.remove_empty(made)
-
-
-def _quote(path: Path) -> str:
-    text = str(path)
-    if re.fullmatch(r"[\w./-]+", text):
-        return text
-    return "'" + text.replace("\\", "\\\\").replace("'", "\\'") + "'"
+    return _hydra(argv)

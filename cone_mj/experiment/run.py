@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.experiment import checkpoint, metrics, rundir
+from cone_mj.experiment.plan import Plan
 from cone_mj.experiment.progress import Progress, duration
-from cone_mj.experiment.schema import Plan
 
 
 class RunError(RuntimeError):
@@ -38,8 +38,8 @@ def _one_line(error: BaseException) -> str:
 
 
 def make_pool(plan: Plan):
-    """The evaluation backend of the plan: the local process pool or Ray actors."""
-    if plan.backend == "ray":
+    """Where the plan's evaluations run: the local process pool or Ray actors."""
+    if plan.pool == "ray":
         from cone_mj.evaluate.pools.ray import RayEvaluationPool
 
         return RayEvaluationPool(plan.factory, n_workers=plan.workers, address=plan.address,
@@ -62,7 +62,7 @@ def write_best_team(run_dir: Path, plan: Plan, method) -> None:
         team=np.asarray(st.run_best_team, dtype=float),
         fitness=np.float64(np.nan if st.run_best_fitness is None else st.run_best_fitness),
         generation=np.int64(st.run_best_generation),
-        method=np.array(plan.method), task=np.array(plan.factory.spec().name), seed=np.int64(plan.seed),
+        method=np.array(plan.method), task=np.array(plan.task.name), seed=np.int64(plan.seed),
         hidden_units=np.int64(p.hidden_units), neuron_genes=np.int64(p.neuron_genes),
     )  # fmt: skip
 
@@ -131,7 +131,7 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     try:  # before anything is written: a backend that cannot start leaves no run behind
         pool = make_pool(plan)
     except Exception as e:
-        raise RunError(f"eval={plan.backend}: the evaluation backend did not start: {_one_line(e)}") from e
+        raise RunError(f"eval={plan.pool}: the evaluation backend did not start: {_one_line(e)}") from e
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
@@ -147,15 +147,15 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
     """The generations left, each committed (checkpoint, metrics row, best team) as it ends."""
     ck_dir = run_dir / rundir.CHECKPOINT
     done, p = method.state.generation, method.params
-    task_name = plan.factory.spec().name
+    task_name = plan.task.name
     what = "resuming" if resume else "running"
     print(
         f"cone-mj: {what} {plan.method} on {task_name} (protocol {plan.config['protocol']['name']}, "
         f"{plan.config['prey']['name'] if plan.config['prey']['file'] is None else plan.config['prey']['file']} prey), "
-        f"{'idle exclusion on, ' if plan.factory.spec().idle_exclusion else ''}"
-        f"{f'approach weight {w:g}, ' if (w := plan.factory.spec().approach_weight) else ''}"
+        f"{'idle exclusion on, ' if plan.task.idle_exclusion else ''}"
+        f"{f'approach weight {w:g}, ' if (w := plan.task.approach_weight) else ''}"
         f"seed {plan.seed}, population {p.population_size} x {p.n_predators}, generations {done}-{plan.generations - 1}, "
-        f"eval={plan.backend}, workers={'auto' if plan.workers is None else plan.workers}",
+        f"eval={plan.pool}, workers={'auto' if plan.workers is None else plan.workers}",
         file=out, flush=True,
     )  # fmt: skip
     bar = Progress(plan.generations, done, enabled=progress)
@@ -226,10 +226,10 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
     best = [float(r["best_fitness"]) for r in rows]
     mean_capture = [float(r["mean_capture_fitness"]) for r in rows]
     st, p = method.state, method.params
-    spec = plan.factory.spec()
+    spec = plan.task
     summary = {
         "method": plan.method,
-        "task": plan.factory.spec().name,
+        "task": plan.task.name,
         "protocol": plan.config["protocol"]["name"],
         "prey": plan.config["prey"]["file"] or plan.config["prey"]["name"],
         "seed": plan.seed,

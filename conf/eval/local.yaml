@@ -1,5 +1,5 @@
-# Evaluation on this machine: a process pool (cone_mj.evaluate.pool.EvaluationPool).
-backend: local
+# Evaluation on this machine: a process pool (cone_mj.evaluate.pools.local.EvaluationPool).
+pool: local
 workers: ${workers}  # processes; null = one per core, 0 = in the main process
 chunks_per_worker: 2
 address: null

@@ -4,9 +4,9 @@ predator's 6 x 24 = 144 by default, the prey's 5 x 10 = 50 (Sect. 3.5.1) for CON
 import numpy as np
 import pytest
 
+from cone_mj.core.layout import controller_to_neurons, neurons_to_controller
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo import ALGORITHMS, CONE, METHOD_NAMES, make_method, train
-from cone_mj.core.layout import controller_to_neurons, neurons_to_controller
 from tests.evo.helpers import ScriptedEvaluator, run_generation
 from tests.evo.test_methods import _save_load
 

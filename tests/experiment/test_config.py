@@ -4,18 +4,23 @@ import pytest
 
 from cone_mj.control.prey import evolved_prey_path
 from cone_mj.core.paths import conf_dir
+from cone_mj.evo.registry import get as get_method
 from cone_mj.experiment.cli import validate
-from cone_mj.experiment.schema import GROUPS, METHOD_OPTIONS, population_size
+from cone_mj.experiment.groups import GROUPS, group_options
 
 from .helpers import cli, run_dirs
 
 
+def population_size(name, n, scale):
+    return get_method(name).Params.scaled_population_size(n, scale)
+
+
 def test_the_config_groups_on_disk_are_the_schema_options():
-    for group, options in GROUPS.items():
+    for group, options in ((g, group_options(g)) for g in GROUPS):
         assert sorted(p.stem for p in (conf_dir() / group).glob("*.yaml")) == sorted(options), group
 
 
-@pytest.mark.parametrize("group,option", [(g, o) for g, opts in GROUPS.items() for o in opts])
+@pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in group_options(g)])
 def test_every_group_option_composes_and_validates(group, option):
     overrides = [f"{group}={option}"]
     if group == "prey" and option == "evolved" and not evolved_prey_path().is_file():
@@ -25,10 +30,10 @@ def test_every_group_option_composes_and_validates(group, option):
     cfg, plan = validate(overrides)
     assert cfg[group].name == option if group in ("task", "protocol", "prey") else True
     if group == "method":
-        assert plan.method == METHOD_OPTIONS[option]
+        assert plan.method == option
         assert plan.make_method().params.population_size == plan.method_params["population_size"]
     if group == "eval":
-        assert plan.backend == option
+        assert plan.pool == option
 
 
 def test_defaults_are_cone_team_type_2_quick():
@@ -94,7 +99,7 @@ def test_the_default_prey_is_the_evolved_one_as_in_the_environment():
 
 
 BAD = [
-    (["method=foo"], "method=foo is not allowed: choose one of cne, ccga, mesp, cone, cone1"),
+    (["method=foo"], "method=foo is not allowed: choose one of cne, ccga, mesp, cone, cone-1"),
     (["task=chase"], "task=chase is not allowed: choose one of pursuit, validation"),
     (["protocol=huge"], "protocol=huge is not allowed: choose one of smoke, quick, lab, paper"),
     (["prey=wolf"], "prey=wolf is not allowed: choose one of evolved, braitenberg"),
@@ -114,10 +119,10 @@ BAD = [
     (["idle_exclusion=maybe"], "idle_exclusion=maybe is not allowed: it must be true or false"),
     (["protocol.idle_exclusion=null"], "protocol.idle_exclusion=null is not allowed: it must not be null"),
     (["protocol.generations=0"], "protocol.generations=0 is not allowed: it must be an integer >= 1"),
-    (["protocol.population_scale=2"], "protocol.population_scale=2.0 is not allowed: it must lie in (0, 1]"),
+    (["protocol.population_scale=2"], "protocol.population_scale=2.0 is not allowed: it must be a number in (0, 1]"),
     (["+method.params.zzz=1"], "method.params.zzz is not a parameter of cone"),
     (["method.params.bst=0.4"], "add a new entry with +method.params.bst=0.4"),
-    (["method=cone1", "+method.params.use_gdm=true"], "cone-1 fixes use_gdm"),
+    (["method=cone-1", "+method.params.use_gdm=true"], "cone-1 fixes use_gdm"),
     (["+task.options.speed=2"], "unknown task option 'speed'"),
     (["+task.options.approach_weight=0.1"], "task.options.approach_weight is not allowed: set protocol.approach_weight="),
     (["protocol.approach_weight=2"], "protocol.approach_weight=2.0 is not allowed: it must be a number in [0, 1]"),
@@ -150,7 +155,7 @@ def test_help_lists_every_override(capsys):
     for name in ("method=", "task=", "task.team_type=", "task.task_id=", "protocol=", "prey=", "eval=", "seed=",
                  "workers=", "idle_exclusion=", "resume="):
         assert name in out, name
-    for option in ("cone1", "cone4", "validation", "smoke", "paper", "braitenberg", "evolved", "ray"):
+    for option in ("cone-1", "cone-4", "validation", "smoke", "paper", "braitenberg", "evolved", "ray"):
         assert option in out
 
 

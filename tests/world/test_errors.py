@@ -39,7 +39,7 @@ def test_prey_weights_file_of_wrong_shape(tmp_path):
     with pytest.raises(ValueError, match=r"w_hidden of shape \(5, 7\) are not allowed: expected \(5, 8\)") as e:
         cone_mj.load("pursuit", team_type=2, prey=str(bad))
     _one_line(e)
-    with pytest.raises(ValueError, match=r"is not allowed: choose one of braitenberg, evolved or an \.npz file"):
+    with pytest.raises(ValueError, match=r"is not allowed: choose one of evolved, braitenberg or an \.npz file"):
         cone_mj.load("pursuit", team_type=2, prey=str(tmp_path / "prey.json.npz.txt"))
 
 

@@ -1,0 +1,127 @@
+"""The Hydra callback that checks every job before anything is written (conf/config.yaml, hydra.callbacks).
+
+`on_run_start` runs before Hydra creates the run directory: it plans the job
+(a bad value raises Refused, one line) and reserves a fresh directory.
+`on_multirun_start` runs before the sweeper: when every sweep override is a
+list or range (the basic sweeper's kind), it composes and plans every job
+first, so a bad value in the last job stops the sweep before the first runs;
+sweepers with search spaces (optuna) have their jobs checked as they start.
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+from typing import Any
+
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig, open_dict, read_write
+
+from cone_mj.experiment import rundir
+from cone_mj.experiment.plan import ConfigError
+from cone_mj.experiment.plan import plan as _plan
+
+# the directory this process reserved and the parents it created for it (removed again if no run starts)
+RESERVED: list[Path] = []
+CREATED: list[Path] = []
+
+
+def _given(config: DictConfig, key: str) -> str | None:
+    """The value of `key` when the command line set it (hydra.overrides.hydra), else None."""
+    for o in config.hydra.overrides.hydra:
+        k, sep, v = str(o).partition("=")
+        if sep and k.lstrip("+~") == key:
+            return v
+    return None
+
+
+def _set(config: DictConfig, key: str, value: str) -> None:
+    node = config.hydra
+    *parents, leaf = key.split(".")[1:]
+    for part in parents:
+        node = node[part]
+    with read_write(node), open_dict(node):
+        node[leaf] = value
+
+
+def _fresh_dir(config: DictConfig, key: str) -> Path:
+    """Reserve a new directory for `key` (hydra.run.dir or hydra.sweep.dir); one given on the command line
+    must not hold anything yet (a new run never reuses a directory)."""
+    given = _given(config, key)
+    if given is not None:
+        if rundir.holds_run(given) or (Path(given).exists() and not rundir.only_hydra_files(given)):
+            raise ConfigError(f"{key}={given} is not allowed: it exists and a new run never reuses a directory")
+        return Path(given)
+    node = config.hydra
+    for part in key.split(".")[1:]:
+        node = node[part]
+    target = Path(str(node))
+    CREATED[:] = rundir.missing_parents(target)
+    reserved = rundir.reserve(target)
+    RESERVED[:] = [reserved]
+    _set(config, key, str(reserved))
+    return reserved
+
+
+def sweep_jobs(overrides: list[str]) -> list[list[str]] | None:
+    """The override list of every job of a sweep of lists and ranges (as the basic sweeper runs them),
+    or None when a sweep override is a search space (interval, tag) that only its sweeper can expand."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    axes = []
+    for o in parsed:
+        if not o.is_sweep_override():
+            axes.append([o.input_line])
+        elif o.is_discrete_sweep():
+            key = o.get_key_element()
+            axes.append([f"{key}={v}" for v in o.sweep_string_iterator()])
+        else:
+            return None
+    return [list(job) for job in itertools.product(*axes)]
+
+
+class Refused(SystemExit):
+    """A job refused before it started: Hydra turns a callback's Exception into a warning and goes on,
+    so the refusal travels as a SystemExit (exit code 2) that carries the one-line message."""
+
+    def __init__(self, message: str):
+        super().__init__(2)
+        self.message = message
+
+
+def plan(config: DictConfig):
+    """Plan a job or refuse it (Refused, one line)."""
+    try:
+        return _plan(config)
+    except ConfigError as e:
+        raise Refused(str(e)) from None
+
+
+class ValidateJobs(Callback):
+    """Plan every job before Hydra writes anything, and give each run a directory of its own."""
+
+    def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
+        if config.get("resume") is not None:
+            raise Refused("resume= continues a run in place: give it alone, e.g. cone-mj resume=runs/<dir>")
+        plan(config)
+        try:
+            _fresh_dir(config, "hydra.run.dir")
+        except ConfigError as e:
+            raise Refused(str(e)) from None
+
+    def on_multirun_start(self, config: DictConfig, config_name: str | None = None, **kwargs: Any) -> None:
+        from hydra import compose
+
+        jobs = sweep_jobs([str(o) for o in config.hydra.overrides.task])
+        for job in jobs or []:
+            cfg = compose(config_name=config_name, overrides=job)
+            if cfg.get("resume") is not None:
+                raise Refused("resume= continues one run: do not combine it with -m")
+            plan(cfg)
+        try:
+            where = _fresh_dir(config, "hydra.sweep.dir")
+        except ConfigError as e:
+            raise Refused(str(e)) from None
+        count = f"{len(jobs)} jobs" if jobs is not None else "jobs chosen by the sweeper"
+        print(f"cone-mj: a sweep of {count} in {where}/", flush=True)
