@@ -221,7 +221,8 @@ def plan(cfg) -> Plan:
     except (ValueError, TypeError) as e:
         raise method_error(e) from None
     if genes != CONTROLLER_GENES:
-        layout = {k: params[k] for k in ("hidden_units", "neuron_genes") if k in params}
-        raise ConfigError(f"method {m['name']}: {', '.join(f'{k}={v}' for k, v in layout.items())} is not allowed: "
+        where = lambda k: "method.params" if k in m["params"] else "protocol.method_params"  # noqa: E731
+        layout = ", ".join(f"{where(k)}.{k}={params[k]}" for k in ("hidden_units", "neuron_genes") if k in params)
+        raise ConfigError(f"method {m['name']}: {layout} is not allowed: "
                           f"the predator network is {CONTROLLER_GENES} genes (6 hidden units x 24, docs/interfaces.md)")
     return result

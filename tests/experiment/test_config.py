@@ -135,6 +135,13 @@ BAD = [
     (["seed=[1"], "cannot read the overrides"),
     (["-m", "seed=0,1", "task.team_type=1,12"], "task.team_type=12 is not allowed"),
     (["resume=runs/nowhere"], "no such run directory"),
+    (["resume="], "resume='' is not allowed: give the run directory to continue"),
+    (["seed=9223372036854775808"], "seed=9223372036854775808 is not allowed: it must be an integer >= 0 and < 2**63"),
+    (["+method.params.elite_fraction=0"], "method.params.elite_fraction=0 is not allowed: it must be a number in (0, 1]"),
+    (["+method.params.elite_fraction=nan"], "method.params.elite_fraction=nan is not allowed"),
+    (["+method.params.elite_fraction=1e-7"], "method.params.elite_fraction=1e-07 is not allowed: it keeps no genotype"),
+    (["protocol=lab", "+method.params.elite_fraction=1e-7"], "population_size=200 is smaller than the elite"),
+    (["+method.params.hidden_units=3"], "method.params.hidden_units=3 is not allowed: the predator network is 144"),
 ]
 
 
@@ -167,3 +174,12 @@ def test_a_new_run_never_reuses_a_directory(tmp_path, monkeypatch, capsys):
     assert code == 2 and "never reuses a directory" in err and err.count("\n") == 1
     assert (tmp_path / "old" / "metrics.csv").read_text() == "generation\n0\n"
     assert run_dirs(tmp_path) == []
+
+
+def test_the_largest_seed_runs_and_resumes(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = cli(capsys, "protocol=smoke", "workers=0", "protocol.generations=1", f"seed={2**63 - 1}")
+    assert code == 0, err
+    [run] = run_dirs(tmp_path)
+    code, out, err = cli(capsys, f"resume={run}")
+    assert code == 0 and "already finished" in out, err
