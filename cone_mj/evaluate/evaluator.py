@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from cone_mj.control import PredatorNet
+from cone_mj.core import checks
 from cone_mj.control.prey import make_prey
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.evaluate.rollout import EpochResults, run_epochs
@@ -21,8 +22,7 @@ class Evaluator:
 
     def __init__(self, task: TaskSpec, *, n_epochs: int = 10, prey=None, nthread: int = 1,
                  max_sims: int = 2048, labeller=None):
-        if isinstance(n_epochs, bool) or not isinstance(n_epochs, int) or n_epochs < 1:
-            raise ValueError(f"n_epochs={n_epochs!r} is not allowed: it must be an integer >= 1")
+        checks.integer("n_epochs", n_epochs, 1)
         self.task, self.n_epochs = task, n_epochs
         self.world = World(task.world)
         self.prey = make_prey(prey)

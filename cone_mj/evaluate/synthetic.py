@@ -18,6 +18,7 @@ import signal
 
 import numpy as np
 
+from cone_mj.core import checks
 from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.tasks.behaviour import LABELS
@@ -49,9 +50,7 @@ class SyntheticTeamEvaluator:
         labels: tuple[str, ...] = LABELS,
         genes: int = CONTROLLER_GENES,
     ):
-        if isinstance(genes, bool) or not isinstance(genes, (int, np.integer)) or genes < 1:
-            raise ValueError(f"genes={genes!r} is not allowed: it must be an integer >= 1")
-        self.genes = int(genes)
+        self.genes = checks.integer("genes", genes, 1)
         self.n_predators, self.n_epochs, self.n_iterations = (
             int(n_predators),
             int(n_epochs),
