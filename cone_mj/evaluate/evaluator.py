@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from cone_mj.control import PredatorNet
-from cone_mj.core import checks
 from cone_mj.control.prey import make_prey
+from cone_mj.core import checks
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.evaluate.rollout import EpochResults, run_epochs
 from cone_mj.tasks.spec import TaskSpec

@@ -50,6 +50,10 @@ class CCGAParams(EvoParams):
             raise checks.CheckError("elite_evaluations", self.elite_evaluations,
                                     f"at most n_predators x elite = {most}")
 
+    @property
+    def evaluations_per_generation(self) -> int:
+        return super().evaluations_per_generation + (self.elite_evaluations if self.elite_evaluation else 0)
+
 
 class CCGA(Method):
     """Cooperative co-evolution of n complete controllers, one population per predator."""

@@ -13,10 +13,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from cone_mj.core.layout import N_HIDDEN
 from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, rank
-from cone_mj.evo.params import TOTAL_GENOTYPES, EvoParams
+from cone_mj.evo.params import EvoParams
 from cone_mj.evo.specialization import specialization
 
 
@@ -26,11 +25,13 @@ class CNEParams(EvoParams):
 
     method: ClassVar[str] = "cne"
 
-    @classmethod
-    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
-        """One population of the whole total, 600 (Table 3)."""
-        super().default_population_size(n_predators, hidden_units)  # checks n_predators
-        return TOTAL_GENOTYPES
+    def population_for(self, scale: float = 1.0) -> int:
+        """One population that spends the whole budget (Table 3's total, 600, plus CONE's elite teams)."""
+        return self._per_trials(self.budget(scale))
+
+    @property
+    def evaluations_per_generation(self) -> int:
+        return self.trials * self.population_size
 
 
 class CNE(Method):

@@ -17,7 +17,6 @@ from typing import ClassVar
 import numpy as np
 
 from cone_mj.core import checks
-from cone_mj.core.layout import N_HIDDEN
 from cone_mj.evo.mesp import MESP, MESPParams
 from cone_mj.evo.method import State
 from cone_mj.evo.operators import breed_between, rank
@@ -26,7 +25,8 @@ from cone_mj.evo.regulation import (
     adapt_gst,
     adapt_sst,
     all_pairs,
-    elite_means,
+    candidate_distances,
+    elite_portions,
     fitness_stagnated,
     gdm_match,
     sdm_candidates,
@@ -69,10 +69,15 @@ class CONEParams(MESPParams):
             if getattr(self, name) is not None:
                 checks.real(name, getattr(self, name), 0.0, 1.0)
 
-    @classmethod
-    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
-        """600 // n per population, as CCGA (Table 3), not MESP's 100."""
-        return EvoParams.default_population_size.__func__(cls, n_predators, hidden_units)
+    def population_for(self, scale: float = 1.0) -> int:
+        """The reference size (Table 3: 600 // n); without elite evaluation (CONE-4) MESP's rule."""
+        if not self.elite_evaluation:
+            return super().population_for(scale)
+        return EvoParams.population_for(self, scale)
+
+    @property
+    def evaluations_per_generation(self) -> int:
+        return super().evaluations_per_generation + (self.n_elite if self.elite_evaluation else 0)
 
     @property
     def between_recombination(self) -> bool:
@@ -151,15 +156,16 @@ class CONE(MESP):
     def _breed(self, summary):
         st, p, n = self.state, self.params, self.params.n_predators
         gst, sst = st.gst, st.sst
-        pop_pairs, matches = [], []
+        pop_pairs, matches, distances = [], [], []
         if n >= 2 and p.between_recombination:
             S = summary["pop_S"]
             if p.use_sdm:
                 pop_pairs = sdm_candidates(S, summary["pop_label"], S < p.bst, sst)
             else:
                 pop_pairs = all_pairs(n)
-            means = elite_means(st.genomes, st.fitness, p.n_elite)
-            matches = gdm_match(means, pop_pairs, p.gene_span, gst if p.use_gdm else None)
+            edges = candidate_distances(elite_portions(st.genomes, st.fitness, p.n_elite), pop_pairs)
+            distances = [d for d, *_ in edges]
+            matches = gdm_match(edges, gst if p.use_gdm else None)
         new = np.empty_like(st.genomes)
         paired = set()
         for i, a, j, b, _ in matches:
@@ -182,6 +188,9 @@ class CONE(MESP):
             "sst_next": st.sst,
             "n_between_recombinations": len(matches),
             "n_candidate_pairs": len(pop_pairs),
+            # GDM distances of the candidate sub-population pairs, next to the GST they are compared with
+            "gdm_min": float(np.min(distances)) if distances else None,
+            "gdm_median": float(np.median(distances)) if distances else None,
             "between_pairs": [[int(i), int(a), int(j), int(b)] for i, a, j, b, _ in matches],
         }
 

@@ -17,12 +17,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from cone_mj.core.layout import N_HIDDEN, neurons_to_controller
+from cone_mj.core.layout import neurons_to_controller
 from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, rank
-from cone_mj.evo.params import TOTAL_GENOTYPES, EvoParams
-
-MESP_POPULATION = 100  # Table 3: genotypes per population for MESP
+from cone_mj.evo.params import EvoParams
 
 
 @dataclasses.dataclass(frozen=True)
@@ -32,11 +30,10 @@ class MESPParams(EvoParams):
     method: ClassVar[str] = "mesp"
     neuron_subpopulations: ClassVar[bool] = True
 
-    @classmethod
-    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
-        """100 per population (Table 3); 600 for one predator (validation task 1)."""
-        super().default_population_size(n_predators, hidden_units)  # checks n_predators
-        return TOTAL_GENOTYPES if n_predators == 1 else MESP_POPULATION
+    def population_for(self, scale: float = 1.0) -> int:
+        """Genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8; Table 3's
+        100 per population would give MESP half of CONE's evaluations)."""
+        return self._per_trials(self.budget(scale) / self.n_predators)
 
 
 class MESP(Method):

@@ -56,6 +56,33 @@ class State:
     s_history: np.ndarray  # (generations, n_pop) S of each population's fittest controller
 
 
+@dataclasses.dataclass
+class PooledResult:
+    """The `trials` evaluations of each genotype as one: fitness averaged, behaviour counts summed."""
+
+    fitness: np.ndarray
+    team_fitness: np.ndarray
+    switches: np.ndarray
+    possible: np.ndarray
+    label_counts: np.ndarray
+    labels: tuple
+    iterations: int
+
+
+def pool_trials(result, trials: int) -> PooledResult:
+    """Fold a batch of `trials` x T teams (trial-major) into T: what each genotype earned over its trials."""
+    def fold(x, how):
+        x = np.asarray(x)
+        return how(x.reshape((trials, len(x) // trials) + x.shape[1:]), axis=0)
+
+    return PooledResult(
+        fitness=fold(result.fitness, np.mean), team_fitness=fold(result.team_fitness, np.mean),
+        switches=fold(result.switches, np.sum), possible=fold(result.possible, np.sum),
+        label_counts=fold(result.label_counts, np.sum), labels=tuple(result.labels),
+        iterations=int(result.iterations),
+    )  # fmt: skip
+
+
 class Method:
     """A neuro-evolution method: ask() batches, tell() results, advance() breeds."""
 
@@ -111,6 +138,8 @@ class Method:
             self._evaluated = True
             return None
         phase_name, teams = built
+        if self._phase == 0 and self.params.trials > 1:  # each genotype again, with fresh random partners
+            teams = np.concatenate([teams] + [self._request(0)[1] for _ in range(self.params.trials - 1)])
         if self.params.shared_starts:  # one seed for the whole generation, every phase
             seeds = np.repeat(evaluation_seeds(self.seed, self.state.generation, 0, 1), len(teams))
         else:
@@ -139,6 +168,8 @@ class Method:
             top = float(np.max(capture))
             self._max_capture = top if math.isnan(self._max_capture) else max(self._max_capture, top)
         self.state.labels = tuple(result.labels)
+        if self._phase == 0 and self.params.trials > 1:
+            result = pool_trials(result, self.params.trials)
         self._receive(self._phase, result)
         self._pending = None
         self._phase += 1

@@ -19,7 +19,7 @@ class EvoParams:
     """Static settings shared by all methods; every default is SPEC §5 / Table 3."""
 
     n_predators: int
-    population_size: int | None = None  # genotypes per population; None -> default_population_size()
+    population_size: int | None = None  # genotypes per population; None: the equal budget (population_for())
     elite_fraction: float = 0.25  # Table 3 (Sect. 3.3.4 says 20 %)
     mutation_p: float = 0.05  # burst mutation probability per gene
     mutation_scale: float = 0.3  # Cauchy scale
@@ -36,6 +36,9 @@ class EvoParams:
     shared_starts: bool = False
     hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
     neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
+    # evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1; ESP uses ~10);
+    # counted in the budget: the default population sizes shrink by this factor
+    trials: int = 1
 
     method: ClassVar[str] = ""
     neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
@@ -50,11 +53,11 @@ class EvoParams:
                 f"hidden_units={self.hidden_units}, neuron_genes={self.neuron_genes} is not allowed for "
                 f"{self.method or type(self).__name__}: a {unit} genotype needs >= 2 genes for one-point crossover"
             )
-        if self.population_size is None:
-            object.__setattr__(self, "population_size",
-                               type(self).default_population_size(self.n_predators, self.hidden_units))
-        checks.integer("population_size", self.population_size, 1)
         checks.real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
+        checks.integer("trials", self.trials, 1, 1000)
+        if self.population_size is None:
+            object.__setattr__(self, "population_size", self.population_for())
+        checks.integer("population_size", self.population_size, 1)
         checks.real("mutation_p", self.mutation_p, 0.0, 1.0)
         checks.real("mutation_scale", self.mutation_scale, 0.0, math.inf, open_low=True)
         checks.real("mutation_bound", self.mutation_bound, 0.0, math.inf, open_low=True)
@@ -75,34 +78,38 @@ class EvoParams:
             checks.boolean(name, getattr(self, name))
         self._check_elite()
 
-    # -- population sizes (Table 3 and Sect. 3.3): each method's rule lives on its Params ----------------
-    @classmethod
-    def default_population_size(cls, n_predators: int, hidden_units: int = N_HIDDEN) -> int:
-        """Genotypes per population: the total (600, Table 3) shared by the populations, at least hidden_units."""
-        n = checks.integer("n_predators", n_predators, 1)
-        return max(TOTAL_GENOTYPES // n, int(hidden_units))
+    # -- population sizes: one evaluation budget per generation for every method (Sect. 3.8) ---------------
+    def reference_population(self, scale: float = 1.0) -> int:
+        """CONE's genotypes per population (Table 3: 600 // n), x scale, in whole sub-populations of
+        hidden_units, never fewer than the elite needs: the unit every method's budget is made of."""
+        u, f = self.hidden_units, self.elite_fraction
+        groups = max(TOTAL_GENOTYPES // self.n_predators, u) // u
+        if f * groups < 1:  # not even the paper's sub-population keeps an elite
+            raise checks.CheckError("elite_fraction", f,
+                                    f"it keeps no genotype of a sub-population of {groups}; it must be >= 1/{groups}")
+        groups = int(round(groups * scale))
+        return u * max(groups, math.ceil(1.0 / f - 1e-9))
 
-    @classmethod
-    def subpopulations_of(cls, hidden_units: int = N_HIDDEN) -> int:
-        """Sub-populations per population: hidden_units for MESP/CONE, 1 for CNE/CCGA."""
-        return hidden_units if cls.neuron_subpopulations else 1
+    def budget(self, scale: float = 1.0) -> int:
+        """Evaluations per generation of every method: CONE's, its populations' genotypes plus its elite teams."""
+        size = self.reference_population(scale)
+        return self.n_predators * size + n_elite(size // self.hidden_units, self.elite_fraction)
 
-    @classmethod
-    def scaled_population_size(cls, n_predators: int, scale: float, elite_fraction: float = 0.25,
-                               hidden_units: int = N_HIDDEN) -> int:
-        """The default size x scale, rounded to whole sub-populations, never smaller than the elite needs."""
-        checks.real("elite_fraction", elite_fraction, 0.0, 1.0, open_low=True)
-        checks.real("population_scale", scale, 0.0, 1.0, open_low=True)
-        default = cls.default_population_size(n_predators, hidden_units)
-        if scale == 1.0:
-            return default
-        subpops = cls.subpopulations_of(hidden_units)
-        group = default // subpops
-        if elite_fraction * group < 1:  # not even the unscaled (sub-)population keeps an elite
-            raise checks.CheckError("elite_fraction", elite_fraction,
-                                    f"it keeps no genotype of a (sub-)population of {group}; it must be >= 1/{group}")
-        minimum = subpops * math.ceil(1.0 / elite_fraction - 1e-9)
-        return max(int(round(default * scale / subpops)) * subpops, minimum)
+    def population_for(self, scale: float = 1.0) -> int:
+        """This method's genotypes per population that spend the budget (CCGA: the reference size, whose
+        elite re-evaluations make up the difference); `trials` evaluations per genotype divide it."""
+        return self._per_trials(self.reference_population(scale))
+
+    def _per_trials(self, size: int) -> int:
+        """`size` genotypes shared by `trials` evaluations each, in whole sub-populations, at least the elite."""
+        unit = self.subpopulations
+        groups = int(round(size / (self.trials * unit)))
+        return unit * max(groups, math.ceil(1.0 / self.elite_fraction - 1e-9))
+
+    @property
+    def evaluations_per_generation(self) -> int:
+        """Team evaluations one generation asks for: trials x genotypes (methods add their elite teams)."""
+        return self.trials * self.n_predators * self.subpopulations * self.group_size
 
     def _check_elite(self) -> None:
         group = self.group_size
@@ -126,7 +133,7 @@ class EvoParams:
     @property
     def subpopulations(self) -> int:
         """Sub-populations per population: hidden_units for MESP/CONE, 1 for CNE/CCGA."""
-        return self.subpopulations_of(self.hidden_units)
+        return self.hidden_units if self.neuron_subpopulations else 1
 
     @property
     def genotype_genes(self) -> int:

@@ -76,7 +76,7 @@ def make_method(name: str, seed: int = 0, **params) -> Method:
     return entry.cls(seed=seed, **{**params, **entry.fixed})
 
 
-def default_population_size(name: str, n_predators: int, hidden_units: int | None = None) -> int:
-    """Genotypes per population of a registered method for n predators (its Params' rule, Table 3)."""
-    params = get(name).Params
-    return params.default_population_size(n_predators, *(() if hidden_units is None else (hidden_units,)))
+def default_population_size(name: str, n_predators: int, **params) -> int:
+    """Genotypes per population of a registered method for n predators: its Params' share of the budget."""
+    entry = get(name)
+    return entry.Params(n_predators=n_predators, **{**params, **entry.fixed}).population_size

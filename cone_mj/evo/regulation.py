@@ -12,11 +12,6 @@ from itertools import combinations
 
 import numpy as np
 
-from cone_mj.evo.operators import rank
-from cone_mj.evo.params import EvoParams
-
-DEFAULT_SPAN = EvoParams.gene_high - EvoParams.gene_low  # the default gene range (Table 3)
-
 
 def sdm_candidates(S, labels, specialized, sst: float) -> list[tuple[int, int]]:
     """Population pairs (i, j), i < j, whose fittest controllers are both specialized,
@@ -34,41 +29,44 @@ def all_pairs(n: int) -> list[tuple[int, int]]:
     return list(combinations(range(n), 2))
 
 
-def elite_means(genomes: np.ndarray, fitness: np.ndarray, n_elite: int) -> np.ndarray:
-    """Mean genotype of each sub-population's elite portion: (n, u, m, L) -> (n, u, L)."""
-    n, u = genomes.shape[:2]
-    out = np.empty((n, u, genomes.shape[-1]))
-    for i in range(n):
-        for j in range(u):
-            out[i, j] = genomes[i, j, rank(fitness[i, j])[:n_elite]].mean(axis=0)
-    return out
+def elite_portions(genomes: np.ndarray, fitness: np.ndarray, n_elite: int) -> np.ndarray:
+    """The elite genotypes of every sub-population, fittest first: (n, u, m, L) -> (n, u, E, L)."""
+    order = np.argsort(-np.nan_to_num(fitness, nan=-np.inf), axis=-1, kind="stable")[..., :n_elite]
+    return np.take_along_axis(genomes, order[..., None], axis=2)
 
 
-def genotype_distance(a, b, gene_span: float = DEFAULT_SPAN):
-    """Mean absolute gene difference divided by the gene range, so it lies in [0, 1]."""
-    return np.mean(np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)), axis=-1) / gene_span
+def subpopulation_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The paper's average weight difference between sub-populations (Sects. 2.3.1, 3.3.7.4): the mean,
+    over every pair of elite genotypes (one from each), of their mean absolute gene difference.
 
-
-def gdm_match(
-    means: np.ndarray, pop_pairs, gene_span: float = DEFAULT_SPAN, gst: float | None = None
-) -> list[tuple[int, int, int, int, float]]:
-    """Greedy matching of sub-populations of candidate population pairs.
-
-    Every (i, a) x (j, b) edge of the candidate pairs is sorted by ascending
-    distance (ties by index); an edge is taken when neither sub-population is
-    used yet this generation. With `gst`, only edges with distance < GST are
-    taken (GDM); with None, every matched pair is (CONE-1). Returns
-    (i, a, j, b, distance) tuples in matching order.
+    a (..., E, L) and b (..., E', L) broadcast over the leading axes; genes keep their own scale
+    (no division by the gene range), so two independent U[0, 1] populations lie about 1/3 apart.
     """
-    u = means.shape[1]
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.abs(a[..., :, None, :] - b[..., None, :, :]).mean(axis=(-3, -2, -1))
+
+
+def candidate_distances(elites: np.ndarray, pop_pairs) -> list[tuple[float, int, int, int, int]]:
+    """(distance, i, a, j, b) of every sub-population pair (i, a) x (j, b) of the candidate population pairs."""
     edges = []
     for i, j in pop_pairs:
-        d = genotype_distance(means[i][:, None, :], means[j][None, :, :], gene_span)  # (u, u)
+        d = subpopulation_distance(elites[i][:, None], elites[j][None, :])  # (u, u)
+        u = d.shape[0]
         edges += [(float(d[a, b]), i, a, j, b) for a in range(u) for b in range(u)]
-    edges.sort()
+    return edges
+
+
+def gdm_match(edges, gst: float | None = None) -> list[tuple[int, int, int, int, float]]:
+    """Greedy matching of sub-populations of candidate population pairs.
+
+    The edges of `candidate_distances` are taken by ascending distance (ties by
+    index) when neither sub-population is used yet this generation. With `gst`,
+    only edges with distance < GST are taken (GDM); with None, every matched
+    pair is (CONE-1). Returns (i, a, j, b, distance) tuples in matching order.
+    """
     used: set[tuple[int, int]] = set()
     matched = []
-    for d, i, a, j, b in edges:
+    for d, i, a, j, b in sorted(edges):
         if gst is not None and not d < gst:
             break
         if (i, a) in used or (j, b) in used:

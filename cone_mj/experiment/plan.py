@@ -210,9 +210,9 @@ def plan(cfg) -> Plan:
 
     size = m["population_size"]
     try:
-        if size is None:
-            size = entry.Params.scaled_population_size(task.n_predators, p["population_scale"],
-                                                       params.get("elite_fraction", 0.25))
+        if size is None:  # the method's share of the equal budget, at the protocol's scale
+            probe = entry.Params(n_predators=task.n_predators, **{**params, **entry.fixed})
+            size = probe.population_for(p["population_scale"])
         method_params = {"n_predators": task.n_predators, "population_size": size, **params}
         result = Plan(config=data, method=m["name"], method_params=method_params, factory=factory, task=task,
                       generations=p["generations"], pool=ev["pool"], workers=ev["workers"],

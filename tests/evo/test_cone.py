@@ -8,11 +8,12 @@ from cone_mj.evo import make_method
 from cone_mj.evo.regulation import (
     adapt_gst,
     adapt_sst,
-    elite_means,
+    candidate_distances,
+    elite_portions,
     fitness_stagnated,
     gdm_match,
-    genotype_distance,
     sdm_candidates,
+    subpopulation_distance,
     trend,
 )
 from tests.evo.helpers import ScriptedEvaluator, run_generation
@@ -35,38 +36,47 @@ def test_sdm_pairs_only_specialized_same_label_close_s():
 # --- GDM -----------------------------------------------------------------------------------
 
 
-def test_genotype_distance_is_normalised_by_the_gene_range():
-    assert genotype_distance(np.zeros(24), np.full(24, 2.0)) == pytest.approx(0.1)
-    assert genotype_distance(np.full(24, -10.0), np.full(24, 10.0)) == pytest.approx(1.0)
-    assert genotype_distance(np.zeros(24), np.r_[np.full(12, 4.0), np.zeros(12)], 20.0) == pytest.approx(0.1)
+def test_subpopulation_distance_is_the_average_weight_difference():
+    """Mean over every pair of elite genotypes of the mean absolute gene difference, on the genes' scale."""
+    a = np.array([np.zeros(24), np.full(24, 2.0)])  # elite of 2
+    b = np.array([np.ones(24)])
+    assert subpopulation_distance(a, b) == pytest.approx(1.0)  # |0 - 1| and |2 - 1|
+    assert subpopulation_distance(np.zeros((1, 24)), np.r_[np.full(12, 4.0), np.zeros(12)][None]) == pytest.approx(2.0)
+    assert subpopulation_distance(np.full((3, 24), -10.0), np.full((2, 24), 10.0)) == pytest.approx(20.0)
 
 
-def test_elite_means_average_the_elite_only():
+def test_two_independent_uniform_populations_lie_one_third_apart():
+    """E|X - Y| = 1/3 for independent X, Y ~ U[0, 1]: the paper's GST in U[0, 1] is on this scale."""
+    rng = np.random.default_rng(0)
+    d = subpopulation_distance(rng.uniform(size=(50, 24)), rng.uniform(size=(50, 24)))
+    assert d == pytest.approx(1 / 3, abs=0.01)
+
+
+def test_elite_portions_take_the_fittest_genotypes_of_each_subpopulation():
     genomes = np.arange(2 * 6 * 4 * 3, dtype=float).reshape(2, 6, 4, 3)
     fitness = np.tile(np.array([0.0, 3.0, 1.0, 2.0]), (2, 6, 1))  # elite of 2: genotypes 1 and 3
-    means = elite_means(genomes, fitness, 2)
-    np.testing.assert_allclose(means, genomes[:, :, [1, 3]].mean(axis=2))
+    np.testing.assert_array_equal(elite_portions(genomes, fitness, 2), genomes[:, :, [1, 3]])
 
 
-def _means(values):
-    """(n, u, 24) elite means with every gene of sub-population (i, a) = values[i][a]."""
-    return np.repeat(np.asarray(values, dtype=float)[:, :, None], 24, axis=2)
+def _elites(values):
+    """(n, u, 1, 24) elites with every gene of sub-population (i, a) = values[i][a]."""
+    return np.repeat(np.asarray(values, dtype=float)[:, :, None, None], 24, axis=3)
 
 
 def test_gdm_greedy_matching_by_ascending_distance():
-    means = _means([[0.0, 5.0, 9.0], [8.4, 0.2, 5.5]])
-    matched = gdm_match(means, [(0, 1)], 20.0)
+    edges = candidate_distances(_elites([[0.0, 5.0, 9.0], [8.4, 0.2, 5.5]]), [(0, 1)])
+    matched = gdm_match(edges)
     assert [m[:4] for m in matched] == [(0, 0, 1, 1), (0, 1, 1, 2), (0, 2, 1, 0)]
-    np.testing.assert_allclose([m[4] for m in matched], [0.01, 0.025, 0.03])
-    assert [m[:4] for m in gdm_match(means, [(0, 1)], 20.0, gst=0.028)] == [(0, 0, 1, 1), (0, 1, 1, 2)]
-    assert gdm_match(means, [(0, 1)], 20.0, gst=0.01) == []  # distance must be < GST
-    assert gdm_match(means, [], 20.0) == []
+    np.testing.assert_allclose([m[4] for m in matched], [0.2, 0.5, 0.6])
+    assert [m[:4] for m in gdm_match(edges, gst=0.56)] == [(0, 0, 1, 1), (0, 1, 1, 2)]
+    assert gdm_match(edges, gst=0.2) == []  # distance must be < GST
+    assert gdm_match(candidate_distances(_elites([[0.0], [1.0]]), [])) == []
 
 
 def test_gdm_uses_each_subpopulation_once():
     """Greedy over all candidate pairs: (2,0) is closest to both (0,0) and (1,0) but pairs once."""
-    means = _means([[0.0, 3.0], [0.1, 7.0], [0.04, 5.0]])
-    matched = gdm_match(means, [(0, 1), (0, 2), (1, 2)], 20.0)
+    matched = gdm_match(candidate_distances(_elites([[0.0, 3.0], [0.1, 7.0], [0.04, 5.0]]),
+                                            [(0, 1), (0, 2), (1, 2)]))
     assert matched[0][:4] == (0, 0, 2, 0)
     ends = [(i, a) for i, a, _, _, _ in matched] + [(j, b) for _, _, j, b, _ in matched]
     assert len(ends) == len(set(ends))
@@ -168,8 +178,8 @@ FAVOURABLE = {"switches": [10, 10], "labels": [2, 2]}  # both S = 0.1 (specializ
 
 
 def test_between_recombination_exchanges_genes_only_between_matched_subpopulations():
-    m = _cone("cone-2", mutation_p=0.0, initial_gst=0.0018)
-    value = np.array([np.arange(6.0), np.arange(6.0) + 0.01 * np.arange(1, 7)])  # (0,a)~(1,a), d = 5e-4 (a+1)
+    m = _cone("cone-2", mutation_p=0.0, initial_gst=0.036)
+    value = np.array([np.arange(6.0), np.arange(6.0) + 0.01 * np.arange(1, 7)])  # (0,a)~(1,a), d = 0.01 (a+1)
     m.state.genomes[:] = value[:, :, None, None]
     record, _ = run_generation(m, ScriptedEvaluator(2))
     assert record["between_pairs"] == [[0, 0, 1, 0], [0, 1, 1, 1], [0, 2, 1, 2]]

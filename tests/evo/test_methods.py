@@ -242,13 +242,14 @@ def test_history_fields(task):
     assert len(cne["pop_S"]) == 1 and cne["gst"] is None
 
 
-def test_default_population_sizes_follow_table_3():
-    assert [default_population_size("cone", n) for n in range(2, 7)] == [300, 200, 150, 120, 100]
-    assert [default_population_size("ccga", n) for n in range(2, 7)] == [300, 200, 150, 120, 100]
-    assert [default_population_size("mesp", n) for n in range(2, 7)] == [100] * 5
-    assert default_population_size("cne", 3) == 600
+def test_default_population_sizes_follow_table_3_and_the_equal_budget():
+    """CONE/CCGA: Table 3's 600 // n in whole sub-populations; MESP and CNE: what spends CONE's evaluations."""
+    assert [default_population_size("cone", n) for n in range(2, 7)] == [300, 198, 150, 120, 96]
+    assert [default_population_size("ccga", n) for n in range(2, 7)] == [300, 198, 150, 120, 96]
+    assert [default_population_size("mesp", n) for n in range(2, 7)] == [306, 198, 150, 120, 96]
+    assert default_population_size("cne", 3) == 602  # 3 x 198 genotypes + 8 elite teams
     m = make_method("cone", n_predators=3)
-    assert m.params.population_size == 200 and m.state.genomes.shape == (3, 6, 33, 24)  # paper: 200 -> 33
+    assert m.params.population_size == 198 and m.state.genomes.shape == (3, 6, 33, 24)  # paper: 200 -> 33
     assert m.params.n_elite == 8
 
 

@@ -12,7 +12,7 @@ from .helpers import cli, run_dirs
 
 
 def population_size(name, n, scale):
-    return get_method(name).Params.scaled_population_size(n, scale)
+    return get_method(name).Params(n_predators=n).population_for(scale)
 
 
 def test_the_config_groups_on_disk_are_the_schema_options():
@@ -56,12 +56,13 @@ def test_every_validation_task_validates(task_id):
 
 def test_protocols_scale_populations_and_the_paper_uses_table_3():
     _, paper = validate(["protocol=paper"])
-    assert paper.method_params["population_size"] == 200  # CONE, 3 predators: 600 // 3
+    assert paper.method_params["population_size"] == 198  # CONE, 3 predators: 600 // 3 in whole sub-populations
     _, smoke = validate(["protocol=smoke"])
     assert smoke.method_params["population_size"] == 24  # the smallest with a non-empty elite per sub-population
     _, explicit = validate(["protocol=smoke", "method.population_size=36"])
     assert explicit.method_params["population_size"] == 36
-    assert population_size("cne", 3, 0.05) == 30 and population_size("mesp", 2, 1.0) == 100
+    # equal budgets (Sect. 3.8): CNE spends CONE's 3 x 24 + 1 elite team; MESP CONE's 2 x 300 + 12 over 2 populations
+    assert population_size("cne", 3, 0.05) == 73 and population_size("mesp", 2, 1.0) == 306
 
 
 def test_quick_adds_idle_exclusion_and_the_override_wins():
@@ -140,7 +141,7 @@ BAD = [
     (["+method.params.elite_fraction=0"], "method.params.elite_fraction=0 is not allowed: it must be a number in (0, 1]"),
     (["+method.params.elite_fraction=nan"], "method.params.elite_fraction=nan is not allowed"),
     (["+method.params.elite_fraction=1e-7"], "method.params.elite_fraction=1e-07 is not allowed: it keeps no genotype"),
-    (["protocol=lab", "+method.params.elite_fraction=1e-7"], "population_size=200 is smaller than the elite"),
+    (["protocol=lab", "+method.params.elite_fraction=1e-7"], "method.params.elite_fraction=1e-07 is not allowed: it keeps no"),
     (["+method.params.hidden_units=3"], "method.params.hidden_units=3 is not allowed: the predator network is 144"),
 ]
 

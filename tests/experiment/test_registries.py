@@ -28,10 +28,10 @@ def test_method_names_have_one_spelling_from_the_classes():
 
 
 def test_each_params_class_owns_its_population_size():
-    # Table 3: CCGA/CONE 600 // n, MESP 100, CNE one population of 600
+    # Table 3: CCGA/CONE 600 // n (whole sub-populations); MESP and CNE spend CONE's budget (Sect. 3.8)
     for name in method_names():
         size = default_population_size(name, 3)
-        assert size == {"cne": 600, "mesp": 100}.get(name, 200), name
+        assert size == {"cne": 602}.get(name, 198), name
         assert make_method(name, n_predators=3).params.population_size == size
 
 
