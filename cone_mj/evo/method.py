@@ -18,7 +18,7 @@ from cone_mj.core import checks
 from cone_mj.core.layout import N_HIDDEN, NEURON_GENES
 from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams
-from cone_mj.evo.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json
+from cone_mj.evo.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json, validation_seeds
 from cone_mj.evo.specialization import specialization
 
 _LAYOUT_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES}  # states saved before these fields
@@ -157,8 +157,8 @@ class Method:
         if np.shape(result.fitness) != expected:
             raise ValueError(f"result fitness has shape {np.shape(result.fitness)}, expected {expected}")
         self._eval_seconds += time.perf_counter() - self._asked_at
-        self._evaluations += len(req.teams)
         self._iterations += int(result.iterations)
+        self._evaluations += len(req.teams)
         capture = getattr(result, "capture_fitness", None)  # the task's own fitness, without shaping terms
         capture = result.team_fitness if capture is None else capture
         if self._phase == 0:
@@ -174,20 +174,46 @@ class Method:
         self._pending = None
         self._phase += 1
 
+    # -- the candidate team, scored the same way for every method ----------------------------
+    def validation_request(self) -> EvalRequest | None:
+        """After every phase: the team this method considers fittest, once per validation lifetime (fixed seeds,
+        apart from the evolution's), or None when validation_lifetimes is 0 (the run keeps the generation's own score)."""
+        if not self._evaluated:
+            raise RuntimeError("evaluate every batch of this generation (ask() until None) before validating")
+        if not self.params.validation_lifetimes:
+            return None
+        self._summary = self._summarize()
+        seeds = validation_seeds(self.seed, self.params.validation_lifetimes)
+        teams = np.repeat(np.asarray(self._summary["team"], dtype=float)[None], len(seeds), axis=0)
+        return EvalRequest("validation", self.state.generation, teams, seeds)
+
+    def tell_validation(self, result) -> None:
+        """The candidate's validation result: its mean team fitness is the score the run's best team is chosen by."""
+        if self._summary is None:
+            raise RuntimeError("tell_validation() without a validation_request()")
+        self._validation = float(np.mean(result.team_fitness))
+        capture = getattr(result, "capture_fitness", None)
+        self._validation_capture = float(np.mean(result.team_fitness if capture is None else capture))
+        self._validation_evaluations = len(np.asarray(result.team_fitness))
+
     def step(self, evaluate) -> dict:
-        """One generation with `evaluate(teams, seeds) -> EvalResult`; returns its record."""
+        """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; returns its record."""
         while (req := self.ask()) is not None:
             self.tell(evaluate(req.teams, req.seeds))
+        if (req := self.validation_request()) is not None:
+            self.tell_validation(evaluate(req.teams, req.seeds))
         return self.advance()
 
     def advance(self) -> dict:
         """Breed the next generation from the evaluated one; return this generation's record."""
         if not self._evaluated:
             raise RuntimeError("evaluate every batch of this generation (ask() until None) before advance()")
-        st, summary = self.state, self._summarize()
+        st = self.state
+        summary = self._summary if self._summary is not None else self._summarize()
         st.best_team, st.best_fitness = summary["team"], float(summary["best_fitness"])
-        if st.run_best_fitness is None or st.best_fitness > st.run_best_fitness:
-            st.run_best_team, st.run_best_fitness = st.best_team.copy(), st.best_fitness
+        score = st.best_fitness if self._validation is None else self._validation  # the candidate's score
+        if st.run_best_fitness is None or score > st.run_best_fitness:
+            st.run_best_team, st.run_best_fitness = st.best_team.copy(), score
             st.run_best_generation = st.generation
         st.fitness_history = np.vstack([st.fitness_history, summary["pop_fitness"][None]])
         st.s_history = np.vstack([st.s_history, summary["pop_S"][None]])
@@ -206,6 +232,9 @@ class Method:
             "gst": None,
             "sst": None,
             "n_between_recombinations": 0,
+            "validation_fitness": self._validation,
+            "validation_capture_fitness": self._validation_capture,
+            "validation_evaluations": self._validation_evaluations,
             "evaluations": self._evaluations,
             "total_evaluations": st.total_evaluations,
             "iterations": self._iterations,
@@ -239,6 +268,8 @@ class Method:
 
     def _reset_generation(self) -> None:
         self._phase, self._pending, self._evaluated = 0, None, False
+        self._summary = self._validation = self._validation_capture = None
+        self._validation_evaluations = 0
         self._evaluations = self._iterations = 0
         self._eval_seconds, self._mean_fitness = 0.0, float("nan")
         self._mean_capture, self._max_capture = float("nan"), float("nan")

@@ -39,6 +39,10 @@ class EvoParams:
     # evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1; ESP uses ~10);
     # counted in the budget: the default population sizes shrink by this factor
     trials: int = 1
+    # beyond the paper (which leaves it open): every generation the method's fittest team is scored as a team
+    # on this many fixed validation lifetimes, and the run's best team is the candidate with the best score,
+    # the same way for every method; 0: the best generation's own score, as before
+    validation_lifetimes: int = 5
 
     method: ClassVar[str] = ""
     neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
@@ -55,6 +59,7 @@ class EvoParams:
             )
         checks.real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
         checks.integer("trials", self.trials, 1, 1000)
+        checks.integer("validation_lifetimes", self.validation_lifetimes, 0, 1000)
         if self.population_size is None:
             object.__setattr__(self, "population_size", self.population_for())
         checks.integer("population_size", self.population_size, 1)

@@ -10,7 +10,7 @@ import json
 
 import numpy as np
 
-_METHOD_KEY, _EVAL_KEY = 0, 1  # spawn keys of the method Generator and of the evaluation seeds
+_METHOD_KEY, _EVAL_KEY, _VALIDATION_KEY = 0, 1, 2  # spawn keys: method Generator, evaluations, validation
 
 
 def method_rng(seed: int) -> np.random.Generator:
@@ -21,6 +21,13 @@ def method_rng(seed: int) -> np.random.Generator:
 def evaluation_seeds(seed: int, generation: int, phase: int, n: int) -> np.ndarray:
     """uint64 seeds of the `n` evaluations of one phase of one generation (SeedSequence-derived)."""
     ss = np.random.SeedSequence(seed, spawn_key=(_EVAL_KEY, int(generation), int(phase)))
+    return ss.generate_state(n, dtype=np.uint64) if n else np.zeros(0, dtype=np.uint64)
+
+
+def validation_seeds(seed: int, n: int) -> np.ndarray:
+    """uint64 seeds of the `n` validation lifetimes on which every generation's candidate team is scored:
+    the same in every generation, apart from every evolution seed (and from the runner's held-out test)."""
+    ss = np.random.SeedSequence(seed, spawn_key=(_VALIDATION_KEY,))
     return ss.generate_state(n, dtype=np.uint64) if n else np.zeros(0, dtype=np.uint64)
 
 

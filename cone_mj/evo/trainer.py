@@ -58,6 +58,8 @@ def train(
         started = time.perf_counter()
         while (request := method.ask()) is not None:
             method.tell(_evaluate(evaluator, request))
+        if (request := method.validation_request()) is not None:  # the candidate, scored as a team
+            method.tell_validation(_evaluate(evaluator, request))
         record = method.advance()
         record["seconds"] = time.perf_counter() - started
         history.append(record)

@@ -33,9 +33,10 @@ def test_cone_evolves_the_prey_layout():
     result = train(method, task, 15)
     best = [r["best_fitness"] for r in result.history]
     assert np.mean(best[-3:]) > best[0] + 0.2, best
-    assert result.best_fitness == max(best)
+    assert result.best_fitness == max(r["validation_fitness"] for r in result.history)
     assert task.shapes and all(s[1:] == (1, 50) for s in task.shapes), task.shapes
-    assert {s[0] for s in task.shapes} == {5 * 20, 5}  # genotypes, then E = floor(0.25 x 20) elite teams
+    # genotypes, then E = floor(0.25 x 20) elite teams (also 5: the candidate on 5 validation lifetimes)
+    assert {s[0] for s in task.shapes} == {5 * 20, 5}
     assert result.best_team.shape == (1, 50)
     assert result.history[0]["evaluations"] == 5 * 20 + 5
 

@@ -38,7 +38,8 @@ def test_method_raises_best_fitness(name, task):
     best = [r["best_fitness"] for r in result.history]
     assert np.mean(best[-3:]) > best[0] + 0.1, best
     assert np.mean([r["mean_fitness"] for r in result.history[-3:]]) > result.history[0]["mean_fitness"]
-    assert result.best_fitness == max(best)
+    # the run's best team is the candidate with the best validation score (every method the same way)
+    assert result.best_fitness == max(r["validation_fitness"] for r in result.history)
     assert result.best_team.shape == (N, 144)
     assert task.coverage(result.best_team) > task.coverage(np.full((N, 144), 0.5))
 
