@@ -256,3 +256,25 @@ def test_elite_evaluation_builds_ranked_controllers_and_overwrites_fitness():
     record = m.advance()
     assert record["best_fitness"] == pytest.approx(110.5)  # the better elite team (k = 1)
     assert record["pop_best_fitness"] == [110.0, 111.0]
+
+
+# --- regulation over a run ---------------------------------------------------------------------
+
+
+def test_regulation_neither_saturates_nor_stays_shut_and_every_ablation_changes_the_recombinations():
+    """30 generations, 3 populations (validation task 3's team): CONE recombines between populations in
+    some generations and not in others, never the maximum (9 pairs) every time; CONE-1..4, on the same
+    seed, each give another recombination log (each switches off a part that acts)."""
+    from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
+    from cone_mj.evo import train
+
+    task = SyntheticTeamEvaluator(n_predators=3, n_epochs=1, n_iterations=20)
+    logs = {}
+    for name in ("cone", "cone-1", "cone-2", "cone-3", "cone-4"):
+        history = train(make_method(name, seed=0, n_predators=3, population_size=48), task, 30).history
+        logs[name] = [h["between_pairs"] for h in history]
+    counts = [len(pairs) for pairs in logs["cone"]]
+    assert 0 < sum(counts) and 0 in counts and max(counts) < 9, counts
+    for name in ("cone-1", "cone-2", "cone-3", "cone-4"):
+        assert logs[name] != logs["cone"], name
+    assert all(pairs == [] for pairs in logs["cone-3"])
