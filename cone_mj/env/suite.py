@@ -21,8 +21,12 @@ from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
+from cone_mj.world.config import ROBOT_RADIUS
 from cone_mj.world.sim import DataSim
 from cone_mj.world.world import Observation, World, epoch_streams
+
+# the `state` observation is clipped to its spec: positions within the arena, speeds within this x the top speed
+SPEED_BOUND = 10.0
 
 
 class Physics(engine.Physics):
@@ -46,9 +50,15 @@ class PursuitTask(control.Task):
 
     def __init__(self, spec: TaskSpec, world: World, prey, seed: int):
         self.spec, self.world, self.prey = spec, world, prey
-        self.seed, self.episode = int(seed), -1
-        self._scorer = self._obs = self._start = self._info = None
+        self.reseed(seed)
+        self._scorer = self._start = self._info = None
         self._reward, self.t = 0.0, 0
+        side, top = spec.world.arena_side / 2, SPEED_BOUND * spec.world.prey_speed
+        self._state_high = np.array([side, side, np.pi, top, top, top / ROBOT_RADIUS])
+
+    def reseed(self, seed: int) -> None:
+        """Restart the episode stream: the next episode is epoch 0 of evaluation seed `seed`."""
+        self.seed, self.episode = check_seed(seed), -1
 
     @property
     def noise_seed(self) -> np.uint64:
@@ -63,12 +73,12 @@ class PursuitTask(control.Task):
         self.world.place(sim, self.world.sample_starts(rng)[None])
         self.prey.reset(np.array([noise_seed], np.uint64) ^ np.uint64(0x5EED))
         self._scorer = Scorer(self.spec, 1)
-        self._obs = self.world.observe(sim)
         self._info, self._reward, self.t = None, 0.0, 0
 
     def before_step(self, action, physics: Physics) -> None:
-        cmd = np.asarray(action, dtype=np.float64).reshape(1, self.spec.n_predators, 2)
-        self._start = iteration.begin(self.world, physics.sim(), cmd, self.prey.act(self._obs, self.t))
+        cmd = check_action(action, self.spec.n_predators)[None]
+        sim = physics.sim()
+        self._start = iteration.begin(self.world, sim, cmd, self.prey.act(self.world.observe(sim), self.t))
 
     def after_step(self, physics: Physics) -> None:
         sim = physics.sim()
@@ -76,7 +86,6 @@ class PursuitTask(control.Task):
         self._info = iteration.finish(self.world, sim, self._start, s.rule, s.k, s.capture_eps)
         self._reward = float(self._scorer.update(self.t, self._info.captured, self._info.moved,
                                                   self._info.proximity).mean())
-        self._obs = self.world.observe(sim)
         self.t += 1
 
     def action_spec(self, physics):
@@ -87,17 +96,17 @@ class PursuitTask(control.Task):
         return collections.OrderedDict(
             ir=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="ir"),
             light=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="light"),
-            state=specs.Array((r, 6), np.float64, name="state"),
+            state=specs.BoundedArray((r, 6), np.float64, np.tile(-self._state_high, (r, 1)),
+                                     np.tile(self._state_high, (r, 1)), name="state"),
             captured=specs.BoundedArray((m,), np.float64, 0.0, 1.0, name="captured"),
         )
 
     def get_observation(self, physics):
-        o = self._obs
+        """The sensors and state of `physics` as it is now; `captured` is the last iteration's capture decision."""
+        o = self.world.observe(physics.sim())
         caught = np.zeros(self.spec.n_prey) if self._info is None else self._info.captured[0].astype(float)
-        return collections.OrderedDict(
-            ir=o.predator_ir[0].copy(), light=o.light[0].copy(),
-            state=np.concatenate([o.pose[0], o.velocity[0]], axis=-1), captured=caught,
-        )
+        state = np.clip(np.concatenate([o.pose[0], o.velocity[0]], axis=-1), -self._state_high, self._state_high)
+        return collections.OrderedDict(ir=o.predator_ir[0], light=o.light[0], state=state, captured=caught)
 
     def get_reward(self, physics) -> float:
         return self._reward
@@ -110,6 +119,37 @@ class PursuitTask(control.Task):
 
     def reward_spec(self):
         return specs.BoundedArray((), np.float64, self.spec.min_reward, self.spec.max_reward, name="reward")
+
+
+class PursuitEnvironment(control.Environment):
+    """control.Environment whose reward_spec is the task's bounded one (dm_control's default is unbounded)."""
+
+    def reward_spec(self):
+        return self.task.reward_spec()
+
+
+def check_seed(seed) -> int:
+    """An episode-stream seed: a non-negative integer (ValueError naming the value otherwise)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed={seed!r} is not allowed: it must be a non-negative integer below 2**64")
+    return int(seed)
+
+
+def check_action(action, n_predators: int) -> np.ndarray:
+    """Wheel commands (n_predators, 2) as float64; a wrong shape or a non-finite value is refused.
+
+    Values outside [-1, 1] are clipped (as MuJoCo clamps a limited actuator), not refused.
+    """
+    try:
+        cmd = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"action {action!r} is not allowed: expected numbers of shape ({n_predators}, 2)") from None
+    if cmd.shape != (n_predators, 2):
+        raise ValueError(f"action of shape {cmd.shape} is not allowed: expected ({n_predators}, 2), "
+                         "one (left, right) wheel command in [-1, 1] per predator")
+    if not np.all(np.isfinite(cmd)):
+        raise ValueError(f"action {cmd.tolist()} is not allowed: every wheel command must be finite (NaN or inf given)")
+    return cmd
 
 
 def as_observation(obs: dict, n_predators: int) -> Observation:
@@ -130,12 +170,9 @@ def load(task: str, *, team_type: int | None = None, task_id: int | None = None,
     prey: "evolved" (default when shipped), "braitenberg", an .npz path or a policy.
     """
     spec = get_task(task, team_type=team_type, task_id=task_id, **overrides)
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
-        raise ValueError(f"seed={seed!r} is not allowed: it must be a non-negative integer or None")
-    if seed is None:
-        seed = int(np.random.SeedSequence().generate_state(1, np.uint32)[0])
+    seed = int(np.random.SeedSequence().generate_state(1, np.uint32)[0]) if seed is None else check_seed(seed)
     world = World(spec.world)
     physics = Physics.from_model(mj_core.MjModel(world.model))
     env_task = PursuitTask(spec, world, make_prey(prey), seed)
-    return control.Environment(physics, env_task, time_limit=float("inf"),
-                               n_sub_steps=spec.world.n_substeps, legacy_step=False)
+    return PursuitEnvironment(physics, env_task, time_limit=float("inf"),
+                              n_sub_steps=spec.world.n_substeps, legacy_step=False)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import numbers
 
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world.config import WorldConfig
@@ -29,9 +30,14 @@ def _split(overrides: dict) -> tuple[dict, dict]:
     return world, task
 
 
+def _is_int(value) -> bool:
+    """An integer that is not a bool (2.0 and True are refused as selectors)."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
 def pursuit(team_type: int, **overrides) -> TaskSpec:
     """Team type 1-10: 2-6 predators, 1 or 2 prey, prey immobilized by k=2."""
-    if isinstance(team_type, bool) or team_type not in TEAM_TYPES:
+    if not _is_int(team_type) or team_type not in TEAM_TYPES:
         raise ValueError(f"team_type={team_type!r} is not allowed: it must be an integer in 1-10")
     n_pred, n_prey = TEAM_TYPES[team_type]
     world, task = _split(overrides)
@@ -41,7 +47,7 @@ def pursuit(team_type: int, **overrides) -> TaskSpec:
 
 def validation(task_id: int, **overrides) -> TaskSpec:
     """Validation task 1 (collision), 2 (two predators at once), 3 (immobilized by three)."""
-    if isinstance(task_id, bool) or task_id not in VALIDATION:
+    if not _is_int(task_id) or task_id not in VALIDATION:
         raise ValueError(f"task_id={task_id!r} is not allowed: it must be 1, 2 or 3")
     n_pred, rule, k, end = VALIDATION[task_id]
     world, task = _split(overrides)

@@ -24,6 +24,9 @@ class TaskSpec:
 
     def __post_init__(self):
         check_rule(self.rule, self.k)
+        for name in ("idle_exclusion", "end_on_capture"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}={getattr(self, name)!r} is not allowed: it must be True or False")
         if isinstance(self.iterations, bool) or not isinstance(self.iterations, int) or self.iterations < 1:
             raise ValueError(f"iterations={self.iterations!r} is not allowed: it must be an integer >= 1")
         if not 0 < self.eps_fraction < 1:

@@ -15,6 +15,7 @@ N_LIGHT = 8
 IR_ANGLES_DEG = (90.0, 45.0, 10.0, -10.0, -45.0, -90.0, -165.0, 165.0)
 # Light sensors: an evenly spaced ring so that the 8 apertures cover 360 deg.
 LIGHT_ANGLES_DEG = (90.0, 45.0, 0.0, -45.0, -90.0, -135.0, 180.0, 135.0)
+MAX_ARENA_SIDE = 100.0  # m: ten times the paper's arena; far beyond it MuJoCo's float precision degrades
 START_DENSITY = 0.45  # largest area fraction the robots' start exclusion disks may fill
 
 
@@ -49,6 +50,8 @@ class WorldConfig:
         if self.arena_side < min_side:
             raise ValueError(f"arena_side={self.arena_side!r} is not allowed for {self.n_robots} robots: "
                              f"it must be at least {min_side:.2f} m")
+        if self.arena_side > MAX_ARENA_SIDE:
+            raise ValueError(f"arena_side={self.arena_side!r} is not allowed: it must be at most {MAX_ARENA_SIDE:g} m")
         if self.light_aperture > 2 * math.pi:
             raise ValueError(f"light_aperture={self.light_aperture!r} is not allowed: at most 2*pi")
 
