@@ -1,0 +1,57 @@
+"""A Gymnasium face of the dm_control environment: `cone_mj.env.gym.PursuitGymEnv` (needs `gymnasium`).
+
+One episode is one epoch, as in dm_control; `reset(seed=s)` restarts the
+episode stream so that the episode is epoch 0 of evaluation seed s (the fast
+evaluator's), and `reset()` goes on to the next epoch. `terminated` is a
+capture that ends the epoch (validation tasks 1-2), `truncated` the epoch's end.
+"""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+from dm_env import specs
+from gymnasium import spaces
+
+from cone_mj.env.suite import load
+
+
+def box(spec: specs.BoundedArray) -> spaces.Box:
+    """A gymnasium Box of a bounded dm_env spec."""
+    low = np.broadcast_to(spec.minimum, spec.shape).astype(spec.dtype)
+    high = np.broadcast_to(spec.maximum, spec.shape).astype(spec.dtype)
+    return spaces.Box(low=low, high=high, shape=spec.shape, dtype=spec.dtype)
+
+
+class PursuitGymEnv(gymnasium.Env):
+    """gymnasium.Env over cone_mj.load(task, **kwargs); observation a Dict of the dm_control keys."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, task: str = "pursuit", *, render_mode: str | None = None, render_size: int = 480,
+                 camera: str = "top", **kwargs):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode={render_mode!r} is not allowed: use None or 'rgb_array'")
+        self.env = load(task, **kwargs)
+        self.render_mode, self._render_size, self._camera = render_mode, int(render_size), camera
+        self.action_space = box(self.env.action_spec())
+        self.observation_space = spaces.Dict({k: box(s) for k, s in self.env.observation_spec().items()})
+        self.metadata = {**self.metadata, "render_fps": round(1 / self.env.task.spec.world.iteration_time)}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self.env.task.reseed(seed)
+        ts = self.env.reset()
+        return dict(ts.observation), {"episode": self.env.task.episode}
+
+    def step(self, action):
+        ts = self.env.step(action)
+        last = ts.last()
+        terminated = bool(last and ts.discount == 0.0)
+        return dict(ts.observation), float(ts.reward), terminated, bool(last and not terminated), {}
+
+    def render(self):
+        if self.render_mode == "rgb_array":
+            return self.env.physics.render(self._render_size, self._render_size, camera_id=self._camera)
+        return None
