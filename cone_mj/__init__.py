@@ -1,11 +1,14 @@
 """cone_mj: a MuJoCo multi-robot pursuit-evasion benchmark and the reference
 implementation of CONE, MESP, CCGA and CNE."""
 
-import os
+import warnings
 
-# Offscreen rendering by default (software Mesa works on CPU-only machines);
-# must be set before dm_control or mujoco.gl_context is imported.
-os.environ.setdefault("MUJOCO_GL", "egl")
+from cone_mj.core.gl import choose_backend
+
+# Offscreen rendering by default (software Mesa works on CPU-only machines); it must be
+# chosen before mujoco or dm_control is imported: a warning says so when it is too late.
+if (_late := choose_backend()) is not None:
+    warnings.warn(_late, RuntimeWarning, stacklevel=2)
 
 __version__ = "0.1.0"
 

@@ -17,6 +17,7 @@ from dm_control.rl import control
 from dm_env import specs
 
 from cone_mj.control.prey import make_prey
+from cone_mj.core.gl import is_gl_error, render_error
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
@@ -39,6 +40,21 @@ class Physics(engine.Physics):
 
     def sim(self) -> DataSim:
         return DataSim(self.model.ptr, self.data.ptr)
+
+    def render(self, height: int = 240, width: int = 320, *args, **kwargs):
+        """dm_control's render; the offscreen buffer (1024 px in the model) grows to any size asked for."""
+        vis = self.model.vis.global_
+        if width > vis.offwidth or height > vis.offheight:
+            vis.offwidth, vis.offheight = max(width, vis.offwidth), max(height, vis.offheight)
+            with self._contexts_lock:
+                if self._contexts:
+                    self._free_rendering_contexts()
+        try:
+            return super().render(height, width, *args, **kwargs)
+        except Exception as e:
+            if is_gl_error(e):
+                raise render_error(e) from None
+            raise
 
 
 class PursuitTask(control.Task):
