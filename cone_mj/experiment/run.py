@@ -78,10 +78,23 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     """Run (or, with resume=True, continue) the planned run in `run_dir`; return the summary dict.
 
     `out` receives the start line (default stdout); `progress` forces the progress bar on or off
-    (None: only when stderr is a terminal).
+    (None: only when stderr is a terminal). The run directory is locked for the whole run: a second
+    process on it stops at once with a RunError, before it reads or writes anything.
     """
-    out = sys.stdout if out is None else out
     run_dir = Path(run_dir)
+    if resume:
+        rundir.read_config(run_dir)  # one line when it is not a run directory
+    else:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        with rundir.lock(run_dir):
+            return _run(plan, run_dir, resume, sys.stdout if out is None else out, progress)
+    except rundir.Busy as e:
+        raise RunError(str(e)) from None
+
+
+def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
+    """run_experiment with the run directory locked."""
     started = time.perf_counter()
     ck_dir = run_dir / rundir.CHECKPOINT
     method = plan.make_method()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
+import fcntl
 import os
 import shutil
 from pathlib import Path
@@ -14,6 +16,7 @@ METRICS = "metrics.csv"  # one row per generation
 BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
+LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
 HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
 RUN_FILES = (CONFIG, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
 
@@ -50,7 +53,7 @@ def remove_empty(dirs: list[Path]) -> None:
 def only_hydra_files(path: str | Path) -> bool:
     """True when `path` holds nothing but what Hydra writes (.hydra/, the job log), or nothing."""
     path = Path(path)
-    return path.is_dir() and all(p.name in HYDRA_FILES for p in path.iterdir())
+    return path.is_dir() and all(p.name in HYDRA_FILES or p.name == LOCK for p in path.iterdir())
 
 
 def remove_if_empty_run(path: str | Path) -> bool:
@@ -66,6 +69,29 @@ def holds_run(path: str | Path) -> bool:
     """True when `path` already holds (part of) a cone_mj run."""
     path = Path(path)
     return path.is_dir() and any((path / name).exists() for name in RUN_FILES)
+
+
+class Busy(RuntimeError):
+    """The run directory is being run by another process (one line)."""
+
+
+@contextlib.contextmanager
+def lock(run_dir: str | Path):
+    """Hold the run directory's lock for the block; Busy at once when another process holds it."""
+    path = Path(run_dir) / LOCK
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            raise Busy(f"run directory {run_dir} is in use by another cone-mj process (pid {holder}): "
+                       "wait for it to end; two processes must never run one directory") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)  # closing releases the lock
 
 
 def write_config(run_dir: Path, config: dict) -> None:

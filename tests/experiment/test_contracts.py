@@ -1,0 +1,44 @@
+"""Runner contracts: one process per run directory, checkpoints that catch hand edits and full disks,
+versions recorded, a bounded pool."""
+
+import os
+import signal
+import subprocess
+import sys
+
+import pytest
+
+from .helpers import SMOKE, cli
+
+HOLD_LOCK = """
+import sys, time
+from cone_mj.experiment import rundir
+with rundir.lock(sys.argv[1]):
+    print("locked", flush=True)
+    time.sleep(120)
+"""
+
+
+@pytest.fixture
+def finished_run(tmp_path, monkeypatch, capsys):
+    """A finished one-generation smoke run in tmp_path/run."""
+    monkeypatch.chdir(tmp_path)
+    code, _, err = cli(capsys, *SMOKE, "protocol.generations=1", "hydra.run.dir=run")
+    assert code == 0, err
+    return tmp_path / "run"
+
+
+def test_a_second_process_on_a_run_directory_stops_at_once(finished_run, capsys):
+    holder = subprocess.Popen([sys.executable, "-c", HOLD_LOCK, str(finished_run)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        before = (finished_run / "metrics.csv").read_bytes()
+        code, out, err = cli(capsys, f"resume={finished_run}")
+        assert code == 1 and err.count("\n") == 1, err
+        assert f"in use by another cone-mj process (pid {holder.pid})" in err
+        assert (finished_run / "metrics.csv").read_bytes() == before
+    finally:
+        os.kill(holder.pid, signal.SIGKILL)
+        holder.wait()
+    code, out, err = cli(capsys, f"resume={finished_run}")  # the kernel freed the lock of the killed holder
+    assert code == 0 and "already finished" in out, err
