@@ -7,6 +7,7 @@ robots of its role (predators or prey).
 
 from cone_mj.control.braitenberg import BraitenbergPrey
 from cone_mj.control.heuristic import HeuristicPredator
-from cone_mj.control.nets import PredatorNet, PreyNet, load_prey_weights, sigmoid
+from cone_mj.control.nets import PredatorNet, PreyNet, sigmoid
+from cone_mj.control.prey import load_prey_weights
 
 __all__ = ["BraitenbergPrey", "HeuristicPredator", "PredatorNet", "PreyNet", "load_prey_weights", "sigmoid"]

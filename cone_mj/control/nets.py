@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 N_HIDDEN = 6
@@ -84,24 +82,3 @@ class PreyNet:
             return 2.0 * sigmoid(h @ self.w_out.T) - 1.0
         h = sigmoid(np.einsum("bhi,bmi->bmh", self.w_hidden, ir))
         return 2.0 * sigmoid(np.einsum("boh,bmh->bmo", self.w_out, h)) - 1.0
-
-
-def load_prey_weights(path: str | Path) -> PreyNet:
-    """A PreyNet from an .npz with arrays w_hidden (5, 8) and w_out (2, 5)."""
-    path = Path(path)
-    if path.suffix != ".npz":
-        raise ValueError(f"prey weights file {str(path)!r} is not allowed: expected an .npz file")
-    if not path.is_file():
-        raise ValueError(f"prey weights file {str(path)!r} does not exist")
-    try:
-        with np.load(path, allow_pickle=False) as f:
-            arrays = {k: f[k] for k in f.files}
-    except (OSError, ValueError) as e:
-        raise ValueError(f"prey weights file {str(path)!r} is not a readable .npz ({e})") from None
-    missing = [k for k in PREY_SHAPES if k not in arrays]
-    if missing:
-        raise ValueError(f"prey weights file {str(path)!r} lacks {missing}: expected arrays {list(PREY_SHAPES)}")
-    net = PreyNet(arrays["w_hidden"], arrays["w_out"])
-    if net.w_hidden.ndim != 2:
-        raise ValueError(f"prey weights file {str(path)!r} holds a batch of nets: expected one (5, 8) and (2, 5)")
-    return net

@@ -4,15 +4,59 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from cone_mj.control.braitenberg import BraitenbergPrey
-from cone_mj.control.nets import PreyNet, load_prey_weights
+from cone_mj.control.nets import PREY_SHAPES, PreyNet
 from cone_mj.core import paths
+
+ZIP_MAGIC = b"PK\x03\x04"  # an .npz is a zip archive
 
 EVOLVED_PREY_FILE = "prey/evolved_prey.npz"
 
 
 def evolved_prey_path() -> Path:
     return paths.assets_dir() / EVOLVED_PREY_FILE
+
+
+def _read_npz(path: Path, name: str) -> dict:
+    """Every array of an .npz, read without pickle; ValueError (one line) for anything that is not one."""
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head != ZIP_MAGIC:
+        kind = "an empty file" if not head else "not a zip archive"
+        raise ValueError(f"{name} is not an .npz written by numpy.savez ({kind})")
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            return {k: f[k] for k in f.files}
+    except Exception as e:  # BadZipFile, zlib.error, EOFError, ValueError (pickled arrays), ...
+        reason = str(e).splitlines()[0] if str(e) else type(e).__name__
+        raise ValueError(f"{name} is damaged or truncated ({type(e).__name__}: {reason})") from None
+
+
+def load_prey_weights(path: str | Path) -> PreyNet:
+    """A PreyNet from an .npz with finite arrays w_hidden (5, 8) and w_out (2, 5)."""
+    path = Path(path)
+    name = f"prey weights file {str(path)!r}"
+    if path.suffix != ".npz":
+        raise ValueError(f"{name} is not allowed: expected an .npz file")
+    if not path.is_file():
+        raise ValueError(f"{name} does not exist")
+    arrays = _read_npz(path, name)
+    missing = [k for k in PREY_SHAPES if k not in arrays]
+    if missing:
+        raise ValueError(f"{name} lacks {missing}: expected arrays {list(PREY_SHAPES)}")
+    try:
+        net = PreyNet(arrays["w_hidden"], arrays["w_out"])
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{name}: {e}") from None
+    if net.w_hidden.ndim != 2:
+        raise ValueError(f"{name} holds a batch of nets: expected one (5, 8) and (2, 5)")
+    for key in PREY_SHAPES:
+        bad = int(np.count_nonzero(~np.isfinite(getattr(net, key))))
+        if bad:
+            raise ValueError(f"{name} is not allowed: {key} holds {bad} non-finite weights (NaN or inf)")
+    return net
 
 
 def _evolved() -> PreyNet:

@@ -42,3 +42,14 @@ def test_a_second_process_on_a_run_directory_stops_at_once(finished_run, capsys)
         holder.wait()
     code, out, err = cli(capsys, f"resume={finished_run}")  # the kernel freed the lock of the killed holder
     assert code == 0 and "already finished" in out, err
+
+
+@pytest.mark.parametrize("kind", ["nan", "truncated", "text"])
+def test_a_bad_prey_file_stops_the_cli_before_anything_is_written(tmp_path, monkeypatch, capsys, kind):
+    from tests.world.test_prey_files import bad_prey_files
+
+    monkeypatch.chdir(tmp_path)
+    path = bad_prey_files(tmp_path)[kind]
+    code, _, err = cli(capsys, *SMOKE, f"prey.file={path}")
+    assert code == 2 and err.count("\n") == 1 and str(path) in err, err
+    assert "pickled" not in err and not (tmp_path / "runs").exists()
