@@ -18,6 +18,7 @@ from dm_env import specs
 
 from cone_mj.control.prey import make_prey
 from cone_mj.core.gl import is_gl_error, render_error
+from cone_mj.core.seeds import check_seed
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
@@ -142,13 +143,6 @@ class PursuitEnvironment(control.Environment):
 
     def reward_spec(self):
         return self.task.reward_spec()
-
-
-def check_seed(seed) -> int:
-    """An episode-stream seed: a non-negative integer (ValueError naming the value otherwise)."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
-        raise ValueError(f"seed={seed!r} is not allowed: it must be a non-negative integer below 2**64")
-    return int(seed)
 
 
 def check_action(action, n_predators: int) -> np.ndarray:

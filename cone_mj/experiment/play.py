@@ -4,37 +4,42 @@ and a top view (runs/<time>_play_team<T>_seed<S>/ with trajectory.npz, top.png, 
 from __future__ import annotations
 
 import argparse
-import datetime as _dt
 import json
+import shutil
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from cone_mj.control import HeuristicPredator
+from cone_mj.core.gl import is_gl_error, render_error
+from cone_mj.core.seeds import check_seed
 from cone_mj.evaluate.evaluator import Evaluator
+from cone_mj.experiment import rundir
 from cone_mj.tasks import get_task
-
-
-def new_run_dir(root: str | Path, stem: str) -> Path:
-    """A fresh run directory root/<time>_<stem>; an existing one is never reused."""
-    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    base = Path(root) / f"{stamp}_{stem}"
-    path, k = base, 1
-    while path.exists():
-        path, k = Path(f"{base}-{k}"), k + 1
-    path.mkdir(parents=True)
-    return path
 
 
 def play(team_type: int = 2, seed: int = 0, prey: str = "braitenberg", runs: str | Path = "runs",
          **overrides) -> tuple[Path, float]:
     """One epoch of team type `team_type` with heuristic predators; returns (run dir, team fitness)."""
     task = get_task("pursuit", team_type=team_type, **overrides)  # validates before anything is written
+    seed = check_seed(seed)
     ev = Evaluator(task, n_epochs=1, prey=prey)
     res = ev.rollout(HeuristicPredator(), [seed], [0], trace=True)
     fitness = float(res.fitness.mean())
-    out = new_run_dir(runs, f"play_team{team_type}_seed{seed}")
+    out = rundir.reserve(Path(runs) / f"{rundir.stamp()}_play_team{team_type}_seed{seed}")
+    try:
+        _write(out, task, ev, res, team_type, seed, prey, fitness)
+    except BaseException as e:  # a run directory is whole or absent
+        shutil.rmtree(out, ignore_errors=True)
+        if is_gl_error(e):
+            raise render_error(e) from None
+        raise
+    return out, fitness
+
+
+def _write(out: Path, task, ev, res, team_type: int, seed: int, prey: str, fitness: float) -> None:
+    """trajectory.npz, top.png and summary.json of one played epoch."""
     tr = {k: v[:, 0] for k, v in res.trace.items()}
     np.savez_compressed(out / "trajectory.npz", names=np.array(ev.world.layout.names), **tr)
     from cone_mj.world.render import save_top_view
@@ -45,7 +50,6 @@ def play(team_type: int = 2, seed: int = 0, prey: str = "braitenberg", runs: str
                "iterations": task.iterations, "arena_side": task.world.arena_side,
                "captured_iterations": int(res.team[0])}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    return out, fitness
 
 
 def main(argv=None) -> int:
@@ -66,6 +70,9 @@ def main(argv=None) -> int:
     except ValueError as e:
         print(f"cone_mj.play: error: {e}", file=sys.stderr)
         return 2
+    except (RuntimeError, OSError) as e:  # rendering without OpenGL, a full disk, ...
+        print(f"cone_mj.play: error: {str(e).splitlines()[0] if str(e) else type(e).__name__}", file=sys.stderr)
+        return 1
     print(f"team fitness (iterations with the prey immobilized): {fitness:g}")
     print(f"run directory: {out}")
     return 0

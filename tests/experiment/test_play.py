@@ -24,3 +24,31 @@ def test_bad_team_type_exits_2_and_writes_nothing(tmp_path, capsys):
     assert main(["--team-type", "11", "--runs", str(tmp_path)]) == 2
     assert "team_type=11 is not allowed" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
+
+
+def test_bad_seed_or_prey_file_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys):
+    from tests.world.test_prey_files import bad_prey_files
+
+    files = bad_prey_files(tmp_path)
+    runs = tmp_path / "runs"
+    for args, expect in ((["--seed", "-1"], "seed=-1 is not allowed"),
+                         (["--seed", str(2**64)], "below 2**64"),
+                         (["--prey", str(files["truncated"])], "is damaged or truncated"),
+                         (["--prey", str(files["nan"])], "non-finite weights")):
+        assert main([*args, "--runs", str(runs), "--iterations", "5"]) == 2, args
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and expect in err, err
+    assert not runs.exists()
+
+
+def test_a_failure_while_writing_leaves_no_run_directory(tmp_path, monkeypatch, capsys):
+    import cone_mj.world.render as render
+
+    def no_gl(*a, **k):
+        raise RuntimeError("an OpenGL platform library has not been loaded into this process")
+
+    monkeypatch.setattr(render, "render", no_gl)
+    assert main(["--runs", str(tmp_path), "--iterations", "5"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "set MUJOCO_GL=egl" in err
+    assert not any(tmp_path.iterdir())
