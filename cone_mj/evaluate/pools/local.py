@@ -5,14 +5,19 @@ picklable factory, with BLAS pinned to one thread (the variables are set
 before the worker's numpy loads). A batch is cut into contiguous chunks handed
 to idle workers; each evaluation carries its own seed, so results are the same
 on any number of workers. A worker that dies or raises stops the batch with a
-RuntimeError naming the teams it held, never a hang. This module does not
-import MuJoCo; a factory that builds the MuJoCo evaluator imports it in the worker.
+RuntimeError naming the teams it held, never a hang: a busy worker sends a
+heartbeat every HEARTBEAT_SECONDS from a thread, and one silent for
+silence_timeout seconds (stopped by SIGSTOP, frozen, swapped out) fails the
+batch the same way. The worker count is capped at MAX_WORKERS_PER_CORE per
+core. This module does not import MuJoCo; a factory that builds the MuJoCo
+evaluator imports it in the worker.
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import threading
 import time
 import traceback
 from collections.abc import Callable
@@ -22,6 +27,11 @@ from multiprocessing.connection import wait
 import numpy as np
 
 from cone_mj.evaluate.result import EvalResult, concatenate
+
+HEARTBEAT_SECONDS = 1.0  # a busy worker says it is alive this often
+SILENCE_TIMEOUT = 60.0  # seconds a busy worker may stay silent before the batch fails (docs/contracts.md)
+MAX_WORKERS_PER_CORE = 4  # more processes than this per core only slow a run down (and exhaust memory)
+BEAT = ("beat",)
 
 BLAS_VARS = (
     "OMP_NUM_THREADS",
@@ -69,10 +79,37 @@ def _die_with_parent(parent_pid: int) -> None:
         os._exit(0)
 
 
+class _Heartbeat:
+    """A worker thread that sends BEAT every HEARTBEAT_SECONDS while the worker evaluates a chunk."""
+
+    def __init__(self, conn):
+        self.conn, self.lock, self.busy = conn, threading.Lock(), threading.Event()
+        threading.Thread(target=self._run, daemon=True).start()
+
+    def _run(self) -> None:
+        while True:
+            self.busy.wait()
+            time.sleep(HEARTBEAT_SECONDS)
+            with self.lock:
+                if not self.busy.is_set():
+                    continue
+                try:
+                    self.conn.send(BEAT)
+                except (BrokenPipeError, EOFError, OSError):
+                    return
+
+    def send(self, msg) -> None:
+        """Send a chunk's answer; no heartbeat follows it."""
+        with self.lock:
+            self.busy.clear()
+            self.conn.send(msg)
+
+
 def _worker(conn, factory, parent_pid: int | None = None) -> None:
     """Worker loop: build the evaluator once, then evaluate chunks until told to stop or the parent is gone."""
     if parent_pid is not None:
         _die_with_parent(parent_pid)
+    heart = _Heartbeat(conn)
     try:
         try:
             evaluator = factory()
@@ -87,11 +124,12 @@ def _worker(conn, factory, parent_pid: int | None = None) -> None:
             if msg[0] == "stop":
                 return
             _, job, teams, seeds = msg
+            heart.busy.set()
             try:
                 result = ("ok", job, evaluator.evaluate(teams, seeds))
             except BaseException:
                 result = ("error", job, traceback.format_exc())
-            conn.send(result)
+            heart.send(result)
     except (BrokenPipeError, EOFError, ConnectionResetError):
         return  # the pool's process is gone: nothing to report to
 
@@ -130,6 +168,7 @@ class EvaluationPool(Closing):
     n_workers: processes (default one per core); 0 evaluates in this process.
     chunks_per_worker: a batch is cut into about n_workers x this many chunks.
     timeout: seconds a batch may take before the pool gives up (None: no limit).
+    silence_timeout: seconds a busy worker may send nothing (no heartbeat, no result) before the batch fails.
     """
 
     accepts_context = True
@@ -143,10 +182,16 @@ class EvaluationPool(Closing):
         start_method: str = "spawn",
         startup_timeout: float = 300.0,
         timeout: float | None = None,
+        silence_timeout: float = SILENCE_TIMEOUT,
     ):
         self.n_workers = default_workers() if n_workers is None else int(n_workers)
         if self.n_workers < 0:
             raise ValueError(f"n_workers={n_workers!r} is not allowed: it must be >= 0 (0 = in this process)")
+        cap = MAX_WORKERS_PER_CORE * default_workers()
+        if self.n_workers > cap:
+            raise ValueError(f"workers={n_workers!r} is not allowed: at most {cap} ({MAX_WORKERS_PER_CORE} per core on "
+                             f"this machine's {default_workers()}); null gives one per core")
+        self.silence_timeout = float(silence_timeout)
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
         self.chunks_per_worker, self.timeout = int(chunks_per_worker), timeout
@@ -213,6 +258,7 @@ class EvaluationPool(Closing):
         n_chunks = len(bounds) - 1
         todo = list(range(n_chunks))[::-1]
         busy: dict[int, int] = {}  # worker -> chunk
+        heard: dict[int, float] = {}  # worker -> when it last sent something
         deadline = None if self.timeout is None else time.monotonic() + self.timeout
         results: dict[int, EvalResult] = {}
         while todo or busy:
@@ -221,19 +267,32 @@ class EvaluationPool(Closing):
                     c = todo.pop()
                     part = slice(bounds[c], bounds[c + 1])
                     self._send(w, c, teams[part], seeds[part], bounds, context)
-                    busy[w] = c
+                    busy[w], heard[w] = c, time.monotonic()
             waiting = {self._workers[w][1]: w for w in busy} | {self._workers[w][0].sentinel: w for w in busy}
-            left = None if deadline is None else max(deadline - time.monotonic(), 0.0)
-            ready_list = wait(list(waiting), left)
-            if not ready_list:
+            now = time.monotonic()
+            quiet = min(busy, key=heard.get)
+            left = heard[quiet] + self.silence_timeout - now
+            if deadline is not None:
+                left = min(left, deadline - now)
+            ready_list = wait(list(waiting), max(left, 0.0))
+            now = time.monotonic()
+            if deadline is not None and now >= deadline:
                 w = min(busy)
                 self._fail(w, busy[w], bounds, context, f"timed out after {self.timeout} s")
             for ready in ready_list:
                 w = waiting[ready]
                 if w not in busy:
                     continue
-                results[busy[w]] = self._receive(w, busy[w], bounds, context)
-                del busy[w]
+                msg = self._receive(w, busy[w], bounds, context)
+                heard[w] = now
+                if msg is not BEAT:
+                    results[busy[w]] = msg
+                    del busy[w]
+            for w in busy:
+                if now - heard[w] >= self.silence_timeout:
+                    self._fail(w, busy[w], bounds, context,
+                               f"sent nothing for {self.silence_timeout:g} s (stopped or hung; the limit is "
+                               "EvaluationPool(silence_timeout=))")
         if len(teams) == 0:
             return results[0]
         return concatenate([results[c] for c in range(n_chunks)])
@@ -253,6 +312,8 @@ class EvaluationPool(Closing):
         except (EOFError, OSError):
             proc.join(timeout=1.0)
             self._fail(w, c, bounds, context, f"died (exit code {proc.exitcode})")
+        if msg == BEAT:
+            return BEAT
         if msg[0] != "ok":
             last = msg[-1].strip().splitlines()[-1]
             self._fail(w, c, bounds, context, "raised", reason=last, detail=msg[-1])
@@ -271,7 +332,7 @@ class EvaluationPool(Closing):
         for proc, conn in self._workers:
             try:
                 if force:
-                    proc.terminate()
+                    proc.kill()  # SIGKILL: also ends a stopped (SIGSTOP) worker
                 else:
                     conn.send(("stop",))
             except (BrokenPipeError, EOFError, OSError):

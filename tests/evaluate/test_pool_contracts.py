@@ -1,0 +1,57 @@
+"""The local pool: a worker count it cannot serve is refused; a silent (stopped) worker fails the batch."""
+
+import functools
+import os
+import signal
+import time
+
+import numpy as np
+import pytest
+
+from cone_mj.evaluate.pools import local
+from cone_mj.evaluate.pools.local import EvaluationPool
+from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
+
+FACTORY = SyntheticTeamEvaluator.factory(n_predators=2, n_epochs=2, n_iterations=10)
+
+
+class SlowEvaluator(SyntheticTeamEvaluator):
+    """The synthetic evaluator, `delay` seconds slower per batch (a chunk longer than the silence timeout)."""
+
+    def __init__(self, delay: float, **kwargs):
+        super().__init__(**kwargs)
+        self.delay = delay
+
+    def evaluate(self, teams, seeds):
+        time.sleep(self.delay)
+        return super().evaluate(teams, seeds)
+
+
+def test_more_workers_than_the_machine_serves_are_refused_before_any_starts():
+    cap = local.MAX_WORKERS_PER_CORE * local.default_workers()
+    started = time.monotonic()
+    with pytest.raises(ValueError, match=rf"workers=1000 is not allowed: at most {cap} ") as e:
+        EvaluationPool(FACTORY, n_workers=1000)
+    assert "\n" not in str(e.value) and time.monotonic() - started < 1.0
+
+
+def test_a_stopped_worker_fails_the_batch_within_the_silence_timeout():
+    teams = np.random.default_rng(0).uniform(-1, 1, (20, 2, 144))
+    with EvaluationPool(FACTORY, n_workers=2, silence_timeout=2.0) as pool:
+        pool.evaluate(teams, np.arange(20))
+        victim = pool._workers[1][0]
+        os.kill(victim.pid, signal.SIGSTOP)
+        started = time.monotonic()
+        with pytest.raises(RuntimeError, match=r"evaluation worker 1 sent nothing for 2 s \(stopped or hung"):
+            pool.evaluate(teams, np.arange(20), context="generation 1")
+        assert time.monotonic() - started < 10
+        victim.join(timeout=5)
+        assert not victim.is_alive()
+
+
+def test_a_slow_chunk_is_not_silence():
+    """A worker busy for longer than the silence timeout keeps the batch alive with heartbeats."""
+    slow = functools.partial(SlowEvaluator, 2.5, n_predators=2, n_epochs=2, n_iterations=10)
+    with EvaluationPool(slow, n_workers=1, silence_timeout=1.5) as pool:
+        result = pool.evaluate(np.zeros((2, 2, 144)), np.arange(2))
+    assert len(result.fitness) == 2
