@@ -60,3 +60,21 @@ def test_workers_beyond_the_cap_stop_with_one_line_and_no_run_directory(tmp_path
     code, _, err = cli(capsys, "protocol=smoke", "workers=1000")
     assert code in (1, 2) and err.count("\n") == 1 and "workers=1000 is not allowed: at most" in err, err
     assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").iterdir())
+
+
+def test_a_joblib_sweep_with_worker_processes_completes(tmp_path):
+    """docs/scaling.md's n_jobs x workers setup: pool workers spawned inside loky workers."""
+    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+    from .helpers import cli_process
+
+    proc = cli_process(tmp_path, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "protocol=smoke",
+                       "protocol.generations=1", "seed=0,1", "workers=1")
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    assert "cannot find context" not in err and out.count("run directory:") == 2
+    (sweep,) = (tmp_path / "runs" / "multirun").iterdir()
+    jobs = sorted(p.name for p in sweep.iterdir() if p.is_dir())
+    assert jobs == ["0_cone_team2_seed0", "1_cone_team2_seed1"]
+    for job in jobs:
+        assert (sweep / job / "summary.json").is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["runs"]  # no stray .hydra or log

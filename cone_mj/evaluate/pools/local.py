@@ -65,6 +65,28 @@ def _single_threaded_env():
                 os.environ[k] = v
 
 
+STDLIB_START_METHODS = ("spawn", "forkserver", "fork")
+
+
+@contextmanager
+def _stdlib_start_method():
+    """While workers start, the global start method is a stdlib one.
+
+    A spawned child sets the parent's global start method; under joblib's loky
+    launcher that is 'loky', which the child cannot find ("cannot find context
+    for 'loky'"): the pool's own spawn context is not enough.
+    """
+    current = mp.get_start_method(allow_none=True)
+    if current is None or current in STDLIB_START_METHODS:
+        yield
+        return
+    mp.set_start_method("spawn", force=True)
+    try:
+        yield
+    finally:
+        mp.set_start_method(current, force=True)
+
+
 def _die_with_parent(parent_pid: int) -> None:
     """Linux: the kernel ends this worker when the run's process dies (even by SIGKILL), mid-chunk or not."""
     try:
@@ -202,8 +224,10 @@ class EvaluationPool(Closing):
             self._local = factory()
             self.n_predators, self.n_epochs = int(self._local.n_predators), int(self._local.n_epochs)
             return
+        if start_method not in STDLIB_START_METHODS:
+            raise ValueError(f"start_method={start_method!r} is not allowed: use one of {', '.join(STDLIB_START_METHODS)}")
         ctx = mp.get_context(start_method)
-        with _single_threaded_env():
+        with _single_threaded_env(), _stdlib_start_method():
             for _ in range(self.n_workers):
                 parent, child = ctx.Pipe()
                 proc = ctx.Process(target=_worker, args=(child, factory, os.getpid()), daemon=True)
@@ -231,9 +255,7 @@ class EvaluationPool(Closing):
                 tb = msg[1].strip()
                 detail = f"{tb.splitlines()[-1]}\n{tb}"
             elif ready:
-                detail = (
-                    f"it exited with code {proc.exitcode} (a spawned worker re-imports __main__: guard it)"
-                )
+                detail = f"it exited with code {proc.exitcode} before it was ready (its own error is on stderr above)"
             else:
                 detail = f"no answer within {timeout} s"
             self.close()
