@@ -12,8 +12,12 @@ that a SIGKILL at any instant leaves a loadable checkpoint:
 3. `state.next.npz` is renamed to `state.npz`.
 
 A reader that finds `state.json` pointing at `state.next.npz` (killed between
-2 and 3) finishes step 3. Anything else that does not match is reported as a
-damaged checkpoint, a file of another format as a foreign one.
+2 and 3) finishes step 3. `state.json` carries the sha256 of its own content
+too, so a hand edit (an RNG state, a threshold) is refused rather than
+silently changing the resumed run. Anything else that does not match is
+reported as a damaged checkpoint, a file of another format as a foreign one.
+A write that fails (a full disk) removes its partial files and leaves the
+previous checkpoint as it was.
 """
 
 from __future__ import annotations
@@ -30,7 +34,9 @@ import numpy as np
 from cone_mj.experiment.rundir import atomic_write_bytes, fsync_dir
 
 FORMAT = "cone_mj-checkpoint"
-VERSION = 1
+VERSION = 2  # 2: state.json carries its own sha256
+READS = (1, 2)
+BODY_KEYS = ("format", "version", "arrays_sha256", "arrays", "state", "runner")
 STATE_JSON, STATE_NPZ, NEXT_NPZ = "state.json", "state.npz", "state.next.npz"
 
 
@@ -53,6 +59,12 @@ def _sha256(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
+def _doc_sha256(doc: dict) -> str:
+    """The checksum of state.json's content: its body keys as canonical JSON."""
+    body = {k: doc.get(k) for k in BODY_KEYS}
+    return _sha256(json.dumps(body, sort_keys=True, allow_nan=True, separators=(",", ":")).encode())
+
+
 def save(folder: str | Path, state: dict, runner: dict) -> None:
     """Write a method `state_dict()` and the runner's fields as one checkpoint (see the module docstring)."""
     folder = Path(folder)
@@ -62,10 +74,6 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
     buf = io.BytesIO()
     np.savez(buf, **arrays)
     data = buf.getvalue()
-    with open(folder / NEXT_NPZ, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
     doc = {
         "format": FORMAT,
         "version": VERSION,
@@ -74,7 +82,16 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
         "state": values,
         "runner": _plain(runner),
     }
-    atomic_write_bytes(folder / STATE_JSON, (json.dumps(doc, indent=1, allow_nan=True) + "\n").encode())
+    doc["sha256"] = _doc_sha256(doc)
+    try:
+        with open(folder / NEXT_NPZ, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        atomic_write_bytes(folder / STATE_JSON, (json.dumps(doc, indent=1, allow_nan=True) + "\n").encode())
+    except BaseException:  # nothing committed: the previous checkpoint stands, without the partial arrays
+        (folder / NEXT_NPZ).unlink(missing_ok=True)
+        raise
     os.replace(folder / NEXT_NPZ, folder / STATE_NPZ)
     fsync_dir(folder)
 
@@ -98,13 +115,16 @@ def load(folder: str | Path) -> tuple[dict, dict] | None:
         raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is damaged: {str(e).splitlines()[0]}") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is not a cone_mj checkpoint (foreign file)")
-    if doc.get("version") != VERSION:
+    if doc.get("version") not in READS:
         raise CheckpointError(
-            f"checkpoint {where} has format version {doc.get('version')!r}; this cone_mj reads version {VERSION}"
+            f"checkpoint {where} has format version {doc.get('version')!r}; this cone_mj reads versions {READS}"
         )
-    for key in ("arrays_sha256", "arrays", "state", "runner"):
+    for key in ("arrays_sha256", "arrays", "state", "runner") + (("sha256",) if doc["version"] >= 2 else ()):
         if key not in doc:
             raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is damaged: it has no {key!r}")
+    if doc["version"] >= 2 and doc["sha256"] != _doc_sha256(doc):
+        raise CheckpointError(f"checkpoint {where}/{STATE_JSON} was edited or damaged: its content does not match "
+                              "its sha256 (a resumed run would diverge); restore the file or start a new run")
     data = None
     for name in (STATE_NPZ, NEXT_NPZ):
         path = folder / name

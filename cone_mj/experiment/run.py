@@ -91,6 +91,10 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
             return _run(plan, run_dir, resume, sys.stdout if out is None else out, progress)
     except rundir.Busy as e:
         raise RunError(str(e)) from None
+    except OSError as e:  # a full disk, a read-only folder: every file keeps its last complete state
+        where = e.filename or run_dir
+        raise RunError(f"cannot write {where}: {e.strerror or e}; the run stopped at its last complete generation "
+                       f"(continue it with cone-mj resume={run_dir} once that is fixed)") from None
 
 
 def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):

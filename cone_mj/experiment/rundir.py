@@ -122,10 +122,14 @@ def atomic_write_bytes(target: Path, data: bytes) -> None:
     """Write `data` to `target` through a temporary file and os.replace (readers never see half a file)."""
     target = Path(target)
     tmp = target.with_name(target.name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+    except BaseException:  # a full disk: no partial file is left, the target is untouched
+        tmp.unlink(missing_ok=True)
+        raise
     os.replace(tmp, target)
 
 

@@ -78,3 +78,79 @@ def test_a_joblib_sweep_with_worker_processes_completes(tmp_path):
     for job in jobs:
         assert (sweep / job / "summary.json").is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["runs"]  # no stray .hydra or log
+
+
+@pytest.mark.parametrize("edit", ["rng", "gst", "elapsed"])
+def test_a_hand_edited_checkpoint_is_refused(finished_run, capsys, edit):
+    import json
+
+    path = finished_run / "checkpoint" / "state.json"
+    doc = json.loads(path.read_text())
+    if edit == "rng":
+        doc["state"]["rng"] = doc["state"]["rng"].replace("1", "2", 1)
+    elif edit == "gst":
+        doc["state"]["gst"] += 0.01
+    else:
+        doc["runner"]["elapsed"] += 1.0
+    path.write_text(json.dumps(doc, indent=1))
+    before = {p.name: p.read_bytes() for p in finished_run.rglob("*") if p.is_file()}
+    code, _, err = cli(capsys, f"resume={finished_run}")
+    assert code == 2 and err.count("\n") == 1 and "was edited or damaged" in err, err
+    assert {p.name: p.read_bytes() for p in finished_run.rglob("*") if p.is_file()} == before
+
+
+class _FullDisk:
+    """open() that fails with ENOSPC on the n-th binary write (after writing half), like a disk filling up."""
+
+    def __init__(self, n: int):
+        self.n, self.calls = n, 0
+
+    def __call__(self, path, mode="r", *args, **kwargs):
+        import builtins
+        import errno
+
+        f = builtins.open(path, mode, *args, **kwargs)
+        if "w" in mode and "b" in mode:
+            self.calls += 1
+            if self.calls == self.n:
+                def write(data, _write=f.write):
+                    _write(data[: len(data) // 2])
+                    raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+                f.write = write
+        return f
+
+
+def test_a_full_disk_keeps_the_previous_checkpoint_and_leaves_no_partial_file(tmp_path, monkeypatch):
+    import numpy as np
+
+    from cone_mj.experiment import checkpoint, rundir
+
+    checkpoint.save(tmp_path, {"genomes": np.arange(4.0), "generation": 1}, {"generation": 1})
+    before = sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir())
+    for n in (1, 2):  # the arrays, then state.json
+        full = _FullDisk(n)
+        monkeypatch.setattr(checkpoint, "open", full, raising=False)
+        monkeypatch.setattr(rundir, "open", full, raising=False)
+        with pytest.raises(OSError, match="No space left"):
+            checkpoint.save(tmp_path, {"genomes": np.arange(4.0) + 1, "generation": 2}, {"generation": 2})
+        assert sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir()) == before
+    monkeypatch.undo()
+    state, runner = checkpoint.load(tmp_path)
+    assert runner["generation"] == 1 and list(state["genomes"]) == [0, 1, 2, 3]
+
+
+def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypatch, capsys):
+    from cone_mj.experiment import checkpoint
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(checkpoint, "open", _FullDisk(2), raising=False)  # generation 1's arrays
+    code, _, err = cli(capsys, *SMOKE, "hydra.run.dir=run")
+    assert code == 1 and err.count("\n") == 1 and "No space left on device" in err and f"resume={tmp_path / 'run'}" in err, err
+    assert not (tmp_path / "run" / "checkpoint" / "state.next.npz").exists()
+    monkeypatch.undo()
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, "resume=run")
+    assert code == 0, err
+    rows = (tmp_path / "run" / "metrics.csv").read_text().splitlines()
+    assert len(rows) == 1 + 3 and [r.split(",")[0] for r in rows[1:]] == ["0", "1", "2"]
