@@ -105,6 +105,10 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     runner: dict = {"generation": 0, "metrics_rows": 0, "columns": None, "last_row": "", "elapsed": 0.0,
                     "segments": 0}  # fmt: skip
     if resume:
+        changed = rundir.version_changes(run_dir)
+        if changed:
+            print(f"cone-mj: warning: {run_dir} was started with other versions ({', '.join(changed)}): the resumed "
+                  "generations may differ from those of an uninterrupted run", file=sys.stderr, flush=True)
         saved = rundir.read_config(run_dir)
         diff = checkpoint.first_difference({k: saved.get(k) for k in plan.fingerprint}, plan.fingerprint)
         if diff:
@@ -152,6 +156,7 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
+            rundir.write_versions(run_dir)
         _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
                progress)
     finally:
@@ -271,7 +276,8 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "wall_seconds": float(elapsed),
         "segments": int(segments),
         "run_dir": str(run_dir),
-        "files": [rundir.CONFIG, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
+        "versions": rundir.versions(),
+        "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
     }
     rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
     return summary

@@ -5,7 +5,9 @@ from __future__ import annotations
 import contextlib
 import datetime as _dt
 import fcntl
+import json
 import os
+import platform
 import shutil
 from pathlib import Path
 
@@ -16,9 +18,12 @@ METRICS = "metrics.csv"  # one row per generation
 BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
+VERSIONS = "versions.json"  # the versions a run was started with (python, cone_mj, mujoco, numpy, ...)
 LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
 HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
-RUN_FILES = (CONFIG, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
+RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
+# the packages whose versions can change a run's numbers
+VERSIONED = ("cone_mj", "mujoco", "dm_control", "numpy", "hydra-core")
 
 
 def stamp() -> str:
@@ -99,6 +104,34 @@ def write_config(run_dir: Path, config: dict) -> None:
     target = Path(run_dir) / CONFIG
     with open(target, "x") as f:  # "x": never overwrite
         yaml.safe_dump(config, f, sort_keys=False)
+
+
+def versions() -> dict:
+    """The versions of Python and of the packages that can change a run's numbers, in this process."""
+    from importlib import metadata
+
+    found = {"python": platform.python_version()}
+    for name in VERSIONED:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = None
+    return found
+
+
+def write_versions(run_dir: Path) -> None:
+    """Record this process's versions in a new run directory."""
+    atomic_write_bytes(Path(run_dir) / VERSIONS, (json.dumps(versions(), indent=1) + "\n").encode())
+
+
+def version_changes(run_dir: str | Path) -> list[str]:
+    """'name recorded -> now' for each version that differs from the run's versions.json (none when absent)."""
+    try:
+        recorded = json.loads((Path(run_dir) / VERSIONS).read_text())
+    except (OSError, ValueError):
+        return []
+    now = versions()
+    return [f"{k} {recorded.get(k)} -> {v}" for k, v in now.items() if isinstance(recorded, dict) and recorded.get(k) != v]
 
 
 def read_config(run_dir: str | Path) -> dict:

@@ -154,3 +154,25 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
     assert code == 0, err
     rows = (tmp_path / "run" / "metrics.csv").read_text().splitlines()
     assert len(rows) == 1 + 3 and [r.split(",")[0] for r in rows[1:]] == ["0", "1", "2"]
+
+
+def test_a_run_records_its_versions_and_a_resume_under_others_warns(finished_run, capsys):
+    import json
+    import platform
+
+    import mujoco
+    import numpy as np
+
+    path = finished_run / "versions.json"
+    recorded = json.loads(path.read_text())
+    assert recorded["python"] == platform.python_version()
+    assert recorded["mujoco"] == mujoco.__version__ and recorded["numpy"] == np.__version__
+    assert recorded["cone_mj"] and recorded["dm_control"]
+    summary = json.loads((finished_run / "summary.json").read_text())
+    assert summary["versions"] == recorded
+    code, _, err = cli(capsys, f"resume={finished_run}")
+    assert code == 0 and "warning" not in err
+    path.write_text(json.dumps({**recorded, "mujoco": "3.1.0"}))
+    code, out, err = cli(capsys, f"resume={finished_run}")
+    assert code == 0 and "already finished" in out
+    assert err.count("\n") == 1 and f"mujoco 3.1.0 -> {mujoco.__version__}" in err and "may differ" in err
