@@ -68,10 +68,18 @@ class PursuitTask(control.Task):
     def __init__(self, spec: TaskSpec, world: World, prey, seed: int):
         self.spec, self.world, self.prey = spec, world, prey
         self.reseed(seed)
-        self._scorer = self._start = self._info = None
+        self._scorer = self._start = self._info = self._seen = None
         self._reward, self.t = 0.0, 0
         side, top = spec.world.arena_side / 2, SPEED_BOUND * spec.world.prey_speed
         self._state_high = np.array([side, side, np.pi, top, top, top / ROBOT_RADIUS])
+
+    def observe(self, physics: Physics) -> Observation:
+        """The world's observation of `physics` now (computed once per distinct state: qpos, qvel, sensors)."""
+        d = physics.data
+        key = np.concatenate([d.qpos, d.qvel, d.sensordata])
+        if self._seen is None or not np.array_equal(self._seen[0], key):
+            self._seen = (key, self.world.observe(physics.sim()))
+        return self._seen[1]
 
     def reseed(self, seed: int) -> None:
         """Restart the episode stream: the next episode is epoch 0 of evaluation seed `seed`."""
@@ -95,7 +103,7 @@ class PursuitTask(control.Task):
     def before_step(self, action, physics: Physics) -> None:
         cmd = check_action(action, self.spec.n_predators)[None]
         sim = physics.sim()
-        self._start = iteration.begin(self.world, sim, cmd, self.prey.act(self.world.observe(sim), self.t))
+        self._start = iteration.begin(self.world, sim, cmd, self.prey.act(self.observe(physics), self.t))
 
     def after_step(self, physics: Physics) -> None:
         sim = physics.sim()
@@ -120,10 +128,10 @@ class PursuitTask(control.Task):
 
     def get_observation(self, physics):
         """The sensors and state of `physics` as it is now; `captured` is the last iteration's capture decision."""
-        o = self.world.observe(physics.sim())
+        o = self.observe(physics)
         caught = np.zeros(self.spec.n_prey) if self._info is None else self._info.captured[0].astype(float)
         state = np.clip(np.concatenate([o.pose[0], o.velocity[0]], axis=-1), -self._state_high, self._state_high)
-        return collections.OrderedDict(ir=o.predator_ir[0], light=o.light[0], state=state, captured=caught)
+        return collections.OrderedDict(ir=o.predator_ir[0].copy(), light=o.light[0].copy(), state=state, captured=caught)
 
     def get_reward(self, physics) -> float:
         return self._reward
