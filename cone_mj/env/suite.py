@@ -86,6 +86,24 @@ class PursuitTask(control.Task):
         self.seed, self.episode = check_seed(seed), -1
 
     @property
+    def random(self):
+        """dm_control's task RNG; setting one (as shimmy's reset(seed=) does) reseeds the episode stream from it."""
+        return getattr(self, "_random_state", None)
+
+    @random.setter
+    def random(self, value) -> None:
+        if isinstance(value, np.random.RandomState):
+            seed = int(value.randint(0, 2**32, dtype=np.uint64))
+        elif isinstance(value, np.random.Generator):
+            seed = int(value.integers(0, 2**63))
+        else:
+            raise ValueError(f"random={value!r} is not allowed: use a numpy RandomState or Generator (or reseed(seed))")
+        self._random_state = value
+        self.reseed(seed)
+
+    _random = random  # the attribute shimmy's DmControlCompatibilityV0 sets
+
+    @property
     def noise_seed(self) -> np.uint64:
         """The current epoch's controller noise seed, as the evaluator gives its predators."""
         return epoch_streams(self.seed, self.episode)[1]

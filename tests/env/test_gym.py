@@ -45,3 +45,16 @@ def test_render_rgb_array():
     env.reset(seed=0)
     frame = env.render()
     assert frame.shape == (64, 64, 3) and frame.dtype == np.uint8
+
+
+def test_shimmy_compatibility_wrapper_passes_check_env_too():
+    """shimmy's reset(seed=) sets task._random: the task reseeds its episode stream from it."""
+    shimmy = pytest.importorskip("shimmy")
+    import cone_mj
+
+    env = shimmy.DmControlCompatibilityV0(cone_mj.load("pursuit", team_type=2, seed=0, **OPTS))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+    with pytest.raises(ValueError, match="random=3 is not allowed"):
+        env.unwrapped._env.task.random = 3
