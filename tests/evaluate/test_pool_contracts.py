@@ -55,3 +55,11 @@ def test_a_slow_chunk_is_not_silence():
     with EvaluationPool(slow, n_workers=1, silence_timeout=1.5) as pool:
         result = pool.evaluate(np.zeros((2, 2, 144)), np.arange(2))
     assert len(result.fitness) == 2
+
+
+def test_a_local_ray_is_capped_like_the_local_pool():
+    pytest.importorskip("ray")
+    from cone_mj.evaluate.pools.ray import RayEvaluationPool
+
+    with pytest.raises(ValueError, match=r"workers=1000 is not allowed: at most "):
+        RayEvaluationPool(FACTORY, n_workers=1000)

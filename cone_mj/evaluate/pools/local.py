@@ -50,6 +50,14 @@ def default_workers() -> int:
         return max(os.cpu_count() or 1, 1)
 
 
+def check_worker_count(n_workers: int) -> None:
+    """Refuse more worker processes than MAX_WORKERS_PER_CORE per core of this machine (one line)."""
+    cap = MAX_WORKERS_PER_CORE * default_workers()
+    if n_workers > cap:
+        raise ValueError(f"workers={n_workers!r} is not allowed: at most {cap} ({MAX_WORKERS_PER_CORE} per core on "
+                         f"this machine's {default_workers()}); null gives one per core")
+
+
 @contextmanager
 def _single_threaded_env():
     """BLAS thread variables = 1 while workers start (spawned children inherit them)."""
@@ -209,10 +217,7 @@ class EvaluationPool(Closing):
         self.n_workers = default_workers() if n_workers is None else int(n_workers)
         if self.n_workers < 0:
             raise ValueError(f"n_workers={n_workers!r} is not allowed: it must be >= 0 (0 = in this process)")
-        cap = MAX_WORKERS_PER_CORE * default_workers()
-        if self.n_workers > cap:
-            raise ValueError(f"workers={n_workers!r} is not allowed: at most {cap} ({MAX_WORKERS_PER_CORE} per core on "
-                             f"this machine's {default_workers()}); null gives one per core")
+        check_worker_count(self.n_workers)
         self.silence_timeout = float(silence_timeout)
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")

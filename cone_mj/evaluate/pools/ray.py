@@ -16,7 +16,14 @@ import time
 
 import numpy as np
 
-from cone_mj.evaluate.pools.local import BLAS_VARS, Closing, batch_stats, chunk_bounds, default_workers
+from cone_mj.evaluate.pools.local import (
+    BLAS_VARS,
+    Closing,
+    batch_stats,
+    check_worker_count,
+    chunk_bounds,
+    default_workers,
+)
 from cone_mj.evaluate.result import EvalResult, concatenate
 
 
@@ -48,6 +55,8 @@ class RayEvaluationPool(Closing):
             raise ValueError(f"n_workers={n_workers!r} is not allowed for Ray: it must be >= 1 (or None: one per CPU)")
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
+        if address is None and n_workers is not None:  # a local Ray: as many processes as the local pool may start
+            check_worker_count(int(n_workers))
         self._ray, self.timeout, self.chunks_per_worker = ray, timeout, int(chunks_per_worker)
         self.last_stats: dict = {}
         self._closed, self._started_ray, self._actors = False, False, []
@@ -63,9 +72,11 @@ class RayEvaluationPool(Closing):
             self._started_ray = True
         else:  # Ray started by the caller: give the actors the variables themselves
             actor_env = env
-        if n_workers is None:
-            n_workers = max(int(ray.cluster_resources().get("CPU", 1)), 1)
-        self.n_workers = int(n_workers)
+        cpus = max(int(ray.cluster_resources().get("CPU", 1)), 1)
+        if n_workers is not None and int(n_workers) > cpus:  # an actor takes a CPU: the rest would wait forever
+            self.close()
+            raise ValueError(f"workers={n_workers!r} is not allowed on this Ray cluster: it has {cpus} CPUs (one actor each)")
+        self.n_workers = cpus if n_workers is None else int(n_workers)
         actor_cls = ray.remote(num_cpus=1)(_Actor)
         options = {} if actor_env is None else {"runtime_env": actor_env}
         try:
