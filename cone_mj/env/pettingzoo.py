@@ -57,6 +57,10 @@ class PursuitParallelEnv(ParallelEnv):
         missing = sorted(set(self.agents) - set(actions))
         if missing:
             raise ValueError(f"actions for {', '.join(missing)} are missing: every live predator acts each step")
+        for a in self.agents:
+            if np.shape(actions[a]) != (2,):
+                raise ValueError(f"action of {a} of shape {np.shape(actions[a])} is not allowed: expected (2,), "
+                                 "its (left, right) wheel commands in [-1, 1]")
         ts = self.env.step(np.stack([np.asarray(actions[a], dtype=np.float64) for a in self.possible_agents]))
         last = ts.last()
         terminated = bool(last and ts.discount == 0.0)

@@ -25,3 +25,5 @@ def test_agents_are_the_predators_and_share_the_team_reward():
     assert len(set(rewards.values())) == 1
     with pytest.raises(ValueError, match="actions for predator_2 are missing"):
         env.step({"predator_0": np.ones(2), "predator_1": np.ones(2)})
+    with pytest.raises(ValueError, match=r"action of predator_1 of shape \(3,\) is not allowed: expected \(2,\)"):
+        env.step({"predator_0": np.ones(2), "predator_1": np.ones(3), "predator_2": np.ones(2)})

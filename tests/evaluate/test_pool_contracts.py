@@ -49,10 +49,31 @@ def test_a_stopped_worker_fails_the_batch_within_the_silence_timeout():
         assert not victim.is_alive()
 
 
+def test_a_stopped_pool_process_does_not_blame_its_workers():
+    """Heartbeats that queued while this process was stopped (Ctrl-Z, then fg) show the workers were alive."""
+    teams = np.random.default_rng(0).uniform(-1, 1, (4, 2, 144))
+    slow = functools.partial(SlowEvaluator, 3.0, n_predators=2, n_epochs=2, n_iterations=10)
+    with EvaluationPool(slow, n_workers=1, chunks_per_worker=1, silence_timeout=2.0) as pool:
+        real_wait, slept = local.wait, []
+
+        def stopped_wait(objects, timeout=None):  # this process sleeps through the whole chunk, once
+            if not slept:
+                slept.append(time.sleep(3.5))
+                return real_wait(objects, 0)
+            return real_wait(objects, timeout)
+
+        local.wait = stopped_wait
+        try:
+            result = pool.evaluate(teams, np.arange(4))
+        finally:
+            local.wait = real_wait
+    assert len(result.fitness) == 4
+
+
 def test_a_slow_chunk_is_not_silence():
     """A worker busy for longer than the silence timeout keeps the batch alive with heartbeats."""
-    slow = functools.partial(SlowEvaluator, 2.5, n_predators=2, n_epochs=2, n_iterations=10)
-    with EvaluationPool(slow, n_workers=1, silence_timeout=1.5) as pool:
+    slow = functools.partial(SlowEvaluator, 3.0, n_predators=2, n_epochs=2, n_iterations=10)
+    with EvaluationPool(slow, n_workers=1, chunks_per_worker=1, silence_timeout=2.0) as pool:
         result = pool.evaluate(np.zeros((2, 2, 144)), np.arange(2))
     assert len(result.fitness) == 2
 

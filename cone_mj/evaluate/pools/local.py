@@ -28,7 +28,8 @@ import numpy as np
 
 from cone_mj.evaluate.result import EvalResult, concatenate
 
-HEARTBEAT_SECONDS = 1.0  # a busy worker says it is alive this often
+HEARTBEAT_SECONDS = 0.5  # a busy worker says it is alive this often
+MIN_SILENCE_TIMEOUT = 4 * HEARTBEAT_SECONDS  # below this, a late heartbeat would pass for silence
 SILENCE_TIMEOUT = 60.0  # seconds a busy worker may stay silent before the batch fails (docs/contracts.md)
 MAX_WORKERS_PER_CORE = 4  # more processes than this per core only slow a run down (and exhaust memory)
 BEAT = ("beat",)
@@ -218,6 +219,8 @@ class EvaluationPool(Closing):
         if self.n_workers < 0:
             raise ValueError(f"n_workers={n_workers!r} is not allowed: it must be >= 0 (0 = in this process)")
         check_worker_count(self.n_workers)
+        if not silence_timeout >= MIN_SILENCE_TIMEOUT:
+            raise ValueError(f"silence_timeout={silence_timeout!r} is not allowed: at least {MIN_SILENCE_TIMEOUT:g} s")
         self.silence_timeout = float(silence_timeout)
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
@@ -315,8 +318,8 @@ class EvaluationPool(Closing):
                 if msg is not BEAT:
                     results[busy[w]] = msg
                     del busy[w]
-            for w in busy:
-                if now - heard[w] >= self.silence_timeout:
+            for w in busy:  # unread messages mean the worker is alive (e.g. this process was stopped, not it)
+                if now - heard[w] >= self.silence_timeout and not self._workers[w][1].poll():
                     self._fail(w, busy[w], bounds, context,
                                f"sent nothing for {self.silence_timeout:g} s (stopped or hung; the limit is "
                                "EvaluationPool(silence_timeout=))")
