@@ -91,3 +91,10 @@ def choice(name: str, value, allowed) -> object:
     if value not in allowed:
         raise CheckError(name, value, f"choose one of {', '.join(map(str, allowed))}")
     return value
+
+
+def seed(name: str, value) -> int:
+    """A seed given by a user: a non-negative integer below 2**64 (the evaluator's uint64 seeds)."""
+    if not _is_int(value) or not 0 <= value < 2**64:
+        raise CheckError(name, value, "it must be a non-negative integer below 2**64")
+    return int(value)

@@ -17,12 +17,18 @@ from dm_control.rl import control
 from dm_env import specs
 
 from cone_mj.control.prey import make_prey
+from cone_mj.core import checks
+from cone_mj.core.gl import is_gl_error, render_error
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
+from cone_mj.world.config import ROBOT_RADIUS
 from cone_mj.world.sim import DataSim
 from cone_mj.world.world import Observation, World, epoch_streams
+
+# the `state` observation is clipped to its spec: positions within the arena, speeds within this x the top speed
+SPEED_BOUND = 10.0
 
 
 class Physics(engine.Physics):
@@ -36,6 +42,21 @@ class Physics(engine.Physics):
     def sim(self) -> DataSim:
         return DataSim(self.model.ptr, self.data.ptr)
 
+    def render(self, height: int = 240, width: int = 320, *args, **kwargs):
+        """dm_control's render; the offscreen buffer (1024 px in the model) grows to any size asked for."""
+        vis = self.model.vis.global_
+        if width > vis.offwidth or height > vis.offheight:
+            vis.offwidth, vis.offheight = max(width, vis.offwidth), max(height, vis.offheight)
+            with self._contexts_lock:
+                if self._contexts:
+                    self._free_rendering_contexts()
+        try:
+            return super().render(height, width, *args, **kwargs)
+        except Exception as e:
+            if is_gl_error(e):
+                raise render_error(e) from None
+            raise
+
 
 class PursuitTask(control.Task):
     """Predators against the environment's prey for one epoch per episode.
@@ -46,9 +67,41 @@ class PursuitTask(control.Task):
 
     def __init__(self, spec: TaskSpec, world: World, prey, seed: int):
         self.spec, self.world, self.prey = spec, world, prey
-        self.seed, self.episode = int(seed), -1
-        self._scorer = self._obs = self._start = self._info = None
+        self.reseed(seed)
+        self._scorer = self._start = self._info = self._seen = None
         self._reward, self.t = 0.0, 0
+        side, top = spec.world.arena_side / 2, SPEED_BOUND * spec.world.prey_speed
+        self._state_high = np.array([side, side, np.pi, top, top, top / ROBOT_RADIUS])
+
+    def observe(self, physics: Physics) -> Observation:
+        """The world's observation of `physics` now (computed once per distinct state: qpos, qvel, sensors)."""
+        d = physics.data
+        key = np.concatenate([d.qpos, d.qvel, d.sensordata])
+        if self._seen is None or not np.array_equal(self._seen[0], key):
+            self._seen = (key, self.world.observe(physics.sim()))
+        return self._seen[1]
+
+    def reseed(self, seed: int) -> None:
+        """Restart the episode stream: the next episode is epoch 0 of evaluation seed `seed`."""
+        self.seed, self.episode = checks.seed("seed", seed), -1
+
+    @property
+    def random(self):
+        """dm_control's task RNG; setting one (as shimmy's reset(seed=) does) reseeds the episode stream from it."""
+        return getattr(self, "_random_state", None)
+
+    @random.setter
+    def random(self, value) -> None:
+        if isinstance(value, np.random.RandomState):
+            seed = int(value.randint(0, 2**32, dtype=np.uint64))
+        elif isinstance(value, np.random.Generator):
+            seed = int(value.integers(0, 2**63))
+        else:
+            raise ValueError(f"random={value!r} is not allowed: use a numpy RandomState or Generator (or reseed(seed))")
+        self._random_state = value
+        self.reseed(seed)
+
+    _random = random  # the attribute shimmy's DmControlCompatibilityV0 sets
 
     @property
     def noise_seed(self) -> np.uint64:
@@ -63,12 +116,12 @@ class PursuitTask(control.Task):
         self.world.place(sim, self.world.sample_starts(rng)[None])
         self.prey.reset(np.array([noise_seed], np.uint64) ^ np.uint64(0x5EED))
         self._scorer = Scorer(self.spec, 1)
-        self._obs = self.world.observe(sim)
         self._info, self._reward, self.t = None, 0.0, 0
 
     def before_step(self, action, physics: Physics) -> None:
-        cmd = np.asarray(action, dtype=np.float64).reshape(1, self.spec.n_predators, 2)
-        self._start = iteration.begin(self.world, physics.sim(), cmd, self.prey.act(self._obs, self.t))
+        cmd = check_action(action, self.spec.n_predators)[None]
+        sim = physics.sim()
+        self._start = iteration.begin(self.world, sim, cmd, self.prey.act(self.observe(physics), self.t))
 
     def after_step(self, physics: Physics) -> None:
         sim = physics.sim()
@@ -76,7 +129,6 @@ class PursuitTask(control.Task):
         self._info = iteration.finish(self.world, sim, self._start, s.rule, s.k, s.capture_eps)
         self._reward = float(self._scorer.update(self.t, self._info.captured, self._info.moved,
                                                   self._info.proximity).mean())
-        self._obs = self.world.observe(sim)
         self.t += 1
 
     def action_spec(self, physics):
@@ -87,17 +139,17 @@ class PursuitTask(control.Task):
         return collections.OrderedDict(
             ir=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="ir"),
             light=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="light"),
-            state=specs.Array((r, 6), np.float64, name="state"),
+            state=specs.BoundedArray((r, 6), np.float64, np.tile(-self._state_high, (r, 1)),
+                                     np.tile(self._state_high, (r, 1)), name="state"),
             captured=specs.BoundedArray((m,), np.float64, 0.0, 1.0, name="captured"),
         )
 
     def get_observation(self, physics):
-        o = self._obs
+        """The sensors and state of `physics` as it is now; `captured` is the last iteration's capture decision."""
+        o = self.observe(physics)
         caught = np.zeros(self.spec.n_prey) if self._info is None else self._info.captured[0].astype(float)
-        return collections.OrderedDict(
-            ir=o.predator_ir[0].copy(), light=o.light[0].copy(),
-            state=np.concatenate([o.pose[0], o.velocity[0]], axis=-1), captured=caught,
-        )
+        state = np.clip(np.concatenate([o.pose[0], o.velocity[0]], axis=-1), -self._state_high, self._state_high)
+        return collections.OrderedDict(ir=o.predator_ir[0].copy(), light=o.light[0].copy(), state=state, captured=caught)
 
     def get_reward(self, physics) -> float:
         return self._reward
@@ -110,6 +162,30 @@ class PursuitTask(control.Task):
 
     def reward_spec(self):
         return specs.BoundedArray((), np.float64, self.spec.min_reward, self.spec.max_reward, name="reward")
+
+
+class PursuitEnvironment(control.Environment):
+    """control.Environment whose reward_spec is the task's bounded one (dm_control's default is unbounded)."""
+
+    def reward_spec(self):
+        return self.task.reward_spec()
+
+
+def check_action(action, n_predators: int) -> np.ndarray:
+    """Wheel commands (n_predators, 2) as float64; a wrong shape or a non-finite value is refused.
+
+    Values outside [-1, 1] are clipped (as MuJoCo clamps a limited actuator), not refused.
+    """
+    try:
+        cmd = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"action {action!r} is not allowed: expected numbers of shape ({n_predators}, 2)") from None
+    if cmd.shape != (n_predators, 2):
+        raise ValueError(f"action of shape {cmd.shape} is not allowed: expected ({n_predators}, 2), "
+                         "one (left, right) wheel command in [-1, 1] per predator")
+    if not np.all(np.isfinite(cmd)):
+        raise ValueError(f"action {cmd.tolist()} is not allowed: every wheel command must be finite (NaN or inf given)")
+    return cmd
 
 
 def as_observation(obs: dict, n_predators: int) -> Observation:
@@ -130,12 +206,9 @@ def load(task: str, *, team_type: int | None = None, task_id: int | None = None,
     prey: "evolved" (default when shipped), "braitenberg", an .npz path or a policy.
     """
     spec = get_task(task, team_type=team_type, task_id=task_id, **overrides)
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
-        raise ValueError(f"seed={seed!r} is not allowed: it must be a non-negative integer or None")
-    if seed is None:
-        seed = int(np.random.SeedSequence().generate_state(1, np.uint32)[0])
+    seed = int(np.random.SeedSequence().generate_state(1, np.uint32)[0]) if seed is None else checks.seed("seed", seed)
     world = World(spec.world)
     physics = Physics.from_model(mj_core.MjModel(world.model))
     env_task = PursuitTask(spec, world, make_prey(prey), seed)
-    return control.Environment(physics, env_task, time_limit=float("inf"),
-                               n_sub_steps=spec.world.n_substeps, legacy_step=False)
+    return PursuitEnvironment(physics, env_task, time_limit=float("inf"),
+                              n_sub_steps=spec.world.n_substeps, legacy_step=False)

@@ -78,16 +78,37 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     """Run (or, with resume=True, continue) the planned run in `run_dir`; return the summary dict.
 
     `out` receives the start line (default stdout); `progress` forces the progress bar on or off
-    (None: only when stderr is a terminal).
+    (None: only when stderr is a terminal). The run directory is locked for the whole run: a second
+    process on it stops at once with a RunError, before it reads or writes anything.
     """
-    out = sys.stdout if out is None else out
     run_dir = Path(run_dir)
+    if resume:
+        rundir.read_config(run_dir)  # one line when it is not a run directory
+    else:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        with rundir.lock(run_dir):
+            return _run(plan, run_dir, resume, sys.stdout if out is None else out, progress)
+    except rundir.Busy as e:
+        raise RunError(str(e)) from None
+    except OSError as e:  # a full disk, a read-only folder: every file keeps its last complete state
+        where = e.filename or run_dir
+        raise RunError(f"cannot write {where}: {e.strerror or e}; the run stopped at its last complete generation "
+                       f"(continue it with cone-mj resume={run_dir} once that is fixed)") from None
+
+
+def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
+    """run_experiment with the run directory locked."""
     started = time.perf_counter()
     ck_dir = run_dir / rundir.CHECKPOINT
     method = plan.make_method()
     runner: dict = {"generation": 0, "metrics_rows": 0, "columns": None, "last_row": "", "elapsed": 0.0,
                     "segments": 0}  # fmt: skip
     if resume:
+        changed = rundir.version_changes(run_dir)
+        if changed:
+            print(f"cone-mj: warning: {run_dir} was started with other versions ({', '.join(changed)}): the resumed "
+                  "generations may differ from those of an uninterrupted run", file=sys.stderr, flush=True)
         saved = rundir.read_config(run_dir)
         diff = checkpoint.first_difference({k: saved.get(k) for k in plan.fingerprint}, plan.fingerprint)
         if diff:
@@ -135,6 +156,7 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
+            rundir.write_versions(run_dir)
         _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
                progress)
     finally:
@@ -254,7 +276,8 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "wall_seconds": float(elapsed),
         "segments": int(segments),
         "run_dir": str(run_dir),
-        "files": [rundir.CONFIG, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
+        "versions": rundir.versions(),
+        "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
     }
     rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
     return summary

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
+import fcntl
+import json
 import os
+import platform
 import shutil
 from pathlib import Path
 
@@ -14,8 +18,12 @@ METRICS = "metrics.csv"  # one row per generation
 BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
+VERSIONS = "versions.json"  # the versions a run was started with (python, cone_mj, mujoco, numpy, ...)
+LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
 HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
-RUN_FILES = (CONFIG, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
+RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
+# the packages whose versions can change a run's numbers
+VERSIONED = ("cone_mj", "mujoco", "dm_control", "numpy", "hydra-core")
 
 
 def stamp() -> str:
@@ -50,7 +58,7 @@ def remove_empty(dirs: list[Path]) -> None:
 def only_hydra_files(path: str | Path) -> bool:
     """True when `path` holds nothing but what Hydra writes (.hydra/, the job log), or nothing."""
     path = Path(path)
-    return path.is_dir() and all(p.name in HYDRA_FILES for p in path.iterdir())
+    return path.is_dir() and all(p.name in HYDRA_FILES or p.name == LOCK for p in path.iterdir())
 
 
 def remove_if_empty_run(path: str | Path) -> bool:
@@ -68,11 +76,62 @@ def holds_run(path: str | Path) -> bool:
     return path.is_dir() and any((path / name).exists() for name in RUN_FILES)
 
 
+class Busy(RuntimeError):
+    """The run directory is being run by another process (one line)."""
+
+
+@contextlib.contextmanager
+def lock(run_dir: str | Path):
+    """Hold the run directory's lock for the block; Busy at once when another process holds it."""
+    path = Path(run_dir) / LOCK
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            raise Busy(f"run directory {run_dir} is in use by another cone-mj process (pid {holder}): "
+                       "wait for it to end; two processes must never run one directory") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)  # closing releases the lock
+
+
 def write_config(run_dir: Path, config: dict) -> None:
     """Write the resolved config; refuses to replace an existing one."""
     target = Path(run_dir) / CONFIG
     with open(target, "x") as f:  # "x": never overwrite
         yaml.safe_dump(config, f, sort_keys=False)
+
+
+def versions() -> dict:
+    """The versions of Python and of the packages that can change a run's numbers, in this process."""
+    from importlib import metadata
+
+    found = {"python": platform.python_version()}
+    for name in VERSIONED:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = None
+    return found
+
+
+def write_versions(run_dir: Path) -> None:
+    """Record this process's versions in a new run directory."""
+    atomic_write_bytes(Path(run_dir) / VERSIONS, (json.dumps(versions(), indent=1) + "\n").encode())
+
+
+def version_changes(run_dir: str | Path) -> list[str]:
+    """'name recorded -> now' for each version that differs from the run's versions.json (none when absent)."""
+    try:
+        recorded = json.loads((Path(run_dir) / VERSIONS).read_text())
+    except (OSError, ValueError):
+        return []
+    now = versions()
+    return [f"{k} {recorded.get(k)} -> {v}" for k, v in now.items() if isinstance(recorded, dict) and recorded.get(k) != v]
 
 
 def read_config(run_dir: str | Path) -> dict:
@@ -96,10 +155,14 @@ def atomic_write_bytes(target: Path, data: bytes) -> None:
     """Write `data` to `target` through a temporary file and os.replace (readers never see half a file)."""
     target = Path(target)
     tmp = target.with_name(target.name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+    except BaseException:  # a full disk: no partial file is left, the target is untouched
+        tmp.unlink(missing_ok=True)
+        raise
     os.replace(tmp, target)
 
 

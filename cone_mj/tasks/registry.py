@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import numbers
 from collections.abc import Callable
 
 from cone_mj.core import checks
@@ -68,7 +69,7 @@ class TaskFamily:
     def check(self, value, key: str | None = None) -> int:
         """`value` when it selects a task of this family; one line naming `key` (default the selector) otherwise."""
         key = key or self.selector
-        if isinstance(value, bool) or not isinstance(value, int) or value not in self.choices:
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value not in self.choices:
             few = len(self.choices) <= 3
             listed = f": {', '.join(map(str, self.choices[:-1]))} or {self.choices[-1]}" if few else ""
             raise checks.CheckError(key, value, f"it must be an integer in {self.range_text}{listed}")

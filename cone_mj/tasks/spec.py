@@ -25,6 +25,8 @@ class TaskSpec:
 
     def __post_init__(self):
         check_rule(self.rule, self.k)
+        for name in ("idle_exclusion", "end_on_capture"):
+            checks.boolean(name, getattr(self, name))
         checks.integer("iterations", self.iterations, 1)
         checks.real("eps_fraction", self.eps_fraction, 0.0, 1.0, open_low=True, open_high=True)
         checks.real("approach_weight", self.approach_weight, 0.0, 1.0, what="0: the paper's fitness alone")

@@ -225,7 +225,7 @@ def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, m
     real = run.make_pool
 
     class Failing:
-        """The real pool, until its third batch (generation 1 of CONE's two batches per generation)."""
+        """The real pool, until its fourth batch (generation 1: CONE asks genotypes, elites, validation)."""
 
         def __init__(self, plan):
             self.pool, self.calls = real(plan), 0
@@ -236,7 +236,7 @@ def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, m
 
         def evaluate(self, *args, **kwargs):
             self.calls += 1
-            if self.calls == 3:
+            if self.calls == 4:
                 raise RuntimeError("evaluation worker 1 died (exit code -9) while evaluating teams 0-9\nMemoryError")
             return self.pool.evaluate(*args, **kwargs)
 
