@@ -176,7 +176,8 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
         f"{plan.config['prey']['name'] if plan.config['prey']['file'] is None else plan.config['prey']['file']} prey), "
         f"{'idle exclusion on, ' if plan.task.idle_exclusion else ''}"
         f"{f'approach weight {w:g}, ' if (w := plan.task.approach_weight) else ''}"
-        f"seed {plan.seed}, population {p.population_size} x {p.n_predators}, generations {done}-{plan.generations - 1}, "
+        f"seed {plan.seed}, population {p.population_size} x {p.n_predators}, "
+        f"{p.evaluations_per_generation} evaluations per generation, generations {done}-{plan.generations - 1}, "
         f"eval={plan.pool}, workers={'auto' if plan.workers is None else plan.workers}",
         file=out, flush=True,
     )  # fmt: skip
@@ -262,8 +263,11 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "generations": plan.generations,
         "generations_done": st.generation,
         "complete": st.generation >= plan.generations,
+        # the run's best team: the generation's candidate with the best score on the validation lifetimes
         "best_fitness": None if st.run_best_fitness is None else float(st.run_best_fitness),
         "best_generation": int(st.run_best_generation),
+        "best_chosen_by": f"validation on {p.validation_lifetimes} lifetimes" if p.validation_lifetimes
+        else "the generation's own score",
         "first_best_fitness": best[0] if best else None,
         "last_best_fitness": best[-1] if best else None,
         "max_capture_fitness": max((float(r["max_capture_fitness"]) for r in rows), default=None),
@@ -271,7 +275,8 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "last_mean_capture_fitness": mean_capture[-1] if rows else None,
         "test": heldout_test(plan, method),
         "evaluations": int(st.total_evaluations),
-        "evaluations_per_generation": int(rows[-1]["evaluations"]) if rows else None,
+        "evaluations_per_generation": int(p.evaluations_per_generation),  # the same budget for every method
+        "validation_evaluations": int(sum(int(r.get("validation_evaluations") or 0) for r in rows)),
         "iterations": int(sum(int(r["iterations"]) for r in rows)),
         "wall_seconds": float(elapsed),
         "segments": int(segments),

@@ -262,3 +262,29 @@ def test_a_worker_traceback_is_cut_to_its_summary_line():
     pool_style = RuntimeError(f"evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad\n{tb}")
     assert _one_line(pool_style) == "evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad"
     assert _one_line(RuntimeError("")) == "RuntimeError"
+
+
+def test_every_methods_best_team_is_chosen_by_its_validation_score(tmp_path, monkeypatch, capsys):
+    """summary.json's best fitness is the best team's score on the validation lifetimes (re-evaluated here);
+    every method spends the same evaluations per generation, printed in the first line."""
+    from cone_mj.evo.seeds import validation_seeds
+    from cone_mj.experiment.plan import plan
+    from cone_mj.experiment.rundir import read_config
+
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, *SMOKE, "protocol.generations=2", "-m", "method=cne,ccga,mesp,cone")
+    assert code == 0, err
+    runs = sorted(p for p in (tmp_path / "runs" / "multirun").glob("*/*") if (p / "summary.json").is_file())
+    assert len(runs) == 4
+    budgets = []
+    for run in runs:
+        summary = json.loads((run / "summary.json").read_text())
+        p = plan(read_config(run))
+        lifetimes = p.make_method().params.validation_lifetimes
+        team = np.load(run / "best_team.npz", allow_pickle=False)["team"]
+        seeds = validation_seeds(p.seed, lifetimes)
+        result = p.factory().evaluate(np.repeat(team[None], len(seeds), axis=0), seeds)
+        assert summary["best_fitness"] == pytest.approx(float(np.mean(result.team_fitness)), abs=1e-12), run.name
+        assert f"{summary['evaluations_per_generation']} evaluations per generation" in out
+        budgets.append(summary["evaluations_per_generation"])
+    assert max(budgets) <= 1.02 * min(budgets), budgets
