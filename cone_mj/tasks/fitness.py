@@ -14,9 +14,9 @@ class Scorer:
     end_on_capture: at the first capture at iteration t (0-based) the epoch ends
     and scores T - t - 1, the iterations remaining. Idle exclusion subtracts 1
     from a predator for each iteration it stayed stationary. The approach term
-    (approach_weight > 0, beyond the paper) adds approach_weight x the mean
-    over predators of their closeness to the nearest prey, every live iteration,
-    to the team score; `team` stays the capture score alone.
+    (approach_weight > 0, beyond the paper) adds approach_weight x `approach_term`
+    (the k-th closest predator's closeness, the capture rule's k) every live
+    iteration to the team score; `team` stays the capture score alone.
     """
 
     def __init__(self, task: TaskSpec, n_sims: int):
@@ -43,7 +43,7 @@ class Scorer:
         if task.approach_weight > 0:
             if proximity is None:
                 raise ValueError("the task has approach_weight > 0: pass the predators' proximity to update()")
-            near = np.where(live, task.approach_weight * np.asarray(proximity).mean(axis=1), 0.0)
+            near = np.where(live, task.approach_weight * approach_term(proximity, task.k), 0.0)
             self.approach += near
             gain = gain + near
         reward = np.repeat(gain[:, None], task.n_predators, axis=1)
@@ -64,3 +64,18 @@ class Scorer:
         if self.task.idle_exclusion:
             return team[:, None] - self.idle
         return np.repeat(team[:, None], self.task.n_predators, axis=1)
+
+
+def approach_term(proximity: np.ndarray, k: int) -> np.ndarray:
+    """Per simulation, the k-th largest predator closeness to each prey, mean over prey: what k captors need.
+
+    proximity: (B, n_pred) closeness to the nearest prey (read as one prey) or
+    (B, n_pred, n_prey) closeness to each prey. Only the k closest predators of
+    a prey count, so predators beyond them (blockers, flankers, idlers) are not
+    paid to chase; k above the team size takes the farthest predator.
+    """
+    p = np.asarray(proximity, dtype=np.float64)
+    if p.ndim == 2:
+        p = p[..., None]
+    kth = min(k, p.shape[1]) - 1
+    return -np.partition(-p, kth, axis=1)[:, kth].mean(axis=-1)

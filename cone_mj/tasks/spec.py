@@ -21,7 +21,7 @@ class TaskSpec:
     end_on_capture: bool = False  # validation tasks 1-2: the epoch ends at capture
     idle_exclusion: bool = False  # paper Sect. 4.7: -1 per predator per stationary iteration
     eps_fraction: float = 0.1  # immobile / idle: moved < this x top speed x iteration time
-    approach_weight: float = 0.0  # beyond the paper: + this x mean predator closeness to the prey per iteration
+    approach_weight: float = 0.0  # beyond the paper: + this x the k-th closest predator's closeness to the prey per iteration
 
     def __post_init__(self):
         check_rule(self.rule, self.k)

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from cone_mj.tasks import ALL_TASKS, TEAM_TYPES, Scorer, get_task
+from cone_mj.tasks.fitness import approach_term
 
 
 def test_team_types_match_table_1():
@@ -59,15 +60,16 @@ def test_idle_exclusion_charges_each_stationary_predator():
     assert not plain.idle_exclusion and plain.min_reward == 0.0
 
 
-def test_approach_term_adds_weighted_mean_closeness_and_keeps_capture_apart():
+def test_approach_term_adds_weighted_kth_closeness_and_keeps_capture_apart():
+    """Team type 1 (k = 2 of 2 predators): the term is the farther predator's closeness."""
     task = get_task("pursuit", team_type=1, iterations=2, approach_weight=0.1)
     sc = Scorer(task, 1)
     moving = np.ones((1, 3))
     r = sc.update(0, np.array([[True]]), moving, np.array([[1.0, 0.0]]))
-    assert np.allclose(r, [[1.05, 1.05]])
-    sc.update(1, np.array([[False]]), moving, np.array([[0.5, 0.5]]))
+    assert np.allclose(r, [[1.0, 1.0]])  # one predator at the prey is not a capture by two
+    sc.update(1, np.array([[False]]), moving, np.array([[0.5, 0.7]]))
     assert sc.team[0] == 1.0  # the capture score alone
-    assert np.allclose(sc.per_predator, [[1.0 + 0.05 + 0.05] * 2])
+    assert np.allclose(sc.per_predator, [[1.0 + 0.0 + 0.05] * 2])
     assert task.max_reward == pytest.approx(1.1)
     with pytest.raises(ValueError, match="proximity"):
         Scorer(task, 1).update(0, np.array([[True]]), moving)
@@ -75,6 +77,24 @@ def test_approach_term_adds_weighted_mean_closeness_and_keeps_capture_apart():
     sc = Scorer(paper, 1)
     sc.update(0, np.array([[True]]), moving, np.array([[1.0, 1.0]]))
     assert np.array_equal(sc.per_predator, [[1.0, 1.0]])  # weight 0: the paper's fitness
+
+
+def test_approach_term_ignores_predators_beyond_the_k_closest():
+    """Team type 2 (k = 2 of 3): the third predator moving away leaves the term alone; a captor does not."""
+    task = get_task("pursuit", team_type=2, iterations=5, approach_weight=0.1)
+    sc = Scorer(task, 1)
+    moving, free = np.ones((1, 4)), np.array([[False]])
+    gains = [sc.update(t, free, moving, np.array([[0.9, 0.6, x]]))[0, 0] for t, x in enumerate((0.5, 0.2, 0.0))]
+    assert np.allclose(gains, 0.06)
+    assert sc.update(3, free, moving, np.array([[0.9, 0.3, 0.0]]))[0, 0] == pytest.approx(0.03)
+
+
+def test_approach_term_per_prey_is_averaged_over_prey():
+    """(B, n_pred, n_prey) closeness: the k-th largest of each prey's column, mean over prey; k capped at n_pred."""
+    prox = np.array([[[0.9, 0.1], [0.6, 0.8], [0.2, 0.4]]])  # 3 predators x 2 prey
+    assert approach_term(prox, 2) == pytest.approx([(0.6 + 0.4) / 2])
+    assert approach_term(prox, 1) == pytest.approx([(0.9 + 0.8) / 2])
+    assert approach_term(prox[..., 0], 5) == pytest.approx([0.2])
 
 
 def test_evaluator_capture_fitness_ignores_the_approach_term():
