@@ -1,42 +1,97 @@
 """Behaviour labels of a predator's iteration and the switch counts behind S = A/N.
 
-The classifier is pluggable: anything with `labels` (names) and
-`classify(cmd, light) -> (B, n) int` can replace DefaultLabeller.
+The classifier is pluggable: anything with `labels` (names, `idle` first) and
+`classify(cmd, light) -> (B, n) int` can replace DefaultLabeller. The default
+(MotorLabeller) names the motor pattern a predator's two wheel commands make,
+the paper's "distinct motor outputs (actions)" (Sect. 2.2); SensoryLabeller,
+the rules before issue 9, is kept for comparison (docs/behaviour.md).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-LABELS = ("idle", "search", "pursue", "orbit", "position")
+from cone_mj.core import checks
+
+LABELS = ("idle", "forward", "arc", "spin", "reverse")
+SENSORY_LABELS = ("idle", "search", "pursue", "orbit", "position")
+_IDLE, _FORWARD, _ARC, _SPIN, _REVERSE = range(len(LABELS))
 _FRONT_LIGHT = np.array([1, 2, 3])  # light sensors at +45, 0, -45 deg
 
 
-class DefaultLabeller:
-    """SPEC §6 labels from the wheel commands and light sensors of one iteration.
+def drive(cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Forward speed v = (left + right) / 2 and turn rate w = (left - right) / 2 of wheel commands (..., 2)."""
+    cmd = np.asarray(cmd, dtype=np.float64)
+    return (cmd[..., 0] + cmd[..., 1]) / 2, (cmd[..., 0] - cmd[..., 1]) / 2
+
+
+def _still(cmd: np.ndarray, idle: float) -> np.ndarray:
+    """Both wheel commands below `idle` of top speed in magnitude."""
+    return np.all(np.abs(cmd) < idle, axis=-1)
+
+
+class MotorLabeller:
+    """The motor pattern of each predator's wheel commands, (B, n) indices into LABELS.
+
+    With v the forward speed and w the turn rate (fractions of top speed):
+    idle: both wheels below `idle`; spin: |w| >= |v| and w != 0, turning on the
+    spot (wheels opposed or one stopped); reverse: v < 0, not spinning;
+    arc: v > 0 and |w| > `arc` x v, curving forward (the paper's knocker's
+    semi-circles); forward: v >= 0 and |w| <= `arc` x v, nearly straight
+    (pursuing, blocking). What the predator senses does not enter.
+    """
+
+    labels = LABELS
+
+    def __init__(self, idle: float = 0.1, arc: float = 0.25):
+        self.idle = checks.real("idle", idle, 0.0, 1.0, open_low=True, open_high=True,
+                                what="fraction of top speed below which both wheels count as stopped")
+        self.arc = checks.real("arc", arc, 0.0, 1.0, open_low=True, open_high=True,
+                               what="turn rate / forward speed above which forward motion is an arc")
+
+    def classify(self, cmd: np.ndarray, light: np.ndarray | None = None) -> np.ndarray:
+        """Labels of commands (B, n, 2); `light` is accepted for the pluggable signature and not used."""
+        v, w = drive(cmd)
+        turn, speed = np.abs(w), np.abs(v)
+        out = np.full(v.shape, _FORWARD, dtype=np.int8)
+        out[(v > 0) & (turn > self.arc * v)] = _ARC
+        out[v < 0] = _REVERSE
+        out[(turn >= speed) & (turn > 0)] = _SPIN
+        out[_still(cmd, self.idle)] = _IDLE
+        return out
+
+
+class SensoryLabeller:
+    """The rules before issue 9, from the wheel commands and light sensors (SENSORY_LABELS).
 
     idle: both wheel commands below `idle` of top speed; search: moving, no prey
     sensed; orbit: prey sensed and turning hard (|left - right| > `turn`); pursue:
     prey sensed within +-45 deg of the heading; position: prey sensed, other motion.
     """
 
-    labels = LABELS
+    labels = SENSORY_LABELS
 
     def __init__(self, idle: float = 0.1, turn: float = 1.0):
-        self.idle, self.turn = idle, turn
+        self.idle = checks.real("idle", idle, 0.0, 1.0, open_low=True, open_high=True,
+                                what="fraction of top speed below which both wheels count as stopped")
+        self.turn = checks.real("turn", turn, 0.0, 2.0, open_low=True,
+                                what="|left - right| above which a predator sensing the prey orbits")
 
     def classify(self, cmd: np.ndarray, light: np.ndarray) -> np.ndarray:
+        """Labels of commands (B, n, 2) given the light readings (B, n, 8) the predator decided on."""
         sensed = light.max(axis=-1) > 0
-        ahead = np.argmax(light, axis=-1)
-        in_front = np.isin(ahead, _FRONT_LIGHT)
+        in_front = np.isin(np.argmax(light, axis=-1), _FRONT_LIGHT)
         hard_turn = np.abs(cmd[..., 0] - cmd[..., 1]) > self.turn
-        idle = np.all(np.abs(cmd) < self.idle, axis=-1)
         out = np.full(cmd.shape[:-1], 4, dtype=np.int8)  # position
         out[sensed & in_front] = 2  # pursue
         out[sensed & hard_turn] = 3  # orbit
         out[~sensed] = 1  # search
-        out[idle] = 0
+        out[_still(cmd, self.idle)] = 0
         return out
+
+
+DefaultLabeller = MotorLabeller
+LABELLERS = {"motor": MotorLabeller, "sensory": SensoryLabeller}
 
 
 class SwitchCounter:
