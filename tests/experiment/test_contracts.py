@@ -2,11 +2,14 @@
 versions recorded, a bounded pool."""
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
 
 import pytest
+
+from cone_mj.experiment.cli import main
 
 from .helpers import SMOKE, cli
 
@@ -19,12 +22,18 @@ with rundir.lock(sys.argv[1]):
 """
 
 
+@pytest.fixture(scope="module")
+def _finished_template(tmp_path_factory):
+    root = tmp_path_factory.mktemp("finished")
+    assert main([*SMOKE, "protocol.generations=1", f"hydra.run.dir={root / 'run'}"]) == 0
+    return root / "run"
+
+
 @pytest.fixture
-def finished_run(tmp_path, monkeypatch, capsys):
-    """A finished one-generation smoke run in tmp_path/run."""
+def finished_run(_finished_template, tmp_path, monkeypatch):
+    """A copy of a finished one-generation smoke run, in tmp_path/run."""
     monkeypatch.chdir(tmp_path)
-    code, _, err = cli(capsys, *SMOKE, "protocol.generations=1", "hydra.run.dir=run")
-    assert code == 0, err
+    shutil.copytree(_finished_template, tmp_path / "run")
     return tmp_path / "run"
 
 
@@ -145,7 +154,7 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(checkpoint, "open", _FullDisk(2), raising=False)  # generation 1's arrays
-    code, _, err = cli(capsys, *SMOKE, "hydra.run.dir=run")
+    code, _, err = cli(capsys, *SMOKE, "protocol.generations=2", "hydra.run.dir=run")
     assert code == 1 and err.count("\n") == 1 and "No space left on device" in err and f"resume={tmp_path / 'run'}" in err, err
     assert not (tmp_path / "run" / "checkpoint" / "state.next.npz").exists()
     monkeypatch.undo()
@@ -153,7 +162,7 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
     code, out, err = cli(capsys, "resume=run")
     assert code == 0, err
     rows = (tmp_path / "run" / "metrics.csv").read_text().splitlines()
-    assert len(rows) == 1 + 3 and [r.split(",")[0] for r in rows[1:]] == ["0", "1", "2"]
+    assert len(rows) == 1 + 2 and [r.split(",")[0] for r in rows[1:]] == ["0", "1"]
 
 
 def test_a_run_records_its_versions_and_a_resume_under_others_warns(finished_run, capsys):
