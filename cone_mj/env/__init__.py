@@ -1,6 +1,6 @@
-"""The environment faces of the world: dm_control (`suite`), built on the same world, sensor and capture code
-as the fast evaluator."""
+"""The environment faces of the world: dm_control (`suite`), Gymnasium (`gym`) and PettingZoo (`pettingzoo`),
+built on the same world, sensor and capture code as the fast evaluator (gym and pettingzoo are imported on demand)."""
 
-from cone_mj.env.suite import Physics, PursuitTask, as_observation, load
+from cone_mj.env.suite import Physics, PursuitEnvironment, PursuitTask, as_observation, check_action, load
 
-__all__ = ["Physics", "PursuitTask", "as_observation", "load"]
+__all__ = ["Physics", "PursuitEnvironment", "PursuitTask", "as_observation", "check_action", "load"]
