@@ -321,8 +321,7 @@ class EvaluationPool(Closing):
             for w in busy:  # unread messages mean the worker is alive (e.g. this process was stopped, not it)
                 if now - heard[w] >= self.silence_timeout and not self._workers[w][1].poll():
                     self._fail(w, busy[w], bounds, context,
-                               f"sent nothing for {self.silence_timeout:g} s (stopped or hung; the limit is "
-                               "EvaluationPool(silence_timeout=))")
+                               f"sent nothing for {self.silence_timeout:g} s (stopped or hung; see docs/contracts.md)")
         if len(teams) == 0:
             return results[0]
         return concatenate([results[c] for c in range(n_chunks)])
