@@ -138,6 +138,13 @@ def plan(cfg) -> Plan:
     _check("eval.pool", checks.choice, ev["pool"], POOLS)
     _check("eval.workers", checks.integer, ev["workers"], 0 if ev["pool"] == "local" else 1, null="one per core")
     _check("eval.chunks_per_worker", checks.integer, ev["chunks_per_worker"], 1)
+    if ev["pool"] == "local" and ev["workers"] is not None:  # the pool's own cap, before any process starts
+        from cone_mj.evaluate.pools.local import check_worker_count
+
+        try:
+            check_worker_count(ev["workers"])
+        except ValueError as e:
+            raise ConfigError(str(e)) from None
     if ev["address"] is not None and ev["pool"] != "ray":
         raise ConfigError(f"eval.address={ev['address']!r} is not allowed with eval=local: it is for eval=ray")
     if ev["address"] is not None and not _RAY_ADDRESS.fullmatch(str(ev["address"])):

@@ -67,7 +67,7 @@ def test_a_bad_prey_file_stops_the_cli_before_anything_is_written(tmp_path, monk
 def test_workers_beyond_the_cap_stop_with_one_line_and_no_run_directory(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     code, _, err = cli(capsys, "protocol=smoke", "workers=1000")
-    assert code in (1, 2) and err.count("\n") == 1 and "workers=1000 is not allowed: at most" in err, err
+    assert code == 2 and err.count("\n") == 1 and "workers=1000 is not allowed: at most" in err, err
     assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").iterdir())
 
 
