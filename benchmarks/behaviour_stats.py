@@ -77,7 +77,7 @@ def label_sequences(ev: Evaluator, teams: np.ndarray, seed: int, labellers: dict
     labels = {name: np.stack([lab.classify(c, li) for c, li in zip(cmd, light, strict=True)])
               for name, lab in labellers.items()}  # (T, E * n_teams, n_pred)
     shape = (len(cmd), n_ep, n_teams, ev.n_predators)
-    return {k: np.moveaxis(v.reshape(shape), 0, 1) for k, v in labels.items()}, out.team.reshape(n_ep, n_teams)
+    return {k: np.moveaxis(v.reshape(shape), 0, 1) for k, v in labels.items()}, out.capture.reshape(n_ep, n_teams)
 
 
 def s_and_label(seq: np.ndarray, n_labels: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

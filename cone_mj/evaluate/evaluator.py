@@ -58,7 +58,7 @@ class Evaluator:
     def _summarise(self, parts: list[EpochResults], n_teams: int) -> EvalResult:
         n_ep, npred = self.n_epochs, self.n_predators
         cat = {f: np.concatenate([getattr(p, f) for p in parts]) for f in
-               ("fitness", "switches", "possible", "label_counts", "team")}
+               ("fitness", "switches", "possible", "label_counts", "capture")}
         fit = cat["fitness"].reshape(n_teams, n_ep, npred)
         extra = {"labels": tuple(self.labeller.labels)} if self.labeller else {}
         return EvalResult(
@@ -69,6 +69,6 @@ class Evaluator:
             possible=cat["possible"].reshape(n_teams, n_ep, npred).sum(axis=1),
             label_counts=cat["label_counts"].reshape(n_teams, n_ep, npred, -1).sum(axis=1),
             iterations=int(sum(p.iterations for p in parts)),
-            capture_fitness=cat["team"].reshape(n_teams, n_ep).mean(axis=1),
+            capture_fitness=cat["capture"].reshape(n_teams, n_ep).mean(axis=1),
             **extra,
         )

@@ -43,7 +43,7 @@ class PreyEvaluator:
             prey = PreyNet.from_genomes(teams[team_idx[sl], 0])
             res = run_epochs(self.world, self.task, HeuristicPredator(), prey, seeds[team_idx[sl]],
                              epoch_idx[sl], nthread=self.nthread)
-            free.append(T - res.team)
+            free.append(T - res.capture)
             iters += res.iterations
         per_epoch = np.concatenate(free).reshape(n, n_ep)
         zeros = np.zeros((n, 1), dtype=np.int64)

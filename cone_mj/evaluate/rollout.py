@@ -25,7 +25,7 @@ class EpochResults:
     """Per-simulation outcome of a batch of epochs."""
 
     fitness: np.ndarray  # (B, n_pred) per-predator epoch fitness
-    team: np.ndarray  # (B,) capture score (before the idle penalty)
+    capture: np.ndarray  # (B,) capture score (before the idle penalty and the approach term)
     capture_time: np.ndarray  # (B,) first capture iteration (end_on_capture tasks), -1 if none
     switches: np.ndarray  # (B, n_pred)
     possible: np.ndarray  # (B, n_pred)
@@ -70,7 +70,7 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
         if scorer.done.all():
             break
     return EpochResults(
-        fitness=scorer.per_predator, team=scorer.team.copy(), capture_time=scorer.capture_time.copy(),
+        fitness=scorer.per_predator, capture=scorer.capture.copy(), capture_time=scorer.capture_time.copy(),
         switches=counter.switches, possible=counter.possible, label_counts=counter.counts,
         iterations=steps, trace=None if rec is None else {f: np.stack(v) for f, v in rec.items()},
     )

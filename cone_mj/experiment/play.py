@@ -48,7 +48,7 @@ def _write(out: Path, task, ev, res, team_type: int, seed: int, prey: str, fitne
     save_top_view(ev.world, tr["qpos"][-1], out / "top.png", trails=tr["pose"][..., :2], title=title)
     summary = {"task": task.name, "seed": seed, "prey": prey, "team_fitness": fitness,
                "iterations": task.iterations, "arena_side": task.world.arena_side,
-               "captured_iterations": int(res.team[0])}
+               "captured_iterations": int(res.capture[0])}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
 

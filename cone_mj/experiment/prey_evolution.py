@@ -37,7 +37,7 @@ def evasion(genome_or_name, factory, seeds: np.ndarray, n_epochs: int) -> float:
     s = np.repeat(np.asarray(seeds, np.uint64), n_epochs)
     e = np.tile(np.arange(n_epochs), len(seeds))
     res = run_epochs(World(task.world), task, HeuristicPredator(), prey, s, e)
-    return float(1.0 - res.team.sum() / (len(s) * task.iterations))
+    return float(1.0 - res.capture.sum() / (len(s) * task.iterations))
 
 
 def _readme(meta: dict) -> str:

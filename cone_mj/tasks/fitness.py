@@ -16,12 +16,12 @@ class Scorer:
     from a predator for each iteration it stayed stationary. The approach term
     (approach_weight > 0, beyond the paper) adds approach_weight x `approach_term`
     (the k-th closest predator's closeness, the capture rule's k) every live
-    iteration to the team score; `team` stays the capture score alone.
+    iteration to the team score; `capture` stays the capture score alone.
     """
 
     def __init__(self, task: TaskSpec, n_sims: int):
         self.task = task
-        self.team = np.zeros(n_sims)  # capture score, shared by the team
+        self.capture = np.zeros(n_sims)  # capture score (the paper's fitness), shared by the team
         self.approach = np.zeros(n_sims)  # approach term, shared by the team
         self.idle = np.zeros((n_sims, task.n_predators))  # stationary iterations per predator
         self.done = np.zeros(n_sims, dtype=bool)
@@ -39,7 +39,7 @@ class Scorer:
             self.capture_time[first] = t
         else:
             gain = np.where(live, captured.sum(axis=1).astype(float), 0.0)
-        self.team += gain
+        self.capture += gain
         if task.approach_weight > 0:
             if proximity is None:
                 raise ValueError("the task has approach_weight > 0: pass the predators' proximity to update()")
@@ -60,7 +60,7 @@ class Scorer:
     @property
     def per_predator(self) -> np.ndarray:
         """Fitness of each predator for the epoch so far, (B, n_pred)."""
-        team = self.team + self.approach
+        team = self.capture + self.approach
         if self.task.idle_exclusion:
             return team[:, None] - self.idle
         return np.repeat(team[:, None], self.task.n_predators, axis=1)

@@ -20,7 +20,7 @@ def test_pursuit_counts_captured_prey_iterations_summed_over_prey():
     for t, caught in enumerate(([1, 0], [1, 1], [0, 0], [0, 1])):
         assert not sc.done.any()
         sc.update(t, np.array([caught], bool), moving)
-    assert sc.team[0] == 4 and sc.done.all()
+    assert sc.capture[0] == 4 and sc.done.all()
     assert np.array_equal(sc.per_predator, [[4, 4]])
 
 
@@ -34,7 +34,7 @@ def test_validation_fitness_is_iterations_left_after_capture(task_id):
         sc.update(t, caught, moving)
         if t == 3:
             assert sc.done[0] and not sc.done[1]
-    assert np.array_equal(sc.team, [10 - 3 - 1, 0])
+    assert np.array_equal(sc.capture, [10 - 3 - 1, 0])
     assert np.array_equal(sc.capture_time, [3, -1])
 
 
@@ -44,7 +44,7 @@ def test_validation_3_counts_iterations_immobilized():
     sc = Scorer(task, 1)
     for t, c in enumerate([0, 1, 1, 0, 1]):
         sc.update(t, np.array([[c]], bool), np.ones((1, 4)))
-    assert sc.team[0] == 3
+    assert sc.capture[0] == 3
 
 
 def test_idle_exclusion_charges_each_stationary_predator():
@@ -68,7 +68,7 @@ def test_approach_term_adds_weighted_kth_closeness_and_keeps_capture_apart():
     r = sc.update(0, np.array([[True]]), moving, np.array([[1.0, 0.0]]))
     assert np.allclose(r, [[1.0, 1.0]])  # one predator at the prey is not a capture by two
     sc.update(1, np.array([[False]]), moving, np.array([[0.5, 0.7]]))
-    assert sc.team[0] == 1.0  # the capture score alone
+    assert sc.capture[0] == 1.0  # the capture score alone
     assert np.allclose(sc.per_predator, [[1.0 + 0.0 + 0.05] * 2])
     assert task.max_reward == pytest.approx(1.1)
     with pytest.raises(ValueError, match="proximity"):
