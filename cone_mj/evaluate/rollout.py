@@ -57,7 +57,7 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
         pred_cmd, prey_cmd = predators.act(obs, t), prey.act(obs, t)
         start = iteration.begin(world, sim, pred_cmd, prey_cmd)
         sim.step(world.cfg.n_substeps, ids)
-        info = iteration.finish(world, sim, start, task.rule, task.k, task.capture_eps)
+        info = iteration.finish(world, sim, start, task.rule, task.k, task.capture_eps, ids)
         counter.update(labeller.classify(pred_cmd, obs.light), live)
         scorer.update(t, info.captured, info.moved, info.proximity)
         steps += int(live.sum())

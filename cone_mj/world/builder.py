@@ -13,6 +13,8 @@ from cone_mj.world.config import N_IR, WorldConfig
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
 PREY_RGBA = (0.85, 0.15, 0.10, 1.0)
+SENSORS_OFF = mujoco.mjtDisableBit.mjDSBL_SENSOR.value
+CONTACT_CUTOFF = 0.01  # m, shell distances beyond this read as the cutoff
 
 
 @dataclasses.dataclass(frozen=True)
@@ -24,7 +26,7 @@ class Layout:
     dof_adr: np.ndarray  # (R,) start of each robot's free joint in qvel
     ctrl_idx: np.ndarray  # (R, 2) actuator ids, (left, right)
     ir_adr: np.ndarray  # (R, 8) sensordata index of each IR rangefinder
-    contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey contact counts
+    contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey shell distances
     body_id: np.ndarray  # (R,) root body ids
     shell_geom: np.ndarray  # (R,) body cylinder geom ids
 
@@ -66,6 +68,8 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
     """The arena with cfg.n_predators predators and cfg.n_prey prey attached."""
     spec = mujoco.MjSpec.from_file(str(paths.mjcf("arena.xml")))
     spec.option.timestep = cfg.timestep
+    # Sensors are read once per iteration (Sim.sense), never inside the substeps.
+    spec.option.disableflags |= SENSORS_OFF
     _resize_arena(spec, cfg.arena_side)
     names = cfg.robot_names()
     for k, name in enumerate(names):
@@ -77,12 +81,14 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
         body.name = name
     for i in range(cfg.n_predators):
         for j in range(cfg.n_prey):
+            # Signed shell distance (< 0: in contact, as the collider decides), a
+            # position-stage sensor that needs no collision pass.
             spec.add_sensor(
                 name=f"contact/predator_{i}/prey_{j}",
-                type=mujoco.mjtSensor.mjSENS_CONTACT,
+                type=mujoco.mjtSensor.mjSENS_GEOMDIST,
                 objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=f"predator_{i}/shell",
                 reftype=mujoco.mjtObj.mjOBJ_GEOM, refname=f"prey_{j}/shell",
-                intprm=[1, 0, 1],  # data = found, no reduction, one slot
+                cutoff=CONTACT_CUTOFF,
             )
     return spec
 

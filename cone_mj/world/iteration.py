@@ -2,7 +2,8 @@
 
 The evaluator calls begin, sim.step(n_substeps), finish; the dm_control
 environment calls begin in Task.before_step and finish in Task.after_step,
-with dm_control stepping the physics in between.
+with dm_control stepping the physics in between. finish evaluates the sensors
+once, at the state the controllers read next (the substeps run without them).
 """
 
 from __future__ import annotations
@@ -29,8 +30,13 @@ def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndar
     return start
 
 
-def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float) -> IterationInfo:
-    """Contacts, displacement and the capture decision after the physics step."""
+def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float,
+           ids: np.ndarray | None = None) -> IterationInfo:
+    """Sense once, then contacts, displacement and the capture decision after the physics step.
+
+    ids: the simulations stepped this iteration (None: all); only they are sensed.
+    """
+    sim.sense(ids)
     end = world.poses(sim)[..., :2]
     moved = np.hypot(*np.moveaxis(end - start_xy, -1, 0))
     touching = world.touching(sim)

@@ -11,6 +11,12 @@ import numpy as np
 from mujoco import batch as mj_batch
 
 _NONE = mujoco.mjtStage.mjSTAGE_NONE.value
+_POS = mujoco.mjtStage.mjSTAGE_POS.value
+_D = mujoco.mjtDisableBit
+# The substeps run without sensors (the model disables them); the one sensing
+# pass per iteration runs the position stage with sensors on and no collision
+# or constraints, which no sensor of the world needs.
+SENSE_FLAGS = _D.mjDSBL_CONTACT.value | _D.mjDSBL_CONSTRAINT.value
 
 
 class BatchSim:
@@ -24,6 +30,8 @@ class BatchSim:
         self.qvel = self._batch.bind("qvel")
         self.ctrl = self._batch.bind("ctrl")
         self._sensordata = self._batch.bind("sensordata")
+        self._flags = self._batch.expand("opt.disableflags")
+        self._step_flags = model.opt.disableflags
 
     @property
     def sensordata(self) -> np.ndarray:
@@ -38,6 +46,14 @@ class BatchSim:
 
     def step(self, nstep: int, ids: np.ndarray | None = None) -> None:
         self._batch.step(ids=ids, nstep=nstep)
+
+    def sense(self, ids: np.ndarray | None = None) -> None:
+        """Evaluate the sensors once at the current state (the one the controllers read)."""
+        self._flags[:] = SENSE_FLAGS
+        try:
+            self._batch.forward(ids=ids, stage=_POS)
+        finally:
+            self._flags[:] = self._step_flags
 
     def data(self, sim: int) -> mujoco.MjData:
         """One simulation materialised as an MjData (for rendering)."""
@@ -76,6 +92,18 @@ class DataSim:
     def step(self, nstep: int, ids: np.ndarray | None = None) -> None:
         if ids is None or len(ids):
             mujoco.mj_step(self.model, self._data, nstep)
+
+    def sense(self, ids: np.ndarray | None = None) -> None:
+        """Evaluate the sensors once at the current state, as BatchSim.sense does."""
+        if ids is not None and not len(ids):
+            return
+        opt = self.model.opt
+        flags, opt.disableflags = opt.disableflags, SENSE_FLAGS
+        try:
+            mujoco.mj_fwdPosition(self.model, self._data)
+            mujoco.mj_sensorPos(self.model, self._data)
+        finally:
+            opt.disableflags = flags
 
     def data(self, sim: int = 0) -> mujoco.MjData:
         return self._data

@@ -98,7 +98,7 @@ class World:
         qpos[:, self._quat] = quat
         sim.qvel[:] = 0.0
         sim.ctrl[:] = 0.0
-        sim.forward()
+        sim.sense()
 
     # -- observation -------------------------------------------------------
     def poses(self, sim) -> np.ndarray:
@@ -120,8 +120,8 @@ class World:
         return Observation(ir=ir, light=light, pose=pose, velocity=vel, n_predators=npred)
 
     def touching(self, sim) -> np.ndarray:
-        """Predator-prey shell contacts at the last substep, (B, n_pred, n_prey) bool."""
-        return sim.sensordata[:, self.layout.contact_adr] > 0
+        """Predator-prey shell contacts at the sensed state, (B, n_pred, n_prey) bool."""
+        return sim.sensordata[:, self.layout.contact_adr] < 0
 
     # -- actuation ---------------------------------------------------------
     def command(self, sim, commands: np.ndarray) -> None:
