@@ -10,11 +10,14 @@ import numpy as np
 
 from cone_mj.core import paths
 from cone_mj.world.config import N_IR, WorldConfig
+from cone_mj.world.pose import root_joint
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
 PREY_RGBA = (0.85, 0.15, 0.10, 1.0)
 SENSORS_OFF = mujoco.mjtDisableBit.mjDSBL_SENSOR.value
-CONTACT_CUTOFF = 0.01  # m, shell distances beyond this read as the cutoff
+CONTACT_CUTOFF = 0.05  # m, distances beyond this read as the cutoff (above every contact margin)
+ROBOT_MJCF = {"wheels": "khepera.xml", "planar": "khepera_planar.xml"}
+GRIP_KV = 16.0  # N s/m, planar lateral grip: 5 ms time constant for the 0.08 kg robot
 
 
 @dataclasses.dataclass(frozen=True)
@@ -22,17 +25,17 @@ class Layout:
     """Indices into MjData arrays for every robot (predators first, then prey)."""
 
     names: tuple[str, ...]
-    qpos_adr: np.ndarray  # (R,) start of each robot's free joint in qpos
-    dof_adr: np.ndarray  # (R,) start of each robot's free joint in qvel
+    qpos_adr: np.ndarray  # (R,) start of each robot's pose joints in qpos
+    dof_adr: np.ndarray  # (R,) start of each robot's pose joints in qvel
     ctrl_idx: np.ndarray  # (R, 2) actuator ids, (left, right)
     ir_adr: np.ndarray  # (R, 8) sensordata index of each IR rangefinder
     contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey shell distances
     body_id: np.ndarray  # (R,) root body ids
-    shell_geom: np.ndarray  # (R,) body cylinder geom ids
+    shell_geom: np.ndarray  # (R,) collision shell geom ids
 
 
 def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
-    spec = mujoco.MjSpec.from_file(str(paths.mjcf("khepera.xml")))
+    spec = mujoco.MjSpec.from_file(str(paths.mjcf(ROBOT_MJCF[cfg.physics])))
     spec.geom("body").rgba = PREY_RGBA if prey else PREDATOR_RGBA
     if not prey:
         spec.delete(spec.geom("marker"))  # only the prey carries the light
@@ -43,6 +46,10 @@ def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
         act.forcerange = [-cfg.wheel_torque, cfg.wheel_torque]
         act.gainprm[0] = cfg.wheel_kv
         act.biasprm[2] = -cfg.wheel_kv
+    if cfg.physics == "planar":
+        grip = spec.actuator("grip")
+        grip.forcerange = [-cfg.push_force, cfg.push_force]
+        grip.biasprm[2] = -GRIP_KV
     return spec
 
 
@@ -71,12 +78,17 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
     # Sensors are read once per iteration (Sim.sense), never inside the substeps.
     spec.option.disableflags |= SENSORS_OFF
     _resize_arena(spec, cfg.arena_side)
+    for wall in ("wall_north", "wall_south", "wall_east", "wall_west"):
+        spec.geom(wall).friction[0] = cfg.walls_friction
     names = cfg.robot_names()
     for k, name in enumerate(names):
         prey = name.startswith("prey")
         child = _robot_spec(cfg, prey)
         # Compile-time default pose: a row along x; every epoch re-places robots.
-        frame = spec.worldbody.add_frame(pos=[(k - len(names) / 2) * 0.1, 0, 0])
+        x0 = (k - len(names) / 2) * 0.1
+        if cfg.physics == "planar":  # slide x reads the absolute position, as a free joint does
+            child.joint("root_x").ref = x0
+        frame = spec.worldbody.add_frame(pos=[x0, 0, 0])
         body = frame.attach_body(child.body("robot"), f"{name}/", "")
         body.name = name
     for i in range(cfg.n_predators):
@@ -95,7 +107,7 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
 
 def _layout(model: mujoco.MjModel, cfg: WorldConfig) -> Layout:
     names = tuple(cfg.robot_names())
-    jnt = [model.joint(f"{n}/root").id for n in names]
+    jnt = [root_joint(model, cfg.physics, n) for n in names]
     ctrl = [[model.actuator(f"{n}/{side}_motor").id for side in ("left", "right")] for n in names]
     ir = [[model.sensor_adr[model.sensor(f"{n}/ir_{k}").id] for k in range(N_IR)] for n in names]
     contact = [[model.sensor_adr[model.sensor(f"contact/predator_{i}/prey_{j}").id]

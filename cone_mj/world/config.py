@@ -16,6 +16,10 @@ IR_ANGLES_DEG = (90.0, 45.0, 10.0, -10.0, -45.0, -90.0, -165.0, 165.0)
 # Light sensors: an evenly spaced ring so that the 8 apertures cover 360 deg.
 LIGHT_ANGLES_DEG = (90.0, 45.0, 0.0, -45.0, -90.0, -135.0, 180.0, 135.0)
 START_DENSITY = 0.45  # largest area fraction the robots' start exclusion disks may fill
+PHYSICS = ("wheels", "planar")  # wheels on a floor (khepera.xml) or the planar model (khepera_planar.xml)
+# Planar model parameters chosen to match the wheel model (docs/world.md, benchmarks/capture_agreement.py).
+PLANAR_PUSH_FORCE = 0.7  # N, sideways force that slides a planar robot (wheels: 0.9 x 0.08 kg x g)
+WALL_FRICTION = {"wheels": 1.0, "planar": 1.0}  # walls' sliding friction (robot-wall contacts) per physics
 
 
 @dataclasses.dataclass(frozen=True)
@@ -35,13 +39,18 @@ class WorldConfig:
     light_aperture: float = 2 * math.pi / N_LIGHT
     wall_margin: float = 0.1  # m kept free between start positions and walls
     start_spacing: float = 0.1  # m minimum gap between robots at the start
+    physics: str = "wheels"  # "wheels" (wheel-floor contacts) or "planar" (the fast planar model)
+    push_force: float = PLANAR_PUSH_FORCE  # planar only: N, the wheels' sideways grip
+    wall_friction: float | None = None  # walls' sliding friction; None: the physics' default
 
     def __post_init__(self):
+        if self.physics not in PHYSICS:
+            raise ValueError(f"physics={self.physics!r} is not allowed: choose one of {', '.join(map(repr, PHYSICS))}")
         _check_int("n_predators", self.n_predators, 1, 16)
         _check_int("n_prey", self.n_prey, 1, 4)
         _check_int("n_substeps", self.n_substeps, 1, 1000)
         for name in ("arena_side", "predator_speed", "prey_speed_ratio", "iteration_time",
-                     "wheel_kv", "wheel_torque", "sensor_range", "light_aperture"):
+                     "wheel_kv", "wheel_torque", "sensor_range", "light_aperture", "push_force"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name}={value!r} is not allowed: it must be a positive number")
@@ -51,6 +60,14 @@ class WorldConfig:
                              f"it must be at least {min_side:.2f} m")
         if self.light_aperture > 2 * math.pi:
             raise ValueError(f"light_aperture={self.light_aperture!r} is not allowed: at most 2*pi")
+        f = self.wall_friction
+        if f is not None and not (isinstance(f, (int, float)) and not isinstance(f, bool) and math.isfinite(f) and f >= 0):
+            raise ValueError(f"wall_friction={f!r} is not allowed: it must be a number >= 0 or None")
+
+    @property
+    def walls_friction(self) -> float:
+        """The walls' sliding friction in effect (wall_friction or the physics' default)."""
+        return WALL_FRICTION[self.physics] if self.wall_friction is None else float(self.wall_friction)
 
     @property
     def n_robots(self) -> int:

@@ -13,6 +13,7 @@ import numpy as np
 from cone_mj.world import sensors
 from cone_mj.world.builder import build
 from cone_mj.world.config import ROBOT_RADIUS, WorldConfig
+from cone_mj.world.pose import POSES
 
 
 @dataclasses.dataclass
@@ -62,10 +63,7 @@ class World:
         self.cfg = cfg
         self.model, self.layout = build(cfg)
         lay = self.layout
-        self._xy = lay.qpos_adr[:, None] + np.arange(2)  # (R, 2)
-        self._quat = lay.qpos_adr[:, None] + np.arange(3, 7)  # (R, 4)
-        self._lin = lay.dof_adr[:, None] + np.arange(2)
-        self._yawrate = lay.dof_adr + 5
+        self._pose = POSES[cfg.physics](lay.qpos_adr, lay.dof_adr)
         top = np.array([cfg.wheel_speed(prey=n.startswith("prey")) for n in lay.names])
         self._top = top[:, None]  # (R, 1) rad/s
 
@@ -90,12 +88,7 @@ class World:
     def place(self, sim, starts: np.ndarray) -> None:
         """Reset every simulation and put robots at starts (B, R, 3), at rest."""
         sim.reset()
-        qpos = sim.qpos
-        qpos[:, self._xy] = starts[..., :2]
-        half = starts[..., 2] / 2
-        quat = np.zeros(starts.shape[:-1] + (4,))
-        quat[..., 0], quat[..., 3] = np.cos(half), np.sin(half)
-        qpos[:, self._quat] = quat
+        self._pose.write(sim.qpos, starts)
         sim.qvel[:] = 0.0
         sim.ctrl[:] = 0.0
         sim.sense()
@@ -103,16 +96,11 @@ class World:
     # -- observation -------------------------------------------------------
     def poses(self, sim) -> np.ndarray:
         """x, y, heading of every robot, (B, R, 3)."""
-        qpos = sim.qpos
-        q = qpos[:, self._quat]
-        w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-        yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-        return np.concatenate([qpos[:, self._xy], yaw[..., None]], axis=-1)
+        return self._pose.read(sim.qpos)
 
     def observe(self, sim) -> Observation:
         pose = self.poses(sim)
-        qvel = sim.qvel
-        vel = np.concatenate([qvel[:, self._lin], qvel[:, self._yawrate][..., None]], axis=-1)
+        vel = self._pose.velocity(sim.qvel)
         ir = sensors.ir_readings(sim.sensordata[:, self.layout.ir_adr], self.cfg.sensor_range)
         npred = self.cfg.n_predators
         light = sensors.light_readings(pose[:, :npred], pose[:, npred:, :2], self.cfg.sensor_range,
@@ -130,5 +118,4 @@ class World:
 
     def upright(self, sim) -> np.ndarray:
         """Cosine of each robot's tilt, (B, R): 1 is flat."""
-        q = sim.qpos[:, self._quat]
-        return 1 - 2 * (q[..., 1] ** 2 + q[..., 2] ** 2)
+        return self._pose.upright(sim.qpos)

@@ -8,7 +8,7 @@ import cone_mj
 
 def _one_line(excinfo):
     msg = str(excinfo.value)
-    assert "\n" not in msg and len(msg) < 300
+    assert "\n" not in msg and len(msg) < 400  # one line; the unknown-option message lists every option
     return msg
 
 
@@ -26,6 +26,8 @@ def _one_line(excinfo):
     (lambda: cone_mj.load("pursuit", team_type=2, iterations=0), r"iterations=0 .*>= 1"),
     (lambda: cone_mj.load("pursuit", team_type=2, arena_side=0.5), r"arena_side=0.5 .*4 robots: .*at least 0.66 m"),
     (lambda: cone_mj.load("pursuit", team_type=2, approach_weight=2.0), r"approach_weight=2.0 .*\[0, 1\]"),
+    (lambda: cone_mj.load("pursuit", team_type=2, physics="rigid"), r"physics='rigid' .*'wheels', 'planar'"),
+    (lambda: cone_mj.load("pursuit", team_type=2, physics="planar", push_force=0), r"push_force=0 .*positive"),
 ])
 def test_bad_input_names_value_and_allowed(call, expect):
     with pytest.raises(ValueError, match=expect) as excinfo:

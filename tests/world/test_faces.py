@@ -8,6 +8,7 @@ from cone_mj.control import HeuristicPredator, PredatorNet
 from cone_mj.env import as_observation
 from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.tasks import get_task
+from cone_mj.world.config import PHYSICS
 
 OPTS = dict(arena_side=1.0, iterations=120)
 
@@ -30,14 +31,16 @@ def _env_trajectory(env, controller, episodes):
     return out
 
 
+@pytest.mark.parametrize("physics", PHYSICS)
 @pytest.mark.parametrize("task,kw,policy", [
     ("pursuit", {"team_type": 2}, "heuristic"),
     ("pursuit", {"team_type": 7}, "net"),
     ("validation", {"task_id": 1}, "heuristic"),
 ])
-def test_env_and_evaluator_give_identical_trajectories(task, kw, policy):
+def test_env_and_evaluator_give_identical_trajectories(task, kw, policy, physics):
     """Same controllers, same seed: the env's and the evaluator's qpos are bit-identical, every step."""
     seed, episodes = 11, 2
+    kw = dict(kw, physics=physics)
     spec = get_task(task, **kw, **OPTS)
     n = spec.n_predators
     genome = np.random.default_rng(3).uniform(-3, 3, (1, n, 144))

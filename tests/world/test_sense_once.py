@@ -4,10 +4,12 @@ import copy
 
 import mujoco
 import numpy as np
+import pytest
 
 from cone_mj.control import HeuristicPredator
 from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.tasks import get_task
+from cone_mj.world.config import PHYSICS
 from cone_mj.world.sensors import ir_readings
 
 
@@ -29,9 +31,10 @@ def _reference(model, layout, qpos):
     return ir, touching
 
 
-def test_readings_equal_a_full_forward_at_the_read_state():
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_readings_equal_a_full_forward_at_the_read_state(physics):
     """Heuristic predators in a small arena (many contacts): every iteration's IR and contacts match."""
-    task = get_task("pursuit", team_type=2, arena_side=0.7, iterations=60)
+    task = get_task("pursuit", team_type=2, arena_side=0.7, iterations=60, physics=physics)
     ev = Evaluator(task, n_epochs=1, prey="braitenberg")
     trace = ev.rollout(HeuristicPredator(), seeds=[0, 1], epochs=[0, 0], trace=True).trace
     model, layout = ev.world.model, ev.world.layout

@@ -3,18 +3,19 @@
 import numpy as np
 import pytest
 
-from cone_mj.world.config import LIGHT_ANGLES_DEG, ROBOT_RADIUS, SENSOR_RANGE
+from cone_mj.world.config import LIGHT_ANGLES_DEG, PHYSICS, ROBOT_RADIUS, SENSOR_RANGE
 from cone_mj.world.sensors import light_readings
 from tests.world.helpers import scene
 
 SIDE = 2.0
 
 
+@pytest.mark.parametrize("physics", PHYSICS)
 @pytest.mark.parametrize("gap", [0.05, 0.11, 0.20, 0.30])
-def test_ir_reading_of_a_wall_in_front(gap):
+def test_ir_reading_of_a_wall_in_front(gap, physics):
     """A wall `gap` metres ahead of the body gives 1 - gap/0.22 on the forward sensors (0 beyond)."""
     x = SIDE / 2 - ROBOT_RADIUS - gap
-    world, sim, _ = scene([(x, 0.0, 0.0), (-0.5, -0.5, 0.0)], 1, 1, arena_side=SIDE)
+    world, sim, _ = scene([(x, 0.0, 0.0), (-0.5, -0.5, 0.0)], 1, 1, arena_side=SIDE, physics=physics)
     ir = world.observe(sim).ir[0, 0]
     expected = max(0.0, 1 - gap / SENSOR_RANGE)
     # sensors 2 and 3 point at +-10 deg: their ray meets the wall at gap / cos(10 deg) + rim offset
@@ -24,23 +25,26 @@ def test_ir_reading_of_a_wall_in_front(gap):
     assert ir[[0, 5, 6, 7]].max() == 0.0  # side and rear sensors see nothing
 
 
-def test_ir_sees_other_robots():
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_ir_sees_other_robots(physics):
     """A prey 0.1 m to the left of a predator lights the predator's left IR sensor."""
-    world, sim, _ = scene([(0.0, 0.0, 0.0), (0.0, 0.1 + 2 * ROBOT_RADIUS, 0.0)], 1, 1, arena_side=SIDE)
+    world, sim, _ = scene([(0.0, 0.0, 0.0), (0.0, 0.1 + 2 * ROBOT_RADIUS, 0.0)], 1, 1, arena_side=SIDE,
+                          physics=physics)
     ir = world.observe(sim).ir[0, 0]
     assert ir[0] == pytest.approx(1 - 0.1 / SENSOR_RANGE, abs=0.01)
     assert ir[5] == 0.0
 
 
+@pytest.mark.parametrize("physics", PHYSICS)
 @pytest.mark.parametrize("k", range(8))
 @pytest.mark.parametrize("gap", [0.02, 0.15])
-def test_light_sensor_covering_the_bearing_lights_alone(k, gap):
+def test_light_sensor_covering_the_bearing_lights_alone(k, gap, physics):
     """A prey at sensor k's bearing, `gap` from the predator's rim, lights exactly sensor k with 1 - d/r."""
     heading = 0.3
     bearing = np.radians(LIGHT_ANGLES_DEG[k]) + 0.1
     centre = gap + 2 * ROBOT_RADIUS
     prey = centre * np.array([np.cos(heading + bearing), np.sin(heading + bearing)])
-    world, sim, _ = scene([(0.0, 0.0, heading), (prey[0], prey[1], 0.0)], 1, 1, arena_side=SIDE)
+    world, sim, _ = scene([(0.0, 0.0, heading), (prey[0], prey[1], 0.0)], 1, 1, arena_side=SIDE, physics=physics)
     light = world.observe(sim).light[0, 0]
     assert light[k] == pytest.approx(1 - gap / SENSOR_RANGE, abs=1e-6)
     assert np.count_nonzero(light) == 1
