@@ -70,6 +70,7 @@ class ProtocolConfig:
     population_scale: float = 1.0  # x the paper's population size when method.population_size is null
     idle_exclusion: bool = False  # the protocol's choice when the top-level idle_exclusion is null
     approach_weight: float = 0.0  # beyond the paper: + this x predators' closeness to the prey per iteration (docs/protocols.md)
+    physics: str = "wheels"  # wheels | planar (docs/world.md); task.options.physics wins
     method_params: dict[str, Any] = field(default_factory=dict)  # method parameters of this scale; method.params win
 
 
@@ -247,6 +248,7 @@ def plan(cfg) -> Plan:
     if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= top:
         raise ConfigError(f"task.{selector}={value!r} is not allowed: it must be an integer in {allowed}")
     options = dict(t["options"])
+    physics = options.pop("physics", p["physics"])  # the protocol's physics unless task.options sets it
     for key, owner in _OWNED_TASK_OPTIONS.items():
         if key in options:
             raise ConfigError(f"task.options.{key} is not allowed: set {owner}= instead")
@@ -270,12 +272,13 @@ def plan(cfg) -> Plan:
         factory = EvaluatorFactory.make(
             t["name"], **{selector: value}, n_epochs=p["n_epochs"], prey=str(prey_arg),
             arena_side=float(side), iterations=p["iterations"], idle_exclusion=idle,
-            approach_weight=float(approach), **options,
+            approach_weight=float(approach), physics=physics, **options,
         )  # fmt: skip
         n_predators = factory.spec().n_predators
     except (ValueError, TypeError) as e:
         message = one_line(e)
-        for key in ("arena_side", "iterations", "approach_weight"):  # name them as the protocol's keys
+        protocol_keys = ("arena_side", "iterations", "approach_weight") + (() if "physics" in t["options"] else ("physics",))
+        for key in protocol_keys:  # name them as the protocol's keys
             if message.startswith(f"{key}="):
                 message = f"protocol.{message}"
         raise ConfigError(message) from None

@@ -16,3 +16,4 @@ approach_weight: 0.1
 method_params:
   init_low: -1.0       # initial genes U[-1, 1] (the paper: U[0, 1])
   shared_starts: true  # every evaluation of a generation sees the same start positions
+physics: wheels  # wheels | planar (docs/world.md); +task.options.physics= overrides

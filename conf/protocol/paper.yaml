@@ -7,3 +7,4 @@ arena_side: 10.0
 population_scale: 1.0
 idle_exclusion: false  # the paper's fitness: iterations with the prey immobilized
 approach_weight: 0.0  # the paper's fitness alone (no approach term)
+physics: wheels  # wheels | planar (docs/world.md); +task.options.physics= overrides
