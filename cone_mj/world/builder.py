@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 
 from cone_mj.core import paths
-from cone_mj.world.config import N_IR, WorldConfig
+from cone_mj.world.config import N_IR, WHEEL_RADIUS, WorldConfig
 from cone_mj.world.pose import root_joint
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
@@ -17,7 +17,7 @@ PREY_RGBA = (0.85, 0.15, 0.10, 1.0)
 SENSORS_OFF = mujoco.mjtDisableBit.mjDSBL_SENSOR.value
 CONTACT_CUTOFF = 0.05  # m, distances beyond this read as the cutoff (above every contact margin)
 ROBOT_MJCF = {"wheels": "khepera.xml", "planar": "khepera_planar.xml"}
-GRIP_KV = 16.0  # N s/m, planar lateral grip: 5 ms time constant for the 0.08 kg robot
+GRIP_KV = 400.0  # N s/m, planar lateral grip: stiff (0.2 ms for 0.08 kg) so it acts as dry friction
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,10 +40,13 @@ def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
     if not prey:
         spec.delete(spec.geom("marker"))  # only the prey carries the light
     top = cfg.wheel_speed(prey)
+    torque = cfg.wheel_torque
+    if cfg.physics == "planar":  # each wheel drives with at most its share of the wheels' grip
+        torque = min(torque, cfg.push_force / 2 * WHEEL_RADIUS)
     for name in ("left_motor", "right_motor"):
         act = spec.actuator(name)
         act.ctrlrange = [-top, top]
-        act.forcerange = [-cfg.wheel_torque, cfg.wheel_torque]
+        act.forcerange = [-torque, torque]
         act.gainprm[0] = cfg.wheel_kv
         act.biasprm[2] = -cfg.wheel_kv
     if cfg.physics == "planar":
