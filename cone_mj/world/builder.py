@@ -37,6 +37,7 @@ class Layout:
 def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
     spec = mujoco.MjSpec.from_file(str(paths.mjcf(ROBOT_MJCF[cfg.physics])))
     spec.geom("body").rgba = PREY_RGBA if prey else PREDATOR_RGBA
+    spec.geom("shell").friction[0] = cfg.friction("robot")
     if not prey:
         spec.delete(spec.geom("marker"))  # only the prey carries the light
     top = cfg.wheel_speed(prey)
@@ -82,7 +83,8 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
     spec.option.disableflags |= SENSORS_OFF
     _resize_arena(spec, cfg.arena_side)
     for wall in ("wall_north", "wall_south", "wall_east", "wall_west"):
-        spec.geom(wall).friction[0] = cfg.walls_friction
+        spec.geom(wall).friction[0] = cfg.friction("wall")
+        spec.geom(wall).priority = 1  # robot-wall contacts take the wall's friction, not the larger one
     names = cfg.robot_names()
     for k, name in enumerate(names):
         prey = name.startswith("prey")

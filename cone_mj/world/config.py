@@ -20,6 +20,7 @@ PHYSICS = ("wheels", "planar")  # wheels on a floor (khepera.xml) or the planar 
 # Planar model parameters chosen to match the wheel model (docs/world.md, benchmarks/capture_agreement.py).
 PLANAR_PUSH_FORCE = 0.7  # N, sideways force that slides a planar robot (wheels: 0.9 x 0.08 kg x g)
 WALL_FRICTION = {"wheels": 1.0, "planar": 1.0}  # walls' sliding friction (robot-wall contacts) per physics
+ROBOT_FRICTION = {"wheels": 0.1, "planar": 0.1}  # shells' sliding friction (robot-robot contacts) per physics
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,7 +42,8 @@ class WorldConfig:
     start_spacing: float = 0.1  # m minimum gap between robots at the start
     physics: str = "wheels"  # "wheels" (wheel-floor contacts) or "planar" (the fast planar model)
     push_force: float = PLANAR_PUSH_FORCE  # planar only: N, the wheels' sideways grip
-    wall_friction: float | None = None  # walls' sliding friction; None: the physics' default
+    wall_friction: float | None = None  # robot-wall sliding friction; None: the physics' default
+    robot_friction: float | None = None  # robot-robot sliding friction; None: the physics' default
 
     def __post_init__(self):
         if self.physics not in PHYSICS:
@@ -60,14 +62,15 @@ class WorldConfig:
                              f"it must be at least {min_side:.2f} m")
         if self.light_aperture > 2 * math.pi:
             raise ValueError(f"light_aperture={self.light_aperture!r} is not allowed: at most 2*pi")
-        f = self.wall_friction
-        if f is not None and not (isinstance(f, (int, float)) and not isinstance(f, bool) and math.isfinite(f) and f >= 0):
-            raise ValueError(f"wall_friction={f!r} is not allowed: it must be a number >= 0 or None")
+        for name in ("wall_friction", "robot_friction"):
+            f = getattr(self, name)
+            if f is not None and not (isinstance(f, (int, float)) and not isinstance(f, bool) and math.isfinite(f) and f >= 0):
+                raise ValueError(f"{name}={f!r} is not allowed: it must be a number >= 0 or None")
 
-    @property
-    def walls_friction(self) -> float:
-        """The walls' sliding friction in effect (wall_friction or the physics' default)."""
-        return WALL_FRICTION[self.physics] if self.wall_friction is None else float(self.wall_friction)
+    def friction(self, kind: str) -> float:
+        """Sliding friction in effect for "wall" (robot-wall) or "robot" (robot-robot) contacts."""
+        value = getattr(self, f"{kind}_friction")
+        return (WALL_FRICTION if kind == "wall" else ROBOT_FRICTION)[self.physics] if value is None else float(value)
 
     @property
     def n_robots(self) -> int:
