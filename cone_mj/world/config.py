@@ -18,9 +18,10 @@ LIGHT_ANGLES_DEG = (90.0, 45.0, 0.0, -45.0, -90.0, -135.0, 180.0, 135.0)
 START_DENSITY = 0.45  # largest area fraction the robots' start exclusion disks may fill
 PHYSICS = ("wheels", "planar")  # wheels on a floor (khepera.xml) or the planar model (khepera_planar.xml)
 # Planar model parameters chosen to match the wheel model (docs/world.md, benchmarks/capture_agreement.py).
-PLANAR_PUSH_FORCE = 0.7  # N, sideways force that slides a planar robot (wheels: 0.9 x 0.08 kg x g)
-WALL_FRICTION = {"wheels": 1.0, "planar": 1.0}  # walls' sliding friction (robot-wall contacts) per physics
-ROBOT_FRICTION = {"wheels": 0.1, "planar": 0.1}  # shells' sliding friction (robot-robot contacts) per physics
+# The wheel model's own values are its MJCF's; the planar ones match its capture statistics (within 15 %).
+PLANAR_PUSH_FORCE = 0.7  # N, the planar wheels' grip: wheel friction 0.9 x weight 0.08 kg x g
+WALL_FRICTION = {"wheels": 1.0, "planar": 0.2}  # robot-wall sliding friction per physics
+ROBOT_FRICTION = {"wheels": 0.1, "planar": 0.8}  # robot-robot sliding friction per physics
 
 
 @dataclasses.dataclass(frozen=True)

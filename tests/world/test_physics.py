@@ -50,8 +50,8 @@ def test_random_commands_into_walls_and_each_other_stay_physical(physics):
     """10,000 iterations of random commands in a crowded 1 m arena: no NaN, nobody escapes or tips,
     and no robot sinks into another deeper than one 0.02 s step of the top closing speed (22 mm).
 
-    Measured worst overlaps (centre distance below 2 radii): wheels 12.1 mm, planar 20.8 mm; both
-    stay under 5 mm in 99 % of iterations (docs/world.md)."""
+    Measured worst overlaps (centre distance below 2 radii): wheels 12.1 mm, planar 22.8 mm
+    (docs/world.md)."""
     cfg = WorldConfig(n_predators=6, n_prey=2, arena_side=1.0, physics=physics)
     rng = np.random.default_rng(0)
     from cone_mj.world.sim import DataSim
