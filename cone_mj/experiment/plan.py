@@ -108,10 +108,10 @@ def _typed(data) -> dict:
         raise ConfigError(f"{getattr(e, 'full_key', '') or 'config'}: {one_line(e)}") from None
 
 
-def _task_error(e: checks.CheckError, selector: str, options: dict) -> ConfigError:
+def _task_error(e: checks.CheckError, selector: str, options: dict, owners: dict) -> ConfigError:
     """An owner's error on a task or world value, under the config key that set it."""
     keys = {selector: f"task.{selector}", "team_type": "task.team_type", "task_id": "task.task_id",
-            **{k: v for k, v in OWNED_TASK_OPTIONS.items()}, **{k: f"task.options.{k}" for k in options}}  # fmt: skip
+            **OWNED_TASK_OPTIONS, **{k: f"task.options.{k}" for k in options}, **owners}  # fmt: skip
     key = keys.get(e.name)
     return ConfigError(str(e.renamed(key)) if key else str(e))
 
@@ -157,6 +157,8 @@ def plan(cfg) -> Plan:
     _check("task.name", checks.choice, t["name"], TASKS)
     family = TASKS[t["name"]]
     options = dict(t["options"])
+    owners = {"physics": "task.options.physics" if "physics" in options else "protocol.physics"}
+    options.setdefault("physics", p["physics"])  # the protocol's physics unless task.options sets it
     for key, owner in OWNED_TASK_OPTIONS.items():
         if key in options:
             raise ConfigError(f"task.options.{key} is not allowed: set {owner}= instead")
@@ -185,7 +187,7 @@ def plan(cfg) -> Plan:
             approach_weight=p["approach_weight"], **options,
         )  # fmt: skip
     except checks.CheckError as e:
-        raise _task_error(e, family.selector, options) from None
+        raise _task_error(e, family.selector, options, owners) from None
     except (ValueError, TypeError) as e:
         raise ConfigError(one_line(e)) from None
     task = factory.spec()

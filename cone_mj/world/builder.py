@@ -10,10 +10,15 @@ import numpy as np
 
 from cone_mj.core import paths
 from cone_mj.core.layout import N_IR
-from cone_mj.world.config import WorldConfig
+from cone_mj.world.config import WHEEL_RADIUS, WorldConfig
+from cone_mj.world.pose import root_joint
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
 PREY_RGBA = (0.85, 0.15, 0.10, 1.0)
+SENSORS_OFF = mujoco.mjtDisableBit.mjDSBL_SENSOR.value
+CONTACT_CUTOFF = 0.05  # m, distances beyond this read as the cutoff (above every contact margin)
+ROBOT_MJCF = {"wheels": "khepera.xml", "planar": "khepera_planar.xml"}
+GRIP_KV = 400.0  # N s/m, planar lateral grip: stiff (0.2 ms for 0.08 kg) so it acts as dry friction
 
 
 @dataclasses.dataclass(frozen=True)
@@ -21,27 +26,35 @@ class Layout:
     """Indices into MjData arrays for every robot (predators first, then prey)."""
 
     names: tuple[str, ...]
-    qpos_adr: np.ndarray  # (R,) start of each robot's free joint in qpos
-    dof_adr: np.ndarray  # (R,) start of each robot's free joint in qvel
+    qpos_adr: np.ndarray  # (R,) start of each robot's pose joints in qpos
+    dof_adr: np.ndarray  # (R,) start of each robot's pose joints in qvel
     ctrl_idx: np.ndarray  # (R, 2) actuator ids, (left, right)
     ir_adr: np.ndarray  # (R, 8) sensordata index of each IR rangefinder
-    contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey contact counts
+    contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey shell distances
     body_id: np.ndarray  # (R,) root body ids
-    shell_geom: np.ndarray  # (R,) body cylinder geom ids
+    shell_geom: np.ndarray  # (R,) collision shell geom ids
 
 
 def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
-    spec = mujoco.MjSpec.from_file(str(paths.mjcf("khepera.xml")))
+    spec = mujoco.MjSpec.from_file(str(paths.mjcf(ROBOT_MJCF[cfg.physics])))
     spec.geom("body").rgba = PREY_RGBA if prey else PREDATOR_RGBA
+    spec.geom("shell").friction[0] = cfg.friction("robot")
     if not prey:
         spec.delete(spec.geom("marker"))  # only the prey carries the light
     top = cfg.wheel_speed(prey)
+    torque = cfg.wheel_torque
+    if cfg.physics == "planar":  # each wheel drives with at most its share of the wheels' grip
+        torque = min(torque, cfg.push_force / 2 * WHEEL_RADIUS)
     for name in ("left_motor", "right_motor"):
         act = spec.actuator(name)
         act.ctrlrange = [-top, top]
-        act.forcerange = [-cfg.wheel_torque, cfg.wheel_torque]
+        act.forcerange = [-torque, torque]
         act.gainprm[0] = cfg.wheel_kv
         act.biasprm[2] = -cfg.wheel_kv
+    if cfg.physics == "planar":
+        grip = spec.actuator("grip")
+        grip.forcerange = [-cfg.push_force, cfg.push_force]
+        grip.biasprm[2] = -GRIP_KV
     return spec
 
 
@@ -67,30 +80,40 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
     """The arena with cfg.n_predators predators and cfg.n_prey prey attached."""
     spec = mujoco.MjSpec.from_file(str(paths.mjcf("arena.xml")))
     spec.option.timestep = cfg.timestep
+    # Sensors are read once per iteration (Sim.sense), never inside the substeps.
+    spec.option.disableflags |= SENSORS_OFF
     _resize_arena(spec, cfg.arena_side)
+    for wall in ("wall_north", "wall_south", "wall_east", "wall_west"):
+        spec.geom(wall).friction[0] = cfg.friction("wall")
+        spec.geom(wall).priority = 1  # robot-wall contacts take the wall's friction, not the larger one
     names = cfg.robot_names()
     for k, name in enumerate(names):
         prey = name.startswith("prey")
         child = _robot_spec(cfg, prey)
         # Compile-time default pose: a row along x; every epoch re-places robots.
-        frame = spec.worldbody.add_frame(pos=[(k - len(names) / 2) * 0.1, 0, 0])
+        x0 = (k - len(names) / 2) * 0.1
+        if cfg.physics == "planar":  # slide x reads the absolute position, as a free joint does
+            child.joint("root_x").ref = x0
+        frame = spec.worldbody.add_frame(pos=[x0, 0, 0])
         body = frame.attach_body(child.body("robot"), f"{name}/", "")
         body.name = name
     for i in range(cfg.n_predators):
         for j in range(cfg.n_prey):
+            # Signed shell distance (< 0: in contact, as the collider decides), a
+            # position-stage sensor that needs no collision pass.
             spec.add_sensor(
                 name=f"contact/predator_{i}/prey_{j}",
-                type=mujoco.mjtSensor.mjSENS_CONTACT,
+                type=mujoco.mjtSensor.mjSENS_GEOMDIST,
                 objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=f"predator_{i}/shell",
                 reftype=mujoco.mjtObj.mjOBJ_GEOM, refname=f"prey_{j}/shell",
-                intprm=[1, 0, 1],  # data = found, no reduction, one slot
+                cutoff=CONTACT_CUTOFF,
             )
     return spec
 
 
 def _layout(model: mujoco.MjModel, cfg: WorldConfig) -> Layout:
     names = tuple(cfg.robot_names())
-    jnt = [model.joint(f"{n}/root").id for n in names]
+    jnt = [root_joint(model, cfg.physics, n) for n in names]
     ctrl = [[model.actuator(f"{n}/{side}_motor").id for side in ("left", "right")] for n in names]
     ir = [[model.sensor_adr[model.sensor(f"{n}/ir_{k}").id] for k in range(N_IR)] for n in names]
     contact = [[model.sensor_adr[model.sensor(f"contact/predator_{i}/prey_{j}").id]

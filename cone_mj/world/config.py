@@ -18,6 +18,12 @@ IR_ANGLES_DEG = (90.0, 45.0, 10.0, -10.0, -45.0, -90.0, -165.0, 165.0)
 LIGHT_ANGLES_DEG = (90.0, 45.0, 0.0, -45.0, -90.0, -135.0, 180.0, 135.0)
 MAX_ARENA_SIDE = 100.0  # m: ten times the paper's arena; far beyond it MuJoCo's float precision degrades
 START_DENSITY = 0.45  # largest area fraction the robots' start exclusion disks may fill
+PHYSICS = ("wheels", "planar")  # wheels on a floor (khepera.xml) or the planar model (khepera_planar.xml)
+# Planar model parameters chosen to match the wheel model (docs/world.md, benchmarks/capture_agreement.py).
+# The wheel model's own values are its MJCF's; the planar ones match its capture statistics (within 15 %).
+PLANAR_PUSH_FORCE = 0.7  # N, the planar wheels' grip: wheel friction 0.9 x weight 0.08 kg x g
+WALL_FRICTION = {"wheels": 1.0, "planar": 0.2}  # robot-wall sliding friction per physics
+ROBOT_FRICTION = {"wheels": 0.1, "planar": 0.8}  # robot-robot sliding friction per physics
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,13 +43,18 @@ class WorldConfig:
     light_aperture: float = 2 * math.pi / N_LIGHT
     wall_margin: float = 0.1  # m kept free between start positions and walls
     start_spacing: float = 0.1  # m minimum gap between robots at the start
+    physics: str = "wheels"  # "wheels" (wheel-floor contacts) or "planar" (the fast planar model)
+    push_force: float = PLANAR_PUSH_FORCE  # planar only: N, the wheels' sideways grip
+    wall_friction: float | None = None  # robot-wall sliding friction; None: the physics' default
+    robot_friction: float | None = None  # robot-robot sliding friction; None: the physics' default
 
     def __post_init__(self):
+        checks.choice("physics", self.physics, PHYSICS)
         checks.integer("n_predators", self.n_predators, 1, 16)
         checks.integer("n_prey", self.n_prey, 1, 4)
         checks.integer("n_substeps", self.n_substeps, 1, 1000)
         for name in ("arena_side", "predator_speed", "prey_speed_ratio", "iteration_time",
-                     "wheel_kv", "wheel_torque", "sensor_range", "light_aperture"):
+                     "wheel_kv", "wheel_torque", "sensor_range", "light_aperture", "push_force"):
             checks.positive(name, getattr(self, name))
         min_side = self.min_arena_side
         if self.arena_side < min_side:
@@ -54,6 +65,14 @@ class WorldConfig:
             raise checks.CheckError("arena_side", self.arena_side, f"it must be at most {MAX_ARENA_SIDE:g} m")
         if self.light_aperture > 2 * math.pi:
             raise checks.CheckError("light_aperture", self.light_aperture, "at most 2*pi")
+        for name in ("wall_friction", "robot_friction"):
+            if getattr(self, name) is not None:
+                checks.real(name, getattr(self, name), 0.0, what="or None: the physics' default")
+
+    def friction(self, kind: str) -> float:
+        """Sliding friction in effect for "wall" (robot-wall) or "robot" (robot-robot) contacts."""
+        value = getattr(self, f"{kind}_friction")
+        return (WALL_FRICTION if kind == "wall" else ROBOT_FRICTION)[self.physics] if value is None else float(value)
 
     @property
     def n_robots(self) -> int:
