@@ -20,67 +20,9 @@ from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json, validation_seeds
 from cone_mj.evo.specialization import specialization
+from cone_mj.evo.state import EvalRequest, State, pool_trials
 
 _LAYOUT_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES}  # states saved before these fields
-
-
-@dataclasses.dataclass(frozen=True)
-class EvalRequest:
-    """One batch of teams to evaluate: (n_teams, n_predators, controller_genes) with a uint64 seed each."""
-
-    phase: str
-    generation: int
-    teams: np.ndarray
-    seeds: np.ndarray
-
-
-@dataclasses.dataclass
-class State:
-    """Evolving state common to all methods (exactly resumable through `Method.state_dict`)."""
-
-    generation: int
-    rng: np.random.Generator
-    genomes: np.ndarray  # CNE (P, G), CCGA (n, P, G), MESP/CONE (n, u, m, L); G = u L (default 6 x 24)
-    fitness: np.ndarray  # genomes.shape[:-1]
-    switches: np.ndarray  # A of the evaluation that gave each genotype its fitness
-    possible: np.ndarray  # N of that evaluation
-    label: np.ndarray  # label index of that evaluation
-    labels: tuple
-    total_evaluations: int
-    best_team: np.ndarray  # (n, G) the team of the last evaluated generation
-    best_fitness: float | None
-    run_best_team: np.ndarray  # (n, G) best team over the run so far
-    run_best_fitness: float | None
-    run_best_generation: int
-    fitness_history: np.ndarray  # (generations, n_pop) fitness of each population's fittest controller
-    s_history: np.ndarray  # (generations, n_pop) S of each population's fittest controller
-
-
-@dataclasses.dataclass
-class PooledResult:
-    """The `trials` evaluations of each genotype as one: fitness averaged, behaviour counts summed."""
-
-    fitness: np.ndarray
-    team_fitness: np.ndarray
-    switches: np.ndarray
-    possible: np.ndarray
-    label_counts: np.ndarray
-    labels: tuple
-    iterations: int
-
-
-def pool_trials(result, trials: int) -> PooledResult:
-    """Fold a batch of `trials` x T teams (trial-major) into T: what each genotype earned over its trials."""
-    def fold(x, how):
-        x = np.asarray(x)
-        return how(x.reshape((trials, len(x) // trials) + x.shape[1:]), axis=0)
-
-    return PooledResult(
-        fitness=fold(result.fitness, np.mean), team_fitness=fold(result.team_fitness, np.mean),
-        switches=fold(result.switches, np.sum), possible=fold(result.possible, np.sum),
-        label_counts=fold(result.label_counts, np.sum), labels=tuple(result.labels),
-        iterations=int(result.iterations),
-    )  # fmt: skip
 
 
 class Method:

@@ -17,22 +17,19 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import threading
 import time
-import traceback
 from collections.abc import Callable
 from contextlib import contextmanager
 from multiprocessing.connection import wait
 
 import numpy as np
 
+from cone_mj.evaluate.pools.worker import BEAT, HEARTBEAT_SECONDS, worker_loop
 from cone_mj.evaluate.result import EvalResult, concatenate
 
-HEARTBEAT_SECONDS = 0.5  # a busy worker says it is alive this often
 MIN_SILENCE_TIMEOUT = 4 * HEARTBEAT_SECONDS  # below this, a late heartbeat would pass for silence
 SILENCE_TIMEOUT = 60.0  # seconds a busy worker may stay silent before the batch fails (docs/contracts.md)
 MAX_WORKERS_PER_CORE = 4  # more processes than this per core only slow a run down (and exhaust memory)
-BEAT = ("beat",)
 
 BLAS_VARS = (
     "OMP_NUM_THREADS",
@@ -94,75 +91,6 @@ def _stdlib_start_method():
         yield
     finally:
         mp.set_start_method(current, force=True)
-
-
-def _die_with_parent(parent_pid: int) -> None:
-    """Linux: the kernel ends this worker when the run's process dies (even by SIGKILL), mid-chunk or not."""
-    try:
-        import ctypes
-        import signal
-
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):  # not Linux: the worker still ends at its next message
-        return
-    if os.getppid() != parent_pid:  # the parent died before prctl took effect
-        os._exit(0)
-
-
-class _Heartbeat:
-    """A worker thread that sends BEAT every HEARTBEAT_SECONDS while the worker evaluates a chunk."""
-
-    def __init__(self, conn):
-        self.conn, self.lock, self.busy = conn, threading.Lock(), threading.Event()
-        threading.Thread(target=self._run, daemon=True).start()
-
-    def _run(self) -> None:
-        while True:
-            self.busy.wait()
-            time.sleep(HEARTBEAT_SECONDS)
-            with self.lock:
-                if not self.busy.is_set():
-                    continue
-                try:
-                    self.conn.send(BEAT)
-                except (BrokenPipeError, EOFError, OSError):
-                    return
-
-    def send(self, msg) -> None:
-        """Send a chunk's answer; no heartbeat follows it."""
-        with self.lock:
-            self.busy.clear()
-            self.conn.send(msg)
-
-
-def _worker(conn, factory, parent_pid: int | None = None) -> None:
-    """Worker loop: build the evaluator once, then evaluate chunks until told to stop or the parent is gone."""
-    if parent_pid is not None:
-        _die_with_parent(parent_pid)
-    heart = _Heartbeat(conn)
-    try:
-        try:
-            evaluator = factory()
-            conn.send(("ready", int(evaluator.n_predators), int(evaluator.n_epochs)))
-        except (BrokenPipeError, EOFError):
-            raise
-        except BaseException:
-            conn.send(("error", traceback.format_exc()))
-            return
-        while True:
-            msg = conn.recv()
-            if msg[0] == "stop":
-                return
-            _, job, teams, seeds = msg
-            heart.busy.set()
-            try:
-                result = ("ok", job, evaluator.evaluate(teams, seeds))
-            except BaseException:
-                result = ("error", job, traceback.format_exc())
-            heart.send(result)
-    except (BrokenPipeError, EOFError, ConnectionResetError):
-        return  # the pool's process is gone: nothing to report to
 
 
 def chunk_bounds(n_teams: int, n_workers: int, chunks_per_worker: int) -> np.ndarray:
@@ -238,7 +166,7 @@ class EvaluationPool(Closing):
         with _single_threaded_env(), _stdlib_start_method():
             for _ in range(self.n_workers):
                 parent, child = ctx.Pipe()
-                proc = ctx.Process(target=_worker, args=(child, factory, os.getpid()), daemon=True)
+                proc = ctx.Process(target=worker_loop, args=(child, factory, os.getpid()), daemon=True)
                 proc.start()
                 child.close()
                 self._workers.append((proc, parent))
