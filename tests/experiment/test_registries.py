@@ -49,3 +49,10 @@ def test_help_lists_every_registered_name(capsys):
     for group in GROUPS:
         for option in group_options(group):
             assert option in out, (group, option)
+
+
+def test_version_prints_cone_mj_and_what_results_depend_on(capsys):
+    import cone_mj
+
+    code, out, _ = cli(capsys, "--version")
+    assert code == 0 and out.startswith(f"cone-mj {cone_mj.__version__} (mujoco ") and "numpy" in out and "python" in out
