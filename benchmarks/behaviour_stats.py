@@ -140,7 +140,7 @@ def measure(groups: dict[str, np.ndarray], args) -> dict:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--teams", type=int, default=200, help="random teams per gene range")
+    ap.add_argument("--teams", type=int, default=200, help="random teams per gene range (0: none)")
     ap.add_argument("--runs", nargs="*", default=[], help="run directories with best_team.npz and checkpoint/")
     ap.add_argument("--per-run", type=int, default=4, help="teams composed from each run's final populations")
     ap.add_argument("--team-type", type=int, default=2)
@@ -151,8 +151,8 @@ def main(argv=None) -> None:
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args(argv)
     n_pred = get_task("pursuit", team_type=args.team_type).n_predators
-    groups = {"random U[0,1]": random_teams(args.teams, n_pred, 0.0, args.seed),
-              "random U[-1,1]": random_teams(args.teams, n_pred, -1.0, args.seed)}
+    groups = {f"random U[{low:g},1]": random_teams(args.teams, n_pred, low, args.seed)
+              for low in (0.0, -1.0) if args.teams > 0}
     if args.runs:
         groups["evolved"] = np.concatenate([evolved_teams(Path(r), args.per_run) for r in args.runs])
     stats = {"setup": {k: (v if not isinstance(v, Path) else str(v)) for k, v in vars(args).items()},
