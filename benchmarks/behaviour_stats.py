@@ -62,6 +62,12 @@ def evolved_teams(run_dir: Path, per_run: int) -> np.ndarray:
     return np.stack(teams)
 
 
+def run_method(run_dir: Path) -> str:
+    """The method that evolved a run's best team."""
+    with np.load(run_dir / "best_team.npz") as f:
+        return str(f["method"])
+
+
 def _pct(x: np.ndarray) -> dict:
     return {f"p{q}": round(float(np.percentile(x, q)), 4) for q in PERCENTILES}
 
@@ -134,7 +140,7 @@ def measure(groups: dict[str, np.ndarray], args) -> dict:
         for name, lab in labellers.items():
             out[group][name] = stats = summarise(seqs[name], tuple(lab.labels), capture)
             stats["second_lifetime"] = repeatability(seqs[name], again[name], len(lab.labels))
-            print(f"{group:>14} {name:>8}: S {stats['S']}  labels {stats['label_of_predators']}")
+            print(f"{group} {name}: S {stats['S']}  labels {stats['label_of_predators']}")
     return out
 
 
@@ -153,8 +159,11 @@ def main(argv=None) -> None:
     n_pred = get_task("pursuit", team_type=args.team_type).n_predators
     groups = {f"random U[{low:g},1]": random_teams(args.teams, n_pred, low, args.seed)
               for low in (0.0, -1.0) if args.teams > 0}
-    if args.runs:
-        groups["evolved"] = np.concatenate([evolved_teams(Path(r), args.per_run) for r in args.runs])
+    evolved = {Path(r): evolved_teams(Path(r), args.per_run) for r in args.runs}
+    for run, teams in evolved.items():
+        groups[f"evolved {run_method(run)} ({run.name})"] = teams
+    if len(evolved) > 1:
+        groups["evolved, all runs"] = np.concatenate(list(evolved.values()))
     stats = {"setup": {k: (v if not isinstance(v, Path) else str(v)) for k, v in vars(args).items()},
              "bst": BST, "groups": measure(groups, args)}
     args.out.parent.mkdir(parents=True, exist_ok=True)
