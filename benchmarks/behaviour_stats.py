@@ -43,6 +43,7 @@ def _ranked(fitness: np.ndarray, axis: int = -1) -> np.ndarray:
 
 def population_teams(genomes: np.ndarray, fitness: np.ndarray, n_pred: int, n_teams: int) -> list[np.ndarray]:
     """Teams of the r-th fittest genotypes, r < n_teams, for CNE (P, G), CCGA (n, P, G), MESP/CONE (n, u, m, L)."""
+    n_teams = min(n_teams, fitness.shape[-1])  # no more teams than genotypes per (sub-)population
     if genomes.ndim == 2:  # CNE: one genotype plays every predator
         return [np.repeat(genomes[i][None], n_pred, axis=0) for i in _ranked(fitness)[:n_teams]]
     order = _ranked(fitness)
