@@ -43,6 +43,7 @@ def _ranked(fitness: np.ndarray, axis: int = -1) -> np.ndarray:
 
 def population_teams(genomes: np.ndarray, fitness: np.ndarray, n_pred: int, n_teams: int) -> list[np.ndarray]:
     """Teams of the r-th fittest genotypes, r < n_teams, for CNE (P, G), CCGA (n, P, G), MESP/CONE (n, u, m, L)."""
+    n_teams = min(n_teams, fitness.shape[-1])  # no more teams than genotypes per (sub-)population
     if genomes.ndim == 2:  # CNE: one genotype plays every predator
         return [np.repeat(genomes[i][None], n_pred, axis=0) for i in _ranked(fitness)[:n_teams]]
     order = _ranked(fitness)
@@ -60,6 +61,12 @@ def evolved_teams(run_dir: Path, per_run: int) -> np.ndarray:
         teams = [best, st["best_team"], st["run_best_team"]]
         teams += population_teams(st["genomes"], st["fitness"], best.shape[0], per_run)
     return np.stack(teams)
+
+
+def run_method(run_dir: Path) -> str:
+    """The method that evolved a run's best team."""
+    with np.load(run_dir / "best_team.npz") as f:
+        return str(f["method"])
 
 
 def _pct(x: np.ndarray) -> dict:
@@ -134,13 +141,13 @@ def measure(groups: dict[str, np.ndarray], args) -> dict:
         for name, lab in labellers.items():
             out[group][name] = stats = summarise(seqs[name], tuple(lab.labels), capture)
             stats["second_lifetime"] = repeatability(seqs[name], again[name], len(lab.labels))
-            print(f"{group:>14} {name:>8}: S {stats['S']}  labels {stats['label_of_predators']}")
+            print(f"{group} {name}: S {stats['S']}  labels {stats['label_of_predators']}")
     return out
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--teams", type=int, default=200, help="random teams per gene range")
+    ap.add_argument("--teams", type=int, default=200, help="random teams per gene range (0: none)")
     ap.add_argument("--runs", nargs="*", default=[], help="run directories with best_team.npz and checkpoint/")
     ap.add_argument("--per-run", type=int, default=4, help="teams composed from each run's final populations")
     ap.add_argument("--team-type", type=int, default=2)
@@ -151,10 +158,13 @@ def main(argv=None) -> None:
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args(argv)
     n_pred = get_task("pursuit", team_type=args.team_type).n_predators
-    groups = {"random U[0,1]": random_teams(args.teams, n_pred, 0.0, args.seed),
-              "random U[-1,1]": random_teams(args.teams, n_pred, -1.0, args.seed)}
-    if args.runs:
-        groups["evolved"] = np.concatenate([evolved_teams(Path(r), args.per_run) for r in args.runs])
+    groups = {f"random U[{low:g},1]": random_teams(args.teams, n_pred, low, args.seed)
+              for low in (0.0, -1.0) if args.teams > 0}
+    evolved = {Path(r): evolved_teams(Path(r), args.per_run) for r in args.runs}
+    for run, teams in evolved.items():
+        groups[f"evolved {run_method(run)} ({run.name})"] = teams
+    if len(evolved) > 1:
+        groups["evolved, all runs"] = np.concatenate(list(evolved.values()))
     stats = {"setup": {k: (v if not isinstance(v, Path) else str(v)) for k, v in vars(args).items()},
              "bst": BST, "groups": measure(groups, args)}
     args.out.parent.mkdir(parents=True, exist_ok=True)
