@@ -2,7 +2,7 @@
 # generation), 2 epochs of 300 iterations, a 1 m arena (captures are rare in larger ones); <= 1 h on 2 cores.
 # Random teams practically never immobilize the prey, so the paper's fitness alone is flat at this scale.
 # lab adds, beyond the paper (docs/protocols.md, measured there): the approach term (+ 0.1 x the
-# predators' mean closeness to the prey per iteration), initial genes U[-1, 1] instead of U[0, 1], and
+# k-th closest predator's closeness to the prey per iteration, k = 2), initial genes U[-1, 1] instead of U[0, 1], and
 # one set of start positions per generation for every evaluation. metrics.csv and summary.json report
 # the capture fitness (the paper's) apart. protocol=paper is the paper's setting throughout.
 name: lab

@@ -3,7 +3,8 @@
 # immobilize the prey), so quick adds documented terms (docs/protocols.md): the paper's idle-exclusion
 # penalty (Sect. 4.7, -1 per predator per stationary iteration), so fitness starts far below 0 and rises
 # as the predators learn to keep moving, and lab's settings beyond the paper: the approach term
-# (+ 0.1 x the predators' mean closeness to the prey per iteration), initial genes U[-1, 1], one set of
+# (+ 0.1 x the k-th closest predator's closeness to the prey per iteration, k = 2 of the capture rule),
+# initial genes U[-1, 1], one set of
 # start positions per generation. The capture fitness (the paper's) is reported apart.
 name: quick
 generations: 35
