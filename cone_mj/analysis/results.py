@@ -1,0 +1,330 @@
+"""The read side of run directories: tidy pandas frames of runs, generations and populations (SPEC §9).
+
+`load_runs(path_or_glob)` finds every run directory (a folder with config.yaml next to Hydra's
+.hydra/, or any folder with config.yaml and metrics.csv) and returns `Runs` with three frames:
+`runs` (one row per run: identity, summary.json flattened), `generations` (one row per run x
+generation: metrics.csv without the per-population columns) and `populations` (one row per run x
+generation x population: the `pop<i>_<name>` columns in long form). Every frame starts with the
+identity columns (`ID_COLUMNS` plus the keys given on the command line). A run without summary.json
+is loaded with `complete=False`. Anything that is not a run of this version raises `LoadError`
+(one line naming the path). The columns are documented in docs/experiments.md.
+"""
+
+from __future__ import annotations
+
+import glob
+import json
+import re
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+CONFIG, METRICS, SUMMARY, BEST_TEAM = "config.yaml", "metrics.csv", "summary.json", "best_team.npz"
+OVERRIDES = Path(".hydra") / "overrides.yaml"
+ID_COLUMNS = ("run", "sweep", "method", "task", "team_type", "task_id", "task_tag", "protocol", "physics",
+              "prey", "seed", "idle_exclusion", "approach_weight", "complete", "path")  # fmt: skip
+REQUIRED_METRICS = ("generation", "best_fitness", "mean_fitness", "max_capture_fitness", "mean_capture_fitness")
+DEFAULT_PHYSICS = "wheels"  # runs written before protocol.physics existed
+_POP = re.compile(r"pop(\d+)_(.+)")
+_SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight"}
+
+
+class LoadError(ValueError):
+    """A path that is not a readable cone_mj run (or holds none); the message is one line naming it."""
+
+
+@dataclass
+class Runs:
+    """The tidy frames of a set of runs; `incomplete` lists the runs without summary.json."""
+
+    runs: pd.DataFrame
+    generations: pd.DataFrame
+    populations: pd.DataFrame
+    overrides: list[str] = field(default_factory=list)  # keys given on the command line of any run
+
+    @property
+    def complete(self) -> pd.DataFrame:
+        return self.runs[self.runs["complete"]]
+
+    @property
+    def incomplete(self) -> pd.DataFrame:
+        return self.runs[~self.runs["complete"]]
+
+    @property
+    def swept(self) -> list[str]:
+        """The override keys whose value differs between runs (the axes of the sweep)."""
+        return [k for k in self.overrides if self.runs[k].astype(str).nunique() > 1]
+
+
+@dataclass
+class BestTeam:
+    """A run's best team with the run's settings; `plan` rebuilds the Plan so the team can be evaluated."""
+
+    path: Path
+    team: np.ndarray  # (n_predators, 144)
+    fitness: float
+    generation: int
+    config: dict
+
+    @cached_property
+    def plan(self):
+        """The run's Plan from its config.yaml (`plan.factory()` builds an Evaluator)."""
+        from cone_mj.experiment.plan import ConfigError, plan
+        from cone_mj.experiment.schema import migrate
+
+        try:
+            return plan(migrate(dict(self.config)))
+        except ConfigError as e:
+            raise LoadError(f"{self.path / CONFIG}: {e}") from None
+
+    def evaluate(self, seeds):
+        """The team's EvalResult on one lifetime per seed, in the run's own task and settings."""
+        seeds = np.asarray(seeds, dtype=np.uint64).ravel()
+        return self.plan.factory().evaluate(np.repeat(self.team[None], len(seeds), axis=0), seeds)
+
+
+# -- one run --------------------------------------------------------------------------------------------
+def _yaml(path: Path):
+    try:
+        return yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise LoadError(f"{path} is damaged: {str(e).splitlines()[0]}") from None
+
+
+def _config(run_dir: Path) -> dict:
+    data = _yaml(run_dir / CONFIG)
+    need = {"method": "name", "task": "name", "protocol": "name"}
+    if not isinstance(data, dict) or "seed" not in data or any(
+            not isinstance(data.get(k), dict) or sub not in data[k] for k, sub in need.items()):  # fmt: skip
+        raise LoadError(f"{run_dir / CONFIG} is not a config of this cone_mj version "
+                        "(it needs method.name, task.name, protocol.name and seed)")  # fmt: skip
+    return data
+
+
+def _get(config: dict, dotted: str):
+    """The config value at a dotted key (a group's dict gives its name), None when absent."""
+    node = config
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node.get("name") if isinstance(node, dict) else node
+
+
+def override_keys(run_dir: Path) -> list[str]:
+    """The keys given on the command line of a run (Hydra's .hydra/overrides.yaml), without +/~."""
+    path = run_dir / OVERRIDES
+    items = _yaml(path) if path.is_file() else []
+    if not isinstance(items, list):
+        raise LoadError(f"{path} is damaged: it is not a list of overrides")
+    return [str(o).partition("=")[0].lstrip("+~") for o in items if "=" in str(o)]
+
+
+def identity(run_dir: Path, config: dict, complete: bool) -> dict:
+    """The identity columns of a run (ID_COLUMNS) from its config."""
+    from cone_mj.experiment.schema import task_tag
+
+    t, p = config["task"], config["protocol"]
+    idle = config.get("idle_exclusion")
+    parent = run_dir.parent
+    return {
+        "run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
+        "method": config["method"]["name"], "task": t["name"], "team_type": t.get("team_type"),
+        "task_id": t.get("task_id"), "task_tag": task_tag(t["name"], t.get("team_type"), t.get("task_id")),
+        "protocol": p["name"], "physics": p.get("physics", DEFAULT_PHYSICS), "prey": _get(config, "prey"),
+        "seed": config["seed"], "idle_exclusion": bool(p.get("idle_exclusion") if idle is None else idle),
+        "approach_weight": p.get("approach_weight"), "complete": complete, "path": str(run_dir),
+    }  # fmt: skip
+
+
+def _metrics(run_dir: Path) -> pd.DataFrame:
+    path = run_dir / METRICS
+    if not path.is_file():
+        return pd.DataFrame({c: pd.Series(dtype=float) for c in REQUIRED_METRICS})
+    try:
+        frame = pd.read_csv(path, keep_default_na=False, na_values=[""], dtype_backend="numpy_nullable")
+    except (pd.errors.ParserError, UnicodeDecodeError, OSError) as e:
+        raise LoadError(f"{path} is damaged: {str(e).splitlines()[0]}") from None
+    except pd.errors.EmptyDataError:
+        raise LoadError(f"{path} is damaged: it is empty (not even a header)") from None
+    missing = [c for c in REQUIRED_METRICS if c not in frame.columns]
+    if missing:
+        raise LoadError(f"{path} is not a metrics file of this cone_mj version: it lacks {', '.join(missing)}")
+    for c in REQUIRED_METRICS:
+        if not pd.api.types.is_numeric_dtype(frame[c]):
+            raise LoadError(f"{path} is damaged: column {c} holds values that are not numbers")
+    return _plain_dtypes(frame)
+
+
+def _plain_dtypes(frame: pd.DataFrame) -> pd.DataFrame:
+    """true/false cells as booleans, nullable numbers as floats or ints, text as object (CSV round-trips)."""
+    out = {}
+    for c in frame.columns:
+        s = frame[c]
+        values = set(s.dropna().astype(str).str.lower())
+        if values and values <= {"true", "false"}:
+            out[c] = s.astype(str).str.lower().map({"true": True, "false": False}).where(s.notna())
+        elif pd.api.types.is_integer_dtype(s) and not s.isna().any():
+            out[c] = s.astype("int64")
+        elif pd.api.types.is_numeric_dtype(s) and not pd.api.types.is_bool_dtype(s):
+            out[c] = s.astype("float64")
+        else:
+            out[c] = s.astype(object).where(s.notna(), None)
+    return pd.DataFrame(out, index=frame.index)
+
+
+def _summary(run_dir: Path) -> dict | None:
+    path = run_dir / SUMMARY
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as e:
+        raise LoadError(f"{path} is damaged: {e}") from None
+    if not isinstance(data, dict) or "best_fitness" not in data:
+        raise LoadError(f"{path} is not a summary of this cone_mj version (no best_fitness)")
+    flat = {}
+    for key, value in data.items():
+        if key in _SKIP_SUMMARY:
+            continue
+        if isinstance(value, dict):
+            flat.update({f"{key}_{k}": v for k, v in value.items() if not isinstance(v, (dict, list))})
+        elif not isinstance(value, list):
+            flat[key] = value
+    return flat
+
+
+def _from_metrics(metrics: pd.DataFrame, config: dict) -> dict:
+    """Summary numbers of a run without summary.json, from the generations it finished."""
+    planned = {"generations": config["protocol"].get("generations")}
+    if metrics.empty:
+        return {**planned, "generations_done": 0}
+    best = metrics["best_fitness"]
+    return {**planned, "generations_done": len(metrics), "best_fitness": float(best.max()),
+            "best_generation": int(metrics["generation"][best.idxmax()]),
+            "max_capture_fitness": float(metrics["max_capture_fitness"].max())}  # fmt: skip
+
+
+def _split(metrics: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """metrics.csv as (generation columns, long per-population frame)."""
+    pops = {c: _POP.fullmatch(c) for c in metrics.columns}
+    wide = metrics[[c for c, m in pops.items() if not m]]
+    indices = sorted({int(m.group(1)) for m in pops.values() if m})
+    order = [m.group(2) for m in pops.values() if m]
+    names = sorted(set(order), key=order.index)
+    parts = []
+    for i in indices:
+        part = pd.DataFrame({"generation": metrics["generation"], "population": i})
+        for n in names:
+            col = f"pop{i}_{n}"
+            part[n] = metrics[col] if col in metrics.columns else None
+        parts.append(part)
+    long = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=["generation", "population"])
+    return wide, long.sort_values(["generation", "population"], kind="stable").reset_index(drop=True)
+
+
+def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]]:
+    config = _config(run_dir)
+    metrics = _metrics(run_dir)
+    summary = _summary(run_dir)
+    keys = override_keys(run_dir)
+    ident = identity(run_dir, config, summary is not None)
+    for k in keys:
+        ident.setdefault(k, _get(config, k))
+    row = {**ident, **(summary if summary is not None else _from_metrics(metrics, config))}
+    wide, long = _split(metrics)
+
+    def tag(frame: pd.DataFrame) -> pd.DataFrame:
+        head = pd.DataFrame({k: [v] * len(frame) for k, v in ident.items()}, index=frame.index)
+        return pd.concat([head, frame], axis=1)
+
+    return row, tag(wide), tag(long), keys
+
+
+# -- many runs ------------------------------------------------------------------------------------------
+def find_runs(path_or_glob: str | Path) -> list[Path]:
+    """The run directories in a directory tree or a glob (a run directory itself gives one)."""
+    text = str(path_or_glob)
+    roots = [Path(p) for p in sorted(glob.glob(text))] if glob.has_magic(text) else [Path(text)]
+    if not roots or not any(r.exists() for r in roots):
+        raise LoadError(f"{text}: no such directory")
+    found = []
+    for root in roots:
+        configs = [root / CONFIG] if (root / CONFIG).is_file() else sorted(root.rglob(CONFIG))
+        for c in configs:
+            d = c.parent
+            if d.name == ".hydra" or any(p.name == ".hydra" for p in d.parents):
+                continue
+            if (d / ".hydra").is_dir() or (d / METRICS).is_file():
+                found.append(d.resolve())
+    if not found:
+        raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")
+    return sorted(dict.fromkeys(found), key=_natural)
+
+
+def _natural(path: Path) -> list:
+    """Sort key that puts job 2 before job 10."""
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", str(path))]
+
+
+def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
+    frames = [f for f in frames if not f.empty] or frames[:1]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(ID_COLUMNS))
+
+
+def load_runs(path_or_glob: str | Path, progress: bool = False) -> Runs:
+    """Every run under a directory (or glob) as tidy frames; LoadError (one line) on anything unreadable."""
+    dirs = find_runs(path_or_glob)
+    if progress:
+        from cone_mj.analysis.progress import bar
+
+        dirs = bar(dirs, "loading runs")
+    rows, gens, pops, keys = [], [], [], []
+    for d in dirs:
+        row, gen, pop, k = _frames(d)
+        rows.append(row)
+        gens.append(gen)
+        pops.append(pop)
+        keys += [x for x in k if x not in keys]
+    runs = pd.DataFrame(rows)
+    for k in keys:  # a key one run was given is a column of every frame
+        if k not in runs.columns:
+            runs[k] = None
+    extra = [k for k in keys if k not in ID_COLUMNS]
+    frames = []
+    for parts in (gens, pops):
+        frame = _concat(parts)
+        for k in extra:
+            if k not in frame.columns:
+                frame[k] = frame["path"].map(runs.set_index("path")[k])
+        frames.append(frame[list(ID_COLUMNS) + extra + [c for c in frame.columns if c not in ID_COLUMNS
+                                                            and c not in extra]])  # fmt: skip
+    runs = runs[list(ID_COLUMNS) + extra + [c for c in runs.columns if c not in ID_COLUMNS and c not in extra]]
+    return Runs(runs=runs, generations=frames[0], populations=frames[1], overrides=keys)
+
+
+def load_run(run_dir: str | Path) -> Runs:
+    """One run directory as tidy frames (the same shape as load_runs)."""
+    run_dir = Path(run_dir)
+    if not (run_dir / CONFIG).is_file():
+        raise LoadError(f"{run_dir}: not a cone_mj run directory (no {CONFIG})")
+    return load_runs(run_dir)
+
+
+def best_team(run_dir: str | Path) -> BestTeam:
+    """A run's best team (best_team.npz) and settings (config.yaml), ready to evaluate."""
+    run_dir = Path(run_dir)
+    config = _config(run_dir)
+    path = run_dir / BEST_TEAM
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            team, fitness, generation = np.array(z["team"], dtype=np.float64), float(z["fitness"]), int(z["generation"])
+    except (OSError, KeyError, ValueError) as e:
+        raise LoadError(f"{path} is not a best team of this cone_mj version: {str(e).splitlines()[0]}") from None
+    if team.ndim != 2:
+        raise LoadError(f"{path}: team of shape {team.shape} is not allowed: expected (n_predators, genes)")
+    return BestTeam(path=run_dir, team=team, fitness=fitness, generation=generation, config=config)
