@@ -115,13 +115,14 @@ def _get(config: dict, dotted: str):
     return node.get("name") if isinstance(node, dict) else node
 
 
-def override_keys(run_dir: Path) -> list[str]:
-    """The keys given on the command line of a run (Hydra's .hydra/overrides.yaml), without +/~."""
+def overrides(run_dir: Path) -> dict[str, str]:
+    """The keys given on the command line of a run (Hydra's .hydra/overrides.yaml, without +/~) and their text."""
     path = run_dir / OVERRIDES
     items = _yaml(path) if path.is_file() else []
     if not isinstance(items, list):
         raise LoadError(f"{path} is damaged: it is not a list of overrides")
-    return [str(o).partition("=")[0].lstrip("+~") for o in items if "=" in str(o)]
+    pairs = [str(o).partition("=") for o in items]
+    return {k.lstrip("+~"): v for k, sep, v in pairs if sep}
 
 
 def identity(run_dir: Path, config: dict, complete: bool) -> dict:
@@ -231,10 +232,12 @@ def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]]
     config = _config(run_dir)
     metrics = _metrics(run_dir)
     summary = _summary(run_dir)
-    keys = override_keys(run_dir)
+    given = overrides(run_dir)
+    keys = list(given)
     ident = identity(run_dir, config, summary is not None)
-    for k in keys:
-        ident.setdefault(k, _get(config, k))
+    for k, text in given.items():  # the config's value; a key that is no config value (+experiment=) its text
+        value = _get(config, k)
+        ident.setdefault(k, text if value is None and text not in ("null", "~") else value)
     row = {**ident, **(summary if summary is not None else _from_metrics(metrics, config))}
     wide, long = _split(metrics)
 

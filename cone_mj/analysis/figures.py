@@ -1,0 +1,155 @@
+"""The report's figures as PNG (matplotlib, Agg): learning curves with a 95 % band over seeds, Fig. 14/15-style
+bars of the fittest teams with sd error bars and significance marks, S and label composition over generations."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+from scipy import stats  # noqa: E402
+
+from cone_mj.tasks.behaviour import LABELS  # noqa: E402
+
+CURVES = (("best_fitness", "best fitness"), ("max_capture_fitness", "max capture fitness"),
+          ("mean_capture_fitness", "mean capture fitness"))  # fmt: skip
+DPI = 110
+
+
+def _colors(names) -> dict:
+    cmap = plt.get_cmap("tab10")
+    return {n: cmap(i % 10) for i, n in enumerate(names)}
+
+
+def band(frame: pd.DataFrame, value: str, x: str = "generation") -> pd.DataFrame:
+    """Mean of `value` per x over runs and its 95 % confidence interval (t-based; none for one run)."""
+    g = frame.groupby(x)[value]
+    out = pd.DataFrame({"mean": g.mean(), "n": g.count(), "sd": g.std(ddof=1)})
+    half = stats.t.ppf(0.975, np.maximum(out["n"] - 1, 1)) * out["sd"] / np.sqrt(out["n"])
+    out["low"], out["high"] = out["mean"] - half, out["mean"] + half
+    return out
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def learning_curves(generations: pd.DataFrame, path: Path, methods: list[str], title: str, by: str = "method") -> Path:
+    """Best, max capture and mean capture fitness per generation per method (or other series `by`): mean and a
+    95 % band over seeds."""
+    colors = _colors(methods)
+    fig, axes = plt.subplots(1, len(CURVES), figsize=(4.2 * len(CURVES), 3.4))
+    for ax, (col, label) in zip(axes, CURVES, strict=True):
+        for m in methods:
+            rows = generations[generations[by] == m]
+            if rows.empty or col not in rows:
+                continue
+            b = band(rows, col)
+            n = rows["seed"].nunique()
+            ax.plot(b.index, b["mean"], color=colors[m], label=f"{m} ({n} seed{'s' * (n != 1)})")
+            ax.fill_between(b.index, b["low"], b["high"], color=colors[m], alpha=0.2, linewidth=0)
+        ax.set_xlabel("generation")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{title}: mean over seeds, 95 % band")
+    return _save(fig, path)
+
+
+def _marks(pairs: pd.DataFrame, task, method: str, present: list[str]) -> str:
+    """'*' when `method` is significantly higher than every other method present for this task (t-test,
+    Bonferroni threshold)."""
+    if pairs is None or pairs.empty or len(present) < 2:
+        return ""
+    rows = pairs[pairs["task_tag"] == task]
+    for other in present:
+        if other == method:
+            continue
+        hit = rows[((rows["a"] == method) & (rows["b"] == other)) | ((rows["a"] == other) & (rows["b"] == method))]
+        if hit.empty:
+            return ""
+        r = hit.iloc[0]
+        higher = (r["mean_a"] > r["mean_b"]) == (r["a"] == method)
+        if not (r["t_significant"] and higher):
+            return ""
+    return "*"
+
+
+def bars(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], path: Path, ylabel: str,
+         title: str, by: str = "method") -> Path:  # fmt: skip
+    """Grouped bars (Fig. 14/15 style): mean per task and method, sd error bars, '*' over a method that is
+    significantly above every other one (t-test at the Bonferroni threshold)."""
+    tasks = list(dict.fromkeys(table["task_tag"]))
+    colors = _colors(methods)
+    width = 0.8 / max(len(methods), 1)
+    fig, ax = plt.subplots(figsize=(max(5.0, 1.1 * len(tasks) * max(len(methods), 2) * 0.45 + 2), 3.8))
+    top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0
+    top = top if top > 0 else 1.0
+    for j, m in enumerate(methods):
+        rows = table[table[by] == m].set_index("task_tag")
+        xs = [i + (j - (len(methods) - 1) / 2) * width for i, t in enumerate(tasks) if t in rows.index]
+        here = [t for t in tasks if t in rows.index]
+        if not here:
+            continue
+        means, sds = rows.loc[here, "mean"].to_numpy(float), rows.loc[here, "sd"].fillna(0).to_numpy(float)
+        ax.bar(xs, means, width, yerr=sds, capsize=3, color=colors[m], label=m)
+        for x, t, mean, sd in zip(xs, here, means, sds, strict=True):
+            present = list(table.loc[table["task_tag"] == t, by])
+            mark = _marks(pairs, t, m, present)
+            if mark:
+                ax.text(x, mean + sd + 0.03 * top, mark, ha="center", va="bottom", fontsize=12)
+    ax.set_xticks(range(len(tasks)), tasks)
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(0, top * 1.15)
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=8, ncol=min(len(methods), 5))
+    ax.set_title(title, fontsize=10)
+    return _save(fig, path)
+
+
+def composition(populations: pd.DataFrame, path: Path, methods: list[str], title: str, by: str = "method") -> Path:
+    """Per method (or series `by`): S of each population over generations (mean over seeds) and the share of
+    each behaviour label among the populations' fittest controllers (stacked)."""
+    present = [m for m in methods if (populations[by] == m).any()]
+    fig, axes = plt.subplots(len(present), 2, figsize=(9, 2.2 * len(present) + 0.9), squeeze=False)
+    label_colors = _colors(LABELS)
+    n_pops = int(populations["population"].max()) + 1 if len(populations) else 0
+    pop_colors = _colors(range(n_pops))
+    for (ax_s, ax_l), m in zip(axes, present, strict=True):
+        rows = populations[populations[by] == m]
+        for i, part in rows.groupby("population"):
+            if "S" in part and part["S"].notna().any():
+                b = band(part, "S")
+                ax_s.plot(b.index, b["mean"], color=pop_colors[i])
+        ax_s.set_ylabel(f"{m}\nS (mean over seeds)", fontsize=8)
+        ax_s.set_ylim(0, 1)
+        ax_s.grid(alpha=0.3)
+        if "label" in rows:
+            share = pd.crosstab(rows["generation"], rows["label"], normalize="index")
+            order = [lab for lab in LABELS if lab in share.columns] + [c for c in share.columns if c not in LABELS]
+            ax_l.stackplot(share.index, *[share[c] for c in order], colors=[label_colors.get(c, "grey") for c in order])
+        ax_l.set_ylabel("label share", fontsize=8)
+        ax_l.set_ylim(0, 1)
+        for ax in (ax_s, ax_l):
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    for ax in axes[-1]:
+        ax.set_xlabel("generation")
+    handles = [plt.Line2D([], [], color=pop_colors[i]) for i in range(n_pops)]
+    handles += [plt.Rectangle((0, 0), 1, 1, color=label_colors[lab]) for lab in LABELS]
+    names = [f"pop {i}" for i in range(n_pops)] + list(LABELS)
+    fig.legend(handles, names, loc="lower center", ncol=min(len(names), 8), fontsize=8, frameon=False)
+    fig.suptitle(f"{title}: S per population (left), behaviour labels of the populations' fittest controllers (right)",
+                 fontsize=10)  # fmt: skip
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
