@@ -90,10 +90,10 @@ def _runs_section(runs: Runs) -> list[str]:
     return out
 
 
-def _tests(runs: Runs, family: list[str], context: list[str], value: str, group: str = "method",
+def _tests(runs: pd.DataFrame, family: list[str], context: list[str], value: str, group: str = "method",
            within: list[str] | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:  # fmt: skip
-    """describe + pairwise tests of `value` among `family`, per task and context."""
-    data = runs.runs[runs.runs["method"].isin(family)]
+    """describe + pairwise tests of `value` among the runs of `family`, per task and context."""
+    data = runs[runs["method"].isin(family)]
     within = ["task_tag", *context] if within is None else within
     described = stats.describe(data, value, [*within, group] if group not in within else within)
     if group == "method":
@@ -103,7 +103,7 @@ def _tests(runs: Runs, family: list[str], context: list[str], value: str, group:
     return described, pairs
 
 
-def _stats_section(runs: Runs, out: Path, context: list[str]) -> tuple[list[str], dict]:
+def _stats_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     lines, csvs = ["## Statistics (Sect. 4.5)\n\n",
                    "Per team type (task) and method the fittest team of each complete run; mean and sd over runs; "
                    "KS test of each data set against a normal with its own mean and sd (`normal`: p >= 0.05); "
@@ -115,7 +115,7 @@ def _stats_section(runs: Runs, out: Path, context: list[str]) -> tuple[list[str]
         for value in stats.VALUES:
             if value not in runs.runs:
                 continue
-            described, pairs = _tests(runs, family, context, value)
+            described, pairs = _tests(runs.runs, family, context, value)
             csvs[f"stats_{name}_{value}.csv"], csvs[f"tests_{name}_{value}.csv"] = described, pairs
             lines += [f"\n### {name}: {', '.join(family)}; {VALUE_NAMES.get(value, value)}\n\n", table(described)]
             if not pairs.empty:
@@ -140,7 +140,7 @@ def _idle_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
         if value not in runs.runs:
             continue
         methods = list(dict.fromkeys(done["method"]))
-        _, pairs = _tests(runs, methods, others, value, group="idle_exclusion",
+        _, pairs = _tests(runs.runs, methods, others, value, group="idle_exclusion",
                           within=["task_tag", "method", *others])  # fmt: skip
         if pairs.empty:
             continue
@@ -181,8 +181,7 @@ def _figures(runs: Runs, figdir: Path, context: list[str]) -> list[str]:
         if "test_capture_fitness" not in data or data["test_capture_fitness"].isna().all():
             continue
         fam_series = [s for s in series if s.split(" [")[0] in family]
-        table_, pairs = _tests(Runs(data, gens.iloc[0:0], pops.iloc[0:0]), family, [], "test_capture_fitness",
-                               group="series", within=["task_tag"])  # fmt: skip
+        table_, pairs = _tests(data, family, [], "test_capture_fitness", group="series", within=["task_tag"])
         paper = "Fig. 14" if name == "fig14" else "Fig. 15"
         title = (f"{paper}-style: held-out capture fitness of the fittest team per run, mean and sd over runs\n"
                  "* = significantly above every other series (t-test, Bonferroni)")  # fmt: skip
@@ -208,7 +207,7 @@ def build(runs: Runs, out: Path, source: str) -> None:
         except ImportError:
             continue
         frame.to_parquet(out / f"{name}.parquet", index=False)
-    stats_lines, stats_csvs = _stats_section(runs, out, context)
+    stats_lines, stats_csvs = _stats_section(runs, context)
     idle_lines, idle_csvs = _idle_section(runs, context)
     for filename, frame in {**stats_csvs, **idle_csvs}.items():
         frame.to_csv(out / filename, index=False)

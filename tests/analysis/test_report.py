@@ -114,3 +114,11 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(sweep, tmp_path, capsys
     _one_line_exit_2(capsys, [str(sweep), "--out", "/proc/cone-report"], "/proc", "cannot write")
     _one_line_exit_2(capsys, [str(sweep), "--out", str(afile)], str(afile), "not a directory")
     assert not (tmp_path / "no").exists()
+
+
+def test_python_dash_m_cone_mj_report_is_the_same_command(tmp_path):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "cone_mj.report", str(tmp_path)], capture_output=True, text=True)
+    assert done.returncode == 2 and done.stderr.startswith(f"cone-mj-report: error: {tmp_path}")
