@@ -13,6 +13,7 @@ is loaded with `complete=False`. Anything that is not a run of this version rais
 from __future__ import annotations
 
 import glob
+import io
 import json
 import re
 from dataclasses import dataclass, field
@@ -142,12 +143,16 @@ def identity(run_dir: Path, config: dict, complete: bool) -> dict:
     }  # fmt: skip
 
 
-def _metrics(run_dir: Path) -> pd.DataFrame:
+def _metrics(run_dir: Path, complete: bool) -> pd.DataFrame:
+    """metrics.csv; a run killed while writing (no summary.json) may end in half a line, which is dropped."""
     path = run_dir / METRICS
     if not path.is_file():
         return pd.DataFrame({c: pd.Series(dtype=float) for c in REQUIRED_METRICS})
     try:
-        frame = pd.read_csv(path, keep_default_na=False, na_values=[""], dtype_backend="numpy_nullable")
+        text = path.read_text()
+        if not complete and text and not text.endswith("\n"):
+            text = text[: text.rfind("\n") + 1]
+        frame = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""], dtype_backend="numpy_nullable")
     except (pd.errors.ParserError, UnicodeDecodeError, OSError) as e:
         raise LoadError(f"{path} is damaged: {str(e).splitlines()[0]}") from None
     except pd.errors.EmptyDataError:
@@ -230,8 +235,8 @@ def _split(metrics: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
 
 def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]]:
     config = _config(run_dir)
-    metrics = _metrics(run_dir)
     summary = _summary(run_dir)
+    metrics = _metrics(run_dir, summary is not None)
     given = overrides(run_dir)
     keys = list(given)
     ident = identity(run_dir, config, summary is not None)

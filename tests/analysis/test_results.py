@@ -60,6 +60,8 @@ def test_load_run_and_a_run_without_summary_is_flagged(sweep, tmp_path):
     shutil.copytree(one, copy)
     assert len(load_run(copy).runs) == 1
     (copy / "summary.json").unlink()
+    with open(copy / "metrics.csv", "a") as f:  # killed while writing a row
+        f.write("2,0.5,0.1")
     got = load_run(copy)
     assert not got.runs["complete"].item() and len(got.incomplete) == 1
     assert got.runs["generations_done"].item() == 2 and got.runs["best_fitness"].notna().all()
