@@ -91,7 +91,7 @@ def bars(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], pa
     tasks = list(dict.fromkeys(table["task_tag"]))
     colors = _colors(methods)
     width = 0.8 / max(len(methods), 1)
-    fig, ax = plt.subplots(figsize=(max(5.0, 1.1 * len(tasks) * max(len(methods), 2) * 0.45 + 2), 3.8))
+    fig, ax = plt.subplots(figsize=(max(6.5, 0.35 * len(tasks) * max(len(methods), 2) + 2), 4.0))
     top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0
     top = top if top > 0 else 1.0
     for j, m in enumerate(methods):

@@ -18,7 +18,7 @@ import pandas as pd
 
 from cone_mj.analysis import figures, stats
 from cone_mj.analysis.progress import bar
-from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs
+from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs, natural
 
 PROG = "cone-mj-report"
 FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here join this family
@@ -96,9 +96,10 @@ def _tests(runs: pd.DataFrame, family: list[str], context: list[str], value: str
     data = runs[runs["method"].isin(family)]
     within = ["task_tag", *context] if within is None else within
     described = stats.describe(data, value, [*within, group] if group not in within else within)
-    if group == "method":
-        described = described.sort_values(["task_tag", "method"], key=lambda c: c.map(family.index)
-                                          if c.name == "method" else c, kind="stable").reset_index(drop=True)  # fmt: skip
+    if group == "method":  # keep describe's natural order of the data sets, methods in the family's order
+        rank = described["method"].map(family.index)
+        described = described.iloc[sorted(range(len(described)), key=lambda i: (
+            [natural(v) for v in described.iloc[i][within]], rank.iloc[i]))].reset_index(drop=True)  # fmt: skip
     pairs = stats.compare(data, value, group=group, within=within, order=family if group == "method" else None)
     return described, pairs
 
@@ -183,8 +184,8 @@ def _figures(runs: Runs, figdir: Path, context: list[str]) -> list[str]:
         fam_series = [s for s in series if s.split(" [")[0] in family]
         table_, pairs = _tests(data, family, [], "test_capture_fitness", group="series", within=["task_tag"])
         paper = "Fig. 14" if name == "fig14" else "Fig. 15"
-        title = (f"{paper}-style: held-out capture fitness of the fittest team per run, mean and sd over runs\n"
-                 "* = significantly above every other series (t-test, Bonferroni)")  # fmt: skip
+        title = (f"{paper}-style: held-out capture fitness of each run's fittest team\n"
+                 "mean and sd over runs; * = significantly above every other (t-test, Bonferroni)")  # fmt: skip
         jobs.append((f"{paper}-style bars ({', '.join(family)})", f"{name}.png",
                      lambda path, t=table_, pr=pairs, s=fam_series, title=title:
                      figures.bars(t, pr, s, path, "iterations immobilized per epoch", title, by="series")))  # fmt: skip

@@ -271,12 +271,12 @@ def find_runs(path_or_glob: str | Path) -> list[Path]:
                 found.append(d.resolve())
     if not found:
         raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")
-    return sorted(dict.fromkeys(found), key=_natural)
+    return sorted(dict.fromkeys(found), key=natural)
 
 
-def _natural(path: Path) -> list:
-    """Sort key that puts job 2 before job 10."""
-    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", str(path))]
+def natural(text) -> list:
+    """Sort key that puts job 2 before job 10 and team2 before team10."""
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", str(text))]
 
 
 def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:

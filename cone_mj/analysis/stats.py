@@ -11,6 +11,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from cone_mj.analysis.results import natural
+
 ALPHA = 0.05
 # what "the fittest team of a run" is scored by: held-out capture fitness (the paper's measure) first
 VALUES = ("test_capture_fitness", "best_fitness")
@@ -24,6 +26,12 @@ def fittest(runs: pd.DataFrame, value: str) -> pd.DataFrame:
     return done[done[value].notna()]
 
 
+def _groups(frame: pd.DataFrame, by) -> list:
+    """(key tuple, rows) per group of `by`, in natural order (team2 before team10)."""
+    groups = [((k if isinstance(k, tuple) else (k,)), g) for k, g in frame.groupby(list(by), sort=False, dropna=False)]
+    return sorted(groups, key=lambda kg: [natural(v) for v in kg[0]])
+
+
 def _ks(x: np.ndarray) -> tuple[float, float]:
     """KS test of x against a normal with x's mean and sd (NaN when n < 3 or sd = 0)."""
     if len(x) < 3 or np.std(x) == 0:
@@ -35,7 +43,7 @@ def _ks(x: np.ndarray) -> tuple[float, float]:
 def describe(runs: pd.DataFrame, value: str, by: list[str]) -> pd.DataFrame:
     """Per data set (a group of `by`): n, mean, sd (ddof 1) of `value` over runs, KS statistic and p."""
     rows = []
-    for key, group in fittest(runs, value).groupby(list(by), sort=True, dropna=False):
+    for key, group in _groups(fittest(runs, value), by):
         x = group[value].to_numpy(dtype=float)
         d, p = _ks(x)
         rows.append({**dict(zip(by, key, strict=True)), "n": len(x), "mean": float(np.mean(x)),
@@ -83,7 +91,7 @@ def compare(runs: pd.DataFrame, value: str, group: str = "method", within: list[
     team type), Bonferroni: the threshold is alpha / the number of pairs compared in that data set."""
     rows = []
     data = fittest(runs, value)
-    for key, block in data.groupby(list(within), sort=True, dropna=False):
+    for key, block in _groups(data, within):
         present = list(dict.fromkeys(block[group]))
         if order is not None:
             present = [g for g in order if g in present] + [g for g in present if g not in order]

@@ -61,3 +61,8 @@ def test_incomplete_runs_are_left_out_and_cohens_d_is_standardised():
     data.loc[0, "complete"] = False
     assert describe(data, "test_capture_fitness", ["method"]).set_index("method").loc["cone", "n"] == 4
     assert cohens_d([0, 2], [1, 3]) == pytest.approx(-1 / np.sqrt(2))
+
+
+def test_data_sets_come_in_natural_order():
+    data = pd.concat([synthetic({"cone": 0.0}, n=3).assign(task_tag=t) for t in ("team10", "team2", "team1")])
+    assert list(describe(data, "test_capture_fitness", ["task_tag", "method"])["task_tag"]) == ["team1", "team2", "team10"]
