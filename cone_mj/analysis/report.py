@@ -25,7 +25,8 @@ FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here joi
 FIG15 = ("cone", "cone-1", "cone-2", "cone-3", "cone-4")  # Sect. 4.6
 # keys that tell data sets apart besides the task and the method (a varying one splits every test)
 CONTEXT = ("protocol", "physics", "prey", "approach_weight", "idle_exclusion")
-_NOT_CONTEXT = {"method", "seed", "task", "task.team_type", "task.task_id", "workers", "eval", "eval.workers"}
+_NOT_CONTEXT = {"method", "seed", "task", "task.team_type", "task.task_id", "workers", "eval", "eval.workers",
+                "experiment"}  # a preset sets only the axes of a sweep
 VALUE_NAMES = {"test_capture_fitness": "held-out capture fitness of the run's best team (summary.json test)",
                "best_fitness": "best fitness of the run (the fitness that was selected on)"}  # fmt: skip
 FRAMES = ("runs", "generations", "populations")
