@@ -196,19 +196,28 @@ def _figures(runs: Runs, figdir: Path, context: list[str]) -> list[str]:
     return lines
 
 
+def _parquet(runs: Runs, out: Path) -> None:
+    """The tidy frames as parquet too, when pyarrow is installed (it is optional; CSV is always written)."""
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        return
+    for name in FRAMES:
+        try:
+            getattr(runs, name).to_parquet(out / f"{name}.parquet", index=False)
+        except (ValueError, TypeError, pyarrow.ArrowException) as e:
+            (out / f"{name}.parquet").unlink(missing_ok=True)
+            print(f"{PROG}: {name}.parquet skipped ({e}); {name}.csv has the data", file=sys.stderr)
+
+
 def build(runs: Runs, out: Path, source: str) -> None:
     """Write report.md, the tidy CSVs (parquet too when pyarrow is installed) and figures/ into `out`."""
     figdir = out / "figures"
     figdir.mkdir(parents=True)
     context = context_keys(runs)
     for name in FRAMES:
-        frame = getattr(runs, name)
-        frame.to_csv(out / f"{name}.csv", index=False)
-        try:
-            import pyarrow  # noqa: F401
-        except ImportError:
-            continue
-        frame.to_parquet(out / f"{name}.parquet", index=False)
+        getattr(runs, name).to_csv(out / f"{name}.csv", index=False)
+    _parquet(runs, out)
     stats_lines, stats_csvs = _stats_section(runs, context)
     idle_lines, idle_csvs = _idle_section(runs, context)
     for filename, frame in {**stats_csvs, **idle_csvs}.items():
