@@ -18,6 +18,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, open_dict, read_write
 
 from cone_mj.experiment import rundir
+from cone_mj.experiment.errors import hydra_error
 from cone_mj.experiment.plan import ConfigError
 from cone_mj.experiment.plan import plan as _plan
 
@@ -61,6 +62,15 @@ def _fresh_dir(config: DictConfig, key: str) -> Path:
     RESERVED[:] = [reserved]
     _set(config, key, str(reserved))
     return reserved
+
+
+def job_overrides(config: DictConfig) -> list[str]:
+    """The sweep as the sweeper sees it: hydra.sweeper.params (e.g. an experiment preset's axes), each replaced
+    by the command line's override of the same key, then the command line's others."""
+    given = [str(o) for o in config.hydra.overrides.task]
+    keys = {o.partition("=")[0].lstrip("+~") for o in given}
+    params = config.hydra.sweeper.get("params") or {}
+    return [f"{k}={v}" for k, v in params.items() if str(k).lstrip("+~") not in keys] + given
 
 
 def sweep_jobs(overrides: list[str]) -> list[list[str]] | None:
@@ -113,9 +123,12 @@ class ValidateJobs(Callback):
     def on_multirun_start(self, config: DictConfig, config_name: str | None = None, **kwargs: Any) -> None:
         from hydra import compose
 
-        jobs = sweep_jobs([str(o) for o in config.hydra.overrides.task])
+        jobs = sweep_jobs(job_overrides(config))
         for job in jobs or []:
-            cfg = compose(config_name=config_name, overrides=job)
+            try:
+                cfg = compose(config_name=config_name, overrides=job)
+            except Exception as e:  # Hydra would only warn about a callback's exception
+                raise Refused(hydra_error(e, job)) from None
             if cfg.get("resume") is not None:
                 raise Refused("resume= continues one run: do not combine it with -m")
             plan(cfg)

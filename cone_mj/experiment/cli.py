@@ -16,6 +16,8 @@ import shutil
 import sys
 from pathlib import Path
 
+from cone_mj.experiment.errors import hydra_error, override_value
+
 PROG = "cone-mj"
 CONFIG_NAME = "config"
 _MULTIRUN = ("-m", "--multirun")
@@ -42,66 +44,6 @@ def version_line() -> str:
     from cone_mj import __version__
 
     return f"{PROG} {__version__} (mujoco {mujoco.__version__}, numpy {numpy.__version__}, python {platform.python_version()})"
-
-
-# -- one line for every way a command line can be wrong ------------------------------------------
-def _override_value(overrides: list[str], key: str) -> str | None:
-    for o in overrides:
-        k, sep, v = o.partition("=")
-        if sep and k.lstrip("+~") == key:
-            return v
-    return None
-
-
-def _type_reason(key: str, value: str | None) -> str:
-    """Why a value does not fit the schema's type of `key`, from the schema itself."""
-    from cone_mj.experiment.schema import field_type
-
-    kind = field_type(key) or ""
-    if value in ("null", "~") and "None" not in kind:
-        return "it must not be null"
-    for name, reason in (("bool", "it must be true or false"), ("int", "it must be an integer"),
-                         ("float", "it must be a number"), ("str", "it must be text")):
-        if name in kind:
-            return reason
-    return "it does not fit the schema"
-
-
-def hydra_error(e: BaseException, overrides: list[str]) -> str:
-    """One line for an exception of Hydra's composition or of the planner, from its attributes."""
-    from hydra.errors import HydraException, MissingConfigException, OverrideParseException
-    from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
-
-    from cone_mj.experiment.groups import ordered
-    from cone_mj.experiment.plan import ConfigError, _unknown_key, one_line
-    from cone_mj.experiment.schema import allowed_keys
-
-    if isinstance(e, ConfigError):
-        return str(e)
-    if isinstance(e, OverrideParseException):
-        return f"cannot read the overrides: {one_line(e)}"
-    if isinstance(e, MissingConfigException) and e.missing_cfg_file and "/" in e.missing_cfg_file:
-        group, _, option = e.missing_cfg_file.rpartition("/")
-        options = ordered(group, e.options or [])
-        allowed = f"choose one of {', '.join(options)}" if options else f"there is no config group {group!r}"
-        if group.startswith("hydra/"):
-            allowed += " (other launchers and sweepers are plugins to install: see docs/scaling.md)"
-        return f"{group}={option} is not allowed: {allowed}"
-    cause = e.__cause__
-    if isinstance(cause, (ConfigAttributeError, ConfigKeyError)) and getattr(cause, "full_key", None):
-        key = str(cause.full_key)
-        if allowed_keys(key.rpartition(".")[0]) is None:  # method.params / task.options: a new entry needs +
-            value = _override_value(overrides, key) or "VALUE"
-            return f"{key} is not set: add a new entry with +{key}={value}"
-        return str(_unknown_key(cause))
-    if isinstance(cause, ValidationError) and getattr(cause, "full_key", None):
-        key = str(cause.full_key)
-        value = _override_value(overrides, key)
-        shown = value if value is not None else repr(cause.value)
-        return f"{key}={shown} is not allowed: {_type_reason(key, value)}"
-    if isinstance(e, HydraException):
-        return one_line(e)
-    raise e
 
 
 def _check_not_a_sweep(overrides: list[str]) -> None:
@@ -277,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = flags + [a for a in argv if a not in flags]
     overrides = [a for a in argv if "=" in a and not a.startswith("-")]
     try:
-        path = _override_value(overrides, "resume")
+        path = override_value(overrides, "resume")
         if path is not None and path != "null":
             if flags:
                 raise UsageError("resume= continues one run: do not combine it with -m")

@@ -54,3 +54,14 @@ def test_a_protocol_from_config_dir_is_a_group_option(tmp_path, monkeypatch, cap
     assert run.name.endswith("_cone_team2_tiny_seed0") and (run / "summary.json").is_file()
     code, _, err = cli(capsys, "--config-dir", str(tmp_path / "myconf"), "protocol=huge")
     assert code == 2 and "protocol=huge is not allowed: choose one of smoke, quick, lab, paper, tiny" in err
+
+
+def test_a_presets_axes_are_planned_before_the_first_job(tmp_path, monkeypatch, capsys):
+    """hydra.sweeper.params (an experiment preset) count as sweep axes: their jobs are planned up front."""
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, "-m", "+experiment=fig15", *SMOKE, "seed=0", "task.team_type=2", "method=cone,cone-9")
+    assert code == 2 and err == ("cone-mj: error: method=cone-9 is not allowed: choose one of cne, ccga, mesp, "
+                                 "cone, cone-1, cone-2, cone-3, cone-4\n"), err
+    code, out, err = cli(capsys, "-m", "+experiment=fig15", *SMOKE, "seed=0", "task.team_type=11")
+    assert code == 2 and "task.team_type=11 is not allowed" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").rglob("*"))

@@ -1,0 +1,63 @@
+"""One line for every way a command line can be wrong: Hydra's composition errors and the planner's, told from
+the exceptions' own fields (the group's options, OmegaConf's key, the schema's type), never from their text."""
+
+from __future__ import annotations
+
+
+def override_value(overrides: list[str], key: str) -> str | None:
+    for o in overrides:
+        k, sep, v = o.partition("=")
+        if sep and k.lstrip("+~") == key:
+            return v
+    return None
+
+
+def _type_reason(key: str, value: str | None) -> str:
+    """Why a value does not fit the schema's type of `key`, from the schema itself."""
+    from cone_mj.experiment.schema import field_type
+
+    kind = field_type(key) or ""
+    if value in ("null", "~") and "None" not in kind:
+        return "it must not be null"
+    for name, reason in (("bool", "it must be true or false"), ("int", "it must be an integer"),
+                         ("float", "it must be a number"), ("str", "it must be text")):
+        if name in kind:
+            return reason
+    return "it does not fit the schema"
+
+
+def hydra_error(e: BaseException, overrides: list[str]) -> str:
+    """One line for an exception of Hydra's composition or of the planner, from its attributes."""
+    from hydra.errors import HydraException, MissingConfigException, OverrideParseException
+    from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
+
+    from cone_mj.experiment.groups import ordered
+    from cone_mj.experiment.plan import ConfigError, _unknown_key, one_line
+    from cone_mj.experiment.schema import allowed_keys
+
+    if isinstance(e, ConfigError):
+        return str(e)
+    if isinstance(e, OverrideParseException):
+        return f"cannot read the overrides: {one_line(e)}"
+    if isinstance(e, MissingConfigException) and e.missing_cfg_file and "/" in e.missing_cfg_file:
+        group, _, option = e.missing_cfg_file.rpartition("/")
+        options = ordered(group, e.options or [])
+        allowed = f"choose one of {', '.join(options)}" if options else f"there is no config group {group!r}"
+        if group.startswith("hydra/"):
+            allowed += " (other launchers and sweepers are plugins to install: see docs/scaling.md)"
+        return f"{group}={option} is not allowed: {allowed}"
+    cause = e.__cause__
+    if isinstance(cause, (ConfigAttributeError, ConfigKeyError)) and getattr(cause, "full_key", None):
+        key = str(cause.full_key)
+        if allowed_keys(key.rpartition(".")[0]) is None:  # method.params / task.options: a new entry needs +
+            value = override_value(overrides, key) or "VALUE"
+            return f"{key} is not set: add a new entry with +{key}={value}"
+        return str(_unknown_key(cause))
+    if isinstance(cause, ValidationError) and getattr(cause, "full_key", None):
+        key = str(cause.full_key)
+        value = override_value(overrides, key)
+        shown = value if value is not None else repr(cause.value)
+        return f"{key}={shown} is not allowed: {_type_reason(key, value)}"
+    if isinstance(e, HydraException):
+        return one_line(e)
+    raise e
