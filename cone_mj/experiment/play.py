@@ -1,5 +1,6 @@
 """`python -m cone_mj.play`: play one epoch of heuristic predators against a prey, keep the trajectory
-and a top view (runs/<time>_play_team<T>_seed<S>/ with trajectory.npz, top.png, summary.json)."""
+and a top view (runs/<time>_play_team<T>_seed<S>/ with trajectory.npz, top.png, summary.json); with
+--team RUN_DIR, replay a run's best team to a capture video (cone_mj.analysis.video)."""
 
 from __future__ import annotations
 
@@ -52,27 +53,78 @@ def _write(out: Path, task, ev, res, team_type: int, seed: int, prey: str, fitne
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
 
+def play_team(run_dir: str | Path, video: str | Path | None = None, epochs: int | None = None,
+              seed: int | None = None, iterations: int | None = None, runs: str | Path = "runs") -> tuple[Path, dict]:
+    """Replay a run's best team to an MP4 and PNG (default runs/<time>_play_<run>/capture.mp4); (mp4, summary)."""
+    from cone_mj.analysis.video import load_best_team, render_capture
+
+    load_best_team(run_dir)  # a bad run directory or team: one line before anything is written
+    if epochs is not None:
+        checks.integer("--epochs", epochs, 1)
+    if seed is not None:
+        checks.seed("--seed", seed)
+    if iterations is not None:
+        checks.integer("--iterations", iterations, 1)
+    out_dir = None
+    if video is None:
+        out_dir = rundir.reserve(Path(runs) / f"{rundir.stamp()}_play_{Path(run_dir).resolve().name}")
+        video = out_dir / "capture.mp4"
+    try:
+        mp4, _, summary = render_capture(run_dir, video, epochs, seed, iterations=iterations)
+        if out_dir is not None:
+            (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    except BaseException as e:
+        if out_dir is not None:
+            shutil.rmtree(out_dir, ignore_errors=True)
+        if is_gl_error(e):
+            raise render_error(e) from None
+        raise
+    return mp4, summary
+
+
 def main(argv=None) -> int:
     """Command line of `python -m cone_mj.play` (exit code 2 with one line on a bad option value)."""
     parser = argparse.ArgumentParser(prog="python -m cone_mj.play", description=(
         "Play one epoch of heuristic predators against a prey, print the team fitness and write "
-        "runs/<time>_play_.../ with trajectory.npz, top.png and summary.json."))
-    parser.add_argument("--team-type", type=int, default=2, help="team type 1-10 (paper Table 1), default 2")
-    parser.add_argument("--seed", type=int, default=0, help="epoch seed, default 0")
-    parser.add_argument("--prey", default="braitenberg", help="braitenberg (default), evolved, or an .npz file")
-    parser.add_argument("--arena-side", type=float, default=1.0, help="arena side in m, default 1.0 (the paper: 10)")
-    parser.add_argument("--iterations", type=int, default=1000, help="iterations in the epoch, default 1000")
+        "runs/<time>_play_.../ with trajectory.npz, top.png and summary.json; with --team RUN_DIR, replay that "
+        "run's best team in its own settings to an MP4 with the capture marked, and a PNG of the first capture."))
+    parser.add_argument("--team", metavar="RUN_DIR", help="replay the best team of this run directory")
+    parser.add_argument("--video", metavar="OUT.mp4", help="with --team: the MP4 to write (its PNG beside it); "
+                        "default runs/<time>_play_<run>/capture.mp4")
+    parser.add_argument("--epochs", type=int, help="with --team: epochs to replay, default the run's epochs per lifetime")
+    parser.add_argument("--team-type", type=int, help="team type 1-10 (paper Table 1), default 2")
+    parser.add_argument("--seed", type=int, help="epoch seed, default 0 (with --team: the run's first held-out lifetime)")
+    parser.add_argument("--prey", help="braitenberg (default), evolved, or an .npz file")
+    parser.add_argument("--arena-side", type=float, help="arena side in m, default 1.0 (the paper: 10)")
+    parser.add_argument("--iterations", type=int, help="iterations in the epoch, default 1000 (with --team: the run's)")
     parser.add_argument("--runs", default="runs", help="parent folder of run directories, default runs/")
     args = parser.parse_args(argv)
     try:
-        out, fitness = play(team_type=args.team_type, seed=args.seed, prey=args.prey, runs=args.runs,
-                            arena_side=args.arena_side, iterations=args.iterations)
+        if args.team is not None:
+            for flag in ("team_type", "prey", "arena_side"):
+                if getattr(args, flag) is not None:
+                    raise ValueError(f"--{flag.replace('_', '-')} is not allowed with --team: the run's config.yaml sets it")
+            mp4, summary = play_team(args.team, args.video, args.epochs, args.seed, args.iterations, args.runs)
+        else:
+            for flag in ("video", "epochs"):
+                if getattr(args, flag) is not None:
+                    raise ValueError(f"--{flag} is not allowed without --team RUN_DIR")
+            out, fitness = play(team_type=2 if args.team_type is None else args.team_type,
+                                seed=0 if args.seed is None else args.seed, prey=args.prey or "braitenberg",
+                                runs=args.runs, arena_side=1.0 if args.arena_side is None else args.arena_side,
+                                iterations=1000 if args.iterations is None else args.iterations)
     except ValueError as e:
         print(f"cone_mj.play: error: {e}", file=sys.stderr)
         return 2
     except (RuntimeError, OSError) as e:  # rendering without OpenGL, a full disk, ...
         print(f"cone_mj.play: error: {str(e).splitlines()[0] if str(e) else type(e).__name__}", file=sys.stderr)
         return 1
+    if args.team is not None:
+        first = summary["first_capture"]
+        when = f"epoch {first['epoch'] + 1}, iteration {first['iteration'] + 1}" if first else "none"
+        print(f"best team of {args.team}: fitness {summary['fitness']:g}, first capture: {when}")
+        print(f"video: {mp4} ({summary['frames']} frames), capture frame: {summary['png']}")
+        return 0
     print(f"team fitness (iterations with the prey immobilized): {fitness:g}")
     print(f"run directory: {out}")
     return 0

@@ -13,16 +13,42 @@ from cone_mj.world.world import World
 TOP_MARGIN = 1.08
 
 
+class Renderer:
+    """One offscreen mujoco.Renderer reused across frames (a video), with per-frame geom colours."""
+
+    def __init__(self, world: World, size: int = 768, camera: str = "top"):
+        self.world, self.camera = world, camera
+        self.data = mujoco.MjData(world.model)
+        self.option = mujoco.MjvOption()
+        self.option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # no IR rays drawn
+        self._renderer = mujoco.Renderer(world.model, size, size)
+
+    def frame(self, qpos: np.ndarray, colours: dict[int, tuple] | None = None) -> np.ndarray:
+        """An RGB image (size, size, 3) at qpos; `colours` maps geom ids to the RGBA they are drawn in."""
+        self.data.qpos[:] = qpos
+        mujoco.mj_forward(self.world.model, self.data)
+        self._renderer.update_scene(self.data, camera=self.camera, scene_option=self.option)
+        if colours:
+            scene = self._renderer.scene
+            for g in scene.geoms[: scene.ngeom]:
+                if g.objtype == mujoco.mjtObj.mjOBJ_GEOM and g.objid in colours:
+                    g.rgba[:] = colours[g.objid]
+        return self._renderer.render().copy()
+
+    def close(self) -> None:
+        self._renderer.close()
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
 def render(world: World, qpos: np.ndarray, camera: str = "top", size: int = 768) -> np.ndarray:
     """An RGB image (size, size, 3) of the world at qpos, seen from a named camera."""
-    data = mujoco.MjData(world.model)
-    data.qpos[:] = qpos
-    mujoco.mj_forward(world.model, data)
-    option = mujoco.MjvOption()
-    option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # no IR rays drawn
-    with mujoco.Renderer(world.model, size, size) as renderer:
-        renderer.update_scene(data, camera=camera, scene_option=option)
-        return renderer.render().copy()
+    with Renderer(world, size, camera) as renderer:
+        return renderer.frame(qpos)
 
 
 def to_pixels(world: World, xy: np.ndarray, size: int) -> np.ndarray:
