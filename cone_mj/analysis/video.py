@@ -73,13 +73,16 @@ def load_best_team(run_dir: str | Path) -> BestTeam:
     return BestTeam(run_dir, p, team)
 
 
-def replay(best: BestTeam, seed: int, epochs: int, iterations: int | None = None, controller=None):
-    """Epochs 0..epochs-1 of evaluation seed `seed` with the team (or `controller` around it); (evaluator, result)."""
+def replay(best: BestTeam, seeds, epochs: int, iterations: int | None = None, controller=None):
+    """Epochs 0..epochs-1 of each evaluation seed (seed-major) with the team, or with `controller` (a policy
+    factory: called with the team's PredatorNet); returns (evaluator, traced result)."""
     from cone_mj.control import PredatorNet
 
     ev = best.evaluator(epochs, iterations)
-    policy = controller or PredatorNet(np.repeat(best.team[None], epochs, axis=0))
-    res = ev.rollout(policy, [seed] * epochs, list(range(epochs)), trace=True)
+    seeds = [int(s) for s in seeds]
+    net = PredatorNet(np.repeat(best.team[None], len(seeds) * epochs, axis=0))
+    policy = net if controller is None else controller(net, ev)
+    res = ev.rollout(policy, np.repeat(np.asarray(seeds, np.uint64), epochs), np.tile(np.arange(epochs), len(seeds)), trace=True)
     return ev, res
 
 
@@ -166,7 +169,7 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
     size = checks.integer("size", size, 64, 2048) // 16 * 16  # ffmpeg's macro blocks
     out = Path(out)
     png = out.with_suffix(".png") if png is None else Path(png)
-    ev, res = replay(best, seed, epochs, iterations)
+    ev, res = replay(best, [seed], epochs, iterations)
     captured = res.trace["captured"].any(axis=-1)  # (T, E)
     first = np.argwhere(captured.T)  # (epoch, iteration) pairs in time order
     moment = tuple(int(v) for v in first[0]) if len(first) else None

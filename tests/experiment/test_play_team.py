@@ -7,17 +7,20 @@ import pytest
 from cone_mj.play import main
 
 
-@pytest.fixture(scope="module")
-def smoke_run(tmp_path_factory):
-    """A one-generation smoke run (about 3 s), made here."""
+def make_smoke_run(where):
+    """A one-generation smoke run (about 3 s) made in `where`; its run directory."""
     from cone_mj.experiment.cli import main as cli
 
-    where = tmp_path_factory.mktemp("smoke")
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(where)
         cli(["protocol=smoke", "workers=0", "protocol.generations=1"])
     (run,) = (where / "runs").iterdir()
     return run
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    return make_smoke_run(tmp_path_factory.mktemp("smoke"))
 
 
 def test_the_video_command_writes_a_playable_mp4_with_a_frame_per_iteration_and_a_png(smoke_run, tmp_path, capsys):
@@ -49,7 +52,7 @@ def test_the_default_output_is_a_play_directory_with_a_summary(smoke_run, tmp_pa
 def test_a_captured_prey_turns_green_and_the_counter_runs(smoke_run):
     from cone_mj.analysis.video import frames, load_best_team, replay
 
-    ev, res = replay(load_best_team(smoke_run), seed=3, epochs=1, iterations=4)
+    ev, res = replay(load_best_team(smoke_run), [3], epochs=1, iterations=4)
     res.trace["captured"][2:] = True  # a capture from iteration 2 on, to see the marking
     shots = [f for _, _, f in frames(ev, res, size=256)]
     green = [int(((f[..., 1] > 150) & (f[..., 0] < 100) & (f[..., 2] < 100)).sum()) for f in shots]
