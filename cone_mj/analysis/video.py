@@ -15,6 +15,7 @@ from cone_mj.core.layout import CONTROLLER_GENES
 
 CAPTURED_RGBA = (0.1, 0.85, 0.2, 1.0)  # the prey's body and light while it is captured
 TRAIL = 20  # iterations of path drawn behind each robot
+PANEL = 48  # pixels of the text panel below the arena (a multiple of 16)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,40 +87,48 @@ def replay(best: BestTeam, seeds, epochs: int, iterations: int | None = None, co
     return ev, res
 
 
+PREDATOR_TRAIL, PREY_TRAIL = (31, 119, 180), (214, 39, 40)  # tab:blue, tab:red
+
+
 class _Overlay:
-    """One matplotlib canvas reused across frames: the rendered image, robot trails and a text panel."""
+    """Draws onto rendered frames: robot trails (numpy) and a text panel below (one matplotlib canvas, reused)."""
 
     def __init__(self, world, size: int):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
         self.world, self.size = world, size
-        self.fig = Figure(figsize=(size / 100, size / 100), dpi=100)
-        self.canvas = FigureCanvasAgg(self.fig)
-        ax = self.fig.add_axes((0, 0, 1, 1))
-        ax.set_axis_off()
-        self.image = ax.imshow(np.zeros((size, size, 3), np.uint8))
-        ax.set_xlim(-0.5, size - 0.5)
-        ax.set_ylim(size - 0.5, -0.5)
         npred = world.cfg.n_predators
-        self.trails = [ax.plot([], [], lw=1.2, alpha=0.8, color="tab:red" if r >= npred else "tab:blue")[0]
-                       for r in range(world.cfg.n_robots)]
-        box = {"boxstyle": "round", "facecolor": "white", "alpha": 0.8, "edgecolor": "none"}
-        self.text = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", ha="left", fontsize=9,
-                            family="monospace", bbox=box)
+        self.colours = np.array([PREY_TRAIL if r >= npred else PREDATOR_TRAIL for r in range(world.cfg.n_robots)])
+        self.fig = Figure(figsize=(size / 100, PANEL / 100), dpi=100, facecolor=(0.1, 0.1, 0.1))
+        self.canvas = FigureCanvasAgg(self.fig)
+        self.text = self.fig.text(0.02, 0.5, "", va="center", ha="left", fontsize=10, family="monospace")
 
-    def compose(self, image: np.ndarray, trails: np.ndarray, lines: list[str], captured: bool) -> np.ndarray:
-        """The frame (size, size, 3) uint8: image, trails (T, R, 2) in metres, text lines."""
+    def _trails(self, frame: np.ndarray, trails: np.ndarray) -> None:
+        """Each robot's path (T, R, 2 metres) as 2-pixel dots every pixel along it."""
         from cone_mj.world.render import to_pixels
 
-        self.image.set_data(image)
-        for r, line in enumerate(self.trails):
-            px = to_pixels(self.world, trails[:, r], self.size)
-            line.set_data(px[:, 0], px[:, 1])
+        px = to_pixels(self.world, trails, self.size)  # (T, R, 2) column, row
+        if len(px) < 2:
+            return
+        steps = max(int(np.abs(np.diff(px, axis=0)).max()) + 1, 1)
+        f = np.linspace(0.0, 1.0, steps, endpoint=False)[:, None, None, None]
+        pts = (px[:-1][None] * (1 - f) + px[1:][None] * f).reshape(-1, px.shape[1], 2)  # (N, R, 2)
+        for r in range(px.shape[1]):
+            c = np.clip(pts[:, r].astype(int), 0, self.size - 2)
+            for dc in (0, 1):
+                for dr in (0, 1):
+                    frame[c[:, 1] + dr, c[:, 0] + dc] = self.colours[r]
+
+    def compose(self, image: np.ndarray, trails: np.ndarray, lines: list[str], captured: bool) -> np.ndarray:
+        """The frame (size + PANEL, size, 3) uint8: the image with trails (T, R, 2 metres), the text panel below."""
+        frame = image.copy()
+        self._trails(frame, trails)
         self.text.set_text("\n".join(lines))
-        self.text.set_color("green" if captured else "black")
+        self.text.set_color((0.3, 1.0, 0.4) if captured else "white")
         self.canvas.draw()
-        return np.asarray(self.canvas.buffer_rgba())[..., :3].copy()
+        panel = np.asarray(self.canvas.buffer_rgba())[..., :3]
+        return np.concatenate([frame, panel], axis=0)
 
 
 def _prey_geoms(world) -> list[list[int]]:
@@ -144,11 +153,11 @@ def frames(ev, res, size: int = 512):
                 now = tr["captured"][t, e]
                 colours = {g: CAPTURED_RGBA for j in np.flatnonzero(now) for g in geoms[j]}
                 image = renderer.frame(tr["qpos"][t, e], colours)
-                lines = [f"epoch {e + 1}/{n_ep}  iteration {t + 1}/{n_iter}  t={(t + 1) * dt:.1f} s",
-                         "prey immobilized: " + ", ".join(f"{int(h)} it" for h in held[t]),
-                         "CAPTURED" if now.any() else ""]
+                lines = [f"epoch {e + 1}/{n_ep}  iteration {t + 1}/{n_iter}  t = {(t + 1) * dt:.1f} s",
+                         "prey immobilized: " + ", ".join(f"{int(h)}" for h in held[t]) + " iterations"
+                         + ("   CAPTURED" if now.any() else "")]
                 trail = tr["pose"][max(0, t - TRAIL): t + 1, e, :, :2]
-                yield e, t, overlay.compose(image, trail, [s for s in lines if s], bool(now.any()))
+                yield e, t, overlay.compose(image, trail, lines, bool(now.any()))
 
 
 def _tmp(path: Path) -> Path:
@@ -179,7 +188,7 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
     fps = 1.0 / ev.world.cfg.iteration_time  # real time
     n_frames, still = 0, None
     try:
-        writer = imageio_ffmpeg.write_frames(str(tmp_mp4), (size, size), fps=fps, macro_block_size=16,
+        writer = imageio_ffmpeg.write_frames(str(tmp_mp4), (size, size + PANEL), fps=fps, macro_block_size=16,
                                              quality=7)
         writer.send(None)
         try:

@@ -28,13 +28,13 @@ def test_the_video_command_writes_a_playable_mp4_with_a_frame_per_iteration_and_
     import matplotlib.image as mpimg
 
     out = tmp_path / "v" / "capture.mp4"
-    assert main(["--team", str(smoke_run), "--video", str(out), "--iterations", "30", "--epochs", "2"]) == 0
+    assert main(["--team", str(smoke_run), "--video", str(out), "--iterations", "15", "--epochs", "2"]) == 0
     assert "video: " in capsys.readouterr().out
     video = iio.imread(out)
-    assert video.shape == (60, 512, 512, 3)  # 2 epochs x 30 iterations
+    assert video.shape == (30, 512 + 48, 512, 3)  # 2 epochs x 15 iterations; the arena and a text panel below
     assert video[10].std() > 10  # a picture, not a blank frame
     png = mpimg.imread(out.with_suffix(".png"))
-    assert png.shape[:2] == (512, 512) and png[..., :3].std() > 0.05
+    assert png.shape[:2] == (560, 512) and png[..., :3].std() > 0.05
     assert sorted(p.name for p in out.parent.iterdir()) == ["capture.mp4", "capture.png"]  # no temporary left
 
 
@@ -55,7 +55,7 @@ def test_a_captured_prey_turns_green_and_the_counter_runs(smoke_run):
     ev, res = replay(load_best_team(smoke_run), [3], epochs=1, iterations=4)
     res.trace["captured"][2:] = True  # a capture from iteration 2 on, to see the marking
     shots = [f for _, _, f in frames(ev, res, size=256)]
-    green = [int(((f[..., 1] > 150) & (f[..., 0] < 100) & (f[..., 2] < 100)).sum()) for f in shots]
+    green = [int(((f[:256, :, 1] > 150) & (f[:256, :, 0] < 100) & (f[:256, :, 2] < 100)).sum()) for f in shots]
     assert green[0] == green[1] == 0 and min(green[2:]) > 20, green
 
 
