@@ -83,7 +83,8 @@ def replay(best: BestTeam, seeds, epochs: int, iterations: int | None = None, co
     seeds = [int(s) for s in seeds]
     net = PredatorNet(np.repeat(best.team[None], len(seeds) * epochs, axis=0))
     policy = net if controller is None else controller(net, ev)
-    res = ev.rollout(policy, np.repeat(np.asarray(seeds, np.uint64), epochs), np.tile(np.arange(epochs), len(seeds)), trace=True)
+    sims = np.repeat(np.asarray(seeds, np.uint64), epochs)
+    res = ev.rollout(policy, sims, np.tile(np.arange(epochs), len(seeds)), trace=True)
     return ev, res
 
 
@@ -177,6 +178,8 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
     seed = best.default_seed() if seed is None else checks.seed("--seed", seed)
     size = checks.integer("size", size, 64, 2048) // 16 * 16  # ffmpeg's macro blocks
     out = Path(out)
+    if out.suffix.lower() != ".mp4":
+        raise ValueError(f"--video={str(out)!r} is not allowed: it must be an .mp4 file")
     png = out.with_suffix(".png") if png is None else Path(png)
     ev, res = replay(best, [seed], epochs, iterations)
     captured = res.trace["captured"].any(axis=-1)  # (T, E)

@@ -68,15 +68,16 @@ def test_bad_input_gives_one_line_exit_2_and_writes_nothing(smoke_run, tmp_path,
     out = tmp_path / "out" / "v.mp4"
     cases = [
         (["--team", str(smoke_run), "--epochs", "0"], "--epochs=0 is not allowed"),
+        (["--team", str(smoke_run), "--epochs", "0", "--video", str(out)], "--epochs=0 is not allowed"),
         (["--team", str(bad_team)], "a team of shape (2, 144) is not allowed"),
         (["--team", str(tmp_path)], "not a cone_mj run directory"),
         (["--team", str(tmp_path / "nope")], "no such run directory"),
         (["--team", str(smoke_run), "--team-type", "3"], "--team-type is not allowed with --team"),
         (["--video", str(out)], "--video is not allowed without --team"),
+        (["--team", str(smoke_run), "--video", str(tmp_path / "out" / "v.gif")], "it must be an .mp4 file"),
     ]
     for args, expect in cases:
-        assert main([*args, "--video", str(out), "--runs", str(tmp_path / "runs")]
-                    if "--video" not in args else [*args, "--runs", str(tmp_path / "runs")]) == 2, args
+        assert main([*args, "--runs", str(tmp_path / "runs")]) == 2, args
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and expect in err, (args, err)
     assert not (tmp_path / "out").exists() and not (tmp_path / "runs").exists()
