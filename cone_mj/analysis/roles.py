@@ -64,14 +64,14 @@ class RoleLabeller:
         speed = np.hypot(pv[..., 0], pv[..., 1])
         toward = -(pv[..., 0] * off[..., 0] + pv[..., 1] * off[..., 1]) / np.maximum(d, 1e-9)  # speed to the prey
 
+        near = d < self.near
         role = np.full(d.shape, OTHER)
-        chasing = (bearing >= self.front) & (toward > self.closing * speed)
-        role[chasing] = PURSUER
-        role[(bearing >= self.front) & (bearing <= self.rear) & (d < self.near)] = FLANKER
+        role[(bearing >= self.front) & ((toward > self.closing * speed) | near)] = PURSUER  # chasing or pressing
+        role[(bearing >= self.front) & (bearing <= self.rear) & near] = FLANKER
         role[bearing < self.front] = BLOCKER
-        role[(d < self.near) & (np.abs(pv[..., 2]) > self.knock_yaw)] = KNOCKER
+        role[near & (np.abs(pv[..., 2]) > self.knock_yaw)] = KNOCKER
         role[d > self.sensor_range] = OTHER
-        role[speed < self.idle * self.top_speed] = IDLE
+        role[(speed < self.idle * self.top_speed) & ~near] = IDLE  # still, and not holding the prey
         return role
 
     def classify_obs(self, obs) -> np.ndarray:
@@ -131,17 +131,21 @@ def team_roles(run_dir, lifetimes: int | None = None, iterations: int | None = N
             "mask": capture_mask(res.trace, n, labeller.near)}
 
 
-def role_composition(run_dir, lifetimes: int | None = None, iterations: int | None = None):
+def role_composition(run_dir, lifetimes: int | None = None, iterations: int | None = None, during: str = "captures"):
     """The role composition of a run's best team on its held-out lifetimes: a pandas frame with one row per
-    predator x role (run, method, task, predator, role, fraction, iterations = the capture iterations counted)."""
+    predator x role (run, method, task, predator, role, fraction, iterations = the iterations counted), over the
+    capture iterations (capture_mask) or, with during="all", over every iteration."""
     import pandas as pd
 
+    from cone_mj.core import checks
+
+    checks.choice("during", during, ("captures", "all"))
     out = team_roles(run_dir, lifetimes, iterations)
-    frac = composition(out["roles"], out["mask"])
+    mask = out["mask"] if during == "captures" else np.ones_like(out["mask"])
+    frac = composition(out["roles"], mask)
     best = out["best"]
-    n_mask = int(out["mask"].sum())
     return pd.DataFrame([
         {"run": best.run_dir.name, "method": best.plan.method, "task": best.plan.task.name, "predator": i,
-         "role": role, "fraction": float(frac[i, r]), "iterations": n_mask}
+         "role": role, "fraction": float(frac[i, r]), "iterations": int(mask.sum())}
         for i in range(frac.shape[0]) for r, role in enumerate(ROLES)
     ])

@@ -70,7 +70,7 @@ def test_the_substitute_takes_over_exactly_while_the_behaviour_is_detected(hold)
         assert expect[:, 0].tolist() == [[False, True], [True, False], [False, False], [False, True], [False, False]]
 
 
-def test_in_the_world_the_heuristic_drives_exactly_the_predator_iterations_labelled_flanker_or_knocker():
+def test_in_the_world_the_heuristic_drives_exactly_the_predator_iterations_labelled_knocker():
     from cone_mj.control import HeuristicPredator
     from cone_mj.evaluate.evaluator import Evaluator
     from cone_mj.tasks import get_task
@@ -79,11 +79,11 @@ def test_in_the_world_the_heuristic_drives_exactly_the_predator_iterations_label
     arcs = Constant([0.2, 1.0])  # arcing hard: a knocker wherever the prey counts as near
     heuristic = Recorder(HeuristicPredator())
     wide = RoleLabeller(half_side=0.5, sensor_range=2.0, near=2.0, knock_yaw=1.0)
-    policy = LesionedTeam(arcs, heuristic, wide)
+    policy = LesionedTeam(arcs, heuristic, wide, lesioned=("knocker",))
     res = ev.rollout(policy, [1, 2], [0, 0], trace=True)
     switched = np.stack([s for _, s in policy.log])
     roles = np.stack([r for r, _ in policy.log])
-    assert (switched == np.isin(roles, [ROLES.index("flanker"), ROLES.index("knocker")])).all()
+    assert (switched == (roles == ROLES.index("knocker"))).all()
     assert 0.1 < switched.mean() < 0.9  # both controllers drive some of the time
     cmd = res.trace["command"][:, :, :3]
     expect = np.where(switched[..., None], np.stack(heuristic.out), np.stack(arcs.out))

@@ -33,6 +33,15 @@ def test_the_five_roles_around_a_prey_running_east():
     ]) == ["pursuer", "blocker", "flanker", "knocker", "idle"]
 
 
+def test_still_predators_holding_the_prey_keep_the_role_of_their_place():
+    held = ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0),)  # a captured prey facing east
+    assert scene([
+        (-0.06, 0.00, 0.0, 0.0, 0.0, 0.0),  # pressing it from behind
+        (0.00, 0.06, 0.0, 0.0, 0.0, 0.0),  # pressing its side
+        (0.06, 0.00, np.pi, 0.0, 0.0, 0.0),  # pressing its front
+    ], prey=held) == ["pursuer", "flanker", "blocker"]
+
+
 def test_far_or_leaving_predators_take_no_part():
     assert scene([
         (-0.40, 0.30, 0.0, 0.40, 0.00, 0.0),  # beyond the sensor range
@@ -105,3 +114,5 @@ def test_role_composition_of_a_run_is_a_frame_per_predator_and_role(smoke_run):
     assert len(frame) == 3 * len(ROLES) and set(frame["role"]) == set(ROLES)
     sums = frame.groupby("predator")["fraction"].sum()
     assert np.allclose(sums, 1.0) or (frame["iterations"] == 0).all()
+    every = role_composition(smoke_run, lifetimes=2, iterations=30, during="all")
+    assert (every["iterations"] == 2 * 30).all() and np.allclose(every.groupby("predator")["fraction"].sum(), 1.0)
