@@ -45,12 +45,16 @@ class LesionedTeam:
 
 
 def lesioned_controller(hold: int = 0, lesioned=LESIONED):
-    """A replay controller factory (cone_mj.analysis.video.replay): the team's net lesioned, the heuristic standing in."""
+    """A replay controller factory (cone_mj.analysis.video.replay): the team's net lesioned, the heuristic standing
+    in; the policies it made are kept in its `made` list (their logs)."""
     from cone_mj.control import HeuristicPredator
 
     def make(net, evaluator):
-        return LesionedTeam(net, HeuristicPredator(), RoleLabeller.for_world(evaluator.world.cfg), lesioned, hold)
+        labeller = RoleLabeller.for_world(evaluator.world.cfg)
+        make.made.append(LesionedTeam(net, HeuristicPredator(), labeller, lesioned, hold))
+        return make.made[-1]
 
+    make.made = []
     return make
 
 
@@ -65,14 +69,8 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
     epochs = best.plan.factory.n_epochs
     _, plain = replay(best, seeds, epochs, iterations)
     make = lesioned_controller(hold)
-    kept = {}
-
-    def keep(net, evaluator):
-        kept["policy"] = make(net, evaluator)
-        return kept["policy"]
-
-    _, lesioned = replay(best, seeds, epochs, iterations, keep)
-    switched = np.stack([s for _, s in kept["policy"].log])
+    _, lesioned = replay(best, seeds, epochs, iterations, make)
+    switched = np.stack([s for _, s in make.made[-1].log])
     unl, les = float(plain.team.mean()), float(lesioned.team.mean())
     return {"method": best.plan.method, "task": best.plan.task.name, "run": best.run_dir.name,
             "unlesioned": unl, "lesioned": les, "percent": 100 * les / unl if unl > 0 else float("nan"),

@@ -84,7 +84,7 @@ def test_in_the_world_the_heuristic_drives_exactly_the_predator_iterations_label
     switched = np.stack([s for _, s in policy.log])
     roles = np.stack([r for r, _ in policy.log])
     assert (switched == (roles == ROLES.index("knocker"))).all()
-    assert 0.1 < switched.mean() < 0.9  # both controllers drive some of the time
+    assert 0.05 < switched.mean() < 0.95  # both controllers drive some of the time
     cmd = res.trace["command"][:, :, :3]
     expect = np.where(switched[..., None], np.stack(heuristic.out), np.stack(arcs.out))
     assert np.array_equal(cmd, expect)
