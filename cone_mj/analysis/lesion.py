@@ -71,7 +71,7 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
     make = lesioned_controller(hold)
     _, lesioned = replay(best, seeds, epochs, iterations, make)
     switched = np.stack([s for _, s in make.made[-1].log])
-    unl, les = float(plain.team.mean()), float(lesioned.team.mean())
+    unl, les = float(plain.capture.mean()), float(lesioned.capture.mean())
     return {"method": best.plan.method, "task": best.plan.task.name, "run": best.run_dir.name,
             "unlesioned": unl, "lesioned": les, "percent": 100 * les / unl if unl > 0 else float("nan"),
             "switched": float(switched.mean()), "lifetimes": len(seeds)}

@@ -19,8 +19,8 @@ PANEL = 48  # pixels of the text panel below the arena (a multiple of 16)
 
 
 @dataclasses.dataclass(frozen=True)
-class BestTeam:
-    """A run's best team and the plan (task, evaluator factory) rebuilt from its config.yaml."""
+class RunTeam:
+    """A run's best team and the plan (task, evaluator factory) rebuilt from its config.yaml, ready to replay."""
 
     run_dir: Path
     plan: object  # cone_mj.experiment.plan.Plan
@@ -44,10 +44,11 @@ class BestTeam:
         return int(heldout_seeds(self.plan.seed)[0])
 
 
-def load_best_team(run_dir: str | Path) -> BestTeam:
-    """The best team of a run directory; ValueError (one line naming the path) when it is not a finished one."""
+def load_best_team(run_dir: str | Path) -> RunTeam:
+    """The best team of a run directory (cone_mj.analysis.results.best_team), checked against the run's task;
+    ValueError (one line naming the path) when it is not a run directory or the team does not fit."""
+    from cone_mj.analysis.results import best_team
     from cone_mj.experiment import rundir
-    from cone_mj.experiment.plan import ConfigError, plan
 
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
@@ -55,26 +56,18 @@ def load_best_team(run_dir: str | Path) -> BestTeam:
     for name in (rundir.CONFIG, rundir.BEST_TEAM):
         if not (run_dir / name).is_file():
             raise ValueError(f"--team={str(run_dir)!r} is not allowed: it is not a cone_mj run directory (no {name})")
-    try:
-        p = plan(rundir.read_config(run_dir))
-    except ConfigError as e:
-        raise ValueError(f"{run_dir / rundir.CONFIG}: {e}") from None
-    path = run_dir / rundir.BEST_TEAM
-    try:
-        with np.load(path, allow_pickle=False) as f:
-            team = np.asarray(f["team"], dtype=np.float64)
-    except (OSError, KeyError, ValueError, EOFError) as e:
-        raise ValueError(f"{path} is damaged: {str(e).splitlines()[0] if str(e) else type(e).__name__}") from None
+    found = best_team(run_dir)
+    p, team, path = found.plan, found.team, run_dir / rundir.BEST_TEAM
     expected = (p.task.n_predators, CONTROLLER_GENES)
     if team.shape != expected:
         raise ValueError(f"{path}: a team of shape {team.shape} is not allowed: expected {expected} "
                          f"({p.task.n_predators} predators of {p.task.name})")
     if not np.isfinite(team).all():
         raise ValueError(f"{path}: a team with non-finite genes is not allowed")
-    return BestTeam(run_dir, p, team)
+    return RunTeam(run_dir, p, team)
 
 
-def replay(best: BestTeam, seeds, epochs: int, iterations: int | None = None, controller=None):
+def replay(best: RunTeam, seeds, epochs: int, iterations: int | None = None, controller=None):
     """Epochs 0..epochs-1 of each evaluation seed (seed-major) with the team, or with `controller` (a policy
     factory: called with the team's PredatorNet); returns (evaluator, traced result)."""
     from cone_mj.control import PredatorNet
@@ -213,7 +206,7 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
     summary = {
         "run_dir": str(best.run_dir), "task": ev.task.name, "seed": seed, "epochs": epochs,
         "iterations": ev.task.iterations, "frames": n_frames, "fps": fps,
-        "fitness": float(res.fitness.mean()), "captured_iterations": [float(v) for v in res.team],
+        "fitness": float(res.fitness.mean()), "captured_iterations": [float(v) for v in res.capture],
         "first_capture": None if moment is None else {"epoch": moment[0], "iteration": moment[1]},
         "video": str(out), "png": str(png),
     }

@@ -64,7 +64,9 @@ def test_bad_input_gives_one_line_exit_2_and_writes_nothing(smoke_run, tmp_path,
     bad_team.mkdir()
     for f in ("config.yaml",):
         (bad_team / f).write_bytes((smoke_run / f).read_bytes())
-    np.savez(bad_team / "best_team.npz", team=np.zeros((2, 144)))
+    with np.load(smoke_run / "best_team.npz", allow_pickle=False) as f:
+        fields = {k: f[k] for k in f.files}
+    np.savez(bad_team / "best_team.npz", **{**fields, "team": np.zeros((2, 144))})  # 2 predators, not 3
     out = tmp_path / "out" / "v.mp4"
     cases = [
         (["--team", str(smoke_run), "--epochs", "0"], "--epochs=0 is not allowed"),
