@@ -157,6 +157,29 @@ def _idle_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     return lines, csvs
 
 
+def _behaviour_section(runs: Runs) -> tuple[list[str], dict]:
+    """Roles of the fittest teams and the Sect. 4.8 lesion, replayed on each complete run's held-out lifetimes."""
+    from cone_mj.analysis.behaviour_tables import lesion_by_method, roles_by_method
+
+    paths = list(runs.complete["path"])
+    if not paths:
+        return [], {}
+    per_predator, roles = roles_by_method(paths)
+    per_run, lesion = lesion_by_method(paths)
+    lines = ["## Roles of the fittest teams (Sects. 4.1-4.3)\n\n",
+             "Each complete run's best team replayed on its 10 held-out lifetimes; the fraction of the capture "
+             "iterations (captured, the 20 before a capture, or two predators within 0.12 m of the prey) each "
+             "predator spent in each role (docs/behaviour.md), averaged per method; `n_<role>`: predators whose "
+             "most frequent role it is.\n\n", table(roles),
+             "\n## Behavioural lesion (Sect. 4.8, Table 4)\n\n",
+             "The same teams with every predator's flanker and knocker behaviour replaced by the heuristic "
+             "controller while it is detected; capture fitness lesioned as a percentage of unlesioned (NaN when "
+             "the unlesioned team never captures); `switched`: the share of predator-iterations the heuristic "
+             "drove.\n\n", table(lesion)]  # fmt: skip
+    return lines, {"roles.csv": per_predator, "roles_by_method.csv": roles, "lesion.csv": per_run,
+                   "lesion_by_method.csv": lesion}
+
+
 def _figures(runs: Runs, figdir: Path, context: list[str]) -> list[str]:
     """Every figure of the report; markdown lines embedding them."""
     lines = ["## Figures\n"]
@@ -210,7 +233,7 @@ def _parquet(runs: Runs, out: Path) -> None:
             print(f"{PROG}: {name}.parquet skipped ({e}); {name}.csv has the data", file=sys.stderr)
 
 
-def build(runs: Runs, out: Path, source: str) -> None:
+def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
     """Write report.md, the tidy CSVs (parquet too when pyarrow is installed) and figures/ into `out`."""
     figdir = out / "figures"
     figdir.mkdir(parents=True)
@@ -220,7 +243,8 @@ def build(runs: Runs, out: Path, source: str) -> None:
     _parquet(runs, out)
     stats_lines, stats_csvs = _stats_section(runs, context)
     idle_lines, idle_csvs = _idle_section(runs, context)
-    for filename, frame in {**stats_csvs, **idle_csvs}.items():
+    behaviour_lines, behaviour_csvs = _behaviour_section(runs) if behaviour else ([], {})
+    for filename, frame in {**stats_csvs, **idle_csvs, **behaviour_csvs}.items():
         frame.to_csv(out / filename, index=False)
     done, total = int(runs.runs["complete"].sum()), len(runs.runs)
     head = [f"# cone_mj report: {source}\n\n",
@@ -232,6 +256,7 @@ def build(runs: Runs, out: Path, source: str) -> None:
             "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
             "every table below is also a CSV here.\n\n"]  # fmt: skip
     body = head + _runs_section(runs) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
+    body += behaviour_lines + ["\n"]
     body += _figures(runs, figdir, context)
     (out / "report.md").write_text("".join(body))
 
@@ -255,7 +280,7 @@ def _target(out: Path) -> Path:
     return out
 
 
-def write_report(source: str | Path, out: str | Path | None = None) -> Path:
+def write_report(source: str | Path, out: str | Path | None = None, behaviour: bool = True) -> Path:
     """Load the runs under `source` and write the report to `out` (default SOURCE/report) atomically."""
     find_runs(source)  # a source with no runs is the first thing to tell
     default = Path(source) / "report" if Path(source).is_dir() else Path("report")
@@ -266,7 +291,7 @@ def write_report(source: str | Path, out: str | Path | None = None) -> Path:
         raise ReportError(f"--out {out}: cannot write in {out.parent}: {e.strerror}") from None
     old = None
     try:
-        build(load_runs(source, progress=True), tmp, str(source))
+        build(load_runs(source, progress=True), tmp, str(source), behaviour)
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
             os.replace(out, old / out.name)
@@ -288,9 +313,11 @@ def main(argv: list[str] | None = None) -> int:
                                      "directory or a glob) into report.md, figures and tidy CSVs.")  # fmt: skip
     parser.add_argument("source", metavar="SWEEP_DIR", help="a directory of runs (searched recursively) or a glob")
     parser.add_argument("--out", default=None, help="where to write the report (default SWEEP_DIR/report; ./report for a glob)")
+    parser.add_argument("--no-behaviour", action="store_true",
+                        help="skip the role and lesion tables (they replay every complete run's best team)")
     args = parser.parse_args(argv)
     try:
-        out = write_report(args.source, args.out)
+        out = write_report(args.source, args.out, behaviour=not args.no_behaviour)
     except (LoadError, ReportError) as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2

@@ -122,3 +122,18 @@ def test_python_dash_m_cone_mj_report_is_the_same_command(tmp_path):
 
     done = subprocess.run([sys.executable, "-m", "cone_mj.report", str(tmp_path)], capture_output=True, text=True)
     assert done.returncode == 2 and done.stderr.startswith(f"cone-mj-report: error: {tmp_path}")
+
+
+def test_the_report_has_the_role_and_lesion_tables_of_every_method(made):
+    """Each method's fittest team replayed: role fractions per predator sum to 1 (or 0 without capture
+    iterations), and Table 4 has a row per method."""
+    from cone_mj.analysis.roles import ROLES
+
+    text = (made / "report.md").read_text()
+    roles = _table(text, "## Roles of the fittest teams")
+    lesion = _table(text, "## Behavioural lesion")
+    assert sorted(roles["method"]) == sorted(METHODS) and sorted(lesion["method"]) == sorted(METHODS)
+    per_predator = pd.read_csv(made / "roles.csv")
+    sums = per_predator[[r for r in ROLES if r in per_predator]].sum(axis=1)
+    assert all(abs(s - 1) < 1e-9 or s == 0 for s in sums)
+    assert len(pd.read_csv(made / "lesion.csv")) == len(METHODS)
