@@ -1,9 +1,10 @@
-"""Evaluations per second of the evaluation pool on 1 and 2 workers (team type 2), in one run.
+"""Evaluations per second of the evaluation pool on 1 and 2 workers (team type 2), both physics, in one run.
 
     python benchmarks/evaluations.py [--teams 120 --epochs 2 --iterations 300 --arena-side 10]
 
-An evaluation is one team's lifetime (n_epochs epochs). Prints the median of
-3 batches per worker count and the speed-up; writes JSON.
+An evaluation is one team's lifetime (n_epochs epochs). Prints the median
+wall time of 3 batches per physics and worker count, the speed-up of each
+physics, and writes JSON.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 
 from cone_mj.evaluate.factory import EvaluatorFactory
 from cone_mj.evaluate.pools.local import EvaluationPool
+from cone_mj.world.config import PHYSICS
 
 
 def main(argv=None):
@@ -28,10 +30,22 @@ def main(argv=None):
     p.add_argument("--iterations", type=int, default=300)
     p.add_argument("--arena-side", type=float, default=10.0)
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--physics", nargs="+", default=list(PHYSICS), choices=PHYSICS)
     p.add_argument("--out", default="benchmarks/results/evaluations.json")
     args = p.parse_args(argv)
-    factory = EvaluatorFactory.make("pursuit", team_type=args.team_type, n_epochs=args.epochs, prey="braitenberg",
-                                    arena_side=args.arena_side, iterations=args.iterations)
+    rows = []
+    for physics in args.physics:
+        factory = EvaluatorFactory.make("pursuit", team_type=args.team_type, n_epochs=args.epochs,
+                                        prey="braitenberg", arena_side=args.arena_side,
+                                        iterations=args.iterations, physics=physics)
+        rows += _measure(factory, args, physics)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(dict(config=vars(args), rows=rows), indent=2) + "\n")
+
+
+def _measure(factory, args, physics: str) -> list[dict]:
+    """1, 2, ... workers on the same teams: median seconds per batch; results must be identical."""
     n = factory.spec().n_predators
     teams = np.random.default_rng(0).uniform(0, 1, (args.teams, n, 144))
     seeds = np.arange(args.teams, dtype=np.uint64)
@@ -48,16 +62,13 @@ def main(argv=None):
             reference = res.fitness
         assert np.array_equal(res.fitness, reference), "results differ between worker counts"
         med = statistics.median(times)
-        rows.append(dict(workers=w, seconds=med, evaluations_per_s=args.teams / med,
-                         sim_iterations_per_s=args.teams * args.epochs * args.iterations / med))
-        print(f"{w} worker(s): {args.teams / med:7.1f} evaluations/s  "
-              f"({args.teams * args.epochs * args.iterations / med:9.0f} epoch-iterations/s, median of 3)")
-    if len(rows) > 1:
-        print(f"speed-up {rows[-1]['workers']} vs {rows[0]['workers']} workers: "
-              f"{rows[0]['seconds'] / rows[-1]['seconds']:.2f}x; results identical")
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(dict(config=vars(args), rows=rows), indent=2) + "\n")
+        rows.append(dict(physics=physics, workers=w, seconds=med, evaluations_per_s=args.teams / med,
+                         sim_iterations_per_s=args.teams * args.epochs * args.iterations / med,
+                         speedup=rows[0]["seconds"] / med if rows else 1.0))
+        print(f"{physics:>7} {w} worker(s): {args.teams / med:7.1f} evaluations/s  "
+              f"({args.teams * args.epochs * args.iterations / med:9.0f} epoch-iterations/s, median of 3)"
+              + (f"  speed-up {rows[-1]['speedup']:.2f}x" if len(rows) > 1 else ""))
+    return rows
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 
 For each team type and physics: (a) bare mujoco.mj_step on the model with
 constant controls, one MjData, (a') the same on mujoco.batch with as many
-simulations as (b), (b) a full fast-evaluator iteration (controllers, sensors
+simulations as (b), (a'') a' plus the one sensing pass per iteration (the
+physics the evaluator needs), (b) a full fast-evaluator iteration (controllers, sensors
 read once, capture, scoring, behaviour labels) on mujoco.batch, (c) a Python
 loop over the dm_control environment with the same controllers. The wheel
 model is also run the way it was before sensors were read once per iteration
@@ -59,8 +60,8 @@ def bare_step(world: World, iterations: int):
     return lambda: mujoco.mj_step(world.model, data, n * iterations), iterations
 
 
-def bare_batch_step(world: World, sims: int, iterations: int):
-    """Bare mujoco.batch stepping of `sims` simulations, constant controls."""
+def bare_batch_step(world: World, sims: int, iterations: int, sense: bool = False):
+    """Bare mujoco.batch stepping of `sims` simulations, constant controls (sense: + the sensing pass)."""
     sim = BatchSim(world.model, sims)
     rng = np.random.default_rng(0)
     world.place(sim, np.stack([world.sample_starts(rng) for _ in range(sims)]))
@@ -70,6 +71,8 @@ def bare_batch_step(world: World, sims: int, iterations: int):
     def go():
         for _ in range(iterations):
             sim.step(n)
+            if sense:
+                sim.sense()
 
     return go, sims * iterations
 
@@ -125,15 +128,15 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--team-types", type=int, nargs="+", default=[1, 2, 5, 10])
     p.add_argument("--iterations", type=int, default=100)
-    p.add_argument("--sims", type=int, default=64, help="epochs per evaluator batch")
+    p.add_argument("--sims", type=int, default=256, help="epochs per evaluator batch (lab runs: about 300)")
     p.add_argument("--arena-side", type=float, default=10.0)
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--out", default="benchmarks/results/throughput.json")
     args = p.parse_args(argv)
     opts = dict(arena_side=args.arena_side, iterations=args.iterations)
     rows = []
-    head = (f"{'team':>4} {'physics':>7} {'a: mj_step':>11} {'a: batch':>10} {'b: evaluator':>12} {'c: dm_env':>10} "
-            f"{'b/a':>5} {'b/a_bt':>6} {'c/b':>5} {'before/b':>8} {'b/b_wheels':>10}")
+    head = (f"{'team':>4} {'physics':>7} {'a: mj_step':>11} {'a: batch':>10} {'a+sense':>9} {'b: evaluator':>12} "
+            f"{'c: dm_env':>10} {'b/a':>5} {'b/a_bt':>6} {'b/a+s':>6} {'c/b':>5} {'before/b':>8} {'b/b_wheels':>10}")
     print(head)
     for tt in args.team_types:
         variants, tasks = {}, {}
@@ -142,23 +145,27 @@ def main(argv=None):
             world = World(task.world)
             variants[physics, "a"] = bare_step(world, args.iterations)
             variants[physics, "a_batch"] = bare_batch_step(world, args.sims, args.iterations)
+            variants[physics, "a_sense"] = bare_batch_step(world, args.sims, args.iterations, sense=True)
             variants[physics, "b"] = evaluator_step(task, args.sims, args.iterations)
             variants[physics, "c"] = env_step({"team_type": tt, "physics": physics}, opts, args.iterations)
         variants["before", "b"] = evaluator_step(tasks["wheels"], args.sims, args.iterations, before=True)
         t = measure(variants, args.repeats)
         before = t["before", "b"]
         for physics in PHYSICS:
-            a, ab, b, c = (t[physics, k] for k in ("a", "a_batch", "b", "c"))
+            a, ab, asn, b, c = (t[physics, k] for k in ("a", "a_batch", "a_sense", "b", "c"))
             robots = tasks[physics].world.n_robots
             row = dict(team_type=tt, physics=physics, robots=robots, bare_mj_step_s=a, bare_batch_step_s=ab,
-                       evaluator_s=b, dm_control_s=c, evaluator_before_s=before,
-                       ratio_b_over_a=b / a, ratio_b_over_a_batch=b / ab, ratio_c_over_b=c / b,
+                       bare_batch_step_and_sense_s=asn, evaluator_s=b, dm_control_s=c, evaluator_before_s=before,
+                       ratio_b_over_a=b / a, ratio_b_over_a_batch=b / ab, ratio_b_over_a_sense=b / asn,
+                       ratio_c_over_b=c / b,
                        speedup_over_before=before / b, ratio_to_wheels=b / t["wheels", "b"],
                        robot_iterations_per_s=robots / b, real_time_factor=tasks[physics].world.iteration_time / b)
             rows.append(row)
-            print(f"{tt:>4} {physics:>7} {a * 1e6:>9.1f}us {ab * 1e6:>8.1f}us {b * 1e6:>10.1f}us {c * 1e6:>8.1f}us "
-                  f"{b / a:>5.2f} {b / ab:>6.2f} {c / b:>5.2f} {before / b:>8.2f} {b / t['wheels', 'b']:>10.2f}")
-        print(f"{tt:>4} {'before':>7} {'':>11} {'':>10} {before * 1e6:>10.1f}us   (wheels, sensors in every substep)")
+            print(f"{tt:>4} {physics:>7} {a * 1e6:>9.1f}us {ab * 1e6:>8.1f}us {asn * 1e6:>7.1f}us {b * 1e6:>10.1f}us "
+                  f"{c * 1e6:>8.1f}us {b / a:>5.2f} {b / ab:>6.2f} {b / asn:>6.2f} {c / b:>5.2f} {before / b:>8.2f} "
+                  f"{b / t['wheels', 'b']:>10.2f}")
+        print(f"{tt:>4} {'before':>7} {'':>11} {'':>10} {'':>9} {before * 1e6:>10.1f}us   "
+              "(wheels, sensors in every substep)")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     meta = dict(mujoco=mujoco.__version__, python=platform.python_version(), machine=platform.machine(),
