@@ -1,6 +1,6 @@
 """Batched views over MuJoCo state: many simulations (mujoco.batch) or one MjData.
 
-Both expose (B, ...) arrays and step/forward, so every world function is
+Both expose (B, ...) arrays and step/forward/sense, so every world function is
 written once and serves the fast evaluator and the dm_control environment.
 """
 
