@@ -4,7 +4,7 @@
 
 Random teams are drawn as the protocol draws generation 0 (its init range, genes U[init_low, init_high]);
 each is scored on the runner's 10 held-out lifetimes of seed 0 (`heldout_seeds`), the same lifetimes
-summary.json's `test` uses. Prints and writes JSON (benchmarks/results/random_baseline_<protocol>.json).
+summary.json's `test` uses. Prints and writes JSON (benchmarks/results/random_baseline_<protocol>_<physics>.json).
 """
 
 from __future__ import annotations
@@ -45,7 +45,8 @@ def main(argv=None) -> dict:
         "teams_with_capture": int(np.count_nonzero(capture > 0)),
     }  # fmt: skip
     print(json.dumps(out, indent=2))
-    path = Path(args.out or Path(__file__).parent / "results" / f"random_baseline_{plan.config['protocol']['name']}.json")
+    name = f"random_baseline_{plan.config['protocol']['name']}_{plan.task.world.physics}.json"
+    path = Path(args.out or Path(__file__).parent / "results" / name)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(out, indent=2) + "\n")
     return out
