@@ -32,7 +32,7 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
     from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
 
     from cone_mj.experiment.groups import ordered
-    from cone_mj.experiment.plan import ConfigError, _unknown_key, one_line
+    from cone_mj.experiment.plan import ConfigError, one_line, unknown_key
     from cone_mj.experiment.schema import allowed_keys
 
     if isinstance(e, ConfigError):
@@ -52,7 +52,7 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
         if allowed_keys(key.rpartition(".")[0]) is None:  # method.params / task.options: a new entry needs +
             value = override_value(overrides, key) or "VALUE"
             return f"{key} is not set: add a new entry with +{key}={value}"
-        return str(_unknown_key(cause))
+        return str(unknown_key(cause))
     if isinstance(cause, ValidationError) and getattr(cause, "full_key", None):
         key = str(cause.full_key)
         value = override_value(overrides, key)

@@ -81,7 +81,7 @@ def _check(key: str, fn, *args, **kwargs):
         raise ConfigError(str(e)) from None
 
 
-def _unknown_key(error) -> ConfigError:
+def unknown_key(error) -> ConfigError:
     """An OmegaConf error for a key the schema does not have, as one line listing the keys it has."""
     import difflib
 
@@ -103,7 +103,7 @@ def _typed(data) -> dict:
     try:
         return to_plain(structured(data))
     except (ConfigAttributeError, ConfigKeyError) as e:
-        raise _unknown_key(e) from None
+        raise unknown_key(e) from None
     except OmegaConfBaseException as e:
         raise ConfigError(f"{getattr(e, 'full_key', '') or 'config'}: {one_line(e)}") from None
 
