@@ -14,6 +14,7 @@ defaults:
 seed: 0               # run seed: populations, evaluation start positions, everything
 workers: null         # evaluation processes (eval=ray: actors); null = one per core, 0 = in the main process
 idle_exclusion: null  # paper Sect. 4.7: -1 per predator per stationary iteration; null = the protocol's choice
+render: true          # at the end: curves.png, capture.mp4, capture.png in the run directory; false skips them
 resume: null          # runs/<dir>: continue that run from its last complete generation
 
 hydra:
@@ -50,7 +51,9 @@ hydra:
         workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
         idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: off;
                                null: the protocol's choice (quick true, others false)            (default null)
-        resume=DIR             continue runs/<dir>; only workers= and eval= may be given with it
+        render=BOOL            at the end, draw curves.png and film the best team on a held-out lifetime
+                               (capture.mp4, capture.png) in the run directory; false skips them (default true)
+        resume=DIR             continue runs/<dir>; only workers=, eval= and render= may be given with it
 
       Finer settings (key=value):
         protocol.generations=N  protocol.n_epochs=N  protocol.iterations=N  protocol.arena_side=M

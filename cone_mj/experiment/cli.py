@@ -21,7 +21,8 @@ from cone_mj.experiment.errors import hydra_error, override_value
 PROG = "cone-mj"
 CONFIG_NAME = "config"
 _MULTIRUN = ("-m", "--multirun")
-_RESUME_KEYS = ("workers", "eval")  # overrides allowed next to resume= (they do not change results)
+# overrides allowed next to resume= (they do not change results); render= applies to this resume only
+_RESUME_KEYS = ("workers", "eval", "render")
 
 
 class UsageError(ValueError):
@@ -179,17 +180,21 @@ def resume(path: str, others: list[str]) -> int:
         if key.split(".")[0] not in _RESUME_KEYS:
             raise UsageError(
                 f"{o} is not allowed with resume=: the run keeps its own config ({path}/config.yaml); "
-                "only workers= and eval= may be given"
+                "only workers=, eval= and render= may be given"
             )
     try:
         saved = migrate(rundir.read_config(path))
     except ValueError as e:
         raise UsageError(str(e)) from None
-    if others:  # new evaluation settings: compose them on top of the run's evaluation pool
+    if others:  # new evaluation or render settings: compose them on top of the run's evaluation pool
+        keys = {o.partition("=")[0].lstrip("+~").split(".")[0] for o in others}
         pool = (saved.get("eval") or {}).get("pool", "local")
         given = [o for o in others if o.partition("=")[0] == "eval"]
         fresh = to_plain(compose(([] if given else [f"eval={pool}"]) + others))
-        saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
+        if keys & {"eval", "workers"}:
+            saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
+        if "render" in keys:
+            saved = {**saved, "render": fresh["render"]}
     saved["resume"] = str(path)
     try:
         p = plan(saved)

@@ -19,7 +19,7 @@ from cone_mj.experiment.groups import POOLS
 from cone_mj.experiment.schema import structured, task_tag, to_plain
 from cone_mj.tasks.spec import TaskSpec
 
-# the parts of a config that change results (a resumed run must match them); eval, workers, resume do not
+# the parts of a config that change results (a resumed run must match them); eval, workers, render, resume do not
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 # task options that other config entries own, and the key that owns each
 OWNED_TASK_OPTIONS = {"arena_side": "protocol.arena_side", "iterations": "protocol.iterations",
@@ -48,6 +48,7 @@ class Plan:
     chunks_per_worker: int
     address: str | None
     seed: int
+    render: bool = True  # curves.png, capture.mp4 and capture.png at the end of the run
 
     @property
     def fingerprint(self) -> dict:
@@ -129,6 +130,7 @@ def plan(cfg) -> Plan:
     _check("workers", checks.integer, data["workers"], 0, null="one per core")
     _check("protocol.idle_exclusion", checks.boolean, p["idle_exclusion"])
     _check("idle_exclusion", checks.boolean, data["idle_exclusion"], null="the protocol's")
+    _check("render", checks.boolean, data["render"])
     idle = p["idle_exclusion"] if data["idle_exclusion"] is None else data["idle_exclusion"]
     resume = data["resume"]
     if resume is not None and not str(resume).strip():
@@ -225,7 +227,8 @@ def plan(cfg) -> Plan:
         method_params = {"n_predators": task.n_predators, "population_size": size, **params}
         result = Plan(config=data, method=m["name"], method_params=method_params, factory=factory, task=task,
                       generations=p["generations"], pool=ev["pool"], workers=ev["workers"],
-                      chunks_per_worker=ev["chunks_per_worker"], address=ev["address"], seed=data["seed"])  # fmt: skip
+                      chunks_per_worker=ev["chunks_per_worker"], address=ev["address"], seed=data["seed"],
+                      render=bool(data["render"]))  # fmt: skip
         genes = result.make_method().params.controller_genes  # the method's own checks (elite, ranges, variants)
     except (ValueError, TypeError) as e:
         raise method_error(e) from None

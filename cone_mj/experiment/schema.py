@@ -67,6 +67,7 @@ class Config:
     seed: int = 0
     workers: int | None = None
     idle_exclusion: bool | None = None  # null: the protocol's choice (quick: true), else true/false
+    render: bool = True  # at the end: curves.png, capture.mp4 and capture.png in the run directory (no result changes)
     resume: str | None = None
 
 
