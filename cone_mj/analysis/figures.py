@@ -1,5 +1,6 @@
 """The report's figures as PNG (matplotlib, Agg): learning curves with a 95 % band over seeds, Fig. 14/15-style
-bars of the fittest teams with sd error bars and significance marks, S and label composition over generations."""
+bars of the fittest teams with sd error bars and significance marks, S and label composition over generations;
+and one run's own curves (`run_curves`, the run directory's curves.png)."""
 
 from __future__ import annotations
 
@@ -153,3 +154,31 @@ def composition(populations: pd.DataFrame, path: Path, methods: list[str], title
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
+
+
+# metrics.csv's columns per panel (docs/algorithms.md): best_fitness is the mean over populations of their fittest
+# controllers' fitness, max_capture_fitness the best evaluated team's, the means over the generation's evaluations
+RUN_PANELS = ((("best_fitness", "best: fittest controllers"), ("mean_fitness", "mean of the evaluated teams"),
+               "fitness"),
+              (("max_capture_fitness", "best evaluated team"), ("mean_capture_fitness", "mean of the evaluated teams"),
+               "capture fitness\n(iterations immobilized, the paper's)"))  # fmt: skip
+
+
+def run_curves(metrics_csv: str | Path, path: str | Path, title: str) -> Path:
+    """One run's curves from its metrics.csv (a run directory's curves.png): best and mean fitness (left), best
+    and mean capture fitness (right) per generation."""
+    rows = pd.read_csv(metrics_csv)
+    if rows.empty:
+        raise ValueError(f"{metrics_csv}: no generations to draw")
+    fig, axes = plt.subplots(1, len(RUN_PANELS), figsize=(9.0, 3.6))
+    for ax, (*series, label) in zip(axes, RUN_PANELS, strict=True):
+        for (col, name), style in zip(series, ("-", "--"), strict=True):
+            ax.plot(rows["generation"], pd.to_numeric(rows[col], errors="coerce"), style, marker="o" if len(rows) < 30
+                    else None, markersize=3, label=name)  # fmt: skip
+        ax.set_xlabel("generation")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    return _save(fig, Path(path))
