@@ -3,7 +3,10 @@
 Files of a run directory (see `rundir`): `config.yaml` (resolved config),
 `metrics.csv` (a row per generation, flushed as it ends), `best_team.npz`
 (the run's best team so far, rewritten each generation), `checkpoint/`
-(state.npz + state.json, every generation) and, at the end, `summary.json`.
+(state.npz + state.json, every generation) and, at the end, `summary.json`, then (unless render=false)
+`curves.png` (fitness and capture fitness per generation), `capture.mp4` (the best team on one held-out
+lifetime, top view, the capture marked) and `capture.png` (its first capture's frame). The three are drawn
+after summary.json is complete: a drawing that fails costs one warning line, never the run.
 After each generation the checkpoint is committed first, then the metrics row
 is appended, so a run killed at any instant resumes from its last complete
 generation and ends with the same metrics and best team as an uninterrupted run.
@@ -13,6 +16,7 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -239,11 +243,13 @@ def heldout_test(plan: Plan, method) -> dict | None:
         "capture_fitness": float(capture.mean()),
         "capture_fitness_sd": float(capture.std()),
         "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
+        "capture_per_lifetime": [float(v) for v in capture],  # in the order of heldout_seeds
     }
 
 
 def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> dict:
-    """Write best_team.npz and summary.json (with the held-out test of the best team); return the summary."""
+    """Write best_team.npz and summary.json (with the held-out test of the best team), then draw the run's
+    figures (`render`, unless render=false) and record them in summary.json; return the summary."""
     write_best_team(run_dir, plan, method)
     rows = metrics.read(run_dir / rundir.METRICS) if (run_dir / rundir.METRICS).exists() else []
     best = [float(r["best_fitness"]) for r in rows]
@@ -283,9 +289,77 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "run_dir": str(run_dir),
         "versions": rundir.versions(),
         "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
+        "render": None,  # render=false, or not drawn yet
     }
-    rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
+    _write_summary(run_dir, summary)
+    if plan.render:  # only now: whatever happens while drawing, the run above is complete
+        for name in rundir.RENDERED:  # a finished run resumed again: no figure of an earlier finish stays behind
+            (run_dir / name).unlink(missing_ok=True)
+        summary["render"] = render(plan, run_dir, summary)
+        summary["files"] += [summary["render"][k] for k in ("curves", "video", "png") if summary["render"][k]]
+        _write_summary(run_dir, summary)
     return summary
+
+
+def _write_summary(run_dir: Path, summary: dict) -> None:
+    rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
+
+
+RENDER_SIZE = 512  # pixels of the video's arena (a quick run's 2 x 150 frames: about 16 s on 2 busy cores)
+RENDER_FRAMES = 600  # at most this many frames (whole epochs, at least one): lab films its whole lifetime, paper 1 epoch
+
+
+def _warn(what: str, error: BaseException) -> None:
+    """The one line a figure that could not be drawn costs (the run itself is complete)."""
+    from cone_mj.core.gl import is_gl_error, render_error
+
+    reason = _one_line(render_error(error) if is_gl_error(error) else error)
+    print(f"cone-mj: warning: {what}: {reason}; the run is complete (render=false skips it)", file=sys.stderr,
+          flush=True)  # fmt: skip
+
+
+def render(plan: Plan, run_dir: Path, summary: dict) -> dict:
+    """Draw curves.png from metrics.csv, and film the best team on the first held-out lifetime in which it
+    captures (else the first one) to capture.mp4 and capture.png (its first epochs, at most RENDER_FRAMES
+    frames); each independently, a failure one warning line on stderr. Returns summary.json's `render` entry
+    (a file that was not drawn is null; lifetime, epoch and iteration count from 0)."""
+    started = time.perf_counter()
+    n_epochs, iterations = plan.factory.n_epochs, plan.task.iterations
+    epochs = min(n_epochs, max(1, RENDER_FRAMES // iterations))
+    out = {"curves": None, "video": None, "png": None, "lifetime": None, "seed": None, "epochs": epochs,
+           "of_epochs": n_epochs, "captures": None, "first_capture": None, "frames": None, "size": RENDER_SIZE,
+           "seconds": None}  # fmt: skip
+    try:
+        from cone_mj.analysis.figures import run_curves
+
+        tmp = run_dir / f".{Path(rundir.CURVES).stem}.part.png"
+        try:
+            run_curves(run_dir / rundir.METRICS, tmp, f"{summary['method']} on {summary['task']}, protocol "
+                       f"{summary['protocol']}, {summary['prey']} prey, seed {summary['seed']}")  # fmt: skip
+            os.replace(tmp, run_dir / rundir.CURVES)
+        finally:
+            tmp.unlink(missing_ok=True)
+        out["curves"] = rundir.CURVES
+    except Exception as e:
+        _warn(f"{rundir.CURVES} not drawn", e)
+    test = summary.get("test")
+    try:
+        if test is None:
+            raise ValueError("the run has no best team")
+        from cone_mj.analysis.video import render_capture
+
+        per = test["capture_per_lifetime"]
+        lifetime = next((i for i, c in enumerate(per) if c > 0), 0)
+        seed = int(heldout_seeds(plan.seed)[lifetime])
+        _, _, video = render_capture(run_dir, run_dir / rundir.VIDEO, epochs=epochs, seed=seed,
+                                     png=run_dir / rundir.STILL, size=RENDER_SIZE)  # fmt: skip
+        out.update(video=rundir.VIDEO, png=rundir.STILL, lifetime=lifetime, seed=seed,
+                   captures=video["first_capture"] is not None, first_capture=video["first_capture"],
+                   frames=video["frames"])  # fmt: skip
+    except Exception as e:
+        _warn("capture video not rendered", e)
+    out["seconds"] = time.perf_counter() - started
+    return out
 
 
 def format_summary(summary: dict) -> str:
@@ -307,5 +381,19 @@ def format_summary(summary: dict) -> str:
             f"capture fitness (iterations immobilized, the paper's) {test['capture_fitness']:.4g} "
             f"+- {test['capture_fitness_sd']:.3g}, captures in {test['lifetimes_with_capture']}/{test['lifetimes']}"
         )
+    shown = summary.get("render")
+    if shown and (shown["curves"] or shown["video"]):
+        made = [shown["curves"]] if shown["curves"] else []
+        if shown["video"]:  # counted from 1 here, as on the video's screen (summary.json counts from 0)
+            fc, n = shown["first_capture"], (test or {}).get("lifetimes", TEST_LIFETIMES)
+            moment = (f"first capture at epoch {fc['epoch'] + 1} iteration {fc['iteration'] + 1}" if fc is not None
+                      else "no capture in it")  # fmt: skip
+            if fc is None and test is not None and test["lifetimes_with_capture"] == 0:
+                moment += f": the best team captures in none of the {n}"
+            part = (f", its first {shown['epochs']} of {shown['of_epochs']} epochs"
+                    if shown.get("epochs", 0) < shown.get("of_epochs", 0) else "")  # fmt: skip
+            made += [f"{shown['video']} (held-out lifetime {shown['lifetime'] + 1} of {n}{part}, {moment})",
+                     shown["png"]]
+        lines.append(f"figures: {', '.join(made)} in {summary['run_dir']}")
     lines.append(f"run directory: {summary['run_dir']}")
     return "\n".join(lines)

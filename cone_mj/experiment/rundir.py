@@ -19,9 +19,13 @@ BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
 VERSIONS = "versions.json"  # the versions a run was started with (python, cone_mj, mujoco, numpy, ...)
+CURVES = "curves.png"  # at the end (render=true): fitness and capture fitness per generation
+VIDEO = "capture.mp4"  # at the end (render=true): the best team on one held-out lifetime, top view
+STILL = "capture.png"  # at the end (render=true): that video's frame of the first capture (or its last frame)
+RENDERED = (CURVES, VIDEO, STILL)
 LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
 HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
-RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT)
+RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT, *RENDERED)
 # the packages whose versions can change a run's numbers
 VERSIONED = ("cone_mj", "mujoco", "dm_control", "numpy", "hydra-core")
 

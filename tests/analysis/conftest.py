@@ -8,7 +8,7 @@ import pytest
 from cone_mj.experiment.cli import main
 
 METHODS = ("cne", "ccga", "mesp", "cone")
-SMOKE = ["protocol=smoke", "workers=0", "protocol.generations=2", "protocol.iterations=20"]
+SMOKE = ["protocol=smoke", "workers=0", "protocol.generations=2", "protocol.iterations=20", "render=false"]
 
 
 def sweep_in(where: Path, overrides: list[str]) -> Path:

@@ -14,8 +14,9 @@ from cone_mj.experiment.cli import main
 from cone_mj.experiment.metrics import WALL_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
-# the cheapest real runs: CONE, team type 2, smoke protocol (24 genotypes per population, 50-iteration epochs)
-SMOKE = ["protocol=smoke", "workers=0"]
+# the cheapest real runs: CONE, team type 2, smoke protocol (24 genotypes per population, 50-iteration epochs),
+# without the figures of the run's end (test_render_outputs.py tests those)
+SMOKE = ["protocol=smoke", "workers=0", "render=false"]
 
 
 def cli(capsys, *args: str) -> tuple[int, str, str]:
