@@ -293,11 +293,12 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
     }
     _write_summary(run_dir, summary)
     if plan.render:  # only now: whatever happens while drawing, the run above is complete
-        for name in rundir.RENDERED:  # a finished run resumed again: no figure of an earlier finish stays behind
-            (run_dir / name).unlink(missing_ok=True)
         summary["render"] = render(plan, run_dir, summary)
         summary["files"] += [summary["render"][k] for k in ("curves", "video", "png") if summary["render"][k]]
-        _write_summary(run_dir, summary)
+        try:
+            _write_summary(run_dir, summary)
+        except OSError as e:  # the summary written above stays, whole
+            _warn(f"{rundir.SUMMARY} does not record the figures", e)
     return summary
 
 
@@ -332,6 +333,7 @@ def render(plan: Plan, run_dir: Path, summary: dict) -> dict:
     try:
         from cone_mj.analysis.figures import run_curves
 
+        (run_dir / rundir.CURVES).unlink(missing_ok=True)  # a finished run resumed: none of an earlier finish stays
         tmp = run_dir / f".{Path(rundir.CURVES).stem}.part.png"
         try:
             run_curves(run_dir / rundir.METRICS, tmp, f"{summary['method']} on {summary['task']}, protocol "
@@ -348,6 +350,8 @@ def render(plan: Plan, run_dir: Path, summary: dict) -> dict:
             raise ValueError("the run has no best team")
         from cone_mj.analysis.video import render_capture
 
+        for name in (rundir.VIDEO, rundir.STILL):
+            (run_dir / name).unlink(missing_ok=True)
         per = test["capture_per_lifetime"]
         lifetime = next((i for i, c in enumerate(per) if c > 0), 0)
         seed = int(heldout_seeds(plan.seed)[lifetime])
