@@ -23,7 +23,8 @@ from cone_mj.tasks.spec import TaskSpec
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 # task options that other config entries own, and the key that owns each
 OWNED_TASK_OPTIONS = {"arena_side": "protocol.arena_side", "iterations": "protocol.iterations",
-                      "idle_exclusion": "idle_exclusion", "approach_weight": "protocol.approach_weight"}  # fmt: skip
+                      "idle_exclusion": "idle_exclusion", "approach_weight": "protocol.approach_weight",
+                      "approach_rule": "protocol.approach_rule"}  # fmt: skip
 SEED_MAX = 2**63 - 1  # seeds travel as int64 (checkpoints, best_team.npz)
 # what ray.init(address=...) accepts: an existing cluster (auto, local), its GCS (host:port) or a Ray client
 _RAY_ADDRESS = re.compile(r"auto|local|(ray://)?(\[[0-9A-Fa-f:]+\]|[A-Za-z0-9][A-Za-z0-9._-]*):[0-9]{1,5}")
@@ -186,7 +187,7 @@ def plan(cfg) -> Plan:
         factory = EvaluatorFactory.make(
             t["name"], **{family.selector: t[family.selector]}, n_epochs=p["n_epochs"], prey=str(prey_arg),
             arena_side=p["arena_side"], iterations=p["iterations"], idle_exclusion=idle,
-            approach_weight=p["approach_weight"], **options,
+            approach_weight=p["approach_weight"], approach_rule=p["approach_rule"], **options,
         )  # fmt: skip
     except checks.CheckError as e:
         raise _task_error(e, family.selector, options, owners) from None

@@ -39,6 +39,7 @@ class ProtocolConfig:
     population_scale: float = 1.0  # x the paper's population size when method.population_size is null
     idle_exclusion: bool = False  # the protocol's choice when the top-level idle_exclusion is null
     approach_weight: float = 0.0  # beyond the paper: + this x predators' closeness to the prey per iteration (docs/protocols.md)
+    approach_rule: str = "kth"  # kth: the k-th closest predator's closeness; closest_k: the mean of the k closest
     physics: str = "wheels"  # wheels | planar (docs/world.md); task.options.physics wins
     method_params: dict[str, Any] = field(default_factory=dict)  # method parameters of this scale; method.params win
 

@@ -43,7 +43,7 @@ class Scorer:
         if task.approach_weight > 0:
             if proximity is None:
                 raise ValueError("the task has approach_weight > 0: pass the predators' proximity to update()")
-            near = np.where(live, task.approach_weight * approach_term(proximity, task.k), 0.0)
+            near = np.where(live, task.approach_weight * approach_term(proximity, task.k, task.approach_rule), 0.0)
             self.approach += near
             gain = gain + near
         reward = np.repeat(gain[:, None], task.n_predators, axis=1)
@@ -66,7 +66,7 @@ class Scorer:
         return np.repeat(team[:, None], self.task.n_predators, axis=1)
 
 
-def approach_term(proximity: np.ndarray, k: int) -> np.ndarray:
+def approach_term(proximity: np.ndarray, k: int, rule: str = "kth") -> np.ndarray:
     """Per simulation, the k-th largest predator closeness to each prey, mean over prey: what k captors need.
 
     proximity: (B, n_pred) closeness to the nearest prey (read as one prey) or
@@ -78,4 +78,7 @@ def approach_term(proximity: np.ndarray, k: int) -> np.ndarray:
     if p.ndim == 2:
         p = p[..., None]
     kth = min(k, p.shape[1]) - 1
-    return -np.partition(-p, kth, axis=1)[:, kth].mean(axis=-1)
+    closest = -np.partition(-p, kth, axis=1)  # the k closest first, along axis 1
+    if rule == "closest_k":
+        return closest[:, : kth + 1].mean(axis=1).mean(axis=-1)
+    return closest[:, kth].mean(axis=-1)

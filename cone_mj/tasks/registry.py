@@ -18,7 +18,7 @@ TEAM_TYPES = {t: (t + 1, 1) if t <= 5 else (t - 4, 2) for t in range(1, 11)}
 VALIDATION = {1: (1, "collision", 1, True), 2: (2, "contact_k", 2, True), 3: (3, "immobilized", 3, False)}
 
 _WORLD_KEYS = {f.name for f in dataclasses.fields(WorldConfig)} - {"n_predators", "n_prey"}
-_TASK_KEYS = {"iterations", "idle_exclusion", "eps_fraction", "approach_weight"}
+_TASK_KEYS = {"iterations", "idle_exclusion", "eps_fraction", "approach_weight", "approach_rule"}
 OVERRIDES = tuple(sorted(_WORLD_KEYS | _TASK_KEYS))
 
 

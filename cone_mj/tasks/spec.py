@@ -8,6 +8,8 @@ from cone_mj.core import checks
 from cone_mj.world.capture import check_rule
 from cone_mj.world.config import WorldConfig
 
+APPROACH_RULES = ("kth", "closest_k")  # cone_mj.tasks.fitness.approach_term
+
 
 @dataclasses.dataclass(frozen=True)
 class TaskSpec:
@@ -22,6 +24,7 @@ class TaskSpec:
     idle_exclusion: bool = False  # paper Sect. 4.7: -1 per predator per stationary iteration
     eps_fraction: float = 0.1  # immobile / idle: moved < this x top speed x iteration time
     approach_weight: float = 0.0  # beyond the paper: + this x the k-th closest predator's closeness to the prey per iteration
+    approach_rule: str = "kth"  # kth: the k-th closest predator's closeness; closest_k: the mean of the k closest
 
     def __post_init__(self):
         check_rule(self.rule, self.k)
@@ -30,6 +33,7 @@ class TaskSpec:
         checks.integer("iterations", self.iterations, 1)
         checks.real("eps_fraction", self.eps_fraction, 0.0, 1.0, open_low=True, open_high=True)
         checks.real("approach_weight", self.approach_weight, 0.0, 1.0, what="0: the paper's fitness alone")
+        checks.choice("approach_rule", self.approach_rule, APPROACH_RULES)
 
     @property
     def n_predators(self) -> int:

@@ -127,6 +127,8 @@ BAD = [
     (["+task.options.speed=2"], "unknown task option 'speed'"),
     (["+task.options.approach_weight=0.1"], "task.options.approach_weight is not allowed: set protocol.approach_weight="),
     (["protocol.approach_weight=2"], "protocol.approach_weight=2.0 is not allowed: it must be a number in [0, 1]"),
+    (["protocol.approach_rule=mean"], "protocol.approach_rule='mean' is not allowed: choose one of kth, closest_k"),
+    (["+task.options.approach_rule=kth"], "task.options.approach_rule is not allowed: set protocol.approach_rule="),
     (["protocol.arena_side=0.5"], "protocol.arena_side=0.5 is not allowed for 4 robots: it must be at least 0.66 m"),
     (["+protocol.method_params.zzz=1"], "protocol.method_params.zzz is not a parameter of cone"),
     (["eval.address=auto"], "eval.address='auto' is not allowed with eval=local"),

@@ -109,3 +109,21 @@ def test_evaluator_capture_fitness_ignores_the_approach_term():
     assert np.array_equal(plain.capture_fitness, shaped.capture_fitness)
     assert np.array_equal(plain.capture_fitness, plain.team_fitness)
     assert np.all(shaped.team_fitness >= plain.team_fitness) and np.any(shaped.team_fitness > plain.team_fitness)
+
+
+def test_closest_k_rule_pays_each_of_the_k_closest_and_no_other():
+    """approach_rule=closest_k (k = 2 of 3): the mean of the two closest; one predator coming closer pays even
+    when its partner is far (the credit a coevolved predator needs), the third predator is still free."""
+    prox = np.array([[0.9, 0.1, 0.0]])
+    assert approach_term(prox, 2, "closest_k") == pytest.approx([0.5])
+    assert approach_term(np.array([[0.9, 0.1, 0.05]]), 2, "closest_k") == pytest.approx([0.5])  # third free
+    assert approach_term(np.array([[1.0, 0.1, 0.0]]), 2, "closest_k") > approach_term(prox, 2, "closest_k")
+    assert approach_term(np.array([[1.0, 0.1, 0.0]]), 2) == approach_term(prox, 2)  # kth: no credit for it
+    per_prey = np.array([[[0.9, 0.1], [0.6, 0.8], [0.2, 0.4]]])
+    assert approach_term(per_prey, 2, "closest_k") == pytest.approx([((0.9 + 0.6) / 2 + (0.8 + 0.4) / 2) / 2])
+    task = get_task("pursuit", team_type=2, iterations=5, approach_weight=0.1, approach_rule="closest_k")
+    sc = Scorer(task, 1)
+    gain = sc.update(0, np.array([[False]]), np.ones((1, 4)), prox)[0, 0]
+    assert gain == pytest.approx(0.05)
+    with pytest.raises(ValueError, match=r"approach_rule='mean' is not allowed: choose one of kth, closest_k"):
+        get_task("pursuit", team_type=2, approach_rule="mean")
