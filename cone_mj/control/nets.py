@@ -23,6 +23,15 @@ def sigmoid(x: np.ndarray) -> np.ndarray:
     return 0.5 * (1.0 + np.tanh(0.5 * x))  # exact logistic, no overflow
 
 
+def _sigmoid_(x: np.ndarray) -> np.ndarray:
+    """sigmoid(x) computed in place in x (a fresh float array), the same operations in the same order."""
+    x *= 0.5
+    np.tanh(x, out=x)
+    x += 1.0
+    x *= 0.5
+    return x
+
+
 class PredatorNet:
     """Recurrent predator nets, one per (simulation, predator), from genomes (B, n, 144).
 
@@ -44,9 +53,11 @@ class PredatorNet:
 
     def act(self, obs, t: int) -> np.ndarray:
         x = np.concatenate([obs.predator_ir, obs.light, self.hidden], axis=-1)  # (B, n, 22)
-        self.hidden = sigmoid(np.einsum("bnhi,bni->bnh", self.w_in, x))
-        out = sigmoid(np.einsum("bnoh,bnh->bno", self.w_out, self.hidden))
-        return 2.0 * out - 1.0
+        self.hidden = _sigmoid_(np.einsum("bnhi,bni->bnh", self.w_in, x))
+        out = _sigmoid_(np.einsum("bnoh,bnh->bno", self.w_out, self.hidden))
+        out *= 2.0
+        out -= 1.0
+        return out
 
 
 class PreyNet:

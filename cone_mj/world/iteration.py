@@ -25,7 +25,7 @@ class IterationInfo:
 
 def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndarray:
     """Apply wheel commands; return the positions (B, R, 2) at the start of the iteration."""
-    start = world.poses(sim)[..., :2]
+    start = world.xy(sim)
     world.command(sim, np.concatenate([predator_cmd, prey_cmd], axis=1))
     return start
 
@@ -37,8 +37,9 @@ def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float,
     ids: the simulations stepped this iteration (None: all); only they are sensed.
     """
     sim.sense(ids)
-    end = world.poses(sim)[..., :2]
-    moved = np.hypot(*np.moveaxis(end - start_xy, -1, 0))
+    end = world.xy(sim)
+    step = end - start_xy
+    moved = np.hypot(step[..., 0], step[..., 1])
     touching = world.touching(sim)
     n = world.cfg.n_predators
     caught = capture.captured(rule, k, touching, moved[:, n:], eps)

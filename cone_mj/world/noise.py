@@ -14,14 +14,26 @@ _M2 = np.uint64(0x94D049BB133111EB)
 _GOLD = np.uint64(0x9E3779B97F4A7C15)
 
 
+_S30, _S27, _S31 = np.uint64(30), np.uint64(27), np.uint64(31)
+
+
 def _mix(x: np.ndarray) -> np.ndarray:
-    """splitmix64 finaliser, elementwise on uint64."""
-    with np.errstate(over="ignore"):
-        x = x ^ (x >> np.uint64(30))
+    """splitmix64 finaliser, elementwise on uint64; a new value, x is not changed.
+
+    Callers hold np.errstate(over="ignore") (scalars warn on wrap-around).
+    Arrays are updated in place after the first operation (fewer allocations).
+    """
+    x = x ^ (x >> _S30)
+    if not isinstance(x, np.ndarray):  # a scalar seed
         x = x * _M1
-        x = x ^ (x >> np.uint64(27))
+        x = x ^ (x >> _S27)
         x = x * _M2
-        return x ^ (x >> np.uint64(31))
+        return x ^ (x >> _S31)
+    x *= _M1
+    x ^= x >> _S27
+    x *= _M2
+    x ^= x >> _S31
+    return x
 
 
 def uniform(seeds: np.ndarray, *counters) -> np.ndarray:

@@ -26,6 +26,10 @@ class FreePose:
         yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
         return np.concatenate([qpos[:, self._xy], yaw[..., None]], axis=-1)
 
+    def xy(self, qpos: np.ndarray) -> np.ndarray:
+        """x, y (B, R, 2), without the heading."""
+        return qpos[:, self._xy]
+
     def velocity(self, qvel: np.ndarray) -> np.ndarray:
         """vx, vy, yaw rate (B, R, 3)."""
         return np.concatenate([qvel[:, self._lin], qvel[:, self._yawrate][..., None]], axis=-1)
@@ -57,6 +61,9 @@ class PlanarPose:
         pose = qpos[:, self._q]
         pose[..., 2] = wrap_angle(pose[..., 2])  # the hinge angle accumulates turns
         return pose
+
+    def xy(self, qpos: np.ndarray) -> np.ndarray:
+        return qpos[:, self._q[:, :2]]
 
     def velocity(self, qvel: np.ndarray) -> np.ndarray:
         return qvel[:, self._v]

@@ -66,6 +66,10 @@ class World:
         self._pose = POSES[cfg.physics](lay.qpos_adr, lay.dof_adr)
         top = np.array([cfg.wheel_speed(prey=n.startswith("prey")) for n in lay.names])
         self._top = top[:, None]  # (R, 1) rad/s
+        # Wheel actuators usually come in order: then a slice replaces the fancy
+        # indexing of every iteration. (The IR readings keep theirs: its result's
+        # memory layout decides how BLAS sums the prey's matrix products.)
+        self._ctrl = _as_slice(lay.ctrl_idx)
 
     # -- placement ---------------------------------------------------------
     def sample_starts(self, rng: np.random.Generator) -> np.ndarray:
@@ -98,6 +102,10 @@ class World:
         """x, y, heading of every robot, (B, R, 3)."""
         return self._pose.read(sim.qpos)
 
+    def xy(self, sim) -> np.ndarray:
+        """x, y of every robot, (B, R, 2): poses(sim)[..., :2] without computing headings."""
+        return self._pose.xy(sim.qpos)
+
     def observe(self, sim) -> Observation:
         pose = self.poses(sim)
         vel = self._pose.velocity(sim.qvel)
@@ -114,8 +122,22 @@ class World:
     # -- actuation ---------------------------------------------------------
     def command(self, sim, commands: np.ndarray) -> None:
         """Wheel commands (B, R, 2) as fractions of each robot's top speed, clipped to [-1, 1]."""
-        sim.ctrl[:, self.layout.ctrl_idx] = np.clip(commands, -1.0, 1.0) * self._top
+        value = np.clip(commands, -1.0, 1.0)
+        value *= self._top
+        if self._ctrl is None:
+            sim.ctrl[:, self.layout.ctrl_idx] = value
+        else:
+            sim.ctrl[:, self._ctrl] = value.reshape(len(value), -1)
 
     def upright(self, sim) -> np.ndarray:
         """Cosine of each robot's tilt, (B, R): 1 is flat."""
         return self._pose.upright(sim.qpos)
+
+
+def _as_slice(index: np.ndarray) -> slice | None:
+    """The slice equal to index.ravel() when that is a run of consecutive integers, else None."""
+    flat = np.asarray(index).ravel()
+    if len(flat) and np.array_equal(flat, np.arange(flat[0], flat[0] + len(flat))):
+        return slice(int(flat[0]), int(flat[0]) + len(flat))
+    return None
+
