@@ -54,10 +54,11 @@ class MotorLabeller:
         v, w = drive(cmd)
         turn, speed = np.abs(w), np.abs(v)
         out = np.full(v.shape, _FORWARD, dtype=np.int8)
-        out[(v > 0) & (turn > self.arc * v)] = _ARC
-        out[v < 0] = _REVERSE
-        out[(turn >= speed) & (turn > 0)] = _SPIN
-        out[_still(cmd, self.idle)] = _IDLE
+        # Later rules override earlier ones; copyto(where=) is boolean assignment without the index building.
+        np.copyto(out, _ARC, where=(v > 0) & (turn > self.arc * v))
+        np.copyto(out, _REVERSE, where=v < 0)
+        np.copyto(out, _SPIN, where=(turn >= speed) & (turn > 0))
+        np.copyto(out, _IDLE, where=_still(cmd, self.idle))
         return out
 
 
