@@ -81,7 +81,10 @@ class World:
         for i in range(n):
             for _ in range(10_000):
                 p = rng.uniform(-half, half, size=2)
-                if i == 0 or np.min(np.hypot(*(xy[:i] - p).T)) >= min_gap:
+                if i == 0:
+                    break
+                d = xy[:i] - p
+                if np.hypot(d[:, 0], d[:, 1]).min() >= min_gap:
                     break
             else:
                 raise ValueError(f"arena_side={cfg.arena_side} is too small to place {n} robots apart")
