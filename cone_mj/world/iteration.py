@@ -9,6 +9,7 @@ once, at the state the controllers read next (the substeps run without them).
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -20,7 +21,18 @@ class IterationInfo:
     touching: np.ndarray  # (B, n_pred, n_prey) bool
     captured: np.ndarray  # (B, n_prey) bool
     moved: np.ndarray  # (B, R) distance travelled during the iteration (m)
-    proximity: np.ndarray  # (B, n_pred) closeness to the nearest prey after the iteration, in [0, 1]
+    end_xy: np.ndarray  # (B, R, 2) positions after the iteration
+    n_predators: int
+    sensor_range: float
+
+    @functools.cached_property
+    def proximity(self) -> np.ndarray:
+        """(B, n_pred) closeness to the nearest prey after the iteration, in [0, 1].
+
+        Computed on first use: only the approach term of the fitness needs it.
+        """
+        n = self.n_predators
+        return sensors.prey_proximity(self.end_xy[:, :n], self.end_xy[:, n:], self.sensor_range)
 
 
 def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndarray:
@@ -43,5 +55,5 @@ def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float,
     touching = world.touching(sim)
     n = world.cfg.n_predators
     caught = capture.captured(rule, k, touching, moved[:, n:], eps)
-    near = sensors.prey_proximity(end[:, :n], end[:, n:], world.cfg.sensor_range)
-    return IterationInfo(touching=touching, captured=caught, moved=moved, proximity=near)
+    return IterationInfo(touching=touching, captured=caught, moved=moved, end_xy=end, n_predators=n,
+                         sensor_range=world.cfg.sensor_range)
