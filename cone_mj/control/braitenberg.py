@@ -11,6 +11,7 @@ from cone_mj.world import noise
 _LEFT = np.array([0.6, 1.2, 1.6, 0.0, 0.0, 0.0, 0.0, 0.0])
 _RIGHT = np.array([0.0, 0.0, 0.0, 1.6, 1.2, 0.6, 0.0, 0.0])
 _REAR = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0])
+BLOCK = 20  # iterations of noise drawn at once (a multiple of the 10-iteration turn period)
 
 
 class BraitenbergPrey:
@@ -23,31 +24,37 @@ class BraitenbergPrey:
     def __init__(self, jitter: float = 0.05):
         self.jitter = jitter
         self._seeds = None
-        self._sign = (None, None)  # (t // 10, sign): the turn direction changes every 10 iterations
+        self._draws = None  # (first t, n_prey, jitter draws (B, BLOCK, m), turn signs (B, BLOCK // 10, m))
 
     def reset(self, seeds: np.ndarray) -> None:
         self._seeds = np.asarray(seeds, dtype=np.uint64)
-        self._sign = (None, None)
+        self._draws = None
 
-    def _turn_sign(self, t: int, idx: np.ndarray) -> np.ndarray:
-        """-1 or 1 per (simulation, prey): a head-on obstacle's turn direction, drawn once per 10 iterations."""
-        key, sign = self._sign
-        if key != (t // 10, idx.shape) or sign is None:
-            draw = noise.uniform(self._seeds[:, None], t // 10, idx[None, :], 2)
-            sign = np.where(draw < 0.5, -1.0, 1.0)
-            self._sign = ((t // 10, idx.shape), sign)
-        return sign
+    def _noise(self, t: int, m: int) -> tuple[np.ndarray, np.ndarray]:
+        """The jitter draw (B, m) of iteration t and the turn sign (B, m) of its 10-iteration period.
+
+        Both are pure functions of (seed, counters), drawn BLOCK iterations at a
+        time: the same numbers, for a tenth of the calls.
+        """
+        d = self._draws
+        if d is None or d[1] != m or not d[0] <= t < d[0] + BLOCK:
+            t0, idx = t - t % BLOCK, np.arange(m)[None, None, :]
+            seeds = self._seeds[:, None, None]
+            u = noise.uniform(seeds, np.arange(t0, t0 + BLOCK)[None, :, None], idx, 1)
+            draw = noise.uniform(seeds, np.arange(t0 // 10, (t0 + BLOCK) // 10)[None, :, None], idx, 2)
+            self._draws = d = (t0, m, u, np.where(draw < 0.5, -1.0, 1.0))
+        return d[2][:, t - d[0]], d[3][:, t // 10 - d[0] // 10]
 
     def act(self, obs, t: int) -> np.ndarray:
         ir = obs.prey_ir  # (B, m, 8)
         left, right, rear = ir @ _LEFT, ir @ _RIGHT, ir @ _REAR
-        idx = np.arange(ir.shape[1])
-        u = noise.uniform(self._seeds[:, None], t, idx[None, :], 1)  # (B, m)
-        sign = self._turn_sign(t, idx)
+        u, sign = self._noise(t, ir.shape[1])
         jam = np.minimum(ir[..., 2], ir[..., 3]) > 0.5
         base = 1.0 - 0.5 * np.maximum(left, right) + 0.5 * rear
-        cmd_l = base + left - right + self.jitter * (u - 0.5)
-        cmd_r = base + right - left - self.jitter * (u - 0.5)
-        cmd_l = np.where(jam, sign, cmd_l)
-        cmd_r = np.where(jam, -sign, cmd_r)
-        return np.clip(np.stack([cmd_l, cmd_r], axis=-1), -1.0, 1.0)
+        jitter = self.jitter * (u - 0.5)
+        cmd = np.empty(ir.shape[:-1] + (2,))
+        cmd[..., 0] = base + left - right + jitter
+        cmd[..., 1] = base + right - left - jitter
+        np.copyto(cmd[..., 0], sign, where=jam)
+        np.copyto(cmd[..., 1], -sign, where=jam)
+        return np.clip(cmd, -1.0, 1.0, out=cmd)

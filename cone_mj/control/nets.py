@@ -54,8 +54,12 @@ class PredatorNet:
     def act(self, obs, t: int) -> np.ndarray:
         x = np.concatenate([obs.predator_ir, obs.light, self.hidden], axis=-1)  # (B, n, 22)
         self.hidden = _sigmoid_(np.einsum("bnhi,bni->bnh", self.w_in, x))
-        out = _sigmoid_(np.einsum("bnoh,bnh->bno", self.w_out, self.hidden))
-        out *= 2.0
+        # 2 sigmoid(z) - 1 = 2 (0.5 (1 + tanh(z / 2))) - 1 = (1 + tanh(z / 2)) - 1 bit for bit:
+        # halving and doubling 1 + tanh (0 or at least 2**-53) are exact.
+        out = np.einsum("bnoh,bnh->bno", self.w_out, self.hidden)
+        out *= 0.5
+        np.tanh(out, out=out)
+        out += 1.0
         out -= 1.0
         return out
 

@@ -64,7 +64,7 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
         start = iteration.begin(world, sim, pred_cmd, prey_cmd)
         sim.step(world.cfg.n_substeps, ids)
         info = iteration.finish(world, sim, start, task.rule, task.k, task.capture_eps, ids)
-        counter.update(labeller.classify(pred_cmd, obs.light), live)
+        counter.update(labeller.classify(pred_cmd, obs.light), None if ids is None else live)
         scorer.update(t, info.captured, info.moved, info.proximity if task.approach_weight > 0 else None)
         steps += int(live.sum())
         if rec is not None:

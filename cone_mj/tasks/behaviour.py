@@ -108,9 +108,15 @@ class SwitchCounter:
 
     def update(self, labels: np.ndarray, active: np.ndarray | None = None) -> None:
         """Add one iteration; `active` (B,) masks simulations whose epoch has ended."""
-        live = np.ones(labels.shape[0], bool) if active is None else active
-        inc = live[:, None].astype(np.int64)
-        self.counts[self._rows, self._cols, labels] += inc  # each (sim, predator) once: no repeats
+        if active is None:  # every epoch live: add 1 everywhere
+            self.counts[self._rows, self._cols, labels] += 1  # each (sim, predator) once: no repeats
+            if self._prev is not None:
+                self.switches += labels != self._prev
+                self.possible += 1
+            self._prev = labels
+            return
+        inc = active[:, None].astype(np.int64)
+        self.counts[self._rows, self._cols, labels] += inc
         if self._prev is not None:
             self.switches += (labels != self._prev) * inc
             self.possible += inc
