@@ -7,6 +7,7 @@ import numpy as np
 from cone_mj.world.config import LIGHT_ANGLES_DEG, ROBOT_RADIUS
 
 LIGHT_ANGLES = np.radians(np.array(LIGHT_ANGLES_DEG))
+assert np.all(np.abs(LIGHT_ANGLES) <= np.pi), "light_readings' wrap needs sensor angles within +-pi"
 _TWO_PI = 2 * np.pi
 
 
@@ -29,6 +30,11 @@ def wrap_angle(a: np.ndarray) -> np.ndarray:
     y = np.asarray(a) + np.pi
     if not isinstance(y, np.ndarray) or y.size == 0 or not (y.min() >= -_TWO_PI and y.max() < 2 * _TWO_PI):
         return y % _TWO_PI - np.pi
+    return _wrap_shifted(y)
+
+
+def _wrap_shifted(y: np.ndarray) -> np.ndarray:
+    """wrap_angle(a) from y = a + pi, a fresh array with every value in [-2 pi, 4 pi), in place."""
     np.add(y, _TWO_PI, out=y, where=y < 0.0)
     np.subtract(y, _TWO_PI, out=y, where=y >= _TWO_PI)
     y -= np.pi
@@ -68,7 +74,10 @@ def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: flo
     each prey is computed once per (predator, prey), then masked per sensor.
     """
     dist, bearing = prey_geometry(pred_pose, prey_xy)
-    off = wrap_angle(bearing[..., None] - LIGHT_ANGLES)  # (B, n, m, 8)
+    # bearing is wrapped and |LIGHT_ANGLES| <= pi, so bearing - angle + pi is in [-pi, 3 pi]: no range check.
+    shifted = bearing[..., None] - LIGHT_ANGLES  # (B, n, m, 8)
+    shifted += np.pi
+    off = _wrap_shifted(shifted)
     inside = np.abs(off) <= aperture / 2
     value = np.where(inside, closeness(dist, sensor_range)[..., None], 0.0)
     return value.max(axis=2)
