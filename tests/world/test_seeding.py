@@ -19,9 +19,9 @@ def _cases():
 def test_noise_seeds_and_placements_match_numpy():
     seeds, epochs = _cases()
     assert seeding.supported(seeds, epochs)
-    ref = [epoch_streams(s, e) for s, e in zip(seeds, epochs)]
+    ref = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
     assert np.array_equal(seeding.noise_seeds(seeds, epochs), np.array([n for _, n in ref], dtype=np.uint64))
-    for (want, _), got in zip(ref, seeding.placements(seeds, epochs)):
+    for (want, _), got in zip(ref, seeding.placements(seeds, epochs), strict=True):
         assert got.bit_generator.state == want.bit_generator.state
         assert np.array_equal(got.uniform(size=3), want.uniform(size=3))
 
