@@ -54,10 +54,11 @@ class MotorLabeller:
         v, w = drive(cmd)
         turn, speed = np.abs(w), np.abs(v)
         out = np.full(v.shape, _FORWARD, dtype=np.int8)
-        out[(v > 0) & (turn > self.arc * v)] = _ARC
-        out[v < 0] = _REVERSE
-        out[(turn >= speed) & (turn > 0)] = _SPIN
-        out[_still(cmd, self.idle)] = _IDLE
+        # Later rules override earlier ones; copyto(where=) is boolean assignment without the index building.
+        np.copyto(out, _ARC, where=(v > 0) & (turn > self.arc * v))
+        np.copyto(out, _REVERSE, where=v < 0)
+        np.copyto(out, _SPIN, where=(turn >= speed) & (turn > 0))
+        np.copyto(out, _IDLE, where=_still(cmd, self.idle))
         return out
 
 
@@ -107,9 +108,15 @@ class SwitchCounter:
 
     def update(self, labels: np.ndarray, active: np.ndarray | None = None) -> None:
         """Add one iteration; `active` (B,) masks simulations whose epoch has ended."""
-        live = np.ones(labels.shape[0], bool) if active is None else active
-        inc = live[:, None].astype(np.int64)
-        self.counts[self._rows, self._cols, labels] += inc  # each (sim, predator) once: no repeats
+        if active is None:  # every epoch live: add 1 everywhere
+            self.counts[self._rows, self._cols, labels] += 1  # each (sim, predator) once: no repeats
+            if self._prev is not None:
+                self.switches += labels != self._prev
+                self.possible += 1
+            self._prev = labels
+            return
+        inc = active[:, None].astype(np.int64)
+        self.counts[self._rows, self._cols, labels] += inc
         if self._prev is not None:
             self.switches += (labels != self._prev) * inc
             self.possible += inc

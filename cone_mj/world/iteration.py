@@ -9,6 +9,7 @@ once, at the state the controllers read next (the substeps run without them).
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -20,12 +21,23 @@ class IterationInfo:
     touching: np.ndarray  # (B, n_pred, n_prey) bool
     captured: np.ndarray  # (B, n_prey) bool
     moved: np.ndarray  # (B, R) distance travelled during the iteration (m)
-    proximity: np.ndarray  # (B, n_pred) closeness to the nearest prey after the iteration, in [0, 1]
+    end_xy: np.ndarray  # (B, R, 2) positions after the iteration
+    n_predators: int
+    sensor_range: float
+
+    @functools.cached_property
+    def proximity(self) -> np.ndarray:
+        """(B, n_pred) closeness to the nearest prey after the iteration, in [0, 1].
+
+        Computed on first use: only the approach term of the fitness needs it.
+        """
+        n = self.n_predators
+        return sensors.prey_proximity(self.end_xy[:, :n], self.end_xy[:, n:], self.sensor_range)
 
 
 def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndarray:
     """Apply wheel commands; return the positions (B, R, 2) at the start of the iteration."""
-    start = world.poses(sim)[..., :2]
+    start = world.xy(sim)
     world.command(sim, np.concatenate([predator_cmd, prey_cmd], axis=1))
     return start
 
@@ -37,10 +49,11 @@ def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float,
     ids: the simulations stepped this iteration (None: all); only they are sensed.
     """
     sim.sense(ids)
-    end = world.poses(sim)[..., :2]
-    moved = np.hypot(*np.moveaxis(end - start_xy, -1, 0))
+    end = world.xy(sim)
+    step = end - start_xy
+    moved = np.hypot(step[..., 0], step[..., 1])
     touching = world.touching(sim)
     n = world.cfg.n_predators
     caught = capture.captured(rule, k, touching, moved[:, n:], eps)
-    near = sensors.prey_proximity(end[:, :n], end[:, n:], world.cfg.sensor_range)
-    return IterationInfo(touching=touching, captured=caught, moved=moved, proximity=near)
+    return IterationInfo(touching=touching, captured=caught, moved=moved, end_xy=end, n_predators=n,
+                         sensor_range=world.cfg.sensor_range)
