@@ -65,11 +65,20 @@ def test_protocols_scale_populations_and_the_paper_uses_table_3():
     assert population_size("cne", 3, 0.05) == 73 and population_size("mesp", 2, 1.0) == 306
 
 
-def test_quick_adds_idle_exclusion_and_the_override_wins():
-    assert validate([])[1].factory.spec().idle_exclusion is True
-    assert validate(["idle_exclusion=false"])[1].factory.spec().idle_exclusion is False
+def test_idle_exclusion_is_the_protocols_choice_and_the_override_wins():
+    assert validate([])[1].factory.spec().idle_exclusion is False  # quick: the approach term, no idle penalty
+    assert validate(["idle_exclusion=true"])[1].factory.spec().idle_exclusion is True
     assert validate(["protocol=lab"])[1].factory.spec().idle_exclusion is False
     assert validate(["protocol=lab", "idle_exclusion=true"])[1].factory.spec().idle_exclusion is True
+
+
+def test_quick_holds_the_settings_its_docs_state():
+    """make run's protocol (docs/protocols.md): planar, 0.8 m, closest_k approach term of weight 0.3."""
+    spec = validate([])[1].factory.spec()
+    assert spec.world.physics == "planar" and spec.world.arena_side == 0.8
+    assert spec.approach_rule == "closest_k" and spec.approach_weight == 0.3 and spec.iterations == 150
+    paper = validate(["protocol=paper"])[1].factory.spec()
+    assert paper.approach_weight == 0.0 and paper.world.physics == "wheels" and paper.approach_rule == "kth"
 
 
 def test_method_params_and_task_options_reach_the_method_and_the_world():
