@@ -27,11 +27,13 @@ import yaml
 CONFIG, METRICS, SUMMARY, BEST_TEAM = "config.yaml", "metrics.csv", "summary.json", "best_team.npz"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 ID_COLUMNS = ("run", "sweep", "method", "task", "team_type", "task_id", "task_tag", "protocol", "physics",
-              "prey", "seed", "idle_exclusion", "approach_weight", "complete", "path")  # fmt: skip
+              "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule", "complete", "path")  # fmt: skip
 REQUIRED_METRICS = ("generation", "best_fitness", "mean_fitness", "max_capture_fitness", "mean_capture_fitness")
 DEFAULT_PHYSICS = "wheels"  # runs written before protocol.physics existed
 _POP = re.compile(r"pop(\d+)_(.+)")
-_SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight"}
+_SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight",
+                 "approach_rule", "physics"}
+DEFAULT_APPROACH_RULE = "kth"  # runs written before protocol.approach_rule existed
 
 
 class LoadError(ValueError):
@@ -137,9 +139,11 @@ def identity(run_dir: Path, config: dict, complete: bool) -> dict:
         "run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
         "method": config["method"]["name"], "task": t["name"], "team_type": t.get("team_type"),
         "task_id": t.get("task_id"), "task_tag": task_tag(t["name"], t.get("team_type"), t.get("task_id")),
-        "protocol": p["name"], "physics": p.get("physics", DEFAULT_PHYSICS), "prey": _get(config, "prey"),
+        "protocol": p["name"], "physics": (t.get("options") or {}).get("physics", p.get("physics", DEFAULT_PHYSICS)),
+        "prey": _get(config, "prey"),
         "seed": config["seed"], "idle_exclusion": bool(p.get("idle_exclusion") if idle is None else idle),
-        "approach_weight": p.get("approach_weight"), "complete": complete, "path": str(run_dir),
+        "approach_weight": p.get("approach_weight"), "approach_rule": p.get("approach_rule", DEFAULT_APPROACH_RULE),
+        "complete": complete, "path": str(run_dir),
     }  # fmt: skip
 
 

@@ -179,8 +179,8 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
         f"cone-mj: {what} {plan.method} on {task_name} (protocol {plan.config['protocol']['name']}, "
         f"{plan.config['prey']['name'] if plan.config['prey']['file'] is None else plan.config['prey']['file']} prey), "
         f"{'idle exclusion on, ' if plan.task.idle_exclusion else ''}"
-        f"{f'approach weight {w:g}, ' if (w := plan.task.approach_weight) else ''}"
-        f"seed {plan.seed}, population {p.population_size} x {p.n_predators}, "
+        f"{f'approach weight {w:g} ({plan.task.approach_rule}), ' if (w := plan.task.approach_weight) else ''}"
+        f"{plan.task.world.physics} physics, seed {plan.seed}, population {p.population_size} x {p.n_predators}, "
         f"{p.evaluations_per_generation} evaluations per generation, generations {done}-{plan.generations - 1}, "
         f"eval={plan.pool}, workers={'auto' if plan.workers is None else plan.workers}",
         file=out, flush=True,
@@ -264,6 +264,8 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "seed": plan.seed,
         "idle_exclusion": bool(spec.idle_exclusion),
         "approach_weight": float(spec.approach_weight),
+        "approach_rule": spec.approach_rule,
+        "physics": spec.world.physics,
         "population_size": p.population_size,
         "n_predators": p.n_predators,
         "generations": plan.generations,

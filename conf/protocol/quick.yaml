@@ -2,14 +2,14 @@
 # Random and young teams practically never immobilize the prey, so quick adds documented terms and
 # settings beyond the paper (docs/protocols.md): the approach term (+ 0.3 x the mean closeness of the
 # k = 2 closest predators to the prey per iteration, approach_rule closest_k), initial genes U[-1, 1],
-# one set of start positions per generation, a 0.8 m arena, and the planar robot model (3-4x cheaper
-# per iteration than wheels: docs/world.md). No idle penalty: with it the fitness rose by the
+# one set of start positions per generation, a 0.85 m arena (the smallest that fits every team type:
+# 8 robots need 0.83 m), and the planar robot model (3-4x cheaper per iteration than wheels: docs/world.md). No idle penalty: with it the fitness rose by the
 # predators learning to keep moving, not to capture. The capture fitness (the paper's) is reported apart.
 name: quick
 generations: 35
 n_epochs: 2
 iterations: 150
-arena_side: 0.8
+arena_side: 0.85
 population_scale: 0.25
 idle_exclusion: false
 approach_weight: 0.3

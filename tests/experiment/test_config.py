@@ -73,9 +73,9 @@ def test_idle_exclusion_is_the_protocols_choice_and_the_override_wins():
 
 
 def test_quick_holds_the_settings_its_docs_state():
-    """make run's protocol (docs/protocols.md): planar, 0.8 m, closest_k approach term of weight 0.3."""
+    """make run's protocol (docs/protocols.md): planar, 0.85 m, closest_k approach term of weight 0.3."""
     spec = validate([])[1].factory.spec()
-    assert spec.world.physics == "planar" and spec.world.arena_side == 0.8
+    assert spec.world.physics == "planar" and spec.world.arena_side == 0.85
     assert spec.approach_rule == "closest_k" and spec.approach_weight == 0.3 and spec.iterations == 150
     paper = validate(["protocol=paper"])[1].factory.spec()
     assert paper.approach_weight == 0.0 and paper.world.physics == "wheels" and paper.approach_rule == "kth"
