@@ -13,9 +13,12 @@ def test_load_builds_the_planar_world():
 
 
 @pytest.mark.parametrize("overrides,physics", [
-    ([], "wheels"),
-    (["+task.options.physics=planar"], "planar"),
-    (["protocol=lab", "protocol.physics=planar"], "planar"),
+    ([], "planar"),  # quick
+    (["protocol=lab"], "planar"),
+    (["protocol=smoke"], "wheels"),
+    (["protocol=paper"], "wheels"),
+    (["protocol=smoke", "+task.options.physics=planar"], "planar"),
+    (["protocol=lab", "protocol.physics=wheels"], "wheels"),
     (["protocol.physics=planar", "+task.options.physics=wheels"], "wheels"),  # the task option wins
 ])
 def test_cli_physics_option_and_protocol_key(overrides, physics):
