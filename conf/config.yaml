@@ -50,7 +50,7 @@ hydra:
         seed=N                 run seed >= 0                                                (default 0)
         workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
         idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: off;
-                               null: the protocol's choice (quick true, others false)            (default null)
+                               null: the protocol's choice (false in every shipped protocol)     (default null)
         render=BOOL            at the end, draw curves.png and film the best team on a held-out lifetime
                                (capture.mp4, capture.png) in the run directory; false skips them (default true)
         resume=DIR             continue runs/<dir>; only workers=, eval= and render= may be given with it
@@ -59,7 +59,9 @@ hydra:
         protocol.generations=N  protocol.n_epochs=N  protocol.iterations=N  protocol.arena_side=M
         protocol.population_scale=X (0, 1]   method.population_size=N (null = paper size x scale)
         protocol.approach_weight=W [0, 1]  (beyond the paper: + W x closeness to the prey per iteration;
-                               quick and lab 0.1, smoke and paper 0; docs/protocols.md)
+                               quick and lab 0.3, smoke and paper 0; docs/protocols.md)
+        protocol.approach_rule=kth|closest_k  (the k-th closest predator, or the mean of the k closest;
+                               quick and lab closest_k)    protocol.physics=wheels|planar
         +method.params.NAME=VALUE  (e.g. +method.params.bst=0.4; docs/algorithms.md)
         +task.options.NAME=VALUE   (e.g. +task.options.predator_speed=0.4)   prey.file=FILE.npz
         eval.address=ADDR (eval=ray: a cluster, e.g. auto)   eval.chunks_per_worker=N
