@@ -2,7 +2,7 @@
 # Paper Fig. 15 / Sect. 4.6: CONE and its ablations CONE-1 (no GDM), CONE-2 (no SDM), CONE-3 (neither),
 # CONE-4 (no elite evaluation) on pursuit team types 1-10, 20 seeds each.
 # Size: 5 methods x 10 team types x 20 seeds = 1000 runs (docs/experiments.md: wall times).
-# Run: cone-mj -m +experiment=fig15 protocol=lab   (command-line values replace these, e.g. seed=0,1,2)
+# Run: cone-mj -m +experiment=fig15 protocol=lab protocol.arena_side=0.85   (command-line values replace these, e.g. seed=0,1,2)
 hydra:
   sweeper:
     params:
