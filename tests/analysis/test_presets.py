@@ -45,6 +45,18 @@ def test_a_preset_states_its_size_and_every_method_and_task_plans(name):
         assert base["task"]["name"] == "validation"
 
 
+@pytest.mark.parametrize("name", PRESETS)
+def test_a_preset_plans_at_lab_scale_with_the_run_line_its_header_gives(name):
+    """Each preset's `# Run:` line (lab, plus the arena every team type fits in where it sweeps team types)."""
+    text = (conf_dir() / "experiment" / f"{name}.yaml").read_text()
+    line = re.search(r"# Run: cone-mj -m (.+?)   \(", text).group(1).split()
+    base = to_plain(compose(line))
+    task_key = next(k for k in _params(name) if k.startswith("task."))
+    largest = max(int(v) for v in sweep_jobs([f"{task_key}={_params(name)[task_key]}"]) for v in [v[0].partition("=")[2]])
+    config = {**base, "task": {**base["task"], task_key.split(".")[1]: largest}}
+    assert plan(config).config["protocol"]["name"] == "lab"
+
+
 def test_a_smoke_sweep_through_a_preset_runs(tmp_path):
     sweep = sweep_in(tmp_path, ["+experiment=fig15", "method=cone,cone-1", "task.team_type=1", "seed=0",
                                 "protocol=smoke", "protocol.generations=1", "workers=0", "protocol.iterations=20"])
