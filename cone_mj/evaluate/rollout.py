@@ -13,7 +13,7 @@ import numpy as np
 from cone_mj.tasks.behaviour import DefaultLabeller, SwitchCounter
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.spec import TaskSpec
-from cone_mj.world import iteration, seeding
+from cone_mj.world import iteration
 from cone_mj.world.sim import BatchSim
 from cone_mj.world.world import World, epoch_streams
 
@@ -41,13 +41,9 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
     n_sims, npred = len(seeds), task.n_predators
     if len(seeds) != len(epochs):
         raise ValueError(f"{len(seeds)} seeds for {len(epochs)} epochs: give one seed per epoch")
-    if seeding.supported(seeds, epochs):  # the same streams, hashed for the whole batch at once
-        starts = np.stack([world.sample_starts(rng) for rng in seeding.placements(seeds, epochs)])
-        noise_seeds = seeding.noise_seeds(seeds, epochs)
-    else:
-        streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
-        starts = np.stack([world.sample_starts(rng) for rng, _ in streams])
-        noise_seeds = np.array([n for _, n in streams], dtype=np.uint64)
+    streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
+    starts = np.stack([world.sample_starts(rng) for rng, _ in streams])
+    noise_seeds = np.array([n for _, n in streams], dtype=np.uint64)
     sim = BatchSim(world.model, n_sims, nthread=nthread)
     world.place(sim, starts)
     predators.reset(noise_seeds)

@@ -4,6 +4,15 @@ the exceptions' own fields (the group's options, OmegaConf's key, the schema's t
 from __future__ import annotations
 
 
+def error_line(error: BaseException) -> str:
+    """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    if not lines:
+        return type(error).__name__
+    first, last = lines[0], lines[-1]
+    return first if last in first else f"{first}; {last}"
+
+
 def override_value(overrides: list[str], key: str) -> str | None:
     for o in overrides:
         k, sep, v = o.partition("=")

@@ -16,29 +16,20 @@ from __future__ import annotations
 
 import io
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from cone_mj.experiment import checkpoint, metrics, rundir
+from cone_mj.experiment import checkpoint, metrics, run_figures, rundir
+from cone_mj.experiment.errors import error_line
 from cone_mj.experiment.plan import Plan
 from cone_mj.experiment.progress import Progress, duration
 
 
 class RunError(RuntimeError):
     """A run that could not start its evaluation backend, or stopped part-way (one line, for the user)."""
-
-
-def _one_line(error: BaseException) -> str:
-    """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""
-    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
-    if not lines:
-        return type(error).__name__
-    first, last = lines[0], lines[-1]
-    return first if last in first else f"{first}; {last}"
 
 
 def make_pool(plan: Plan):
@@ -156,7 +147,7 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     try:  # before anything is written: a backend that cannot start leaves no run behind
         pool = make_pool(plan)
     except Exception as e:
-        raise RunError(f"eval={plan.pool}: the evaluation backend did not start: {_one_line(e)}") from e
+        raise RunError(f"eval={plan.pool}: the evaluation backend did not start: {error_line(e)}") from e
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
@@ -213,7 +204,7 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
     try:
         train(method, pool, plan.generations - done, callback=on_generation)
     except RuntimeError as e:  # a worker died or raised: the last complete generation is kept
-        raise RunError(f"{_one_line(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
+        raise RunError(f"{error_line(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
                        f"(continue it with cone-mj resume={run_dir})") from e
     finally:
         bar.close()
@@ -295,77 +286,17 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
     }
     _write_summary(run_dir, summary)
     if plan.render:  # only now: whatever happens while drawing, the run above is complete
-        summary["render"] = render(plan, run_dir, summary)
+        summary["render"] = run_figures.render(plan, run_dir, summary, heldout_seeds(plan.seed))
         summary["files"] += [summary["render"][k] for k in ("curves", "video", "png") if summary["render"][k]]
         try:
             _write_summary(run_dir, summary)
         except OSError as e:  # the summary written above stays, whole
-            _warn(f"{rundir.SUMMARY} does not record the figures", e)
+            run_figures.warn(f"{rundir.SUMMARY} does not record the figures", e)
     return summary
 
 
 def _write_summary(run_dir: Path, summary: dict) -> None:
     rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
-
-
-RENDER_SIZE = 512  # pixels of the video's arena (a quick run's 2 x 150 frames: about 16 s on 2 busy cores)
-RENDER_FRAMES = 600  # at most this many frames (whole epochs, at least one): lab films its whole lifetime, paper 1 epoch
-
-
-def _warn(what: str, error: BaseException) -> None:
-    """The one line a figure that could not be drawn costs (the run itself is complete)."""
-    from cone_mj.core.gl import is_gl_error, render_error
-
-    reason = _one_line(render_error(error) if is_gl_error(error) else error)
-    print(f"cone-mj: warning: {what}: {reason}; the run is complete (render=false skips it)", file=sys.stderr,
-          flush=True)  # fmt: skip
-
-
-def render(plan: Plan, run_dir: Path, summary: dict) -> dict:
-    """Draw curves.png from metrics.csv, and film the best team on the first held-out lifetime in which it
-    captures (else the first one) to capture.mp4 and capture.png (its first epochs, at most RENDER_FRAMES
-    frames); each independently, a failure one warning line on stderr. Returns summary.json's `render` entry
-    (a file that was not drawn is null; lifetime, epoch and iteration count from 0)."""
-    started = time.perf_counter()
-    n_epochs, iterations = plan.factory.n_epochs, plan.task.iterations
-    epochs = min(n_epochs, max(1, RENDER_FRAMES // iterations))
-    out = {"curves": None, "video": None, "png": None, "lifetime": None, "seed": None, "epochs": epochs,
-           "of_epochs": n_epochs, "captures": None, "first_capture": None, "frames": None, "size": RENDER_SIZE,
-           "seconds": None}  # fmt: skip
-    try:
-        from cone_mj.analysis.figures import run_curves
-
-        (run_dir / rundir.CURVES).unlink(missing_ok=True)  # a finished run resumed: none of an earlier finish stays
-        tmp = run_dir / f".{Path(rundir.CURVES).stem}.part.png"
-        try:
-            run_curves(run_dir / rundir.METRICS, tmp, f"{summary['method']} on {summary['task']}, protocol "
-                       f"{summary['protocol']}, {summary['prey']} prey, seed {summary['seed']}")  # fmt: skip
-            os.replace(tmp, run_dir / rundir.CURVES)
-        finally:
-            tmp.unlink(missing_ok=True)
-        out["curves"] = rundir.CURVES
-    except Exception as e:
-        _warn(f"{rundir.CURVES} not drawn", e)
-    test = summary.get("test")
-    try:
-        if test is None:
-            raise ValueError("the run has no best team")
-        from cone_mj.analysis.video import render_capture
-
-        for name in (rundir.VIDEO, rundir.STILL):
-            (run_dir / name).unlink(missing_ok=True)
-        per = test["capture_per_lifetime"]
-        lifetime = next((i for i, c in enumerate(per) if c > 0), 0)
-        seed = int(heldout_seeds(plan.seed)[lifetime])
-        _, _, video = render_capture(run_dir, run_dir / rundir.VIDEO, epochs=epochs, seed=seed,
-                                     png=run_dir / rundir.STILL, size=RENDER_SIZE)  # fmt: skip
-        out.update(video=rundir.VIDEO, png=rundir.STILL, lifetime=lifetime, seed=seed,
-                   captures=video["first_capture"] is not None, first_capture=video["first_capture"],
-                   frames=video["frames"])  # fmt: skip
-    except Exception as e:
-        _warn("capture video not rendered", e)
-    out["seconds"] = time.perf_counter() - started
-    return out
 
 
 def format_summary(summary: dict) -> str:
@@ -387,19 +318,8 @@ def format_summary(summary: dict) -> str:
             f"capture fitness (iterations immobilized, the paper's) {test['capture_fitness']:.4g} "
             f"+- {test['capture_fitness_sd']:.3g}, captures in {test['lifetimes_with_capture']}/{test['lifetimes']}"
         )
-    shown = summary.get("render")
-    if shown and (shown["curves"] or shown["video"]):
-        made = [shown["curves"]] if shown["curves"] else []
-        if shown["video"]:  # counted from 1 here, as on the video's screen (summary.json counts from 0)
-            fc, n = shown["first_capture"], (test or {}).get("lifetimes", TEST_LIFETIMES)
-            moment = (f"first capture at epoch {fc['epoch'] + 1} iteration {fc['iteration'] + 1}" if fc is not None
-                      else "no capture in it")  # fmt: skip
-            if fc is None and test is not None and test["lifetimes_with_capture"] == 0:
-                moment += f": the best team captures in none of the {n}"
-            part = (f", its first {shown['epochs']} of {shown['of_epochs']} epochs"
-                    if shown.get("epochs", 0) < shown.get("of_epochs", 0) else "")  # fmt: skip
-            made += [f"{shown['video']} (held-out lifetime {shown['lifetime'] + 1} of {n}{part}, {moment})",
-                     shown["png"]]
-        lines.append(f"figures: {', '.join(made)} in {summary['run_dir']}")
+    line = run_figures.figures_line(summary, TEST_LIFETIMES)
+    if line:
+        lines.append(line)
     lines.append(f"run directory: {summary['run_dir']}")
     return "\n".join(lines)

@@ -108,16 +108,10 @@ class SwitchCounter:
 
     def update(self, labels: np.ndarray, active: np.ndarray | None = None) -> None:
         """Add one iteration; `active` (B,) masks simulations whose epoch has ended."""
-        if active is None:  # every epoch live: add 1 everywhere
-            self.counts[self._rows, self._cols, labels] += 1  # each (sim, predator) once: no repeats
-            if self._prev is not None:
-                self.switches += labels != self._prev
-                self.possible += 1
-            self._prev = labels
-            return
-        inc = active[:, None].astype(np.int64)
-        self.counts[self._rows, self._cols, labels] += inc
+        inc = 1 if active is None else active[:, None].astype(np.int64)  # every epoch live: no mask
+        self.counts[self._rows, self._cols, labels] += inc  # each (sim, predator) once: no repeats
         if self._prev is not None:
-            self.switches += (labels != self._prev) * inc
+            changed = labels != self._prev
+            self.switches += changed if active is None else changed * inc
             self.possible += inc
         self._prev = labels

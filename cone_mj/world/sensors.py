@@ -62,7 +62,7 @@ def prey_proximity(pred_xy: np.ndarray, prey_xy: np.ndarray, sensor_range: float
     """
     delta = prey_xy[:, None, :, :] - pred_xy[:, :, None, :]
     dist = np.hypot(delta[..., 0], delta[..., 1]) - 2 * ROBOT_RADIUS
-    return np.clip(1.0 - np.clip(dist, 0.0, None) / sensor_range, 0.0, None).max(axis=2)
+    return closeness(dist, sensor_range).max(axis=2)
 
 
 def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: float,
