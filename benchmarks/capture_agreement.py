@@ -30,7 +30,7 @@ def capture_stats(team_type: int, epochs: int, seed: int, prey: str, **options) 
     """Mean and spread of the iterations immobilized per epoch, and the share of epochs with a capture."""
     task = get_task("pursuit", team_type=team_type, **options)
     ev = Evaluator(task, n_epochs=1, prey=prey)
-    team = ev.rollout(HeuristicPredator(), seeds=[seed] * epochs, epochs=np.arange(epochs)).team
+    team = ev.rollout(HeuristicPredator(), seeds=[seed] * epochs, epochs=np.arange(epochs)).capture
     return dict(mean=float(team.mean()), sem=float(team.std(ddof=1) / np.sqrt(epochs)),
                 epochs_with_capture=float((team > 0).mean()))
 
