@@ -15,6 +15,7 @@ from __future__ import annotations
 import glob
 import io
 import json
+import os
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -266,7 +267,7 @@ def find_runs(path_or_glob: str | Path) -> list[Path]:
         raise LoadError(f"{text}: no such directory")
     found = []
     for root in roots:
-        configs = [root / CONFIG] if (root / CONFIG).is_file() else sorted(root.rglob(CONFIG))
+        configs = [root / CONFIG] if (root / CONFIG).is_file() else _configs_under(root)
         for c in configs:
             d = c.parent
             if d.name == ".hydra" or any(p.name == ".hydra" for p in d.parents):
@@ -276,6 +277,22 @@ def find_runs(path_or_glob: str | Path) -> list[Path]:
     if not found:
         raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")
     return sorted(dict.fromkeys(found), key=natural)
+
+
+def _configs_under(root: Path) -> list[Path]:
+    """Every config.yaml below root, through symlinked folders too (a comparison assembled from several
+    sweeps by links), each real folder once so that a link loop ends."""
+    seen, found = set(), []
+    for here, dirs, files in os.walk(root, followlinks=True):
+        real = os.path.realpath(here)
+        if real in seen:
+            dirs[:] = []
+            continue
+        seen.add(real)
+        dirs.sort()
+        if CONFIG in files:
+            found.append(Path(here) / CONFIG)
+    return sorted(found)
 
 
 def natural(text) -> list:

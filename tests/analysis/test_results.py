@@ -92,6 +92,17 @@ def test_a_damaged_or_foreign_run_is_one_line_naming_the_file(sweep, tmp_path, d
     assert str(tmp_path / one.name) in str(e.value) and "\n" not in str(e.value)
 
 
+def test_runs_linked_into_a_folder_are_found_once(sweep, tmp_path):
+    """A comparison assembled from several sweeps by symlinks loads like one sweep; a link loop ends."""
+    runs = sorted(p for p in sweep.iterdir() if p.is_dir() and (p / "config.yaml").is_file())
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "first").symlink_to(runs[0], target_is_directory=True)
+    (tmp_path / "second").symlink_to(runs[1], target_is_directory=True)
+    (tmp_path / "a" / "loop").symlink_to(tmp_path, target_is_directory=True)
+    got = load_runs(tmp_path)
+    assert sorted(got.runs["run"]) == sorted(r.name for r in runs[:2])
+
+
 def test_no_runs_is_one_line(tmp_path):
     with pytest.raises(LoadError, match="no cone_mj run directories"):
         load_runs(tmp_path)
