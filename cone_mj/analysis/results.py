@@ -273,10 +273,13 @@ def find_runs(path_or_glob: str | Path) -> list[Path]:
             if d.name == ".hydra" or any(p.name == ".hydra" for p in d.parents):
                 continue
             if (d / ".hydra").is_dir() or (d / METRICS).is_file():
-                found.append(d.resolve())
+                found.append(d.absolute())
     if not found:
         raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")
-    return sorted(dict.fromkeys(found), key=natural)
+    by_real = {}  # a run reached twice (a link and its target) counts once, under the first path found
+    for d in sorted(found, key=natural):
+        by_real.setdefault(d.resolve(), d)
+    return list(by_real.values())
 
 
 def _configs_under(root: Path) -> list[Path]:

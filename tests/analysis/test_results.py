@@ -100,7 +100,7 @@ def test_runs_linked_into_a_folder_are_found_once(sweep, tmp_path):
     (tmp_path / "second").symlink_to(runs[1], target_is_directory=True)
     (tmp_path / "a" / "loop").symlink_to(tmp_path, target_is_directory=True)
     got = load_runs(tmp_path)
-    assert sorted(got.runs["run"]) == sorted(r.name for r in runs[:2])
+    assert sorted(got.runs["run"]) == ["first", "second"]  # named as linked
 
 
 def test_no_runs_is_one_line(tmp_path):
