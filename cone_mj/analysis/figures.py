@@ -1,4 +1,4 @@
-"""The report's figures as PNG (matplotlib, Agg): learning curves with a 95 % band over seeds, Fig. 14/15-style
+"""The report's figures as PNG (matplotlib, Agg): learning curves with a 95 % bootstrap band over seeds, Fig. 14/15-style
 bars of the fittest teams with sd error bars and significance marks, S and label composition over generations;
 and one run's own curves (`run_curves`, the run directory's curves.png)."""
 
@@ -13,7 +13,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
-from scipy import stats  # noqa: E402
 
 from cone_mj.tasks.behaviour import LABELS  # noqa: E402
 
@@ -28,11 +27,19 @@ def _colors(names) -> dict:
 
 
 def band(frame: pd.DataFrame, value: str, x: str = "generation") -> pd.DataFrame:
-    """Mean of `value` per x over runs and its 95 % confidence interval (t-based; none for one run)."""
+    """Mean of `value` per x over runs and its 95 % bootstrap confidence interval (percentile, 2,000 resamples,
+    a fixed seed; none for one run). Unlike a t interval it stays within the runs' values: capture fitness never
+    reads below 0."""
     g = frame.groupby(x)[value]
-    out = pd.DataFrame({"mean": g.mean(), "n": g.count(), "sd": g.std(ddof=1)})
-    half = stats.t.ppf(0.975, np.maximum(out["n"] - 1, 1)) * out["sd"] / np.sqrt(out["n"])
-    out["low"], out["high"] = out["mean"] - half, out["mean"] + half
+    out = pd.DataFrame({"mean": g.mean(), "n": g.count()})
+    out["low"] = out["high"] = np.nan
+    rng = np.random.default_rng(0)
+    for n, xs in out.groupby("n").groups.items():
+        if n < 2:
+            continue
+        values = np.stack([frame.loc[frame[x] == v, value].dropna().to_numpy() for v in xs], axis=1)  # (n, len(xs))
+        means = values[rng.integers(0, n, size=(2000, n))].mean(axis=1)  # (2000, len(xs))
+        out.loc[xs, "low"], out.loc[xs, "high"] = np.percentile(means, [2.5, 97.5], axis=0)
     return out
 
 
@@ -45,7 +52,7 @@ def _save(fig, path: Path) -> Path:
 
 def learning_curves(generations: pd.DataFrame, path: Path, methods: list[str], title: str, by: str = "method") -> Path:
     """Best, max capture and mean capture fitness per generation per method (or other series `by`): mean and a
-    95 % band over seeds."""
+    95 % bootstrap band over seeds."""
     colors = _colors(methods)
     fig, axes = plt.subplots(1, len(CURVES), figsize=(4.2 * len(CURVES), 3.4))
     for ax, (col, label) in zip(axes, CURVES, strict=True):
@@ -62,7 +69,7 @@ def learning_curves(generations: pd.DataFrame, path: Path, methods: list[str], t
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle(f"{title}: mean over seeds, 95 % band")
+    fig.suptitle(f"{title}: mean over seeds, 95 % bootstrap band")
     return _save(fig, path)
 
 
