@@ -157,6 +157,46 @@ def _idle_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     return lines, csvs
 
 
+REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gdm_min")
+
+
+def regulation_table(runs: Runs) -> pd.DataFrame:
+    """Per run of the CONE family: its GST and SST at the first and last generation, the generations in which
+    the SDM let a population pair through and in which populations recombined, and the genotype distances."""
+    gens = runs.generations
+    if not set(REGULATION) <= set(gens) or gens["gst"].isna().all():
+        return pd.DataFrame()
+    rows = []
+    for run, g in gens[gens["gst"].notna()].groupby("run", sort=False):  # only CONE has a GST
+        g = g.sort_values("generation")
+        info = runs.runs.loc[runs.runs["run"] == run].iloc[0]
+        rows.append({
+            "run": run, "method": info["method"], "seed": info["seed"], "generations": len(g),
+            "gst_first": g["gst"].iloc[0], "gst_last": g["gst"].iloc[-1],
+            "sst_first": g["sst"].iloc[0], "sst_last": g["sst"].iloc[-1],
+            "generations_with_pairs": int((g["n_candidate_pairs"] > 0).sum()),
+            "generations_recombining": int((g["n_between_recombinations"] > 0).sum()),
+            "recombinations": int(g["n_between_recombinations"].sum()),
+            "gdm_min": g["gdm_min"].min(), "gdm_min_median": g["gdm_min"].median(),
+            "test_capture_fitness": info.get("test_capture_fitness"),
+        })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def _regulation_section(runs: Runs) -> tuple[list[str], dict]:
+    """Sect. 3.2's regulation as it ran: how often CONE's GDM and SDM let populations recombine."""
+    frame = regulation_table(runs)
+    if frame.empty:
+        return [], {}
+    return ["## CONE's regulation (Sect. 3.2)\n\n",
+            "Per run of the CONE family (metrics.csv): GST and SST at the first and last generation; generations in "
+            "which the SDM let at least one population pair through (`generations_with_pairs`) and in which two "
+            "populations recombined (the GDM found sub-populations closer than GST); recombinations in all; the "
+            "smallest genotype distance between candidate sub-populations (`gdm_min`: over the run, and the median "
+            "of the per-generation minimum); the best team's held-out capture fitness.\n\n",
+            table(frame)], {"regulation.csv": frame}  # fmt: skip
+
+
 def _behaviour_section(runs: Runs) -> tuple[list[str], dict]:
     """Roles of the fittest teams and the Sect. 4.8 lesion, replayed on each complete run's held-out lifetimes."""
     from cone_mj.analysis.behaviour_tables import lesion_by_method, roles_by_method
@@ -243,8 +283,9 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
     _parquet(runs, out)
     stats_lines, stats_csvs = _stats_section(runs, context)
     idle_lines, idle_csvs = _idle_section(runs, context)
+    regulation_lines, regulation_csvs = _regulation_section(runs)
     behaviour_lines, behaviour_csvs = _behaviour_section(runs) if behaviour else ([], {})
-    for filename, frame in {**stats_csvs, **idle_csvs, **behaviour_csvs}.items():
+    for filename, frame in {**stats_csvs, **idle_csvs, **regulation_csvs, **behaviour_csvs}.items():
         frame.to_csv(out / filename, index=False)
     done, total = int(runs.runs["complete"].sum()), len(runs.runs)
     head = [f"# cone_mj report: {source}\n\n",
@@ -256,6 +297,7 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
             "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
             "every table below is also a CSV here.\n\n"]  # fmt: skip
     body = head + _runs_section(runs) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
+    body += regulation_lines + ["\n"]
     body += behaviour_lines + ["\n"]
     body += _figures(runs, figdir, context)
     (out / "report.md").write_text("".join(body))

@@ -50,6 +50,20 @@ def test_the_report_tables_match_the_runs(made, sweep):
     assert not any(p.name.startswith(".rep") for p in made.parent.iterdir())  # no temporary left
 
 
+def test_the_regulation_table_sums_the_cone_runs_metrics(made, sweep):
+    from cone_mj.experiment.metrics import read
+
+    text = (made / "report.md").read_text()
+    reg = _table(text, "## CONE's regulation")
+    assert list(reg["method"]) == ["cone"]  # only the CONE family has a regulation
+    (cone,) = [p for p in sweep.iterdir() if p.name.endswith("_cone_team2_seed0")]
+    rows = read(cone / "metrics.csv")
+    assert int(reg["recombinations"][0]) == sum(int(r["n_between_recombinations"]) for r in rows)
+    assert int(reg["generations_with_pairs"][0]) == sum(int(r["n_candidate_pairs"]) > 0 for r in rows)
+    assert float(reg["gst_first"][0]) == pytest.approx(float(rows[0]["gst"]), rel=1e-3)
+    assert (made / "regulation.csv").is_file()
+
+
 def test_incomplete_runs_are_listed_and_left_out_and_idle_is_compared(sweep, tmp_path):
     src = tmp_path / "runs" / "multirun" / "s"
     shutil.copytree(sweep, src)
