@@ -9,6 +9,7 @@ import json
 import os
 import platform
 import shutil
+import subprocess
 from pathlib import Path
 
 import yaml
@@ -18,7 +19,7 @@ METRICS = "metrics.csv"  # one row per generation
 BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
-VERSIONS = "versions.json"  # the versions a run was started with (python, cone_mj, mujoco, numpy, ...)
+VERSIONS = "versions.json"  # the versions a run was started with (python, cone_mj and its git commit, mujoco, ...)
 CURVES = "curves.png"  # at the end (render=true): fitness and capture fitness per generation
 VIDEO = "capture.mp4"  # at the end (render=true): the best team on one held-out lifetime, top view
 STILL = "capture.png"  # at the end (render=true): that video's frame of the first capture (or its last frame)
@@ -120,7 +121,24 @@ def versions() -> dict:
             found[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
             found[name] = None
+    found["cone_mj_commit"] = source_commit()
     return found
+
+
+def source_commit() -> str | None:
+    """The git commit of the cone_mj source this process runs (+ '-dirty' with uncommitted changes to tracked
+    files), or None outside a git checkout: which code made a run, beyond the package version."""
+    here = Path(__file__).resolve().parent
+    try:
+        head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=5)  # fmt: skip
+        if head.returncode:
+            return None
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5).stdout.strip()  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head.stdout.strip() + ("-dirty" if dirty else "")
 
 
 def write_versions(run_dir: Path) -> None:
@@ -134,8 +152,10 @@ def version_changes(run_dir: str | Path) -> list[str]:
         recorded = json.loads((Path(run_dir) / VERSIONS).read_text())
     except (OSError, ValueError):
         return []
-    now = versions()
-    return [f"{k} {recorded.get(k)} -> {v}" for k, v in now.items() if isinstance(recorded, dict) and recorded.get(k) != v]
+    if not isinstance(recorded, dict):
+        return []
+    now = versions()  # a key the run did not record (cone_mj_commit before 2026-12-15) is not a change
+    return [f"{k} {recorded[k]} -> {v}" for k, v in now.items() if k in recorded and recorded[k] != v]
 
 
 def read_config(run_dir: str | Path) -> dict:

@@ -177,6 +177,17 @@ def test_a_run_records_its_versions_and_a_resume_under_others_warns(finished_run
     assert recorded["python"] == platform.python_version()
     assert recorded["mujoco"] == mujoco.__version__ and recorded["numpy"] == np.__version__
     assert recorded["cone_mj"] and recorded["dm_control"]
+    import subprocess
+    from pathlib import Path
+
+    import cone_mj
+
+    head = subprocess.run(["git", "-C", str(Path(cone_mj.__file__).parent), "rev-parse", "HEAD"],
+                          capture_output=True, text=True)  # fmt: skip
+    if head.returncode == 0:  # a git checkout (CI clones one): the commit that made the run, maybe "-dirty"
+        assert recorded["cone_mj_commit"].removesuffix("-dirty") == head.stdout.strip()
+    else:
+        assert recorded["cone_mj_commit"] is None
     summary = json.loads((finished_run / "summary.json").read_text())
     assert summary["versions"] == recorded
     code, _, err = cli(capsys, f"resume={finished_run}")
@@ -185,3 +196,6 @@ def test_a_run_records_its_versions_and_a_resume_under_others_warns(finished_run
     code, out, err = cli(capsys, f"resume={finished_run}")
     assert code == 0 and "already finished" in out
     assert err.count("\n") == 1 and f"mujoco 3.1.0 -> {mujoco.__version__}" in err and "may differ" in err
+    path.write_text(json.dumps({k: v for k, v in recorded.items() if k != "cone_mj_commit"}))  # an older run
+    code, _, err = cli(capsys, f"resume={finished_run}")
+    assert code == 0 and "warning" not in err
