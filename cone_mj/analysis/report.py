@@ -17,6 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from cone_mj.analysis import figures, stats
+from cone_mj.analysis.regulation import regulation_table
 from cone_mj.analysis.progress import bar
 from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs, natural
 
@@ -155,32 +156,6 @@ def _idle_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
         csvs[f"idle_{value}.csv"] = pairs
         lines += [f"\n### {VALUE_NAMES.get(value, value)}\n\n", table(pairs)]
     return lines, csvs
-
-
-REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gdm_min")
-
-
-def regulation_table(runs: Runs) -> pd.DataFrame:
-    """Per run of the CONE family: its GST and SST at the first and last generation, the generations in which
-    the SDM let a population pair through and in which populations recombined, and the genotype distances."""
-    gens = runs.generations
-    if not set(REGULATION) <= set(gens) or gens["gst"].isna().all():
-        return pd.DataFrame()
-    rows = []
-    for run, g in gens[gens["gst"].notna()].groupby("run", sort=False):  # only CONE has a GST
-        g = g.sort_values("generation")
-        info = runs.runs.loc[runs.runs["run"] == run].iloc[0]
-        rows.append({
-            "run": run, "method": info["method"], "seed": info["seed"], "generations": len(g),
-            "gst_first": g["gst"].iloc[0], "gst_last": g["gst"].iloc[-1],
-            "sst_first": g["sst"].iloc[0], "sst_last": g["sst"].iloc[-1],
-            "generations_with_pairs": int((g["n_candidate_pairs"] > 0).sum()),
-            "generations_recombining": int((g["n_between_recombinations"] > 0).sum()),
-            "recombinations": int(g["n_between_recombinations"].sum()),
-            "gdm_min": g["gdm_min"].min(), "gdm_min_median": g["gdm_min"].median(),
-            "test_capture_fitness": info.get("test_capture_fitness"),
-        })  # fmt: skip
-    return pd.DataFrame(rows)
 
 
 def _regulation_section(runs: Runs) -> tuple[list[str], dict]:

@@ -12,10 +12,8 @@ is loaded with `complete=False`. Anything that is not a run of this version rais
 
 from __future__ import annotations
 
-import glob
 import io
 import json
-import os
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -25,7 +23,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
-CONFIG, METRICS, SUMMARY, BEST_TEAM = "config.yaml", "metrics.csv", "summary.json", "best_team.npz"
+from cone_mj.analysis.discovery import CONFIG, METRICS, LoadError, find_runs, natural  # noqa: F401 (re-exported)
+
+SUMMARY, BEST_TEAM = "summary.json", "best_team.npz"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 ID_COLUMNS = ("run", "sweep", "method", "task", "team_type", "task_id", "task_tag", "protocol", "physics",
               "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule", "complete", "path")  # fmt: skip
@@ -35,10 +35,6 @@ _POP = re.compile(r"pop(\d+)_(.+)")
 _SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight",
                  "approach_rule", "physics"}
 DEFAULT_APPROACH_RULE = "kth"  # runs written before protocol.approach_rule existed
-
-
-class LoadError(ValueError):
-    """A path that is not a readable cone_mj run (or holds none); the message is one line naming it."""
 
 
 @dataclass
@@ -259,50 +255,6 @@ def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]]
 
 
 # -- many runs ------------------------------------------------------------------------------------------
-def find_runs(path_or_glob: str | Path) -> list[Path]:
-    """The run directories in a directory tree or a glob (a run directory itself gives one)."""
-    text = str(path_or_glob)
-    roots = [Path(p) for p in sorted(glob.glob(text))] if glob.has_magic(text) else [Path(text)]
-    if not roots or not any(r.exists() for r in roots):
-        raise LoadError(f"{text}: no such directory")
-    found = []
-    for root in roots:
-        configs = [root / CONFIG] if (root / CONFIG).is_file() else _configs_under(root)
-        for c in configs:
-            d = c.parent
-            if d.name == ".hydra" or any(p.name == ".hydra" for p in d.parents):
-                continue
-            if (d / ".hydra").is_dir() or (d / METRICS).is_file():
-                found.append(d.absolute())
-    if not found:
-        raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")
-    by_real = {}  # a run reached twice (a link and its target) counts once, under the first path found
-    for d in sorted(found, key=natural):
-        by_real.setdefault(d.resolve(), d)
-    return list(by_real.values())
-
-
-def _configs_under(root: Path) -> list[Path]:
-    """Every config.yaml below root, through symlinked folders too (a comparison assembled from several
-    sweeps by links), each real folder once so that a link loop ends."""
-    seen, found = set(), []
-    for here, dirs, files in os.walk(root, followlinks=True):
-        real = os.path.realpath(here)
-        if real in seen:
-            dirs[:] = []
-            continue
-        seen.add(real)
-        dirs.sort()
-        if CONFIG in files:
-            found.append(Path(here) / CONFIG)
-    return sorted(found)
-
-
-def natural(text) -> list:
-    """Sort key that puts job 2 before job 10 and team2 before team10."""
-    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", str(text))]
-
-
 def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
     frames = [f for f in frames if not f.empty] or frames[:1]
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(ID_COLUMNS))

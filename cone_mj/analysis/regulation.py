@@ -1,0 +1,34 @@
+"""CONE's regulation as a run went (Sect. 3.2): per run of the CONE family, how often the GDM and SDM let
+populations recombine, from the generations frame."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from cone_mj.analysis.results import Runs
+
+
+REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gdm_min")
+
+
+def regulation_table(runs: Runs) -> pd.DataFrame:
+    """Per run of the CONE family: its GST and SST at the first and last generation, the generations in which
+    the SDM let a population pair through and in which populations recombined, and the genotype distances."""
+    gens = runs.generations
+    if not set(REGULATION) <= set(gens) or gens["gst"].isna().all():
+        return pd.DataFrame()
+    rows = []
+    for run, g in gens[gens["gst"].notna()].groupby("run", sort=False):  # only CONE has a GST
+        g = g.sort_values("generation")
+        info = runs.runs.loc[runs.runs["run"] == run].iloc[0]
+        rows.append({
+            "run": run, "method": info["method"], "seed": info["seed"], "generations": len(g),
+            "gst_first": g["gst"].iloc[0], "gst_last": g["gst"].iloc[-1],
+            "sst_first": g["sst"].iloc[0], "sst_last": g["sst"].iloc[-1],
+            "generations_with_pairs": int((g["n_candidate_pairs"] > 0).sum()),
+            "generations_recombining": int((g["n_between_recombinations"] > 0).sum()),
+            "recombinations": int(g["n_between_recombinations"].sum()),
+            "gdm_min": g["gdm_min"].min(), "gdm_min_median": g["gdm_min"].median(),
+            "test_capture_fitness": info.get("test_capture_fitness"),
+        })  # fmt: skip
+    return pd.DataFrame(rows)
