@@ -7,7 +7,10 @@ STAMP  := $(VENV)/.installed-stamp
 EGL_PKGS := libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 libgles2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: run test setup system-deps bench lint clean
+LOCK   := lock/requirements.txt
+UV_VERSION := 0.13.15
+
+.PHONY: run test setup check-lock lock bless system-deps bench lint clean
 
 run: setup
 	$(PY) -m cone_mj
@@ -15,14 +18,29 @@ run: setup
 test: setup
 	$(PY) -m pytest
 
+# Installs exactly the lock (docs/reproducibility.md), then checks the venv still matches it.
 setup: $(STAMP)
+	@$(PY) lock/check.py $(LOCK)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
+	@$(PYTHON) lock/check.py --python-only
 	@$(MAKE) --no-print-directory system-deps
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[dev]'
+	$(PY) -m pip install --quiet -r $(LOCK)
+	$(PY) -m pip install --quiet --no-deps -e .
 	@touch $(STAMP)
+
+check-lock:
+	@$(PY) lock/check.py $(LOCK)
+
+# Re-resolves the lock on purpose: newest releases within pyproject.toml's ranges and lock/pins.in's pins.
+lock:
+	@$(PYTHON) lock/check.py --python-only
+	@[ -x $(VENV)/bin/uv ] || { $(PYTHON) -m venv $(VENV) && $(PY) -m pip install --quiet uv==$(UV_VERSION); }
+	$(VENV)/bin/uv pip compile pyproject.toml --extra dev -c lock/pins.in --universal --python-version 3.11 \
+		--upgrade --quiet -o $(LOCK)
+	@echo "lock: wrote $(LOCK); run make setup, then make test (the golden run says whether results changed)"
 
 # Installs the EGL/Mesa libraries with apt-get when they are missing.
 system-deps:
@@ -39,3 +57,7 @@ lint: setup
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache
+
+# Re-blesses the golden runs (tests/golden/*.json) after a wanted change of numbers (docs/reproducibility.md).
+bless: setup
+	$(PY) tests/test_golden.py --bless

@@ -53,7 +53,8 @@ hydra:
                                null: the protocol's choice (false in every shipped protocol)     (default null)
         render=BOOL            at the end, draw curves.png and film the best team on a held-out lifetime
                                (capture.mp4, capture.png) in the run directory; false skips them (default true)
-        resume=DIR             continue runs/<dir>; only workers=, eval= and render= may be given with it
+        resume=DIR             continue runs/<dir>; only workers=, eval=, render= (and allow_version_change=true,
+                               to continue under other mujoco/numpy versions) may be given with it
 
       Finer settings (key=value):
         protocol.generations=N  protocol.n_epochs=N  protocol.iterations=N  protocol.arena_side=M

@@ -7,7 +7,6 @@ import pandas as pd
 
 from cone_mj.analysis.results import Runs
 
-
 REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gdm_min")
 
 

@@ -17,8 +17,9 @@ from pathlib import Path
 import pandas as pd
 
 from cone_mj.analysis import figures, stats
-from cone_mj.analysis.regulation import regulation_table
+from cone_mj.analysis.drift import drift_lines, drift_summary
 from cone_mj.analysis.progress import bar
+from cone_mj.analysis.regulation import regulation_table
 from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs, natural
 
 PROG = "cone-mj-report"
@@ -271,11 +272,14 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
             f"{'; data sets split by ' + ', '.join(context) if context else ''}.\n\n"
             "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
             "every table below is also a CSV here.\n\n"]  # fmt: skip
-    body = head + _runs_section(runs) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
+    body = head + drift_lines(runs.runs) + _runs_section(runs) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
     body += regulation_lines + ["\n"]
     body += behaviour_lines + ["\n"]
     body += _figures(runs, figdir, context)
     (out / "report.md").write_text("".join(body))
+    drift = drift_summary(runs.runs)
+    if drift:
+        print(f"{PROG}: warning: {drift} (listed at the top of report.md)", file=sys.stderr)
 
 
 # -- the command ----------------------------------------------------------------------------------------

@@ -23,6 +23,8 @@ CONFIG_NAME = "config"
 _MULTIRUN = ("-m", "--multirun")
 # overrides allowed next to resume= (they do not change results); render= applies to this resume only
 _RESUME_KEYS = ("workers", "eval", "render")
+# given with resume=: continue a run although mujoco or numpy differ from the versions it started with
+ALLOW_VERSIONS = "allow_version_change"
 
 
 class UsageError(ValueError):
@@ -175,6 +177,14 @@ def resume(path: str, others: list[str]) -> int:
 
     if not path.strip():
         raise UsageError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")
+    allow = [o for o in others if o.partition("=")[0] == ALLOW_VERSIONS]
+    others = [o for o in others if o not in allow]
+    allowed = False
+    for o in allow:
+        value = o.partition("=")[2].strip().lower()
+        if value not in ("true", "false"):
+            raise UsageError(f"{o} is not allowed: {ALLOW_VERSIONS}= takes true or false")
+        allowed = value == "true"
     for o in others:
         key = o.partition("=")[0].lstrip("+~")
         if key.split(".")[0] not in _RESUME_KEYS:
@@ -195,6 +205,13 @@ def resume(path: str, others: list[str]) -> int:
             saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
         if "render" in keys:
             saved = {**saved, "render": fresh["render"]}
+    changed = rundir.version_changes(path, rundir.NUMERIC)
+    if changed and not allowed:
+        raise UsageError(
+            f"{path} was started under other versions ({', '.join(changed)}): its remaining generations would "
+            f"differ from an uninterrupted run; install the run's versions (make setup installs the lock) or "
+            f"give {ALLOW_VERSIONS}=true to continue anyway"
+        )
     saved["resume"] = str(path)
     try:
         p = plan(saved)

@@ -29,6 +29,8 @@ HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run d
 RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT, *RENDERED)
 # the packages whose versions can change a run's numbers
 VERSIONED = ("cone_mj", "mujoco", "dm_control", "numpy", "hydra-core")
+# the ones whose change alters physics or numerics: a resume under another version is refused unless allowed
+NUMERIC = ("mujoco", "numpy")
 
 
 def stamp() -> str:
@@ -146,8 +148,9 @@ def write_versions(run_dir: Path) -> None:
     atomic_write_bytes(Path(run_dir) / VERSIONS, (json.dumps(versions(), indent=1) + "\n").encode())
 
 
-def version_changes(run_dir: str | Path) -> list[str]:
-    """'name recorded -> now' for each version that differs from the run's versions.json (none when absent)."""
+def version_changes(run_dir: str | Path, only: tuple[str, ...] | None = None) -> list[str]:
+    """'name recorded -> now' for each version (of `only`, default all) that differs from the run's
+    versions.json (none when absent)."""
     try:
         recorded = json.loads((Path(run_dir) / VERSIONS).read_text())
     except (OSError, ValueError):
@@ -155,7 +158,8 @@ def version_changes(run_dir: str | Path) -> list[str]:
     if not isinstance(recorded, dict):
         return []
     now = versions()  # a key the run did not record (cone_mj_commit before 2026-12-15) is not a change
-    return [f"{k} {recorded[k]} -> {v}" for k, v in now.items() if k in recorded and recorded[k] != v]
+    return [f"{k} {recorded[k]} -> {v}" for k, v in now.items()
+            if k in recorded and recorded[k] != v and (only is None or k in only)]  # fmt: skip
 
 
 def read_config(run_dir: str | Path) -> dict:

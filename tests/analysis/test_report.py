@@ -151,3 +151,22 @@ def test_the_report_has_the_role_and_lesion_tables_of_every_method(made):
     sums = per_predator[[r for r in ROLES if r in per_predator]].sum(axis=1)
     assert all(abs(s - 1) < 1e-9 or s == 0 for s in sums)
     assert len(pd.read_csv(made / "lesion.csv")) == len(METHODS)
+
+
+def test_a_mixed_version_comparison_is_flagged_above_the_tables(sweep, tmp_path, capsys):
+    mixed = tmp_path / "mixed"
+    shutil.copytree(sweep, mixed, symlinks=True)
+    (cone,) = [p for p in mixed.iterdir() if p.name.endswith("_cone_team2_seed0")]
+    summary = json.loads((cone / "summary.json").read_text())
+    summary["versions"] = {**summary["versions"], "mujoco": "4.1.0-other", "numpy": "9.9.9"}
+    (cone / "summary.json").write_text(json.dumps(summary))
+    assert main([str(mixed), "--out", str(tmp_path / "rep"), "--no-behaviour"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: version drift: mujoco" in err and "4.1.0-other (1 runs)" in err and "numpy" in err
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert text.index("**Version drift.**") < text.index("## Runs")
+    line = next(x for x in text.splitlines() if x.startswith("- mujoco:"))
+    assert f"4.1.0-other: 1 run (`{cone.name}`)" in line and "3 runs" in line
+    clean = tmp_path / "clean"
+    assert main([str(sweep), "--out", str(clean), "--no-behaviour"]) == 0
+    assert "Version drift" not in (clean / "report.md").read_text()

@@ -165,7 +165,7 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
     assert len(rows) == 1 + 2 and [r.split(",")[0] for r in rows[1:]] == ["0", "1"]
 
 
-def test_a_run_records_its_versions_and_a_resume_under_others_warns(finished_run, capsys):
+def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_unless_allowed(finished_run, capsys):
     import json
     import platform
 
@@ -192,10 +192,18 @@ def test_a_run_records_its_versions_and_a_resume_under_others_warns(finished_run
     assert summary["versions"] == recorded
     code, _, err = cli(capsys, f"resume={finished_run}")
     assert code == 0 and "warning" not in err
-    path.write_text(json.dumps({**recorded, "mujoco": "3.1.0"}))
+    path.write_text(json.dumps({**recorded, "mujoco": "3.1.0"}))  # physics changed: refused unless allowed
     code, out, err = cli(capsys, f"resume={finished_run}")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert f"mujoco 3.1.0 -> {mujoco.__version__}" in err and "allow_version_change=true" in err
+    code, out, err = cli(capsys, f"resume={finished_run}", "allow_version_change=yes")
+    assert code == 2 and "allow_version_change=yes is not allowed" in err and err.count("\n") == 1
+    code, out, err = cli(capsys, f"resume={finished_run}", "allow_version_change=true")
     assert code == 0 and "already finished" in out
     assert err.count("\n") == 1 and f"mujoco 3.1.0 -> {mujoco.__version__}" in err and "may differ" in err
+    path.write_text(json.dumps({**recorded, "hydra-core": "1.3.0"}))  # not numeric: a warning only
+    code, out, err = cli(capsys, f"resume={finished_run}")
+    assert code == 0 and err.count("\n") == 1 and "hydra-core 1.3.0 ->" in err and "may differ" in err
     path.write_text(json.dumps({k: v for k, v in recorded.items() if k != "cone_mj_commit"}))  # an older run
     code, _, err = cli(capsys, f"resume={finished_run}")
     assert code == 0 and "warning" not in err
