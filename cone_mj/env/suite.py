@@ -19,6 +19,7 @@ from dm_env import specs
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
 from cone_mj.core.gl import is_gl_error, render_error
+from cone_mj.env.readings import Readings
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
@@ -69,17 +70,24 @@ class PursuitTask(control.Task):
         self.spec, self.world, self.prey = spec, world, prey
         self.reseed(seed)
         self._scorer = self._start = self._info = self._seen = None
+        self._readings = Readings()
         self._reward, self.t = 0.0, 0
         side, top = spec.world.arena_side / 2, SPEED_BOUND * spec.world.prey_speed
         self._state_high = np.array([side, side, np.pi, top, top, top / ROBOT_RADIUS])
 
     def observe(self, physics: Physics) -> Observation:
-        """The world's observation of `physics` now (computed once per distinct state: qpos, qvel, sensors)."""
+        """The world's observation of `physics`' current qpos and qvel, however they were set (computed once a state)."""
         d = physics.data
         key = np.concatenate([d.qpos, d.qvel, d.sensordata])
         if self._seen is None or not np.array_equal(self._seen[0], key):
-            self._seen = (key, self.world.observe(physics.sim()))
+            self._readings.refresh(physics)
+            self._seen = (np.concatenate([d.qpos, d.qvel, d.sensordata]), self.world.observe(physics.sim()))
         return self._seen[1]
+
+    def touching(self, physics: Physics) -> np.ndarray:
+        """Predator-prey shell contacts (n_predators, n_prey) at `physics`' current qpos, as capture reads them."""
+        self._readings.refresh(physics)
+        return self.world.touching(physics.sim())[0]
 
     def reseed(self, seed: int) -> None:
         """Restart the episode stream: the next episode is epoch 0 of evaluation seed `seed`."""
@@ -114,6 +122,7 @@ class PursuitTask(control.Task):
         rng, noise_seed = epoch_streams(self.seed, self.episode)
         sim = physics.sim()
         self.world.place(sim, self.world.sample_starts(rng)[None])
+        self._readings.mark(physics.data)  # place sensed the start state
         self.prey.reset(np.array([noise_seed], np.uint64) ^ np.uint64(0x5EED))
         self._scorer = Scorer(self.spec, 1)
         self._info, self._reward, self.t = None, 0.0, 0
@@ -127,6 +136,7 @@ class PursuitTask(control.Task):
         sim = physics.sim()
         s = self.spec
         self._info = iteration.finish(self.world, sim, self._start, s.rule, s.k, s.capture_eps)
+        self._readings.mark(physics.data)  # finish sensed the state the step reached
         self._reward = float(self._scorer.update(self.t, self._info.captured, self._info.moved,
                                                   self._info.proximity).mean())
         self.t += 1
