@@ -21,6 +21,9 @@ CURVES = (("best_fitness", "best fitness"), ("max_capture_fitness", "max capture
 DPI = 110
 
 
+BASELINE_STYLE = {"heuristic": ("lightgrey", "//"), "random": ("whitesmoke", "..")}  # colour, hatch
+
+
 def _colors(names) -> dict:
     cmap = plt.get_cmap("tab10")
     return {n: cmap(i % 10) for i, n in enumerate(names)}
@@ -92,12 +95,20 @@ def _marks(pairs: pd.DataFrame, task, method: str, present: list[str]) -> str:
     return "*"
 
 
+def _baseline_of(series: str, baselines) -> str | None:
+    name = series.split(" [")[0]
+    return name if name in baselines else None
+
+
 def bars(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], path: Path, ylabel: str,
-         title: str, by: str = "method") -> Path:  # fmt: skip
+         title: str, by: str = "method", baselines=()) -> Path:  # fmt: skip
     """Grouped bars (Fig. 14/15 style): mean per task and method, sd error bars, '*' over a method that is
-    significantly above every other one (t-test at the Bonferroni threshold)."""
+    significantly above every other one (t-test at the Bonferroni threshold). Series named in `baselines` are
+    grey hatched bars, and the heuristic team's mean is a dashed line across its task's group, so a reader sees
+    at once which methods beat the hand-written chaser."""
     tasks = list(dict.fromkeys(table["task_tag"]))
-    colors = _colors(methods)
+    colors = _colors([m for m in methods if not _baseline_of(m, baselines)])
+    colors.update({m: BASELINE_STYLE[_baseline_of(m, baselines)][0] for m in methods if _baseline_of(m, baselines)})
     width = 0.8 / max(len(methods), 1)
     fig, ax = plt.subplots(figsize=(max(6.5, 0.35 * len(tasks) * max(len(methods), 2) + 2), 4.0))
     top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0
@@ -109,9 +120,18 @@ def bars(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], pa
         if not here:
             continue
         means, sds = rows.loc[here, "mean"].to_numpy(float), rows.loc[here, "sd"].fillna(0).to_numpy(float)
-        ax.bar(xs, means, width, yerr=sds, capsize=3, color=colors[m], label=m)
+        kind = _baseline_of(m, baselines)
+        ax.bar(xs, means, width, yerr=sds, capsize=3, color=colors[m], label=m,
+               hatch=BASELINE_STYLE[kind][1] if kind else None, edgecolor="dimgrey" if kind else None)  # fmt: skip
+        if kind == "heuristic":
+            for i, t in enumerate(tasks):
+                if t in rows.index:
+                    ax.hlines(float(rows.loc[t, "mean"]), i - 0.45, i + 0.45, colors="black", linestyles="--",
+                              linewidth=1, label="heuristic team (mean)" if i == tasks.index(here[0]) else None)  # fmt: skip
         for x, t, mean, sd in zip(xs, here, means, sds, strict=True):
-            present = list(table.loc[table["task_tag"] == t, by])
+            if kind:
+                continue
+            present = [s for s in table.loc[table["task_tag"] == t, by] if not _baseline_of(s, baselines)]
             mark = _marks(pairs, t, m, present)
             if mark:
                 ax.text(x, mean + sd + 0.03 * top, mark, ha="center", va="bottom", fontsize=12)

@@ -7,6 +7,7 @@ nothing half-written; bad input ends with one line `cone-mj-report: error: ...` 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import datetime as _dt
 import os
 import shutil
@@ -17,10 +18,11 @@ from pathlib import Path
 import pandas as pd
 
 from cone_mj.analysis import figures, stats
+from cone_mj.analysis.baselines import BASELINES, baseline_rows, baseline_tests
 from cone_mj.analysis.drift import drift_lines, drift_summary
 from cone_mj.analysis.progress import bar
 from cone_mj.analysis.regulation import regulation_table
-from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs, natural
+from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs, natural, plan_from
 
 PROG = "cone-mj-report"
 FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here join this family
@@ -115,17 +117,25 @@ def _stats_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
                    "number of pairs (Bonferroni, `threshold`); Mann-Whitney U at the same threshold; Cohen's d "
                    "(a - b over the pooled sd).\n"], {}  # fmt: skip
     methods = list(dict.fromkeys(runs.complete["method"]))
-    for name, family in families(methods):
+    present = [b for b in BASELINES if b in methods]
+    for name, family in families([m for m in methods if m not in BASELINES]):
         for value in stats.VALUES:
             if value not in runs.runs:
                 continue
-            described, pairs = _tests(runs.runs, family, context, value)
+            shown = family + (present if name == "fig14" else [])
+            described = _tests(runs.runs, shown, context, value)[0]
+            pairs = _tests(runs.runs, family, context, value)[1]
             csvs[f"stats_{name}_{value}.csv"], csvs[f"tests_{name}_{value}.csv"] = described, pairs
-            lines += [f"\n### {name}: {', '.join(family)}; {VALUE_NAMES.get(value, value)}\n\n", table(described)]
+            lines += [f"\n### {name}: {', '.join(shown)}; {VALUE_NAMES.get(value, value)}\n\n", table(described)]
             if not pairs.empty:
                 lines += ["\n", table(pairs)]
             else:
                 lines += ["\n(no pair of methods with complete runs to compare)\n"]
+            against = baseline_tests(runs.runs, family, value, ["task_tag", *context]) if shown != family else None
+            if against is not None and not against.empty:
+                csvs[f"baseline_tests_{name}_{value}.csv"] = against
+                lines += ["\nEach method against the baselines (Bonferroni over these comparisons):\n\n",
+                          table(against)]
     return lines, csvs
 
 
@@ -196,14 +206,16 @@ def _behaviour_section(runs: Runs) -> tuple[list[str], dict]:
                    "lesion_by_method.csv": lesion}
 
 
-def _figures(runs: Runs, figdir: Path, context: list[str]) -> list[str]:
-    """Every figure of the report; markdown lines embedding them."""
+def _figures(runs: Runs, figdir: Path, context: list[str], scored: Runs | None = None) -> list[str]:
+    """Every figure of the report; markdown lines embedding them (`scored`: the runs with the baselines' rows)."""
     lines = ["## Figures\n"]
-    gens, pops, done = (runs.generations.copy(), runs.populations.copy(), runs.complete.copy())
+    done = (scored or runs).complete.copy()
+    gens, pops = runs.generations.copy(), runs.populations.copy()
     for frame in (gens, pops, done):
         frame["series"] = _series(frame, context)
     order = [m for m in FIG14 + FIG15 if m in set(runs.runs["method"])]
     order += [m for m in dict.fromkeys(runs.runs["method"]) if m not in order]
+    order += [b for b in BASELINES if b not in order]
     series = sorted(set(gens["series"]) | set(done["series"]),
                     key=lambda s: (order.index(s.split(" [")[0]), s))  # fmt: skip
     jobs = []
@@ -217,18 +229,23 @@ def _figures(runs: Runs, figdir: Path, context: list[str]) -> list[str]:
                          f"composition_{task}.png",
                          lambda path, p=p, task=task: figures.composition(p, path, series, task, by="series")))  # fmt: skip
     methods = list(dict.fromkeys(done["method"]))
-    for name, family in families(methods):
-        data = done[done["method"].isin(family)]
+    present = [b for b in BASELINES if b in methods]
+    for name, family in families([m for m in methods if m not in BASELINES]):
+        shown = family + (present if name == "fig14" else [])
+        data = done[done["method"].isin(shown)]
         if "test_capture_fitness" not in data or data["test_capture_fitness"].isna().all():
             continue
-        fam_series = [s for s in series if s.split(" [")[0] in family]
-        table_, pairs = _tests(data, family, [], "test_capture_fitness", group="series", within=["task_tag"])
+        fam_series = [s for s in series if s.split(" [")[0] in shown]
+        table_ = _tests(data, shown, [], "test_capture_fitness", group="series", within=["task_tag"])[0]
+        pairs = _tests(data[data["method"].isin(family)], family, [], "test_capture_fitness", group="series",
+                       within=["task_tag"])[1]  # fmt: skip
         paper = "Fig. 14" if name == "fig14" else "Fig. 15"
         title = (f"{paper}-style: held-out capture fitness of each run's fittest team\n"
                  "mean and sd over runs; * = significantly above every other (t-test, Bonferroni)")  # fmt: skip
         jobs.append((f"{paper}-style bars ({', '.join(family)})", f"{name}.png",
                      lambda path, t=table_, pr=pairs, s=fam_series, title=title:
-                     figures.bars(t, pr, s, path, "iterations immobilized per epoch", title, by="series")))  # fmt: skip
+                     figures.bars(t, pr, s, path, "iterations immobilized per epoch", title, by="series",
+                                  baselines=BASELINES)))  # fmt: skip
     for caption, filename, make in bar(jobs, "figures"):
         make(figdir / filename)
         lines += [f"\n**{caption}**\n\n![{caption}](figures/{filename})\n"]
@@ -249,7 +266,18 @@ def _parquet(runs: Runs, out: Path) -> None:
             print(f"{PROG}: {name}.parquet skipped ({e}); {name}.csv has the data", file=sys.stderr)
 
 
-def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
+def _with_baselines(runs: Runs, context: list[str], out: Path) -> Runs:
+    """The runs frame with the heuristic and random teams' rows (baselines.csv), for the tables and Fig. 14."""
+    rows = baseline_rows(runs.runs, context, plan_from)
+    rows.to_csv(out / "baselines.csv", index=False)
+    if rows.empty:
+        return runs
+    frame = pd.concat([runs.runs, rows], ignore_index=True)
+    frame["complete"] = frame["complete"].astype(bool)
+    return dataclasses.replace(runs, runs=frame)
+
+
+def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines: bool = True) -> None:
     """Write report.md, the tidy CSVs (parquet too when pyarrow is installed) and figures/ into `out`."""
     figdir = out / "figures"
     figdir.mkdir(parents=True)
@@ -257,7 +285,8 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
     for name in FRAMES:
         getattr(runs, name).to_csv(out / f"{name}.csv", index=False)
     _parquet(runs, out)
-    stats_lines, stats_csvs = _stats_section(runs, context)
+    scored = _with_baselines(runs, context, out) if baselines else runs
+    stats_lines, stats_csvs = _stats_section(scored, context)
     idle_lines, idle_csvs = _idle_section(runs, context)
     regulation_lines, regulation_csvs = _regulation_section(runs)
     behaviour_lines, behaviour_csvs = _behaviour_section(runs) if behaviour else ([], {})
@@ -272,10 +301,10 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True) -> None:
             f"{'; data sets split by ' + ', '.join(context) if context else ''}.\n\n"
             "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
             "every table below is also a CSV here.\n\n"]  # fmt: skip
-    body = head + drift_lines(runs.runs) + _runs_section(runs) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
+    body = head + drift_lines(runs.runs) + _runs_section(scored) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
     body += regulation_lines + ["\n"]
     body += behaviour_lines + ["\n"]
-    body += _figures(runs, figdir, context)
+    body += _figures(runs, figdir, context, scored)
     (out / "report.md").write_text("".join(body))
     drift = drift_summary(runs.runs)
     if drift:
@@ -301,7 +330,8 @@ def _target(out: Path) -> Path:
     return out
 
 
-def write_report(source: str | Path, out: str | Path | None = None, behaviour: bool = True) -> Path:
+def write_report(source: str | Path, out: str | Path | None = None, behaviour: bool = True,
+                 baselines: bool = True) -> Path:  # fmt: skip
     """Load the runs under `source` and write the report to `out` (default SOURCE/report) atomically."""
     find_runs(source)  # a source with no runs is the first thing to tell
     default = Path(source) / "report" if Path(source).is_dir() else Path("report")
@@ -312,7 +342,7 @@ def write_report(source: str | Path, out: str | Path | None = None, behaviour: b
         raise ReportError(f"--out {out}: cannot write in {out.parent}: {e.strerror}") from None
     old = None
     try:
-        build(load_runs(source, progress=True), tmp, str(source), behaviour)
+        build(load_runs(source, progress=True), tmp, str(source), behaviour, baselines)
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
             os.replace(out, old / out.name)
@@ -334,11 +364,13 @@ def main(argv: list[str] | None = None) -> int:
                                      "directory or a glob) into report.md, figures and tidy CSVs.")  # fmt: skip
     parser.add_argument("source", metavar="SWEEP_DIR", help="a directory of runs (searched recursively) or a glob")
     parser.add_argument("--out", default=None, help="where to write the report (default SWEEP_DIR/report; ./report for a glob)")
+    parser.add_argument("--no-baselines", action="store_true",
+                        help="skip the heuristic and random teams (they are evaluated on every run's held-out lifetimes)")
     parser.add_argument("--no-behaviour", action="store_true",
                         help="skip the role and lesion tables (they replay every complete run's best team)")
     args = parser.parse_args(argv)
     try:
-        out = write_report(args.source, args.out, behaviour=not args.no_behaviour)
+        out = write_report(args.source, args.out, behaviour=not args.no_behaviour, baselines=not args.no_baselines)
     except (LoadError, ReportError) as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2

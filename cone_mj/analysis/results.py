@@ -73,13 +73,7 @@ class BestTeam:
     @cached_property
     def plan(self):
         """The run's Plan from its config.yaml (`plan.factory()` builds an Evaluator)."""
-        from cone_mj.experiment.plan import ConfigError, plan
-        from cone_mj.experiment.schema import migrate
-
-        try:
-            return plan(migrate(dict(self.config)))
-        except ConfigError as e:
-            raise LoadError(f"{self.path / CONFIG}: {e}") from None
+        return plan_from(self.path, self.config)
 
     def evaluate(self, seeds):
         """The team's EvalResult on one lifetime per seed, in the run's own task and settings."""
@@ -297,6 +291,18 @@ def load_run(run_dir: str | Path) -> Runs:
     if not (run_dir / CONFIG).is_file():
         raise LoadError(f"{run_dir}: not a cone_mj run directory (no {CONFIG})")
     return load_runs(run_dir)
+
+
+def plan_from(run_dir: str | Path, config: dict | None = None):
+    """A run's Plan rebuilt from its config.yaml (LoadError, one line, when it no longer plans)."""
+    from cone_mj.experiment.plan import ConfigError, plan
+    from cone_mj.experiment.schema import migrate
+
+    run_dir = Path(run_dir)
+    try:
+        return plan(migrate(dict(_config(run_dir) if config is None else config)))
+    except ConfigError as e:
+        raise LoadError(f"{run_dir / CONFIG}: {e}") from None
 
 
 def best_team(run_dir: str | Path) -> BestTeam:

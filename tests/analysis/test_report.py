@@ -34,14 +34,16 @@ def made(sweep, tmp_path_factory):
 def test_the_report_tables_match_the_runs(made, sweep):
     text = (made / "report.md").read_text()
     runs = _table(text, "## Runs")
-    assert sorted(runs["method"]) == sorted(METHODS)
+    assert sorted(runs["method"]) == sorted([*METHODS, "heuristic", "random"])
+    base, runs = runs[runs["method"].isin(["heuristic", "random"])], runs[~runs["method"].isin(["heuristic", "random"])]
+    assert list(base["run"]) == ["heuristic_team2_seed0", "random_team2_seed0"]
     for row in runs.itertuples():
         summary = json.loads((sweep / row.run / "summary.json").read_text())
         assert row.method == summary["method"] and int(row.seed) == summary["seed"]
         assert float(row.best_fitness) == pytest.approx(summary["best_fitness"], rel=1e-3)
         assert float(row.test_capture_fitness) == pytest.approx(summary["test"]["capture_fitness"], rel=1e-3)
     described = _table(text, "### fig14")
-    assert list(described["method"]) == list(METHODS) and set(described["n"]) == {"1"}
+    assert list(described["method"]) == [*METHODS, "heuristic", "random"] and set(described["n"]) == {"1"}
     csv = pd.read_csv(made / "runs.csv")
     assert len(csv) == len(METHODS) and len(pd.read_csv(made / "generations.csv")) == 2 * len(METHODS)
     assert len(pd.read_csv(made / "populations.csv")) == 2 * (1 + 3 * 3)

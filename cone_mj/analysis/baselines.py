@@ -1,0 +1,119 @@
+"""Baselines beside every method (SPEC §11): the heuristic team and random teams on a run's held-out lifetimes.
+
+The heuristic team is every predator the hand-written chaser (`HeuristicPredator`); a random team is fresh
+random genotypes drawn from the run's initial gene range. Both are scored exactly as summary.json's `test`
+scores the run's best team: the same evaluation seeds (`heldout_seeds(run seed)`), so the same start
+positions and noise, the same epochs, task, prey and physics. A method that does not beat the heuristic team
+has learned nothing a hand-written chaser lacks.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+BASELINES = ("heuristic", "random")
+RANDOM_KEY = 0xBA5E  # spawn key of the random teams' stream, apart from every evolution and held-out stream
+
+
+def heldout(plan, lifetimes: int | None = None) -> np.ndarray:
+    """The evaluation seeds of a run's held-out test."""
+    from cone_mj.experiment.run import TEST_LIFETIMES, heldout_seeds
+
+    return heldout_seeds(plan.seed, lifetimes or TEST_LIFETIMES)
+
+
+def init_range(plan) -> tuple[float, float]:
+    """The run's initial gene range (method.params / protocol.method_params, else the method's default)."""
+    p = plan.make_method().params
+    return float(p.init_low), float(p.init_high)
+
+
+def random_teams(plan, n: int) -> np.ndarray:
+    """n random teams (n, n_predators, 144), U[init_low, init_high], from the run seed's own stream."""
+    from cone_mj.core.layout import CONTROLLER_GENES
+
+    low, high = init_range(plan)
+    rng = np.random.default_rng(np.random.SeedSequence(entropy=int(plan.seed), spawn_key=(RANDOM_KEY,)))
+    return rng.uniform(low, high, size=(n, plan.task.n_predators, CONTROLLER_GENES))
+
+
+def _policy(kind: str, plan, seeds: np.ndarray, n_epochs: int):
+    """The batched policy of a baseline over len(seeds) * n_epochs simulations (seed-major)."""
+    from cone_mj.control import HeuristicPredator, PredatorNet
+
+    if kind == "heuristic":
+        return HeuristicPredator()
+    if kind == "random":
+        return PredatorNet(np.repeat(random_teams(plan, len(seeds)), n_epochs, axis=0))
+    raise ValueError(f"baseline {kind!r} is not allowed: choose from {', '.join(BASELINES)}")
+
+
+def rollout(kind: str, plan, seeds, *, trace: bool = False):
+    """The baseline on one lifetime per seed (every epoch of each, seed-major), in the run's settings."""
+    evaluator = plan.factory()
+    seeds = np.asarray(seeds, dtype=np.uint64).ravel()
+    n_ep = evaluator.n_epochs
+    sims = np.repeat(seeds, n_ep)
+    epochs = np.tile(np.arange(n_ep), len(seeds))
+    return evaluator.rollout(_policy(kind, plan, seeds, n_ep), sims, epochs, trace=trace), n_ep
+
+
+def score(kind: str, plan, lifetimes: int | None = None) -> dict:
+    """The baseline's held-out test, in summary.json's `test` format (fitness, capture fitness per lifetime)."""
+    seeds = heldout(plan, lifetimes)
+    res, n_ep = rollout(kind, plan, seeds)
+    capture = res.capture.reshape(len(seeds), n_ep).mean(axis=1)
+    fitness = res.fitness.reshape(len(seeds), n_ep, -1).mean(axis=(1, 2))
+    return {"lifetimes": len(seeds), "fitness": float(fitness.mean()), "capture_fitness": float(capture.mean()),
+            "capture_fitness_sd": float(capture.std()), "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
+            "capture_per_lifetime": [float(v) for v in capture]}  # fmt: skip
+
+
+# the run-table columns a baseline row shares with its runs (everything that fixes its held-out lifetimes)
+_SHARED = ("task", "team_type", "task_id", "task_tag", "protocol", "physics", "prey", "seed", "idle_exclusion",
+           "approach_weight", "approach_rule")  # fmt: skip
+
+
+def baseline_rows(runs: pd.DataFrame, context: list[str], plan_of) -> pd.DataFrame:
+    """One row per baseline per data set (task, context, seed) of the complete runs, in the runs frame's
+    columns: method = heuristic | random, test_* as a run's held-out test. `plan_of(path)` rebuilds a run's Plan.
+    """
+    done = runs[runs["complete"].astype(bool)]
+    keys = [k for k in dict.fromkeys([*_SHARED, *context]) if k in done.columns]
+    rows = []
+    for _, group in done.groupby(keys, sort=False, dropna=False):
+        first = group.iloc[0]
+        plan = plan_of(Path(first["path"]))
+        for kind in BASELINES:
+            test = score(kind, plan)
+            row = {k: first[k] for k in keys}
+            row.update(run=f"{kind}_{first['task_tag']}_seed{first['seed']}", sweep="", method=kind, complete=True,
+                       path="", generations_done=np.nan, best_fitness=np.nan, wall_seconds=np.nan,
+                       **{f"test_{k}": v for k, v in test.items() if k != "capture_per_lifetime"})  # fmt: skip
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def baseline_tests(runs: pd.DataFrame, family: list[str], value: str, within: list[str],
+                   alpha: float = 0.05) -> pd.DataFrame:  # fmt: skip
+    """Each method of `family` against each baseline present, per data set of `within`: the t-test, U and d of
+    stats.pair_test at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise
+    tests keep their threshold)."""
+    from cone_mj.analysis import stats
+
+    rows = []
+    data = stats.fittest(runs, value)
+    for key, block in stats._groups(data, within):
+        present = set(block["method"])
+        pairs = [(m, b) for m in family if m in present for b in BASELINES if b in present]
+        for m, b in pairs:
+            xa = block.loc[block["method"] == m, value].to_numpy(float)
+            xb = block.loc[block["method"] == b, value].to_numpy(float)
+            rows.append({**dict(zip(within, key, strict=True)), "a": m, "b": b, "comparisons": len(pairs),
+                         **stats.pair_test(xa, xb, alpha / len(pairs))})  # fmt: skip
+    cols = [*within, "a", "b", "comparisons", "n_a", "n_b", "mean_a", "mean_b", "t", "t_p", "threshold",
+            "t_significant", "u", "u_p", "u_significant", "cohens_d"]  # fmt: skip
+    return pd.DataFrame(rows, columns=cols)

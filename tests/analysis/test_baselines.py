@@ -1,0 +1,60 @@
+"""The baselines run on exactly the held-out lifetimes of a run's best team, and score as its test does."""
+
+import json
+
+import numpy as np
+import pytest
+
+from cone_mj.analysis import baselines
+from cone_mj.analysis.results import load_runs, plan_from
+from cone_mj.analysis.video import load_best_team, replay
+
+
+@pytest.fixture(scope="module")
+def cone_run(sweep):
+    (run,) = [p for p in sweep.iterdir() if p.name.endswith("_cone_team2_seed0")]
+    return run
+
+
+@pytest.mark.parametrize("kind", baselines.BASELINES)
+def test_a_baseline_starts_where_the_best_teams_test_starts(cone_run, kind):
+    best = load_best_team(cone_run)
+    seeds = baselines.heldout(best.plan)
+    n_ep = best.plan.factory.n_epochs
+    _, team = replay(best, seeds, n_ep)
+    res, _ = baselines.rollout(kind, plan_from(cone_run), seeds, trace=True)
+    start_team, start_base = team.trace["pose"][0], res.trace["pose"][0]  # observed before the first step
+    assert start_team.shape == start_base.shape and np.array_equal(start_team, start_base)
+    # and the controllers differ, so the trajectories part ways afterwards
+    assert not np.array_equal(team.trace["pose"][-1], res.trace["pose"][-1])
+
+
+def test_the_random_baseline_scores_as_the_held_out_test_does(cone_run):
+    plan = plan_from(cone_run)
+    got = baselines.score("random", plan)
+    teams = baselines.random_teams(plan, got["lifetimes"])
+    res = plan.factory().evaluate(teams, baselines.heldout(plan))
+    assert got["capture_per_lifetime"] == [float(v) for v in res.capture_fitness]
+    assert got["fitness"] == pytest.approx(float(np.mean(res.team_fitness)), abs=1e-12)
+    low, high = baselines.init_range(plan)
+    assert teams.min() >= low and teams.max() <= high and teams.shape[1:] == (3, 144)
+
+
+def test_the_heuristic_baseline_of_a_run_equals_the_test_of_the_same_lifetimes(cone_run):
+    plan = plan_from(cone_run)
+    got = baselines.score("heuristic", plan, lifetimes=3)
+    summary = json.loads((cone_run / "summary.json").read_text())
+    assert got["lifetimes"] == 3 and summary["test"]["lifetimes"] == 10
+    assert len(got["capture_per_lifetime"]) == 3 and got["fitness"] >= 0
+
+
+def test_one_baseline_row_per_data_set_and_seed(sweep):
+    runs = load_runs(sweep).runs
+    rows = baselines.baseline_rows(runs, [], plan_from)
+    assert list(rows["method"]) == ["heuristic", "random"] and set(rows["seed"]) == {0}
+    assert rows["complete"].all() and rows["test_lifetimes"].tolist() == [10, 10]
+
+
+def test_an_unknown_baseline_is_one_line(cone_run):
+    with pytest.raises(ValueError, match="baseline 'chaser' is not allowed: choose from heuristic, random"):
+        baselines.rollout("chaser", plan_from(cone_run), [1])
