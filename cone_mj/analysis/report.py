@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from cone_mj.analysis import figures, stats
+from cone_mj.analysis import figures, screen, stats
 from cone_mj.analysis.baselines import BASELINES, baseline_rows, baseline_tests
 from cone_mj.analysis.drift import drift_lines, drift_summary
 from cone_mj.analysis.progress import bar
@@ -187,7 +187,7 @@ def _behaviour_section(runs: Runs) -> tuple[list[str], dict]:
     """Roles of the fittest teams and the Sect. 4.8 lesion, replayed on each complete run's held-out lifetimes."""
     from cone_mj.analysis.behaviour_tables import lesion_by_method, roles_by_method
 
-    paths = list(runs.complete["path"])
+    paths, without_team = screen.behaviour_paths(runs)
     if not paths:
         return [], {}
     per_predator, roles = roles_by_method(paths)
@@ -202,6 +202,9 @@ def _behaviour_section(runs: Runs) -> tuple[list[str], dict]:
              "controller while it is detected; capture fitness lesioned as a percentage of unlesioned (NaN when "
              "the unlesioned team never captures); `switched`: the share of predator-iterations the heuristic "
              "drove.\n\n", table(lesion)]  # fmt: skip
+    if without_team:
+        lines += ["\nLeft out of the role and lesion tables (no best_team.npz to replay): "
+                  + ", ".join(f"`{Path(p).name}`" for p in without_team) + "\n"]
     return lines, {"roles.csv": per_predator, "roles_by_method.csv": roles, "lesion.csv": per_run,
                    "lesion_by_method.csv": lesion}
 
@@ -277,11 +280,20 @@ def _with_baselines(runs: Runs, context: list[str], out: Path) -> Runs:
     return dataclasses.replace(runs, runs=frame)
 
 
-def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines: bool = True) -> None:
-    """Write report.md, the tidy CSVs (parquet too when pyarrow is installed) and figures/ into `out`."""
+def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines: bool = True,
+          left: list[tuple[str, str]] | None = None) -> None:  # fmt: skip
+    """Write report.md, the tidy CSVs (parquet too when pyarrow is installed) and figures/ into `out`; `left`:
+    runs already left out (path, why), to which runs missing a file and repeated runs are added."""
     figdir = out / "figures"
     figdir.mkdir(parents=True)
+    left = list(left or [])
+    left += screen.missing_files(runs)
+    runs = screen.without(runs, [p for p, _ in left])
     context = context_keys(runs)
+    repeated = screen.duplicates(runs, context)
+    runs, left = screen.without(runs, [p for p, _ in repeated]), left + repeated
+    for path, why in left:
+        print(f"{PROG}: warning: left out {path}: {why}", file=sys.stderr)
     for name in FRAMES:
         getattr(runs, name).to_csv(out / f"{name}.csv", index=False)
     _parquet(runs, out)
@@ -301,7 +313,7 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
             f"{'; data sets split by ' + ', '.join(context) if context else ''}.\n\n"
             "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
             "every table below is also a CSV here.\n\n"]  # fmt: skip
-    body = head + drift_lines(runs.runs) + _runs_section(scored) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
+    body = head + screen.left_out_lines(left) + drift_lines(runs.runs) + _runs_section(scored) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
     body += regulation_lines + ["\n"]
     body += behaviour_lines + ["\n"]
     body += _figures(runs, figdir, context, scored)
@@ -342,7 +354,9 @@ def write_report(source: str | Path, out: str | Path | None = None, behaviour: b
         raise ReportError(f"--out {out}: cannot write in {out.parent}: {e.strerror}") from None
     old = None
     try:
-        build(load_runs(source, progress=True), tmp, str(source), behaviour, baselines)
+        left: list[tuple[str, str]] = []
+        runs = load_runs(source, progress=True, on_error=lambda d, why: left.append((str(d), why)))
+        build(runs, tmp, str(source), behaviour, baselines, left)
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
             os.replace(out, old / out.name)

@@ -254,8 +254,9 @@ def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(ID_COLUMNS))
 
 
-def load_runs(path_or_glob: str | Path, progress: bool = False) -> Runs:
-    """Every run under a directory (or glob) as tidy frames; LoadError (one line) on anything unreadable."""
+def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -> Runs:
+    """Every run under a directory (or glob) as tidy frames; LoadError (one line) on anything unreadable, or,
+    with `on_error(run_dir, message)`, that run left out and reported there."""
     dirs = find_runs(path_or_glob)
     if progress:
         from cone_mj.analysis.progress import bar
@@ -263,11 +264,19 @@ def load_runs(path_or_glob: str | Path, progress: bool = False) -> Runs:
         dirs = bar(dirs, "loading runs")
     rows, gens, pops, keys = [], [], [], []
     for d in dirs:
-        row, gen, pop, k = _frames(d)
+        try:
+            row, gen, pop, k = _frames(d)
+        except LoadError as e:
+            if on_error is None:
+                raise
+            on_error(d, str(e))
+            continue
         rows.append(row)
         gens.append(gen)
         pops.append(pop)
         keys += [x for x in k if x not in keys]
+    if not rows:
+        raise LoadError(f"{path_or_glob}: none of its runs could be read")
     runs = pd.DataFrame(rows)
     for k in keys:  # a key one run was given is a column of every frame
         if k not in runs.columns:

@@ -1,0 +1,119 @@
+"""Campaigns in the repository (SPEC §11): each finished run's small files under docs/results/<campaign>/runs/.
+
+`cone-mj-collect RUN_OR_SWEEP... --into docs/results/<campaign>/runs/<experiment>` copies what a report needs of
+every complete run (config, overrides, versions, metrics, summary, best team; never checkpoints or videos) into
+one folder per run, named `<method>_<task>_seed<N>`, so a campaign that moves between machines keeps its results
+and `cone-mj-report` regenerates from the repository alone. Collecting again is a no-op for runs already there.
+"""
+
+from __future__ import annotations
+
+import argparse
+import filecmp
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+from cone_mj.analysis.discovery import LoadError, find_runs
+
+PROG = "cone-mj-collect"
+OVERRIDES = Path(".hydra") / "overrides.yaml"
+# what a committed run holds; each is small (best_team.npz: a few KB)
+NEEDED = ("config.yaml", "metrics.csv", "summary.json", "best_team.npz", "versions.json")
+KEPT = (*NEEDED, str(OVERRIDES))
+
+
+def run_name(run_dir: Path) -> str:
+    """`<method>_<task tag>_seed<N>` from the run's config (unique within one experiment of a campaign)."""
+    from cone_mj.analysis.results import _config
+    from cone_mj.experiment.schema import task_tag
+
+    c = _config(run_dir)
+    t = c["task"]
+    return f"{c['method']['name']}_{task_tag(t['name'], t.get('team_type'), t.get('task_id'))}_seed{c['seed']}"
+
+
+def missing(run_dir: Path) -> list[str]:
+    """The committed-run files a run directory lacks."""
+    return [f for f in NEEDED if not (Path(run_dir) / f).is_file()]
+
+
+def _same(a: Path, b: Path) -> bool:
+    return all(
+        (a / f).is_file() == (b / f).is_file() and (not (a / f).is_file() or filecmp.cmp(a / f, b / f, shallow=False))
+        for f in KEPT
+    )
+
+
+def collect(sources: list[str | Path], into: str | Path) -> tuple[list[Path], list[str]]:
+    """Copy every complete run under `sources` into `into/<name>/`; (written, skipped reasons). A run already
+    collected with the same files is skipped; a different run under the same name is refused (ValueError)."""
+    into = Path(into)
+    dirs = [d for s in sources for d in find_runs(s)]
+    written, skipped = [], []
+    plan = []
+    for d in dirs:
+        lack = missing(d)
+        if lack:
+            skipped.append(f"{d}: not finished or incomplete (no {', '.join(lack)}); collect it when it ends")
+            continue
+        name = run_name(d)
+        target = into / name
+        if any(n == name for _, n in plan):
+            raise ValueError(f"{d} and another source run are both {name}: collect them into different experiments")
+        if target.exists():
+            if _same(d, target):
+                skipped.append(f"{d}: already collected as {target}")
+                continue
+            raise ValueError(f"{target} already holds another run than {d}: collect into another experiment folder")
+        plan.append((d, name))
+    into.mkdir(parents=True, exist_ok=True)
+    for d, name in plan:
+        tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=into))
+        try:
+            for f in KEPT:
+                if (d / f).is_file():
+                    (tmp / f).parent.mkdir(parents=True, exist_ok=True)
+                    shutil.copyfile(d / f, tmp / f)
+            os.replace(tmp, into / name)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        written.append(into / name)
+    return written, skipped
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line: exit 0 listing what it wrote, 2 with one line on bad input."""
+    parser = argparse.ArgumentParser(prog=PROG, description="Copy finished runs' small files (no checkpoints) "
+                                     "into a campaign folder that is committed with the repository.")  # fmt: skip
+    parser.add_argument("sources", nargs="*", metavar="RUN_OR_SWEEP", help="run or sweep directories (or globs)")
+    parser.add_argument("--into", required=True, help="the experiment folder, e.g. docs/results/regime/runs/h2")
+    parser.add_argument("--from-tidy", metavar="REPORT_DIR", help="rebuild the runs of a report's tidy CSVs "
+                        "(runs.csv, generations.csv, populations.csv) whose run directories are gone")  # fmt: skip
+    args = parser.parse_args(argv)
+    if bool(args.sources) == bool(args.from_tidy):
+        print(f"{PROG}: error: give either run or sweep directories or --from-tidy REPORT_DIR", file=sys.stderr)
+        return 2
+    try:
+        if args.from_tidy:
+            from cone_mj.analysis.tidy_runs import from_tidy
+
+            written, skipped = from_tidy(args.from_tidy, args.into), []
+        else:
+            written, skipped = collect(args.sources, args.into)
+    except (LoadError, ValueError, OSError, KeyError) as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+    for line in skipped:
+        print(f"{PROG}: skipped {line}", file=sys.stderr)
+    for w in written:
+        print(f"{PROG}: wrote {w}")
+    print(f"{PROG}: {len(written)} collected, {len(skipped)} skipped, into {args.into}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,59 @@
+"""What a report leaves out, and says so: unreadable runs, finished runs missing a file, and a second run of
+the same method, task and seed in one data set (which would count twice in every test)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from cone_mj.analysis.results import Runs
+
+# a finished run (it has summary.json) without one of these cannot be reported
+REQUIRED = ("config.yaml", "metrics.csv")
+
+
+def missing_files(runs: Runs) -> list[tuple[str, str]]:
+    """(path, reason) for each complete run that lacks a required file."""
+    out = []
+    for path in runs.complete["path"]:
+        lack = [f for f in REQUIRED if not (Path(path) / f).is_file()]
+        if lack:
+            out.append((path, f"it lacks {', '.join(lack)}"))
+    return out
+
+
+def duplicates(runs: Runs, context: list[str]) -> list[tuple[str, str]]:
+    """(path, reason) for every complete run after the first of its method, task, context and seed."""
+    done = runs.complete
+    keys = [k for k in ("method", "task_tag", *context, "seed") if k in done.columns]
+    out = []
+    for _, group in done.groupby(keys, sort=False, dropna=False):
+        first = group.iloc[0]["path"]
+        out += [(p, f"the same method, task and seed as {first}") for p in group["path"].iloc[1:]]
+    return out
+
+
+def without(runs: Runs, paths) -> Runs:
+    """The runs with those run directories removed from every frame."""
+    drop = set(paths)
+    keep = {name: getattr(runs, name)[~getattr(runs, name)["path"].isin(drop)].reset_index(drop=True)
+            for name in ("runs", "generations", "populations")}  # fmt: skip
+    return dataclasses.replace(runs, **keep)
+
+
+def left_out_lines(left: list[tuple[str, str]]) -> list[str]:
+    """The report's block naming each run it left out and why (empty when none)."""
+    if not left:
+        return []
+    return (["**Left out of this report** (every table and figure below is of the other runs):\n"]
+            + [f"- `{p}`: {why}\n" for p, why in left] + ["\n"])  # fmt: skip
+
+
+def behaviour_paths(runs: Runs) -> tuple[list[str], list[str]]:
+    """(complete runs with a best team to replay, those without best_team.npz)."""
+    paths = list(runs.complete["path"])
+    has = [p for p in paths if (Path(p) / "best_team.npz").is_file()]
+    return has, [p for p in paths if p not in has]
+
+
+__all__ = ["behaviour_paths", "duplicates", "left_out_lines", "missing_files", "without"]

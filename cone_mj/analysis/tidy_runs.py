@@ -1,0 +1,120 @@
+"""Run folders rebuilt from a report's tidy CSVs, for a campaign whose run directories are gone.
+
+Each row of runs.csv becomes `<into>/<run>/` with config.yaml (composed from the run's overrides, today's
+defaults, checked against the row), metrics.csv (generations.csv plus populations.csv in metrics' wide form),
+summary.json and versions.json (from the row), .hydra/overrides.yaml, and RECONSTRUCTED.md saying so. No best
+team survives in tidy data: such runs are left out of the role and lesion tables, and nothing else needs one.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from cone_mj.analysis.results import ID_COLUMNS
+
+_GROUPS = ("test", "versions", "render")  # summary.json's nested blocks, flattened as <group>_<key> in runs.csv
+_POP_VALUES = ("best_fitness", "S", "label", "specialized")
+_CHECKED = ("method", "task", "team_type", "task_id", "protocol", "physics", "seed", "approach_weight",
+            "approach_rule")  # fmt: skip
+
+
+_TOP = {"workers", "render", "eval"}  # top-level config keys a command line may set, beside the identity columns
+
+
+def _is_override(column: str) -> bool:
+    """A runs.csv column that holds a command-line override (e.g. protocol.arena_side, workers)."""
+    return column not in ID_COLUMNS and ("." in column or column in _TOP)
+
+
+def _plain(v):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return None
+    return v.item() if hasattr(v, "item") else v
+
+
+def _overrides(row: pd.Series, columns) -> list[str]:
+    out = [f"method={row['method']}", f"protocol={row['protocol']}", f"seed={int(row['seed'])}"]
+    if row["task"] != "pursuit":
+        out.append(f"task={row['task']}")
+    for key in ("team_type", "task_id"):
+        if _plain(row.get(key)) is not None and not (row["task"] == "pursuit" and key == "team_type"
+                                                      and int(row[key]) == 2):  # fmt: skip
+            out.append(f"task.{key}={int(row[key])}")
+    for c in columns:
+        v = _plain(row[c])
+        if _is_override(c) and v is not None:
+            out.append(f"{c}={str(v).lower() if isinstance(v, bool) else v}")
+    return out
+
+
+def _config(overrides: list[str]) -> dict:
+    from cone_mj.experiment.cli import compose
+    from cone_mj.experiment.schema import to_plain
+
+    return to_plain(compose(overrides))
+
+
+def _summary(row: pd.Series, source: str) -> dict:
+    flat = {k: _plain(v) for k, v in row.items() if k not in ID_COLUMNS and "." not in k}
+    out = {k: v for k, v in flat.items() if not any(k.startswith(g + "_") for g in _GROUPS)}
+    for g in _GROUPS:
+        block = {k[len(g) + 1:]: v for k, v in flat.items() if k.startswith(g + "_")}
+        if block:
+            out[g] = block
+    out["reconstructed_from"] = source
+    return out
+
+
+def _metrics(gens: pd.DataFrame, pops: pd.DataFrame) -> pd.DataFrame:
+    skip = [c for c in gens.columns if c in ID_COLUMNS or _is_override(c)]
+    wide = gens.drop(columns=skip).set_index("generation")
+    for (i,), part in pops.groupby(["population"], sort=True):
+        part = part.set_index("generation")
+        for v in _POP_VALUES:
+            if v in part:
+                wide[f"pop{int(i)}_{v}"] = part[v]
+    return wide.reset_index()
+
+
+def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
+    """Rebuild one folder per run of `report_dir`'s runs.csv under `into`; the folders written."""
+    report_dir, into = Path(report_dir), Path(into)
+    runs = pd.read_csv(report_dir / "runs.csv")
+    gens = pd.read_csv(report_dir / "generations.csv")
+    pops = pd.read_csv(report_dir / "populations.csv")
+    source = f"{report_dir.as_posix()}/runs.csv"
+    written = []
+    for _, row in runs.iterrows():
+        run = into / row["run"]
+        if run.exists():
+            raise ValueError(f"{run} already exists: rebuild into an empty folder")
+        overrides = _overrides(row, runs.columns)
+        config = _config(overrides)
+        task = config["task"]
+        got = {"method": config["method"]["name"], "task": task["name"], "team_type": task.get("team_type"),
+               "task_id": task.get("task_id"), "protocol": config["protocol"]["name"],
+               "physics": config["protocol"]["physics"], "seed": config["seed"],
+               "approach_weight": config["protocol"]["approach_weight"],
+               "approach_rule": config["protocol"]["approach_rule"]}  # fmt: skip
+        for k in _CHECKED:
+            if _plain(row[k]) != got[k] and not (isinstance(got[k], float) and math.isclose(got[k], row[k])):
+                raise ValueError(f"{row['run']}: today's config gives {k}={got[k]!r}, the tidy row {row[k]!r}")
+        (run / ".hydra").mkdir(parents=True)
+        (run / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        (run / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(overrides))
+        _metrics(gens[gens["run"] == row["run"]], pops[pops["run"] == row["run"]]).to_csv(run / "metrics.csv",
+                                                                                          index=False)  # fmt: skip
+        summary = _summary(row, source)
+        (run / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+        (run / "versions.json").write_text(json.dumps(summary.get("versions", {}), indent=1) + "\n")
+        (run / "RECONSTRUCTED.md").write_text(
+            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.analysis.tidy_runs: the "
+            "run directory itself is gone. config.yaml is today's composition of the overrides in "
+            ".hydra/overrides.yaml; no best_team.npz survives.\n")  # fmt: skip
+        written.append(run)
+    return written

@@ -1,0 +1,100 @@
+"""Committed campaigns: runs collected into docs/results/<campaign>/runs/ read back as the same frames; a run
+missing a file or repeated is left out in one line and the report is written for the rest."""
+
+import shutil
+
+import pandas as pd
+import pytest
+
+from cone_mj.analysis import campaign
+from cone_mj.analysis.report import main as report
+from cone_mj.analysis.results import load_runs
+
+WHERE = ("run", "sweep", "path")  # columns that name where a run lies, not what it is
+
+
+def _frames(runs):
+    out = {}
+    for name in ("runs", "generations", "populations"):
+        f = getattr(runs, name).drop(columns=[c for c in WHERE if c in getattr(runs, name)])
+        sort = [c for c in ("method", "generation", "population") if c in f]
+        out[name] = f.sort_values(sort).reset_index(drop=True)
+    return out
+
+
+@pytest.fixture(scope="module")
+def collected(sweep, tmp_path_factory):
+    into = tmp_path_factory.mktemp("campaign") / "runs" / "smoke"
+    assert campaign.main([str(sweep), "--into", str(into)]) == 0
+    return into
+
+
+def test_the_committed_layout_round_trips(sweep, collected):
+    names = sorted(p.name for p in collected.iterdir())
+    assert names == ["ccga_team2_seed0", "cne_team2_seed0", "cone_team2_seed0", "mesp_team2_seed0"]
+    for run in collected.iterdir():
+        kept = sorted(str(p.relative_to(run)) for p in run.rglob("*") if p.is_file())
+        assert kept == sorted(campaign.KEPT)  # no checkpoint, no lock, no Hydra log
+    a, b = _frames(load_runs(sweep)), _frames(load_runs(collected))
+    for name in a:
+        pd.testing.assert_frame_equal(a[name], b[name], check_dtype=False)
+
+
+def test_collecting_again_is_a_no_op_and_another_run_under_a_name_is_refused(sweep, collected, capsys):
+    assert campaign.main([str(sweep), "--into", str(collected)]) == 0
+    out = capsys.readouterr()
+    assert "0 collected, 4 skipped" in out.out and out.err.count("already collected") == 4
+    other = collected.parent / "other"
+    shutil.copytree(collected, other)
+    (other / "cne_team2_seed0" / "metrics.csv").write_text("changed\n")
+    assert campaign.main([str(sweep), "--into", str(other)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "already holds another run" in err and "cne_team2_seed0" in err
+
+
+def test_an_unfinished_run_is_skipped_by_collect(sweep, tmp_path, capsys):
+    src = tmp_path / "sweep"
+    shutil.copytree(sweep, src)
+    (run,) = [p for p in src.iterdir() if p.name.endswith("_mesp_team2_seed0")]
+    (run / "summary.json").unlink()
+    assert campaign.main([str(src), "--into", str(tmp_path / "into")]) == 0
+    out = capsys.readouterr()
+    assert "3 collected, 1 skipped" in out.out and "no summary.json" in out.err
+
+
+def test_a_run_missing_a_file_or_repeated_is_left_out_in_one_line(collected, tmp_path, capsys):
+    camp = tmp_path / "camp"
+    shutil.copytree(collected, camp / "a")
+    shutil.copytree(collected / "cone_team2_seed0", camp / "b" / "cone_team2_seed0")  # the same run twice
+    (camp / "a" / "mesp_team2_seed0" / "metrics.csv").unlink()  # a finished run missing a file
+    (camp / "a" / "ccga_team2_seed0" / "best_team.npz").unlink()  # replayable no more: only the roles skip it
+    assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines"]) == 0
+    err = [x for x in capsys.readouterr().err.splitlines() if "left out" in x]
+    assert len(err) == 2
+    assert "mesp_team2_seed0: it lacks metrics.csv" in err[0]
+    assert "b/cone_team2_seed0: the same method, task and seed as" in err[1] and "a/cone_team2_seed0" in err[1]
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert text.index("**Left out of this report**") < text.index("## Runs")
+    runs = pd.read_csv(tmp_path / "rep" / "runs.csv")
+    assert sorted(runs["method"]) == ["ccga", "cne", "cone"]
+    assert "no best_team.npz to replay): `ccga_team2_seed0`" in text
+
+
+def test_runs_rebuilt_from_a_reports_tidy_csvs_read_back_as_the_same_frames(sweep, tmp_path, capsys):
+    rep = tmp_path / "rep"
+    assert report([str(sweep), "--out", str(rep), "--no-baselines", "--no-behaviour"]) == 0
+    into = tmp_path / "rebuilt"
+    assert campaign.main(["--from-tidy", str(rep), "--into", str(into)]) == 0
+    assert "4 collected" in capsys.readouterr().out
+    for run in into.iterdir():
+        assert (run / "RECONSTRUCTED.md").is_file() and not (run / "best_team.npz").exists()
+    a, b = _frames(load_runs(sweep)), _frames(load_runs(into))
+    for name in a:
+        # render=false is not in tidy data (summary.json's render block, None then, replaces it): no result depends on it
+        cols = [c for c in a[name].columns if c in b[name].columns]
+        assert set(a[name].columns) - set(cols) <= {"render"}
+        pd.testing.assert_frame_equal(a[name][cols], b[name][cols], check_dtype=False)
+    assert campaign.main(["--from-tidy", str(rep), "--into", str(into)]) == 2  # never over an existing run
+    assert "already exists" in capsys.readouterr().err
+    assert campaign.main(["--into", str(into)]) == 2
+    assert "either run or sweep directories or --from-tidy" in capsys.readouterr().err
