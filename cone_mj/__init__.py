@@ -1,14 +1,10 @@
 """cone_mj: a MuJoCo multi-robot pursuit-evasion benchmark and the reference
 implementation of CONE, MESP, CCGA and CNE."""
 
-import warnings
+from cone_mj.core import gl_import
 
-from cone_mj.core.gl import choose_backend
-
-# Offscreen rendering by default (software Mesa works on CPU-only machines); it must be
-# chosen before mujoco or dm_control is imported: a warning says so when it is too late.
-if (_late := choose_backend()) is not None:
-    warnings.warn(_late, RuntimeWarning, stacklevel=2)
+# No OpenGL library until the first render, which chooses the backend (EGL by default; cone_mj.core.gl).
+gl_import.defer()
 
 __version__ = "0.1.0"
 

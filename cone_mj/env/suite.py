@@ -18,7 +18,7 @@ from dm_env import specs
 
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
-from cone_mj.core.gl import is_gl_error, render_error
+from cone_mj.core.gl import ensure_backend, is_gl_error, render_error
 from cone_mj.env.readings import Readings
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
@@ -44,7 +44,10 @@ class Physics(engine.Physics):
         return DataSim(self.model.ptr, self.data.ptr)
 
     def render(self, height: int = 240, width: int = 320, *args, **kwargs):
-        """dm_control's render; the offscreen buffer (1024 px in the model) grows to any size asked for."""
+        """dm_control's render; the offscreen buffer (1024 px in the model) grows to any size asked for.
+
+        The first render of the process chooses and loads the OpenGL backend (cone_mj.core.gl)."""
+        ensure_backend()
         vis = self.model.vis.global_
         if width > vis.offwidth or height > vis.offheight:
             vis.offwidth, vis.offheight = max(width, vis.offwidth), max(height, vis.offheight)

@@ -1,4 +1,4 @@
-"""Offscreen rendering (EGL by default) of world states, with trails drawn over the top view."""
+"""Offscreen rendering (EGL by default, chosen at the first render) of world states, with trails over the top view."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from cone_mj.core.gl import ensure_backend
 from cone_mj.world.world import World
 
 # the top camera shows the arena half-side times this margin (see builder._resize_arena)
@@ -21,6 +22,7 @@ class Renderer:
         self.data = mujoco.MjData(world.model)
         self.option = mujoco.MjvOption()
         self.option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # no IR rays drawn
+        ensure_backend()  # the first render of the process chooses and loads the OpenGL backend
         self._renderer = mujoco.Renderer(world.model, size, size)
 
     def frame(self, qpos: np.ndarray, colours: dict[int, tuple] | None = None) -> np.ndarray:
