@@ -17,6 +17,7 @@ import tempfile
 from pathlib import Path
 
 from cone_mj.analysis.discovery import LoadError, find_runs
+from cone_mj.experiment import rundir
 
 PROG = "cone-mj-collect"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
@@ -71,18 +72,28 @@ def collect(sources: list[str | Path], into: str | Path) -> tuple[list[Path], li
         plan.append((d, name))
     into.mkdir(parents=True, exist_ok=True)
     for d, name in plan:
-        tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=into))
         try:
-            for f in KEPT:
-                if (d / f).is_file():
-                    (tmp / f).parent.mkdir(parents=True, exist_ok=True)
-                    shutil.copyfile(d / f, tmp / f)
-            os.replace(tmp, into / name)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+            with rundir.lock(d):  # a run still drawing its figures rewrites summary.json: wait for it to end
+                _copy(d, into, name)
+        except rundir.Busy:
+            skipped.append(f"{d}: still running (its process holds the run directory); collect it when it ends")
+            continue
         written.append(into / name)
     return written, skipped
+
+
+def _copy(run_dir: Path, into: Path, name: str) -> None:
+    """The run's KEPT files into into/name, whole or not at all (written aside, then renamed)."""
+    tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=into))
+    try:
+        for f in KEPT:
+            if (run_dir / f).is_file():
+                (tmp / f).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(run_dir / f, tmp / f)
+        os.replace(tmp, into / name)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
 
 
 def main(argv: list[str] | None = None) -> int:

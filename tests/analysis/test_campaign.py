@@ -98,3 +98,24 @@ def test_runs_rebuilt_from_a_reports_tidy_csvs_read_back_as_the_same_frames(swee
     assert "already exists" in capsys.readouterr().err
     assert campaign.main(["--into", str(into)]) == 2
     assert "either run or sweep directories or --from-tidy" in capsys.readouterr().err
+
+
+def test_a_run_whose_process_still_holds_it_is_not_collected(sweep, tmp_path, capsys):
+    from cone_mj.experiment import rundir
+
+    (run,) = [p for p in sweep.iterdir() if p.name.endswith("_cne_team2_seed0")]
+    import subprocess
+    import sys
+
+    hold = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom cone_mj.experiment import rundir\n"
+                             "with rundir.lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(60)\n",
+                             str(run)], stdout=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        assert hold.stdout.readline().strip() == "locked"
+        assert campaign.main([str(run), "--into", str(tmp_path / "into")]) == 0
+        out = capsys.readouterr()
+        assert "0 collected, 1 skipped" in out.out and "still running" in out.err
+    finally:
+        hold.kill()
+        hold.wait()
+    assert rundir.LOCK not in campaign.KEPT
