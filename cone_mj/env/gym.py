@@ -3,7 +3,8 @@
 One episode is one epoch, as in dm_control; `reset(seed=s)` restarts the
 episode stream so that the episode is epoch 0 of evaluation seed s (the fast
 evaluator's), and `reset()` goes on to the next epoch. `terminated` is a
-capture that ends the epoch (validation tasks 1-2), `truncated` the epoch's end.
+capture that ends the epoch (validation tasks 1-2), `truncated` the epoch's end;
+`step` before `reset` or after either raises gymnasium's ResetNeeded.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import gymnasium
 import numpy as np
 from dm_env import specs
 from gymnasium import spaces
+from gymnasium.error import ResetNeeded
 
 from cone_mj.env.suite import load
 
@@ -37,19 +39,28 @@ class PursuitGymEnv(gymnasium.Env):
         self.action_space = box(self.env.action_spec())
         self.observation_space = spaces.Dict({k: box(s) for k, s in self.env.observation_spec().items()})
         self.metadata = {**self.metadata, "render_fps": round(1 / self.env.task.spec.world.iteration_time)}
+        self._ended = "before"  # why step() needs a reset first, or None while an episode runs
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         if seed is not None:
             self.env.task.reseed(seed)
         ts = self.env.reset()
+        self._ended = None
         return dict(ts.observation), {"episode": self.env.task.episode}
 
     def step(self, action):
+        if self._ended == "before":
+            raise ResetNeeded("Cannot call env.step() before calling env.reset()")
+        if self._ended:
+            raise ResetNeeded(f"Cannot call env.step() after the episode ended ({self._ended}): call env.reset() first")
         ts = self.env.step(action)
         last = ts.last()
         terminated = bool(last and ts.discount == 0.0)
-        return dict(ts.observation), float(ts.reward), terminated, bool(last and not terminated), {}
+        truncated = bool(last and not terminated)
+        if last:
+            self._ended = "terminated" if terminated else "truncated"
+        return dict(ts.observation), float(ts.reward), terminated, truncated, {}
 
     def render(self):
         if self.render_mode == "rgb_array":

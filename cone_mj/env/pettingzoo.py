@@ -3,19 +3,29 @@
 Agent `predator_i` observes its own IR and light rings and commands its two
 wheels; every agent gets the team's reward. `state()` is the dm_control
 `state` observation (every robot's pose and velocity) for centralised critics.
-Seeding and episodes are those of the Gymnasium face (cone_mj.env.gym).
+Seeding and episodes are those of the Gymnasium face (cone_mj.env.gym). `step` before `reset` or
+after every agent is done raises ResetNeeded, an AssertionError as PettingZoo's own order checks raise.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
+import gymnasium
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from cone_mj.env.actions import as_wheels
 from cone_mj.env.gym import box
 from cone_mj.env.suite import load
 
 AGENT_KEYS = ("ir", "light")  # the per-predator rows of the dm_control observation
+CALL = "env.step(actions)"
+
+
+class ResetNeeded(gymnasium.error.ResetNeeded, AssertionError):
+    """A call that needs reset() first: gymnasium's ResetNeeded and the AssertionError of PettingZoo's order checks."""
 
 
 class PursuitParallelEnv(ParallelEnv):
@@ -54,14 +64,12 @@ class PursuitParallelEnv(ParallelEnv):
         return self._split(ts.observation), {a: {} for a in self.agents}
 
     def step(self, actions: dict):
-        missing = sorted(set(self.agents) - set(actions))
-        if missing:
-            raise ValueError(f"actions for {', '.join(missing)} are missing: every live predator acts each step")
-        for a in self.agents:
-            if np.shape(actions[a]) != (2,):
-                raise ValueError(f"action of {a} of shape {np.shape(actions[a])} is not allowed: expected (2,), "
-                                 "its (left, right) wheel commands in [-1, 1]")
-        ts = self.env.step(np.stack([np.asarray(actions[a], dtype=np.float64) for a in self.possible_agents]))
+        if self._last is None:
+            raise ResetNeeded("reset() needs to be called before step.")
+        if not self.agents:
+            raise ResetNeeded("step() called after all agents are terminated or truncated: call reset() first")
+        cmd = self._wheels(actions)
+        ts = self.env.step(cmd)
         last = ts.last()
         terminated = bool(last and ts.discount == 0.0)
         agents = self.agents
@@ -71,5 +79,22 @@ class PursuitParallelEnv(ParallelEnv):
         return (obs, {a: float(ts.reward) for a in agents}, {a: terminated for a in agents},
                 {a: bool(last and not terminated) for a in agents}, {a: {} for a in agents})
 
+    def _wheels(self, actions) -> np.ndarray:
+        """The (n_predators, 2) wheel commands of a dict with one action per live agent; one line otherwise."""
+        if not isinstance(actions, Mapping):
+            raise ValueError(f"{CALL}: actions of type {type(actions).__name__} are not allowed: expected a dict "
+                             f"from each live agent ({self.agents[0]}, ...) to its (2,) wheel commands")
+        extra = [a for a in actions if a not in self.agents]
+        if extra:
+            raise ValueError(f"{CALL}: an action for {', '.join(map(str, extra))} is not allowed: "
+                             f"the live agents are {', '.join(self.agents)}")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"{CALL}: actions for {', '.join(missing)} are missing: every live predator acts each step")
+        return np.stack([as_wheels(actions[a], (2,), call=CALL, name=f"action of {a}",
+                                   what="its (left, right) wheel commands in [-1, 1]") for a in self.possible_agents])
+
     def state(self) -> np.ndarray:
+        if self._last is None:
+            raise ResetNeeded("reset() needs to be called before state.")
         return np.asarray(self._last["state"])

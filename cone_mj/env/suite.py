@@ -19,6 +19,7 @@ from dm_env import specs
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
 from cone_mj.core.gl import ensure_backend, is_gl_error, render_error
+from cone_mj.env.actions import as_wheels
 from cone_mj.env.readings import Readings
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
@@ -185,20 +186,11 @@ class PursuitEnvironment(control.Environment):
 
 
 def check_action(action, n_predators: int) -> np.ndarray:
-    """Wheel commands (n_predators, 2) as float64; a wrong shape or a non-finite value is refused.
+    """Wheel commands (n_predators, 2) as float64; another dtype, shape or a non-finite value is refused (one line).
 
     Values outside [-1, 1] are clipped (as MuJoCo clamps a limited actuator), not refused.
     """
-    try:
-        cmd = np.asarray(action, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"action {action!r} is not allowed: expected numbers of shape ({n_predators}, 2)") from None
-    if cmd.shape != (n_predators, 2):
-        raise ValueError(f"action of shape {cmd.shape} is not allowed: expected ({n_predators}, 2), "
-                         "one (left, right) wheel command in [-1, 1] per predator")
-    if not np.all(np.isfinite(cmd)):
-        raise ValueError(f"action {cmd.tolist()} is not allowed: every wheel command must be finite (NaN or inf given)")
-    return cmd
+    return as_wheels(action, (n_predators, 2))
 
 
 def as_observation(obs: dict, n_predators: int) -> Observation:
