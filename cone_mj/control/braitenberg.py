@@ -34,8 +34,13 @@ class BraitenbergPrey:
         """The jitter draw (B, m) of iteration t and the turn sign (B, m) of its 10-iteration period.
 
         Both are pure functions of (seed, counters), drawn BLOCK iterations at a
-        time: the same numbers, for a tenth of the calls.
+        time: the same numbers, for a tenth of the calls. t may also be one iteration per simulation (B,)
+        (the vector env's episodes are not in step); those are drawn directly.
         """
+        if np.ndim(t):
+            seeds, tb, idx = self._seeds[:, None], np.asarray(t)[:, None], np.arange(m)[None, :]
+            draw = noise.uniform(seeds, tb // 10, idx, 2)
+            return noise.uniform(seeds, tb, idx, 1), np.where(draw < 0.5, -1.0, 1.0)
         d = self._draws
         if d is None or d[1] != m or not d[0] <= t < d[0] + BLOCK:
             t0, idx = t - t % BLOCK, np.arange(m)[None, None, :]
@@ -45,7 +50,7 @@ class BraitenbergPrey:
             self._draws = d = (t0, m, u, np.where(draw < 0.5, -1.0, 1.0))
         return d[2][:, t - d[0]], d[3][:, t // 10 - d[0] // 10]
 
-    def act(self, obs, t: int) -> np.ndarray:
+    def act(self, obs, t) -> np.ndarray:
         ir = obs.prey_ir  # (B, m, 8)
         left, right, rear = ir @ _LEFT, ir @ _RIGHT, ir @ _REAR
         u, sign = self._noise(t, ir.shape[1])

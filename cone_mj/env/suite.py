@@ -20,17 +20,14 @@ from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
 from cone_mj.core.gl import ensure_backend, is_gl_error, render_error
 from cone_mj.env.actions import as_wheels
+from cone_mj.env.observation import observation_arrays, observation_specs, state_bound
 from cone_mj.env.readings import Readings
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
-from cone_mj.world.config import ROBOT_RADIUS
 from cone_mj.world.sim import DataSim
 from cone_mj.world.world import Observation, World, epoch_streams
-
-# the `state` observation is clipped to its spec: positions within the arena, speeds within this x the top speed
-SPEED_BOUND = 10.0
 
 
 class Physics(engine.Physics):
@@ -76,8 +73,7 @@ class PursuitTask(control.Task):
         self._scorer = self._start = self._info = self._seen = None
         self._readings = Readings()
         self._reward, self.t = 0.0, 0
-        side, top = spec.world.arena_side / 2, SPEED_BOUND * spec.world.prey_speed
-        self._state_high = np.array([side, side, np.pi, top, top, top / ROBOT_RADIUS])
+        self._state_high = state_bound(spec)
 
     def observe(self, physics: Physics) -> Observation:
         """The world's observation of `physics`' current qpos and qvel, however they were set (computed once a state)."""
@@ -149,29 +145,21 @@ class PursuitTask(control.Task):
         return specs.BoundedArray((self.spec.n_predators, 2), np.float64, -1.0, 1.0, name="wheels")
 
     def observation_spec(self, physics):
-        n, r, m = self.spec.n_predators, self.spec.world.n_robots, self.spec.n_prey
-        return collections.OrderedDict(
-            ir=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="ir"),
-            light=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="light"),
-            state=specs.BoundedArray((r, 6), np.float64, np.tile(-self._state_high, (r, 1)),
-                                     np.tile(self._state_high, (r, 1)), name="state"),
-            captured=specs.BoundedArray((m,), np.float64, 0.0, 1.0, name="captured"),
-        )
+        return observation_specs(self.spec)
 
     def get_observation(self, physics):
         """The sensors and state of `physics` as it is now; `captured` is the last iteration's capture decision."""
         o = self.observe(physics)
-        caught = np.zeros(self.spec.n_prey) if self._info is None else self._info.captured[0].astype(float)
-        state = np.clip(np.concatenate([o.pose[0], o.velocity[0]], axis=-1), -self._state_high, self._state_high)
-        return collections.OrderedDict(ir=o.predator_ir[0].copy(), light=o.light[0].copy(), state=state, captured=caught)
+        caught = np.zeros((1, self.spec.n_prey)) if self._info is None else self._info.captured.astype(float)
+        return collections.OrderedDict((k, v[0]) for k, v in observation_arrays(o, caught, self._state_high).items())
 
     def get_reward(self, physics) -> float:
         return self._reward
 
     def get_termination(self, physics):
         if self._scorer is not None and self._scorer.done[0]:
-            # capture ends validation tasks 1-2 (terminal); the epoch's end is a time limit
-            return 0.0 if self._scorer.capture_time[0] >= 0 and self.t < self.spec.iterations else 1.0
+            terminated, _ = self._scorer.endings(self.t)
+            return 0.0 if terminated[0] else 1.0
         return None
 
     def reward_spec(self):
@@ -194,13 +182,14 @@ def check_action(action, n_predators: int) -> np.ndarray:
 
 
 def as_observation(obs: dict, n_predators: int) -> Observation:
-    """A batch-of-one world Observation from an environment observation (prey IR zeroed),
-    so the batched controllers can drive the environment."""
-    state = np.asarray(obs["state"])[None]
+    """A world Observation from an environment observation (prey IR zeroed), so the batched controllers can
+    drive the environment: a batch of one, or of N from the vector env's observation (leading axis N)."""
+    batched = np.ndim(obs["state"]) == 3
+    state = np.asarray(obs["state"]) if batched else np.asarray(obs["state"])[None]
     ir = np.zeros(state.shape[:2] + (8,))
     ir[:, :n_predators] = obs["ir"]
-    return Observation(ir=ir, light=np.asarray(obs["light"])[None], pose=state[..., :3],
-                       velocity=state[..., 3:], n_predators=n_predators)
+    light = np.asarray(obs["light"]) if batched else np.asarray(obs["light"])[None]
+    return Observation(ir=ir, light=light, pose=state[..., :3], velocity=state[..., 3:], n_predators=n_predators)
 
 
 def load(task: str, *, team_type: int | None = None, task_id: int | None = None, seed: int | None = None,

@@ -27,16 +27,17 @@ class Scorer:
         self.done = np.zeros(n_sims, dtype=bool)
         self.capture_time = np.full(n_sims, -1)
 
-    def update(self, t: int, captured: np.ndarray, moved: np.ndarray, proximity: np.ndarray | None = None) -> np.ndarray:
+    def update(self, t, captured: np.ndarray, moved: np.ndarray, proximity: np.ndarray | None = None) -> np.ndarray:
         """Score iteration t; returns the per-predator reward (B, n_pred) of this iteration.
 
+        t: the iteration (0-based), or one per epoch (B,) when the epochs are not in step (the vector env).
         proximity (B, n_pred) is needed when the task's approach_weight > 0.
         """
         task, live = self.task, ~self.done
         if task.end_on_capture:
             first = captured.any(axis=1) & live
-            gain = np.where(first, float(task.iterations - t - 1), 0.0)
-            self.capture_time[first] = t
+            gain = np.where(first, np.asarray(task.iterations - t - 1, dtype=float), 0.0)
+            self.capture_time[first] = t if np.ndim(t) == 0 else np.asarray(t)[first]
         else:
             gain = np.where(live, captured.sum(axis=1).astype(float), 0.0)
         self.capture += gain
@@ -53,9 +54,21 @@ class Scorer:
             reward = reward - still
         if task.end_on_capture:
             self.done |= captured.any(axis=1)
-        if t + 1 >= task.iterations:
-            self.done[:] = True
+        self.done |= np.asarray(t) + 1 >= task.iterations
         return reward
+
+    def endings(self, t) -> tuple[np.ndarray, np.ndarray]:
+        """(terminated, truncated) (B,) after t iterations (scalar or per epoch): an epoch that is done ended
+        terminally when a capture ended it before the last iteration (validation tasks 1-2), else at the time limit."""
+        terminal = self.done & (self.capture_time >= 0) & (np.asarray(t) < self.task.iterations)
+        return terminal, self.done & ~terminal
+
+    def restart(self, ids: np.ndarray) -> None:
+        """Epochs ids start afresh (the vector env's next episodes); the others go on."""
+        self.capture[ids] = self.approach[ids] = 0.0
+        self.idle[ids] = 0.0
+        self.done[ids] = False
+        self.capture_time[ids] = -1
 
     @property
     def per_predator(self) -> np.ndarray:

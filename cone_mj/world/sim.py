@@ -37,9 +37,9 @@ class BatchSim:
     def sensordata(self) -> np.ndarray:
         return self._sensordata
 
-    def reset(self) -> None:
-        """Every simulation back to the model defaults (state only, no forward)."""
-        self._batch.reset(stage=_NONE)
+    def reset(self, ids: np.ndarray | None = None) -> None:
+        """Simulations ids (None: every one) back to the model defaults (state only, no forward)."""
+        self._batch.reset(ids=ids, stage=_NONE)
 
     def forward(self) -> None:
         self._batch.forward()
@@ -83,7 +83,7 @@ class DataSim:
     def sensordata(self) -> np.ndarray:
         return self._data.sensordata[None]
 
-    def reset(self) -> None:
+    def reset(self, ids: np.ndarray | None = None) -> None:
         mujoco.mj_resetData(self.model, self._data)
 
     def forward(self) -> None:

@@ -92,13 +92,22 @@ class World:
         heading = rng.uniform(-np.pi, np.pi, size=n)
         return np.column_stack([xy, heading])
 
-    def place(self, sim, starts: np.ndarray) -> None:
-        """Reset every simulation and put robots at starts (B, R, 3), at rest."""
-        sim.reset()
-        self._pose.write(sim.qpos, starts)
-        sim.qvel[:] = 0.0
-        sim.ctrl[:] = 0.0
-        sim.sense()
+    def place(self, sim, starts: np.ndarray, ids: np.ndarray | None = None) -> None:
+        """Reset every simulation and put robots at starts (B, R, 3), at rest.
+
+        ids: reset and place only these simulations, starts (len(ids), R, 3); the others are untouched."""
+        sim.reset(ids)
+        if ids is None:
+            self._pose.write(sim.qpos, starts)
+            sim.qvel[:] = 0.0
+            sim.ctrl[:] = 0.0
+        else:
+            qpos = sim.qpos[ids]  # the model defaults the reset wrote (e.g. the wheel model's height)
+            self._pose.write(qpos, starts)
+            sim.qpos[ids] = qpos
+            sim.qvel[ids] = 0.0
+            sim.ctrl[ids] = 0.0
+        sim.sense(ids)
 
     # -- observation -------------------------------------------------------
     def poses(self, sim) -> np.ndarray:
