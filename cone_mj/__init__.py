@@ -14,3 +14,10 @@ def load(task, **kwargs):
     from cone_mj.env import load as _load  # lazy: keeps `import cone_mj.evo` MuJoCo-free
 
     return _load(task, **kwargs)
+
+
+def make_vec(task: str = "pursuit", num_envs: int = 1, **kwargs):
+    """A gymnasium VectorEnv of num_envs environments stepped in one mujoco.batch (see cone_mj.env.vector)."""
+    from cone_mj.env.vector import PursuitVectorEnv  # needs gymnasium
+
+    return PursuitVectorEnv(task, num_envs, **kwargs)

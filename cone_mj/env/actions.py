@@ -31,25 +31,25 @@ def as_wheels(value, shape: tuple[int, ...], *, call: str = "env.step(action)", 
 
     Values outside [-1, 1] are kept (World.command clips them, as MuJoCo clamps a limited actuator).
     """
-    want = f"real numbers of shape {shape}"
+    want, be = f"real numbers of shape {shape}", "are" if name.endswith("s") else "is"
     if isinstance(value, np.ndarray):
         arr = value
     else:
         try:
             arr = np.asarray(value)
         except (TypeError, ValueError):
-            raise ValueError(f"{call}: {name} {_shown(value)} is not allowed: expected {want}") from None
+            raise ValueError(f"{call}: {name} {_shown(value)} {be} not allowed: expected {want}") from None
     if not np.can_cast(arr.dtype, np.float64):
         why = _DTYPE_WHY.get(arr.dtype.kind, "it does not cast to float64 safely")
         shown = f"of dtype {arr.dtype}" if isinstance(value, np.ndarray) or arr.dtype.kind in "cO" else _shown(value)
-        raise ValueError(f"{call}: {name} {shown} is not allowed: expected {want} (bool, integer or float up to "
+        raise ValueError(f"{call}: {name} {shown} {be} not allowed: expected {want} (bool, integer or float up to "
                          f"64 bits; {why})")
     if arr.shape != shape:
-        raise ValueError(f"{call}: {name} of shape {arr.shape} is not allowed: expected {shape}, {what}")
+        raise ValueError(f"{call}: {name} of shape {arr.shape} {be} not allowed: expected {shape}, {what}")
     cmd = np.asarray(arr, dtype=np.float64)
     bad = ~np.isfinite(cmd)
     if bad.any():
         first = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(f"{call}: {name} holds {int(bad.sum())} non-finite values (NaN or inf), the first at "
+        raise ValueError(f"{call}: {name} hold{'' if be == 'are' else 's'} {int(bad.sum())} non-finite values (NaN or inf), the first at "
                          f"index {first}: every wheel command must be finite")
     return cmd

@@ -66,3 +66,19 @@ class PursuitGymEnv(gymnasium.Env):
         if self.render_mode == "rgb_array":
             return self.env.physics.render(self._render_size, self._render_size, camera_id=self._camera)
         return None
+
+
+# gymnasium.make("cone_mj/Pursuit-v0", team_type=2) and gymnasium.make_vec(..., num_envs=N) (the vector
+# entry point, one mujoco.batch) once this module is imported, or name it: "cone_mj.env.gym:cone_mj/Pursuit-v0"
+ENV_IDS = {"cone_mj/Pursuit-v0": "pursuit", "cone_mj/Validation-v0": "validation"}
+
+
+def register() -> None:
+    """Register the tasks with gymnasium (once)."""
+    for env_id, task in ENV_IDS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(env_id, entry_point="cone_mj.env.gym:PursuitGymEnv",
+                               vector_entry_point="cone_mj.env.vector:PursuitVectorEnv", kwargs={"task": task})
+
+
+register()

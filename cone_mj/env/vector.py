@@ -1,0 +1,103 @@
+"""A Gymnasium VectorEnv of N pursuit environments in one mujoco.batch: `cone_mj.make_vec(task, num_envs=N)`.
+
+Environment i is the Gymnasium face (cone_mj.env.gym) with its own episode stream, stepped together with
+the others by the evaluator's world code (cone_mj.env.batch): with seed s it gives the very trajectory a
+PursuitGymEnv reset with seed s gives. Autoreset is gymnasium's default NEXT_STEP: the step after an
+environment's episode ended resets it (its action is ignored, its reward 0) and returns the first
+observation of its next episode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.error import ResetNeeded
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from cone_mj.core import checks
+from cone_mj.env.actions import as_wheels
+from cone_mj.env.batch import EpisodeBatch
+from cone_mj.env.gym import box
+from cone_mj.env.observation import observation_specs
+from cone_mj.tasks.registry import get_task
+
+CALL = "envs.step(actions)"
+
+
+class PursuitVectorEnv(VectorEnv):
+    """gymnasium.vector.VectorEnv over N environments of cone_mj.load(task, **kwargs), one BatchSim.
+
+    seed: environment i's episode stream is seed + i (None: a random base); reset(seed=s) restarts
+    environment i at epoch 0 of seed s + i, reset(seed=[...]) each at its own, reset() goes on to each
+    one's next epoch, as SyncVectorEnv over PursuitGymEnv does. nthread: mujoco.batch's threads.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, task: str = "pursuit", num_envs: int = 1, *, team_type: int | None = None,
+                 task_id: int | None = None, seed: int | None = None, prey=None, nthread: int = 1,
+                 render_mode: str | None = None, autoreset_mode=AutoresetMode.NEXT_STEP, **overrides):
+        if render_mode is not None:
+            raise ValueError(f"render_mode={render_mode!r} is not allowed: the vector env does not render "
+                             "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)")
+        if AutoresetMode(autoreset_mode) != AutoresetMode.NEXT_STEP:
+            raise ValueError(f"autoreset_mode={autoreset_mode!r} is not allowed: only gymnasium's default "
+                             f"{AutoresetMode.NEXT_STEP} is implemented")
+        self.task = get_task(task, team_type=team_type, task_id=task_id, **overrides)
+        self.batch = EpisodeBatch(self.task, num_envs, prey=prey, nthread=nthread)
+        self.num_envs = n = self.batch.n
+        base = int(np.random.SeedSequence().generate_state(1, np.uint32)[0]) if seed is None else checks.seed("seed", seed)
+        self.batch.reseed(np.arange(n), [base + i for i in range(n)])
+        self.single_action_space = spaces.Box(-1.0, 1.0, (self.task.n_predators, 2), np.float64)
+        self.action_space = batch_space(self.single_action_space, n)
+        self.single_observation_space = spaces.Dict({k: box(s) for k, s in observation_specs(self.task).items()})
+        self.observation_space = batch_space(self.single_observation_space, n)
+        self.metadata = {**self.metadata, "render_fps": round(1 / self.task.world.iteration_time)}
+        self.render_mode = None
+        self._autoreset = np.zeros(n, bool)  # ended last step: reset at this one
+        self._started = False
+
+    def reset(self, *, seed: int | list | None = None, options: dict | None = None):
+        n = self.num_envs
+        mask = np.ones(n, bool)
+        if options and "reset_mask" in options:
+            mask = np.asarray(options["reset_mask"])
+            if mask.shape != (n,) or mask.dtype != bool or not mask.any():
+                raise ValueError(f"reset(options={{'reset_mask': ...}}) of shape {mask.shape} and dtype {mask.dtype} "
+                                 f"is not allowed: expected a ({n},) bool array with a True")
+        if isinstance(seed, int) and not isinstance(seed, bool):
+            super().reset(seed=seed)
+            seed = [seed + i for i in range(n)]
+        if seed is not None:
+            if len(seed) != n:
+                raise ValueError(f"reset(seed=[...]) of {len(seed)} seeds is not allowed: expected {n}, one per environment")
+            given = np.array([s is not None for s in seed]) & mask
+            self.batch.reseed(np.flatnonzero(given), [s for s, g in zip(seed, given, strict=True) if g])
+        ids = np.flatnonzero(mask)
+        self.batch.start(None if mask.all() else ids)
+        self.batch.observe()
+        self._autoreset[ids] = False
+        self._started = True
+        return self.batch.observation(), {"episode": self.batch.episode.copy(), "_episode": mask}
+
+    def step(self, actions):
+        if not self._started:
+            raise ResetNeeded("Cannot call envs.step() before calling envs.reset()")
+        cmd = as_wheels(actions, self.action_space.shape, call=CALL, name="actions",
+                        what=f"one ({self.task.n_predators}, 2) wheel command array per environment")
+        ending = self._autoreset
+        n = self.num_envs
+        rewards, terminated, truncated = np.zeros(n), np.zeros(n, bool), np.zeros(n, bool)
+        if not ending.all():
+            rewards, terminated, truncated = self.batch.advance(cmd, None if not ending.any() else np.flatnonzero(~ending))
+        infos = {}
+        if ending.any():
+            self.batch.start(np.flatnonzero(ending))
+            infos = {"episode": self.batch.episode.copy(), "_episode": ending.copy()}
+        self.batch.observe()
+        self._autoreset = terminated | truncated
+        return self.batch.observation(), rewards, terminated, truncated, infos
+
+    def close_extras(self, **kwargs):
+        self.batch = None
