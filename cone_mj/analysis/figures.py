@@ -137,7 +137,7 @@ def bars(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], pa
                 ax.text(x, mean + sd + 0.03 * top, mark, ha="center", va="bottom", fontsize=12)
     ax.set_xticks(range(len(tasks)), tasks)
     ax.set_ylabel(ylabel)
-    ax.set_ylim(0, top * 1.15)
+    ax.set_ylim(0, top * (1.4 if baselines else 1.15))  # room for the legend above the bars
     ax.grid(axis="y", alpha=0.3)
     ax.legend(fontsize=8, ncol=min(len(methods), 5))
     ax.set_title(title, fontsize=10)
