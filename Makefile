@@ -12,8 +12,9 @@ UV_VERSION := 0.13.15
 
 .PHONY: run test setup check-lock lock bless system-deps bench lint clean
 
+# the first run: CONE and CNE at protocol quick, the report with the baselines, the fittest team filmed
 run: setup
-	$(PY) -m cone_mj
+	$(PY) -m cone_mj.experiment.first_run
 
 test: setup
 	$(PY) -m pytest
