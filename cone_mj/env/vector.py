@@ -9,6 +9,8 @@ observation of its next episode.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 from gymnasium import spaces
 from gymnasium.error import ResetNeeded
@@ -66,12 +68,14 @@ class PursuitVectorEnv(VectorEnv):
             if mask.shape != (n,) or mask.dtype != bool or not mask.any():
                 raise ValueError(f"reset(options={{'reset_mask': ...}}) of shape {mask.shape} and dtype {mask.dtype} "
                                  f"is not allowed: expected a ({n},) bool array with a True")
-        if isinstance(seed, int) and not isinstance(seed, bool):
-            super().reset(seed=seed)
-            seed = [seed + i for i in range(n)]
+        if isinstance(seed, numbers.Integral) and not isinstance(seed, bool):
+            super().reset(seed=int(seed))
+            seed = [int(seed) + i for i in range(n)]
         if seed is not None:
-            if len(seed) != n:
-                raise ValueError(f"reset(seed=[...]) of {len(seed)} seeds is not allowed: expected {n}, one per environment")
+            if isinstance(seed, (str, bytes)) or not hasattr(seed, "__len__") or len(seed) != n:
+                got = f"[{len(seed)} seeds]" if hasattr(seed, "__len__") and not isinstance(seed, str) else repr(seed)
+                raise ValueError(f"reset(seed={got}) is not allowed: expected an integer or {n} seeds (int or None), "
+                                 "one per environment")
             given = np.array([s is not None for s in seed]) & mask
             self.batch.reseed(np.flatnonzero(given), [s for s, g in zip(seed, given, strict=True) if g])
         ids = np.flatnonzero(mask)

@@ -137,6 +137,20 @@ def test_bad_actions_are_one_line_and_change_nothing(actions, expect):
     assert np.array_equal(vec.step(good)[0]["state"], ref.step(good)[0]["state"])
 
 
+@pytest.mark.parametrize("seed,expect", [
+    (1.5, "reset(seed=1.5) is not allowed: expected an integer or 4 seeds (int or None), one per environment"),
+    ([1, 2], "reset(seed=[2 seeds]) is not allowed: expected an integer or 4 seeds (int or None), one per environment"),
+    ([0, 1, 2, -3], "seed=-3 is not allowed: it must be a non-negative integer below 2**64"),
+])
+def test_bad_seeds_are_one_line(seed, expect):
+    vec = _vec()
+    with pytest.raises(ValueError) as e:
+        vec.reset(seed=seed)
+    assert str(e.value) == expect
+    obs, _ = vec.reset(seed=np.int64(3))  # numpy integers are integers
+    assert np.array_equal(obs["state"][0], _vec().reset(seed=3)[0]["state"][0])
+
+
 def test_other_autoreset_modes_and_render_are_refused():
     with pytest.raises(ValueError, match="autoreset_mode=<AutoresetMode.SAME_STEP: 'SameStep'> is not allowed"):
         cone_mj.make_vec("pursuit", 2, autoreset_mode=AutoresetMode.SAME_STEP)
