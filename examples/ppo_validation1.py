@@ -69,43 +69,43 @@ def train(args) -> dict:
         action, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
         return action
 
-    curve = dict(steps=[], held_out=[], train_steps=[], train_capture=[], train_episodes=[])
+    curve = dict(steps=[], held_out=[], train_steps=[], train_capture=[])
 
     class Curve(BaseCallback):
-        """The training episodes' capture rate per rollout, and the held-out capture rate every eval_every steps."""
+        """The capture rate of the last `window` training episodes after every rollout, and of the held-out
+        episodes every eval_every steps (at a rollout's start: after the update that preceded it)."""
+
+        window = 200
 
         def __init__(self):
             super().__init__()
-            self.ended = self.caught = 0
-            self.next_eval = 0
+            self.recent: list[bool] = []
+            self.next_eval = args.eval_every
 
         def _on_step(self) -> bool:
             for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
                 if done:
-                    self.ended += 1
-                    self.caught += int(info["is_success"])
+                    self.recent = [*self.recent[1 - self.window:], bool(info["is_success"])]
             return True
 
         def _on_rollout_end(self) -> None:
-            if self.ended:
+            if len(self.recent) == self.window:
                 curve["train_steps"].append(self.num_timesteps)
-                curve["train_capture"].append(self.caught / self.ended)
-                curve["train_episodes"].append(self.ended)
-            self.ended = self.caught = 0
+                curve["train_capture"].append(float(np.mean(self.recent)))
+
+        def _on_rollout_start(self) -> None:
             if self.num_timesteps >= self.next_eval:
                 curve["steps"].append(self.num_timesteps)
                 curve["held_out"].append(held_out_capture(policy, args.eval_episodes, task))
+                last = curve["train_capture"][-1] if curve["train_capture"] else float("nan")
                 print(f"{self.num_timesteps:>8} steps: held-out capture {curve['held_out'][-1]:.2f}, "
-                      f"training {curve['train_capture'][-1] if curve['train_capture'] else float('nan'):.2f}",
-                      flush=True)
+                      f"last {self.window} training episodes {last:.2f}", flush=True)
                 self.next_eval += args.eval_every
 
     curve["steps"].append(0)
     curve["held_out"].append(held_out_capture(policy, args.eval_episodes, task))
     wall, cpu = time.perf_counter(), time.process_time()
-    cb = Curve()
-    cb.next_eval = args.eval_every
-    model.learn(total_timesteps=args.steps, callback=cb)
+    model.learn(total_timesteps=args.steps, callback=Curve())
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     curve["steps"].append(model.num_timesteps)
     curve["held_out"].append(held_out_capture(policy, args.eval_episodes, task))
@@ -121,7 +121,8 @@ def plot(result: dict, base: dict, out: Path) -> None:
 
     c = result["curve"]
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
-    ax.plot(c["train_steps"], c["train_capture"], color="0.6", lw=1, label="PPO, training episodes (stochastic)")
+    ax.plot(c["train_steps"], c["train_capture"], color="0.6", lw=1,
+            label="PPO, last 200 training episodes (stochastic)")
     ax.plot(c["steps"], c["held_out"], "o-", color="C0", label=f"PPO, {result['args']['eval_episodes']} held-out "
                                                              "episodes (deterministic)")
     ax.axhline(base["heuristic"], color="C2", ls="--", label=f"heuristic predator ({base['heuristic']:.2f})")
