@@ -49,11 +49,14 @@ class Evaluator:
         team_idx = np.repeat(np.arange(n_teams), n_ep)
         epoch_idx = np.tile(np.arange(n_ep), n_teams)
         parts = []
-        for lo in range(0, len(team_idx), self.max_sims):
-            sl = slice(lo, lo + self.max_sims)
+        for sl in self._chunks(len(team_idx)):
             nets = PredatorNet(teams[team_idx[sl]])
             parts.append(self.rollout(nets, seeds[team_idx[sl]], epoch_idx[sl]))
         return self._summarise(parts, n_teams)
+
+    def _chunks(self, n_sims: int) -> list[slice]:
+        """The batches one evaluate call rolls out: max_sims epochs each (results do not depend on the cut)."""
+        return [slice(lo, lo + self.max_sims) for lo in range(0, n_sims, self.max_sims)]
 
     def _summarise(self, parts: list[EpochResults], n_teams: int) -> EvalResult:
         n_ep, npred = self.n_epochs, self.n_predators

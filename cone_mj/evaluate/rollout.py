@@ -35,8 +35,11 @@ class EpochResults:
 
 
 def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray, epochs: np.ndarray,
-               *, trace: bool = False, nthread: int = 1, labeller=None) -> EpochResults:
-    """Simulate epoch `epochs[b]` of evaluation seed `seeds[b]` for every b, in one batch."""
+               *, trace: bool = False, nthread: int = 1, labeller=None, make_sim=None) -> EpochResults:
+    """Simulate epoch `epochs[b]` of evaluation seed `seeds[b]` for every b, in one batch.
+
+    make_sim(n_sims): the batch to run on (default a mujoco.batch BatchSim; eval=warp passes its WarpSim).
+    """
     labeller = labeller or DefaultLabeller()
     n_sims, npred = len(seeds), task.n_predators
     if len(seeds) != len(epochs):
@@ -44,7 +47,7 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
     streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
     starts = np.stack([world.sample_starts(rng) for rng, _ in streams])
     noise_seeds = np.array([n for _, n in streams], dtype=np.uint64)
-    sim = BatchSim(world.model, n_sims, nthread=nthread)
+    sim = BatchSim(world.model, n_sims, nthread=nthread) if make_sim is None else make_sim(n_sims)
     world.place(sim, starts)
     predators.reset(noise_seeds)
     prey.reset(noise_seeds ^ np.uint64(0x5EED))
