@@ -46,7 +46,7 @@ hydra:
         task.task_id=N         validation task 1-3                                          (default 1)
         protocol=NAME          smoke | quick | lab | paper  (scale of the run, SPEC §7)    (default quick)
         prey=NAME              evolved | braitenberg  (the shipped evolved prey, as the paper) (default evolved)
-        eval=NAME              local | ray  (process pool, or Ray actors)                  (default local)
+        eval=NAME              local | ray | warp  (process pool, Ray actors, or MuJoCo Warp) (default local)
         seed=N                 run seed >= 0                                                (default 0)
         workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
         idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: off;
@@ -66,11 +66,13 @@ hydra:
         +method.params.NAME=VALUE  (e.g. +method.params.bst=0.4; docs/algorithms.md)
         +task.options.NAME=VALUE   (e.g. +task.options.predator_speed=0.4)   prey.file=FILE.npz
         eval.address=ADDR (eval=ray: a cluster, e.g. auto)   eval.chunks_per_worker=N
+        eval.device=cpu|cuda|cuda:N  eval.nworld=N  (eval=warp: the Warp device, worlds per batch)
 
       Examples:
         cone-mj method=cone task=pursuit task.team_type=2 protocol=quick seed=3
         cone-mj -m method=cone,mesp,ccga task.team_type=1,2 seed=0,1,2 protocol=smoke
         cone-mj protocol=lab eval=ray eval.address=auto
+        cone-mj protocol=paper eval=warp eval.device=cuda
 
       == Configuration groups ==
       $APP_CONFIG_GROUPS

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 GROUPS = ("method", "task", "protocol", "prey", "eval")  # the config groups of conf/ with a registry
 PROTOCOLS = ("smoke", "quick", "lab", "paper")  # the scales of SPEC §7, smallest first
-POOLS = ("local", "ray")  # where evaluations run: cone_mj.evaluate.pools.local / .ray
+POOLS = ("local", "ray", "warp")  # where evaluations run: cone_mj.evaluate.pools.local / .ray / .warp
 
 
 def group_options(group: str) -> tuple[str, ...]:

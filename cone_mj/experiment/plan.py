@@ -44,12 +44,14 @@ class Plan:
     factory: Any  # EvaluatorFactory
     task: TaskSpec  # the resolved task, built once
     generations: int
-    pool: str  # where evaluations run: local | ray
+    pool: str  # where evaluations run: local | ray | warp
     workers: int | None
     chunks_per_worker: int
     address: str | None
     seed: int
     render: bool = True  # curves.png, capture.mp4 and capture.png at the end of the run
+    device: str = "cpu"  # eval=warp: the Warp device (checked: cpu, cuda:N)
+    nworld: int | None = None  # eval=warp: worlds per device batch (null: the device's default)
 
     @property
     def fingerprint(self) -> dict:
@@ -118,6 +120,23 @@ def _task_error(e: checks.CheckError, selector: str, options: dict, owners: dict
     return ConfigError(str(e.renamed(key)) if key else str(e))
 
 
+def _warp_device(ev: dict, task: TaskSpec) -> str:
+    """eval=warp's checks, before anything runs: MuJoCo Warp importable, the device there, nworld in its memory."""
+    from cone_mj.evaluate import warp_device
+
+    try:
+        warp_device.import_warp()
+        device = warp_device.resolve_device(ev["device"])
+        nworld = warp_device.default_nworld(device) if ev["nworld"] is None else ev["nworld"]
+        from cone_mj.world.builder import build
+
+        model, _ = build(task.world)
+        warp_device.check_nworld(model, nworld, task.world.n_robots, device)
+    except checks.CheckError as e:
+        raise ConfigError(str(e)) from None
+    return device
+
+
 def plan(cfg) -> Plan:
     """Validate a composed config (DictConfig, dataclass or dict) and resolve it; ConfigError on a bad value."""
     data = _typed(cfg if isinstance(cfg, dict) else to_plain(cfg))
@@ -139,7 +158,14 @@ def plan(cfg) -> Plan:
 
     # where evaluations run
     _check("eval.pool", checks.choice, ev["pool"], POOLS)
-    _check("eval.workers", checks.integer, ev["workers"], 0 if ev["pool"] == "local" else 1, null="one per core")
+    if ev["pool"] == "warp":
+        _check("eval.workers", checks.integer, ev["workers"], 0, 0, null="this process drives the device")
+    else:
+        _check("eval.workers", checks.integer, ev["workers"], 0 if ev["pool"] == "local" else 1, null="one per core")
+    _check("eval.nworld", checks.integer, ev["nworld"], 1, null="the device's default")
+    for key, unset in (("device", "cpu"), ("nworld", None)):
+        if ev[key] != unset and ev["pool"] != "warp":
+            raise ConfigError(f"eval.{key}={ev[key]!r} is not allowed with eval={ev['pool']}: it is for eval=warp")
     _check("eval.chunks_per_worker", checks.integer, ev["chunks_per_worker"], 1)
     if ev["pool"] == "local" and ev["workers"] is not None:  # the pool's own cap, before any process starts
         from cone_mj.evaluate.pools.local import check_worker_count
@@ -149,7 +175,7 @@ def plan(cfg) -> Plan:
         except ValueError as e:
             raise ConfigError(str(e)) from None
     if ev["address"] is not None and ev["pool"] != "ray":
-        raise ConfigError(f"eval.address={ev['address']!r} is not allowed with eval=local: it is for eval=ray")
+        raise ConfigError(f"eval.address={ev['address']!r} is not allowed with eval={ev['pool']}: it is for eval=ray")
     if ev["address"] is not None and not _RAY_ADDRESS.fullmatch(str(ev["address"])):
         raise ConfigError(f"eval.address={ev['address']!r} is not allowed: it must be auto, local, HOST:PORT or "
                           "ray://HOST:PORT (or null: start a local Ray)")
@@ -194,6 +220,7 @@ def plan(cfg) -> Plan:
     except (ValueError, TypeError) as e:
         raise ConfigError(one_line(e)) from None
     task = factory.spec()
+    device = _warp_device(ev, task) if ev["pool"] == "warp" else "cpu"
 
     # the method (its Params check every parameter)
     from cone_mj.evo.registry import get as get_method
@@ -229,7 +256,7 @@ def plan(cfg) -> Plan:
         result = Plan(config=data, method=m["name"], method_params=method_params, factory=factory, task=task,
                       generations=p["generations"], pool=ev["pool"], workers=ev["workers"],
                       chunks_per_worker=ev["chunks_per_worker"], address=ev["address"], seed=data["seed"],
-                      render=bool(data["render"]))  # fmt: skip
+                      render=bool(data["render"]), device=device, nworld=ev["nworld"])  # fmt: skip
         genes = result.make_method().params.controller_genes  # the method's own checks (elite, ranges, variants)
     except (ValueError, TypeError) as e:
         raise method_error(e) from None

@@ -33,7 +33,11 @@ class RunError(RuntimeError):
 
 
 def make_pool(plan: Plan):
-    """Where the plan's evaluations run: the local process pool or Ray actors."""
+    """Where the plan's evaluations run: the local process pool, Ray actors or a Warp device."""
+    if plan.pool == "warp":
+        from cone_mj.evaluate.pools.warp import WarpEvaluationPool
+
+        return WarpEvaluationPool(plan.factory, device=plan.device, nworld=plan.nworld)
     if plan.pool == "ray":
         from cone_mj.evaluate.pools.ray import RayEvaluationPool
 
@@ -173,7 +177,8 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
         f"{f'approach weight {w:g} ({plan.task.approach_rule}), ' if (w := plan.task.approach_weight) else ''}"
         f"{plan.task.world.physics} physics, seed {plan.seed}, population {p.population_size} x {p.n_predators}, "
         f"{p.evaluations_per_generation} evaluations per generation, generations {done}-{plan.generations - 1}, "
-        f"eval={plan.pool}, workers={'auto' if plan.workers is None else plan.workers}",
+        f"eval={plan.pool}, " + (f"device={plan.device}" if plan.pool == "warp" else
+                                 f"workers={'auto' if plan.workers is None else plan.workers}"),
         file=out, flush=True,
     )  # fmt: skip
     bar = Progress(plan.generations, done, enabled=progress)

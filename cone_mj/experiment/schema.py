@@ -52,10 +52,12 @@ class PreyConfig:
 
 @dataclass
 class EvalConfig:
-    pool: str = "local"  # where evaluations run: local (process pool) | ray (Ray actors)
+    pool: str = "local"  # where evaluations run: local (process pool) | ray (Ray actors) | warp (MuJoCo Warp)
     workers: int | None = II("workers")  # evaluation processes / Ray actors; null: one per core
     chunks_per_worker: int = 2
     address: str | None = None  # ray: cluster address (e.g. ray://head:10001 or auto); null: start a local Ray
+    device: str = "cpu"  # warp: the Warp device, cpu | cuda | cuda:N
+    nworld: int | None = None  # warp: worlds per device batch; null: 256 on cpu, 8192 on cuda
 
 
 @dataclass
