@@ -31,10 +31,14 @@ ARGS = {
     "behaviour_stats": ["--teams", "2", "--epochs", "1", "--iterations", "10"],
     "regime": ["--tiny", "--protocols", "smoke", "--tasks", "pursuit:2"],
     "random_baseline": ["--teams", "2", "protocol=smoke", "protocol.iterations=10", "protocol.n_epochs=1"],
+    "gpu": ["--physics", "planar", "--team-types", "2", "--nworld", "2", "--iterations", "2", "--cpu-sims", "2"],
+    "warp_agreement": ["--physics", "planar", "--team-types", "2", "--epochs", "2", "--iterations", "10",
+                       "--teams", "3", "--trajectory-worlds", "1"],
 }
+WARP = {"gpu", "warp_agreement"}  # MuJoCo Warp compiles kernels on first use: marker gpu (tests/conftest.py)
 
 
-@pytest.mark.parametrize("name", sorted(ARGS))
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.gpu) if n in WARP else n for n in sorted(ARGS)])
 def test_benchmark_runs_small_and_writes_json(name, tmp_path, capsys):
     out = tmp_path / f"{name}.json"
     args = ARGS[name]

@@ -1,0 +1,148 @@
+"""eval=warp's throughput against nworld, beside the CPU evaluator, and what a paper run would cost.
+
+    python benchmarks/gpu.py [--device cuda] [--nworld 256 1024 4096 16384] [--team-types 2 10]
+
+For each physics and team type: the fast CPU evaluator (mujoco.batch, one
+thread, --cpu-sims epochs) in world-iterations per CPU-second, then the
+Warp evaluator at each nworld in world-iterations per wall-second (one
+process: the device steps and senses, the host runs the controllers,
+scoring and labels; the host's share is printed), until nworld no longer
+fits in the device's memory (estimated first). Every timed rollout follows
+an untimed one of the same size (kernels loaded, graphs captured). A paper
+run is 500 x 602 x 10 x 1000 = 3.0e9 world-iterations (docs/scaling.md).
+Without a GPU it runs on Warp's CPU device at tiny sizes and says so: those
+figures are not GPU figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cone_mj.control import PredatorNet
+from cone_mj.core.layout import CONTROLLER_GENES
+from cone_mj.evaluate.evaluator import Evaluator
+from cone_mj.tasks import get_task
+from cone_mj.world.config import PHYSICS
+
+PAPER_WORLD_ITERATIONS = 500 * 602 * 10 * 1000  # generations x evaluations x epochs x iterations (CONE, team type 2)
+GPU_NWORLD = [256, 512, 1024, 2048, 4096, 8192, 16384]
+CPU_DEVICE_NWORLD = [16, 64, 256]  # Warp's CPU device: about 1 ms a world-iteration, so tiny sizes
+
+
+def nets(task, n: int, seed: int = 0) -> PredatorNet:
+    genomes = np.random.default_rng(seed).uniform(-1, 1, size=(n, task.n_predators, CONTROLLER_GENES))
+    return PredatorNet(genomes)
+
+
+def cpu_rate(task, sims: int) -> float:
+    """The CPU evaluator's world-iterations per CPU-second (process time: one core's work)."""
+    ev = Evaluator(task, n_epochs=1)
+    seeds, epochs = np.arange(sims, dtype=np.uint64), np.zeros(sims, dtype=int)
+    ev.rollout(nets(task, sims), seeds, epochs)  # warm
+    t0 = time.process_time()
+    res = ev.rollout(nets(task, sims), seeds, epochs)
+    return res.iterations / (time.process_time() - t0)
+
+
+def warp_rate(task, nworld: int, device: str) -> dict:
+    """The Warp evaluator's world-iterations per wall-second at nworld, and where the time went."""
+    from cone_mj.evaluate.warp_evaluator import WarpEvaluator
+
+    ev = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld)
+    seeds, epochs = np.arange(nworld, dtype=np.uint64), np.zeros(nworld, dtype=int)
+    ev.rollout(nets(task, nworld), seeds, epochs)  # untimed: kernels loaded, graphs captured, buffers allocated
+    sim = ev.sim(nworld)
+    before = dict(sim.seconds)
+    wall, cpu = time.perf_counter(), time.process_time()
+    res = ev.rollout(nets(task, nworld), seeds, epochs)
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    device_s = sim.seconds["device"] - before["device"]
+    copies_s = sim.seconds["copies"] - before["copies"]
+    ev.release()
+    return {"nworld": nworld, "world_iterations": res.iterations, "seconds": wall, "cpu_seconds": cpu,
+            "rate": res.iterations / wall, "device_share": device_s / wall, "copy_share": copies_s / wall,
+            "host_share": max(0.0, 1 - (device_s + copies_s) / wall)}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--device", default=None, help="cpu, cuda or cuda:N (default: cuda when Warp sees a GPU, else cpu)")
+    p.add_argument("--nworld", type=int, nargs="+", default=None,
+                   help=f"default {GPU_NWORLD} on a GPU, {CPU_DEVICE_NWORLD} on Warp's CPU device")
+    p.add_argument("--physics", nargs="+", default=list(PHYSICS), choices=PHYSICS)
+    p.add_argument("--team-types", type=int, nargs="+", default=[2, 10])
+    p.add_argument("--iterations", type=int, default=None, help="iterations per timed rollout (default 50 GPU, 5 CPU)")
+    p.add_argument("--cpu-sims", type=int, default=256, help="epochs in the CPU evaluator's batch")
+    p.add_argument("--arena-side", type=float, default=10.0)
+    p.add_argument("--out", default=None, help="default benchmarks/results/gpu_<cuda|cpu_device>.json")
+    args = p.parse_args(argv)
+
+    from cone_mj.core.checks import CheckError
+    from cone_mj.evaluate.warp_device import check_nworld, import_warp, resolve_device, versions
+    from cone_mj.world.builder import build
+
+    wp, _ = import_warp()
+    device = resolve_device(args.device or ("cuda" if wp.get_cuda_device_count() else "cpu"))
+    on_gpu = device != "cpu"
+    sizes = args.nworld or (GPU_NWORLD if on_gpu else CPU_DEVICE_NWORLD)
+    iterations = args.iterations or (50 if on_gpu else 5)
+    if on_gpu:
+        print(f"device {device}: {wp.get_device(device).name}")
+    else:
+        print("no GPU: Warp's CPU device at tiny sizes; these figures check the path, they do not measure a GPU")
+    rows = []
+    for physics in args.physics:
+        for team_type in args.team_types:
+            task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=args.arena_side,
+                            iterations=iterations)
+            cpu = cpu_rate(task, args.cpu_sims)
+            cpu_hours = PAPER_WORLD_ITERATIONS / cpu / 3600
+            print(f"{physics} team type {team_type}: CPU evaluator {cpu:,.0f} world-iterations/s per core "
+                  f"({args.cpu_sims} epochs in one mujoco.batch): a paper run {cpu_hours:,.0f} core-hours", flush=True)
+            row = {"physics": physics, "team_type": team_type, "iterations": iterations, "cpu_rate_per_core": cpu,
+                   "cpu_core_hours_paper_run": cpu_hours, "warp": [], "stopped": None}
+            model, _ = build(task.world)
+            for nworld in sizes:
+                try:
+                    need = check_nworld(model, nworld, task.world.n_robots, device)
+                except CheckError as e:
+                    row["stopped"] = str(e)
+                    print(f"  nworld {nworld}: stops here: {e}")
+                    break
+                r = warp_rate(task, nworld, device)
+                r["estimated_bytes"] = need
+                r["device_hours_paper_run"] = PAPER_WORLD_ITERATIONS / r["rate"] / 3600
+                r["cores_equivalent"] = r["rate"] / cpu
+                row["warp"].append(r)
+                print(f"  nworld {nworld:6d}: {r['rate']:10,.0f} world-iterations/s ({r['cores_equivalent']:.2f} CPU "
+                      f"cores' worth; device {r['device_share']:.0%}, copies {r['copy_share']:.0%}, host "
+                      f"{r['host_share']:.0%} of the wall time; ~{need / 1e6:,.0f} MB): a paper run "
+                      f"{r['device_hours_paper_run']:,.0f} {'GPU' if on_gpu else 'CPU-device'}-hours", flush=True)
+            rows.append(row)
+    for row in rows:
+        if not row["warp"]:
+            continue
+        b = max(row["warp"], key=lambda w: w["rate"])
+        hours = b["device_hours_paper_run"]
+        # a run holds the device and one host core for its hours; on Warp's CPU device both are that one core
+        held = f"{hours:,.0f} GPU-hours + {hours:,.0f} host core-hours" if on_gpu else f"{hours:,.0f} core-hours"
+        print(f"paper run, {row['physics']} team type {row['team_type']}: Warp at nworld {b['nworld']} {held}; the "
+              f"CPU evaluator {row['cpu_core_hours_paper_run']:,.0f} core-hours; one {device} = "
+              f"{b['cores_equivalent']:.2f} CPU cores")
+        row["best"] = {"nworld": b["nworld"], "device_hours_paper_run": hours, "cores_equivalent": b["cores_equivalent"]}
+    out = Path(args.out or f"benchmarks/results/gpu_{'cuda' if on_gpu else 'cpu_device'}.json")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps({"device": device, "gpu": on_gpu, "machine": platform.machine(),
+                               "paper_world_iterations": PAPER_WORLD_ITERATIONS, "config": vars(args),
+                               "versions": versions(), "rows": rows}, indent=1) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()

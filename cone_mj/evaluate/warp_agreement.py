@@ -1,0 +1,202 @@
+"""SPEC §11's agreement checks of eval=warp against C MuJoCo, on any Warp device (tests and benchmarks/warp_agreement.py).
+
+float32 physics cannot be bit-identical to the CPU, so each check measures a
+difference: trajectories under fixed commands in open space, the sensing
+pass at the same states, heuristic predators' capture statistics, random
+teams' fitness ranks, and the same seed twice on one device.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cone_mj.control import HeuristicPredator
+from cone_mj.control.prey import make_prey
+from cone_mj.core.layout import CONTROLLER_GENES
+from cone_mj.evaluate.evaluator import Evaluator
+from cone_mj.evaluate.warp_evaluator import WarpEvaluator
+from cone_mj.evaluate.warp_sim import WarpSim
+from cone_mj.tasks import get_task
+from cone_mj.world import iteration, sensors
+from cone_mj.world.builder import CONTACT_CUTOFF
+from cone_mj.world.config import WorldConfig
+from cone_mj.world.sim import BatchSim
+from cone_mj.world.world import World, epoch_streams
+
+SETTLE_ITERATIONS = 5  # wheels: iterations at rest before the fixed commands (see trajectory_error)
+NEAR_RANGE = 1e-4  # m: a rangefinder distance this close to the sensor range is a threshold case
+NEAR_CONTACT = 1e-5  # m: a shell distance this close to 0 is a threshold case
+
+
+def _copy_state(src, dst) -> None:
+    """dst (a WarpSim) at src's state: qpos and qvel, then the sensing pass."""
+    dst.reset()
+    dst.qpos[:] = src.qpos
+    dst.qvel[:] = src.qvel
+    dst.sense()
+
+
+def trajectory_error(physics: str, *, n_worlds: int = 4, iterations: int = 50, settle: bool = True,
+                     device: str = "cpu", seed: int = 1) -> dict:
+    """Max distance (m) between C MuJoCo's and Warp's robot positions under fixed random commands in a 10 m arena.
+
+    Each robot holds one wheel command pair in [-1, 1] (circles, apart from walls
+    and each other). settle (wheels): start from the state C MuJoCo reaches
+    after SETTLE_ITERATIONS at rest, copied into Warp. From the placement itself
+    every wheel and caster sits exactly on the floor (distance 0, the contact
+    threshold), and float32 rounding makes some of them contacts that C
+    MuJoCo leaves out, so the first step already differs by millimetres.
+    """
+    world = World(WorldConfig(physics=physics, n_predators=3, arena_side=10.0))
+    starts = np.stack([world.sample_starts(epoch_streams(seed, e)[0]) for e in range(n_worlds)])
+    cmd = np.random.default_rng(seed).uniform(-1, 1, size=(n_worlds, world.cfg.n_robots, 2))
+    c = BatchSim(world.model, n_worlds)
+    g = WarpSim(world.model, n_worlds, n_robots=world.cfg.n_robots, device=device)
+    world.place(c, starts)
+    if settle and physics == "wheels":
+        for _ in range(SETTLE_ITERATIONS):
+            c.step(world.cfg.n_substeps)
+        c.sense()
+    _copy_state(c, g)
+    npred, err, heading, ir_flips, touches = world.cfg.n_predators, [], [], 0, 0
+    for _ in range(iterations):
+        infos = []
+        for sim in (c, g):
+            start = iteration.begin(world, sim, cmd[:, :npred], cmd[:, npred:])
+            sim.step(world.cfg.n_substeps)
+            infos.append(iteration.finish(world, sim, start, "immobilized", 2, 0.001))
+        pc, pg = world.poses(c), world.poses(g)
+        err.append(np.hypot(*(pc[..., :2] - pg[..., :2]).transpose(2, 0, 1)).max())
+        heading.append(np.abs(sensors.wrap_angle(pc[..., 2] - pg[..., 2])).max())
+        ir_c = world.observe(c).ir
+        ir_flips += int(((ir_c > 0) != (world.observe(g).ir > 0)).sum())
+        touches += int(infos[0].touching.sum() + infos[1].touching.sum())
+    err = np.array(err)
+    return {"physics": physics, "settled": bool(settle and physics == "wheels"), "worlds": n_worlds,
+            "iterations": iterations, "max_error_m": float(err.max()), "error_m_by_iteration": err.tolist(),
+            "max_heading_error_rad": float(max(heading)), "ir_decision_flips": ir_flips, "touches": touches}
+
+
+def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, arena_side: float = 0.7,
+                      device: str = "cpu", seed: int = 2) -> dict:
+    """The sensing pass on Warp at C MuJoCo's own states (a heuristic chase in a small arena: walls and contacts).
+
+    Every iteration C MuJoCo's qpos is copied into Warp and both sense; IR
+    readings, seen / not seen, and predator-prey contact decisions are
+    compared, apart from threshold cases (a distance within NEAR_RANGE of the
+    sensor range, a shell distance within NEAR_CONTACT of 0).
+    """
+    task = get_task("pursuit", team_type=2, physics=physics, arena_side=arena_side, iterations=iterations)
+    world = World(task.world)
+    streams = [epoch_streams(seed, e) for e in range(n_worlds)]
+    starts = np.stack([world.sample_starts(rng) for rng, _ in streams])
+    noise = np.array([n for _, n in streams], dtype=np.uint64)
+    c = BatchSim(world.model, n_worlds)
+    g = WarpSim(world.model, n_worlds, n_robots=world.cfg.n_robots, device=device)
+    world.place(c, starts)
+    pred, prey = HeuristicPredator(), make_prey(None)
+    pred.reset(noise)
+    prey.reset(noise ^ np.uint64(0x5EED))
+    lay, rng_m = world.layout, world.cfg.sensor_range
+    out = {"readings": 0, "ir_hits": 0, "contacts": 0, "ir_max_diff": 0.0, "ir_decision_flips": 0,
+           "ir_threshold_cases": 0, "contact_distance_max_diff_m": 0.0, "contact_decision_flips": 0,
+           "contact_threshold_cases": 0}
+    for t in range(iterations):
+        obs = world.observe(c)
+        start = iteration.begin(world, c, pred.act(obs, t), prey.act(obs, t))
+        c.step(world.cfg.n_substeps)
+        iteration.finish(world, c, start, task.rule, task.k, task.capture_eps)
+        _copy_state(c, g)
+        dc, dg = c.sensordata[:, lay.ir_adr], g.sensordata[:, lay.ir_adr]
+        rc, rg = sensors.ir_readings(dc, rng_m), sensors.ir_readings(dg, rng_m)
+        edge = np.abs(dc - rng_m) < NEAR_RANGE
+        out["readings"] += dc.size
+        out["ir_hits"] += int((rc > 0).sum())
+        out["ir_max_diff"] = max(out["ir_max_diff"], float(np.abs(rc - rg).max()))
+        out["ir_decision_flips"] += int(((rc > 0) != (rg > 0))[~edge].sum())
+        out["ir_threshold_cases"] += int(edge.sum())
+        sc, sg = c.sensordata[:, lay.contact_adr], g.sensordata[:, lay.contact_adr]
+        near = np.abs(sc) < NEAR_CONTACT
+        both = (sc < CONTACT_CUTOFF) & (sg < CONTACT_CUTOFF)
+        if both.any():
+            out["contact_distance_max_diff_m"] = max(out["contact_distance_max_diff_m"],
+                                                     float(np.abs(sc - sg)[both].max()))
+        out["contacts"] += int((sc < 0).sum())
+        out["contact_decision_flips"] += int(((sc < 0) != (sg < 0))[~near].sum())
+        out["contact_threshold_cases"] += int(near.sum())
+    return {"physics": physics, "worlds": n_worlds, "iterations": iterations, "arena_side": arena_side, **out}
+
+
+def capture_statistics(team_type: int, physics: str, *, epochs: int = 100, iterations: int = 300,
+                       arena_side: float = 1.0, seed: int = 0, device: str = "cpu", nworld: int | None = None) -> dict:
+    """Heuristic predators' iterations immobilized per epoch (the paper's capture score) on the CPU and on Warp.
+
+    The same epochs (starts, controller noise) on both, as benchmarks/capture_agreement.py runs them.
+    """
+    task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=arena_side, iterations=iterations)
+    seeds, eps = [seed] * epochs, np.arange(epochs)
+    cpu = Evaluator(task, n_epochs=1).rollout(HeuristicPredator(), seeds, eps).capture
+    warp = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld or epochs)
+    gpu = warp.rollout(HeuristicPredator(), seeds, eps).capture
+    mean_c, mean_g = float(cpu.mean()), float(gpu.mean())
+    return {"team_type": team_type, "physics": physics, "epochs": epochs, "iterations": iterations,
+            "cpu_mean": mean_c, "warp_mean": mean_g,
+            "relative_difference": (mean_g - mean_c) / mean_c if mean_c else float("nan"),
+            "cpu_sem": float(cpu.std(ddof=1) / np.sqrt(epochs)) if epochs > 1 else float("nan"),
+            "cpu_epochs_with_capture": float((cpu > 0).mean()), "warp_epochs_with_capture": float((gpu > 0).mean()),
+            "epochs_identical": int((cpu == gpu).sum()), "cpu": cpu.tolist(), "warp": gpu.tolist()}
+
+
+def spearman(a, b) -> float:
+    """Spearman's rank correlation (ties take their mean rank)."""
+    def ranks(x):
+        x = np.asarray(x, dtype=float)
+        order = np.argsort(x, kind="stable")
+        r = np.empty(len(x))
+        r[order] = np.arange(len(x))
+        for v in np.unique(x):  # ties: the mean of their ranks
+            tie = x == v
+            r[tie] = r[tie].mean()
+        return r
+    ra, rb = ranks(a), ranks(b)
+    ra, rb = ra - ra.mean(), rb - rb.mean()
+    denom = np.sqrt((ra * ra).sum() * (rb * rb).sum())
+    return float((ra * rb).sum() / denom) if denom else float("nan")
+
+
+def rank_agreement(physics: str, *, teams: int = 64, team_type: int = 2, n_epochs: int = 2, iterations: int = 300,
+                   arena_side: float = 0.8, seed: int = 0, device: str = "cpu", nworld: int | None = None) -> dict:
+    """Spearman correlation of random teams' fitness on the CPU and on Warp, lab's task (approach term 0.3).
+
+    Genes U[-1, 1] (lab's initial genes), one evaluation seed per team; the
+    approach term makes every team's fitness differ, so the ranks mean something.
+    """
+    task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=arena_side, iterations=iterations,
+                    approach_weight=0.3, approach_rule="closest_k")
+    rng = np.random.default_rng(seed)
+    genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
+    seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
+    cpu = Evaluator(task, n_epochs=n_epochs).evaluate(genomes, seeds)
+    warp = WarpEvaluator(task, n_epochs=n_epochs, device=device, nworld=nworld).evaluate(genomes, seeds)
+    return {"physics": physics, "teams": teams, "team_type": team_type, "n_epochs": n_epochs,
+            "iterations": iterations, "arena_side": arena_side,
+            "spearman_fitness": spearman(cpu.team_fitness, warp.team_fitness),
+            "spearman_capture_fitness": spearman(cpu.capture_fitness, warp.capture_fitness),
+            "max_fitness_difference": float(np.abs(cpu.team_fitness - warp.team_fitness).max()),
+            "cpu_fitness": cpu.team_fitness.tolist(), "warp_fitness": warp.team_fitness.tolist()}
+
+
+def repeatability(physics: str, *, teams: int = 4, iterations: int = 40, device: str = "cpu", seed: int = 3) -> dict:
+    """The same teams and seeds evaluated twice on one device (a fresh evaluator, then the same one again)."""
+    task = get_task("pursuit", team_type=2, physics=physics, arena_side=0.8, iterations=iterations,
+                    approach_weight=0.3, approach_rule="closest_k")
+    rng = np.random.default_rng(seed)
+    genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
+    seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
+    first = WarpEvaluator(task, n_epochs=1, device=device)
+    runs = [first.evaluate(genomes, seeds), first.evaluate(genomes, seeds),
+            WarpEvaluator(task, n_epochs=1, device=device).evaluate(genomes, seeds)]
+    fields = ("fitness", "capture_fitness", "switches", "label_counts")
+    same = all(np.array_equal(getattr(runs[0], f), getattr(r, f)) for r in runs[1:] for f in fields)
+    return {"physics": physics, "teams": teams, "iterations": iterations, "identical": same,
+            "fitness": [r.team_fitness.tolist() for r in runs]}

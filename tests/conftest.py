@@ -1,0 +1,21 @@
+"""The `gpu` marker: eval=warp's physics tests (MuJoCo Warp compiles its kernels on first use: minutes on a cold
+cache) run only with CONE_MJ_WARP_TESTS=1, e.g. `CONE_MJ_WARP_TESTS=1 pytest -m gpu` (make test-gpu)."""
+
+import os
+
+import pytest
+
+WARP_TESTS = "CONE_MJ_WARP_TESTS"
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", f"gpu: eval=warp physics tests on MuJoCo Warp (minutes); run with {WARP_TESTS}=1")
+
+
+def pytest_collection_modifyitems(config, items):
+    if os.environ.get(WARP_TESTS) == "1":
+        return
+    skip = pytest.mark.skip(reason=f"eval=warp physics test: set {WARP_TESTS}=1 (make test-gpu)")
+    for item in items:
+        if "gpu" in item.keywords:
+            item.add_marker(skip)

@@ -1,0 +1,88 @@
+"""eval=warp on Warp's CPU device agrees with C MuJoCo (SPEC §11), at small sizes: the benchmark is
+benchmarks/warp_agreement.py (100 epochs, 64 teams).
+
+Marker gpu: skipped unless CONE_MJ_WARP_TESTS=1 (tests/conftest.py). MuJoCo Warp compiles its kernels on
+first use (minutes on a cold cache, WARP_CACHE_PATH), and its CPU device is slow (about 1 ms a world-iteration).
+"""
+
+import importlib.util
+
+import numpy as np
+import pytest
+
+from cone_mj.world.config import PHYSICS
+
+pytestmark = [pytest.mark.gpu,
+              pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed")]
+
+
+@pytest.fixture
+def agree():
+    """cone_mj.evaluate.warp_agreement, imported when a test runs (importing Warp takes seconds; skips take none)."""
+    from cone_mj.evaluate import warp_agreement
+
+    return warp_agreement
+
+
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_fixed_commands_follow_c_mujoco_within_1e4_m(physics, agree):
+    r = agree.trajectory_error(physics, n_worlds=4, iterations=50)
+    assert r["max_error_m"] < 1e-4, r["error_m_by_iteration"]
+    assert r["ir_decision_flips"] == 0 and r["touches"] == 0  # open space: nothing touched, the same walls seen
+
+
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_the_sensing_pass_decides_as_c_mujoco_at_the_same_states(physics, agree):
+    r = agree.sensing_agreement(physics, n_worlds=4, iterations=40)
+    assert r["ir_hits"] > 500 and r["contacts"] > 20, r  # the chase sees walls and robots, and touches the prey
+    assert r["ir_max_diff"] < 1e-4
+    assert r["ir_decision_flips"] == 0 and r["contact_decision_flips"] == 0, r
+    assert r["contact_distance_max_diff_m"] < 1e-6
+
+
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_heuristic_captures_agree_within_15_percent(physics, agree):
+    # a handful of epochs of team types 1, 2 and 7 pooled (the benchmark: 100 epochs of each, apart)
+    stats = [agree.capture_statistics(t, physics, epochs=4, iterations=300) for t in (1, 2, 7)]
+    cpu, warp = sum(s["cpu_mean"] for s in stats), sum(s["warp_mean"] for s in stats)
+    assert cpu > 0, stats
+    assert abs(warp - cpu) <= 0.15 * cpu, [(s["team_type"], s["cpu"], s["warp"]) for s in stats]
+
+
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_random_teams_rank_as_on_the_cpu(physics, agree):
+    r = agree.rank_agreement(physics, teams=12, n_epochs=1, iterations=100)
+    assert r["spearman_fitness"] >= 0.9, r
+
+
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_the_same_seed_on_the_same_device_gives_the_same_result(physics, agree):
+    r = agree.repeatability(physics, teams=3, iterations=30)
+    assert r["identical"], r["fitness"]
+
+
+def test_the_warp_pool_evaluates_like_an_evaluation_pool():
+    from cone_mj.evaluate.factory import EvaluatorFactory
+    from cone_mj.evaluate.pools.warp import WarpEvaluationPool
+
+    factory = EvaluatorFactory.make("pursuit", team_type=2, n_epochs=2, iterations=20, arena_side=0.8,
+                                    physics="planar")
+    teams = np.random.default_rng(0).uniform(-1, 1, size=(5, 3, 144))
+    with WarpEvaluationPool(factory, device="cpu", nworld=4) as pool:
+        res = pool.evaluate(teams, np.arange(5, dtype=np.uint64), context="generation 0")
+        assert (pool.n_predators, pool.n_epochs, pool.nworld) == (3, 2, 4)
+        assert pool.last_stats["evaluations"] == 5
+    assert res.fitness.shape == (5, 3) and res.iterations == 5 * 2 * 20
+    cpu = factory().evaluate(teams, np.arange(5, dtype=np.uint64))
+    assert np.array_equal(res.label_counts.sum(axis=-1), cpu.label_counts.sum(axis=-1))  # chunks of 3, 3, 4 worlds
+
+
+def test_a_run_with_eval_warp(tmp_path, monkeypatch, capsys):
+    from ..experiment.helpers import cli
+
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, "protocol=smoke", "protocol.generations=1", "protocol.iterations=10", "eval=warp",
+                         "render=false", f"hydra.run.dir={tmp_path / 'run'}")
+    assert code == 0, err
+    assert "eval=warp, device=cpu" in out
+    assert (tmp_path / "run" / "summary.json").exists()
