@@ -109,6 +109,11 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
             print(f"cone-mj: warning: {run_dir} was started with other versions ({', '.join(changed)}): the resumed "
                   "generations may differ from those of an uninterrupted run", file=sys.stderr, flush=True)
         saved = rundir.read_config(run_dir)
+        before = (saved.get("eval") or {}).get("pool", "local")
+        if (before == "warp") != (plan.pool == "warp"):  # local and ray run the same C MuJoCo; warp is float32
+            print(f"cone-mj: warning: {run_dir} ran on eval={before}, it continues on eval={plan.pool}: another "
+                  "physics engine (C MuJoCo or float32 MuJoCo Warp), so the resumed generations agree with an "
+                  "uninterrupted run statistically, not bit for bit", file=sys.stderr, flush=True)
         diff = checkpoint.first_difference({k: saved.get(k) for k in plan.fingerprint}, plan.fingerprint)
         if diff:
             raise checkpoint.CheckpointError(f"run directory {run_dir}: config.yaml differs from the run's plan at {diff}")
