@@ -35,6 +35,21 @@ GPU_NWORLD = [256, 512, 1024, 2048, 4096, 8192, 16384]
 CPU_DEVICE_NWORLD = [16, 64, 256]  # Warp's CPU device: about 1 ms a world-iteration, so tiny sizes
 
 
+def versions() -> dict:
+    """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
+    from importlib import metadata
+
+    from cone_mj.experiment.rundir import versions as run_versions
+
+    found = run_versions()
+    for name in ("mujoco-warp", "warp-lang"):
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = None
+    return found
+
+
 def nets(task, n: int, seed: int = 0) -> PredatorNet:
     genomes = np.random.default_rng(seed).uniform(-1, 1, size=(n, task.n_predators, CONTROLLER_GENES))
     return PredatorNet(genomes)
@@ -50,11 +65,11 @@ def cpu_rate(task, sims: int) -> float:
     return res.iterations / (time.process_time() - t0)
 
 
-def warp_rate(task, nworld: int, device: str) -> dict:
+def warp_rate(task, nworld: int, device: str, deterministic: bool = True) -> dict:
     """The Warp evaluator's world-iterations per wall-second at nworld, and where the time went."""
     from cone_mj.evaluate.warp_evaluator import WarpEvaluator
 
-    ev = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld)
+    ev = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld, deterministic=deterministic)
     seeds, epochs = np.arange(nworld, dtype=np.uint64), np.zeros(nworld, dtype=int)
     ev.rollout(nets(task, nworld), seeds, epochs)  # untimed: kernels loaded, graphs captured, buffers allocated
     sim = ev.sim(nworld)
@@ -65,9 +80,11 @@ def warp_rate(task, nworld: int, device: str) -> dict:
     device_s = sim.seconds["device"] - before["device"]
     copies_s = sim.seconds["copies"] - before["copies"]
     ev.release()
+    host_s = max(0.0, wall - device_s - copies_s)
     return {"nworld": nworld, "world_iterations": res.iterations, "seconds": wall, "cpu_seconds": cpu,
             "rate": res.iterations / wall, "device_share": device_s / wall, "copy_share": copies_s / wall,
-            "host_share": max(0.0, 1 - (device_s + copies_s) / wall)}
+            "host_share": host_s / wall, "host_us_per_world_iteration": 1e6 * host_s / res.iterations,
+            "solver_limit_worlds": sim.solver_limit_worlds()}
 
 
 def main(argv=None):
@@ -79,12 +96,15 @@ def main(argv=None):
     p.add_argument("--team-types", type=int, nargs="+", default=[2, 10])
     p.add_argument("--iterations", type=int, default=None, help="iterations per timed rollout (default 50 GPU, 5 CPU)")
     p.add_argument("--cpu-sims", type=int, default=256, help="epochs in the CPU evaluator's batch")
+    p.add_argument("--cpu-iterations", type=int, default=100, help="iterations of the CPU evaluator's timed rollout")
     p.add_argument("--arena-side", type=float, default=10.0)
+    p.add_argument("--no-determinism", action="store_true",
+                   help="Warp's non-deterministic mode (the cost of eval=warp's deterministic contacts and sums)")
     p.add_argument("--out", default=None, help="default benchmarks/results/gpu_<cuda|cpu_device>.json")
     args = p.parse_args(argv)
 
     from cone_mj.core.checks import CheckError
-    from cone_mj.evaluate.warp_device import check_nworld, import_warp, resolve_device, versions
+    from cone_mj.evaluate.warp_device import check_nworld, import_warp, resolve_device
     from cone_mj.world.builder import build
 
     wp, _ = import_warp()
@@ -101,10 +121,12 @@ def main(argv=None):
         for team_type in args.team_types:
             task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=args.arena_side,
                             iterations=iterations)
-            cpu = cpu_rate(task, args.cpu_sims)
+            cpu = cpu_rate(get_task("pursuit", team_type=team_type, physics=physics, arena_side=args.arena_side,
+                                    iterations=args.cpu_iterations), args.cpu_sims)
             cpu_hours = PAPER_WORLD_ITERATIONS / cpu / 3600
             print(f"{physics} team type {team_type}: CPU evaluator {cpu:,.0f} world-iterations/s per core "
-                  f"({args.cpu_sims} epochs in one mujoco.batch): a paper run {cpu_hours:,.0f} core-hours", flush=True)
+                  f"({args.cpu_sims} epochs x {args.cpu_iterations} iterations in one mujoco.batch): a paper run "
+                  f"{cpu_hours:,.0f} core-hours", flush=True)
             row = {"physics": physics, "team_type": team_type, "iterations": iterations, "cpu_rate_per_core": cpu,
                    "cpu_core_hours_paper_run": cpu_hours, "warp": [], "stopped": None}
             model, _ = build(task.world)
@@ -115,14 +137,15 @@ def main(argv=None):
                     row["stopped"] = str(e)
                     print(f"  nworld {nworld}: stops here: {e}")
                     break
-                r = warp_rate(task, nworld, device)
+                r = warp_rate(task, nworld, device, deterministic=not args.no_determinism)
                 r["estimated_bytes"] = need
                 r["device_hours_paper_run"] = PAPER_WORLD_ITERATIONS / r["rate"] / 3600
                 r["cores_equivalent"] = r["rate"] / cpu
                 row["warp"].append(r)
                 print(f"  nworld {nworld:6d}: {r['rate']:10,.0f} world-iterations/s ({r['cores_equivalent']:.2f} CPU "
                       f"cores' worth; device {r['device_share']:.0%}, copies {r['copy_share']:.0%}, host "
-                      f"{r['host_share']:.0%} of the wall time; ~{need / 1e6:,.0f} MB): a paper run "
+                      f"{r['host_share']:.0%}, {r['host_us_per_world_iteration']:.1f} us a world-iteration; "
+                      f"~{need / 1e6:,.0f} MB): a paper run "
                       f"{r['device_hours_paper_run']:,.0f} {'GPU' if on_gpu else 'CPU-device'}-hours", flush=True)
             rows.append(row)
     for row in rows:
@@ -134,7 +157,8 @@ def main(argv=None):
         held = f"{hours:,.0f} GPU-hours + {hours:,.0f} host core-hours" if on_gpu else f"{hours:,.0f} core-hours"
         print(f"paper run, {row['physics']} team type {row['team_type']}: Warp at nworld {b['nworld']} {held}; the "
               f"CPU evaluator {row['cpu_core_hours_paper_run']:,.0f} core-hours; one {device} = "
-              f"{b['cores_equivalent']:.2f} CPU cores")
+              f"{b['cores_equivalent']:.2f} CPU cores; the host's controllers and scoring alone cap one process at "
+              f"{1e6 / max(b['host_us_per_world_iteration'], 1e-9):,.0f} world-iterations/s")
         row["best"] = {"nworld": b["nworld"], "device_hours_paper_run": hours, "cores_equivalent": b["cores_equivalent"]}
     out = Path(args.out or f"benchmarks/results/gpu_{'cuda' if on_gpu else 'cpu_device'}.json")
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -20,8 +20,22 @@ import time
 from pathlib import Path
 
 from cone_mj.evaluate import warp_agreement as agree
-from cone_mj.evaluate.warp_device import versions
 from cone_mj.world.config import PHYSICS
+
+
+def versions() -> dict:
+    """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
+    from importlib import metadata
+
+    from cone_mj.experiment.rundir import versions as run_versions
+
+    found = run_versions()
+    for name in ("mujoco-warp", "warp-lang"):
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = None
+    return found
 
 
 def main(argv=None):

@@ -31,7 +31,8 @@ ARGS = {
     "behaviour_stats": ["--teams", "2", "--epochs", "1", "--iterations", "10"],
     "regime": ["--tiny", "--protocols", "smoke", "--tasks", "pursuit:2"],
     "random_baseline": ["--teams", "2", "protocol=smoke", "protocol.iterations=10", "protocol.n_epochs=1"],
-    "gpu": ["--physics", "planar", "--team-types", "2", "--nworld", "2", "--iterations", "2", "--cpu-sims", "2"],
+    "gpu": ["--physics", "planar", "--team-types", "2", "--nworld", "2", "--iterations", "2", "--cpu-sims", "2",
+            "--cpu-iterations", "2"],
     "warp_agreement": ["--physics", "planar", "--team-types", "2", "--epochs", "2", "--iterations", "10",
                        "--teams", "3", "--trajectory-worlds", "1"],
 }

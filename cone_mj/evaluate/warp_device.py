@@ -54,21 +54,6 @@ def _init_quietly(wp) -> None:
         print("\n".join(rest), file=sys.stderr)
 
 
-def versions() -> dict:
-    """The versions a run's numbers depend on, with MuJoCo Warp's and Warp's (for benchmark records)."""
-    from importlib import metadata
-
-    from cone_mj.experiment.rundir import versions as run_versions
-
-    found = run_versions()
-    for name in ("mujoco-warp", "warp-lang"):
-        try:
-            found[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            found[name] = None
-    return found
-
-
 def resolve_device(device) -> str:
     """The Warp device name for eval.device (cpu, cuda, cuda:N), checked against this machine's GPUs."""
     if not isinstance(device, str) or not _DEVICE.fullmatch(device):
