@@ -10,7 +10,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 LOCK   := lock/requirements.txt
 UV_VERSION := 0.13.15
 
-.PHONY: run test setup check-lock lock bless system-deps bench lint clean
+.PHONY: run test test-gpu setup check-lock lock bless system-deps bench lint clean
 
 # the first run: CONE and CNE at protocol quick, the report with the baselines, the fittest team filmed
 run: setup
@@ -18,6 +18,10 @@ run: setup
 
 test: setup
 	$(PY) -m pytest
+
+# eval=warp's physics tests on MuJoCo Warp's CPU device (kernels compile on first use: minutes); CI runs it too
+test-gpu: setup
+	CONE_MJ_WARP_TESTS=1 $(PY) -m pytest -m gpu
 
 # Installs exactly the lock (docs/reproducibility.md), then checks the venv still matches it.
 setup: $(STAMP)
