@@ -262,21 +262,23 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
         from cone_mj.analysis.progress import bar
 
         dirs = bar(dirs, "loading runs")
-    rows, gens, pops, keys = [], [], [], []
+    rows, gens, pops, keys, errors = [], [], [], [], []
     for d in dirs:
         try:
             row, gen, pop, k = _frames(d)
         except LoadError as e:
             if on_error is None:
                 raise
+            errors.append(e)
             on_error(d, str(e))
             continue
         rows.append(row)
         gens.append(gen)
         pops.append(pop)
         keys += [x for x in k if x not in keys]
-    if not rows:
-        raise LoadError(f"{path_or_glob}: none of its runs could be read")
+    if not rows:  # nothing to report: the (first) reason is the one line
+        raise errors[0] if len(errors) == 1 else LoadError(f"{path_or_glob}: none of its {len(errors)} runs could "
+                                                           f"be read; the first: {errors[0]}")  # fmt: skip
     runs = pd.DataFrame(rows)
     for k in keys:  # a key one run was given is a column of every frame
         if k not in runs.columns:
