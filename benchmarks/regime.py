@@ -130,9 +130,11 @@ def team_stats(kind: str, plan, seeds: np.ndarray) -> dict:
         distance.append((step * (mask[1:] & mask[:-1])[..., None]).sum(axis=0).mean(axis=1))
         capture.append(res.capture)
     capture, distance = np.concatenate(capture), np.concatenate(distance)
+    lifetimes = capture.reshape(len(seeds), n_ep).mean(axis=1)  # a lifetime's capture fitness
     return {"in_range": seen / live, "capture_mean": float(capture.mean()), "capture_sd": float(capture.std()),
             "epochs_with_capture": int(np.count_nonzero(capture > 0)), "distance_mean": float(distance.mean()),
-            "epochs": len(capture)}  # fmt: skip
+            "epochs": len(capture), "lifetime_capture_sd": float(lifetimes.std()),
+            "lifetimes_with_capture": int(np.count_nonzero(lifetimes > 0))}  # fmt: skip
 
 
 def top_speed(plan) -> float:

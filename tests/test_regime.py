@@ -62,6 +62,7 @@ def test_in_range_capture_and_distance_match_a_direct_count(run, protocol):
         assert np.array_equal(capture, res.capture)
         assert row[kind]["capture_mean"] == pytest.approx(capture.mean()) and row[kind]["epochs"] == len(capture)
         assert row[kind]["epochs_with_capture"] == int((capture > 0).sum())
+        assert row[kind]["lifetimes_with_capture"] == int(capture.sum() > 0)  # one lifetime at --tiny
     xy = res.trace["pose"][:, :, :3, :2]  # random teams' predators; the heuristic's distance is checked below
     walked = np.linalg.norm(xy[1:] - xy[:-1], axis=-1).sum(axis=0).mean()
     assert row["random"]["distance_mean"] == pytest.approx(walked)
