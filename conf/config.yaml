@@ -44,7 +44,7 @@ hydra:
         task=NAME              pursuit | validation                                        (default pursuit)
         task.team_type=N       pursuit team type 1-10 (paper Table 1)                      (default 2)
         task.task_id=N         validation task 1-3                                          (default 1)
-        protocol=NAME          smoke | quick | lab | paper  (scale of the run, SPEC §7)    (default quick)
+        protocol=NAME          smoke | quick | lab | search | paper  (scale of the run, SPEC §7, §11) (default quick)
         prey=NAME              evolved | braitenberg  (the shipped evolved prey, as the paper) (default evolved)
         eval=NAME              local | ray | warp  (process pool, Ray actors, or MuJoCo Warp) (default local)
         seed=N                 run seed >= 0                                                (default 0)
