@@ -4,12 +4,16 @@
 
 For each physics and team type: the fast CPU evaluator (mujoco.batch, one
 thread, --cpu-sims epochs) in world-iterations per CPU-second, then the
-Warp evaluator at each nworld in world-iterations per wall-second (one
-process: the device steps and senses, the host runs the controllers,
-scoring and labels; the host's share is printed), until nworld no longer
-fits in the device's memory (estimated first). Every timed rollout follows
-an untimed one of the same size (kernels loaded, graphs captured). A paper
-run is 500 x 602 x 10 x 1000 = 3.0e9 world-iterations (docs/scaling.md).
+Warp evaluator at each nworld (one process: the device steps and senses,
+the host runs the controllers, scoring and labels) in world-iterations per
+wall-second and per CPU-second, with the shares of device, copies and host
+and the host's CPU time per world-iteration (which caps one process
+whatever the device), until nworld no longer fits in the device's memory
+(estimated first). Every timed rollout follows an untimed one of the same
+size (kernels loaded, graphs captured). A paper run is 500 x 602 x 10 x
+1000 = 3.0e9 world-iterations (docs/scaling.md): GPU-hours from the wall
+rate; on Warp's CPU device, core-hours from the CPU-second rate (that
+device is this process's one core, and the machine may be shared).
 Without a GPU it runs on Warp's CPU device at tiny sizes and says so: those
 figures are not GPU figures.
 """
@@ -77,13 +81,15 @@ def warp_rate(task, nworld: int, device: str, deterministic: bool = True) -> dic
     wall, cpu = time.perf_counter(), time.process_time()
     res = ev.rollout(nets(task, nworld), seeds, epochs)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    device_s = sim.seconds["device"] - before["device"]
-    copies_s = sim.seconds["copies"] - before["copies"]
+    spent = {k: sim.seconds[k] - before[k] for k in before}
     ev.release()
-    host_s = max(0.0, wall - device_s - copies_s)
-    return {"nworld": nworld, "world_iterations": res.iterations, "seconds": wall, "cpu_seconds": cpu,
-            "rate": res.iterations / wall, "device_share": device_s / wall, "copy_share": copies_s / wall,
-            "host_share": host_s / wall, "host_us_per_world_iteration": 1e6 * host_s / res.iterations,
+    n = res.iterations
+    host_cpu = max(0.0, cpu - spent["device_cpu"] - spent["copies_cpu"])
+    return {"nworld": nworld, "world_iterations": n, "seconds": wall, "cpu_seconds": cpu,
+            "rate": n / wall, "rate_per_cpu_second": n / cpu,
+            "device_share": spent["device"] / wall, "copy_share": spent["copies"] / wall,
+            "host_share": max(0.0, wall - spent["device"] - spent["copies"]) / wall,
+            "host_cpu_us_per_world_iteration": 1e6 * host_cpu / n,
             "solver_limit_worlds": sim.solver_limit_worlds()}
 
 
@@ -94,7 +100,7 @@ def main(argv=None):
                    help=f"default {GPU_NWORLD} on a GPU, {CPU_DEVICE_NWORLD} on Warp's CPU device")
     p.add_argument("--physics", nargs="+", default=list(PHYSICS), choices=PHYSICS)
     p.add_argument("--team-types", type=int, nargs="+", default=[2, 10])
-    p.add_argument("--iterations", type=int, default=None, help="iterations per timed rollout (default 50 GPU, 5 CPU)")
+    p.add_argument("--iterations", type=int, default=None, help="iterations per timed rollout (default 50 on a GPU, 20 on the CPU device)")
     p.add_argument("--cpu-sims", type=int, default=256, help="epochs in the CPU evaluator's batch")
     p.add_argument("--cpu-iterations", type=int, default=100, help="iterations of the CPU evaluator's timed rollout")
     p.add_argument("--arena-side", type=float, default=10.0)
@@ -111,7 +117,7 @@ def main(argv=None):
     device = resolve_device(args.device or ("cuda" if wp.get_cuda_device_count() else "cpu"))
     on_gpu = device != "cpu"
     sizes = args.nworld or (GPU_NWORLD if on_gpu else CPU_DEVICE_NWORLD)
-    iterations = args.iterations or (50 if on_gpu else 5)
+    iterations = args.iterations or (50 if on_gpu else 20)
     if on_gpu:
         print(f"device {device}: {wp.get_device(device).name}")
     else:
@@ -139,27 +145,32 @@ def main(argv=None):
                     break
                 r = warp_rate(task, nworld, device, deterministic=not args.no_determinism)
                 r["estimated_bytes"] = need
-                r["device_hours_paper_run"] = PAPER_WORLD_ITERATIONS / r["rate"] / 3600
-                r["cores_equivalent"] = r["rate"] / cpu
+                # a GPU's rate is per wall-second; Warp's CPU device is this process's one core, per CPU-second
+                # (the CPU evaluator's clock: on a shared machine wall time counts the other jobs too)
+                rate = r["rate"] if on_gpu else r["rate_per_cpu_second"]
+                r["device_hours_paper_run"] = PAPER_WORLD_ITERATIONS / rate / 3600
+                r["cores_equivalent"] = rate / cpu
                 row["warp"].append(r)
-                print(f"  nworld {nworld:6d}: {r['rate']:10,.0f} world-iterations/s ({r['cores_equivalent']:.2f} CPU "
-                      f"cores' worth; device {r['device_share']:.0%}, copies {r['copy_share']:.0%}, host "
-                      f"{r['host_share']:.0%}, {r['host_us_per_world_iteration']:.1f} us a world-iteration; "
-                      f"~{need / 1e6:,.0f} MB): a paper run "
-                      f"{r['device_hours_paper_run']:,.0f} {'GPU' if on_gpu else 'CPU-device'}-hours", flush=True)
+                print(f"  nworld {nworld:6d}: {r['rate']:9,.0f} world-iterations/s wall, {r['rate_per_cpu_second']:9,.0f}"
+                      f" per CPU-second ({r['cores_equivalent']:.2f} CPU evaluator cores; wall: device "
+                      f"{r['device_share']:.0%}, copies {r['copy_share']:.0%}, host {r['host_share']:.0%}; host "
+                      f"{r['host_cpu_us_per_world_iteration']:.1f} CPU-us a world-iteration; ~{need / 1e6:,.0f} MB)"
+                      f": a paper run {r['device_hours_paper_run']:,.0f} {'GPU' if on_gpu else 'core'}-hours",
+                      flush=True)
             rows.append(row)
     for row in rows:
         if not row["warp"]:
             continue
-        b = max(row["warp"], key=lambda w: w["rate"])
+        b = max(row["warp"], key=lambda w: w["cores_equivalent"])
         hours = b["device_hours_paper_run"]
         # a run holds the device and one host core for its hours; on Warp's CPU device both are that one core
         held = f"{hours:,.0f} GPU-hours + {hours:,.0f} host core-hours" if on_gpu else f"{hours:,.0f} core-hours"
         print(f"paper run, {row['physics']} team type {row['team_type']}: Warp at nworld {b['nworld']} {held}; the "
               f"CPU evaluator {row['cpu_core_hours_paper_run']:,.0f} core-hours; one {device} = "
               f"{b['cores_equivalent']:.2f} CPU cores; the host's controllers and scoring alone cap one process at "
-              f"{1e6 / max(b['host_us_per_world_iteration'], 1e-9):,.0f} world-iterations/s")
-        row["best"] = {"nworld": b["nworld"], "device_hours_paper_run": hours, "cores_equivalent": b["cores_equivalent"]}
+              f"{1e6 / max(b['host_cpu_us_per_world_iteration'], 1e-9):,.0f} world-iterations/s")
+        row["best"] = {"nworld": b["nworld"], "device_hours_paper_run": hours, "cores_equivalent": b["cores_equivalent"],
+                       "host_cap_world_iterations_per_s": 1e6 / max(b["host_cpu_us_per_world_iteration"], 1e-9)}
     out = Path(args.out or f"benchmarks/results/gpu_{'cuda' if on_gpu else 'cpu_device'}.json")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps({"device": device, "gpu": on_gpu, "machine": platform.machine(),

@@ -6,9 +6,10 @@ Runs every check of cone_mj/evaluate/warp_agreement.py on both physics on
 one Warp device (Warp's CPU device on a machine without a GPU): fixed commands
 for 50 iterations in open space (max position error against C MuJoCo,
 target 1e-4 m), the sensing pass at C MuJoCo's states (IR and contact
-decisions), the heuristic predators' iterations immobilized per epoch on team
-types 1, 2 and 7 (target: within 15 %), random teams' fitness ranks
-(target: Spearman >= 0.9) and the same seed twice (target: identical).
+decisions), scripted capture scenes (pinned, pushed, squeezed, free), the
+heuristic predators' iterations immobilized per epoch on team types 1, 2
+and 7 (target: within 15 %), random teams' fitness ranks (target: Spearman
+>= 0.9) and the same seed twice (target: identical).
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ def main(argv=None):
     device = resolve_device(args.device)
     started = time.perf_counter()
     out = {"config": vars(args), "device": device, "machine": platform.machine(), "versions": versions(),
-           "trajectories": [], "sensing": [], "captures": [], "ranks": [], "repeats": []}
+           "trajectories": [], "sensing": [], "scripted": [], "captures": [], "ranks": [], "repeats": []}
     for physics in args.physics:
         for settle in ((True, False) if physics == "wheels" else (True,)):
             r = agree.trajectory_error(physics, n_worlds=args.trajectory_worlds, settle=settle, device=device)
@@ -70,6 +71,12 @@ def main(argv=None):
               f"contact flips {s['contact_decision_flips']} of {s['contacts']} contacts "
               f"(+{s['contact_threshold_cases']} at 0), distance max difference {s['contact_distance_max_diff_m']:.1e} m",
               flush=True)
+    for physics in args.physics:
+        r = agree.scripted_captures(physics, device=device)
+        out["scripted"].append(r)
+        print(f"{physics:6s} scripted scenes: {r['touches']} contacts, {r['captures']} captures over "
+              f"{r['iterations']} iterations; contact flips {r['touch_flips']}, capture flips {r['capture_flips']} "
+              f"(+{r['threshold_cases']} at eps)", flush=True)
     for physics in args.physics:
         for team_type in args.team_types:
             c = agree.capture_statistics(team_type, physics, epochs=args.epochs, iterations=args.iterations,

@@ -127,6 +127,55 @@ def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, 
     return {"physics": physics, "worlds": n_worlds, "iterations": iterations, "arena_side": arena_side, **out}
 
 
+R = 0.0275  # robot radius (m)
+# Scripted scenes (2 predators, 1 prey, 1 m arena): poses (x, y, heading) and wheel commands per robot
+SCENES = {
+    "pinned to a wall by two": ([(0.5 - 3 * R - 0.005, 0.03, 0.0), (0.5 - 3 * R - 0.005, -0.03, 0.0),
+                                 (0.5 - R - 0.001, 0.0, 0.0)], [[1, 1], [1, 1], [0, 0]]),
+    "pushed by one in the open": ([(-0.2, 0.0, 0.0), (-0.3, 0.4, 0.0), (-0.2 + 2 * R + 0.002, 0.0, 0.0)],
+                                  [[1, 1], [0, 0], [0, 0]]),
+    "squeezed from both sides": ([(-2 * R - 0.003, 0.0, 0.0), (2 * R + 0.003, 0.0, np.pi), (0.0, 0.0, np.pi / 2)],
+                                 [[1, 1], [1, 1], [0, 0]]),
+    "free, far from both": ([(-0.3, -0.3, 0.0), (0.3, -0.3, 0.0), (0.3, 0.3, 0.0)], [[0.5, 0.5], [0, 0], [0, 0]]),
+}
+
+
+def scripted_captures(physics: str, *, iterations: int = 20, device: str = "cpu") -> dict:
+    """Contacts and immobilized-capture decisions of scripted scenes, iteration by iteration, on both engines.
+
+    A decision counts as a threshold case when the prey's displacement is
+    within 1e-5 m of the capture rule's eps.
+    """
+    task = get_task("validation", task_id=3, arena_side=1.0, physics=physics)
+    world = World(WorldConfig(n_predators=2, n_prey=1, arena_side=1.0, physics=physics))
+    poses = np.array([p for p, _ in SCENES.values()], dtype=float)
+    cmd = np.array([c for _, c in SCENES.values()], dtype=float)
+    n = len(SCENES)
+    c = BatchSim(world.model, n)
+    g = WarpSim(world.model, n, n_robots=world.cfg.n_robots, device=device)
+    out = {"physics": physics, "scenes": list(SCENES), "iterations": iterations, "touches": 0, "captures": 0,
+           "touch_flips": 0, "capture_flips": 0, "threshold_cases": 0, "captured_iterations": {}}
+    for sim in (c, g):
+        world.place(sim, poses)
+    caught = np.zeros((2, n), dtype=int)
+    for _ in range(iterations):
+        infos = []
+        for sim in (c, g):
+            start = iteration.begin(world, sim, cmd[:, :2], cmd[:, 2:])
+            sim.step(world.cfg.n_substeps)
+            infos.append(iteration.finish(world, sim, start, "immobilized", 2, task.capture_eps))
+        a, b = infos
+        edge = np.abs(a.moved[:, 2] - task.capture_eps) < 1e-5
+        out["touches"] += int(a.touching.sum())
+        out["captures"] += int(a.captured.sum())
+        out["touch_flips"] += int((a.touching != b.touching).sum())
+        out["capture_flips"] += int((a.captured != b.captured)[~edge].sum())
+        out["threshold_cases"] += int(edge.sum())
+        caught += np.stack([a.captured[:, 0], b.captured[:, 0]])
+    out["captured_iterations"] = {name: [int(caught[0, i]), int(caught[1, i])] for i, name in enumerate(SCENES)}
+    return out
+
+
 def capture_statistics(team_type: int, physics: str, *, epochs: int = 100, iterations: int = 300,
                        arena_side: float = 1.0, seed: int = 0, device: str = "cpu", nworld: int | None = None) -> dict:
     """Heuristic predators' iterations immobilized per epoch (the paper's capture score) on the CPU and on Warp.

@@ -35,8 +35,8 @@ def contact_budget(model: mujoco.MjModel, n_robots: int) -> tuple[int, int]:
     Every robot geom that collides with the floor (wheels, casters) touches
     it once; every shell touches at most 6 others and 2 walls (a corner); a
     contact takes condim rows (elliptic cones). Sized from the model, not from
-    Warp's default guess (64 rows), which team type 10 on wheels exceeds (16
-    wheels x 3 + 16 casters = 64 rows before any shell contact).
+    Warp's default guess (64 rows), which team type 10 on wheels fills at rest
+    (16 wheels x 3 + 16 casters) before any shell contact.
     """
     floor = np.flatnonzero((model.geom_bodyid == 0) & (model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE))
     robot = model.geom_bodyid != 0
@@ -54,9 +54,9 @@ def contact_budget(model: mujoco.MjModel, n_robots: int) -> tuple[int, int]:
 
 
 def data_bytes(model: mujoco.MjModel, nworld: int, n_robots: int, device=None) -> int:
-    """Device memory (bytes) of a Data of nworld worlds, extrapolated from two small ones (allocates 2 x 2 worlds)."""
+    """Device memory (bytes) of a Data of nworld worlds, extrapolated from a Data of 1 and one of 2 worlds."""
     with wp.ScopedDevice(device):
-        small = [_allocated(mjw.make_data(model, nworld=n, **_sizes(model, n, n_robots))) for n in (1, 2)]
+        small = [_allocated(mjw.make_data(model, nworld=n, **_sizes(model, n_robots))) for n in (1, 2)]
     return int(small[0] + (small[1] - small[0]) * (nworld - 1))
 
 
@@ -71,7 +71,7 @@ def _allocated(obj) -> int:
     return total
 
 
-def _sizes(model: mujoco.MjModel, nworld: int, n_robots: int) -> dict:
+def _sizes(model: mujoco.MjModel, n_robots: int) -> dict:
     nconmax, njmax = contact_budget(model, n_robots)
     return {"nconmax": nconmax, "njmax": njmax}
 
@@ -96,7 +96,7 @@ class WarpSim:
             self._m.opt.tolerance.fill_(float(model.opt.tolerance))
             # stable contact order, canonical constraint rows, invariant atomics: the same seed gives the same run
             self._m.opt.deterministic = int(mjw.DeterminismType.ALL if deterministic else mjw.DeterminismType.NONE)
-            self._d = mjw.make_data(model, nworld=self.nsim, **_sizes(model, self.nsim, n_robots))
+            self._d = mjw.make_data(model, nworld=self.nsim, **_sizes(model, n_robots))
         self._step_flags = int(self._m.opt.disableflags)
         self._sense_flags = self._step_flags & ~SENSORS_OFF
         self.qpos = np.zeros((self.nsim, model.nq))
@@ -105,7 +105,8 @@ class WarpSim:
         self.sensordata = np.zeros((self.nsim, model.nsensordata))
         self._host_state = True  # qpos/qvel were written on the host (placement): upload before the next launch
         self._captured: dict = {}
-        self.seconds = {"device": 0.0, "copies": 0.0}  # wall time in device passes (to their end) and host copies
+        # wall and process CPU time in device passes (launches to their end) and host copies, for benchmarks
+        self.seconds = {"device": 0.0, "copies": 0.0, "device_cpu": 0.0, "copies_cpu": 0.0}
 
     # -- transfers ---------------------------------------------------------
     def _upload_state(self) -> None:
@@ -114,15 +115,19 @@ class WarpSim:
             self._d.qvel.assign(self.qvel.astype(np.float32))
             self._host_state = False
 
+    def _clock(self, key: str, wall: float, cpu: float) -> None:
+        self.seconds[key] += time.perf_counter() - wall
+        self.seconds[key + "_cpu"] += time.process_time() - cpu
+
     def _download(self) -> None:
-        t0 = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         wp.synchronize_device(self.device)
-        t1 = time.perf_counter()
+        self._clock("device", wall, cpu)
+        wall, cpu = time.perf_counter(), time.process_time()
         np.copyto(self.qpos, self._d.qpos.numpy())
         np.copyto(self.qvel, self._d.qvel.numpy())
         np.copyto(self.sensordata, self._d.sensordata.numpy())
-        self.seconds["device"] += t1 - t0
-        self.seconds["copies"] += time.perf_counter() - t1
+        self._clock("copies", wall, cpu)
 
     def check_overflow(self) -> None:
         """RuntimeError when any world ran out of contacts or constraint rows (its physics would be wrong)."""
@@ -161,9 +166,9 @@ class WarpSim:
     def step(self, nstep: int, ids: np.ndarray | None = None) -> None:
         """nstep physics steps of every world (ids is accepted for BatchSim's interface; all worlds step)."""
         self._upload_state()
-        t0 = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         self._d.ctrl.assign(self.ctrl.astype(np.float32))  # into the same device memory: graphs stay valid
-        self.seconds["copies"] += time.perf_counter() - t0
+        self._clock("copies", wall, cpu)
         self._run(("step", int(nstep)), lambda: [mjw.step(self._m, self._d) for _ in range(nstep)])
 
     def sense(self, ids: np.ndarray | None = None) -> None:
@@ -191,7 +196,7 @@ class WarpSim:
 
     def _run(self, key, fn) -> None:
         """Launch fn's kernels; on CUDA (graphs) capture them once and replay the graph."""
-        t0 = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         with wp.ScopedDevice(self.device):
             if not self._graphs:
                 fn()
@@ -202,7 +207,7 @@ class WarpSim:
                         fn()
                     graph = self._captured[key] = capture.graph
                 wp.capture_launch(graph)
-        self.seconds["device"] += time.perf_counter() - t0
+        self._clock("device", wall, cpu)
 
     def data(self, sim: int) -> mujoco.MjData:
         """One world's host state as a C MjData (forward-evaluated, for rendering)."""
