@@ -1,0 +1,5 @@
+- seed=0
+- method=cne
+- task=validation
+- task.task_id=3
+- protocol=lab
