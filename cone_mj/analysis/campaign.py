@@ -85,6 +85,7 @@ def collect(sources: list[str | Path], into: str | Path) -> tuple[list[Path], li
 def _copy(run_dir: Path, into: Path, name: str) -> None:
     """The run's KEPT files into into/name, whole or not at all (written aside, then renamed)."""
     tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=into))
+    os.chmod(tmp, 0o755)  # mkdtemp's 0700 would keep a committed run from others on a shared machine
     try:
         for f in KEPT:
             if (run_dir / f).is_file():
