@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 GROUPS = ("method", "task", "protocol", "prey", "eval")  # the config groups of conf/ with a registry
-PROTOCOLS = ("smoke", "quick", "lab", "paper")  # the scales of SPEC §7, smallest first
+PROTOCOLS = ("smoke", "quick", "lab", "search", "paper")  # the scales of SPEC §7 (and §11's search), smallest first
 POOLS = ("local", "ray", "warp")  # where evaluations run: cone_mj.evaluate.pools.local / .ray / .warp
 
 

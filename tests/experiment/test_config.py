@@ -111,7 +111,7 @@ def test_the_default_prey_is_the_evolved_one_as_in_the_environment():
 BAD = [
     (["method=foo"], "method=foo is not allowed: choose one of cne, ccga, mesp, cone, cone-1"),
     (["task=chase"], "task=chase is not allowed: choose one of pursuit, validation"),
-    (["protocol=huge"], "protocol=huge is not allowed: choose one of smoke, quick, lab, paper"),
+    (["protocol=huge"], "protocol=huge is not allowed: choose one of smoke, quick, lab, search, paper"),
     (["prey=wolf"], "prey=wolf is not allowed: choose one of evolved, braitenberg"),
     (["eval=spark"], "eval=spark is not allowed: choose one of local, ray"),
     (["foo=1"], "unknown key foo: the keys are method, task"),

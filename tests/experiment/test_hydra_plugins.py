@@ -53,7 +53,7 @@ def test_a_protocol_from_config_dir_is_a_group_option(tmp_path, monkeypatch, cap
     [run] = run_dirs(tmp_path)
     assert run.name.endswith("_cone_team2_tiny_seed0") and (run / "summary.json").is_file()
     code, _, err = cli(capsys, "--config-dir", str(tmp_path / "myconf"), "protocol=huge")
-    assert code == 2 and "protocol=huge is not allowed: choose one of smoke, quick, lab, paper, tiny" in err
+    assert code == 2 and "protocol=huge is not allowed: choose one of smoke, quick, lab, search, paper, tiny" in err
 
 
 def test_a_presets_axes_are_planned_before_the_first_job(tmp_path, monkeypatch, capsys):
