@@ -95,3 +95,5 @@ def test_a_run_with_eval_warp(tmp_path, monkeypatch, capsys):
     assert code == 0, err
     assert "eval=warp, device=cpu" in out
     assert (tmp_path / "run" / "summary.json").exists()
+    code, out, err = cli(capsys, f"resume={tmp_path / 'run'}", "eval=local")  # another engine: told in one line
+    assert code == 0 and "ran on eval=warp, it continues on eval=local: another physics engine" in err
