@@ -26,17 +26,10 @@ from cone_mj.world.config import PHYSICS
 
 def versions() -> dict:
     """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
-    from importlib import metadata
-
+    from cone_mj.evaluate.warp_device import WARP_PACKAGES
     from cone_mj.experiment.rundir import versions as run_versions
 
-    found = run_versions()
-    for name in ("mujoco-warp", "warp-lang"):
-        try:
-            found[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            found[name] = None
-    return found
+    return run_versions(extra=WARP_PACKAGES)
 
 
 def main(argv=None):

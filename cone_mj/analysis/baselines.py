@@ -114,6 +114,4 @@ def baseline_tests(runs: pd.DataFrame, family: list[str], value: str, within: li
             xb = block.loc[block["method"] == b, value].to_numpy(float)
             rows.append({**dict(zip(within, key, strict=True)), "a": m, "b": b, "comparisons": len(pairs),
                          **stats.pair_test(xa, xb, alpha / len(pairs))})  # fmt: skip
-    cols = [*within, "a", "b", "comparisons", "n_a", "n_b", "mean_a", "mean_b", "t", "t_p", "threshold",
-            "t_significant", "u", "u_p", "u_significant", "cohens_d"]  # fmt: skip
-    return pd.DataFrame(rows, columns=cols)
+    return pd.DataFrame(rows, columns=[*within, *stats.PAIR_COLUMNS])

@@ -16,6 +16,9 @@ from cone_mj.analysis.results import natural
 ALPHA = 0.05
 # what "the fittest team of a run" is scored by: held-out capture fitness (the paper's measure) first
 VALUES = ("test_capture_fitness", "best_fitness")
+# the columns of a table of pairwise tests, after the data set's keys
+PAIR_COLUMNS = ("a", "b", "comparisons", "n_a", "n_b", "mean_a", "mean_b", "t", "t_p", "threshold", "t_significant",
+                "u", "u_p", "u_significant", "cohens_d")  # fmt: skip
 
 
 def fittest(runs: pd.DataFrame, value: str) -> pd.DataFrame:
@@ -101,6 +104,4 @@ def compare(runs: pd.DataFrame, value: str, group: str = "method", within: list[
             xb = block.loc[block[group] == b, value].to_numpy(float)
             rows.append({**dict(zip(within, key, strict=True)), "a": a, "b": b, "comparisons": len(pairs),
                          **pair_test(xa, xb, alpha / len(pairs))})  # fmt: skip
-    cols = [*within, "a", "b", "comparisons", "n_a", "n_b", "mean_a", "mean_b", "t", "t_p", "threshold",
-            "t_significant", "u", "u_p", "u_significant", "cohens_d"]  # fmt: skip
-    return pd.DataFrame(rows, columns=cols)
+    return pd.DataFrame(rows, columns=[*within, *PAIR_COLUMNS])

@@ -16,6 +16,7 @@ from cone_mj.core.checks import CheckError
 DEFAULT_NWORLD = {"cpu": 256, "cuda": 8192}  # worlds per batch when eval.nworld is null
 MEMORY_SHARE = 0.8  # at most this share of the device's free memory goes to the worlds' data
 INSTALL = "pip install -e '.[gpu]'"
+WARP_PACKAGES = ("mujoco-warp", "warp-lang")  # the packages eval=warp's numbers depend on, beside rundir.VERSIONED
 _DEVICE = re.compile(r"cpu|cuda(:[0-9]+)?")
 NO_DRIVER = "Could not find or load the NVIDIA CUDA driver"  # Warp's native warning on a machine without a GPU
 

@@ -113,12 +113,13 @@ def write_config(run_dir: Path, config: dict) -> None:
         yaml.safe_dump(config, f, sort_keys=False)
 
 
-def versions() -> dict:
-    """The versions of Python and of the packages that can change a run's numbers, in this process."""
+def versions(extra: tuple[str, ...] = ()) -> dict:
+    """The versions of Python and of the packages that can change a run's numbers (and of `extra` ones), in
+    this process."""
     from importlib import metadata
 
     found = {"python": platform.python_version()}
-    for name in VERSIONED:
+    for name in (*VERSIONED, *extra):
         try:
             found[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
