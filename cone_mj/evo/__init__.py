@@ -18,8 +18,16 @@ from cone_mj.evo.seeds import evaluation_seeds
 from cone_mj.evo.specialization import specialization, switch_summary
 from cone_mj.evo.trainer import TrainResult, run, train
 
-METHOD_NAMES = method_names()
-ALGORITHMS: dict[str, type[Method]] = {e.name: e.cls for e in methods().values() if not e.fixed}
+
+def __getattr__(name: str):
+    """METHOD_NAMES and ALGORITHMS (name -> class, no variants), read from the registry when first asked for, so
+    importing the package loads no other package's entry points."""
+    if name == "METHOD_NAMES":
+        return method_names()
+    if name == "ALGORITHMS":
+        return {e.name: e.cls for e in methods().values() if not e.fixed}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "ALGORITHMS", "CCGA", "CCGAParams", "CNE", "CNEParams", "CONE", "CONEParams", "CONEState", "EvalRequest",

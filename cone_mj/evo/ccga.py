@@ -14,7 +14,6 @@ random elite.
 from __future__ import annotations
 
 import dataclasses
-from typing import ClassVar
 
 import numpy as np
 
@@ -32,7 +31,6 @@ class CCGAParams(EvoParams):
     elite_evaluations: int | None = None  # teams per generation; None: CONE's count, floor(f * (P // u))
     elite_evaluation_overwrites: bool = True  # the re-evaluation replaces the elite genotype's fitness
 
-    method: ClassVar[str] = "ccga"
 
     def __post_init__(self):
         super().__post_init__()

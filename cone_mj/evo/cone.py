@@ -12,7 +12,6 @@ CONE-1..4 (Sect. 4.6) are flags: use_gdm, use_sdm, both, elite_evaluation.
 from __future__ import annotations
 
 import dataclasses
-from typing import ClassVar
 
 import numpy as np
 
@@ -55,7 +54,6 @@ class CONEParams(MESPParams):
     initial_gst: float | None = None  # None: U[0, 1] (Sect. 2.3)
     initial_sst: float | None = None
 
-    method: ClassVar[str] = "cone"
 
     def __post_init__(self):
         super().__post_init__()

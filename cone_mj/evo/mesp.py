@@ -27,7 +27,6 @@ from cone_mj.evo.params import EvoParams
 class MESPParams(EvoParams):
     """MESP settings: population_size is per population (Table 3: 100), split into hidden_units sub-populations."""
 
-    method: ClassVar[str] = "mesp"
     neuron_subpopulations: ClassVar[bool] = True
 
     def population_for(self, scale: float = 1.0) -> int:

@@ -33,6 +33,12 @@ class Method:
     variants: ClassVar[dict[str, dict]] = {}  # further registry names: this method with fixed parameters
     Params: ClassVar[type] = EvoParams
 
+    def __init_subclass__(cls, **kwargs):
+        """The name is written once, here: a named method's own Params class takes it (for its messages)."""
+        super().__init_subclass__(**kwargs)
+        if cls.name and cls.Params is not EvoParams and "method" not in vars(cls.Params):
+            cls.Params.method = cls.name
+
     def __init__(self, params: EvoParams | None = None, *, seed: int = 0, **overrides):
         if params is None:
             params = self.Params(**overrides)

@@ -44,7 +44,7 @@ class EvoParams:
     # the same way for every method; 0: the best generation's own score, as before
     validation_lifetimes: int = 5
 
-    method: ClassVar[str] = ""
+    method: ClassVar[str] = ""  # the registry name of the Method whose Params this is (set by Method)
     neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
 
     def __post_init__(self):

@@ -1,10 +1,14 @@
-"""The method registry, the only list of method names: every `Method` subclass with a `name` in cone_mj.evo,
-plus its `variants` (CONE-1..4: CONE with fixed parameters). A new method is its module and its conf/ YAML."""
+"""The method registry, the only list of method names: every `Method` subclass with a `name` in cone_mj.evo, then
+those of the installed packages' `cone_mj.methods` entry points, each with its `variants` (CONE-1..4: CONE with
+fixed parameters). A new method is its module (and an entry point, outside cone_mj); docs/extending.md."""
 
 from __future__ import annotations
 
 import dataclasses
 import importlib
+import importlib.metadata
+import inspect
+import logging
 import pkgutil
 from functools import cache
 
@@ -38,19 +42,73 @@ def _subclasses(cls):
         yield from _subclasses(sub)
 
 
-@cache
-def methods() -> dict[str, MethodEntry]:
-    """name -> MethodEntry, in the paper's order (every module of cone_mj.evo is imported once to find them)."""
+ENTRY_POINTS = "cone_mj.methods"  # the entry-point group of methods from other packages (docs/extending.md)
+_log = logging.getLogger(__name__)
+
+
+def _builtin() -> list[type[Method]]:
+    """The named Method subclasses of cone_mj.evo (every module of the package is imported once to find them)."""
     package = importlib.import_module("cone_mj.evo")
     for info in pkgutil.iter_modules(package.__path__):
         importlib.import_module(f"cone_mj.evo.{info.name}")
-    found = sorted({c for c in _subclasses(Method) if c.name}, key=lambda c: (c.order, c.name))
+    return [c for c in _subclasses(Method) if c.name and c.__module__.startswith("cone_mj.evo.")]
+
+
+def _outside() -> list[tuple[str, list[type[Method]]]]:
+    """(entry point, its named Method subclasses) for each `cone_mj.methods` entry point; a broken one is one
+    logged line naming it and its distribution, and is skipped."""
+    found = []
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINTS):
+        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "an unknown distribution"
+        where = f"entry point {ep.name} = {ep.value} of {dist} ({ENTRY_POINTS})"
+        try:
+            obj = ep.load()
+        except Exception as e:  # the package's own import error: told, not raised
+            _log.warning("%s is skipped: it does not load: %s: %s", where, type(e).__name__, _first_line(e))
+            continue
+        if inspect.ismodule(obj):
+            classes = [c for c in vars(obj).values() if inspect.isclass(c) and issubclass(c, Method) and c.name
+                       and c.__module__ == obj.__name__]
+        elif inspect.isclass(obj) and issubclass(obj, Method) and obj.name:
+            classes = [obj]
+        else:
+            classes = []
+        if not classes:
+            _log.warning("%s is skipped: it names neither a Method subclass with a name nor a module defining one",
+                         where)
+            continue
+        found.append((where, classes))
+    return found
+
+
+def _first_line(e: BaseException) -> str:
+    lines = [line for line in str(e).splitlines() if line.strip()]
+    return lines[0].strip() if lines else ""
+
+
+def _entries(cls: type[Method]) -> list[MethodEntry]:
+    return [MethodEntry(name, cls, dict(fixed)) for name, fixed in ((cls.name, {}), *cls.variants.items())]
+
+
+@cache
+def methods() -> dict[str, MethodEntry]:
+    """name -> MethodEntry: the built-in methods in the paper's order, then the entry points' in (order, name)."""
     out: dict[str, MethodEntry] = {}
-    for cls in found:
-        for name, fixed in ((cls.name, {}), *cls.variants.items()):
-            if name in out:
-                raise RuntimeError(f"method name {name!r} is registered twice ({out[name].cls} and {cls})")
-            out[name] = MethodEntry(name, cls, dict(fixed))
+    for cls in sorted(_builtin(), key=lambda c: (c.order, c.name)):
+        for entry in _entries(cls):
+            if entry.name in out:
+                raise RuntimeError(f"method name {entry.name!r} is registered twice ({out[entry.name].cls} and {cls})")
+            out[entry.name] = entry
+    outside = [(where, cls) for where, classes in _outside() for cls in classes]
+    for where, cls in sorted(outside, key=lambda wc: (wc[1].order, wc[1].name)):
+        entries = _entries(cls)
+        clash = [e.name for e in entries if e.name in out and out[e.name].cls is not cls]
+        if clash:
+            owner = out[clash[0]].cls
+            _log.warning("%s is skipped: method name %r is taken by %s.%s", where, clash[0], owner.__module__,
+                         owner.__qualname__)
+            continue
+        out.update((e.name, e) for e in entries)
     return out
 
 
@@ -68,7 +126,7 @@ def get(name: str) -> MethodEntry:
 
 
 def make_method(name: str, seed: int = 0, **params) -> Method:
-    """A method by name: cne, ccga, mesp, cone, or an ablation cone-1..cone-4 (SPEC §5)."""
+    """A method by registered name (cne, ccga, mesp, cone, an ablation cone-1..cone-4, or an entry point's)."""
     entry = get(name)
     clash = {k for k in entry.fixed if k in params and params[k] != entry.fixed[k]}
     if clash:
