@@ -9,13 +9,16 @@ capture that ends the epoch (validation tasks 1-2), `truncated` the epoch's end;
 
 from __future__ import annotations
 
-import gymnasium
 import numpy as np
 from dm_env import specs
-from gymnasium import spaces
-from gymnasium.error import ResetNeeded
 
+from cone_mj.core.optional import needs
 from cone_mj.env.suite import load
+
+with needs("cone_mj.env.gym"):
+    import gymnasium
+    from gymnasium import spaces
+    from gymnasium.error import ResetNeeded
 
 
 def box(spec: specs.BoundedArray) -> spaces.Box:

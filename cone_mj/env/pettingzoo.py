@@ -11,14 +11,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-import gymnasium
 import numpy as np
-from gymnasium import spaces
-from pettingzoo import ParallelEnv
 
-from cone_mj.env.actions import as_wheels
-from cone_mj.env.gym import box
-from cone_mj.env.suite import load
+from cone_mj.core.optional import needs
+
+with needs("cone_mj.env.pettingzoo"):
+    import gymnasium
+    from gymnasium import spaces
+    from pettingzoo import ParallelEnv
+
+    from cone_mj.env.actions import as_wheels
+    from cone_mj.env.gym import box
+    from cone_mj.env.suite import load
 
 AGENT_KEYS = ("ir", "light")  # the per-predator rows of the dm_control observation
 CALL = "env.step(actions)"

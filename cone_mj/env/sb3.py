@@ -9,9 +9,13 @@ sets info["is_success"] to a capture that ended the episode, which SB3 logs as r
 from __future__ import annotations
 
 import numpy as np
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
-from cone_mj.env.vector import PursuitVectorEnv
+from cone_mj.core.optional import needs
+
+with needs("cone_mj.env.sb3"):
+    from stable_baselines3.common.vec_env.base_vec_env import VecEnv
+
+    from cone_mj.env.vector import PursuitVectorEnv
 
 
 class SB3VecEnv(VecEnv):

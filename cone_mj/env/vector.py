@@ -12,17 +12,21 @@ from __future__ import annotations
 import numbers
 
 import numpy as np
-from gymnasium import spaces
-from gymnasium.error import ResetNeeded
-from gymnasium.vector import AutoresetMode, VectorEnv
-from gymnasium.vector.utils import batch_space
 
 from cone_mj.core import checks
+from cone_mj.core.optional import needs
 from cone_mj.env.actions import as_wheels
 from cone_mj.env.batch import EpisodeBatch
-from cone_mj.env.gym import box
 from cone_mj.env.observation import observation_specs
 from cone_mj.tasks.registry import get_task
+
+with needs("cone_mj.make_vec (cone_mj.env.vector)"):
+    from gymnasium import spaces
+    from gymnasium.error import ResetNeeded
+    from gymnasium.vector import AutoresetMode, VectorEnv
+    from gymnasium.vector.utils import batch_space
+
+    from cone_mj.env.gym import box
 
 CALL = "envs.step(actions)"
 
