@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from cone_mj.experiment.errors import hydra_error, override_value
@@ -123,9 +125,9 @@ def _job(cfg) -> float:
         rundir.remove_if_empty_run(run_dir)
         rundir.remove_empty(CREATED)
         raise SystemExit(_error(str(e), 1)) from None
-    except KeyboardInterrupt:
-        print(f"\n{PROG}: interrupted; continue with: {PROG} resume={run_dir}", file=sys.stderr)
-        raise SystemExit(130) from None
+    except KeyboardInterrupt as e:
+        print(f"\n{PROG}: {_stop_word(e)}; continue with: {PROG} resume={run_dir}", file=sys.stderr)
+        raise SystemExit(getattr(e, "code", 130)) from None
     print(format_summary(summary), flush=True)
     return float(summary["best_fitness"])
 
@@ -223,16 +225,41 @@ def resume(path: str, others: list[str]) -> int:
         raise UsageError(str(e)) from None
     except RunError as e:
         return _error(str(e), 1)
-    except KeyboardInterrupt:
-        print(f"\n{PROG}: interrupted; continue with: {PROG} resume={path}", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        print(f"\n{PROG}: {_stop_word(e)}; continue with: {PROG} resume={path}", file=sys.stderr)
+        return getattr(e, "code", 130)
     print(format_summary(summary), flush=True)
     return 0
+
+
+# -- stopping -------------------------------------------------------------------------------------
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (`kill`, a scheduler's stop) taken as Ctrl-C: the run stops as it would and says how to resume."""
+
+    code = 128 + signal.SIGTERM
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
+def _stop_word(e: BaseException) -> str:
+    return "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
 
 
 # -- entry ----------------------------------------------------------------------------------------
 def main(argv: list[str] | None = None) -> int:
     """`cone-mj [overrides]`: a run, a sweep (-m) or a resume; every bad value ends in one line."""
+    if threading.current_thread() is not threading.main_thread():
+        return _main(argv)
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        return _main(argv)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: list[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if "--version" in argv:
         print(version_line())
