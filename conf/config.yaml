@@ -29,10 +29,10 @@ hydra:
   sweep:
     dir: runs/multirun/${now:%Y%m%d-%H%M%S}
     subdir: ${hydra.job.num}_${method.name}_${cone_mj_task_tag:${task.name},${task.team_type},${task.task_id}}_seed${seed}
-  help:
+  help:  # ${cone_mj_options:GROUP}: the registry's names (cone_mj/experiment/groups.py), methods of entry points too
     app_name: cone-mj
     template: |-
-      cone-mj: evolve a team of simulated Khepera predators with CNE, CCGA, MESP or CONE (Nitschke, Schut & Eiben 2012).
+      cone-mj: evolve a team of simulated Khepera predators with a neuro-evolution method (Nitschke, Schut & Eiben 2012).
 
       Usage: cone-mj [override ...]          one run, written to runs/<time>_<method>_<task>_<protocol>_seed<seed>/
              cone-mj -m [override ...]       a sweep (comma lists), written to runs/multirun/<time>/<job>/
@@ -40,13 +40,13 @@ hydra:
              (python -m cone_mj is the same program; python -m cone_mj.play plays one heuristic epoch)
 
       Overrides (name=value):
-        method=NAME            cne | ccga | mesp | cone | cone-1 | cone-2 | cone-3 | cone-4  (default cone)
-        task=NAME              pursuit | validation                                        (default pursuit)
+        method=NAME            ${cone_mj_options:method}  (default cone)
+        task=NAME              ${cone_mj_options:task}  (default pursuit)
         task.team_type=N       pursuit team type 1-10 (paper Table 1)                      (default 2)
         task.task_id=N         validation task 1-3                                          (default 1)
-        protocol=NAME          smoke | quick | lab | search | paper  (scale of the run, SPEC §7, §11) (default quick)
-        prey=NAME              evolved | braitenberg  (the shipped evolved prey, as the paper) (default evolved)
-        eval=NAME              local | ray | warp  (process pool, Ray actors, or MuJoCo Warp) (default local)
+        protocol=NAME          ${cone_mj_options:protocol}  (scale of the run, SPEC §7, §11) (default quick)
+        prey=NAME              ${cone_mj_options:prey}  (the shipped evolved prey, as the paper) (default evolved)
+        eval=NAME              ${cone_mj_options:eval}  (process pool, Ray actors, or MuJoCo Warp) (default local)
         seed=N                 run seed >= 0                                                (default 0)
         workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
         idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: off;

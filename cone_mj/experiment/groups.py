@@ -1,7 +1,11 @@
 """The config groups of conf/ and the registry each one mirrors: a conf/<group>/<option>.yaml per registered name
-(tests/experiment/test_registries.py holds them together); the order is the one listings and errors use."""
+(tests/experiment/test_registries.py holds them together); the order is the one listings and errors use. A method
+registered from another package needs no YAML: `config_stored` gives it a structured default in Hydra's ConfigStore."""
 
 from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
 
 GROUPS = ("method", "task", "protocol", "prey", "eval")  # the config groups of conf/ with a registry
 PROTOCOLS = ("smoke", "quick", "lab", "search", "paper")  # the scales of SPEC §7 (and §11's search), smallest first
@@ -30,3 +34,57 @@ def ordered(group: str, options) -> list[str]:
     known = group_options(group)
     options = list(options)
     return [o for o in known if o in options] + sorted(o for o in options if o not in known)
+
+
+def options_text(group: str) -> str:
+    """The registered options as `--help` lists them: `cne | ccga | ...` (the cone_mj_options resolver)."""
+    return " | ".join(group_options(group))
+
+
+def _plugin_search_path() -> list[str]:
+    """The paths the installed Hydra SearchPathPlugins add (an outside package's own conf/, docs/extending.md)."""
+    from hydra.core.config_search_path import ConfigSearchPath, SearchPathElement
+    from hydra.core.plugins import Plugins
+    from hydra.plugins.search_path_plugin import SearchPathPlugin
+
+    class Collect(ConfigSearchPath):
+        def __init__(self):
+            self.elements: list[SearchPathElement] = []
+
+        def get_path(self):
+            return self.elements
+
+        def append(self, provider, path, anchor=None):
+            self.elements.append(SearchPathElement(provider, path))
+
+        def prepend(self, provider, path, anchor=None):
+            self.elements.insert(0, SearchPathElement(provider, path))
+
+    paths = Collect()
+    for plugin in Plugins.instance().discover(SearchPathPlugin):
+        try:
+            plugin().manipulate_search_path(paths)
+        except Exception:  # a broken plugin is Hydra's to report when it composes
+            continue
+    return [str(e.path) for e in paths.elements if e.path]
+
+
+def _yaml_in(path: str, group: str, option: str) -> bool:
+    scheme, sep, rest = path.partition("://")
+    if not sep:
+        scheme, rest = "file", path
+    try:
+        if scheme == "pkg":
+            return resources.files(rest.replace("/", ".").rstrip(".")).joinpath(group, f"{option}.yaml").is_file()
+        return scheme == "file" and (Path(rest) / group / f"{option}.yaml").is_file()
+    except (ImportError, OSError, TypeError):
+        return False
+
+
+def config_stored(group: str = "method") -> tuple[str, ...]:
+    """The registered options with no YAML in conf/ or a SearchPathPlugin's path: Hydra's ConfigStore holds their
+    default (a YAML of the same name next to one would make Hydra validate it against it, with a warning)."""
+    from cone_mj.core.paths import conf_dir
+
+    paths = [str(conf_dir())] + _plugin_search_path()
+    return tuple(o for o in group_options(group) if not any(_yaml_in(p, group, o) for p in paths))

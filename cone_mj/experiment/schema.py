@@ -16,7 +16,7 @@ from omegaconf import II, MISSING, DictConfig, OmegaConf
 
 @dataclass
 class MethodConfig:
-    name: str = "cone"  # a name of the method registry (cone_mj.evo.registry): cne, ccga, mesp, cone, cone-1..4
+    name: str = "cone"  # a name of the method registry (cone_mj.evo.registry: the built-ins and entry points)
     population_size: int | None = None  # genotypes per population; null: paper default x protocol scale
     params: dict[str, Any] = field(default_factory=dict)  # further method parameters (docs/algorithms.md)
 
@@ -75,12 +75,20 @@ class Config:
 
 
 def register() -> None:
-    """Register the schema (`config_schema`, used by conf/config.yaml) and the resolvers; idempotent."""
+    """Register the schema (`config_schema`, used by conf/config.yaml), a `method/<name>` default for each
+    registered method without a YAML (an entry point's), and the resolvers; idempotent."""
     from hydra.core.config_store import ConfigStore
 
-    ConfigStore.instance().store(name="config_schema", node=Config)
+    from cone_mj.experiment.groups import config_stored, options_text
+
+    store = ConfigStore.instance()
+    store.store(name="config_schema", node=Config)
+    for name in config_stored("method"):
+        store.store(group="method", name=name, node=MethodConfig(name=name))
     if not OmegaConf.has_resolver("cone_mj_task_tag"):
         OmegaConf.register_new_resolver("cone_mj_task_tag", task_tag)
+    if not OmegaConf.has_resolver("cone_mj_options"):  # --help's lists of options (conf/config.yaml)
+        OmegaConf.register_new_resolver("cone_mj_options", options_text)
 
 
 def task_tag(name, team_type=None, task_id=None) -> str:
