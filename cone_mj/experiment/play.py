@@ -19,6 +19,9 @@ from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.experiment import rundir
 from cone_mj.tasks import get_task
 
+# an epoch played or filmed here is traced (and framed) whole in memory: at most 10 of the paper's epochs
+MAX_ITERATIONS = 10_000
+
 
 def play(team_type: int = 2, seed: int = 0, prey: str = "braitenberg", runs: str | Path = "runs",
          **overrides) -> tuple[Path, float]:
@@ -64,7 +67,7 @@ def play_team(run_dir: str | Path, video: str | Path | None = None, epochs: int 
     if seed is not None:
         checks.seed("--seed", seed)
     if iterations is not None:
-        checks.integer("--iterations", iterations, 1)
+        checks.integer("--iterations", iterations, 1, MAX_ITERATIONS)
     out_dir = None
     if video is None:
         out_dir = rundir.reserve(Path(runs) / f"{rundir.stamp()}_play_{Path(run_dir).resolve().name}")
@@ -109,6 +112,8 @@ def main(argv=None) -> int:
             for flag in ("video", "epochs"):
                 if getattr(args, flag) is not None:
                     raise ValueError(f"--{flag} is not allowed without --team RUN_DIR")
+            if args.iterations is not None:
+                checks.integer("--iterations", args.iterations, 1, MAX_ITERATIONS)
             out, fitness = play(team_type=2 if args.team_type is None else args.team_type,
                                 seed=0 if args.seed is None else args.seed, prey=args.prey or "braitenberg",
                                 runs=args.runs, arena_side=1.0 if args.arena_side is None else args.arena_side,

@@ -52,3 +52,13 @@ def test_a_failure_while_writing_leaves_no_run_directory(tmp_path, monkeypatch, 
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "set MUJOCO_GL=egl" in err
     assert not any(tmp_path.iterdir())
+
+
+
+def test_huge_iterations_exit_2_with_one_line_and_write_nothing(tmp_path, capsys):
+    """issue 20: --iterations 100000000 ran for minutes with no output."""
+    runs = tmp_path / "runs"
+    assert main(["--iterations", "100000000", "--runs", str(runs)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--iterations=100000000 is not allowed" in err and "1-10000" in err, err
+    assert not runs.exists()

@@ -83,3 +83,12 @@ def test_bad_input_gives_one_line_exit_2_and_writes_nothing(smoke_run, tmp_path,
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and expect in err, (args, err)
     assert not (tmp_path / "out").exists() and not (tmp_path / "runs").exists()
+
+
+def test_huge_iterations_with_a_team_exit_2_and_reserve_no_directory(smoke_run, tmp_path, capsys):
+    """issue 20: it filmed for minutes with no output and left an empty run directory."""
+    runs = tmp_path / "runs"
+    assert main(["--team", str(smoke_run), "--iterations", "100000000", "--runs", str(runs)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--iterations=100000000 is not allowed" in err, err
+    assert not runs.exists()
