@@ -48,11 +48,12 @@ def test_every_method_takes_the_layout(name):
     record, _ = run_generation(m, ev)
     assert ev.shapes and all(s[1:] == (2, 50) for s in ev.shapes)
     assert m.state.best_team.shape == (2, 50)
-    if name in ("cne", "ccga"):
+    if not m.params.neuron_subpopulations:  # controller genotypes (CNE, CCGA)
         assert m.params.subpopulations == 1 and m.state.genomes.shape[-1] == 50
-    else:
+    else:  # neuron genotypes (MESP, CONE): a sub-population per hidden unit
         assert m.params.subpopulations == 5 and m.state.genomes.shape == (2, 5, 8, 10)
         assert record["evaluations"] in (2 * 5 * 8, 2 * 5 * 8 + 2)
+    assert record["evaluations"] == m.params.evaluations_per_generation
 
 
 def test_defaults_are_the_predator_layout():
@@ -61,6 +62,8 @@ def test_defaults_are_the_predator_layout():
         assert (p.hidden_units, p.neuron_genes, p.controller_genes) == (6, 24, 144)
     assert make_method("mesp", n_predators=2).params.subpopulations == 6
     assert make_method("ccga", n_predators=2).params.subpopulations == 1
+    assert make_method("mesp", n_predators=2).params.neuron_subpopulations  # the built-ins' genotypes
+    assert not make_method("cne", n_predators=2).params.neuron_subpopulations
     # CCGA matches CONE's elite evaluation count, floor(f x (P // hidden_units))
     assert make_method("ccga", n_predators=2, population_size=300).params.elite_evaluations == 12
     assert make_method("ccga", n_predators=2, population_size=300, **PREY).params.elite_evaluations == 15

@@ -14,7 +14,7 @@ from cone_mj.evo.seeds import evaluation_seeds
 from tests.evo.helpers import ScriptedEvaluator, run_generation
 
 N, P = 3, 60  # 3 predators, 60 genotypes per population: sub-populations of 10, elite 2 (CCGA elite 15)
-EXPECTED_EVALS = {
+EXPECTED_EVALS = {  # the paper's procedure for the built-in methods (every registered method: test_registries.py)
     "cne": P,  # one homogeneous team per genotype
     "ccga": N * P + 2,  # every genotype + as many elite re-evaluations as CONE (Sect. 3.7)
     "mesp": N * 6 * 10,  # every neuron genotype
@@ -44,7 +44,7 @@ def test_method_raises_best_fitness(name, task):
     assert task.coverage(result.best_team) > task.coverage(np.full((N, 144), 0.5))
 
 
-@pytest.mark.parametrize("name", METHOD_NAMES)
+@pytest.mark.parametrize("name", EXPECTED_EVALS)
 def test_evaluations_per_generation(name):
     """Evaluations per generation are exactly what the procedure implies, in one call per phase."""
     ev = ScriptedEvaluator(N)
@@ -249,6 +249,7 @@ def test_default_population_sizes_follow_table_3_and_the_equal_budget():
     assert [default_population_size("ccga", n) for n in range(2, 7)] == [300, 198, 150, 120, 96]
     assert [default_population_size("mesp", n) for n in range(2, 7)] == [306, 198, 150, 120, 96]
     assert default_population_size("cne", 3) == 602  # 3 x 198 genotypes + 8 elite teams
+    assert [default_population_size(f"cone-{i}", 3) for i in range(1, 5)] == [198] * 4  # CONE-4: MESP's rule
     m = make_method("cone", n_predators=3)
     assert m.params.population_size == 198 and m.state.genomes.shape == (3, 6, 33, 24)  # paper: 200 -> 33
     assert m.params.n_elite == 8
