@@ -278,6 +278,24 @@ def _main(argv: list[str] | None) -> int:
             return resume(path, [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"])
         if not flags:
             _check_not_a_sweep(overrides)
+        _check_config_dir(argv)
     except UsageError as e:
         return _error(str(e))
     return _hydra(argv)
+
+
+def _check_config_dir(argv: list[str]) -> None:
+    """A user's --config-dir may add options, not shadow shipped ones (docs/architecture.md)."""
+    from cone_mj.core.paths import conf_dir
+    from cone_mj.experiment.errors import shadowed_options
+
+    for i, a in enumerate(argv):
+        if a in ("--config-dir", "-cd") and i + 1 < len(argv):
+            given = argv[i + 1]
+        elif a.startswith("--config-dir="):
+            given = a.partition("=")[2]
+        else:
+            continue
+        clashes = shadowed_options(given, str(conf_dir()))
+        if clashes:
+            raise UsageError(clashes[0] + (f" ({len(clashes) - 1} more)" if len(clashes) > 1 else ""))

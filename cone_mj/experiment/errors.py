@@ -35,6 +35,42 @@ def _type_reason(key: str, value: str | None) -> str:
     return "it does not fit the schema"
 
 
+def _yaml_error(e: BaseException) -> str | None:
+    """One line for a config file that is not valid YAML (PyYAML's error anywhere in the chain), else None."""
+    import yaml
+
+    seen = set()
+    while e is not None and id(e) not in seen:
+        seen.add(id(e))
+        if isinstance(e, yaml.MarkedYAMLError) and e.problem_mark is not None:
+            mark = e.problem_mark
+            return (f"{mark.name}: not valid YAML: {e.problem} (line {mark.line + 1}, column {mark.column + 1}); "
+                    "fix the file or remove it from --config-dir")  # fmt: skip
+        if isinstance(e, yaml.YAMLError):
+            return f"a config file is not valid YAML: {error_line(e)}"
+        e = e.__cause__ or e.__context__
+    return None
+
+
+def shadowed_options(config_dir: str, shipped: str) -> list[str]:
+    """The YAML files under a user's --config-dir named as a shipped option of the same group (Hydra would
+    silently take the shipped one: the shipped config directory comes first in its search path)."""
+    from pathlib import Path
+
+    user, ours = Path(config_dir), Path(shipped)
+    if not user.is_dir():
+        return []
+    found = []
+    for group in sorted(p for p in ours.iterdir() if p.is_dir()):
+        for option in sorted(group.glob("*.yaml")):
+            mine = user / group.name / option.name
+            if mine.is_file():
+                found.append(f"{mine} is not allowed: it has the name of the shipped option "
+                             f"{group.name}={option.stem}, which would win; rename it (e.g. "
+                             f"{group.name}/{option.stem}_mine.yaml, then {group.name}={option.stem}_mine)")  # fmt: skip
+    return found
+
+
 def hydra_error(e: BaseException, overrides: list[str]) -> str:
     """One line for an exception of Hydra's composition or of the planner, from its attributes."""
     from hydra.errors import HydraException, MissingConfigException, OverrideParseException
@@ -55,7 +91,10 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
         if group.startswith("hydra/"):
             allowed += " (other launchers and sweepers are plugins to install: see docs/scaling.md)"
         return f"{group}={option} is not allowed: {allowed}"
-    cause = e.__cause__
+    bad_yaml = _yaml_error(e)
+    if bad_yaml is not None:
+        return bad_yaml
+    cause = e.__cause__ or e.__context__  # Hydra chains a config file's own error as the context
     if isinstance(cause, (ConfigAttributeError, ConfigKeyError)) and getattr(cause, "full_key", None):
         key = str(cause.full_key)
         if allowed_keys(key.rpartition(".")[0]) is None:  # method.params / task.options: a new entry needs +
