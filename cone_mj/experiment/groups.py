@@ -75,7 +75,8 @@ def _yaml_in(path: str, group: str, option: str) -> bool:
         scheme, rest = "file", path
     try:
         if scheme == "pkg":
-            return resources.files(rest.replace("/", ".").rstrip(".")).joinpath(group, f"{option}.yaml").is_file()
+            found = resources.files(rest.replace("/", ".").rstrip("."))  # a namespace package's joins one part
+            return found.joinpath(group).joinpath(f"{option}.yaml").is_file()
         return scheme == "file" and (Path(rest) / group / f"{option}.yaml").is_file()
     except (ImportError, OSError, TypeError):
         return False
