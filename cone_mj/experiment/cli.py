@@ -279,9 +279,32 @@ def _main(argv: list[str] | None) -> int:
         if not flags:
             _check_not_a_sweep(overrides)
         _check_config_dir(argv)
+        shows = [a for a in argv if a in ("--cfg", "-c", "--info", "-i", "--shell-completion", "-sc")]
+        if shows and flags:
+            raise UsageError(f"{shows[0]} shows one job: do not combine it with {flags[0]} (drop {flags[0]} to see a "
+                             "job's config; a sweep's jobs are checked before the first one runs)")  # fmt: skip
+        if ("--cfg" in argv or "-c" in argv) and not flags:
+            validate(overrides + _search_path(argv))  # Hydra prints the config without running the job's checks
     except UsageError as e:
         return _error(str(e))
     return _hydra(argv)
+
+
+def _config_dirs(argv: list[str]) -> list[str]:
+    """The directories given with --config-dir / -cd."""
+    dirs = []
+    for i, a in enumerate(argv):
+        if a in ("--config-dir", "-cd") and i + 1 < len(argv):
+            dirs.append(argv[i + 1])
+        elif a.startswith("--config-dir="):
+            dirs.append(a.partition("=")[2])
+    return dirs
+
+
+def _search_path(argv: list[str]) -> list[str]:
+    """The override that puts --config-dir's directories on the compose API's search path, as Hydra's CLI does."""
+    dirs = [f"file://{Path(d).resolve()}" for d in _config_dirs(argv)]
+    return [f"hydra.searchpath=[{','.join(dirs)}]"] if dirs else []
 
 
 def _check_config_dir(argv: list[str]) -> None:
@@ -289,13 +312,9 @@ def _check_config_dir(argv: list[str]) -> None:
     from cone_mj.core.paths import conf_dir
     from cone_mj.experiment.errors import shadowed_options
 
-    for i, a in enumerate(argv):
-        if a in ("--config-dir", "-cd") and i + 1 < len(argv):
-            given = argv[i + 1]
-        elif a.startswith("--config-dir="):
-            given = a.partition("=")[2]
-        else:
-            continue
+    for given in _config_dirs(argv):
+        if not Path(given).is_dir():
+            raise UsageError(f"--config-dir {given} is not allowed: no such directory")
         clashes = shadowed_options(given, str(conf_dir()))
         if clashes:
             raise UsageError(clashes[0] + (f" ({len(clashes) - 1} more)" if len(clashes) > 1 else ""))
