@@ -15,6 +15,7 @@ from typing import Any
 
 from cone_mj.core import checks
 from cone_mj.core.layout import CONTROLLER_GENES
+from cone_mj.experiment import memory
 from cone_mj.experiment.groups import POOLS
 from cone_mj.experiment.schema import structured, task_tag, to_plain
 from cone_mj.tasks.spec import TaskSpec
@@ -242,6 +243,8 @@ def plan(cfg) -> Plan:
             raise ConfigError(f"{where}.{key} is not a parameter of {m['name']}: allowed are {allowed}")
 
     def method_error(e: Exception) -> ConfigError:
+        if isinstance(e, checks.CheckError) and e.reason == "too large for this machine":
+            return ConfigError(str(e))
         if isinstance(e, checks.CheckError) and e.name in params:
             where = "method.params" if e.name in m["params"] else "protocol.method_params"
             return ConfigError(f"method {m['name']}: {e.renamed(f'{where}.{e.name}')}")
@@ -253,6 +256,9 @@ def plan(cfg) -> Plan:
             probe = entry.Params(n_predators=task.n_predators, **{**params, **entry.fixed})
             size = probe.population_for(p["population_scale"])
         method_params = {"n_predators": task.n_predators, "population_size": size, **params}
+        sized = entry.Params(**{**method_params, **entry.fixed})  # no arrays yet: the sizes, checked for memory
+        memory.check_fits(sized, p["n_epochs"], "method.population_size" if m["population_size"] is not None
+                          else "protocol.population_scale")  # fmt: skip
         result = Plan(config=data, method=m["name"], method_params=method_params, factory=factory, task=task,
                       generations=p["generations"], pool=ev["pool"], workers=ev["workers"],
                       chunks_per_worker=ev["chunks_per_worker"], address=ev["address"], seed=data["seed"],

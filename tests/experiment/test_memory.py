@@ -1,0 +1,31 @@
+"""Sizes are checked against the memory they need before anything is allocated (issue 20: a MemoryError and a
+half-made run directory before)."""
+
+import pytest
+
+from cone_mj.core.checks import CheckError
+from cone_mj.evo.registry import get
+from cone_mj.experiment import memory
+
+from .helpers import cli
+
+
+@pytest.mark.parametrize(("override", "key"), [("method.population_size=100000000", "method.population_size"),
+                                               ("protocol.n_epochs=1000000000", "protocol.n_epochs")])  # fmt: skip
+def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, override, "workers=0", "render=false")
+    assert code == 2 and err.count("\n") == 1, err
+    assert f"{override} is not allowed: the run would need about" in err and "is available" in err, err
+    assert not (tmp_path / "runs").exists()
+
+
+def test_the_estimate_names_the_larger_part_and_passes_what_fits():
+    params = get("cne").Params(n_predators=3, population_size=146)
+    memory.check_fits(params, 10, "method.population_size", available=10**9)  # the paper's sizes fit in 1 GB
+    with pytest.raises(CheckError, match=r"^protocol\.n_epochs=1000 is not allowed"):  # 37 MB of epochs, 2 MB of genes
+        memory.check_fits(params, 1000, "method.population_size", available=10**7)
+    big = get("cne").Params(n_predators=3, population_size=10**6)
+    with pytest.raises(CheckError, match=r"^protocol\.population_scale=1000000 is not allowed"):
+        memory.check_fits(big, 1, "protocol.population_scale", available=10**9)
+    assert memory.available_bytes() > 0
