@@ -102,6 +102,10 @@ def methods() -> dict[str, MethodEntry]:
     outside = [(where, cls) for where, classes in _outside() for cls in classes]
     for where, cls in sorted(outside, key=lambda wc: (wc[1].order, wc[1].name)):
         entries = _entries(cls)
+        upper = [e.name for e in entries if e.name != e.name.lower()]
+        if upper:  # get() and the command line look names up in lower case
+            _log.warning("%s is skipped: method name %r is not lower case", where, upper[0])
+            continue
         clash = [e.name for e in entries if e.name in out and out[e.name].cls is not cls]
         if clash:
             owner = out[clash[0]].cls

@@ -98,8 +98,9 @@ def test_a_yaml_on_a_plugins_search_path_is_the_methods_config(tmp_path):
 def test_a_broken_entry_point_is_one_line_and_the_others_still_register(tmp_path, monkeypatch, caplog):
     site = tmp_path / "site"
     files = {"broken_a.py": "import no_such_module_anywhere\n", "broken_b.py": "VALUE = 1\n",
-             "broken_c.py": "from cone_mj.evo.cne import CNE\n\n\nclass Other(CNE):\n    name = 'cne'\n"}  # fmt: skip
-    eps = {"a": "broken_a", "b": "broken_b:VALUE", "c": "broken_c"}
+             "broken_c.py": "from cone_mj.evo.cne import CNE\n\n\nclass Other(CNE):\n    name = 'cne'\n",
+             "broken_d.py": "from cone_mj.evo.cne import CNE\n\n\nclass Loud(CNE):\n    name = 'Loud'\n"}  # fmt: skip
+    eps = {"a": "broken_a", "b": "broken_b:VALUE", "c": "broken_c", "d": "broken_d:Loud"}
     write_distribution(site, "broken-dist", eps, files)
     before = registry.method_names()
     monkeypatch.syspath_prepend(str(site))
@@ -110,8 +111,10 @@ def test_a_broken_entry_point_is_one_line_and_the_others_still_register(tmp_path
     finally:
         registry.methods.cache_clear()
     assert names == before  # nothing of the broken distribution, the others as they were
-    lines = [r.getMessage() for r in caplog.records]
-    assert len(lines) == 3 and all("\n" not in line and "of broken-dist 0.1 (cone_mj.methods)" in line for line in lines)
-    assert "entry point a = broken_a" in lines[0] and "ModuleNotFoundError: No module named" in lines[0]
-    assert "entry point b = broken_b:VALUE" in lines[1] and "names neither a Method subclass" in lines[1]
-    assert "entry point c = broken_c" in lines[2] and "'cne' is taken by cone_mj.evo.cne.CNE" in lines[2]
+    lines = {r.getMessage().split(" = ")[0].removeprefix("entry point "): r.getMessage() for r in caplog.records}
+    assert sorted(lines) == ["a", "b", "c", "d"], lines
+    assert all("\n" not in line and "of broken-dist 0.1 (cone_mj.methods) is skipped" in line for line in lines.values())
+    assert lines["a"].startswith("entry point a = broken_a ") and "ModuleNotFoundError: No module named" in lines["a"]
+    assert "entry point b = broken_b:VALUE" in lines["b"] and "names neither a Method subclass" in lines["b"]
+    assert "entry point c = broken_c" in lines["c"] and "'cne' is taken by cone_mj.evo.cne.CNE" in lines["c"]
+    assert "entry point d = broken_d:Loud" in lines["d"] and "'Loud' is not lower case" in lines["d"]
