@@ -8,7 +8,9 @@
      Collision bits: wheels and casters (2) touch only the floor; the shell
      (1) touches walls and other robots.
      Shell, body, IR sites, camera and rangefinders are shared with
-     khepera_planar.xml (khepera_defaults/body/sensors.xml). -->
+     khepera_planar.xml (khepera_defaults.xml, khepera_body.xml); the IR sites and
+     rangefinders (khepera_ir_sites.xml, khepera_ir_sensors.xml) are generated
+     by the world builder from cone_mj/core/sensor_layout.py. -->
 <mujoco model="khepera">
   <compiler angle="radian" autolimits="true"/>
 
@@ -52,6 +54,6 @@
   </actuator>
 
   <sensor>
-    <include file="khepera_sensors.xml"/>
+    <include file="khepera_ir_sensors.xml"/>
   </sensor>
 </mujoco>

@@ -10,8 +10,10 @@
      Grip: the wheels' sideways friction is a damper on the body's lateral speed
      at the axle centre, saturating at the pushing force (WorldConfig.push_force):
      a robot shoved sideways slides only once the shove exceeds it.
-     Shell, body, IR sites, camera and rangefinders are shared with khepera.xml
-     (khepera_defaults/body/sensors.xml). -->
+     Shell, body, IR sites, camera and rangefinders are shared with
+     khepera.xml (khepera_defaults.xml, khepera_body.xml); the IR sites and
+     rangefinders (khepera_ir_sites.xml, khepera_ir_sensors.xml) are generated
+     by the world builder from cone_mj/core/sensor_layout.py. -->
 <mujoco model="khepera_planar">
   <compiler angle="radian" autolimits="true"/>
 
@@ -48,6 +50,6 @@
   </actuator>
 
   <sensor>
-    <include file="khepera_sensors.xml"/>
+    <include file="khepera_ir_sensors.xml"/>
   </sensor>
 </mujoco>

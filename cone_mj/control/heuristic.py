@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from cone_mj.core.sensor_layout import IR_ANGLES_DEG, SENSOR_RANGE
 from cone_mj.world import noise
-from cone_mj.world.config import IR_ANGLES_DEG, SENSOR_RANGE
 from cone_mj.world.sensors import prey_geometry, wrap_angle
 
 _IR_ANGLES = np.radians(np.array(IR_ANGLES_DEG))
-_FRONT = np.array([1, 2, 3, 4])  # IR sensors at +45, +10, -10, -45 deg
+_FRONT = np.flatnonzero(np.abs(np.array(IR_ANGLES_DEG)) <= 45.0)  # the IR sensors within +-45 deg (shipped: 1-4)
 
 
 class HeuristicPredator:

@@ -9,6 +9,7 @@ import numpy as np
 from cone_mj.control.braitenberg import BraitenbergPrey
 from cone_mj.control.nets import PREY_SHAPES, PreyNet
 from cone_mj.core import paths
+from cone_mj.core.layout import N_IR
 
 ZIP_MAGIC = b"PK\x03\x04"  # an .npz is a zip archive
 
@@ -35,7 +36,7 @@ def _read_npz(path: Path, name: str) -> dict:
 
 
 def load_prey_weights(path: str | Path) -> PreyNet:
-    """A PreyNet from an .npz with finite arrays w_hidden (5, 8) and w_out (2, 5)."""
+    """A PreyNet from an .npz with finite arrays w_hidden (5, N_IR) and w_out (2, 5): PREY_SHAPES."""
     path = Path(path)
     name = f"prey weights file {str(path)!r}"
     if path.suffix != ".npz":
@@ -46,12 +47,17 @@ def load_prey_weights(path: str | Path) -> PreyNet:
     missing = [k for k in PREY_SHAPES if k not in arrays]
     if missing:
         raise ValueError(f"{name} lacks {missing}: expected arrays {list(PREY_SHAPES)}")
+    read = np.shape(arrays["w_hidden"])[-1:]
+    if read and read[0] != N_IR:  # weights evolved for another sensor layout
+        raise ValueError(f"{name}: its weights read {read[0]} IR sensors, the robot has {N_IR} "
+                         "(core/sensor_layout.py): evolve a prey for this layout "
+                         "(python -m cone_mj.experiment.prey_evolution) or use prey=braitenberg")
     try:
         net = PreyNet(arrays["w_hidden"], arrays["w_out"])
     except (TypeError, ValueError) as e:
         raise ValueError(f"{name}: {e}") from None
     if net.w_hidden.ndim != 2:
-        raise ValueError(f"{name} holds a batch of nets: expected one (5, 8) and (2, 5)")
+        raise ValueError(f"{name} holds a batch of nets: expected one of shapes {tuple(PREY_SHAPES.values())}")
     for key in PREY_SHAPES:
         bad = int(np.count_nonzero(~np.isfinite(getattr(net, key))))
         if bad:

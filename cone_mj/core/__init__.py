@@ -1,1 +1,1 @@
-"""The bottom floor: value checks, the genome layout and data paths; imports nothing else of cone_mj."""
+"""The bottom floor: value checks, the sensor and genome layouts and data paths; imports nothing else of cone_mj."""

@@ -1,18 +1,21 @@
 """The robot's controller interface and the genome layouts built on it (docs/interfaces.md).
 
-Predator: 8 IR + 8 light inputs, 6 recurrent sigmoid hidden units, 2 wheel
-outputs, no biases: a neuron genotype is 24 genes (22 input weights: IR,
-light, previous hidden activations; then 2 output weights); a controller is
-6 neurons = 144 genes, neuron k at genes [24k, 24k + 24). Prey (Sect. 3.5.1):
-8 IR inputs, 5 hidden, 2 outputs: 5 neurons of 10 genes = 50 genes. The one
-copy of these numbers: the world, the controllers and the methods read them here.
+The sensor counts are the lengths of core/sensor_layout.py's angle tuples; every size below follows
+from them. With the shipped 8 IR and 8 light sensors: predator: 8 + 8 inputs, 6 recurrent sigmoid
+hidden units, 2 wheel outputs, no biases: a neuron genotype is 24 genes (22 input weights: IR, light,
+previous hidden activations; then 2 output weights); a controller is 6 neurons = 144 genes, neuron k
+at genes [24k, 24k + 24). Prey (Sect. 3.5.1): 8 IR inputs, 5 hidden, 2 outputs: 5 neurons of 10 genes
+= 50 genes. The world, the controllers and the methods read these numbers here.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-N_IR, N_LIGHT, N_OUTPUTS = 8, 8, 2  # sensors per robot, wheels
+from cone_mj.core import sensor_layout
+
+N_IR, N_LIGHT = len(sensor_layout.IR_ANGLES_DEG), len(sensor_layout.LIGHT_ANGLES_DEG)  # sensors per robot
+N_OUTPUTS = 2  # wheels
 N_HIDDEN = 6  # predator hidden units
 N_INPUTS = N_IR + N_LIGHT + N_HIDDEN  # 22: sensors then the previous hidden activations
 NEURON_GENES = N_INPUTS + N_OUTPUTS  # 24

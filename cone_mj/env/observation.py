@@ -11,6 +11,7 @@ import collections
 import numpy as np
 from dm_env import specs
 
+from cone_mj.core.layout import N_IR, N_LIGHT
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world.config import ROBOT_RADIUS
 from cone_mj.world.world import Observation
@@ -30,8 +31,8 @@ def observation_specs(spec: TaskSpec) -> collections.OrderedDict:
     n, r, m = spec.n_predators, spec.world.n_robots, spec.n_prey
     high = state_bound(spec)
     return collections.OrderedDict(
-        ir=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="ir"),
-        light=specs.BoundedArray((n, 8), np.float64, 0.0, 1.0, name="light"),
+        ir=specs.BoundedArray((n, N_IR), np.float64, 0.0, 1.0, name="ir"),
+        light=specs.BoundedArray((n, N_LIGHT), np.float64, 0.0, 1.0, name="light"),
         state=specs.BoundedArray((r, 6), np.float64, np.tile(-high, (r, 1)), np.tile(high, (r, 1)), name="state"),
         captured=specs.BoundedArray((m,), np.float64, 0.0, 1.0, name="captured"),
     )

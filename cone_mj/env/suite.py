@@ -19,6 +19,7 @@ from dm_env import specs
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
 from cone_mj.core.gl import ensure_backend, is_gl_error, render_error
+from cone_mj.core.layout import N_IR
 from cone_mj.env.actions import as_wheels
 from cone_mj.env.observation import observation_arrays, observation_specs, state_bound
 from cone_mj.env.readings import Readings
@@ -186,7 +187,7 @@ def as_observation(obs: dict, n_predators: int) -> Observation:
     drive the environment: a batch of one, or of N from the vector env's observation (leading axis N)."""
     batched = np.ndim(obs["state"]) == 3
     state = np.asarray(obs["state"]) if batched else np.asarray(obs["state"])[None]
-    ir = np.zeros(state.shape[:2] + (8,))
+    ir = np.zeros(state.shape[:2] + (N_IR,))
     ir[:, :n_predators] = obs["ir"]
     light = np.asarray(obs["light"]) if batched else np.asarray(obs["light"])[None]
     return Observation(ir=ir, light=light, pose=state[..., :3], velocity=state[..., 3:], n_predators=n_predators)

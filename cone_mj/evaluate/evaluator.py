@@ -11,6 +11,7 @@ import numpy as np
 from cone_mj.control import PredatorNet
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
+from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.evaluate.rollout import EpochResults, run_epochs
 from cone_mj.tasks.spec import TaskSpec
@@ -38,11 +39,12 @@ class Evaluator:
                           np.asarray(epochs), trace=trace, nthread=self.nthread, labeller=self.labeller)
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
-        """Fitness and behaviour summaries of teams (n_teams, n_predators, 144), one seed each."""
+        """Fitness and behaviour summaries of teams (n_teams, n_predators, CONTROLLER_GENES), one seed each."""
         teams = np.asarray(teams, dtype=np.float64)
         seeds = np.asarray(seeds, dtype=np.uint64).ravel()
         if teams.ndim != 3 or teams.shape[1] != self.n_predators:
-            raise ValueError(f"teams of shape {teams.shape} are not allowed: expected (n_teams, {self.n_predators}, 144)")
+            raise ValueError(f"teams of shape {teams.shape} are not allowed: "
+                             f"expected (n_teams, {self.n_predators}, {CONTROLLER_GENES})")
         if len(seeds) != len(teams):
             raise ValueError(f"{len(seeds)} seeds for {len(teams)} teams: give one seed per team")
         n_teams, n_ep = len(teams), self.n_epochs

@@ -1,7 +1,7 @@
 """Evaluator for prey evolution (paper Sect. 3.5.1): evolved prey nets against heuristic predators.
 
 Same interface as Evaluator, with the prey as the single evolving agent:
-teams are prey genomes (n_teams, 1, 50) and fitness = iterations of the epoch
+teams are prey genomes (n_teams, 1, PREY_GENES) and fitness = iterations of the epoch
 in which the prey was free (not captured), averaged over epochs.
 """
 

@@ -1,6 +1,6 @@
 """A cheap pure-numpy team task with the world evaluator's interface (for tests and docs).
 
-Each predator's genes (144 by default, `genes=50` for the prey's layout) map
+Each predator's genes (CONTROLLER_GENES by default, `genes=PREY_GENES` for the prey's layout) map
 linearly to a point in a 2-D "role" space; the team scores
 sum_r 1 / (1 + distance from role target r to its nearest predator), with one
 target per predator, so the best team needs members that cover different
@@ -27,8 +27,8 @@ from cone_mj.tasks.behaviour import LABELS
 class SyntheticTeamEvaluator:
     """Evaluator of teams (n_teams, n_predators, genes) on the synthetic role-coverage task.
 
-    genes: controller genes per predator (default 144, the predator layout;
-    50 for the prey's 5 x 10).
+    genes: controller genes per predator (default CONTROLLER_GENES, the predator layout;
+    PREY_GENES for the prey's).
 
     idle_penalty: each predator loses idle_penalty x (its fraction of idle
     iterations), like the world's idle-exclusion penalty. kill_seed: the worker

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from cone_mj.core import checks
-from cone_mj.core.layout import CONTROLLER_GENES
+from cone_mj.core.layout import CONTROLLER_GENES, N_HIDDEN, NEURON_GENES
 from cone_mj.experiment import memory
 from cone_mj.experiment.groups import POOLS
 from cone_mj.experiment.schema import structured, task_tag, to_plain
@@ -270,5 +270,6 @@ def plan(cfg) -> Plan:
         where = lambda k: "method.params" if k in m["params"] else "protocol.method_params"  # noqa: E731
         layout = ", ".join(f"{where(k)}.{k}={params[k]}" for k in ("hidden_units", "neuron_genes") if k in params)
         raise ConfigError(f"method {m['name']}: {layout} is not allowed: "
-                          f"the predator network is {CONTROLLER_GENES} genes (6 hidden units x 24, docs/interfaces.md)")
+                          f"the predator network is {CONTROLLER_GENES} genes "
+                          f"({N_HIDDEN} hidden units x {NEURON_GENES}, docs/interfaces.md)")
     return result

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cone_mj.control.nets import PREY_HIDDEN, PREY_NEURON_GENES, PreyNet
+from cone_mj.control.nets import N_IR, PREY_HIDDEN, PREY_NEURON_GENES, PreyNet
 
 
 def evasion(genome_or_name, factory, seeds: np.ndarray, n_epochs: int) -> float:
@@ -46,15 +46,15 @@ def _readme(meta: dict) -> str:
     return f"""# The evolved prey
 
 `evolved_prey.npz` holds the prey controller of the paper's Sect. 3.5.1: a
-feed-forward net 8 IR -> 5 sigmoid -> 2 sigmoid, no biases (`w_hidden` (5, 8),
-`w_out` (2, 5)). It is the environment's default prey (`prey="evolved"`).
+feed-forward net {N_IR} IR -> {PREY_HIDDEN} sigmoid -> 2 sigmoid, no biases (`w_hidden` ({PREY_HIDDEN}, {N_IR}),
+`w_out` (2, {PREY_HIDDEN})). It is the environment's default prey (`prey="evolved"`).
 
 Made by
 
     {meta["command"]}
 
 (seed {cfg["seed"]}, {meta["wall_seconds"] / 60:.0f} min on {cfg["workers"] or "all"} workers): CONE with one
-population of {cfg["population"]} neuron genotypes in 5 sub-populations, {cfg["generations"]} generations,
+population of {cfg["population"]} neuron genotypes in {PREY_HIDDEN} sub-populations, {cfg["generations"]} generations,
 lifetimes of {cfg["epochs"]} epochs x {cfg["iterations"]} iterations, against two heuristic predators
 ({meta["task"]}, capture = {meta["rule"]} by k = {meta["k"]}) in a {cfg["arena_side"]} m arena. Fitness =
 iterations free (not captured). The last {cfg["select_last"]} generations' best controllers were compared

@@ -47,7 +47,7 @@ class ProtocolConfig:
 @dataclass
 class PreyConfig:
     name: str = "evolved"  # a name of the prey registry (cone_mj.control.prey): evolved | braitenberg
-    file: str | None = None  # an .npz of prey weights (w_hidden (5, 8), w_out (2, 5)) instead of the named prey
+    file: str | None = None  # an .npz of prey weights (control/nets.py PREY_SHAPES) instead of the named prey
 
 
 @dataclass

@@ -12,11 +12,12 @@ from __future__ import annotations
 import numpy as np
 
 from cone_mj.core import checks
+from cone_mj.core.sensor_layout import LIGHT_ANGLES_DEG
 
 LABELS = ("idle", "forward", "arc", "spin", "reverse")
 SENSORY_LABELS = ("idle", "search", "pursue", "orbit", "position")
 _IDLE, _FORWARD, _ARC, _SPIN, _REVERSE = range(len(LABELS))
-_FRONT_LIGHT = np.array([1, 2, 3])  # light sensors at +45, 0, -45 deg
+_FRONT_LIGHT = np.flatnonzero(np.abs(np.array(LIGHT_ANGLES_DEG)) <= 45.0)  # within +-45 deg (shipped: 1-3)
 
 
 def drive(cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -79,7 +80,7 @@ class SensoryLabeller:
                                 what="|left - right| above which a predator sensing the prey orbits")
 
     def classify(self, cmd: np.ndarray, light: np.ndarray) -> np.ndarray:
-        """Labels of commands (B, n, 2) given the light readings (B, n, 8) the predator decided on."""
+        """Labels of commands (B, n, 2) given the light readings (B, n, N_LIGHT) the predator decided on."""
         sensed = light.max(axis=-1) > 0
         in_front = np.isin(np.argmax(light, axis=-1), _FRONT_LIGHT)
         hard_turn = np.abs(cmd[..., 0] - cmd[..., 1]) > self.turn

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 
 import mujoco
 import numpy as np
 
 from cone_mj.core import paths
 from cone_mj.core.layout import N_IR
-from cone_mj.world.config import WHEEL_RADIUS, WorldConfig
+from cone_mj.core.sensor_layout import IR_ANGLES_DEG, IR_HEIGHT
+from cone_mj.world.config import ROBOT_RADIUS, WHEEL_RADIUS, WorldConfig
 from cone_mj.world.pose import root_joint
 
 PREDATOR_RGBA = (0.15, 0.25, 0.75, 1.0)
@@ -19,6 +21,7 @@ SENSORS_OFF = mujoco.mjtDisableBit.mjDSBL_SENSOR.value
 CONTACT_CUTOFF = 0.05  # m, distances beyond this read as the cutoff (above every contact margin)
 ROBOT_MJCF = {"wheels": "khepera.xml", "planar": "khepera_planar.xml"}
 GRIP_KV = 400.0  # N s/m, planar lateral grip: stiff (0.2 ms for 0.08 kg) so it acts as dry friction
+SITE_DECIMALS = 6  # the IR sites' coordinates as the MJCF wrote them by hand: the compiled model is unchanged
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,14 +32,33 @@ class Layout:
     qpos_adr: np.ndarray  # (R,) start of each robot's pose joints in qpos
     dof_adr: np.ndarray  # (R,) start of each robot's pose joints in qvel
     ctrl_idx: np.ndarray  # (R, 2) actuator ids, (left, right)
-    ir_adr: np.ndarray  # (R, 8) sensordata index of each IR rangefinder
+    ir_adr: np.ndarray  # (R, N_IR) sensordata index of each IR rangefinder
     contact_adr: np.ndarray  # (n_pred, n_prey) sensordata index of predator-prey shell distances
     body_id: np.ndarray  # (R,) root body ids
     shell_geom: np.ndarray  # (R,) collision shell geom ids
 
 
+def _mjcf_number(x: float) -> str:
+    """x rounded to SITE_DECIMALS, as MJCF text (+ 0.0: never "-0.0")."""
+    return repr(round(x, SITE_DECIMALS) + 0.0)
+
+
+def ir_includes() -> dict[str, bytes]:
+    """The MJCF the robot files include for their IR sensors, from IR_ANGLES_DEG: a site on the body's rim
+    facing out per angle (khepera_ir_sites.xml) and its rangefinder (khepera_ir_sensors.xml)."""
+    sites, sensors = [], []
+    for k, deg in enumerate(IR_ANGLES_DEG):
+        c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+        pos = " ".join(map(_mjcf_number, (ROBOT_RADIUS * c, ROBOT_RADIUS * s, IR_HEIGHT)))
+        zaxis = " ".join(map(_mjcf_number, (c, s, 0.0)))
+        sites.append(f'<site name="ir_{k}" class="ir" pos="{pos}" zaxis="{zaxis}"/>')
+        sensors.append(f'<rangefinder name="ir_{k}" site="ir_{k}"/>')
+    return {name: "\n".join(["<mujoco>", *lines, "</mujoco>"]).encode()
+            for name, lines in (("khepera_ir_sites.xml", sites), ("khepera_ir_sensors.xml", sensors))}
+
+
 def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
-    spec = mujoco.MjSpec.from_file(str(paths.mjcf(ROBOT_MJCF[cfg.physics])))
+    spec = mujoco.MjSpec.from_file(str(paths.mjcf(ROBOT_MJCF[cfg.physics])), include=ir_includes())
     spec.geom("body").rgba = PREY_RGBA if prey else PREDATOR_RGBA
     spec.geom("shell").friction[0] = cfg.friction("robot")
     if not prey:

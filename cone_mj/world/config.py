@@ -7,15 +7,10 @@ import math
 
 from cone_mj.core import checks
 from cone_mj.core.layout import N_LIGHT
+from cone_mj.core.sensor_layout import SENSOR_RANGE  # the sensors' own module; the default of sensor_range
 
 ROBOT_RADIUS = 0.0275  # m, Khepera I body
 WHEEL_RADIUS = 0.008  # m
-SENSOR_RANGE = 0.22  # m, IR and light (paper Table 3)
-# IR rangefinder angles (deg, counter-clockwise from forward), Khepera layout;
-# the same numbers are written in assets/mjcf/khepera.xml.
-IR_ANGLES_DEG = (90.0, 45.0, 10.0, -10.0, -45.0, -90.0, -165.0, 165.0)
-# Light sensors: an evenly spaced ring so that the 8 apertures cover 360 deg.
-LIGHT_ANGLES_DEG = (90.0, 45.0, 0.0, -45.0, -90.0, -135.0, 180.0, 135.0)
 MAX_ARENA_SIDE = 100.0  # m: ten times the paper's arena; far beyond it MuJoCo's float precision degrades
 START_DENSITY = 0.45  # largest area fraction the robots' start exclusion disks may fill
 PHYSICS = ("wheels", "planar")  # wheels on a floor (khepera.xml) or the planar model (khepera_planar.xml)

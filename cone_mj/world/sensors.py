@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from cone_mj.world.config import LIGHT_ANGLES_DEG, ROBOT_RADIUS
+from cone_mj.core.sensor_layout import LIGHT_ANGLES_DEG
+from cone_mj.world.config import ROBOT_RADIUS
 
 LIGHT_ANGLES = np.radians(np.array(LIGHT_ANGLES_DEG))
 assert np.all(np.abs(LIGHT_ANGLES) <= np.pi), "light_readings' wrap needs sensor angles within +-pi"
@@ -67,7 +68,7 @@ def prey_proximity(pred_xy: np.ndarray, prey_xy: np.ndarray, sensor_range: float
 
 def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: float,
                    aperture: float) -> np.ndarray:
-    """Light sensors (B, n_pred, 8): 1 - d/r for a prey within range inside the sensor's aperture.
+    """Light sensors (B, n_pred, N_LIGHT): 1 - d/r for a prey within range inside the sensor's aperture.
 
     pred_pose: (B, n_pred, 3) x, y, heading; prey_xy: (B, n_prey, 2). The maximum
     over prey is taken; occlusion by other robots is ignored. The reading of
@@ -75,7 +76,7 @@ def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: flo
     """
     dist, bearing = prey_geometry(pred_pose, prey_xy)
     # bearing is wrapped and |LIGHT_ANGLES| <= pi, so bearing - angle + pi is in [-pi, 3 pi]: no range check.
-    shifted = bearing[..., None] - LIGHT_ANGLES  # (B, n, m, 8)
+    shifted = bearing[..., None] - LIGHT_ANGLES  # (B, n, m, N_LIGHT)
     shifted += np.pi
     off = _wrap_shifted(shifted)
     inside = np.abs(off) <= aperture / 2

@@ -20,8 +20,8 @@ from cone_mj.world.pose import POSES
 class Observation:
     """What the robots sense at one iteration, for a batch of simulations."""
 
-    ir: np.ndarray  # (B, R, 8) IR readings of every robot, predators first
-    light: np.ndarray  # (B, n_pred, 8) light readings of the predators
+    ir: np.ndarray  # (B, R, N_IR) IR readings of every robot, predators first
+    light: np.ndarray  # (B, n_pred, N_LIGHT) light readings of the predators
     pose: np.ndarray  # (B, R, 3) x, y, heading
     velocity: np.ndarray  # (B, R, 3) vx, vy, yaw rate
     n_predators: int

@@ -38,7 +38,11 @@ def test_bad_input_names_value_and_allowed(call, expect):
 def test_prey_weights_file_of_wrong_shape(tmp_path):
     bad = tmp_path / "prey.npz"
     np.savez(bad, w_hidden=np.zeros((5, 7)), w_out=np.zeros((2, 5)))
-    with pytest.raises(ValueError, match=r"w_hidden of shape \(5, 7\) are not allowed: expected \(5, 8\)") as e:
+    with pytest.raises(ValueError, match=r"its weights read 7 IR sensors, the robot has 8 .*prey=braitenberg") as e:
+        cone_mj.load("pursuit", team_type=2, prey=str(bad))
+    _one_line(e)
+    np.savez(bad, w_hidden=np.zeros((4, 8)), w_out=np.zeros((2, 5)))
+    with pytest.raises(ValueError, match=r"w_hidden of shape \(4, 8\) are not allowed: expected \(5, 8\)") as e:
         cone_mj.load("pursuit", team_type=2, prey=str(bad))
     _one_line(e)
     with pytest.raises(ValueError, match=r"is not allowed: choose one of evolved, braitenberg or an \.npz file"):

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from cone_mj.world.config import LIGHT_ANGLES_DEG, PHYSICS, ROBOT_RADIUS, SENSOR_RANGE
+from cone_mj.core.sensor_layout import LIGHT_ANGLES_DEG
+from cone_mj.world.config import PHYSICS, ROBOT_RADIUS, SENSOR_RANGE
 from cone_mj.world.sensors import light_readings
 from tests.world.helpers import scene
 
