@@ -14,6 +14,7 @@ from cone_mj.core import checks
 from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.evaluate.result import EvalResult
 from cone_mj.evaluate.rollout import EpochResults, run_epochs
+from cone_mj.tasks.behaviour import make_labeller
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world.world import World
 
@@ -27,7 +28,8 @@ class Evaluator:
         self.task, self.n_epochs = task, n_epochs
         self.world = World(task.world)
         self.prey = make_prey(prey)
-        self.nthread, self.max_sims, self.labeller = nthread, max_sims, labeller
+        self.labeller = None if labeller is None else make_labeller(labeller)  # None: run_epochs' default
+        self.nthread, self.max_sims = nthread, max_sims
 
     @property
     def n_predators(self) -> int:

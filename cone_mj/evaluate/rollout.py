@@ -10,7 +10,7 @@ import dataclasses
 
 import numpy as np
 
-from cone_mj.tasks.behaviour import DefaultLabeller, SwitchCounter
+from cone_mj.tasks.behaviour import SwitchCounter, make_labeller
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
@@ -40,7 +40,7 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
 
     make_sim(n_sims): the batch to run on (default a mujoco.batch BatchSim; eval=warp passes its WarpSim).
     """
-    labeller = labeller or DefaultLabeller()
+    labeller = make_labeller(labeller)
     n_sims, npred = len(seeds), task.n_predators
     if len(seeds) != len(epochs):
         raise ValueError(f"{len(seeds)} seeds for {len(epochs)} epochs: give one seed per epoch")

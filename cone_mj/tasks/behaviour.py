@@ -1,9 +1,10 @@
 """Behaviour labels of a predator's iteration and the switch counts behind S = A/N.
 
 The classifier is pluggable: anything with `labels` (names, `idle` first) and
-`classify(cmd, light) -> (B, n) int` can replace DefaultLabeller. The default
-(MotorLabeller) names the motor pattern a predator's two wheel commands make,
-the paper's "distinct motor outputs (actions)" (Sect. 2.2); SensoryLabeller,
+`classify(cmd, light) -> (B, n) int` can replace DefaultLabeller, and LABELLERS
+names the shipped ones (the default first; a new labeller is a row there). The
+default (MotorLabeller) names the motor pattern a predator's two wheel commands
+make, the paper's "distinct motor outputs (actions)" (Sect. 2.2); SensoryLabeller,
 the rules before issue 9, is kept for comparison (docs/behaviour.md).
 """
 
@@ -92,8 +93,21 @@ class SensoryLabeller:
         return out
 
 
-DefaultLabeller = MotorLabeller
-LABELLERS = {"motor": MotorLabeller, "sensory": SensoryLabeller}
+LABELLERS = {"motor": MotorLabeller, "sensory": SensoryLabeller}  # the labeller registry; the default first
+DefaultLabeller = next(iter(LABELLERS.values()))
+
+
+def make_labeller(labeller=None):
+    """A labeller from a name in LABELLERS (None: the default) or a labeller object."""
+    if labeller is None:
+        return DefaultLabeller()
+    if isinstance(labeller, str):
+        if labeller not in LABELLERS:
+            raise ValueError(f"labeller={labeller!r} is not allowed: choose one of {', '.join(LABELLERS)}")
+        return LABELLERS[labeller]()
+    if not hasattr(labeller, "labels") or not hasattr(labeller, "classify"):
+        raise ValueError(f"labeller={labeller!r} is not allowed: a labeller needs labels and classify(cmd, light)")
+    return labeller
 
 
 class SwitchCounter:

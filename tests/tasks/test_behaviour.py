@@ -5,12 +5,14 @@ import pytest
 
 from cone_mj.core.checks import CheckError
 from cone_mj.tasks.behaviour import (
+    LABELLERS,
     LABELS,
     SENSORY_LABELS,
     DefaultLabeller,
     MotorLabeller,
     SensoryLabeller,
     SwitchCounter,
+    make_labeller,
 )
 
 IDLE, FORWARD, ARC, SPIN, REVERSE = range(5)
@@ -33,6 +35,28 @@ def _labels(labeller, cmds, light=None):
 def test_default_is_the_motor_labeller_with_idle_first():
     assert DefaultLabeller is MotorLabeller and LABELS[0] == "idle" and SENSORY_LABELS[0] == "idle"
     assert MotorLabeller.labels == LABELS
+
+
+def test_labellers_is_the_one_list_of_labellers_and_the_default_is_its_first():
+    assert next(iter(LABELLERS.values())) is DefaultLabeller
+    assert type(make_labeller()) is DefaultLabeller and type(make_labeller("sensory")) is SensoryLabeller
+    mine = SensoryLabeller(turn=0.5)
+    assert make_labeller(mine) is mine
+    with pytest.raises(ValueError, match=r"^labeller='roles' is not allowed: choose one of motor, sensory$"):
+        make_labeller("roles")
+    with pytest.raises(ValueError, match=r"a labeller needs labels and classify"):
+        make_labeller(object())
+
+
+def test_the_evaluator_takes_a_labeller_by_name():
+    from cone_mj.core.layout import CONTROLLER_GENES
+    from cone_mj.evaluate.evaluator import Evaluator
+    from cone_mj.tasks.registry import get_task
+
+    task = get_task("pursuit", team_type=1, iterations=5, arena_side=1.0)
+    res = Evaluator(task, n_epochs=1, prey="braitenberg", labeller="sensory").evaluate(
+        np.zeros((1, task.n_predators, CONTROLLER_GENES)), np.array([0], np.uint64))
+    assert res.labels == SENSORY_LABELS and res.label_counts.sum() == 5 * task.n_predators
 
 
 def test_motor_rules():
