@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from cone_mj.evaluate.pools import local
+from cone_mj.evaluate.pools import local, shared
 from cone_mj.evaluate.pools.local import EvaluationPool
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 
@@ -28,7 +28,7 @@ class SlowEvaluator(SyntheticTeamEvaluator):
 
 
 def test_more_workers_than_the_machine_serves_are_refused_before_any_starts():
-    cap = local.MAX_WORKERS_PER_CORE * local.default_workers()
+    cap = shared.MAX_WORKERS_PER_CORE * shared.default_workers()
     started = time.monotonic()
     with pytest.raises(ValueError, match=rf"workers=1000 is not allowed: at most {cap} ") as e:
         EvaluationPool(FACTORY, n_workers=1000)

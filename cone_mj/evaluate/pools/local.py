@@ -24,37 +24,19 @@ from multiprocessing.connection import wait
 
 import numpy as np
 
+from cone_mj.evaluate.pools.shared import (
+    BLAS_VARS,
+    Closing,
+    batch_stats,
+    check_worker_count,
+    chunk_bounds,
+    default_workers,
+)
 from cone_mj.evaluate.pools.worker import BEAT, HEARTBEAT_SECONDS, worker_loop
 from cone_mj.evaluate.result import EvalResult, concatenate
 
 MIN_SILENCE_TIMEOUT = 4 * HEARTBEAT_SECONDS  # below this, a late heartbeat would pass for silence
 SILENCE_TIMEOUT = 60.0  # seconds a busy worker may stay silent before the batch fails (docs/contracts.md)
-MAX_WORKERS_PER_CORE = 4  # more processes than this per core only slow a run down (and exhaust memory)
-
-BLAS_VARS = (
-    "OMP_NUM_THREADS",
-    "OPENBLAS_NUM_THREADS",
-    "MKL_NUM_THREADS",
-    "VECLIB_MAXIMUM_THREADS",
-    "NUMEXPR_NUM_THREADS",
-)
-
-
-def default_workers() -> int:
-    """One worker per core this process may run on."""
-    try:
-        return max(len(os.sched_getaffinity(0)), 1)
-    except AttributeError:  # not on Linux
-        return max(os.cpu_count() or 1, 1)
-
-
-def check_worker_count(n_workers: int) -> None:
-    """Refuse more worker processes than MAX_WORKERS_PER_CORE per core of this machine (one line)."""
-    cap = MAX_WORKERS_PER_CORE * default_workers()
-    if n_workers > cap:
-        raise ValueError(f"workers={n_workers!r} is not allowed: at most {cap} ({MAX_WORKERS_PER_CORE} per core on "
-                         f"this machine's {default_workers()}); null gives one per core")
-
 
 @contextmanager
 def _single_threaded_env():
@@ -91,34 +73,6 @@ def _stdlib_start_method():
         yield
     finally:
         mp.set_start_method(current, force=True)
-
-
-def chunk_bounds(n_teams: int, n_workers: int, chunks_per_worker: int) -> np.ndarray:
-    """Contiguous chunk edges of a batch (shared by every pool, so all cut batches alike)."""
-    n_chunks = max(1, min(n_teams, n_workers * chunks_per_worker))
-    return np.linspace(0, n_teams, n_chunks + 1).astype(int)
-
-
-def batch_stats(n_teams: int, seconds: float) -> dict:
-    """The `last_stats` record of one evaluated batch."""
-    return {"evaluations": n_teams, "seconds": seconds,
-            "evals_per_second": n_teams / seconds if seconds > 0 else float("nan")}
-
-
-class Closing:
-    """Context manager and finaliser for pools: `with Pool(...) as pool:` closes it."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:
-            pass
 
 
 class EvaluationPool(Closing):

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from cone_mj.evaluate.pools.local import (
+from cone_mj.evaluate.pools.shared import (
     BLAS_VARS,
     Closing,
     batch_stats,

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from cone_mj.evaluate.pools.local import Closing, batch_stats
+from cone_mj.evaluate.pools.shared import Closing, batch_stats
 from cone_mj.evaluate.result import EvalResult
 
 
