@@ -1,58 +1,20 @@
 """eval=warp's checks before anything runs: MuJoCo Warp importable, the device there, nworld within its memory.
 
 Each check raises CheckError (one line naming the eval.* key). Warp is
-imported only here and in the warp modules, never by `import cone_mj`.
+imported only through `warp_import`, by the warp modules, never by `import cone_mj`.
 """
 
 from __future__ import annotations
 
-import os
 import re
-import sys
-import tempfile
 
 from cone_mj.core.checks import CheckError
+from cone_mj.evaluate.warp_import import import_warp
 
 DEFAULT_NWORLD = {"cpu": 256, "cuda": 8192}  # worlds per batch when eval.nworld is null
 MEMORY_SHARE = 0.8  # at most this share of the device's free memory goes to the worlds' data
-INSTALL = "pip install -e '.[gpu]'"
 WARP_PACKAGES = ("mujoco-warp", "warp-lang")  # the packages eval=warp's numbers depend on, beside rundir.VERSIONED
 _DEVICE = re.compile(r"cpu|cuda(:[0-9]+)?")
-NO_DRIVER = "Could not find or load the NVIDIA CUDA driver"  # Warp's native warning on a machine without a GPU
-
-
-def import_warp():
-    """(warp, mujoco_warp), with Warp's start-up banner and module-load lines off; CheckError if not installed."""
-    try:
-        import warp as wp
-    except ImportError as e:
-        raise CheckError("eval", "warp", f"MuJoCo Warp is not installed ({e}); {INSTALL}") from None
-    wp.config.log_level = max(wp.config.log_level, wp.LOG_WARNING)
-    _init_quietly(wp)
-    try:
-        import mujoco_warp as mjw
-    except ImportError as e:
-        raise CheckError("eval", "warp", f"MuJoCo Warp is not installed ({e}); {INSTALL}") from None
-    return wp, mjw
-
-
-def _init_quietly(wp) -> None:
-    """wp.init() without its native "no CUDA driver" line (resolve_device says it, in one line, when it matters)."""
-    if wp._src.context.runtime is not None:
-        return
-    sys.stderr.flush()
-    saved = os.dup(2)
-    with tempfile.TemporaryFile(mode="w+b") as caught:
-        os.dup2(caught.fileno(), 2)
-        try:
-            wp.init()
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            caught.seek(0)
-            rest = [line for line in caught.read().decode(errors="replace").splitlines() if NO_DRIVER not in line]
-    if rest:
-        print("\n".join(rest), file=sys.stderr)
 
 
 def resolve_device(device) -> str:

@@ -16,7 +16,7 @@ import time
 import mujoco
 import numpy as np
 
-from cone_mj.evaluate.warp_device import import_warp
+from cone_mj.evaluate.warp_import import import_warp
 from cone_mj.world.builder import SENSORS_OFF
 
 wp, mjw = import_warp()
