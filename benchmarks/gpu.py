@@ -42,7 +42,7 @@ CPU_DEVICE_NWORLD = [16, 64, 256]  # Warp's CPU device: about 1 ms a world-itera
 def versions() -> dict:
     """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
     from cone_mj.evaluate.warp_device import WARP_PACKAGES
-    from cone_mj.experiment.rundir import versions as run_versions
+    from cone_mj.rundir import versions as run_versions
 
     return run_versions(extra=WARP_PACKAGES)
 
@@ -103,7 +103,8 @@ def main(argv=None):
     args = p.parse_args(argv)
 
     from cone_mj.core.checks import CheckError
-    from cone_mj.evaluate.warp_device import check_nworld, import_warp, resolve_device
+    from cone_mj.evaluate.warp_device import check_nworld, resolve_device
+    from cone_mj.evaluate.warp_import import import_warp
     from cone_mj.world.builder import build
 
     wp, _ = import_warp()

@@ -17,7 +17,7 @@ import numpy as np
 
 from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.experiment.cli import validate
-from cone_mj.experiment.run import heldout_seeds
+from cone_mj.rundir.heldout import heldout_seeds
 
 
 def main(argv=None) -> dict:

@@ -1,5 +1,6 @@
-"""The layers of docs/architecture.md hold: each package imports only the packages below it (imports inside
-functions included), evo/ is free of MuJoCo, and nothing imports Hydra's private API."""
+"""The layers of docs/architecture.md hold: each package imports only the packages below it and no two modules
+import each other through any chain (imports inside functions included), no module is over MAX_LINES lines,
+evo/ is free of MuJoCo, and nothing imports Hydra's private API."""
 
 import ast
 import subprocess
@@ -18,9 +19,11 @@ LAYERS = {
     "tasks": {"core", "world"},
     "evaluate": {"core", "world", "control", "tasks"},
     "env": {"core", "world", "control", "tasks"},
-    "analysis": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "experiment"},
-    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "analysis"},
+    "rundir": {"core", "world", "control", "tasks", "evaluate", "evo"},
+    "analysis": {"core", "world", "control", "tasks", "evaluate", "evo", "rundir"},
+    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "analysis"},
 }
+MAX_LINES = 300  # a module longer than this holds more than one concept: split it by concept
 
 
 def imports_of(path: Path) -> set[str]:
@@ -39,6 +42,79 @@ def package_files(package: str) -> list[Path]:
     return sorted((PKG / package).rglob("*.py"))
 
 
+def module_name(path: Path) -> str:
+    parts = path.relative_to(PKG.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def module_graph() -> dict[str, set[str]]:
+    """cone_mj module -> the cone_mj modules it imports (at any depth; `from a import b` names module a.b when
+    that is a module, else a; a relative import is resolved against the importing module)."""
+    modules = {module_name(p): p for p in PKG.rglob("*.py")}
+    graph = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        edges = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    base = ".".join(up + ([base] if base else []))
+                targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in modules else base for a in node.names]
+            else:
+                continue
+            for t in targets:
+                while t and t not in modules:  # `import a.b.c` of a name inside a module
+                    t = t.rpartition(".")[0]
+                if t and t != name:
+                    edges.add(t)
+        graph[name] = edges
+    return graph
+
+
+def circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), each sorted."""
+    index, low, stack, on, found = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            part = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                part.append(w)
+                if w == v:
+                    break
+            if len(part) > 1:
+                found.append(sorted(part))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return found
+
+
+def test_the_layers_are_a_strict_order():
+    """No package may import one that may import it back, and what a layer below may import, this one may too."""
+    for package, allowed in LAYERS.items():
+        assert package not in allowed
+        for below in allowed:
+            assert package not in LAYERS[below], f"{package} and {below} may import each other"
+            assert LAYERS[below] <= allowed, f"{package} may import {below} but not all that {below} imports"
+
+
 def test_every_package_has_a_layer():
     packages = {p.name for p in PKG.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
     assert packages == set(LAYERS)
@@ -54,6 +130,24 @@ def test_a_package_imports_only_the_layers_below_it(package):
             if parts[0] == "cone_mj" and len(parts) > 1 and (PKG / parts[1]).is_dir() and parts[1] not in allowed:
                 bad.append(f"{path.relative_to(PKG.parent)} imports {name}")
     assert bad == []
+
+
+def test_no_module_imports_itself_through_others():
+    """No circle of imports between modules of cone_mj, imports inside functions included."""
+    assert circles(module_graph()) == []
+
+
+def test_the_circle_finder_sees_a_circle_through_a_function_level_import():
+    assert circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    graph = module_graph()
+    assert "cone_mj.rundir.files" in graph["cone_mj.rundir.config"]  # a module-level import
+    assert "cone_mj.analysis.teams" in graph["cone_mj.analysis.video"]  # one inside a function
+
+
+def test_no_module_is_over_the_line_limit():
+    long = {str(p.relative_to(PKG.parent)): n for p in PKG.rglob("*.py")
+            if (n := len(p.read_text().splitlines())) > MAX_LINES}  # fmt: skip
+    assert long == {}
 
 
 def test_evo_never_imports_mujoco_or_dm_control():

@@ -33,7 +33,7 @@ def _run(name: str, out: Path) -> Path:
 
 def _rows(run_dir: Path) -> list[dict[str, str]]:
     """metrics.csv as text cells (the exact float reprs), without the wall-clock columns."""
-    from cone_mj.experiment.metrics import WALL_COLUMNS
+    from cone_mj.rundir.metrics import WALL_COLUMNS
 
     with open(run_dir / "metrics.csv", newline="") as f:
         return [{k: v for k, v in row.items() if k not in WALL_COLUMNS} for row in csv.DictReader(f)]

@@ -18,53 +18,53 @@ BASELINES = ("heuristic", "random")
 RANDOM_KEY = 0xBA5E  # spawn key of the random teams' stream, apart from every evolution and held-out stream
 
 
-def heldout(plan, lifetimes: int | None = None) -> np.ndarray:
+def heldout(setup, lifetimes: int | None = None) -> np.ndarray:
     """The evaluation seeds of a run's held-out test."""
-    from cone_mj.experiment.run import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
 
-    return heldout_seeds(plan.seed, lifetimes or TEST_LIFETIMES)
+    return heldout_seeds(setup.seed, lifetimes or TEST_LIFETIMES)
 
 
-def init_range(plan) -> tuple[float, float]:
+def init_range(setup) -> tuple[float, float]:
     """The run's initial gene range (method.params / protocol.method_params, else the method's default)."""
-    p = plan.make_method().params
+    p = setup.make_method().params
     return float(p.init_low), float(p.init_high)
 
 
-def random_teams(plan, n: int) -> np.ndarray:
+def random_teams(setup, n: int) -> np.ndarray:
     """n random teams (n, n_predators, 144), U[init_low, init_high], from the run seed's own stream."""
     from cone_mj.core.layout import CONTROLLER_GENES
 
-    low, high = init_range(plan)
-    rng = np.random.default_rng(np.random.SeedSequence(entropy=int(plan.seed), spawn_key=(RANDOM_KEY,)))
-    return rng.uniform(low, high, size=(n, plan.task.n_predators, CONTROLLER_GENES))
+    low, high = init_range(setup)
+    rng = np.random.default_rng(np.random.SeedSequence(entropy=int(setup.seed), spawn_key=(RANDOM_KEY,)))
+    return rng.uniform(low, high, size=(n, setup.task.n_predators, CONTROLLER_GENES))
 
 
-def _policy(kind: str, plan, seeds: np.ndarray, n_epochs: int):
+def _policy(kind: str, setup, seeds: np.ndarray, n_epochs: int):
     """The batched policy of a baseline over len(seeds) * n_epochs simulations (seed-major)."""
     from cone_mj.control import HeuristicPredator, PredatorNet
 
     if kind == "heuristic":
         return HeuristicPredator()
     if kind == "random":
-        return PredatorNet(np.repeat(random_teams(plan, len(seeds)), n_epochs, axis=0))
+        return PredatorNet(np.repeat(random_teams(setup, len(seeds)), n_epochs, axis=0))
     raise ValueError(f"baseline {kind!r} is not allowed: choose from {', '.join(BASELINES)}")
 
 
-def rollout(kind: str, plan, seeds, *, trace: bool = False):
+def rollout(kind: str, setup, seeds, *, trace: bool = False):
     """The baseline on one lifetime per seed (every epoch of each, seed-major), in the run's settings."""
-    evaluator = plan.factory()
+    evaluator = setup.factory()
     seeds = np.asarray(seeds, dtype=np.uint64).ravel()
     n_ep = evaluator.n_epochs
     sims = np.repeat(seeds, n_ep)
     epochs = np.tile(np.arange(n_ep), len(seeds))
-    return evaluator.rollout(_policy(kind, plan, seeds, n_ep), sims, epochs, trace=trace), n_ep
+    return evaluator.rollout(_policy(kind, setup, seeds, n_ep), sims, epochs, trace=trace), n_ep
 
 
-def score(kind: str, plan, lifetimes: int | None = None) -> dict:
+def score(kind: str, setup, lifetimes: int | None = None) -> dict:
     """The baseline's held-out test, in summary.json's `test` format (fitness, capture fitness per lifetime)."""
-    seeds = heldout(plan, lifetimes)
-    res, n_ep = rollout(kind, plan, seeds)
+    seeds = heldout(setup, lifetimes)
+    res, n_ep = rollout(kind, setup, seeds)
     capture = res.capture.reshape(len(seeds), n_ep).mean(axis=1)
     fitness = res.fitness.reshape(len(seeds), n_ep, -1).mean(axis=(1, 2))
     return {"lifetimes": len(seeds), "fitness": float(fitness.mean()), "capture_fitness": float(capture.mean()),
@@ -77,18 +77,18 @@ _SHARED = ("task", "team_type", "task_id", "task_tag", "protocol", "physics", "p
            "approach_weight", "approach_rule")  # fmt: skip
 
 
-def baseline_rows(runs: pd.DataFrame, context: list[str], plan_of) -> pd.DataFrame:
+def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFrame:
     """One row per baseline per data set (task, context, seed) of the complete runs, in the runs frame's
-    columns: method = heuristic | random, test_* as a run's held-out test. `plan_of(path)` rebuilds a run's Plan.
+    columns: method = heuristic | random, test_* as a run's held-out test. `setup_of(path)` rebuilds a run's Setup.
     """
     done = runs[runs["complete"].astype(bool)]
     keys = [k for k in dict.fromkeys([*_SHARED, *context]) if k in done.columns]
     rows = []
     for _, group in done.groupby(keys, sort=False, dropna=False):
         first = group.iloc[0]
-        plan = plan_of(Path(first["path"]))
+        setup = setup_of(Path(first["path"]))
         for kind in BASELINES:
-            test = score(kind, plan)
+            test = score(kind, setup)
             row = {k: first[k] for k in keys}
             row.update(run=f"{kind}_{first['task_tag']}_seed{first['seed']}", sweep="", method=kind, complete=True,
                        path="", generations_done=np.nan, best_fitness=np.nan, wall_seconds=np.nan,

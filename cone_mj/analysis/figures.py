@@ -47,9 +47,16 @@ def band(frame: pd.DataFrame, value: str, x: str = "generation") -> pd.DataFrame
 
 
 def _save(fig, path: Path) -> Path:
+    """The figure written whole or not at all (rundir's atomic_write: a run's curves.png like every run file)."""
+    import io
+
+    from cone_mj.rundir.files import atomic_write
+
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=DPI, format=Path(path).suffix.lstrip(".") or None)
     plt.close(fig)
+    atomic_write(path, buf.getvalue())
     return path
 
 

@@ -62,17 +62,17 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
     """A run's best team on its held-out lifetimes, unlesioned and lesioned: capture fitness (iterations with the
     prey immobilized, the paper's fitness) of each, the percentage, and the share of predator-iterations switched."""
     from cone_mj.analysis.video import load_best_team, replay
-    from cone_mj.experiment.run import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
 
     best = load_best_team(run_dir)
-    seeds = heldout_seeds(best.plan.seed, lifetimes or TEST_LIFETIMES)
-    epochs = best.plan.factory.n_epochs
+    seeds = heldout_seeds(best.setup.seed, lifetimes or TEST_LIFETIMES)
+    epochs = best.setup.factory.n_epochs
     _, plain = replay(best, seeds, epochs, iterations)
     make = lesioned_controller(hold)
     _, lesioned = replay(best, seeds, epochs, iterations, make)
     switched = np.stack([s for _, s in make.made[-1].log])
     unl, les = float(plain.capture.mean()), float(lesioned.capture.mean())
-    return {"method": best.plan.method, "task": best.plan.task.name, "run": best.run_dir.name,
+    return {"method": best.setup.method, "task": best.setup.task.name, "run": best.run_dir.name,
             "unlesioned": unl, "lesioned": les, "percent": 100 * les / unl if unl > 0 else float("nan"),
             "switched": float(switched.mean()), "lifetimes": len(seeds)}
 

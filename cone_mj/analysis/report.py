@@ -21,7 +21,7 @@ from cone_mj.analysis import figures, screen
 from cone_mj.analysis.baselines import BASELINES, baseline_rows
 from cone_mj.analysis.drift import drift_lines, drift_summary
 from cone_mj.analysis.progress import bar
-from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs, plan_from
+from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs
 from cone_mj.analysis.sections import (
     FIG14,
     FIG15,
@@ -35,6 +35,7 @@ from cone_mj.analysis.sections import (
     stats_section,
     tests_of,
 )
+from cone_mj.analysis.teams import setup_of
 
 PROG = "cone-mj-report"
 FRAMES = ("runs", "generations", "populations")
@@ -100,7 +101,7 @@ def _parquet(runs: Runs, out: Path) -> None:
 
 def _with_baselines(runs: Runs, context: list[str], out: Path) -> Runs:
     """The runs frame with the heuristic and random teams' rows (baselines.csv), for the tables and Fig. 14."""
-    rows = baseline_rows(runs.runs, context, plan_from)
+    rows = baseline_rows(runs.runs, context, setup_of)
     rows.to_csv(out / "baselines.csv", index=False)
     if rows.empty:
         return runs

@@ -16,16 +16,14 @@ import io
 import json
 import re
 from dataclasses import dataclass, field
-from functools import cached_property
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import yaml
 
 from cone_mj.analysis.discovery import CONFIG, METRICS, LoadError, find_runs, natural  # noqa: F401 (re-exported)
 
-SUMMARY, BEST_TEAM = "summary.json", "best_team.npz"
+SUMMARY = "summary.json"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 ID_COLUMNS = ("run", "sweep", "method", "task", "team_type", "task_id", "task_tag", "protocol", "physics",
               "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule", "complete", "path")  # fmt: skip
@@ -58,27 +56,6 @@ class Runs:
     def swept(self) -> list[str]:
         """The override keys whose value differs between runs (the axes of the sweep)."""
         return [k for k in self.overrides if self.runs[k].astype(str).nunique() > 1]
-
-
-@dataclass
-class BestTeam:
-    """A run's best team with the run's settings; `plan` rebuilds the Plan so the team can be evaluated."""
-
-    path: Path
-    team: np.ndarray  # (n_predators, 144)
-    fitness: float
-    generation: int
-    config: dict
-
-    @cached_property
-    def plan(self):
-        """The run's Plan from its config.yaml (`plan.factory()` builds an Evaluator)."""
-        return plan_from(self.path, self.config)
-
-    def evaluate(self, seeds):
-        """The team's EvalResult on one lifetime per seed, in the run's own task and settings."""
-        seeds = np.asarray(seeds, dtype=np.uint64).ravel()
-        return self.plan.factory().evaluate(np.repeat(self.team[None], len(seeds), axis=0), seeds)
 
 
 # -- one run --------------------------------------------------------------------------------------------
@@ -121,7 +98,7 @@ def overrides(run_dir: Path) -> dict[str, str]:
 
 def identity(run_dir: Path, config: dict, complete: bool) -> dict:
     """The identity columns of a run (ID_COLUMNS) from its config."""
-    from cone_mj.experiment.schema import task_tag
+    from cone_mj.rundir.config import task_tag
 
     t, p = config["task"], config["protocol"]
     idle = config.get("idle_exclusion")
@@ -302,30 +279,3 @@ def load_run(run_dir: str | Path) -> Runs:
     if not (run_dir / CONFIG).is_file():
         raise LoadError(f"{run_dir}: not a cone_mj run directory (no {CONFIG})")
     return load_runs(run_dir)
-
-
-def plan_from(run_dir: str | Path, config: dict | None = None):
-    """A run's Plan rebuilt from its config.yaml (LoadError, one line, when it no longer plans)."""
-    from cone_mj.experiment.plan import ConfigError, plan
-    from cone_mj.experiment.schema import migrate
-
-    run_dir = Path(run_dir)
-    try:
-        return plan(migrate(dict(_config(run_dir) if config is None else config)))
-    except ConfigError as e:
-        raise LoadError(f"{run_dir / CONFIG}: {e}") from None
-
-
-def best_team(run_dir: str | Path) -> BestTeam:
-    """A run's best team (best_team.npz) and settings (config.yaml), ready to evaluate."""
-    run_dir = Path(run_dir)
-    config = _config(run_dir)
-    path = run_dir / BEST_TEAM
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            team, fitness, generation = np.array(z["team"], dtype=np.float64), float(z["fitness"]), int(z["generation"])
-    except (OSError, KeyError, ValueError) as e:
-        raise LoadError(f"{path} is not a best team of this cone_mj version: {str(e).splitlines()[0]}") from None
-    if team.ndim != 2:
-        raise LoadError(f"{path}: team of shape {team.shape} is not allowed: expected (n_predators, genes)")
-    return BestTeam(path=run_dir, team=team, fitness=fitness, generation=generation, config=config)

@@ -119,11 +119,11 @@ def composition(roles: np.ndarray, mask: np.ndarray, n_roles: int = len(ROLES)) 
 def team_roles(run_dir, lifetimes: int | None = None, iterations: int | None = None, controller=None) -> dict:
     """Replay a run's best team on its held-out lifetimes and label them: trace, roles, mask, evaluator, result."""
     from cone_mj.analysis.video import load_best_team, replay
-    from cone_mj.experiment.run import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
 
     best = load_best_team(run_dir)
-    seeds = [int(s) for s in heldout_seeds(best.plan.seed, lifetimes or TEST_LIFETIMES)]
-    ev, res = replay(best, seeds, best.plan.factory.n_epochs, iterations, controller)
+    seeds = [int(s) for s in heldout_seeds(best.setup.seed, lifetimes or TEST_LIFETIMES)]
+    ev, res = replay(best, seeds, best.setup.factory.n_epochs, iterations, controller)
     labeller = RoleLabeller.for_world(ev.world.cfg)
     n = ev.n_predators
     roles = label_trace(res.trace, labeller, n, ev.world.cfg.iteration_time)
@@ -145,7 +145,7 @@ def role_composition(run_dir, lifetimes: int | None = None, iterations: int | No
     frac = composition(out["roles"], mask)
     best = out["best"]
     return pd.DataFrame([
-        {"run": best.run_dir.name, "method": best.plan.method, "task": best.plan.task.name, "predator": i,
+        {"run": best.run_dir.name, "method": best.setup.method, "task": best.setup.task.name, "predator": i,
          "role": role, "fraction": float(frac[i, r]), "iterations": int(mask.sum())}
         for i in range(frac.shape[0]) for r, role in enumerate(ROLES)
     ])

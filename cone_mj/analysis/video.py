@@ -20,17 +20,17 @@ PANEL = 48  # pixels of the text panel below the arena (a multiple of 16)
 
 @dataclasses.dataclass(frozen=True)
 class RunTeam:
-    """A run's best team and the plan (task, evaluator factory) rebuilt from its config.yaml, ready to replay."""
+    """A run's best team and its Setup (task, evaluator factory) rebuilt from its config.yaml, ready to replay."""
 
     run_dir: Path
-    plan: object  # cone_mj.experiment.plan.Plan
+    setup: object  # cone_mj.rundir.settings.Setup
     team: np.ndarray  # (n_predators, 144)
 
     def evaluator(self, n_epochs: int | None = None, iterations: int | None = None):
         """An Evaluator of the run's task and prey (its own epochs and iterations unless given)."""
         from cone_mj.evaluate.evaluator import Evaluator
 
-        factory = self.plan.factory
+        factory = self.setup.factory
         options = dict(factory.overrides)
         if iterations is not None:
             options["iterations"] = checks.integer("--iterations", iterations, 1)
@@ -39,16 +39,16 @@ class RunTeam:
 
     def default_seed(self) -> int:
         """The evaluation seed of the run's first held-out lifetime (summary.json's test)."""
-        from cone_mj.experiment.run import heldout_seeds
+        from cone_mj.rundir.heldout import heldout_seeds
 
-        return int(heldout_seeds(self.plan.seed)[0])
+        return int(heldout_seeds(self.setup.seed)[0])
 
 
 def load_best_team(run_dir: str | Path) -> RunTeam:
-    """The best team of a run directory (cone_mj.analysis.results.best_team), checked against the run's task;
+    """The best team of a run directory (cone_mj.analysis.teams.best_team), checked against the run's task;
     ValueError (one line naming the path) when it is not a run directory or the team does not fit."""
-    from cone_mj.analysis.results import best_team
-    from cone_mj.experiment import rundir
+    from cone_mj import rundir
+    from cone_mj.analysis.teams import best_team
 
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
@@ -57,7 +57,7 @@ def load_best_team(run_dir: str | Path) -> RunTeam:
         if not (run_dir / name).is_file():
             raise ValueError(f"--team={str(run_dir)!r} is not allowed: it is not a cone_mj run directory (no {name})")
     found = best_team(run_dir)
-    p, team, path = found.plan, found.team, run_dir / rundir.BEST_TEAM
+    p, team, path = found.setup, found.team, run_dir / rundir.BEST_TEAM
     expected = (p.task.n_predators, CONTROLLER_GENES)
     if team.shape != expected:
         raise ValueError(f"{path}: a team of shape {team.shape} is not allowed: expected {expected} "
@@ -167,7 +167,7 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
     import matplotlib.image as mpimg
 
     best = load_best_team(run_dir)
-    epochs = best.plan.factory.n_epochs if epochs is None else checks.integer("--epochs", epochs, 1)
+    epochs = best.setup.factory.n_epochs if epochs is None else checks.integer("--epochs", epochs, 1)
     seed = best.default_seed() if seed is None else checks.seed("--seed", seed)
     size = checks.integer("size", size, 64, 2048) // 16 * 16  # ffmpeg's macro blocks
     out = Path(out)

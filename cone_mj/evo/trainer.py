@@ -78,7 +78,7 @@ def train(
 
 def run(name: str, evaluator, generations: int, seed: int = 0, **params) -> TrainResult:
     """Build method `name` (cne, ccga, mesp, cone, cone-1..4) for the evaluator's team size and train it."""
-    from cone_mj.evo import make_method  # the registry lives in the package root
+    from cone_mj.evo.registry import make_method
 
     params.setdefault("n_predators", evaluator.n_predators)
     return train(make_method(name, seed=seed, **params), evaluator, generations)

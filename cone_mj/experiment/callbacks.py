@@ -17,7 +17,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, open_dict, read_write
 
-from cone_mj.experiment import rundir
+from cone_mj import rundir
 from cone_mj.experiment.errors import hydra_error
 from cone_mj.experiment.plan import ConfigError
 from cone_mj.experiment.plan import plan as _plan

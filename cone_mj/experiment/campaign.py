@@ -16,8 +16,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from cone_mj import rundir
 from cone_mj.analysis.discovery import LoadError, find_runs
-from cone_mj.experiment import rundir
 
 PROG = "cone-mj-collect"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
@@ -29,7 +29,7 @@ KEPT = (*NEEDED, str(OVERRIDES))
 def run_name(run_dir: Path) -> str:
     """`<method>_<task tag>_seed<N>` from the run's config (unique within one experiment of a campaign)."""
     from cone_mj.analysis.results import _config
-    from cone_mj.experiment.schema import task_tag
+    from cone_mj.rundir.config import task_tag
 
     c = _config(run_dir)
     t = c["task"]
@@ -111,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         if args.from_tidy:
-            from cone_mj.analysis.tidy_runs import from_tidy
+            from cone_mj.experiment.tidy_runs import from_tidy
 
             written, skipped = from_tidy(args.from_tidy, args.into), []
         else:

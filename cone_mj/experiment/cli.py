@@ -103,10 +103,11 @@ def _job(cfg) -> float:
     """Hydra's task function: one run in Hydra's output directory; returns its best fitness (for sweepers)."""
     from hydra.core.hydra_config import HydraConfig
 
-    from cone_mj.experiment import rundir
+    from cone_mj import rundir
     from cone_mj.experiment.callbacks import CREATED
     from cone_mj.experiment.plan import ConfigError, plan
-    from cone_mj.experiment.run import RunError, format_summary, run_experiment
+    from cone_mj.experiment.run import RunError, run_experiment
+    from cone_mj.experiment.summary import format_summary
 
     hc = HydraConfig.get()
     run_dir = Path(hc.runtime.output_dir)
@@ -136,8 +137,8 @@ def _hydra(argv: list[str]) -> int:
     """Run the Hydra app with this command line; Hydra's errors come back as exceptions, told in one line."""
     import hydra
 
+    from cone_mj import rundir
     from cone_mj.core.paths import conf_dir
-    from cone_mj.experiment import rundir
     from cone_mj.experiment.callbacks import CREATED, RESERVED, Refused
     from cone_mj.experiment.schema import register
 
@@ -171,11 +172,13 @@ def _hydra(argv: list[str]) -> int:
 
 # -- resume -------------------------------------------------------------------------------------
 def resume(path: str, others: list[str]) -> int:
-    from cone_mj.experiment import rundir
-    from cone_mj.experiment.checkpoint import CheckpointError
+    from cone_mj import rundir
     from cone_mj.experiment.plan import ConfigError, plan
-    from cone_mj.experiment.run import RunError, format_summary, run_experiment
-    from cone_mj.experiment.schema import migrate, to_plain
+    from cone_mj.experiment.run import RunError, run_experiment
+    from cone_mj.experiment.schema import to_plain
+    from cone_mj.experiment.summary import format_summary
+    from cone_mj.rundir.checkpoint import CheckpointError
+    from cone_mj.rundir.config import migrate
 
     if not path.strip():
         raise UsageError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")

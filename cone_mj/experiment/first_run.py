@@ -57,8 +57,8 @@ def film_fittest(sweep: Path, report_dir: Path) -> tuple[str, dict] | None:
     import pandas as pd
 
     from cone_mj.analysis.video import load_best_team, render_capture
-    from cone_mj.experiment.run import heldout_seeds
     from cone_mj.experiment.run_figures import RENDER_FRAMES, RENDER_SIZE
+    from cone_mj.rundir.heldout import heldout_seeds
 
     runs = pd.read_csv(report_dir / "runs.csv").sort_values("test_capture_fitness", ascending=False, kind="stable")
     if runs.empty:
@@ -68,8 +68,8 @@ def film_fittest(sweep: Path, report_dir: Path) -> tuple[str, dict] | None:
     summary = json.loads((run_dir / "summary.json").read_text())
     per = summary["test"]["capture_per_lifetime"]
     lifetime = next((i for i, c in enumerate(per) if c > 0), 0)
-    plan = load_best_team(run_dir).plan
-    epochs = min(plan.factory.n_epochs, max(1, RENDER_FRAMES // plan.task.iterations))
+    setup = load_best_team(run_dir).setup
+    epochs = min(setup.factory.n_epochs, max(1, RENDER_FRAMES // setup.task.iterations))
     _, _, video = render_capture(run_dir, sweep / "capture.mp4", epochs=epochs,
                                  seed=int(heldout_seeds(int(best["seed"]))[lifetime]), png=sweep / "capture.png",
                                  size=RENDER_SIZE)  # fmt: skip
@@ -86,8 +86,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.seed < 0:
         print(f"{PROG}: error: --seed {args.seed} is not allowed: a seed is >= 0", file=sys.stderr)
         return 2
+    from cone_mj import rundir
     from cone_mj.analysis.report import write_report
-    from cone_mj.experiment import rundir
 
     sweep = Path(args.out) if args.out else rundir.reserve(Path("runs") / "first" / rundir.stamp())
     started = time.perf_counter()

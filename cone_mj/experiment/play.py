@@ -12,11 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
+from cone_mj import rundir
 from cone_mj.control import HeuristicPredator
 from cone_mj.core import checks
 from cone_mj.core.gl import is_gl_error, render_error
 from cone_mj.evaluate.evaluator import Evaluator
-from cone_mj.experiment import rundir
 from cone_mj.tasks import get_task
 
 # an epoch played or filmed here is traced (and framed) whole in memory: at most 10 of the paper's epochs

@@ -14,18 +14,16 @@ generation and ends with the same metrics and best team as an uninterrupted run.
 
 from __future__ import annotations
 
-import io
-import json
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
-from cone_mj.experiment import checkpoint, metrics, run_figures, rundir
+from cone_mj import rundir
 from cone_mj.experiment.errors import error_line
 from cone_mj.experiment.plan import Plan
-from cone_mj.experiment.progress import Progress, duration
+from cone_mj.experiment.progress import Progress
+from cone_mj.experiment.summary import finish
+from cone_mj.rundir import best_team, checkpoint, metrics
 
 
 class RunError(RuntimeError):
@@ -46,24 +44,6 @@ def make_pool(plan: Plan):
     from cone_mj.evaluate.pools.local import EvaluationPool
 
     return EvaluationPool(plan.factory, n_workers=plan.workers, chunks_per_worker=plan.chunks_per_worker)
-
-
-def _atomic_npz(path: Path, **arrays) -> None:
-    buf = io.BytesIO()
-    np.savez(buf, **arrays)
-    rundir.atomic_write_bytes(path, buf.getvalue())
-
-
-def write_best_team(run_dir: Path, plan: Plan, method) -> None:
-    st, p = method.state, method.params
-    _atomic_npz(
-        run_dir / rundir.BEST_TEAM,
-        team=np.asarray(st.run_best_team, dtype=float),
-        fitness=np.float64(np.nan if st.run_best_fitness is None else st.run_best_fitness),
-        generation=np.int64(st.run_best_generation),
-        method=np.array(plan.method), task=np.array(plan.task.name), seed=np.int64(plan.seed),
-        hidden_units=np.int64(p.hidden_units), neuron_genes=np.int64(p.neuron_genes),
-    )  # fmt: skip
 
 
 def _check_fresh(run_dir: Path) -> None:
@@ -205,7 +185,7 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
         if state["metrics"] is None:
             state["metrics"] = metrics.MetricsFile.create(run_dir / rundir.METRICS, state["columns"])
         state["metrics"].append(line)
-        write_best_team(run_dir, plan, m)
+        best_team.write_best_team(run_dir, plan, m)
         rate = record["evaluations"] / record["seconds"] if record["seconds"] > 0 else None
         bar.update(m.state.generation, record["best_fitness"], rate, m.state.run_best_fitness)
 
@@ -218,118 +198,3 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
                        f"(continue it with cone-mj resume={run_dir})") from e
     finally:
         bar.close()
-
-
-TEST_LIFETIMES = 10  # held-out lifetimes on which summary.json reports the best team
-
-
-def heldout_seeds(seed: int, n: int = TEST_LIFETIMES) -> np.ndarray:
-    """Evaluation seeds of the held-out test, from the run seed, apart from every evolution seed."""
-    return np.random.SeedSequence(entropy=int(seed), spawn_key=(0x7E57,)).generate_state(n, np.uint64)
-
-
-def heldout_test(plan: Plan, method) -> dict | None:
-    """The run's best team on TEST_LIFETIMES held-out lifetimes (in this process): fitness and capture fitness."""
-    st = method.state
-    if st.run_best_fitness is None:
-        return None
-    evaluator = plan.factory()
-    seeds = heldout_seeds(plan.seed)
-    teams = np.repeat(np.asarray(st.run_best_team, dtype=float)[None], len(seeds), axis=0)
-    res = evaluator.evaluate(teams, seeds)
-    capture = np.asarray(res.capture_fitness, dtype=float)
-    return {
-        "lifetimes": len(seeds),
-        "fitness": float(np.mean(res.team_fitness)),
-        "capture_fitness": float(capture.mean()),
-        "capture_fitness_sd": float(capture.std()),
-        "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
-        "capture_per_lifetime": [float(v) for v in capture],  # in the order of heldout_seeds
-    }
-
-
-def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> dict:
-    """Write best_team.npz and summary.json (with the held-out test of the best team), then draw the run's
-    figures (`render`, unless render=false) and record them in summary.json; return the summary."""
-    write_best_team(run_dir, plan, method)
-    rows = metrics.read(run_dir / rundir.METRICS) if (run_dir / rundir.METRICS).exists() else []
-    best = [float(r["best_fitness"]) for r in rows]
-    mean_capture = [float(r["mean_capture_fitness"]) for r in rows]
-    st, p = method.state, method.params
-    spec = plan.task
-    summary = {
-        "method": plan.method,
-        "task": plan.task.name,
-        "protocol": plan.config["protocol"]["name"],
-        "prey": plan.config["prey"]["file"] or plan.config["prey"]["name"],
-        "seed": plan.seed,
-        "idle_exclusion": bool(spec.idle_exclusion),
-        "approach_weight": float(spec.approach_weight),
-        "approach_rule": spec.approach_rule,
-        "physics": spec.world.physics,
-        "population_size": p.population_size,
-        "n_predators": p.n_predators,
-        "generations": plan.generations,
-        "generations_done": st.generation,
-        "complete": st.generation >= plan.generations,
-        # the run's best team: the generation's candidate with the best score on the validation lifetimes
-        "best_fitness": None if st.run_best_fitness is None else float(st.run_best_fitness),
-        "best_generation": int(st.run_best_generation),
-        "best_chosen_by": f"validation on {p.validation_lifetimes} lifetimes" if p.validation_lifetimes
-        else "the generation's own score",
-        "first_best_fitness": best[0] if best else None,
-        "last_best_fitness": best[-1] if best else None,
-        "max_capture_fitness": max((float(r["max_capture_fitness"]) for r in rows), default=None),
-        "first_mean_capture_fitness": mean_capture[0] if rows else None,
-        "last_mean_capture_fitness": mean_capture[-1] if rows else None,
-        "test": heldout_test(plan, method),
-        "evaluations": int(st.total_evaluations),
-        "evaluations_per_generation": int(p.evaluations_per_generation),  # the same budget for every method
-        "validation_evaluations": int(sum(int(r.get("validation_evaluations") or 0) for r in rows)),
-        "iterations": int(sum(int(r["iterations"]) for r in rows)),
-        "wall_seconds": float(elapsed),
-        "segments": int(segments),
-        "run_dir": str(run_dir),
-        "versions": rundir.versions(),
-        "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
-        "render": None,  # render=false, or not drawn yet
-    }
-    _write_summary(run_dir, summary)
-    if plan.render:  # only now: whatever happens while drawing, the run above is complete
-        summary["render"] = run_figures.render(plan, run_dir, summary, heldout_seeds(plan.seed))
-        summary["files"] += [summary["render"][k] for k in ("curves", "video", "png") if summary["render"][k]]
-        try:
-            _write_summary(run_dir, summary)
-        except OSError as e:  # the summary written above stays, whole
-            run_figures.warn(f"{rundir.SUMMARY} does not record the figures", e)
-    return summary
-
-
-def _write_summary(run_dir: Path, summary: dict) -> None:
-    rundir.atomic_write_bytes(run_dir / rundir.SUMMARY, (json.dumps(summary, indent=2) + "\n").encode())
-
-
-def format_summary(summary: dict) -> str:
-    """The lines printed at the end of a run."""
-    lines = [
-        f"{summary['method']} on {summary['task']}, protocol {summary['protocol']}, {summary['prey']} prey, "
-        f"seed {summary['seed']}: {summary['generations_done']}/{summary['generations']} generations, "
-        f"{summary['evaluations']} evaluations in {duration(summary['wall_seconds'])}",
-    ]
-    if summary["best_fitness"] is not None:
-        lines.append(
-            f"best fitness {summary['best_fitness']:.4g} (generation {summary['best_generation']}); "
-            f"generation best: first {summary['first_best_fitness']:.4g}, last {summary['last_best_fitness']:.4g}"
-        )
-    test = summary.get("test")
-    if test is not None:
-        lines.append(
-            f"best team on {test['lifetimes']} held-out lifetimes: fitness {test['fitness']:.4g}, "
-            f"capture fitness (iterations immobilized, the paper's) {test['capture_fitness']:.4g} "
-            f"+- {test['capture_fitness_sd']:.3g}, captures in {test['lifetimes_with_capture']}/{test['lifetimes']}"
-        )
-    line = run_figures.figures_line(summary, TEST_LIFETIMES)
-    if line:
-        lines.append(line)
-    lines.append(f"run directory: {summary['run_dir']}")
-    return "\n".join(lines)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cone_mj.experiment import rundir
+from cone_mj import rundir
 from cone_mj.experiment.errors import error_line
 
 RENDER_SIZE = 512  # pixels of the video's arena (a quick run's 2 x 150 frames: about 16 s on 2 busy cores)

@@ -13,6 +13,8 @@ from typing import Any
 
 from omegaconf import II, MISSING, DictConfig, OmegaConf
 
+from cone_mj.rundir.config import migrate, task_tag
+
 
 @dataclass
 class MethodConfig:
@@ -91,15 +93,6 @@ def register() -> None:
         OmegaConf.register_new_resolver("cone_mj_options", options_text)
 
 
-def task_tag(name, team_type=None, task_id=None) -> str:
-    """Short task name for run directories: team2, val1."""
-    if name == "pursuit" and team_type is not None:
-        return f"team{team_type}"
-    if name == "validation" and task_id is not None:
-        return f"val{task_id}"
-    return str(name)
-
-
 def to_plain(cfg) -> dict:
     """A DictConfig (or a Config dataclass) as a plain, resolved dict without Hydra's node."""
     if dataclasses.is_dataclass(cfg):
@@ -108,14 +101,6 @@ def to_plain(cfg) -> dict:
         return {k: OmegaConf.to_container(v, resolve=True) if isinstance(v, DictConfig) else v
                 for k in cfg.keys() if k != "hydra" for v in (cfg[k],)}
     return {k: v for k, v in dict(cfg).items() if k != "hydra"}
-
-
-def migrate(data: dict) -> dict:
-    """A config written by an earlier version, in today's keys (eval.backend is now eval.pool)."""
-    ev = data.get("eval")
-    if isinstance(ev, dict) and "backend" in ev and "pool" not in ev:
-        data = {**data, "eval": {("pool" if k == "backend" else k): v for k, v in ev.items()}}
-    return data
 
 
 def structured(data) -> DictConfig:

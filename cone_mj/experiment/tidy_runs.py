@@ -113,7 +113,7 @@ def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
         (run / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
         (run / "versions.json").write_text(json.dumps(summary.get("versions", {}), indent=1) + "\n")
         (run / "RECONSTRUCTED.md").write_text(
-            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.analysis.tidy_runs: the "
+            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.experiment.tidy_runs: the "
             "run directory itself is gone. config.yaml is today's composition of the overrides in "
             ".hydra/overrides.yaml; no best_team.npz survives.\n")  # fmt: skip
         written.append(run)

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cone_mj.rundir.files import atomic_write
 from cone_mj.world.config import PHYSICS
 
 PROG = "python -m cone_mj.experiment.transfer"
@@ -32,7 +33,7 @@ def in_physics(factory, physics: str):
 def transfer(run_dir: str | Path, lifetimes: int = 10) -> dict:
     """Capture fitness and fitness of the run's best team in each physics, trained one first."""
     from cone_mj.experiment.plan import plan as make_plan
-    from cone_mj.experiment.run import heldout_seeds
+    from cone_mj.rundir.heldout import heldout_seeds
 
     run_dir = Path(run_dir)
     config, best = run_dir / "config.yaml", run_dir / "best_team.npz"
@@ -78,7 +79,7 @@ def main(argv=None) -> int:
     ratio = result["transfer_ratio"]
     print("transfer ratio (other / trained capture fitness): " + ("n/a (no capture when trained)" if ratio is None
                                                                    else f"{ratio:.3f}"))
-    (Path(args.run_dir) / "transfer.json").write_text(json.dumps(result, indent=2) + "\n")
+    atomic_write(Path(args.run_dir) / "transfer.json", (json.dumps(result, indent=2) + "\n").encode())
     return 0
 
 

@@ -6,7 +6,7 @@ as JSON text); the runner adds its own fields (generation, metrics rows,
 elapsed time, the config fingerprint). Writing is a small commit protocol so
 that a SIGKILL at any instant leaves a loadable checkpoint:
 
-1. the arrays go to `state.next.npz` (fsync);
+1. the arrays go to `state.next.npz` (whole, fsync: `files.atomic_write`, as every file of a run);
 2. `state.json`, naming the sha256 of those arrays, replaces the old one
    atomically (tmp file + os.replace): this is the commit;
 3. `state.next.npz` is renamed to `state.npz`.
@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cone_mj.experiment.rundir import atomic_write_bytes, fsync_dir
+from cone_mj.rundir.files import atomic_write, fsync_dir
 
 FORMAT = "cone_mj-checkpoint"
 VERSION = 2  # 2: state.json carries its own sha256
@@ -84,11 +84,8 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
     }
     doc["sha256"] = _doc_sha256(doc)
     try:
-        with open(folder / NEXT_NPZ, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        atomic_write_bytes(folder / STATE_JSON, (json.dumps(doc, indent=1, allow_nan=True) + "\n").encode())
+        atomic_write(folder / NEXT_NPZ, data)
+        atomic_write(folder / STATE_JSON, (json.dumps(doc, indent=1, allow_nan=True) + "\n").encode())
     except BaseException:  # nothing committed: the previous checkpoint stands, without the partial arrays
         (folder / NEXT_NPZ).unlink(missing_ok=True)
         raise

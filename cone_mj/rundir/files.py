@@ -1,18 +1,16 @@
-"""Run directories under runs/: names, reservation, the files of a run, cleanup of empty Hydra dirs."""
+"""A run directory as such: the names of its files, writing them whole or not at all, its lock, reserving a fresh
+one and removing one Hydra made for a run that never started."""
 
 from __future__ import annotations
 
 import contextlib
 import datetime as _dt
+import errno
 import fcntl
-import json
+import itertools
 import os
-import platform
 import shutil
-import subprocess
 from pathlib import Path
-
-import yaml
 
 CONFIG = "config.yaml"  # the resolved config (everything but Hydra's node)
 METRICS = "metrics.csv"  # one row per generation
@@ -27,10 +25,8 @@ RENDERED = (CURVES, VIDEO, STILL)
 LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
 HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
 RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT, *RENDERED)
-# the packages whose versions can change a run's numbers
-VERSIONED = ("cone_mj", "mujoco", "dm_control", "numpy", "hydra-core")
-# the ones whose change alters physics or numerics: a resume under another version is refused unless allowed
-NUMERIC = ("mujoco", "numpy")
+TMP_SUFFIX = ".tmp"  # atomic_write's temporary files: .<name>.<pid>-<n>.tmp beside the target
+_TMP_SERIAL = itertools.count()
 
 
 def stamp() -> str:
@@ -106,96 +102,29 @@ def lock(run_dir: str | Path):
         os.close(fd)  # closing releases the lock
 
 
-def write_config(run_dir: Path, config: dict) -> None:
-    """Write the resolved config; refuses to replace an existing one."""
-    target = Path(run_dir) / CONFIG
-    with open(target, "x") as f:  # "x": never overwrite
-        yaml.safe_dump(config, f, sort_keys=False)
-
-
-def versions(extra: tuple[str, ...] = ()) -> dict:
-    """The versions of Python and of the packages that can change a run's numbers (and of `extra` ones), in
-    this process."""
-    from importlib import metadata
-
-    found = {"python": platform.python_version()}
-    for name in (*VERSIONED, *extra):
-        try:
-            found[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            found[name] = None
-    found["cone_mj_commit"] = source_commit()
-    return found
-
-
-def source_commit() -> str | None:
-    """The git commit of the cone_mj source this process runs (+ '-dirty' with uncommitted changes to tracked
-    files), or None outside a git checkout: which code made a run, beyond the package version."""
-    here = Path(__file__).resolve().parent
-    try:
-        head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True,
-                              timeout=5)  # fmt: skip
-        if head.returncode:
-            return None
-        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=5).stdout.strip()  # fmt: skip
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return head.stdout.strip() + ("-dirty" if dirty else "")
-
-
-def write_versions(run_dir: Path) -> None:
-    """Record this process's versions in a new run directory."""
-    atomic_write_bytes(Path(run_dir) / VERSIONS, (json.dumps(versions(), indent=1) + "\n").encode())
-
-
-def version_changes(run_dir: str | Path, only: tuple[str, ...] | None = None) -> list[str]:
-    """'name recorded -> now' for each version (of `only`, default all) that differs from the run's
-    versions.json (none when absent)."""
-    try:
-        recorded = json.loads((Path(run_dir) / VERSIONS).read_text())
-    except (OSError, ValueError):
-        return []
-    if not isinstance(recorded, dict):
-        return []
-    now = versions()  # a key the run did not record (cone_mj_commit before 2026-12-15) is not a change
-    return [f"{k} {recorded[k]} -> {v}" for k, v in now.items()
-            if k in recorded and recorded[k] != v and (only is None or k in only)]  # fmt: skip
-
-
-def read_config(run_dir: str | Path) -> dict:
-    """The resolved config of an existing run directory; ValueError when it is not one."""
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise ValueError(f"resume={str(run_dir)!r} is not allowed: no such run directory")
-    target = run_dir / CONFIG
-    if not target.is_file():
-        raise ValueError(f"resume={str(run_dir)!r} is not allowed: it is not a cone_mj run directory (no {CONFIG})")
-    try:
-        data = yaml.safe_load(target.read_text())
-    except yaml.YAMLError as e:
-        raise ValueError(f"{target} is damaged: {str(e).splitlines()[0]}") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"{target} is damaged: it is not a mapping")
-    return data
-
-
-def atomic_write_bytes(target: Path, data: bytes) -> None:
-    """Write `data` to `target` through a temporary file and os.replace (readers never see half a file)."""
+def atomic_write(target: str | Path, data: bytes, *, exclusive: bool = False) -> None:
+    """Write `data` to `target` whole or not at all: a temporary file in the same directory, flushed and fsynced,
+    then renamed over the target (os.replace), so a full disk or a kill leaves the previous file (or none), never
+    part of one. Every file the runner writes into a run directory goes through here; `exclusive` refuses
+    (FileExistsError) to replace an existing target."""
     target = Path(target)
-    tmp = target.with_name(target.name + ".tmp")
+    if exclusive and target.exists():
+        raise FileExistsError(errno.EEXIST, "a run never replaces this file", str(target))
+    tmp = target.with_name(f".{target.name}.{os.getpid()}-{next(_TMP_SERIAL)}{TMP_SUFFIX}")
     try:
         with open(tmp, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
-    except BaseException:  # a full disk: no partial file is left, the target is untouched
+        os.replace(tmp, target)
+    except BaseException:  # a full disk: the partial file goes, the target is untouched
         tmp.unlink(missing_ok=True)
         raise
-    os.replace(tmp, target)
+    fsync_dir(target.parent)
 
 
 def fsync_dir(path: Path) -> None:
+    """Make a rename in `path` durable (best effort: some filesystems cannot fsync a directory)."""
     try:
         fd = os.open(path, os.O_RDONLY)
     except OSError:

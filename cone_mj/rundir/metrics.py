@@ -1,5 +1,9 @@
 """metrics.csv: one row per generation, appended and flushed (fsync) as each generation ends.
 
+The header is written whole (`files.atomic_write`); rows are appended by design: a run killed mid-append
+leaves half a line, which a resume drops and rewrites from its checkpoint (`MetricsFile.reopen`) and the
+read side skips, so every complete row stays readable.
+
 Columns follow the trainer's per-generation record (docs/algorithms.md):
 per-population lists become `pop<i>_<name>` columns, other lists (CONE's
 `between_pairs`) a JSON cell; the runner adds `run_best_fitness` and
@@ -17,6 +21,8 @@ import os
 from pathlib import Path
 
 import numpy as np
+
+from cone_mj.rundir.files import atomic_write
 
 WALL_COLUMNS = ("eval_seconds", "evals_per_second", "seconds", "elapsed")
 
@@ -73,10 +79,7 @@ class MetricsFile:
     @classmethod
     def create(cls, path: str | Path, columns: list[str]) -> MetricsFile:
         path = Path(path)
-        with open(path, "x") as f:  # a new run never overwrites metrics
-            f.write(header(columns))
-            f.flush()
-            os.fsync(f.fileno())
+        atomic_write(path, header(columns).encode(), exclusive=True)  # a new run never overwrites metrics
         return cls(path, columns, 0)
 
     def append(self, line: str) -> None:

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from cone_mj.analysis import baselines
-from cone_mj.analysis.results import load_runs, plan_from
+from cone_mj.analysis.results import load_runs
+from cone_mj.analysis.teams import setup_of
 from cone_mj.analysis.video import load_best_team, replay
 
 
@@ -19,10 +20,10 @@ def cone_run(sweep):
 @pytest.mark.parametrize("kind", baselines.BASELINES)
 def test_a_baseline_starts_where_the_best_teams_test_starts(cone_run, kind):
     best = load_best_team(cone_run)
-    seeds = baselines.heldout(best.plan)
-    n_ep = best.plan.factory.n_epochs
+    seeds = baselines.heldout(best.setup)
+    n_ep = best.setup.factory.n_epochs
     _, team = replay(best, seeds, n_ep)
-    res, _ = baselines.rollout(kind, plan_from(cone_run), seeds, trace=True)
+    res, _ = baselines.rollout(kind, setup_of(cone_run), seeds, trace=True)
     start_team, start_base = team.trace["pose"][0], res.trace["pose"][0]  # observed before the first step
     assert start_team.shape == start_base.shape and np.array_equal(start_team, start_base)
     # and the controllers differ, so the trajectories part ways afterwards
@@ -30,19 +31,19 @@ def test_a_baseline_starts_where_the_best_teams_test_starts(cone_run, kind):
 
 
 def test_the_random_baseline_scores_as_the_held_out_test_does(cone_run):
-    plan = plan_from(cone_run)
-    got = baselines.score("random", plan)
-    teams = baselines.random_teams(plan, got["lifetimes"])
-    res = plan.factory().evaluate(teams, baselines.heldout(plan))
+    setup = setup_of(cone_run)
+    got = baselines.score("random", setup)
+    teams = baselines.random_teams(setup, got["lifetimes"])
+    res = setup.factory().evaluate(teams, baselines.heldout(setup))
     assert got["capture_per_lifetime"] == [float(v) for v in res.capture_fitness]
     assert got["fitness"] == pytest.approx(float(np.mean(res.team_fitness)), abs=1e-12)
-    low, high = baselines.init_range(plan)
+    low, high = baselines.init_range(setup)
     assert teams.min() >= low and teams.max() <= high and teams.shape[1:] == (3, 144)
 
 
 def test_the_heuristic_baseline_of_a_run_equals_the_test_of_the_same_lifetimes(cone_run):
-    plan = plan_from(cone_run)
-    got = baselines.score("heuristic", plan, lifetimes=3)
+    setup = setup_of(cone_run)
+    got = baselines.score("heuristic", setup, lifetimes=3)
     summary = json.loads((cone_run / "summary.json").read_text())
     assert got["lifetimes"] == 3 and summary["test"]["lifetimes"] == 10
     assert len(got["capture_per_lifetime"]) == 3 and got["fitness"] >= 0
@@ -50,11 +51,11 @@ def test_the_heuristic_baseline_of_a_run_equals_the_test_of_the_same_lifetimes(c
 
 def test_one_baseline_row_per_data_set_and_seed(sweep):
     runs = load_runs(sweep).runs
-    rows = baselines.baseline_rows(runs, [], plan_from)
+    rows = baselines.baseline_rows(runs, [], setup_of)
     assert list(rows["method"]) == ["heuristic", "random"] and set(rows["seed"]) == {0}
     assert rows["complete"].all() and rows["test_lifetimes"].tolist() == [10, 10]
 
 
 def test_an_unknown_baseline_is_one_line(cone_run):
     with pytest.raises(ValueError, match="baseline 'chaser' is not allowed: choose from heuristic, random"):
-        baselines.rollout("chaser", plan_from(cone_run), [1])
+        baselines.rollout("chaser", setup_of(cone_run), [1])

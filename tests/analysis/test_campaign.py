@@ -6,9 +6,9 @@ import shutil
 import pandas as pd
 import pytest
 
-from cone_mj.analysis import campaign
 from cone_mj.analysis.report import main as report
 from cone_mj.analysis.results import load_runs
+from cone_mj.experiment import campaign
 
 WHERE = ("run", "sweep", "path")  # columns that name where a run lies, not what it is
 
@@ -101,13 +101,13 @@ def test_runs_rebuilt_from_a_reports_tidy_csvs_read_back_as_the_same_frames(swee
 
 
 def test_a_run_whose_process_still_holds_it_is_not_collected(sweep, tmp_path, capsys):
-    from cone_mj.experiment import rundir
+    from cone_mj import rundir
 
     (run,) = [p for p in sweep.iterdir() if p.name.endswith("_cne_team2_seed0")]
     import subprocess
     import sys
 
-    hold = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom cone_mj.experiment import rundir\n"
+    hold = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom cone_mj import rundir\n"
                              "with rundir.lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(60)\n",
                              str(run)], stdout=subprocess.PIPE, text=True)  # fmt: skip
     try:

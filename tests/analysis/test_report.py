@@ -53,7 +53,7 @@ def test_the_report_tables_match_the_runs(made, sweep):
 
 
 def test_the_regulation_table_sums_the_cone_runs_metrics(made, sweep):
-    from cone_mj.experiment.metrics import read
+    from cone_mj.rundir.metrics import read
 
     text = (made / "report.md").read_text()
     reg = _table(text, "## CONE's regulation")

@@ -7,8 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cone_mj.analysis.results import ID_COLUMNS, LoadError, best_team, load_run, load_runs
-from cone_mj.experiment.metrics import read
+from cone_mj.analysis.results import ID_COLUMNS, LoadError, load_run, load_runs
+from cone_mj.analysis.teams import best_team
+from cone_mj.rundir.metrics import read
 from tests.analysis.conftest import METHODS
 
 
@@ -71,7 +72,7 @@ def test_load_run_and_a_run_without_summary_is_flagged(sweep, tmp_path):
 def test_best_team_rebuilds_the_plan_and_evaluates(sweep):
     run = next(p for p in sorted(sweep.iterdir()) if p.name.endswith("cone_team2_seed0"))
     team = best_team(run)
-    assert team.team.shape == (3, 144) and team.plan.method == "cone"
+    assert team.team.shape == (3, 144) and team.setup.method == "cone"
     result = team.evaluate([5, 6])
     assert np.asarray(result.capture_fitness).shape == (2,)
 

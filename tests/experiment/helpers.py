@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.experiment.cli import main
-from cone_mj.experiment.metrics import WALL_COLUMNS
+from cone_mj.rundir.metrics import WALL_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
 # the cheapest real runs: CONE, team type 2, smoke protocol (24 genotypes per population, 50-iteration epochs),

@@ -15,7 +15,7 @@ from .helpers import SMOKE, cli
 
 HOLD_LOCK = """
 import sys, time
-from cone_mj.experiment import rundir
+from cone_mj import rundir
 with rundir.lock(sys.argv[1]):
     print("locked", flush=True)
     time.sleep(120)
@@ -109,17 +109,18 @@ def test_a_hand_edited_checkpoint_is_refused(finished_run, capsys, edit):
 
 
 class _FullDisk:
-    """open() that fails with ENOSPC on the n-th binary write (after writing half), like a disk filling up."""
+    """open() that fails with ENOSPC on the n-th binary write (of a file whose name holds `only`, if given) after
+    writing half, like a disk filling up."""
 
-    def __init__(self, n: int):
-        self.n, self.calls = n, 0
+    def __init__(self, n: int, only: str = ""):
+        self.n, self.calls, self.only = n, 0, only
 
     def __call__(self, path, mode="r", *args, **kwargs):
         import builtins
         import errno
 
         f = builtins.open(path, mode, *args, **kwargs)
-        if "w" in mode and "b" in mode:
+        if "w" in mode and "b" in mode and self.only in str(path):
             self.calls += 1
             if self.calls == self.n:
                 def write(data, _write=f.write):
@@ -133,14 +134,13 @@ class _FullDisk:
 def test_a_full_disk_keeps_the_previous_checkpoint_and_leaves_no_partial_file(tmp_path, monkeypatch):
     import numpy as np
 
-    from cone_mj.experiment import checkpoint, rundir
+    from cone_mj.rundir import checkpoint, files
 
     checkpoint.save(tmp_path, {"genomes": np.arange(4.0), "generation": 1}, {"generation": 1})
     before = sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir())
     for n in (1, 2):  # the arrays, then state.json
         full = _FullDisk(n)
-        monkeypatch.setattr(checkpoint, "open", full, raising=False)
-        monkeypatch.setattr(rundir, "open", full, raising=False)
+        monkeypatch.setattr(files, "open", full, raising=False)  # every file of a run is written by files.atomic_write
         with pytest.raises(OSError, match="No space left"):
             checkpoint.save(tmp_path, {"genomes": np.arange(4.0) + 1, "generation": 2}, {"generation": 2})
         assert sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir()) == before
@@ -150,10 +150,10 @@ def test_a_full_disk_keeps_the_previous_checkpoint_and_leaves_no_partial_file(tm
 
 
 def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypatch, capsys):
-    from cone_mj.experiment import checkpoint
+    from cone_mj.rundir import files
 
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(checkpoint, "open", _FullDisk(2), raising=False)  # generation 1's arrays
+    monkeypatch.setattr(files, "open", _FullDisk(2, only="state.next.npz"), raising=False)  # generation 1's arrays
     code, _, err = cli(capsys, *SMOKE, "protocol.generations=2", "hydra.run.dir=run")
     assert code == 1 and err.count("\n") == 1 and "No space left on device" in err and f"resume={tmp_path / 'run'}" in err, err
     assert not (tmp_path / "run" / "checkpoint" / "state.next.npz").exists()

@@ -3,7 +3,7 @@ line and no run directory."""
 
 import pytest
 
-from cone_mj.experiment.rundir import read_config
+from cone_mj.rundir import read_config
 
 from .helpers import SMOKE, cli, run_dirs
 

@@ -5,7 +5,7 @@ import pytest
 
 from cone_mj.core.checks import CheckError
 from cone_mj.evo.registry import get
-from cone_mj.experiment import memory
+from cone_mj.rundir import memory
 
 from .helpers import cli
 

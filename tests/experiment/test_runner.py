@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from cone_mj.experiment import checkpoint
-from cone_mj.experiment.metrics import MetricsFile, header
 from cone_mj.experiment.progress import Progress
+from cone_mj.rundir import checkpoint
+from cone_mj.rundir.metrics import MetricsFile, header
 
 from .helpers import SMOKE, cli, cli_process, metrics_without_wall_time, run_dirs, same_results
 
@@ -269,7 +269,7 @@ def test_every_methods_best_team_is_chosen_by_its_validation_score(tmp_path, mon
     every method spends the same evaluations per generation, printed in the first line."""
     from cone_mj.evo.seeds import validation_seeds
     from cone_mj.experiment.plan import plan
-    from cone_mj.experiment.rundir import read_config
+    from cone_mj.rundir import read_config
 
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, *SMOKE, "protocol.generations=2", "-m", "method=cne,ccga,mesp,cone")

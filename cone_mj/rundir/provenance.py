@@ -1,0 +1,66 @@
+"""versions.json: the versions of Python, cone_mj (and its git commit) and the packages that can change a run's
+numbers, recorded when a run starts and compared when it resumes."""
+
+from __future__ import annotations
+
+import json
+import platform
+import subprocess
+from pathlib import Path
+
+from cone_mj.rundir.files import VERSIONS, atomic_write
+
+# the packages whose versions can change a run's numbers
+VERSIONED = ("cone_mj", "mujoco", "dm_control", "numpy", "hydra-core")
+# the ones whose change alters physics or numerics: a resume under another version is refused unless allowed
+NUMERIC = ("mujoco", "numpy")
+
+
+def versions(extra: tuple[str, ...] = ()) -> dict:
+    """The versions of Python and of the packages that can change a run's numbers (and of `extra` ones), in
+    this process."""
+    from importlib import metadata
+
+    found = {"python": platform.python_version()}
+    for name in (*VERSIONED, *extra):
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = None
+    found["cone_mj_commit"] = source_commit()
+    return found
+
+
+def source_commit() -> str | None:
+    """The git commit of the cone_mj source this process runs (+ '-dirty' with uncommitted changes to tracked
+    files), or None outside a git checkout: which code made a run, beyond the package version."""
+    here = Path(__file__).resolve().parent
+    try:
+        head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=5)  # fmt: skip
+        if head.returncode:
+            return None
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5).stdout.strip()  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head.stdout.strip() + ("-dirty" if dirty else "")
+
+
+def write_versions(run_dir: Path) -> None:
+    """Record this process's versions in a new run directory."""
+    atomic_write(Path(run_dir) / VERSIONS, (json.dumps(versions(), indent=1) + "\n").encode())
+
+
+def version_changes(run_dir: str | Path, only: tuple[str, ...] | None = None) -> list[str]:
+    """'name recorded -> now' for each version (of `only`, default all) that differs from the run's
+    versions.json (none when absent)."""
+    try:
+        recorded = json.loads((Path(run_dir) / VERSIONS).read_text())
+    except (OSError, ValueError):
+        return []
+    if not isinstance(recorded, dict):
+        return []
+    now = versions()  # a key the run did not record (cone_mj_commit before 2026-12-15) is not a change
+    return [f"{k} {recorded[k]} -> {v}" for k, v in now.items()
+            if k in recorded and recorded[k] != v and (only is None or k in only)]  # fmt: skip

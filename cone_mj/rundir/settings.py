@@ -1,0 +1,176 @@
+"""What a run's config means for its evaluations: the task and its evaluator factory, the prey and the method
+with its parameters (`Setup`), each value checked by its owner.
+
+The runner's `Plan` is a Setup plus where and how long the run goes; the read side rebuilds a run's Setup from
+its config.yaml (`setup`) to replay its best team or score the baselines on its held-out lifetimes, with the
+same code, so both build the same evaluator.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+from cone_mj.core import checks
+from cone_mj.core.layout import CONTROLLER_GENES, N_HIDDEN, NEURON_GENES
+from cone_mj.rundir import memory
+from cone_mj.rundir.config import migrate
+from cone_mj.tasks.spec import TaskSpec
+
+# task options that other config entries own, and the key that owns each
+OWNED_TASK_OPTIONS = {"arena_side": "protocol.arena_side", "iterations": "protocol.iterations",
+                      "idle_exclusion": "idle_exclusion", "approach_weight": "protocol.approach_weight",
+                      "approach_rule": "protocol.approach_rule"}  # fmt: skip
+
+
+class ConfigError(ValueError):
+    """A config value that is not allowed; the message is one line naming the value and what is allowed."""
+
+
+@dataclass(frozen=True)
+class Setup:
+    """A run's evaluations as its config sets them: the method and its parameters, the evaluator factory, the task."""
+
+    config: dict  # the whole config as plain data
+    method: str  # registry name
+    method_params: dict  # n_predators, population_size and method.params
+    factory: Any  # EvaluatorFactory
+    task: TaskSpec  # the resolved task, built once
+    seed: int
+
+    def make_method(self):
+        from cone_mj.evo.registry import make_method
+
+        return make_method(self.method, seed=self.seed, **self.method_params)
+
+
+def one_line(error: BaseException) -> str:
+    """The first meaningful line of an exception message (OmegaConf/Hydra messages span many lines)."""
+    for line in str(error).strip().splitlines():
+        if line.strip():
+            return line.strip()
+    return type(error).__name__
+
+
+def check(key: str, fn, *args, **kwargs):
+    """Run one check of core.checks under the config key `key`; ConfigError (one line) when it fails."""
+    try:
+        return fn(key, *args, **kwargs)
+    except checks.CheckError as e:
+        raise ConfigError(str(e)) from None
+
+
+def _task_error(e: checks.CheckError, selector: str, options: dict, owners: dict) -> ConfigError:
+    """An owner's error on a task or world value, under the config key that set it."""
+    keys = {selector: f"task.{selector}", "team_type": "task.team_type", "task_id": "task.task_id",
+            **OWNED_TASK_OPTIONS, **{k: f"task.options.{k}" for k in options}, **owners}  # fmt: skip
+    key = keys.get(e.name)
+    return ConfigError(str(e.renamed(key)) if key else str(e))
+
+
+def idle_exclusion(data: dict) -> bool:
+    """The run's idle exclusion: the top-level key, else the protocol's."""
+    return data["protocol"]["idle_exclusion"] if data["idle_exclusion"] is None else data["idle_exclusion"]
+
+
+def make_factory(data: dict):
+    """The run's EvaluatorFactory (task, prey, epochs, world options), checked by the task registry, the prey's
+    loader and WorldConfig/TaskSpec; ConfigError under the config key that set a bad value."""
+    t, p, prey = data["task"], data["protocol"], data["prey"]
+    from cone_mj.tasks.registry import TASKS
+
+    check("task.name", checks.choice, t["name"], TASKS)
+    family = TASKS[t["name"]]
+    options = dict(t["options"])
+    owners = {"physics": "task.options.physics" if "physics" in options else "protocol.physics"}
+    options.setdefault("physics", p["physics"])  # the protocol's physics unless task.options sets it
+    for key, owner in OWNED_TASK_OPTIONS.items():
+        if key in options:
+            raise ConfigError(f"task.options.{key} is not allowed: set {owner}= instead")
+    other = "task_id" if family.selector == "team_type" else "team_type"
+    if t[other] is not None:
+        raise ConfigError(f"task.{other}={t[other]!r} is not allowed for task={t['name']}: use task.{family.selector}")
+
+    # the prey (its loader checks names and files)
+    from cone_mj.control.prey import PREY_POLICIES, make_prey
+
+    check("prey.name", checks.choice, prey["name"], PREY_POLICIES)
+    prey_arg = prey["file"] if prey["file"] is not None else prey["name"]
+    if prey["file"] is not None and not str(prey["file"]).endswith(".npz"):
+        raise ConfigError(f"prey.file={prey['file']!r} is not allowed: it must be an .npz of prey weights")
+    try:
+        make_prey(prey_arg)
+    except (ValueError, OSError, KeyError) as e:
+        raise ConfigError(f"prey: {one_line(e)}") from None
+
+    from cone_mj.evaluate.factory import EvaluatorFactory
+
+    try:
+        return EvaluatorFactory.make(
+            t["name"], **{family.selector: t[family.selector]}, n_epochs=p["n_epochs"], prey=str(prey_arg),
+            arena_side=p["arena_side"], iterations=p["iterations"], idle_exclusion=idle_exclusion(data),
+            approach_weight=p["approach_weight"], approach_rule=p["approach_rule"], **options,
+        )  # fmt: skip
+    except checks.CheckError as e:
+        raise _task_error(e, family.selector, options, owners) from None
+    except (ValueError, TypeError) as e:
+        raise ConfigError(one_line(e)) from None
+
+
+def setup(data: dict, factory=None, **fields):
+    """The Setup of a config (an earlier version's keys migrated), its method's parameters checked by its
+    Params; ConfigError (one line) on a bad value. `fields` (with `factory`, already made) build a subclass
+    instead (`cls=`: the runner's Plan)."""
+    cls = fields.pop("cls", Setup)
+    data = migrate(data)
+    m, p = data["method"], data["protocol"]
+    factory = make_factory(data) if factory is None else factory
+    task = factory.spec()
+    from cone_mj.evo.registry import get as get_method
+    from cone_mj.evo.registry import method_names
+
+    check("method.name", checks.choice, m["name"], method_names())
+    entry = get_method(m["name"])
+    check("method.population_size", checks.integer, m["population_size"], 1,
+          null="the paper default x protocol.population_scale")
+    params = {**dict(p["method_params"]), **dict(m["params"])}
+    names = sorted(f.name for f in dataclasses.fields(entry.Params))
+    for key in params:
+        where = "method.params" if key in m["params"] else "protocol.method_params"
+        if key in ("n_predators", "population_size"):
+            owner = "task" if key == "n_predators" else "method.population_size"
+            raise ConfigError(f"{where}.{key} is not allowed: it is set by {owner}")
+        if key not in names:
+            allowed = ", ".join(f for f in names if f not in ("n_predators", "population_size"))
+            raise ConfigError(f"{where}.{key} is not a parameter of {m['name']}: allowed are {allowed}")
+
+    def method_error(e: Exception) -> ConfigError:
+        if isinstance(e, checks.CheckError) and e.reason == "too large for this machine":
+            return ConfigError(str(e))
+        if isinstance(e, checks.CheckError) and e.name in params:
+            where = "method.params" if e.name in m["params"] else "protocol.method_params"
+            return ConfigError(f"method {m['name']}: {e.renamed(f'{where}.{e.name}')}")
+        return ConfigError(f"method {m['name']}: {one_line(e)}")
+
+    size = m["population_size"]
+    try:
+        if size is None:  # the method's share of the equal budget, at the protocol's scale
+            probe = entry.Params(n_predators=task.n_predators, **{**params, **entry.fixed})
+            size = probe.population_for(p["population_scale"])
+        method_params = {"n_predators": task.n_predators, "population_size": size, **params}
+        sized = entry.Params(**{**method_params, **entry.fixed})  # no arrays yet: the sizes, checked for memory
+        memory.check_fits(sized, p["n_epochs"], "method.population_size" if m["population_size"] is not None
+                          else "protocol.population_scale")  # fmt: skip
+        result = cls(config=data, method=m["name"], method_params=method_params, factory=factory, task=task,
+                     seed=data["seed"], **fields)  # fmt: skip
+        genes = result.make_method().params.controller_genes  # the method's own checks (elite, ranges, variants)
+    except (ValueError, TypeError) as e:
+        raise method_error(e) from None
+    if genes != CONTROLLER_GENES:
+        where = lambda k: "method.params" if k in m["params"] else "protocol.method_params"  # noqa: E731
+        layout = ", ".join(f"{where(k)}.{k}={params[k]}" for k in ("hidden_units", "neuron_genes") if k in params)
+        raise ConfigError(f"method {m['name']}: {layout} is not allowed: "
+                          f"the predator network is {CONTROLLER_GENES} genes "
+                          f"({N_HIDDEN} hidden units x {NEURON_GENES}, docs/interfaces.md)")
+    return result
