@@ -261,11 +261,7 @@ class Method:
         """The state as numpy arrays and JSON-able scalars (Generator state as JSON text)."""
         if self._phase != 0 or self._pending is not None:
             raise RuntimeError("state_dict() is only available between generations (after advance())")
-        out: dict[str, Any] = {
-            "method": self.name,
-            "seed": self.seed,
-            "params": dataclasses.asdict(self.params),
-        }
+        out: dict[str, Any] = {"method": self.name, "seed": self.seed, "params": dataclasses.asdict(self.params)}
         for f in dataclasses.fields(self.state):
             value = getattr(self.state, f.name)
             if isinstance(value, np.random.Generator):

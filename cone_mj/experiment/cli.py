@@ -18,6 +18,7 @@ import sys
 import threading
 from pathlib import Path
 
+from cone_mj.experiment import config_dir, stopping
 from cone_mj.experiment.errors import hydra_error, override_value
 
 PROG = "cone-mj"
@@ -127,7 +128,7 @@ def _job(cfg) -> float:
         rundir.remove_empty(CREATED)
         raise SystemExit(_error(str(e), 1)) from None
     except KeyboardInterrupt as e:
-        print(f"\n{PROG}: {_stop_word(e)}; continue with: {PROG} resume={run_dir}", file=sys.stderr)
+        print(f"\n{PROG}: {stopping.word(e)}; continue with: {PROG} resume={run_dir}", file=sys.stderr)
         raise SystemExit(getattr(e, "code", 130)) from None
     print(format_summary(summary), flush=True)
     return float(summary["best_fitness"])
@@ -229,25 +230,18 @@ def resume(path: str, others: list[str]) -> int:
     except RunError as e:
         return _error(str(e), 1)
     except KeyboardInterrupt as e:
-        print(f"\n{PROG}: {_stop_word(e)}; continue with: {PROG} resume={path}", file=sys.stderr)
+        print(f"\n{PROG}: {stopping.word(e)}; continue with: {PROG} resume={path}", file=sys.stderr)
         return getattr(e, "code", 130)
     print(format_summary(summary), flush=True)
     return 0
 
 
-# -- stopping -------------------------------------------------------------------------------------
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (`kill`, a scheduler's stop) taken as Ctrl-C: the run stops as it would and says how to resume."""
-
-    code = 128 + signal.SIGTERM
-
-
-def _on_sigterm(signum, frame):
-    raise Terminated()
-
-
-def _stop_word(e: BaseException) -> str:
-    return "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
+def _checked(fn, *args):
+    """fn(*args), its ValueError as a UsageError (one line)."""
+    try:
+        return fn(*args)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
 
 
 # -- entry ----------------------------------------------------------------------------------------
@@ -255,7 +249,7 @@ def main(argv: list[str] | None = None) -> int:
     """`cone-mj [overrides]`: a run, a sweep (-m) or a resume; every bad value ends in one line."""
     if threading.current_thread() is not threading.main_thread():
         return _main(argv)
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    previous = signal.signal(signal.SIGTERM, stopping.on_sigterm)
     try:
         return _main(argv)
     finally:
@@ -281,43 +275,13 @@ def _main(argv: list[str] | None) -> int:
             return resume(path, [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"])
         if not flags:
             _check_not_a_sweep(overrides)
-        _check_config_dir(argv)
+        _checked(config_dir.check, argv)
         shows = [a for a in argv if a in ("--cfg", "-c", "--info", "-i", "--shell-completion", "-sc")]
         if shows and flags:
             raise UsageError(f"{shows[0]} shows one job: do not combine it with {flags[0]} (drop {flags[0]} to see a "
                              "job's config; a sweep's jobs are checked before the first one runs)")  # fmt: skip
         if ("--cfg" in argv or "-c" in argv) and not flags:
-            validate(overrides + _search_path(argv))  # Hydra prints the config without running the job's checks
+            validate(overrides + config_dir.search_path(argv))  # Hydra prints the config without running the job's checks
     except UsageError as e:
         return _error(str(e))
     return _hydra(argv)
-
-
-def _config_dirs(argv: list[str]) -> list[str]:
-    """The directories given with --config-dir / -cd."""
-    dirs = []
-    for i, a in enumerate(argv):
-        if a in ("--config-dir", "-cd") and i + 1 < len(argv):
-            dirs.append(argv[i + 1])
-        elif a.startswith("--config-dir="):
-            dirs.append(a.partition("=")[2])
-    return dirs
-
-
-def _search_path(argv: list[str]) -> list[str]:
-    """The override that puts --config-dir's directories on the compose API's search path, as Hydra's CLI does."""
-    dirs = [f"file://{Path(d).resolve()}" for d in _config_dirs(argv)]
-    return [f"hydra.searchpath=[{','.join(dirs)}]"] if dirs else []
-
-
-def _check_config_dir(argv: list[str]) -> None:
-    """A user's --config-dir may add options, not shadow shipped ones (docs/architecture.md)."""
-    from cone_mj.core.paths import conf_dir
-    from cone_mj.experiment.errors import shadowed_options
-
-    for given in _config_dirs(argv):
-        if not Path(given).is_dir():
-            raise UsageError(f"--config-dir {given} is not allowed: no such directory")
-        clashes = shadowed_options(given, str(conf_dir()))
-        if clashes:
-            raise UsageError(clashes[0] + (f" ({len(clashes) - 1} more)" if len(clashes) > 1 else ""))

@@ -52,25 +52,6 @@ def _yaml_error(e: BaseException) -> str | None:
     return None
 
 
-def shadowed_options(config_dir: str, shipped: str) -> list[str]:
-    """The YAML files under a user's --config-dir named as a shipped option of the same group (Hydra would
-    silently take the shipped one: the shipped config directory comes first in its search path)."""
-    from pathlib import Path
-
-    user, ours = Path(config_dir), Path(shipped)
-    if not user.is_dir():
-        return []
-    found = []
-    for group in sorted(p for p in ours.iterdir() if p.is_dir()):
-        for option in sorted(group.glob("*.yaml")):
-            mine = user / group.name / option.name
-            if mine.is_file():
-                found.append(f"{mine} is not allowed: it has the name of the shipped option "
-                             f"{group.name}={option.stem}, which would win; rename it (e.g. "
-                             f"{group.name}/{option.stem}_mine.yaml, then {group.name}={option.stem}_mine)")  # fmt: skip
-    return found
-
-
 def hydra_error(e: BaseException, overrides: list[str]) -> str:
     """One line for an exception of Hydra's composition or of the planner, from its attributes."""
     from hydra.errors import HydraException, MissingConfigException, OverrideParseException
