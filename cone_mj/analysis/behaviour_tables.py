@@ -6,8 +6,8 @@ from __future__ import annotations
 import pandas as pd
 
 from cone_mj.analysis.lesion import lesion_table
-from cone_mj.analysis.progress import bar
 from cone_mj.analysis.roles import ROLES, role_composition
+from cone_mj.core.progress import bar
 
 
 def roles_by_method(run_dirs) -> tuple[pd.DataFrame, pd.DataFrame]:

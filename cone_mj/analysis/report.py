@@ -20,7 +20,6 @@ import pandas as pd
 from cone_mj.analysis import figures, screen
 from cone_mj.analysis.baselines import BASELINES, baseline_rows
 from cone_mj.analysis.drift import drift_lines, drift_summary
-from cone_mj.analysis.progress import bar
 from cone_mj.analysis.results import LoadError, Runs, find_runs, load_runs
 from cone_mj.analysis.sections import (
     FIG14,
@@ -36,6 +35,7 @@ from cone_mj.analysis.sections import (
     tests_of,
 )
 from cone_mj.analysis.teams import setup_of
+from cone_mj.core.progress import bar
 
 PROG = "cone-mj-report"
 FRAMES = ("runs", "generations", "populations")

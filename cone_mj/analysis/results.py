@@ -236,7 +236,7 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
     with `on_error(run_dir, message)`, that run left out and reported there."""
     dirs = find_runs(path_or_glob)
     if progress:
-        from cone_mj.analysis.progress import bar
+        from cone_mj.core.progress import bar
 
         dirs = bar(dirs, "loading runs")
     rows, gens, pops, keys, errors = [], [], [], [], []

@@ -5,7 +5,8 @@
 - `groups`: the config groups and the registries they mirror; `callbacks`: the Hydra callback that plans jobs;
 - `cli`: the command line (`cone-mj`, `python -m cone_mj`);
 - `run`: one run (evaluator pool + method + trainer + files);
-- `rundir`, `checkpoint`, `metrics`, `progress`: the files of a run directory and the progress bar.
+- `summary`: the held-out test and summary.json (the run directory itself: `cone_mj.rundir`; the progress
+  bar: `cone_mj.core.progress`).
 """
 
 from __future__ import annotations

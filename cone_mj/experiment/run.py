@@ -19,9 +19,9 @@ import time
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.core.progress import Progress
 from cone_mj.experiment.errors import error_line
 from cone_mj.experiment.plan import Plan
-from cone_mj.experiment.progress import Progress
 from cone_mj.experiment.summary import finish
 from cone_mj.rundir import best_team, checkpoint, metrics
 

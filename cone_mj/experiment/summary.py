@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj import rundir
+from cone_mj.core.progress import duration
 from cone_mj.experiment import run_figures
 from cone_mj.experiment.plan import Plan
-from cone_mj.experiment.progress import duration
 from cone_mj.rundir import best_team, metrics
 from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from cone_mj.experiment.progress import Progress
+from cone_mj.core.progress import Progress
 from cone_mj.rundir import checkpoint
 from cone_mj.rundir.metrics import MetricsFile, header
 
