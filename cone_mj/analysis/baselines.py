@@ -15,7 +15,6 @@ import numpy as np
 import pandas as pd
 
 BASELINES = ("heuristic", "random")
-RANDOM_KEY = 0xBA5E  # spawn key of the random teams' stream, apart from every evolution and held-out stream
 
 
 def heldout(setup, lifetimes: int | None = None) -> np.ndarray:
@@ -34,9 +33,10 @@ def init_range(setup) -> tuple[float, float]:
 def random_teams(setup, n: int) -> np.ndarray:
     """n random teams (n, n_predators, 144), U[init_low, init_high], from the run seed's own stream."""
     from cone_mj.core.layout import CONTROLLER_GENES
+    from cone_mj.core.seeds import random_teams_rng
 
     low, high = init_range(setup)
-    rng = np.random.default_rng(np.random.SeedSequence(entropy=int(setup.seed), spawn_key=(RANDOM_KEY,)))
+    rng = random_teams_rng(setup.seed)
     return rng.uniform(low, high, size=(n, setup.task.n_predators, CONTROLLER_GENES))
 
 

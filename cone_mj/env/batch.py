@@ -13,14 +13,13 @@ import numpy as np
 
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
+from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.env.observation import observation_arrays, state_bound
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import BatchSim
-from cone_mj.world.world import World, epoch_streams
-
-PREY_SALT = np.uint64(0x5EED)  # the prey's noise seed is the epoch's controller noise seed ^ this (as everywhere)
+from cone_mj.world.world import World
 
 
 class EpisodeBatch:
@@ -58,7 +57,7 @@ class EpisodeBatch:
         starts = np.stack([self.world.sample_starts(rng) for rng, _ in streams])
         self.noise[idx] = [noise for _, noise in streams]
         self.world.place(self.sim, starts, ids)
-        self.prey.reset(self.noise ^ PREY_SALT)
+        self.prey.reset(prey_noise_seeds(self.noise))
         self.scorer.restart(idx)
         self.t[idx] = 0
         self.captured[idx] = 0.0

@@ -20,6 +20,7 @@ from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
 from cone_mj.core.gl import ensure_backend, is_gl_error, render_error
 from cone_mj.core.layout import N_IR
+from cone_mj.core.seeds import epoch_streams, fresh_seed, prey_noise_seeds
 from cone_mj.env.actions import as_wheels
 from cone_mj.env.observation import observation_arrays, observation_specs, state_bound
 from cone_mj.env.readings import Readings
@@ -28,7 +29,7 @@ from cone_mj.tasks.registry import get_task
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import DataSim
-from cone_mj.world.world import Observation, World, epoch_streams
+from cone_mj.world.world import Observation, World
 
 
 class Physics(engine.Physics):
@@ -124,7 +125,7 @@ class PursuitTask(control.Task):
         sim = physics.sim()
         self.world.place(sim, self.world.sample_starts(rng)[None])
         self._readings.mark(physics.data)  # place sensed the start state
-        self.prey.reset(np.array([noise_seed], np.uint64) ^ np.uint64(0x5EED))
+        self.prey.reset(prey_noise_seeds([noise_seed]))
         self._scorer = Scorer(self.spec, 1)
         self._info, self._reward, self.t = None, 0.0, 0
 
@@ -201,7 +202,7 @@ def load(task: str, *, team_type: int | None = None, task_id: int | None = None,
     prey: "evolved" (default when shipped), "braitenberg", an .npz path or a policy.
     """
     spec = get_task(task, team_type=team_type, task_id=task_id, **overrides)
-    seed = int(np.random.SeedSequence().generate_state(1, np.uint32)[0]) if seed is None else checks.seed("seed", seed)
+    seed = fresh_seed() if seed is None else checks.seed("seed", seed)
     world = World(spec.world)
     physics = Physics.from_model(mj_core.MjModel(world.model))
     env_task = PursuitTask(spec, world, make_prey(prey), seed)

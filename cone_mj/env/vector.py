@@ -15,6 +15,7 @@ import numpy as np
 
 from cone_mj.core import checks
 from cone_mj.core.optional import needs
+from cone_mj.core.seeds import fresh_seed
 from cone_mj.env.actions import as_wheels
 from cone_mj.env.batch import EpisodeBatch
 from cone_mj.env.observation import observation_specs
@@ -53,7 +54,7 @@ class PursuitVectorEnv(VectorEnv):
         self.task = get_task(task, team_type=team_type, task_id=task_id, **overrides)
         self.batch = EpisodeBatch(self.task, num_envs, prey=prey, nthread=nthread)
         self.num_envs = n = self.batch.n
-        base = int(np.random.SeedSequence().generate_state(1, np.uint32)[0]) if seed is None else checks.seed("seed", seed)
+        base = fresh_seed() if seed is None else checks.seed("seed", seed)
         self.batch.reseed(np.arange(n), [base + i for i in range(n)])
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.task.n_predators, 2), np.float64)
         self.action_space = batch_space(self.single_action_space, n)

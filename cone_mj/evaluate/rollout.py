@@ -10,12 +10,13 @@ import dataclasses
 
 import numpy as np
 
+from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.tasks.behaviour import SwitchCounter, make_labeller
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import BatchSim
-from cone_mj.world.world import World, epoch_streams
+from cone_mj.world.world import World
 
 TRACE_FIELDS = ("ir", "light", "pose", "command", "touching", "captured", "qpos")
 
@@ -50,7 +51,7 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
     sim = BatchSim(world.model, n_sims, nthread=nthread) if make_sim is None else make_sim(n_sims)
     world.place(sim, starts)
     predators.reset(noise_seeds)
-    prey.reset(noise_seeds ^ np.uint64(0x5EED))
+    prey.reset(prey_noise_seeds(noise_seeds))
     scorer = Scorer(task, n_sims)
     counter = SwitchCounter((n_sims, npred), len(labeller.labels))
     rec = {f: [] for f in TRACE_FIELDS} if trace else None

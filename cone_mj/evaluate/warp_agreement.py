@@ -13,6 +13,7 @@ import numpy as np
 from cone_mj.control import HeuristicPredator
 from cone_mj.control.prey import make_prey
 from cone_mj.core.layout import CONTROLLER_GENES
+from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.evaluate.warp_evaluator import WarpEvaluator
 from cone_mj.evaluate.warp_sim import WarpSim
@@ -21,7 +22,7 @@ from cone_mj.world import iteration, sensors
 from cone_mj.world.builder import CONTACT_CUTOFF
 from cone_mj.world.config import WorldConfig
 from cone_mj.world.sim import BatchSim
-from cone_mj.world.world import World, epoch_streams
+from cone_mj.world.world import World
 
 SETTLE_ITERATIONS = 5  # wheels: iterations at rest before the fixed commands (see trajectory_error)
 NEAR_RANGE = 1e-4  # m: a rangefinder distance this close to the sensor range is a threshold case
@@ -96,7 +97,7 @@ def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, 
     world.place(c, starts)
     pred, prey = HeuristicPredator(), make_prey(None)
     pred.reset(noise)
-    prey.reset(noise ^ np.uint64(0x5EED))
+    prey.reset(prey_noise_seeds(noise))
     lay, rng_m = world.layout, world.cfg.sensor_range
     out = {"readings": 0, "ir_hits": 0, "contacts": 0, "ir_max_diff": 0.0, "ir_decision_flips": 0,
            "ir_threshold_cases": 0, "contact_distance_max_diff_m": 0.0, "contact_decision_flips": 0,

@@ -7,6 +7,7 @@ it talks to the world only through an evaluator.
 
 from __future__ import annotations
 
+from cone_mj.core.seeds import evaluation_seeds
 from cone_mj.evo.ccga import CCGA, CCGAParams
 from cone_mj.evo.cne import CNE, CNEParams
 from cone_mj.evo.cone import CONE, VARIANTS, CONEParams, CONEState
@@ -14,7 +15,6 @@ from cone_mj.evo.mesp import MESP, MESPParams
 from cone_mj.evo.method import EvalRequest, Method, State
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.registry import default_population_size, make_method, method_names, methods
-from cone_mj.evo.seeds import evaluation_seeds
 from cone_mj.evo.specialization import specialization, switch_summary
 from cone_mj.evo.trainer import TrainResult, run, train
 

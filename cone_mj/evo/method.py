@@ -16,9 +16,9 @@ import numpy as np
 
 from cone_mj.core import checks
 from cone_mj.core.layout import N_HIDDEN, NEURON_GENES
+from cone_mj.core.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json, validation_seeds
 from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams
-from cone_mj.evo.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json, validation_seeds
 from cone_mj.evo.specialization import specialization
 from cone_mj.evo.state import EvalRequest, State, pool_trials
 

@@ -89,6 +89,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="assets/prey")
     args = p.parse_args(argv)
 
+    from cone_mj.core.seeds import PREY_SELECT_SALT, PREY_TEST_SALT, salted_seeds
     from cone_mj.evaluate.factory import EvaluatorFactory
     from cone_mj.evaluate.pools.local import EvaluationPool
     from cone_mj.evo import make_method
@@ -126,13 +127,13 @@ def main(argv=None) -> int:
     with EvaluationPool(factory, n_workers=args.workers) as pool:
         result = train(method, pool, args.generations, callback=keep)
         # a generation's best is a noisy estimate: compare the last candidates on common lifetimes
-        select = np.random.SeedSequence([args.seed, 2**30]).generate_state(args.select_seeds, np.uint64)
+        select = salted_seeds(args.seed, PREY_SELECT_SALT, args.select_seeds)
         cand = np.stack(candidates)
         scores = pool.evaluate(np.repeat(cand[:, None], args.select_seeds, axis=0),
                                np.tile(select, len(cand))).team_fitness.reshape(len(cand), -1).mean(axis=1)
     chosen = int(np.argmax(scores))
     genome = cand[chosen]
-    test = np.random.SeedSequence([args.seed, 2**31]).generate_state(args.test_seeds, np.uint64)
+    test = salted_seeds(args.seed, PREY_TEST_SALT, args.test_seeds)
     figures = {
         "held_out_lifetimes": args.test_seeds, "epochs_per_lifetime": args.epochs,
         "evolved_free_share": evasion(genome, factory, test, args.epochs),

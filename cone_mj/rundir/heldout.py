@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from cone_mj.core import seeds
+
 TEST_LIFETIMES = 10  # held-out lifetimes on which summary.json reports the best team
 
 
 def heldout_seeds(seed: int, n: int = TEST_LIFETIMES) -> np.ndarray:
     """Evaluation seeds of the held-out test, from the run seed, apart from every evolution seed."""
-    return np.random.SeedSequence(entropy=int(seed), spawn_key=(0x7E57,)).generate_state(n, np.uint64)
+    return seeds.heldout_seeds(seed, n)

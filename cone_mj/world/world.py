@@ -43,19 +43,6 @@ class Observation:
         return self.pose[:, self.n_predators:]
 
 
-def epoch_seed_sequence(seed: int, epoch: int) -> np.random.SeedSequence:
-    """The seed sequence of epoch `epoch` of the evaluation (or episode stream) `seed`."""
-    return np.random.SeedSequence(entropy=int(seed), spawn_key=(int(epoch),))
-
-
-def epoch_streams(seed: int, epoch: int) -> tuple[np.random.Generator, np.uint64]:
-    """Start-position generator and controller noise seed of one epoch."""
-    ss = epoch_seed_sequence(seed, epoch)
-    placement = np.random.Generator(np.random.PCG64(ss))
-    noise_seed = np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key + (1,)).generate_state(1, np.uint64)[0]
-    return placement, noise_seed
-
-
 class World:
     """A compiled arena with a team, and the shared world operations."""
 

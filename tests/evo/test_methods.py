@@ -8,9 +8,9 @@ import json
 import numpy as np
 import pytest
 
+from cone_mj.core.seeds import evaluation_seeds
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo import ALGORITHMS, METHOD_NAMES, default_population_size, make_method, train
-from cone_mj.evo.seeds import evaluation_seeds
 from tests.evo.helpers import ScriptedEvaluator, run_generation
 
 N, P = 3, 60  # 3 predators, 60 genotypes per population: sub-populations of 10, elite 2 (CCGA elite 15)

@@ -7,10 +7,10 @@ import time
 import numpy as np
 import pytest
 
+from cone_mj.core.seeds import evaluation_seeds
 from cone_mj.evaluate.pools.local import EvaluationPool
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo import make_method, train
-from cone_mj.evo.seeds import evaluation_seeds
 from tests.evo.helpers import BrokenFactory, EnvProbe
 
 FACTORY = SyntheticTeamEvaluator.factory(n_predators=2, n_epochs=2, n_iterations=10)

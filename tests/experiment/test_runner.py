@@ -267,7 +267,7 @@ def test_a_worker_traceback_is_cut_to_its_summary_line():
 def test_every_methods_best_team_is_chosen_by_its_validation_score(tmp_path, monkeypatch, capsys):
     """summary.json's best fitness is the best team's score on the validation lifetimes (re-evaluated here);
     every method spends the same evaluations per generation, printed in the first line."""
-    from cone_mj.evo.seeds import validation_seeds
+    from cone_mj.core.seeds import validation_seeds
     from cone_mj.experiment.plan import plan
     from cone_mj.rundir import read_config
 
