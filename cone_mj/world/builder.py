@@ -43,6 +43,11 @@ def _mjcf_number(x: float) -> str:
     return repr(round(x, SITE_DECIMALS) + 0.0)
 
 
+# the IR include files are also on disk beside khepera.xml, so the robot files load alone (e.g. in MuJoCo's viewer)
+GENERATED = ("<!-- generated from cone_mj/core/sensor_layout.py by cone_mj.world.builder.ir_includes(); "
+             "edit the angles there (tests/world/test_sensor_layout.py keeps this file equal) -->")
+
+
 def ir_includes() -> dict[str, bytes]:
     """The MJCF the robot files include for their IR sensors, from IR_ANGLES_DEG: a site on the body's rim
     facing out per angle (khepera_ir_sites.xml) and its rangefinder (khepera_ir_sensors.xml)."""
@@ -53,7 +58,7 @@ def ir_includes() -> dict[str, bytes]:
         zaxis = " ".join(map(_mjcf_number, (c, s, 0.0)))
         sites.append(f'<site name="ir_{k}" class="ir" pos="{pos}" zaxis="{zaxis}"/>')
         sensors.append(f'<rangefinder name="ir_{k}" site="ir_{k}"/>')
-    return {name: "\n".join(["<mujoco>", *lines, "</mujoco>"]).encode()
+    return {name: "\n".join([GENERATED, "<mujoco>", *lines, "</mujoco>", ""]).encode()
             for name, lines in (("khepera_ir_sites.xml", sites), ("khepera_ir_sensors.xml", sensors))}
 
 

@@ -111,3 +111,14 @@ def test_the_braitenberg_weights_derive_from_the_angles():
     with pytest.raises(ValueError, match=r"prey='braitenberg' is not allowed .* both sides") as e:
         sensor_weights((90.0, 45.0, 180.0))
     assert "\n" not in str(e.value)
+
+
+def test_the_ir_include_files_on_disk_are_the_generated_ones():
+    """assets/mjcf/khepera_ir_*.xml let the robot files load alone; they must say what the builder generates."""
+    from cone_mj.core import paths
+    from cone_mj.world.builder import ir_includes
+
+    for name, data in ir_includes().items():
+        assert paths.mjcf(name).read_bytes() == data, f"{name} is stale: regenerate it from ir_includes()"
+    model = mujoco.MjModel.from_xml_path(str(paths.mjcf("khepera.xml")))
+    assert sum(model.sensor(i).name.startswith("ir_") for i in range(model.nsensor)) == layout.N_IR
