@@ -4,6 +4,8 @@ by the read side; the team with the method, task, seed and genome layout it was 
 from __future__ import annotations
 
 import io
+import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +30,10 @@ def write_best_team(run_dir: Path, setup, method) -> None:
 
 
 def read_best_team(run_dir: Path) -> tuple[np.ndarray, float, int]:
-    """(team, fitness, generation) of a run's best_team.npz; OSError, KeyError or ValueError when it is not one."""
-    with np.load(Path(run_dir) / BEST_TEAM, allow_pickle=False) as z:
-        return np.array(z["team"], dtype=np.float64), float(z["fitness"]), int(z["generation"])
+    """(team, fitness, generation) of a run's best_team.npz; OSError, KeyError or ValueError when it is not one
+    (a file cut short, e.g. by a full disk before writes were atomic, is a ValueError too)."""
+    try:
+        with np.load(Path(run_dir) / BEST_TEAM, allow_pickle=False) as z:
+            return np.array(z["team"], dtype=np.float64), float(z["fitness"]), int(z["generation"])
+    except (zipfile.BadZipFile, EOFError, zlib.error) as e:
+        raise ValueError(f"not a complete .npz (cut short or damaged: {e})") from None
