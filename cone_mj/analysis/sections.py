@@ -16,8 +16,8 @@ FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here joi
 FIG15 = ("cone", "cone-1", "cone-2", "cone-3", "cone-4")  # Sect. 4.6
 # keys that tell data sets apart besides the task and the method (a varying one splits every test)
 CONTEXT = ("protocol", "physics", "prey", "approach_weight", "idle_exclusion")
-_NOT_CONTEXT = {"method", "seed", "task", "task.team_type", "task.task_id", "workers", "eval", "eval.workers",
-                "experiment"}  # a preset sets only the axes of a sweep
+_NOT_CONTEXT = {"method", "seed", "task", "workers", "eval", "eval.workers", "experiment"}  # and task.<selector>;
+# a preset sets only the axes of a sweep
 VALUE_NAMES = {"test_capture_fitness": "held-out capture fitness of the run's best team (summary.json test)",
                "best_fitness": "best fitness of the run (the fitness that was selected on)"}  # fmt: skip
 
@@ -44,7 +44,10 @@ def table(frame: pd.DataFrame, columns: list[str] | None = None) -> str:
 # -- what the runs hold -----------------------------------------------------------------------------------
 def context_keys(runs: Runs) -> list[str]:
     """The keys besides task and method whose values differ between the runs (each splits the data sets)."""
-    keys = list(CONTEXT) + [k for k in runs.overrides if k not in CONTEXT and k not in _NOT_CONTEXT]
+    from cone_mj.tasks.registry import selectors
+
+    not_context = _NOT_CONTEXT | {f"task.{s}" for s in selectors()}
+    keys = list(CONTEXT) + [k for k in runs.overrides if k not in CONTEXT and k not in not_context]
     frame = runs.runs
     return [k for k in keys if k in frame and frame[k].astype(str).nunique() > 1]
 

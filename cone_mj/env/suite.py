@@ -194,14 +194,14 @@ def as_observation(obs: dict, n_predators: int) -> Observation:
     return Observation(ir=ir, light=light, pose=state[..., :3], velocity=state[..., 3:], n_predators=n_predators)
 
 
-def load(task: str, *, team_type: int | None = None, task_id: int | None = None, seed: int | None = None,
-         prey=None, **overrides) -> control.Environment:
+def load(task: str, *, seed: int | None = None, prey=None, **overrides) -> control.Environment:
     """A dm_control environment, e.g. load("pursuit", team_type=2, seed=0), load("validation", task_id=3).
 
-    overrides: world and task settings (arena_side, iterations, idle_exclusion, ...).
+    overrides: the task family's selector (team_type, task_id, an entry point family's own; its default when
+    not given) and world and task settings (arena_side, iterations, idle_exclusion, ...).
     prey: "evolved" (default when shipped), "braitenberg", an .npz path or a policy.
     """
-    spec = get_task(task, team_type=team_type, task_id=task_id, **overrides)
+    spec = get_task(task, **overrides)
     seed = fresh_seed() if seed is None else checks.seed("seed", seed)
     world = World(spec.world)
     physics = Physics.from_model(mj_core.MjModel(world.model))

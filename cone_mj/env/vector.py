@@ -42,16 +42,15 @@ class PursuitVectorEnv(VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, task: str = "pursuit", num_envs: int = 1, *, team_type: int | None = None,
-                 task_id: int | None = None, seed: int | None = None, prey=None, nthread: int = 1,
-                 render_mode: str | None = None, autoreset_mode=AutoresetMode.NEXT_STEP, **overrides):
+    def __init__(self, task: str = "pursuit", num_envs: int = 1, *, seed: int | None = None, prey=None,
+                 nthread: int = 1, render_mode: str | None = None, autoreset_mode=AutoresetMode.NEXT_STEP, **overrides):
         if render_mode is not None:
             raise ValueError(f"render_mode={render_mode!r} is not allowed: the vector env does not render "
                              "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)")
         if AutoresetMode(autoreset_mode) != AutoresetMode.NEXT_STEP:
             raise ValueError(f"autoreset_mode={autoreset_mode!r} is not allowed: only gymnasium's default "
                              f"{AutoresetMode.NEXT_STEP} is implemented")
-        self.task = get_task(task, team_type=team_type, task_id=task_id, **overrides)
+        self.task = get_task(task, **overrides)  # the family's selector and the task's options
         self.batch = EpisodeBatch(self.task, num_envs, prey=prey, nthread=nthread)
         self.num_envs = n = self.batch.n
         base = fresh_seed() if seed is None else checks.seed("seed", seed)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 
-from cone_mj.tasks.registry import get_task
+from cone_mj.tasks.registry import get_task, split_selectors
 
 
 @dataclasses.dataclass(frozen=True)
@@ -17,8 +17,7 @@ class EvaluatorFactory:
     """
 
     task: str = "pursuit"
-    team_type: int | None = None
-    task_id: int | None = None
+    selector: tuple = ()  # the (selector, value) that picks the family's task (team_type, task_id, ...); () = default
     overrides: tuple = ()  # sorted (key, value) pairs of task/world options
     n_epochs: int = 10
     prey: str | None = None
@@ -26,9 +25,12 @@ class EvaluatorFactory:
     max_sims: int = 2048
 
     @classmethod
-    def make(cls, task: str = "pursuit", *, team_type=None, task_id=None, n_epochs=10, prey=None,
-             kind="team", max_sims=2048, **overrides) -> EvaluatorFactory:
-        factory = cls(task, team_type, task_id, tuple(sorted(overrides.items())), n_epochs, prey, kind, max_sims)
+    def make(cls, task: str = "pursuit", *, n_epochs=10, prey=None, kind="team", max_sims=2048,
+             **options) -> EvaluatorFactory:
+        """`options`: the family's selector (team_type=2, task_id=3, ...) and the task's world/task options."""
+        selector, overrides = split_selectors(options)
+        factory = cls(task, tuple(sorted(selector.items())), tuple(sorted(overrides.items())), n_epochs, prey, kind,
+                      max_sims)  # fmt: skip
         factory.spec()  # validate now, in the parent, with a clear error
         if kind not in ("team", "prey"):
             raise ValueError(f"evaluator kind={kind!r} is not allowed: choose team or prey")
@@ -40,7 +42,7 @@ class EvaluatorFactory:
 
     @functools.cached_property
     def _spec(self):
-        return get_task(self.task, team_type=self.team_type, task_id=self.task_id, **dict(self.overrides))
+        return get_task(self.task, **dict(self.selector), **dict(self.overrides))
 
     def __getstate__(self):  # the cached TaskSpec stays behind: workers rebuild it from plain data
         return {k: v for k, v in self.__dict__.items() if k != "_spec"}

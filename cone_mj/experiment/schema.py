@@ -77,8 +77,8 @@ class Config:
 
 
 def register() -> None:
-    """Register the schema (`config_schema`, used by conf/config.yaml), a `method/<name>` default for each
-    registered method without a YAML (an entry point's), and the resolvers; idempotent."""
+    """Register the schema (`config_schema`, used by conf/config.yaml), a `method/<name>` and `task/<name>` default
+    for each registered method and task family without a YAML (an entry point's), and the resolvers; idempotent."""
     from hydra.core.config_store import ConfigStore
 
     from cone_mj.experiment.groups import config_stored, options_text
@@ -87,6 +87,13 @@ def register() -> None:
     store.store(name="config_schema", node=Config)
     for name in config_stored("method"):
         store.store(group="method", name=name, node=MethodConfig(name=name))
+    from cone_mj.tasks.registry import TASKS, selectors
+
+    keys = [s for s in selectors() if s in {f.name for f in dataclasses.fields(TaskConfig)}]
+    for name in config_stored("task"):  # an entry point's family: its selector at its default, if the schema has it
+        family = TASKS[name]
+        store.store(group="task", name=name,
+                    node=TaskConfig(name=name, **{k: family.default if k == family.selector else None for k in keys}))
     if not OmegaConf.has_resolver("cone_mj_task_tag"):
         OmegaConf.register_new_resolver("cone_mj_task_tag", task_tag)
     if not OmegaConf.has_resolver("cone_mj_options"):  # --help's lists of options (conf/config.yaml)

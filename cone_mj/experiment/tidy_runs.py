@@ -16,11 +16,11 @@ import pandas as pd
 import yaml
 
 from cone_mj.analysis.results import ID_COLUMNS
+from cone_mj.tasks.registry import selectors
 
 _GROUPS = ("test", "versions", "render")  # summary.json's nested blocks, flattened as <group>_<key> in runs.csv
 _POP_VALUES = ("best_fitness", "S", "label", "specialized")
-_CHECKED = ("method", "task", "team_type", "task_id", "protocol", "physics", "seed", "approach_weight",
-            "approach_rule")  # fmt: skip
+_CHECKED = ("method", "task", "protocol", "physics", "seed", "approach_weight", "approach_rule")  # + the selectors
 
 
 _TOP = {"workers", "render", "eval"}  # top-level config keys a command line may set, beside the identity columns
@@ -41,9 +41,12 @@ def _overrides(row: pd.Series, columns) -> list[str]:
     out = [f"method={row['method']}", f"protocol={row['protocol']}", f"seed={int(row['seed'])}"]
     if row["task"] != "pursuit":
         out.append(f"task={row['task']}")
-    for key in ("team_type", "task_id"):
-        if _plain(row.get(key)) is not None and not (row["task"] == "pursuit" and key == "team_type"
-                                                      and int(row[key]) == 2):  # fmt: skip
+    from cone_mj.experiment.schema import TaskConfig
+
+    default = TaskConfig()  # a selector at the schema's default for the schema's default task is not an override
+    for key in selectors():
+        if _plain(row.get(key)) is not None and not (row["task"] == default.name
+                                                      and getattr(default, key, None) == int(row[key])):  # fmt: skip
             out.append(f"task.{key}={int(row[key])}")
     for c in columns:
         v = _plain(row[c])
@@ -96,12 +99,12 @@ def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
         overrides = _overrides(row, runs.columns)
         config = _config(overrides)
         task = config["task"]
-        got = {"method": config["method"]["name"], "task": task["name"], "team_type": task.get("team_type"),
-               "task_id": task.get("task_id"), "protocol": config["protocol"]["name"],
+        got = {"method": config["method"]["name"], "task": task["name"], **{s: task.get(s) for s in selectors()},
+               "protocol": config["protocol"]["name"],
                "physics": config["protocol"]["physics"], "seed": config["seed"],
                "approach_weight": config["protocol"]["approach_weight"],
                "approach_rule": config["protocol"]["approach_rule"]}  # fmt: skip
-        for k in _CHECKED:
+        for k in (*_CHECKED, *(s for s in selectors() if s in row)):
             if _plain(row[k]) != got[k] and not (isinstance(got[k], float) and math.isclose(got[k], row[k])):
                 raise ValueError(f"{row['run']}: today's config gives {k}={got[k]!r}, the tidy row {row[k]!r}")
         (run / ".hydra").mkdir(parents=True)

@@ -63,10 +63,12 @@ def migrate(data: dict) -> dict:
     return data
 
 
-def task_tag(name, team_type=None, task_id=None) -> str:
-    """Short task name for run directories: team2, val1."""
-    if name == "pursuit" and team_type is not None:
-        return f"team{team_type}"
-    if name == "validation" and task_id is not None:
-        return f"val{task_id}"
-    return str(name)
+def task_tag(name, *values) -> str:
+    """Short task name for run directories (team2, val1), from the family's selector among `values`: the config's
+    selector keys in the task registry's order (task.team_type, task.task_id, ...); the name alone without one."""
+    from cone_mj.tasks.registry import TASKS, selectors
+
+    if name not in TASKS:
+        return str(name)
+    family = TASKS[name]
+    return family.tag(dict(zip(selectors(), values, strict=False)).get(family.selector))

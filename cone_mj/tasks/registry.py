@@ -1,12 +1,17 @@
-"""The task registry, the only list of task names and their ranges: `pursuit` (team types 1-10, Table 1)
-and `validation` (tasks 1-3, Sect. 3.3)."""
+"""The task registry, the only list of task names and their ranges: `pursuit` (team types 1-10, Table 1),
+`validation` (tasks 1-3, Sect. 3.3), then the families of the installed packages' `cone_mj.tasks` entry points
+(docs/extending.md). Each family names its selector (team_type, task_id or its own): nothing else lists them."""
 
 from __future__ import annotations
 
 import dataclasses
 import difflib
+import importlib.metadata
+import inspect
+import logging
 import numbers
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
+from functools import cache
 
 from cone_mj.core import checks
 from cone_mj.tasks.spec import TaskSpec
@@ -22,7 +27,8 @@ _TASK_KEYS = {"iterations", "idle_exclusion", "eps_fraction", "approach_weight",
 OVERRIDES = tuple(sorted(_WORLD_KEYS | _TASK_KEYS))
 
 
-def _split(overrides: dict) -> tuple[dict, dict]:
+def split_overrides(overrides: dict) -> tuple[dict, dict]:
+    """A task's options as (WorldConfig's, TaskSpec's); one line naming the closest option for an unknown one."""
     unknown = sorted(set(overrides) - set(OVERRIDES))
     if unknown:
         close = difflib.get_close_matches(unknown[0], OVERRIDES, n=1)
@@ -38,7 +44,7 @@ def pursuit(team_type: int, **overrides) -> TaskSpec:
     """Team type 1-10: 2-6 predators, 1 or 2 prey, prey immobilized by k=2."""
     TASKS["pursuit"].check(team_type)
     n_pred, n_prey = TEAM_TYPES[team_type]
-    world, task = _split(overrides)
+    world, task = split_overrides(overrides)
     cfg = WorldConfig(n_predators=n_pred, n_prey=n_prey, **world)
     return TaskSpec(name=f"pursuit/team_type_{team_type}", world=cfg, rule="immobilized", k=2, **task)
 
@@ -47,7 +53,7 @@ def validation(task_id: int, **overrides) -> TaskSpec:
     """Validation task 1 (collision), 2 (two predators at once), 3 (immobilized by three)."""
     TASKS["validation"].check(task_id)
     n_pred, rule, k, end = VALIDATION[task_id]
-    world, task = _split(overrides)
+    world, task = split_overrides(overrides)
     cfg = WorldConfig(n_predators=n_pred, n_prey=1, **world)
     return TaskSpec(name=f"validation/task_{task_id}", world=cfg, rule=rule, k=k, end_on_capture=end, **task)
 
@@ -57,10 +63,15 @@ class TaskFamily:
     """A task name: the argument that selects one of its tasks, the values it takes, its default and constructor."""
 
     name: str
-    selector: str  # team_type | task_id
+    selector: str  # team_type | task_id | a family's own
     choices: tuple[int, ...]
     default: int
     make: Callable[..., TaskSpec]
+    short: str | None = None  # the run directories' tag is short + value (team2, val1); default the name
+
+    def tag(self, value) -> str:
+        """The short task name of run directories: team2, val1 (the family's name alone without a value)."""
+        return self.name if value is None else f"{self.short or self.name}{value}"
 
     @property
     def range_text(self) -> str:
@@ -76,25 +87,101 @@ class TaskFamily:
         return value
 
 
-TASKS = {
-    "pursuit": TaskFamily("pursuit", "team_type", tuple(TEAM_TYPES), 2, pursuit),
-    "validation": TaskFamily("validation", "task_id", tuple(VALIDATION), 1, validation),
-}
-TASK_NAMES = tuple(TASKS)
-ALL_TASKS = tuple([("pursuit", {"team_type": t}) for t in TEAM_TYPES] +
-                  [("validation", {"task_id": i}) for i in VALIDATION])
+_BUILTIN = (
+    TaskFamily("pursuit", "team_type", tuple(TEAM_TYPES), 2, pursuit, short="team"),
+    TaskFamily("validation", "task_id", tuple(VALIDATION), 1, validation, short="val"),
+)
+ENTRY_POINTS = "cone_mj.tasks"  # the entry-point group of task families from other packages (docs/extending.md)
+_log = logging.getLogger(__name__)
 
 
-def get_task(name: str, *, team_type: int | None = None, task_id: int | None = None, **overrides) -> TaskSpec:
-    """The TaskSpec of a registered task name, e.g. get_task("pursuit", team_type=2)."""
+def _outside() -> Iterator[tuple[str, TaskFamily]]:
+    """(entry point, family) for each TaskFamily a `cone_mj.tasks` entry point names (a TaskFamily or a module
+    defining some); a broken one is one logged line naming it and its distribution, and is skipped."""
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINTS):
+        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "an unknown distribution"
+        where = f"entry point {ep.name} = {ep.value} of {dist} ({ENTRY_POINTS})"
+        try:
+            obj = ep.load()
+        except Exception as e:  # the package's own import error: told, not raised
+            line = next((x.strip() for x in str(e).splitlines() if x.strip()), "")
+            _log.warning("%s is skipped: it does not load: %s: %s", where, type(e).__name__, line)
+            continue
+        found = [v for v in vars(obj).values() if isinstance(v, TaskFamily)] if inspect.ismodule(obj) else \
+            [obj] if isinstance(obj, TaskFamily) else []  # fmt: skip
+        if not found:
+            _log.warning("%s is skipped: it names neither a TaskFamily nor a module defining one", where)
+        yield from ((where, f) for f in found)
+
+
+@cache
+def tasks() -> dict[str, TaskFamily]:
+    """name -> TaskFamily: the built-in families, then the entry points' in name order."""
+    out = {f.name: f for f in _BUILTIN}
+    for where, family in sorted(_outside(), key=lambda wf: wf[1].name):
+        if family.name != family.name.lower() or not family.selector.isidentifier():
+            _log.warning("%s is skipped: task %r needs a lower-case name and a selector that is a Python name "
+                         "(got %r)", where, family.name, family.selector)
+        elif family.name in out and out[family.name] is not family:
+            _log.warning("%s is skipped: task name %r is taken", where, family.name)
+        elif family.default not in family.choices:
+            _log.warning("%s is skipped: task %r's default %r is not one of its choices", where, family.name,
+                         family.default)
+        else:
+            out[family.name] = family
+    return out
+
+
+class _Tasks(Mapping):
+    """TASKS: the registry as a mapping, read when first used (so an entry point may import this module)."""
+
+    def __getitem__(self, name: str) -> TaskFamily:
+        return tasks()[name]
+
+    def __iter__(self):
+        return iter(tasks())
+
+    def __len__(self) -> int:
+        return len(tasks())
+
+
+TASKS: Mapping[str, TaskFamily] = _Tasks()
+
+
+def selectors() -> tuple[str, ...]:
+    """Every family's selector, the built-ins' first (team_type, task_id): the only list of them."""
+    return tuple(dict.fromkeys(f.selector for f in TASKS.values()))
+
+
+def all_tasks() -> tuple[tuple[str, dict], ...]:
+    """(name, {selector: value}) of every task of every family."""
+    return tuple((f.name, {f.selector: v}) for f in TASKS.values() for v in f.choices)
+
+
+def __getattr__(name: str):  # TASK_NAMES, ALL_TASKS and SELECTORS, with the entry points' families
+    lists = {"TASK_NAMES": lambda: tuple(TASKS), "ALL_TASKS": all_tasks, "SELECTORS": selectors}
+    if name in lists:
+        return lists[name]()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def split_selectors(kwargs: dict) -> tuple[dict, dict]:
+    """Keyword arguments as ({selector: value} of those given, the rest: the task's options)."""
+    names = selectors()
+    return ({k: v for k, v in kwargs.items() if k in names and v is not None},
+            {k: v for k, v in kwargs.items() if k not in names})
+
+
+def get_task(name: str, **kwargs) -> TaskSpec:
+    """The TaskSpec of a registered task name and its selector (the family's default when not given), e.g.
+    get_task("pursuit", team_type=2), get_task("validation", task_id=3); the rest are the task's options."""
     if name not in TASKS:
-        raise checks.CheckError("task", name, f"choose one of {', '.join(TASK_NAMES)}",
-                                f"unknown task {name!r}: choose one of {', '.join(TASK_NAMES)}")
+        names = ", ".join(TASKS)
+        raise checks.CheckError("task", name, f"choose one of {names}", f"unknown task {name!r}: choose one of {names}")
     family = TASKS[name]
-    given = {"team_type": team_type, "task_id": task_id}
+    given, overrides = split_selectors(kwargs)
     for other, value in given.items():
-        if other != family.selector and value is not None:
+        if other != family.selector:
             raise checks.CheckError(other, value, f"use {family.selector}",
                                     f"{other}={value!r} is not allowed for task {name!r}: use {family.selector}")
-    value = given[family.selector]
-    return family.make(family.default if value is None else value, **overrides)
+    return family.make(given.get(family.selector, family.default), **overrides)

@@ -49,7 +49,7 @@ def run(args, root: Path, cwd: Path, timeout=900) -> subprocess.CompletedProcess
 @pytest.fixture
 def outside(tmp_path) -> Path:
     """docs/extending.md's package (the module only, no YAML), installed under tmp_path/site."""
-    files = {p: b for p, b in doc_files().items() if p.endswith(".py") and not p.startswith("hydra_plugins/")}
+    files = {p: b for p, b in doc_files().items() if p.startswith("cone_rs/") and p.endswith(".py")}
     assert list(files) == ["cone_rs/__init__.py"]
     write_distribution(tmp_path / "site", "cone-rs", {NAME: "cone_rs"}, files)
     return tmp_path / "site"
@@ -89,7 +89,8 @@ def test_the_command_line_runs_lists_and_names_a_method_from_outside(outside, tm
 
 def test_a_yaml_on_a_plugins_search_path_is_the_methods_config(tmp_path):
     """docs/extending.md's optional YAML, found through its SearchPathPlugin: Hydra reads it alone (no warning)."""
-    write_distribution(tmp_path / "site", "cone-rs", {NAME: "cone_rs"}, doc_files())
+    files = {p: b for p, b in doc_files().items() if not p.startswith("cone_ot/")}  # the task example is not this one
+    write_distribution(tmp_path / "site", "cone-rs", {NAME: "cone_rs"}, files)
     done = run(["-m", "cone_mj", f"method={NAME}", "--cfg", "job"], tmp_path / "site", tmp_path)
     assert done.returncode == 0, done.stderr
     assert "spread: 0.5" in done.stdout and done.stderr == "", done.stderr
