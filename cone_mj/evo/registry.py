@@ -12,7 +12,7 @@ import logging
 import pkgutil
 from functools import cache
 
-from cone_mj.core import checks
+from cone_mj.core import checks, plugins
 from cone_mj.evo.method import Method
 from cone_mj.evo.params import EvoParams
 
@@ -58,14 +58,7 @@ def _outside() -> list[tuple[str, list[type[Method]]]]:
     """(entry point, its named Method subclasses) for each `cone_mj.methods` entry point; a broken one is one
     logged line naming it and its distribution, and is skipped."""
     found = []
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINTS):
-        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "an unknown distribution"
-        where = f"entry point {ep.name} = {ep.value} of {dist} ({ENTRY_POINTS})"
-        try:
-            obj = ep.load()
-        except Exception as e:  # the package's own import error: told, not raised
-            _log.warning("%s is skipped: it does not load: %s: %s", where, type(e).__name__, _first_line(e))
-            continue
+    for where, obj in plugins.entry_points(ENTRY_POINTS, _log):
         if inspect.ismodule(obj):
             classes = [c for c in vars(obj).values() if inspect.isclass(c) and issubclass(c, Method) and c.name
                        and c.__module__ == obj.__name__]
@@ -79,11 +72,6 @@ def _outside() -> list[tuple[str, list[type[Method]]]]:
             continue
         found.append((where, classes))
     return found
-
-
-def _first_line(e: BaseException) -> str:
-    lines = [line for line in str(e).splitlines() if line.strip()]
-    return lines[0].strip() if lines else ""
 
 
 def _entries(cls: type[Method]) -> list[MethodEntry]:

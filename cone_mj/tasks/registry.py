@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import importlib.metadata
 import inspect
 import logging
 import numbers
 from collections.abc import Callable, Iterator, Mapping
 from functools import cache
 
-from cone_mj.core import checks
+from cone_mj.core import checks, plugins
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world.config import WorldConfig
 
@@ -98,15 +97,7 @@ _log = logging.getLogger(__name__)
 def _outside() -> Iterator[tuple[str, TaskFamily]]:
     """(entry point, family) for each TaskFamily a `cone_mj.tasks` entry point names (a TaskFamily or a module
     defining some); a broken one is one logged line naming it and its distribution, and is skipped."""
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINTS):
-        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "an unknown distribution"
-        where = f"entry point {ep.name} = {ep.value} of {dist} ({ENTRY_POINTS})"
-        try:
-            obj = ep.load()
-        except Exception as e:  # the package's own import error: told, not raised
-            line = next((x.strip() for x in str(e).splitlines() if x.strip()), "")
-            _log.warning("%s is skipped: it does not load: %s: %s", where, type(e).__name__, line)
-            continue
+    for where, obj in plugins.entry_points(ENTRY_POINTS, _log):
         found = [v for v in vars(obj).values() if isinstance(v, TaskFamily)] if inspect.ismodule(obj) else \
             [obj] if isinstance(obj, TaskFamily) else []  # fmt: skip
         if not found:

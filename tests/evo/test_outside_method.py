@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from cone_mj.evo import registry
+from tests import distributions
 
 ROOT = Path(__file__).resolve().parents[2]
 NAME = "random-search"
@@ -30,14 +31,7 @@ def doc_files() -> dict[str, str]:
 
 def write_distribution(root: Path, dist: str, entry_points: dict[str, str], files: dict[str, str]) -> None:
     """An installed distribution as pip leaves it: its files and <dist>.dist-info with the entry points."""
-    for path, body in files.items():
-        (root / path).parent.mkdir(parents=True, exist_ok=True)
-        (root / path).write_text(body)
-    info = root / f"{dist}-0.1.dist-info"
-    info.mkdir(parents=True)
-    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: 0.1\n")
-    lines = "".join(f"{k} = {v}\n" for k, v in entry_points.items())
-    (info / "entry_points.txt").write_text(f"[{registry.ENTRY_POINTS}]\n{lines}")
+    distributions.write_distribution(root, dist, registry.ENTRY_POINTS, entry_points, files)
 
 
 def run(args, root: Path, cwd: Path, timeout=900) -> subprocess.CompletedProcess:

@@ -13,20 +13,14 @@ import sys
 from pathlib import Path
 
 from cone_mj.tasks import registry
+from tests import distributions
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def write_distribution(root: Path, dist: str, entry_points: dict[str, str], files: dict[str, str]) -> None:
     """An installed distribution as pip leaves it: its files and <dist>.dist-info with the task entry points."""
-    for path, body in files.items():
-        (root / path).parent.mkdir(parents=True, exist_ok=True)
-        (root / path).write_text(body)
-    info = root / f"{dist}-0.1.dist-info"
-    info.mkdir(parents=True)
-    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: 0.1\n")
-    lines = "".join(f"{k} = {v}\n" for k, v in entry_points.items())
-    (info / "entry_points.txt").write_text(f"[{registry.ENTRY_POINTS}]\n{lines}")
+    distributions.write_distribution(root, dist, registry.ENTRY_POINTS, entry_points, files)
 
 
 def doc_package() -> dict[str, str]:
