@@ -19,7 +19,7 @@ run: setup
 test: setup
 	$(PY) -m pytest
 
-# eval=warp's physics tests on MuJoCo Warp's CPU device (kernels compile on first use: minutes); not yet in CI
+# eval=warp's physics tests on MuJoCo Warp's CPU device (kernels compile on first use: minutes); .ci/run runs it after make test
 test-gpu: setup
 	CONE_MJ_WARP_TESTS=1 $(PY) -m pytest -m gpu
 
