@@ -28,7 +28,6 @@ OVERRIDES = Path(".hydra") / "overrides.yaml"
 ID_COLUMNS = ("run", "sweep", "method", "task", "team_type", "task_id", "task_tag", "protocol", "physics",
               "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule", "complete", "path")  # fmt: skip
 REQUIRED_METRICS = ("generation", "best_fitness", "mean_fitness", "max_capture_fitness", "mean_capture_fitness")
-DEFAULT_PHYSICS = "wheels"  # runs written before protocol.physics existed
 _POP = re.compile(r"pop(\d+)_(.+)")
 _SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight",
                  "approach_rule", "physics"}
@@ -99,6 +98,7 @@ def overrides(run_dir: Path) -> dict[str, str]:
 def identity(run_dir: Path, config: dict, complete: bool) -> dict:
     """The identity columns of a run (ID_COLUMNS) from its config."""
     from cone_mj.rundir.config import task_tag
+    from cone_mj.rundir.settings import physics
 
     t, p = config["task"], config["protocol"]
     idle = config.get("idle_exclusion")
@@ -107,7 +107,7 @@ def identity(run_dir: Path, config: dict, complete: bool) -> dict:
         "run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
         "method": config["method"]["name"], "task": t["name"], "team_type": t.get("team_type"),
         "task_id": t.get("task_id"), "task_tag": task_tag(t["name"], t.get("team_type"), t.get("task_id")),
-        "protocol": p["name"], "physics": (t.get("options") or {}).get("physics", p.get("physics", DEFAULT_PHYSICS)),
+        "protocol": p["name"], "physics": physics(config)[0],
         "prey": _get(config, "prey"),
         "seed": config["seed"], "idle_exclusion": bool(p.get("idle_exclusion") if idle is None else idle),
         "approach_weight": p.get("approach_weight"), "approach_rule": p.get("approach_rule", DEFAULT_APPROACH_RULE),

@@ -2,7 +2,9 @@
 
 - `schema`: the structured configs (registered in Hydra's ConfigStore);
 - `plan`: a composed config checked (through the owners of its values) and resolved into a `Plan`;
+- `pools`: the evaluation pools (their checks, their construction);
 - `groups`: the config groups and the registries they mirror; `callbacks`: the Hydra callback that plans jobs;
+  `job`: the task function, which runs the job's Plan;
 - `cli`: the command line (`cone-mj`, `python -m cone_mj`);
 - `run`: one run (evaluator pool + method + trainer + files);
 - `summary`: the held-out test and summary.json (the run directory itself: `cone_mj.rundir`; the progress

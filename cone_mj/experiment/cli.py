@@ -2,7 +2,8 @@
 
 Hydra composes and runs every job itself (so --config-dir, search-path groups,
 launchers and sweepers work); the `ValidateJobs` callback of conf/config.yaml
-plans each job before Hydra writes anything. Any bad value ends with one line
+plans each job before Hydra writes anything and hands the Plan to the job
+(`job.Job`, the task function), which runs it. Any bad value ends with one line
 `cone-mj: error: ...`, exit code 2, and no run directory: Hydra's composition
 errors are read from the exceptions' own fields (the group's options, the
 key, the schema's type), never from their text. `resume=runs/<dir>` continues
@@ -12,16 +13,15 @@ a run in place without Hydra's main (its config comes from config.yaml).
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import sys
 import threading
 from pathlib import Path
 
 from cone_mj.experiment import config_dir, stopping
-from cone_mj.experiment.errors import hydra_error, override_value
+from cone_mj.experiment.errors import PROG, hydra_error, override_value
+from cone_mj.experiment.errors import report as _error
 
-PROG = "cone-mj"
 CONFIG_NAME = "config"
 _MULTIRUN = ("-m", "--multirun")
 # overrides allowed next to resume= (they do not change results); render= applies to this resume only
@@ -32,12 +32,6 @@ ALLOW_VERSIONS = "allow_version_change"
 
 class UsageError(ValueError):
     """A bad command line (one line)."""
-
-
-def _error(message: str, code: int = 2) -> int:
-    """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
-    print(f"{PROG}: error: {message}", file=sys.stderr)
-    return code
 
 
 def version_line() -> str:
@@ -100,56 +94,20 @@ def validate(overrides: list[str]):
 
 
 # -- the Hydra app --------------------------------------------------------------------------------
-def _job(cfg) -> float:
-    """Hydra's task function: one run in Hydra's output directory; returns its best fitness (for sweepers)."""
-    from hydra.core.hydra_config import HydraConfig
-
-    from cone_mj import rundir
-    from cone_mj.experiment.callbacks import CREATED
-    from cone_mj.experiment.plan import ConfigError, plan
-    from cone_mj.experiment.run import RunError, run_experiment
-    from cone_mj.experiment.summary import format_summary
-
-    hc = HydraConfig.get()
-    run_dir = Path(hc.runtime.output_dir)
-    if str(hc.mode) == "RunMode.MULTIRUN":
-        print(f"{PROG}: job {hc.job.num}: {' '.join(hc.overrides.task)}", flush=True)
-    try:
-        p = plan(cfg)  # the callback planned it already, unless a sweeper chose its values
-        if rundir.holds_run(run_dir):
-            raise ConfigError(f"run directory {run_dir} already holds a run; continue it with resume={run_dir}")
-    except ConfigError as e:
-        rundir.remove_if_empty_run(run_dir)
-        raise SystemExit(_error(str(e))) from None
-    try:
-        summary = run_experiment(p, run_dir)
-    except RunError as e:
-        rundir.remove_if_empty_run(run_dir)
-        rundir.remove_empty(CREATED)
-        raise SystemExit(_error(str(e), 1)) from None
-    except KeyboardInterrupt as e:
-        print(f"\n{PROG}: {stopping.word(e)}; continue with: {PROG} resume={run_dir}", file=sys.stderr)
-        raise SystemExit(getattr(e, "code", 130)) from None
-    print(format_summary(summary), flush=True)
-    return float(summary["best_fitness"])
-
-
 def _hydra(argv: list[str]) -> int:
     """Run the Hydra app with this command line; Hydra's errors come back as exceptions, told in one line."""
     import hydra
 
-    from cone_mj import rundir
     from cone_mj.core.paths import conf_dir
-    from cone_mj.experiment.callbacks import CREATED, RESERVED, Refused
+    from cone_mj.experiment.callbacks import Refused
+    from cone_mj.experiment.job import Job
     from cone_mj.experiment.schema import register
 
     register()
-    app = hydra.main(config_path=str(conf_dir()), config_name=CONFIG_NAME, version_base="1.3")(_job)
+    app = hydra.main(config_path=str(conf_dir()), config_name=CONFIG_NAME, version_base="1.3")(Job())
     saved_argv, saved_env = sys.argv, os.environ.get("HYDRA_FULL_ERROR")
     sys.argv = [PROG, *argv]
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra raises instead of printing many lines (hydra.cc: debugging)
-    RESERVED.clear()
-    CREATED.clear()
     try:
         app()
     except Refused as e:  # the callback refused a job before anything was written
@@ -164,10 +122,6 @@ def _hydra(argv: list[str]) -> int:
             os.environ.pop("HYDRA_FULL_ERROR", None)
         else:
             os.environ["HYDRA_FULL_ERROR"] = saved_env
-        for reserved in RESERVED:  # a sweep none of whose jobs got a run directory leaves nothing
-            if reserved.is_dir() and {q.name for q in reserved.iterdir()} <= {"multirun.yaml"}:
-                shutil.rmtree(reserved)
-        rundir.remove_empty(CREATED)
     return 0
 
 

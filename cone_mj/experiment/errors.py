@@ -3,6 +3,16 @@ the exceptions' own fields (the group's options, OmegaConf's key, the schema's t
 
 from __future__ import annotations
 
+import sys
+
+PROG = "cone-mj"
+
+
+def report(message: str, code: int = 2) -> int:
+    """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    return code
+
 
 def error_line(error: BaseException) -> str:
     """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""

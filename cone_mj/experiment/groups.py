@@ -9,7 +9,6 @@ from pathlib import Path
 
 GROUPS = ("method", "task", "protocol", "prey", "eval")  # the config groups of conf/ with a registry
 PROTOCOLS = ("smoke", "quick", "lab", "search", "paper")  # the scales of SPEC §7 (and §11's search), smallest first
-POOLS = ("local", "ray", "warp")  # where evaluations run: cone_mj.evaluate.pools.local / .ray / .warp
 
 
 def group_options(group: str) -> tuple[str, ...]:
@@ -26,7 +25,11 @@ def group_options(group: str) -> tuple[str, ...]:
         from cone_mj.control.prey import PREY_POLICIES
 
         return tuple(PREY_POLICIES)
-    return {"protocol": PROTOCOLS, "eval": POOLS}.get(group, ())
+    if group == "eval":
+        from cone_mj.experiment.pools import POOLS
+
+        return tuple(POOLS)
+    return {"protocol": PROTOCOLS}.get(group, ())
 
 
 def ordered(group: str, options) -> list[str]:

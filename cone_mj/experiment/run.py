@@ -31,19 +31,10 @@ class RunError(RuntimeError):
 
 
 def make_pool(plan: Plan):
-    """Where the plan's evaluations run: the local process pool, Ray actors or a Warp device."""
-    if plan.pool == "warp":
-        from cone_mj.evaluate.pools.warp import WarpEvaluationPool
+    """Where the plan's evaluations run: its entry of the pool table (local processes, Ray actors, a Warp device)."""
+    from cone_mj.experiment.pools import POOLS
 
-        return WarpEvaluationPool(plan.factory, device=plan.device, nworld=plan.nworld)
-    if plan.pool == "ray":
-        from cone_mj.evaluate.pools.ray import RayEvaluationPool
-
-        return RayEvaluationPool(plan.factory, n_workers=plan.workers, address=plan.address,
-                                 chunks_per_worker=plan.chunks_per_worker)  # fmt: skip
-    from cone_mj.evaluate.pools.local import EvaluationPool
-
-    return EvaluationPool(plan.factory, n_workers=plan.workers, chunks_per_worker=plan.chunks_per_worker)
+    return POOLS[plan.pool].build(plan)
 
 
 def _check_fresh(run_dir: Path) -> None:

@@ -74,43 +74,67 @@ def idle_exclusion(data: dict) -> bool:
     return data["protocol"]["idle_exclusion"] if data["idle_exclusion"] is None else data["idle_exclusion"]
 
 
-def make_factory(data: dict):
-    """The run's EvaluatorFactory (task, prey, epochs, world options), checked by the task registry, the prey's
-    loader and WorldConfig/TaskSpec; ConfigError under the config key that set a bad value."""
-    t, p, prey = data["task"], data["protocol"], data["prey"]
-    from cone_mj.tasks.registry import TASKS
+def physics(config: dict) -> tuple[str, str]:
+    """The run's physics and the key that sets it: task.options.physics wins over protocol.physics (wheels in a
+    config written before protocol.physics existed); the planner and the read side both read it here."""
+    options = config["task"].get("options") or {}
+    if "physics" in options:
+        return options["physics"], "task.options.physics"
+    return config["protocol"].get("physics", "wheels"), "protocol.physics"
 
-    check("task.name", checks.choice, t["name"], TASKS)
-    family = TASKS[t["name"]]
-    options = dict(t["options"])
-    owners = {"physics": "task.options.physics" if "physics" in options else "protocol.physics"}
-    options.setdefault("physics", p["physics"])  # the protocol's physics unless task.options sets it
+
+def task_options(data: dict) -> tuple[dict, dict]:
+    """task.options with the run's physics, and the config key of each option an owner may refuse."""
+    options = {k: v for k, v in dict(data["task"]["options"]).items() if k != "physics"}
     for key, owner in OWNED_TASK_OPTIONS.items():
         if key in options:
             raise ConfigError(f"task.options.{key} is not allowed: set {owner}= instead")
-    other = "task_id" if family.selector == "team_type" else "team_type"
-    if t[other] is not None:
-        raise ConfigError(f"task.{other}={t[other]!r} is not allowed for task={t['name']}: use task.{family.selector}")
+    options["physics"], owner = physics(data)
+    return options, {"physics": owner}
 
-    # the prey (its loader checks names and files)
+
+def task_selector(t: dict, family) -> dict:
+    """The argument selecting the family's task: task.<selector> (team_type, task_id), or the family's default for a
+    selector the schema has no key for; the other selector must be unset."""
+    for other in ("team_type", "task_id"):
+        if other != family.selector and t.get(other) is not None:
+            raise ConfigError(f"task.{other}={t[other]!r} is not allowed for task={t['name']}: "
+                              f"{f'use task.{family.selector}' if family.selector in t else 'leave it null'}")
+    return {family.selector: t[family.selector]} if family.selector in t else {}
+
+
+def checked_prey(prey: dict) -> str:
+    """The prey's name or weights file, checked by its loader."""
     from cone_mj.control.prey import PREY_POLICIES, make_prey
 
     check("prey.name", checks.choice, prey["name"], PREY_POLICIES)
-    prey_arg = prey["file"] if prey["file"] is not None else prey["name"]
     if prey["file"] is not None and not str(prey["file"]).endswith(".npz"):
         raise ConfigError(f"prey.file={prey['file']!r} is not allowed: it must be an .npz of prey weights")
+    prey_arg = prey["file"] if prey["file"] is not None else prey["name"]
     try:
         make_prey(prey_arg)
     except (ValueError, OSError, KeyError) as e:
         raise ConfigError(f"prey: {one_line(e)}") from None
+    return str(prey_arg)
 
+
+def make_factory(data: dict):
+    """The run's EvaluatorFactory (task, prey, epochs, world options), checked by the task registry, the prey's
+    loader and WorldConfig/TaskSpec; ConfigError under the config key that set a bad value."""
     from cone_mj.evaluate.factory import EvaluatorFactory
+    from cone_mj.tasks.registry import TASKS
 
+    t, p = data["task"], data["protocol"]
+    check("task.name", checks.choice, t["name"], TASKS)
+    family = TASKS[t["name"]]
+    options, owners = task_options(data)
+    selector = task_selector(t, family)
+    prey = checked_prey(data["prey"])
     try:
         return EvaluatorFactory.make(
-            t["name"], **{family.selector: t[family.selector]}, n_epochs=p["n_epochs"], prey=str(prey_arg),
-            arena_side=p["arena_side"], iterations=p["iterations"], idle_exclusion=idle_exclusion(data),
-            approach_weight=p["approach_weight"], approach_rule=p["approach_rule"], **options,
+            t["name"], **selector, n_epochs=p["n_epochs"], prey=prey, arena_side=p["arena_side"],
+            iterations=p["iterations"], idle_exclusion=idle_exclusion(data), approach_weight=p["approach_weight"],
+            approach_rule=p["approach_rule"], **options,
         )  # fmt: skip
     except checks.CheckError as e:
         raise _task_error(e, family.selector, options, owners) from None
@@ -118,41 +142,34 @@ def make_factory(data: dict):
         raise ConfigError(one_line(e)) from None
 
 
-def setup(data: dict, factory=None, **fields):
-    """The Setup of a config (an earlier version's keys migrated), its method's parameters checked by its
-    Params; ConfigError (one line) on a bad value. `fields` (with `factory`, already made) build a subclass
-    instead (`cls=`: the runner's Plan)."""
-    cls = fields.pop("cls", Setup)
-    data = migrate(data)
+def given_params(data: dict) -> tuple[dict, dict]:
+    """The method's parameters (protocol.method_params, then method.params, which win) and the key that set each."""
     m, p = data["method"], data["protocol"]
-    factory = make_factory(data) if factory is None else factory
-    task = factory.spec()
-    from cone_mj.evo.registry import get as get_method
-    from cone_mj.evo.registry import method_names
+    params = {**dict(p["method_params"]), **dict(m["params"])}
+    keys = {k: f"{'method.params' if k in m['params'] else 'protocol.method_params'}.{k}" for k in params}
+    return params, keys
 
+
+def checked_method(data: dict, task: TaskSpec) -> dict:
+    """The method's parameters for this task (n_predators, population_size, the given ones), checked by its Params,
+    the memory it needs and the Method built once; ConfigError under the key that set a bad value."""
+    from cone_mj.evo.registry import get as get_method
+    from cone_mj.evo.registry import make_method, method_names
+
+    m, p = data["method"], data["protocol"]
     check("method.name", checks.choice, m["name"], method_names())
     entry = get_method(m["name"])
     check("method.population_size", checks.integer, m["population_size"], 1,
           null="the paper default x protocol.population_scale")
-    params = {**dict(p["method_params"]), **dict(m["params"])}
+    params, keys = given_params(data)
     names = sorted(f.name for f in dataclasses.fields(entry.Params))
     for key in params:
-        where = "method.params" if key in m["params"] else "protocol.method_params"
         if key in ("n_predators", "population_size"):
             owner = "task" if key == "n_predators" else "method.population_size"
-            raise ConfigError(f"{where}.{key} is not allowed: it is set by {owner}")
+            raise ConfigError(f"{keys[key]} is not allowed: it is set by {owner}")
         if key not in names:
             allowed = ", ".join(f for f in names if f not in ("n_predators", "population_size"))
-            raise ConfigError(f"{where}.{key} is not a parameter of {m['name']}: allowed are {allowed}")
-
-    def method_error(e: Exception) -> ConfigError:
-        if isinstance(e, checks.CheckError) and e.reason == "too large for this machine":
-            return ConfigError(str(e))
-        if isinstance(e, checks.CheckError) and e.name in params:
-            where = "method.params" if e.name in m["params"] else "protocol.method_params"
-            return ConfigError(f"method {m['name']}: {e.renamed(f'{where}.{e.name}')}")
-        return ConfigError(f"method {m['name']}: {one_line(e)}")
-
+            raise ConfigError(f"{keys[key]} is not a parameter of {m['name']}: allowed are {allowed}")
     size = m["population_size"]
     try:
         if size is None:  # the method's share of the equal budget, at the protocol's scale
@@ -162,15 +179,28 @@ def setup(data: dict, factory=None, **fields):
         sized = entry.Params(**{**method_params, **entry.fixed})  # no arrays yet: the sizes, checked for memory
         memory.check_fits(sized, p["n_epochs"], "method.population_size" if m["population_size"] is not None
                           else "protocol.population_scale")  # fmt: skip
-        result = cls(config=data, method=m["name"], method_params=method_params, factory=factory, task=task,
-                     seed=data["seed"], **fields)  # fmt: skip
-        genes = result.make_method().params.controller_genes  # the method's own checks (elite, ranges, variants)
+        genes = make_method(m["name"], seed=data["seed"], **method_params).params.controller_genes  # its own checks
     except (ValueError, TypeError) as e:
-        raise method_error(e) from None
+        if isinstance(e, checks.CheckError) and e.reason == "too large for this machine":
+            raise ConfigError(str(e)) from None
+        if isinstance(e, checks.CheckError) and e.name in params:
+            raise ConfigError(f"method {m['name']}: {e.renamed(keys[e.name])}") from None
+        raise ConfigError(f"method {m['name']}: {one_line(e)}") from None
     if genes != CONTROLLER_GENES:
-        where = lambda k: "method.params" if k in m["params"] else "protocol.method_params"  # noqa: E731
-        layout = ", ".join(f"{where(k)}.{k}={params[k]}" for k in ("hidden_units", "neuron_genes") if k in params)
+        layout = ", ".join(f"{keys[k]}={params[k]}" for k in ("hidden_units", "neuron_genes") if k in params)
         raise ConfigError(f"method {m['name']}: {layout} is not allowed: "
                           f"the predator network is {CONTROLLER_GENES} genes "
                           f"({N_HIDDEN} hidden units x {NEURON_GENES}, docs/interfaces.md)")
-    return result
+    return method_params
+
+
+def setup(data: dict, factory=None, **fields):
+    """The Setup of a config (an earlier version's keys migrated): its task and prey (`make_factory`) and its
+    method (`checked_method`); ConfigError (one line) on a bad value. `fields` (with `factory`, already made)
+    build a subclass instead (`cls=`: the runner's Plan)."""
+    cls = fields.pop("cls", Setup)
+    data = migrate(data)
+    factory = make_factory(data) if factory is None else factory
+    task = factory.spec()
+    return cls(config=data, method=data["method"]["name"], method_params=checked_method(data, task),
+               factory=factory, task=task, seed=data["seed"], **fields)  # fmt: skip
