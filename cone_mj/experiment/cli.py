@@ -114,6 +114,8 @@ def _hydra(argv: list[str]) -> int:
         return _error(e.message)
     except SystemExit as e:  # --help, argparse's usage line, or a job's one-line error
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+    except OSError as e:  # Hydra's own files (.hydra/) on a full disk or a read-only folder, before the job ran
+        return _error(_unwritable(e), 1)
     except Exception as e:
         return _error(hydra_error(e, [a for a in argv if "=" in a]))
     finally:
@@ -123,6 +125,27 @@ def _hydra(argv: list[str]) -> int:
         else:
             os.environ["HYDRA_FULL_ERROR"] = saved_env
     return 0
+
+
+def _unwritable(e: OSError) -> str:
+    """One line for a file Hydra could not write; the run directory it began is removed if it holds only Hydra's."""
+    from cone_mj import rundir
+
+    path = Path(e.filename) if e.filename else _hydra_file(e)
+    if path is not None and path.parent.name == ".hydra" and rundir.remove_if_empty_run(path.parent.parent):
+        return f"cannot write {path}: {e.strerror or e}; nothing of the run was kept: fix that and start it again"
+    return f"cannot write {path or 'a file'}: {e.strerror or e}"
+
+
+def _hydra_file(e: OSError) -> Path | None:
+    """The file Hydra was saving when `e` was raised (its _save_config(cfg, filename, output_dir) frame), if any."""
+    tb, found = e.__traceback__, None
+    while tb is not None:
+        names = tb.tb_frame.f_locals
+        if isinstance(names.get("filename"), str) and names.get("output_dir") is not None:
+            found = Path(str(names["output_dir"])) / names["filename"]
+        tb = tb.tb_next
+    return found
 
 
 # -- resume -------------------------------------------------------------------------------------

@@ -63,6 +63,9 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
         raise RunError(str(e)) from None
     except OSError as e:  # a full disk, a read-only folder: every file keeps its last complete state
         where = e.filename or run_dir
+        if not resume and rundir.only_hydra_files(run_dir):  # no run file was written: nothing to continue
+            raise RunError(f"cannot write {where}: {e.strerror or e}; nothing of the run was kept: fix that and "
+                           "start it again") from None  # fmt: skip
         raise RunError(f"cannot write {where}: {e.strerror or e}; the run stopped at its last complete generation "
                        f"(continue it with cone-mj resume={run_dir} once that is fixed)") from None
 
