@@ -9,6 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from cone_mj.core import checks
+from cone_mj.evaluate.warp_device import WARP_PACKAGES  # a name only: importing it loads no Warp
 from cone_mj.rundir.settings import ConfigError, check
 
 # what ray.init(address=...) accepts: an existing cluster (auto, local), its GCS (host:port) or a Ray client
@@ -91,12 +92,13 @@ class Pool:
     check: Callable[[dict], None]
     build: Callable[[object], object]
     resolve: Callable[[dict, object], dict] = lambda ev, task: {}
+    packages: tuple[str, ...] = ()  # beyond rundir's VERSIONED, the packages its numbers depend on (versions.json)
 
 
 POOLS = {  # listing order: the local process pool, Ray actors, MuJoCo Warp (cone_mj.evaluate.pools.*)
     "local": Pool("local", _local, _build_local),
     "ray": Pool("ray", _ray, _build_ray),
-    "warp": Pool("warp", _warp, _build_warp, _warp_device),
+    "warp": Pool("warp", _warp, _build_warp, _warp_device, packages=WARP_PACKAGES),
 }
 
 

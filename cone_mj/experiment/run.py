@@ -22,6 +22,7 @@ from cone_mj import rundir
 from cone_mj.core.progress import Progress
 from cone_mj.experiment.errors import error_line
 from cone_mj.experiment.plan import Plan
+from cone_mj.experiment.pools import POOLS
 from cone_mj.experiment.summary import finish
 from cone_mj.rundir import best_team, checkpoint, metrics
 
@@ -32,8 +33,6 @@ class RunError(RuntimeError):
 
 def make_pool(plan: Plan):
     """Where the plan's evaluations run: its entry of the pool table (local processes, Ray actors, a Warp device)."""
-    from cone_mj.experiment.pools import POOLS
-
     return POOLS[plan.pool].build(plan)
 
 
@@ -134,7 +133,7 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
-            rundir.write_versions(run_dir)
+            rundir.write_versions(run_dir, POOLS[plan.pool].packages)
         _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
                progress)
     finally:

@@ -12,6 +12,7 @@ from cone_mj import rundir
 from cone_mj.core.progress import duration
 from cone_mj.experiment import run_figures
 from cone_mj.experiment.plan import Plan
+from cone_mj.experiment.pools import POOLS
 from cone_mj.rundir import best_team, metrics
 from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
 
@@ -78,7 +79,7 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "wall_seconds": float(elapsed),
         "segments": int(segments),
         "run_dir": str(run_dir),
-        "versions": rundir.versions(),
+        "versions": rundir.versions(POOLS[plan.pool].packages),
         "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
         "render": None,  # render=false, or not drawn yet
     }

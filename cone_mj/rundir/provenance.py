@@ -47,9 +47,9 @@ def source_commit() -> str | None:
     return head.stdout.strip() + ("-dirty" if dirty else "")
 
 
-def write_versions(run_dir: Path) -> None:
-    """Record this process's versions in a new run directory."""
-    atomic_write(Path(run_dir) / VERSIONS, (json.dumps(versions(), indent=1) + "\n").encode())
+def write_versions(run_dir: Path, extra: tuple[str, ...] = ()) -> None:
+    """Record this process's versions (and those of `extra` packages, e.g. eval=warp's) in a new run directory."""
+    atomic_write(Path(run_dir) / VERSIONS, (json.dumps(versions(extra), indent=1) + "\n").encode())
 
 
 def version_changes(run_dir: str | Path, only: tuple[str, ...] | None = None) -> list[str]:

@@ -30,3 +30,16 @@ def test_the_runner_builds_the_planned_pool():
     _, plan = validate(["workers=0", "protocol=smoke"])
     with run.make_pool(plan) as pool:
         assert type(pool).__name__ == "EvaluationPool" and pool.n_workers == 0
+
+
+def test_a_pools_own_packages_are_recorded_in_versions_json(tmp_path):
+    """eval=warp's numbers depend on mujoco-warp and warp-lang too: its runs record them (issue 21)."""
+    import json
+
+    from cone_mj.experiment.pools import POOLS
+    from cone_mj.rundir import write_versions
+
+    assert POOLS["warp"].packages == ("mujoco-warp", "warp-lang") and POOLS["local"].packages == ()
+    write_versions(tmp_path, POOLS["warp"].packages)
+    recorded = json.loads((tmp_path / "versions.json").read_text())
+    assert {"mujoco", "numpy", "mujoco-warp", "warp-lang"} <= set(recorded)
