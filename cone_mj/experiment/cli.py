@@ -114,9 +114,11 @@ def _hydra(argv: list[str]) -> int:
         return _error(e.message)
     except SystemExit as e:  # --help, argparse's usage line, or a job's one-line error
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-    except OSError as e:  # Hydra's own files (.hydra/) on a full disk or a read-only folder, before the job ran
-        return _error(_unwritable(e), 1)
     except Exception as e:
+        from hydra.errors import HydraException
+
+        if isinstance(e, OSError) and not isinstance(e, HydraException):  # Hydra's MissingConfigException is one
+            return _error(_unwritable(e), 1)  # .hydra/ on a full disk or a read-only folder, before the job ran
         return _error(hydra_error(e, [a for a in argv if "=" in a]))
     finally:
         sys.argv = saved_argv

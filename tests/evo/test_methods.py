@@ -2,7 +2,6 @@
 procedure implies, batches one evaluate() call per phase, credits per-predator
 fitness, is deterministic and resumes exactly from a pickle-free state."""
 
-import io
 import json
 
 import numpy as np
@@ -12,6 +11,7 @@ from cone_mj.core.seeds import evaluation_seeds
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo import ALGORITHMS, METHOD_NAMES, default_population_size, make_method, train
 from tests.evo.helpers import ScriptedEvaluator, run_generation
+from tests.state_roundtrip import save_load
 
 N, P = 3, 60  # 3 predators, 60 genotypes per population: sub-populations of 10, elite 2 (CCGA elite 15)
 EXPECTED_EVALS = {  # the paper's procedure for the built-in methods (every registered method: test_registries.py)
@@ -184,15 +184,6 @@ def test_shared_starts_give_every_evaluation_of_a_generation_one_seed(name):
         make_method(name, seed=4, n_predators=2, population_size=48, shared_starts=1)
 
 
-def _save_load(state: dict) -> dict:
-    """Round trip through .npz (allow_pickle=False) + JSON, as a checkpoint would."""
-    arrays = {k: v for k, v in state.items() if isinstance(v, np.ndarray)}
-    scalars = json.loads(json.dumps({k: v for k, v in state.items() if k not in arrays}))
-    buf = io.BytesIO()
-    np.savez(buf, **arrays)
-    buf.seek(0)
-    with np.load(buf, allow_pickle=False) as z:
-        return {**scalars, **{k: z[k] for k in z.files}}
 
 
 @pytest.mark.parametrize("name", sorted(ALGORITHMS))
@@ -201,7 +192,7 @@ def test_state_dict_resumes_exactly(name):
     kw = {"n_predators": 2, "population_size": 48}
     a = make_method(name, seed=9, **kw)
     train(a, task, 3)
-    saved = _save_load(a.state_dict())
+    saved = save_load(a.state_dict())
     rest_a = train(a, task, 3)
     b = make_method(name, seed=0, **kw)  # another seed: everything must come from the state
     b.load_state_dict(saved)

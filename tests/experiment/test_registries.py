@@ -4,7 +4,6 @@ Every check of a method is a property asked of each registered method (built-in 
 method needs no edit here (tests/evo/test_outside_method.py runs this file for a method from outside cone_mj)."""
 
 import dataclasses
-import io
 import json
 
 import numpy as np
@@ -18,6 +17,7 @@ from cone_mj.experiment.cli import compose, validate
 from cone_mj.experiment.groups import GROUPS, group_options
 from cone_mj.tasks.registry import TEAM_TYPES
 from tests.evo.helpers import ScriptedEvaluator, run_generation
+from tests.state_roundtrip import save_load
 
 from .helpers import cli
 
@@ -109,15 +109,6 @@ def test_a_method_runs_generations_in_one_batch_per_phase(name):
     assert method.state.best_team.shape == (3, method.params.controller_genes)
 
 
-def _save_load(state: dict) -> dict:
-    """Round trip through .npz (allow_pickle=False) + JSON, as a checkpoint would."""
-    arrays = {k: v for k, v in state.items() if isinstance(v, np.ndarray)}
-    scalars = json.loads(json.dumps({k: v for k, v in state.items() if k not in arrays}))
-    buf = io.BytesIO()
-    np.savez(buf, **arrays)
-    buf.seek(0)
-    with np.load(buf, allow_pickle=False) as z:
-        return {**scalars, **{k: z[k] for k in z.files}}
 
 
 def _run(method, generations=2):
@@ -137,7 +128,7 @@ def test_a_method_is_deterministic_and_resumes_exactly(name):
     np.testing.assert_array_equal(a.state.genomes, b.state.genomes)
     assert _results(_run(other)) != _results(_run(make_method(name, seed=5, **kw)))
     resumed = make_method(name, seed=0, **kw)  # another seed: everything comes from the state
-    resumed.load_state_dict(_save_load(a.state_dict()))
+    resumed.load_state_dict(save_load(a.state_dict()))
     assert _results(_run(resumed)) == _results(_run(a))
     np.testing.assert_array_equal(resumed.state.genomes, a.state.genomes)
 
