@@ -8,7 +8,7 @@ from cone_mj.core.layout import controller_to_neurons, neurons_to_controller
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
 from cone_mj.evo import ALGORITHMS, CONE, METHOD_NAMES, make_method, train
 from tests.evo.helpers import ScriptedEvaluator, run_generation
-from tests.evo.test_methods import _save_load
+from tests.state_roundtrip import save_load
 
 PREY = {"hidden_units": 5, "neuron_genes": 10}
 
@@ -84,7 +84,7 @@ def test_prey_layout_resumes_exactly():
     task = SyntheticTeamEvaluator(n_predators=1, genes=50)
     a = CONE(seed=4, n_predators=1, population_size=40, **PREY)
     train(a, task, 2)
-    saved = _save_load(a.state_dict())
+    saved = save_load(a.state_dict())
     rest_a = train(a, task, 2)
     b = CONE(seed=0, n_predators=1, population_size=40, **PREY)
     b.load_state_dict(saved)
