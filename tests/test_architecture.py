@@ -3,6 +3,7 @@ import each other through any chain (imports inside functions included), no modu
 evo/ is free of MuJoCo, and nothing imports Hydra's private API."""
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -163,3 +164,26 @@ def test_evo_never_imports_mujoco_or_dm_control():
 def test_nothing_imports_hydras_private_api():
     bad = [str(p) for p in PKG.rglob("*.py") if any(n.startswith("hydra._internal") for n in imports_of(p))]
     assert bad == []
+
+
+def test_error_messages_are_cut_to_one_line_in_one_home():
+    """core/checks.py's one_line/error_line/last_line, not inline `str(e).splitlines()[0]` (an IndexError on an
+    empty message) or a module's own copy."""
+    pattern = re.compile(r"str\(\w+\)(\.strip\(\))?\.splitlines\(\)")
+    copies = [f"{p.relative_to(PKG.parent)}:{i}" for p in PKG.rglob("*.py") if p.name != "checks.py"
+              for i, line in enumerate(p.read_text().splitlines(), 1) if pattern.search(line)]  # fmt: skip
+    assert copies == []
+    defs = [f"{p.relative_to(PKG.parent)}: {n.name}" for p in PKG.rglob("*.py") if p.name != "checks.py"
+            for n in ast.walk(ast.parse(p.read_text())) if isinstance(n, ast.FunctionDef)
+            and n.name.strip("_") in ("one_line", "first_line", "last_line", "error_line")]  # fmt: skip
+    assert defs == []
+
+
+def test_one_line_of_an_empty_or_multiline_message():
+    from cone_mj.core.checks import error_line, last_line, one_line
+
+    assert (one_line(ValueError("")), last_line(ValueError("  \n")), error_line(KeyError())) == (
+        "ValueError", "ValueError", "KeyError")
+    assert one_line(ValueError("\n  first\nsecond\n")) == "first"
+    assert last_line(RuntimeError("Traceback\n  File x\nValueError: bad\n")) == "ValueError: bad"
+    assert error_line(RuntimeError("boom\n  at x\nValueError: bad")) == "boom; ValueError: bad"

@@ -31,7 +31,7 @@ def init_range(setup) -> tuple[float, float]:
 
 
 def random_teams(setup, n: int) -> np.ndarray:
-    """n random teams (n, n_predators, 144), U[init_low, init_high], from the run seed's own stream."""
+    """n random teams (n, n_predators, controller_genes), U[init_low, init_high], from the run seed's own stream."""
     from cone_mj.core.layout import CONTROLLER_GENES
     from cone_mj.core.seeds import random_teams_rng
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from cone_mj.analysis.discovery import CONFIG, LoadError
 from cone_mj.analysis.results import _config
+from cone_mj.core.checks import one_line
 from cone_mj.rundir.best_team import read_best_team
 from cone_mj.rundir.files import BEST_TEAM
 from cone_mj.rundir.settings import ConfigError, setup
@@ -21,7 +22,7 @@ class BestTeam:
     """A run's best team with the run's settings; `setup` rebuilds its Setup so the team can be evaluated."""
 
     path: Path
-    team: np.ndarray  # (n_predators, 144)
+    team: np.ndarray  # (n_predators, controller_genes), default 144
     fitness: float
     generation: int
     config: dict
@@ -56,7 +57,7 @@ def best_team(run_dir: str | Path) -> BestTeam:
     try:
         team, fitness, generation = read_best_team(run_dir)
     except (OSError, KeyError, ValueError) as e:
-        raise LoadError(f"{path} is not a best team of this cone_mj version: {str(e).splitlines()[0]}") from None
+        raise LoadError(f"{path} is not a best team of this cone_mj version: {one_line(e)}") from None
     if team.ndim != 2:
         raise LoadError(f"{path}: team of shape {team.shape} is not allowed: expected (n_predators, genes)")
     return BestTeam(path=run_dir, team=team, fitness=fitness, generation=generation, config=config)

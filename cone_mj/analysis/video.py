@@ -24,7 +24,7 @@ class RunTeam:
 
     run_dir: Path
     setup: object  # cone_mj.rundir.settings.Setup
-    team: np.ndarray  # (n_predators, 144)
+    team: np.ndarray  # (n_predators, controller_genes), default 144
 
     def evaluator(self, n_epochs: int | None = None, iterations: int | None = None):
         """An Evaluator of the run's task and prey (its own epochs and iterations unless given)."""

@@ -36,7 +36,7 @@ def _sigmoid_(x: np.ndarray) -> np.ndarray:
 
 
 class PredatorNet:
-    """Recurrent predator nets, one per (simulation, predator), from genomes (B, n, CONTROLLER_GENES = 144).
+    """Recurrent predator nets, one per (simulation, predator), from genomes (B, n, controller_genes) (default 144).
 
     Neuron k of a genome is genes [24k, 24k+24): N_INPUTS = 22 input weights then 2 output
     weights. Hidden state is zero at the start of each epoch.

@@ -9,6 +9,7 @@ import numpy as np
 from cone_mj.control.braitenberg import BraitenbergPrey
 from cone_mj.control.nets import PREY_SHAPES, PreyNet
 from cone_mj.core import paths
+from cone_mj.core.checks import one_line
 from cone_mj.core.layout import N_IR
 
 ZIP_MAGIC = b"PK\x03\x04"  # an .npz is a zip archive
@@ -31,7 +32,7 @@ def _read_npz(path: Path, name: str) -> dict:
         with np.load(path, allow_pickle=False) as f:
             return {k: f[k] for k in f.files}
     except Exception as e:  # BadZipFile, zlib.error, EOFError, ValueError (pickled arrays), ...
-        reason = str(e).splitlines()[0] if str(e) else type(e).__name__
+        reason = one_line(e)
         raise ValueError(f"{name} is damaged or truncated ({type(e).__name__}: {reason})") from None
 
 

@@ -12,6 +12,29 @@ import math
 import numbers
 
 
+def one_line(error: BaseException) -> str:
+    """The first meaningful line of an exception message (OmegaConf/Hydra messages span many lines)."""
+    for line in str(error).strip().splitlines():
+        if line.strip():
+            return line.strip()
+    return type(error).__name__
+
+
+def last_line(error: BaseException) -> str:
+    """The last meaningful line of an exception message (a remote traceback's own exception)."""
+    lines = [line.strip() for line in str(error).strip().splitlines() if line.strip()]
+    return lines[-1] if lines else type(error).__name__
+
+
+def error_line(error: BaseException) -> str:
+    """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    if not lines:
+        return type(error).__name__
+    first, last = lines[0], lines[-1]
+    return first if last in first else f"{first}; {last}"
+
+
 class CheckError(ValueError):
     """A value that is not allowed: `name=value is not allowed: reason`."""
 

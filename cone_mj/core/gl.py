@@ -15,6 +15,8 @@ import os
 import sys
 import threading
 
+from cone_mj.core.checks import one_line
+
 GL_HINT = ("set MUJOCO_GL=egl (software Mesa works on CPU-only machines) or MUJOCO_GL=osmesa, with its library "
            "installed, before the first render")
 DISABLED = ("disable", "disabled", "off", "false", "0")  # MUJOCO_GL values that turn rendering off
@@ -69,7 +71,7 @@ def _load(name: str) -> None:
                 importlib.reload(sys.modules[module])
     except Exception as e:
         _state["chosen"] = None
-        reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        reason = one_line(e)
         raise RuntimeError(f"rendering failed: MUJOCO_GL={name!r} could not be loaded ({reason}): {GL_HINT}") from None
     mujoco = sys.modules.get("mujoco")
     gl_context = sys.modules.get(BACKEND_MODULES[0])

@@ -7,10 +7,7 @@ import importlib.metadata
 import logging
 from collections.abc import Iterator
 
-
-def first_line(e: BaseException) -> str:
-    """The first non-empty line of an exception's message ('' if none)."""
-    return next((x.strip() for x in str(e).splitlines() if x.strip()), "")
+from cone_mj.core.checks import one_line
 
 
 def entry_points(group: str, log: logging.Logger) -> Iterator[tuple[str, object]]:
@@ -21,6 +18,6 @@ def entry_points(group: str, log: logging.Logger) -> Iterator[tuple[str, object]
         try:
             obj = ep.load()
         except Exception as e:  # the package's own import error: told, not raised
-            log.warning("%s is skipped: it does not load: %s: %s", where, type(e).__name__, first_line(e))
+            log.warning("%s is skipped: it does not load: %s: %s", where, type(e).__name__, one_line(e))
             continue
         yield where, obj

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import sys
 
+from cone_mj.core.checks import error_line, one_line
+
 PROG = "cone-mj"
 
 
@@ -12,15 +14,6 @@ def report(message: str, code: int = 2) -> int:
     """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
     print(f"{PROG}: error: {message}", file=sys.stderr)
     return code
-
-
-def error_line(error: BaseException) -> str:
-    """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""
-    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
-    if not lines:
-        return type(error).__name__
-    first, last = lines[0], lines[-1]
-    return first if last in first else f"{first}; {last}"
 
 
 def override_value(overrides: list[str], key: str) -> str | None:
@@ -68,7 +61,7 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
     from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
 
     from cone_mj.experiment.groups import ordered
-    from cone_mj.experiment.plan import ConfigError, one_line, unknown_key
+    from cone_mj.experiment.plan import ConfigError, unknown_key
     from cone_mj.experiment.schema import allowed_keys
 
     if isinstance(e, ConfigError):

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.core.checks import error_line
 from cone_mj.experiment import stopping
-from cone_mj.experiment.errors import PROG, error_line, report
+from cone_mj.experiment.errors import PROG, report
 from cone_mj.experiment.plan import ConfigError, Plan, plan
 
 

@@ -122,7 +122,7 @@ def main(argv=None) -> int:
         print(f"cone_mj.play: error: {e}", file=sys.stderr)
         return 2
     except (RuntimeError, OSError) as e:  # rendering without OpenGL, a full disk, ...
-        print(f"cone_mj.play: error: {str(e).splitlines()[0] if str(e) else type(e).__name__}", file=sys.stderr)
+        print(f"cone_mj.play: error: {checks.one_line(e)}", file=sys.stderr)
         return 1
     if args.team is not None:
         first = summary["first_capture"]

@@ -19,8 +19,8 @@ import time
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.core.checks import error_line
 from cone_mj.core.progress import Progress
-from cone_mj.experiment.errors import error_line
 from cone_mj.experiment.plan import Plan
 from cone_mj.experiment.pools import POOLS
 from cone_mj.experiment.summary import finish

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj import rundir
-from cone_mj.experiment.errors import error_line
+from cone_mj.core.checks import error_line
 
 RENDER_SIZE = 512  # pixels of the video's arena (a quick run's 2 x 150 frames: about 16 s on 2 busy cores)
 RENDER_FRAMES = 600  # at most this many frames (whole epochs, at least one): lab films its whole lifetime, paper 1 epoch

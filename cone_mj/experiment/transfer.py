@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cone_mj.core.checks import one_line
 from cone_mj.rundir.files import atomic_write
 from cone_mj.world.config import PHYSICS
 
@@ -70,7 +71,7 @@ def main(argv=None) -> int:
             raise ValueError(f"--lifetimes={args.lifetimes} is not allowed: it must be an integer >= 1")
         result = transfer(args.run_dir, args.lifetimes)
     except ValueError as e:
-        print(f"{PROG}: error: {str(e).splitlines()[0]}", file=sys.stderr)
+        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
         return 2
     for r in result["rows"]:
         print(f"{r['physics']:>7}{' (trained)' if r['trained'] else '          '}: capture fitness "

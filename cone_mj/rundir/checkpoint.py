@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cone_mj.core.checks import one_line
 from cone_mj.rundir.files import atomic_write, fsync_dir
 
 FORMAT = "cone_mj-checkpoint"
@@ -109,7 +110,7 @@ def load(folder: str | Path) -> tuple[dict, dict] | None:
     try:
         doc = json.loads((folder / STATE_JSON).read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is damaged: {str(e).splitlines()[0]}") from None
+        raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is damaged: {one_line(e)}") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is not a cone_mj checkpoint (foreign file)")
     if doc.get("version") not in READS:

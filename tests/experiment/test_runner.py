@@ -256,7 +256,7 @@ def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, m
 
 
 def test_a_worker_traceback_is_cut_to_its_summary_line():
-    from cone_mj.experiment.errors import error_line as _one_line
+    from cone_mj.core.checks import error_line as _one_line
 
     tb = 'Traceback (most recent call last):\n  File "w.py", line 3, in run\n    raise ValueError("bad")\nValueError: bad'
     pool_style = RuntimeError(f"evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad\n{tb}")

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from cone_mj.core.checks import last_line
 from cone_mj.evaluate.pools.shared import (
     BLAS_VARS,
     Closing,
@@ -84,7 +85,7 @@ class RayEvaluationPool(Closing):
             shapes = set(ray.get([a.shape.remote() for a in self._actors], timeout=startup_timeout))
         except Exception as e:
             self.close()
-            raise RuntimeError(f"Ray evaluation actors failed to build their evaluators: {_last_line(e)}") from e
+            raise RuntimeError(f"Ray evaluation actors failed to build their evaluators: {last_line(e)}") from e
         if len(shapes) != 1:
             self.close()
             raise RuntimeError(f"Ray actors built evaluators of different shapes (n_predators, n_epochs): {shapes}")
@@ -119,7 +120,7 @@ class RayEvaluationPool(Closing):
                 try:
                     results[c] = ray.get(ref)
                 except Exception as e:
-                    self._fail(c, bounds, context, "failed", _last_line(e), e)
+                    self._fail(c, bounds, context, "failed", last_line(e), e)
                 idle.append(a)
         result = results[0] if len(teams) == 0 else concatenate([results[c] for c in range(n_chunks)])
         self.last_stats = batch_stats(len(teams), time.perf_counter() - started)
@@ -145,7 +146,3 @@ class RayEvaluationPool(Closing):
         if self._started_ray and ray.is_initialized():
             ray.shutdown()
 
-
-def _last_line(error: BaseException) -> str:
-    lines = [line for line in str(error).strip().splitlines() if line.strip()]
-    return lines[-1].strip() if lines else type(error).__name__
