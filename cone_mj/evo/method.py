@@ -146,10 +146,14 @@ class Method:
 
     def step(self, evaluate) -> dict:
         """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; returns its record."""
+        return self.run_generation(lambda req: evaluate(req.teams, req.seeds))
+
+    def run_generation(self, answer) -> dict:
+        """The generation loop: each `ask()` (and the validation) answered by `answer(request)`, then advance()."""
         while (req := self.ask()) is not None:
-            self.tell(evaluate(req.teams, req.seeds))
+            self.tell(answer(req))
         if (req := self.validation_request()) is not None:
-            self.tell_validation(evaluate(req.teams, req.seeds))
+            self.tell_validation(answer(req))
         return self.advance()
 
     def advance(self) -> dict:
@@ -187,9 +191,7 @@ class Method:
             "total_evaluations": st.total_evaluations,
             "iterations": self._iterations,
             "eval_seconds": self._eval_seconds,
-            "evals_per_second": self._evaluations / self._eval_seconds
-            if self._eval_seconds > 0
-            else float("nan"),
+            "evals_per_second": self._evaluations / self._eval_seconds if self._eval_seconds > 0 else float("nan"),
         }
         record.update(extra)
         st.generation += 1

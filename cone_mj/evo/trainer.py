@@ -56,11 +56,7 @@ def train(
     history = []
     for _ in range(generations):
         started = time.perf_counter()
-        while (request := method.ask()) is not None:
-            method.tell(_evaluate(evaluator, request))
-        if (request := method.validation_request()) is not None:  # the candidate, scored as a team
-            method.tell_validation(_evaluate(evaluator, request))
-        record = method.advance()
+        record = method.run_generation(lambda request: _evaluate(evaluator, request))
         record["seconds"] = time.perf_counter() - started
         history.append(record)
         if callback is not None:
