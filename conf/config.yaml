@@ -25,10 +25,10 @@ hydra:
     name: cone_mj
     chdir: false
   run:
-    dir: runs/${now:%Y%m%d-%H%M%S}_${method.name}_${cone_mj_task_tag:${task.name},${task.team_type},${task.task_id}}_${protocol.name}_seed${seed}
+    dir: runs/${now:%Y%m%d-%H%M%S}_${method.name}_${cone_mj_task_tag:${task}}_${protocol.name}_seed${seed}
   sweep:
     dir: runs/multirun/${now:%Y%m%d-%H%M%S}
-    subdir: ${hydra.job.num}_${method.name}_${cone_mj_task_tag:${task.name},${task.team_type},${task.task_id}}_seed${seed}
+    subdir: ${hydra.job.num}_${method.name}_${cone_mj_task_tag:${task}}_seed${seed}
   help:  # ${cone_mj_options:GROUP}: the registry's names (cone_mj/experiment/groups.py), methods of entry points too
     app_name: cone-mj
     template: |-

@@ -22,6 +22,7 @@ import pandas as pd
 import yaml
 
 from cone_mj.analysis.discovery import CONFIG, METRICS, LoadError, find_runs, natural  # noqa: F401 (re-exported)
+from cone_mj.core.checks import one_line
 
 SUMMARY = "summary.json"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
@@ -62,7 +63,7 @@ def _yaml(path: Path):
     try:
         return yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as e:
-        raise LoadError(f"{path} is damaged: {str(e).splitlines()[0]}") from None
+        raise LoadError(f"{path} is damaged: {one_line(e)}") from None
 
 
 def _config(run_dir: Path) -> dict:
@@ -106,7 +107,7 @@ def identity(run_dir: Path, config: dict, complete: bool) -> dict:
     return {
         "run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
         "method": config["method"]["name"], "task": t["name"], "team_type": t.get("team_type"),
-        "task_id": t.get("task_id"), "task_tag": task_tag(t["name"], t.get("team_type"), t.get("task_id")),
+        "task_id": t.get("task_id"), "task_tag": task_tag(t),
         "protocol": p["name"], "physics": physics(config)[0],
         "prey": _get(config, "prey"),
         "seed": config["seed"], "idle_exclusion": bool(p.get("idle_exclusion") if idle is None else idle),
@@ -126,7 +127,7 @@ def _metrics(run_dir: Path, complete: bool) -> pd.DataFrame:
             text = text[: text.rfind("\n") + 1]
         frame = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""], dtype_backend="numpy_nullable")
     except (pd.errors.ParserError, UnicodeDecodeError, OSError) as e:
-        raise LoadError(f"{path} is damaged: {str(e).splitlines()[0]}") from None
+        raise LoadError(f"{path} is damaged: {one_line(e)}") from None
     except pd.errors.EmptyDataError:
         raise LoadError(f"{path} is damaged: it is empty (not even a header)") from None
     missing = [c for c in REQUIRED_METRICS if c not in frame.columns]

@@ -30,11 +30,10 @@ def run_name(run_dir: Path) -> str:
     """`<method>_<task tag>_seed<N>` from the run's config (unique within one experiment of a campaign)."""
     from cone_mj.analysis.results import _config
     from cone_mj.rundir.config import task_tag
-    from cone_mj.tasks.registry import selectors
 
     c = _config(run_dir)
     t = c["task"]
-    return f"{c['method']['name']}_{task_tag(t['name'], *map(t.get, selectors()))}_seed{c['seed']}"
+    return f"{c['method']['name']}_{task_tag(t)}_seed{c['seed']}"
 
 
 def missing(run_dir: Path) -> list[str]:

@@ -14,10 +14,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from cone_mj.core import checks
+from cone_mj.core.checks import one_line
 from cone_mj.experiment.pools import checked_pool
 from cone_mj.experiment.schema import structured, to_plain
 from cone_mj.rundir.config import task_tag
-from cone_mj.rundir.settings import ConfigError, Setup, check, make_factory, one_line, setup
+from cone_mj.rundir.settings import ConfigError, Setup, check, make_factory, setup
 
 # the parts of a config that change results (a resumed run must match them); eval, workers, render, resume do not
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
@@ -45,8 +46,7 @@ class Plan(Setup):
 
     @property
     def label(self) -> str:
-        t = self.config["task"]
-        return f"{self.config['method']['name']}_{task_tag(t['name'], t['team_type'], t['task_id'])}"
+        return f"{self.config['method']['name']}_{task_tag(self.config['task'])}"
 
 
 def unknown_key(error) -> ConfigError:

@@ -23,12 +23,20 @@ class MethodConfig:
     params: dict[str, Any] = field(default_factory=dict)  # further method parameters (docs/algorithms.md)
 
 
-@dataclass
-class TaskConfig:
-    name: str = "pursuit"  # a name of the task registry (cone_mj.tasks.registry): pursuit | validation
-    team_type: int | None = 2  # pursuit: team type 1-10 (paper Table 1)
-    task_id: int | None = None  # validation: task 1-3
-    options: dict[str, Any] = field(default_factory=dict)  # world/task options (predator_speed, ...)
+def _task_config() -> type:
+    """TaskConfig: the task's name, one key per selector of the task registry (pursuit's team_type 1-10, paper
+    Table 1; validation's task_id 1-3; an entry point's own, e.g. predators), and its world/task options."""
+    from cone_mj.tasks.registry import TASKS, selectors
+
+    default = TASKS["pursuit"]
+    keys = [(s, int | None, field(default=default.default if s == default.selector else None)) for s in selectors()]
+    return dataclasses.make_dataclass("TaskConfig", [
+        ("name", str, field(default=default.name)), *keys,
+        ("options", dict[str, Any], field(default_factory=dict)),
+    ])  # fmt: skip
+
+
+TaskConfig = _task_config()
 
 
 @dataclass
@@ -89,11 +97,11 @@ def register() -> None:
         store.store(group="method", name=name, node=MethodConfig(name=name))
     from cone_mj.tasks.registry import TASKS, selectors
 
-    keys = [s for s in selectors() if s in {f.name for f in dataclasses.fields(TaskConfig)}]
-    for name in config_stored("task"):  # an entry point's family: its selector at its default, if the schema has it
+    for name in config_stored("task"):  # an entry point's family: its own selector at its default, the others null
         family = TASKS[name]
         store.store(group="task", name=name,
-                    node=TaskConfig(name=name, **{k: family.default if k == family.selector else None for k in keys}))
+                    node=TaskConfig(name=name, **{k: family.default if k == family.selector else None
+                                                  for k in selectors()}))  # fmt: skip
     if not OmegaConf.has_resolver("cone_mj_task_tag"):
         OmegaConf.register_new_resolver("cone_mj_task_tag", task_tag)
     if not OmegaConf.has_resolver("cone_mj_options"):  # --help's lists of options (conf/config.yaml)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import yaml
 
+from cone_mj.core.checks import one_line
 from cone_mj.rundir.files import CONFIG, atomic_write
 
 # keys an earlier config.yaml may lack -> the value such a run ran with (= cone_mj.experiment.schema's default)
@@ -41,7 +42,7 @@ def read_config(run_dir: str | Path) -> dict:
     try:
         data = yaml.safe_load(target.read_text())
     except yaml.YAMLError as e:
-        raise ValueError(f"{target} is damaged: {str(e).splitlines()[0]}") from None
+        raise ValueError(f"{target} is damaged: {one_line(e)}") from None
     if not isinstance(data, dict):
         raise ValueError(f"{target} is damaged: it is not a mapping")
     return data
@@ -63,12 +64,13 @@ def migrate(data: dict) -> dict:
     return data
 
 
-def task_tag(name, *values) -> str:
-    """Short task name for run directories (team2, val1), from the family's selector among `values`: the config's
-    selector keys in the task registry's order (task.team_type, task.task_id, ...); the name alone without one."""
-    from cone_mj.tasks.registry import TASKS, selectors
+def task_tag(task) -> str:
+    """Short task name for run directories (team2, val1, ...): the family's short name and the value of its own
+    selector key in `task` (a config's task node); the name alone without one."""
+    from cone_mj.tasks.registry import TASKS
 
+    name = task["name"]
     if name not in TASKS:
         return str(name)
     family = TASKS[name]
-    return family.tag(dict(zip(selectors(), values, strict=False)).get(family.selector))
+    return family.tag(task.get(family.selector))

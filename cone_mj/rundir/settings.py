@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from cone_mj.core import checks
+from cone_mj.core.checks import one_line
 from cone_mj.core.layout import CONTROLLER_GENES, N_HIDDEN, NEURON_GENES
 from cone_mj.rundir import memory
 from cone_mj.rundir.config import migrate
@@ -45,14 +46,6 @@ class Setup:
         return make_method(self.method, seed=self.seed, **self.method_params)
 
 
-def one_line(error: BaseException) -> str:
-    """The first meaningful line of an exception message (OmegaConf/Hydra messages span many lines)."""
-    for line in str(error).strip().splitlines():
-        if line.strip():
-            return line.strip()
-    return type(error).__name__
-
-
 def check(key: str, fn, *args, **kwargs):
     """Run one check of core.checks under the config key `key`; ConfigError (one line) when it fails."""
     try:
@@ -63,8 +56,10 @@ def check(key: str, fn, *args, **kwargs):
 
 def _task_error(e: checks.CheckError, selector: str, options: dict, owners: dict) -> ConfigError:
     """An owner's error on a task or world value, under the config key that set it."""
-    keys = {selector: f"task.{selector}", "team_type": "task.team_type", "task_id": "task.task_id",
-            **OWNED_TASK_OPTIONS, **{k: f"task.options.{k}" for k in options}, **owners}  # fmt: skip
+    from cone_mj.tasks.registry import selectors
+
+    keys = {**{s: f"task.{s}" for s in (selector, *selectors())}, **OWNED_TASK_OPTIONS,
+            **{k: f"task.options.{k}" for k in options}, **owners}  # fmt: skip
     key = keys.get(e.name)
     return ConfigError(str(e.renamed(key)) if key else str(e))
 
@@ -94,12 +89,14 @@ def task_options(data: dict) -> tuple[dict, dict]:
 
 
 def task_selector(t: dict, family) -> dict:
-    """The argument selecting the family's task: task.<selector> (team_type, task_id), or the family's default for a
-    selector the schema has no key for; the other selector must be unset."""
-    for other in ("team_type", "task_id"):
+    """The argument selecting the family's task: task.<its selector> (team_type, task_id, an entry point's own; its
+    default in a config without the key); every other family's selector must be null."""
+    from cone_mj.tasks.registry import selectors
+
+    for other in selectors():
         if other != family.selector and t.get(other) is not None:
             raise ConfigError(f"task.{other}={t[other]!r} is not allowed for task={t['name']}: "
-                              f"{f'use task.{family.selector}' if family.selector in t else 'leave it null'}")
+                              f"use task.{family.selector}")
     return {family.selector: t[family.selector]} if family.selector in t else {}
 
 

@@ -1,7 +1,7 @@
 """A task family from outside cone_mj: docs/extending.md's example package, written into tmp_path with a dist-info
 that declares its `cone_mj.tasks` entry point, is a task like the built-ins with 0 edits in cone_mj: the registry
-lists it, get_task, EvaluatorFactory and cone_mj.load build it; one that selects by team_type runs from the command
-line. Broken entry points are one line each."""
+lists it, get_task, EvaluatorFactory and cone_mj.load build it, and it runs from the command line with its own
+selector. Broken entry points are one line each."""
 
 from __future__ import annotations
 
@@ -94,34 +94,25 @@ def test_a_broken_task_entry_point_is_one_line_and_the_others_still_register(tmp
     assert "task name 'pursuit' is taken" in lines["c"]
 
 
-SAME_SELECTOR = """
-from cone_mj.tasks.registry import TaskFamily, split_overrides
-from cone_mj.tasks.spec import TaskSpec
-from cone_mj.world.config import WorldConfig
-
-
-def open_pursuit(team_type, **overrides):
-    OPEN_PURSUIT.check(team_type)
-    world, task = split_overrides(overrides)
-    cfg = WorldConfig(n_predators=team_type, n_prey=1, **{"arena_side": 2.0, **world})
-    return TaskSpec(name=f"open-pursuit/team_type_{team_type}", world=cfg, rule="immobilized", k=2, **task)
-
-
-OPEN_PURSUIT = TaskFamily("open-pursuit", "team_type", (2, 3), 3, open_pursuit, short="open")
-"""
-
-
-def test_a_task_family_from_outside_that_selects_by_team_type_runs_from_the_command_line(tmp_path):
+def test_a_task_family_from_outside_runs_from_the_command_line_with_its_own_selector(tmp_path):
     site, work = tmp_path / "site", tmp_path / "work"
-    write_distribution(site, "cone-op", {"open-pursuit": "cone_op"}, {"cone_op/__init__.py": SAME_SELECTOR})
+    write_distribution(site, "cone-ot", {"open-field": "cone_ot"}, doc_package())
     work.mkdir()
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(ROOT)])}
     env.pop("HYDRA_FULL_ERROR", None)
-    args = ["task=open-pursuit", "task.team_type=2", "protocol=smoke", "protocol.generations=1", "workers=0",
-            "render=false"]  # fmt: skip
-    done = subprocess.run([sys.executable, "-m", "cone_mj", *args], cwd=work, env=env, capture_output=True, text=True,
-                          timeout=900)  # fmt: skip
+
+    def cone_mj(*args):
+        return subprocess.run([sys.executable, "-m", "cone_mj", "task=open-field", *args], cwd=work, env=env,
+                              capture_output=True, text=True, timeout=900)  # fmt: skip
+
+    wrong = cone_mj("task.team_type=2", "protocol=smoke")
+    assert wrong.returncode == 2 and wrong.stderr.strip().splitlines() == [
+        "cone-mj: error: task.team_type=2 is not allowed for task=open-field: use task.predators"]
+    bad = cone_mj("task.predators=5", "protocol=smoke")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "task.predators=5" in bad.stderr
+    assert not (work / "runs").exists()
+    done = cone_mj("task.predators=2", "protocol=smoke", "protocol.generations=1", "workers=0", "render=false")
     assert done.returncode == 0, done.stderr
     [run_dir] = (work / "runs").iterdir()
-    assert run_dir.name.endswith("_cone_open2_smoke_seed0") and (run_dir / "metrics.csv").is_file()
-    assert "name: open-pursuit" in (run_dir / "config.yaml").read_text() and "open-pursuit/team_type_2" in done.stdout
+    assert run_dir.name.endswith("_cone_field2_smoke_seed0") and (run_dir / "metrics.csv").is_file()
+    assert "predators: 2" in (run_dir / "config.yaml").read_text() and "open-field/predators_2" in done.stdout
