@@ -18,6 +18,7 @@ import sys
 import threading
 from pathlib import Path
 
+from cone_mj.core.checks import error_line
 from cone_mj.experiment import config_dir, stopping
 from cone_mj.experiment.errors import PROG, hydra_error, override_value
 from cone_mj.experiment.errors import report as _error
@@ -98,6 +99,7 @@ def _hydra(argv: list[str]) -> int:
     """Run the Hydra app with this command line; Hydra's errors come back as exceptions, told in one line."""
     import hydra
 
+    from cone_mj import rundir
     from cone_mj.core.paths import conf_dir
     from cone_mj.experiment.callbacks import Refused
     from cone_mj.experiment.job import Job
@@ -108,6 +110,7 @@ def _hydra(argv: list[str]) -> int:
     saved_argv, saved_env = sys.argv, os.environ.get("HYDRA_FULL_ERROR")
     sys.argv = [PROG, *argv]
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra raises instead of printing many lines (hydra.cc: debugging)
+    rundir.forget_reservations()
     try:
         app()
     except Refused as e:  # the callback refused a job before anything was written
@@ -117,16 +120,31 @@ def _hydra(argv: list[str]) -> int:
     except Exception as e:
         from hydra.errors import HydraException
 
+        rundir.release_unused()  # a sweep directory reserved for a sweeper or launcher that then failed
         if isinstance(e, OSError) and not isinstance(e, HydraException):  # Hydra's MissingConfigException is one
             return _error(_unwritable(e), 1)  # .hydra/ on a full disk or a read-only folder, before the job ran
+        if not isinstance(e, HydraException) and _raised_outside_cone_mj(e):
+            return _error(f"Hydra's sweeper or launcher failed: {type(e).__name__}: {error_line(e)}")
         return _error(hydra_error(e, [a for a in argv if "=" in a]))
     finally:
+        rundir.forget_reservations()
         sys.argv = saved_argv
         if saved_env is None:
             os.environ.pop("HYDRA_FULL_ERROR", None)
         else:
             os.environ["HYDRA_FULL_ERROR"] = saved_env
     return 0
+
+
+def _raised_outside_cone_mj(e: BaseException) -> bool:
+    """True when no cone_mj frame lies below this module's in `e`'s traceback: Hydra or one of its plugins (a
+    sweeper's or launcher's setting) raised it, not a job (a cone_mj bug keeps its traceback)."""
+    package = Path(__file__).resolve().parents[1]
+    tb, ours = e.__traceback__, []
+    while tb is not None:
+        ours.append(package in Path(tb.tb_frame.f_code.co_filename).resolve().parents)
+        tb = tb.tb_next
+    return not any(ours[1:])
 
 
 def _unwritable(e: OSError) -> str:

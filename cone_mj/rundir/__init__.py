@@ -29,11 +29,13 @@ from cone_mj.rundir.files import (
     VIDEO,
     Busy,
     atomic_write,
+    forget_reservations,
     fsync_dir,
     holds_run,
     lock,
     missing_parents,
     only_hydra_files,
+    release_unused,
     remove_empty,
     remove_if_empty_run,
     reserve,
@@ -51,7 +53,7 @@ from cone_mj.rundir.provenance import (
 __all__ = [
     "BEST_TEAM", "CHECKPOINT", "CONFIG", "CURVES", "HYDRA_FILES", "LOCK", "METRICS", "NUMERIC", "RENDERED",
     "RUN_FILES", "STILL", "SUMMARY", "TMP_SUFFIX", "VERSIONED", "VERSIONS", "VIDEO", "Busy", "atomic_write",
-    "fsync_dir", "holds_run", "lock", "migrate", "missing_parents", "only_hydra_files", "read_config",
-    "remove_empty", "remove_if_empty_run", "reserve", "source_commit", "stamp", "task_tag", "version_changes",
+    "forget_reservations", "fsync_dir", "holds_run", "lock", "migrate", "missing_parents", "only_hydra_files", "read_config",
+    "release_unused", "remove_empty", "remove_if_empty_run", "reserve", "source_commit", "stamp", "task_tag", "version_changes",
     "versions", "write_config", "write_versions",
 ]  # fmt: skip

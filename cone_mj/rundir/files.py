@@ -33,17 +33,46 @@ def stamp() -> str:
     return _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
 
 
+_RESERVED: list[tuple[Path, list[Path]]] = []  # this process's reserved directories and the parents made for them
+
+
 def reserve(base: str | Path) -> Path:
     """Create and return a fresh directory `base` (or `base-1`, `base-2`, ...); an existing one is never reused."""
     base = Path(base)
+    parents = missing_parents(base)
     base.parent.mkdir(parents=True, exist_ok=True)
     path, k = base, 1
     while True:
         try:
             path.mkdir()
+            _RESERVED.append((path, parents))
             return path
         except FileExistsError:
             path, k = Path(f"{base}-{k}"), k + 1
+
+
+def forget_reservations() -> None:
+    """Forget this process's reserved directories (a command that ended keeps what it made)."""
+    _RESERVED.clear()
+
+
+def _unused(path: Path) -> bool:
+    """True when `path` holds no run: only Hydra's files (multirun.yaml, .hydra/) and job directories without one."""
+    return path.is_dir() and all(p.name in HYDRA_FILES or p.name in (LOCK, "multirun.yaml")
+                                 or (p.is_dir() and only_hydra_files(p)) for p in path.iterdir())  # fmt: skip
+
+
+def release_unused() -> list[Path]:
+    """Remove the directories this process reserved that no run has used (a sweeper or launcher failed after the
+    sweep directory was reserved), with the parents made for them; return those removed."""
+    removed = []
+    while _RESERVED:
+        path, parents = _RESERVED.pop()
+        if _unused(path):
+            shutil.rmtree(path)
+            removed.append(path)
+            remove_empty(parents)
+    return removed
 
 
 def missing_parents(path: str | Path) -> list[Path]:

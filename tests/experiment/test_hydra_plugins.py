@@ -5,7 +5,7 @@ import pytest
 
 from cone_mj.rundir import read_config
 
-from .helpers import SMOKE, cli, run_dirs
+from .helpers import SMOKE, cli, cli_process, run_dirs
 
 
 @pytest.fixture
@@ -38,8 +38,28 @@ def test_a_bad_value_in_an_optuna_sweep_gives_one_line_and_no_run_directory(tmp_
     code, out, err = cli(capsys, *SMOKE, *OPTUNA, "+method.params.mutation_p=interval(2.0,3.0)")
     assert code == 2
     assert err.count("\n") == 1 and "method.params.mutation_p=" in err and "is not allowed" in err, err
-    assert not (tmp_path / "runs").exists() or not any(p.is_file() and p.name != "multirun.yaml"
-                                                       for p in (tmp_path / "runs").rglob("*"))
+    assert not (tmp_path / "runs").exists()
+
+
+def test_a_bad_value_in_an_optuna_sweep_on_joblib_workers_leaves_no_run_directory(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+    proc = cli_process(tmp_path, *SMOKE, *OPTUNA, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+                       "hydra.sweeper.sampler.seed=1", "+method.params.mutation_p=interval(2.0,3.0)")  # fmt: skip
+    _, err = proc.communicate(timeout=600)
+    code, lines = proc.returncode, [line for line in err.splitlines() if line.startswith("cone-mj")]
+    assert code == 2 and lines and all("method.params.mutation_p=" in line and "is not allowed" in line
+                                       for line in lines) and "Traceback" not in err, err  # fmt: skip
+    assert not (tmp_path / "runs").exists()
+
+
+def test_a_sweeper_that_fails_after_the_sweep_directory_is_reserved_is_one_line_and_leaves_nothing(
+        tmp_path, monkeypatch, capsys, quiet_optuna):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, *SMOKE, *OPTUNA, "hydra.sweeper.direction=sideways",
+                         "+method.params.mutation_p=interval(0.01,0.2)")  # fmt: skip
+    assert code == 2 and err.startswith("cone-mj: error: Hydra's sweeper or launcher failed: ValueError: ")
+    assert err.count("\n") == 1 and "direction" in err, err
+    assert not (tmp_path / "runs").exists()
 
 
 def test_a_protocol_from_config_dir_is_a_group_option(tmp_path, monkeypatch, capsys):
