@@ -64,15 +64,16 @@ def test_a_refused_sweep_job_is_one_line_and_leaves_nothing(tmp_path, monkeypatc
     assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").rglob("*"))
 
 
-def test_a_task_family_with_its_own_selector_runs_with_its_default(tmp_path, monkeypatch, capsys):
-    """A family selecting by `level`, which the schema has no key for, reaches the planner and runs (its default
-    level); its task/<name> default is the one the schema stores in Hydra's ConfigStore."""
-    toy = TaskFamily("toy", "level", (1, 2), 1, lambda level, **o: pursuit(2, **o))
+def test_a_task_family_sharing_a_builtin_selector_runs_with_its_default(tmp_path, monkeypatch, capsys):
+    """A family added after the schema was built that selects by team_type (a key the schema has) reaches the planner
+    and runs with its default; its task/<name> default is the one the schema stores in Hydra's ConfigStore. (A family
+    with a selector of its own comes by entry point, before the schema: tests/tasks/test_outside_task.py.)"""
+    toy = TaskFamily("toy", "team_type", (1, 2), 1, lambda team_type, **o: pursuit(2, **o))
     monkeypatch.setattr(registry, "TASKS", {**registry.TASKS, "toy": toy})
     monkeypatch.setitem(ConfigStore.instance().repo, "task", dict(ConfigStore.instance().repo.get("task", {})))
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, "task=toy", *ONE_GENERATION)
     assert code == 0, err
     [run] = run_dirs(tmp_path)
-    assert run.name.endswith("_cone_toy_smoke_seed0") and (run / "summary.json").is_file()
+    assert run.name.endswith("_cone_toy1_smoke_seed0") and (run / "summary.json").is_file()
     assert read_config(run)["task"]["name"] == "toy"
