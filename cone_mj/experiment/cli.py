@@ -116,16 +116,24 @@ def _hydra(argv: list[str]) -> int:
     except Refused as e:  # the callback refused a job before anything was written
         return _error(e.message)
     except SystemExit as e:  # --help, argparse's usage line, or a job's one-line error
-        return e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+        code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+        if code:  # a refused job on a launcher's worker process: its sweep directory holds no run
+            rundir.release_unused()
+        return code
     except Exception as e:
         from hydra.errors import HydraException
 
         rundir.release_unused()  # a sweep directory reserved for a sweeper or launcher that then failed
         if isinstance(e, OSError) and not isinstance(e, HydraException):  # Hydra's MissingConfigException is one
             return _error(_unwritable(e), 1)  # .hydra/ on a full disk or a read-only folder, before the job ran
-        if not isinstance(e, HydraException) and _raised_outside_cone_mj(e):
-            return _error(f"Hydra's sweeper or launcher failed: {type(e).__name__}: {error_line(e)}")
-        return _error(hydra_error(e, [a for a in argv if "=" in a]))
+        outside = not isinstance(e, HydraException) and _raised_outside_cone_mj(e)  # before hydra_error re-raises
+        try:
+            message = hydra_error(e, [a for a in argv if "=" in a])
+        except Exception:  # not one of Hydra's composition errors: a plugin's, or a cone_mj bug (its traceback)
+            if not outside:
+                raise
+            message = f"Hydra's sweeper or launcher failed: {type(e).__name__}: {error_line(e)}"
+        return _error(message)
     finally:
         rundir.forget_reservations()
         sys.argv = saved_argv
