@@ -42,8 +42,7 @@ hydra:
       Overrides (name=value):
         method=NAME            ${cone_mj_options:method}  (default cone)
         task=NAME              ${cone_mj_options:task}  (default pursuit)
-        task.team_type=N       pursuit team type 1-10 (paper Table 1)                      (default 2)
-        task.task_id=N         validation task 1-3                                          (default 1)
+        ${cone_mj_selectors:}
         protocol=NAME          ${cone_mj_options:protocol}  (scale of the run, SPEC §7, §11) (default quick)
         prey=NAME              ${cone_mj_options:prey}  (the shipped evolved prey, as the paper) (default evolved)
         eval=NAME              ${cone_mj_options:eval}  (process pool, Ray actors, or MuJoCo Warp) (default local)

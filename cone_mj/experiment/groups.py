@@ -32,6 +32,15 @@ def group_options(group: str) -> tuple[str, ...]:
     return {"protocol": PROTOCOLS}.get(group, ())
 
 
+def selectors_text(indent: int = 2) -> str:
+    """`--help`'s lines for the task registry's selectors, one per family (the cone_mj_selectors resolver)."""
+    from cone_mj.tasks.registry import TASKS
+
+    lines = [f"{f'task.{f.selector}=N':<23}task={f.name}: {f.selector.replace('_', ' ')} {f.range_text}".ljust(84) + f" (default {f.default})"
+             for f in TASKS.values()]  # fmt: skip
+    return ("\n" + " " * indent).join(lines)
+
+
 def ordered(group: str, options) -> list[str]:
     """Options as listed: the registered ones in registry order, then any others (e.g. from --config-dir) sorted."""
     known = group_options(group)

@@ -89,7 +89,7 @@ def register() -> None:
     for each registered method and task family without a YAML (an entry point's), and the resolvers; idempotent."""
     from hydra.core.config_store import ConfigStore
 
-    from cone_mj.experiment.groups import config_stored, options_text
+    from cone_mj.experiment.groups import config_stored, options_text, selectors_text
 
     store = ConfigStore.instance()
     store.store(name="config_schema", node=Config)
@@ -106,6 +106,8 @@ def register() -> None:
         OmegaConf.register_new_resolver("cone_mj_task_tag", task_tag)
     if not OmegaConf.has_resolver("cone_mj_options"):  # --help's lists of options (conf/config.yaml)
         OmegaConf.register_new_resolver("cone_mj_options", options_text)
+    if not OmegaConf.has_resolver("cone_mj_selectors"):  # --help's task.<selector> lines
+        OmegaConf.register_new_resolver("cone_mj_selectors", selectors_text)
 
 
 def to_plain(cfg) -> dict:

@@ -15,7 +15,7 @@ from cone_mj.evo.params import EvoParams
 from cone_mj.evo.registry import default_population_size, make_method, method_names, methods
 from cone_mj.experiment.cli import compose, validate
 from cone_mj.experiment.groups import GROUPS, group_options
-from cone_mj.tasks.registry import TEAM_TYPES
+from cone_mj.tasks.registry import TASKS, TEAM_TYPES
 from tests.evo.helpers import ScriptedEvaluator, run_generation
 from tests.state_roundtrip import save_load
 
@@ -154,6 +154,9 @@ def test_help_lists_every_registered_name(capsys):
     for group in GROUPS:
         line = next(line for line in out.splitlines() if line.strip().startswith(f"{group}=NAME"))
         assert " | ".join(group_options(group)) in line, (group, line)
+    for family in TASKS.values():  # every task family's selector, with its values and default
+        line = next(line for line in out.splitlines() if line.strip().startswith(f"task.{family.selector}=N"))
+        assert f"task={family.name}: " in line and family.range_text in line and f"(default {family.default})" in line
 
 
 def test_version_prints_cone_mj_and_what_results_depend_on(capsys):

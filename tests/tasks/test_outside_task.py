@@ -105,6 +105,9 @@ def test_a_task_family_from_outside_runs_from_the_command_line_with_its_own_sele
         return subprocess.run([sys.executable, "-m", "cone_mj", "task=open-field", *args], cwd=work, env=env,
                               capture_output=True, text=True, timeout=900)  # fmt: skip
 
+    helped = cone_mj("--help")
+    assert helped.returncode == 0 and re.search(r"task\.predators=N +task=open-field: predators 2-4 +\(default 3\)",
+                                                helped.stdout), helped.stdout  # fmt: skip
     wrong = cone_mj("task.team_type=2", "protocol=smoke")
     assert wrong.returncode == 2 and wrong.stderr.strip().splitlines() == [
         "cone-mj: error: task.team_type=2 is not allowed for task=open-field: use task.predators"]
