@@ -16,8 +16,10 @@ UV_VERSION := 0.13.15
 run: setup
 	$(PY) -m cone_mj.experiment.first_run
 
+# the tests on every core (pytest-xdist; a file's tests stay on one worker); TEST_WORKERS=0 runs them in one process
+TEST_WORKERS ?= auto
 test: setup
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 # eval=warp's physics tests on MuJoCo Warp's CPU device (kernels compile on first use: minutes); .ci/run runs it after make test
 test-gpu: setup
