@@ -1,0 +1,206 @@
+"""Continue a campaign from its spec: resume what was interrupted, start what is missing, collect what finished.
+
+`python -m cone_mj.experiment.campaign_queue docs/results/<campaign>/campaign.yaml --work DIR` reads the spec
+(each experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's state (committed
+under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs the rest in
+`--lanes` queues of one-worker runs, each from a worktree of its commit, collecting each run as it finishes.
+A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
+plan. Committing the collected runs stays with the person (`git add docs/results/<campaign>/runs`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import yaml
+
+from cone_mj import rundir
+from cone_mj.core.checks import one_line
+
+PROG = "python -m cone_mj.experiment.campaign_queue"
+KEYS = {"overrides", "methods", "seeds", "commit"}
+
+
+class SpecError(ValueError):
+    """A campaign spec that cannot be read (one line)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    experiment: str
+    method: str
+    seed: int
+    overrides: tuple[str, ...]
+    commit: str | None  # None: the running checkout's code
+    name: str = ""  # <method>_<task tag>_seed<N>, as cone-mj-collect names the committed run
+    identity: tuple = ()  # what a run directory must match to be this job's
+
+    def command(self, run_dir: Path) -> list[str]:
+        return [sys.executable, "-m", "cone_mj", *self.overrides, f"method={self.method}", f"seed={self.seed}",
+                "workers=1", f"hydra.run.dir={run_dir}"]  # fmt: skip
+
+
+def read_spec(path: str | Path) -> dict[str, dict]:
+    """experiment -> {overrides, methods, seeds, commit}; SpecError naming the bad entry."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise SpecError(f"{path}: {one_line(e)}") from None
+    experiments = data.get("experiments") if isinstance(data, dict) else None
+    if not isinstance(experiments, dict) or not experiments:
+        raise SpecError(f"{path}: it needs a mapping 'experiments: {{NAME: {{overrides, methods, seeds, commit}}}}'")
+    for name, e in experiments.items():
+        if not isinstance(e, dict) or set(e) - KEYS or not {"overrides", "methods", "seeds"} <= set(e):
+            raise SpecError(f"{path}: experiment {name!r} needs overrides, methods, seeds (and may give commit)")
+        seeds = e["seeds"]
+        if not isinstance(seeds, list) or not seeds or any(type(s) is not int or s < 0 for s in seeds):
+            raise SpecError(f"{path}: experiment {name!r}: seeds={seeds!r} is not allowed: a list of integers >= 0")
+        for key in ("overrides", "methods"):
+            if not isinstance(e[key], list) or not all(isinstance(v, str) for v in e[key]):
+                raise SpecError(f"{path}: experiment {name!r}: {key} must be a list of strings")
+    return experiments
+
+
+def identity(config: dict) -> tuple:
+    """What makes two runs the same job: method, seed, task tag, protocol and its generations."""
+    return (config["method"]["name"], int(config["seed"]), rundir.task_tag(config["task"]),
+            config["protocol"]["name"], int(config["protocol"]["generations"]))  # fmt: skip
+
+
+def expand(spec: dict[str, dict]) -> list[Job]:
+    """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
+    from cone_mj.experiment.cli import UsageError, compose
+    from cone_mj.experiment.schema import to_plain
+
+    jobs = []
+    for exp, e in spec.items():
+        for seed in e["seeds"]:
+            for method in e["methods"]:
+                overrides = tuple(e["overrides"])
+                try:
+                    config = to_plain(compose([*overrides, f"method={method}", f"seed={seed}"]))
+                except UsageError as err:
+                    raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
+                key = identity(config)
+                commit = None if e.get("commit") is None else str(e["commit"])
+                jobs.append(Job(exp, method, seed, overrides, commit,
+                                f"{method}_{key[2]}_seed{seed}", key))  # fmt: skip
+    return jobs
+
+
+def _rows(run_dir: Path) -> int:
+    metrics = run_dir / rundir.METRICS
+    return max(0, len(metrics.read_text().splitlines()) - 1) if metrics.is_file() else 0
+
+
+def states(jobs: list[Job], runs: Path, work: Path) -> list[tuple[Job, str, Path | None]]:
+    """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted:
+    the directory with most generations), new."""
+    found: dict[tuple, list[Path]] = {}
+    for config in sorted(work.rglob(rundir.CONFIG)) if work.is_dir() else []:
+        d = config.parent
+        if ".hydra" in d.parts or any(part.startswith("src-") for part in d.relative_to(work).parts):
+            continue  # Hydra's copies, and the worktrees' committed runs
+        try:
+            found.setdefault(identity(rundir.migrate(rundir.read_config(d))), []).append(d)
+        except (ValueError, KeyError, TypeError):
+            continue  # not a run directory of this version
+    out = []
+    for job in jobs:
+        if (runs / job.experiment / job.name / rundir.SUMMARY).is_file():
+            out.append((job, "done", runs / job.experiment / job.name))
+            continue
+        dirs = found.get(job.identity, [])
+        finished = [d for d in dirs if (d / rundir.SUMMARY).is_file()]
+        if finished:
+            out.append((job, "collect", finished[0]))
+        elif dirs:
+            out.append((job, "resume", max(dirs, key=_rows)))
+        else:
+            out.append((job, "new", work / job.experiment / job.name))
+    return out
+
+
+def source(repo: Path, work: Path, commit: str) -> Path:
+    """A worktree of `commit` under work/ (made once), so edits to the checkout never reach a running job."""
+    sha = subprocess.run(["git", "-C", str(repo), "rev-parse", "--short=7", commit], capture_output=True,
+                         text=True).stdout.strip()  # fmt: skip
+    if not sha:
+        raise SpecError(f"commit={commit!r} is not allowed: it is not a commit of {repo}")
+    path = work / f"src-{sha}"
+    if not path.is_dir():
+        subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(path), sha], check=True,
+                       capture_output=True)  # fmt: skip
+    return path
+
+
+def _lane(tasks: list, runs: Path, work: Path, repo: Path, lock: threading.Lock) -> None:
+    logs = work / "logs"
+    logs.mkdir(parents=True, exist_ok=True)
+    for job, state, run_dir in tasks:
+        if state in ("new", "resume"):
+            env = dict(os.environ)
+            try:
+                if job.commit is not None:  # the job's own code, apart from the checkout
+                    env["PYTHONPATH"] = str(source(repo, work, job.commit))
+            except (SpecError, subprocess.CalledProcessError) as e:
+                with lock:
+                    print(f"{PROG}: {job.experiment}/{job.name} skipped: {one_line(e)}", flush=True)
+                continue
+            cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
+            with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
+                code = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
+            with lock:
+                print(f"{PROG}: {job.experiment}/{job.name} ended with exit code {code}", flush=True)
+            if code != 0:
+                continue
+        from cone_mj.experiment.campaign import collect
+
+        with lock:
+            written, skipped = collect([run_dir], runs / job.experiment)
+            for line in [*map(str, written), *skipped]:
+                print(f"{PROG}: collect {line}", flush=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    p.add_argument("spec", help="the campaign's campaign.yaml (its runs/ folder sits beside it)")
+    p.add_argument("--work", required=True, help="where the run directories, worktrees and logs go")
+    p.add_argument("--lanes", type=int, default=2, help="queues run side by side, one core each (default 2)")
+    p.add_argument("--dry-run", action="store_true", help="print each job's state and stop")
+    args = p.parse_args(argv)
+    try:
+        if args.lanes < 1:
+            raise SpecError(f"--lanes={args.lanes} is not allowed: it must be an integer >= 1")
+        spec_path = Path(args.spec).resolve()
+        runs, work = spec_path.parent / "runs", Path(args.work).resolve()
+        plan = states(expand(read_spec(spec_path)), runs, work)
+    except SpecError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+    for job, state, run_dir in plan:
+        print(f"{state:8} {job.experiment}/{job.name}  {run_dir}")
+    todo = [t for t in plan if t[1] != "done"]
+    print(f"{PROG}: {len(plan) - len(todo)} of {len(plan)} done; {len(todo)} to collect, resume or run")
+    if args.dry_run or not todo:
+        return 0
+    todo.sort(key=lambda t: ("collect", "resume", "new").index(t[1]))  # stable: the spec's order within each
+    lanes = [todo[i::args.lanes] for i in range(args.lanes)]
+    repo, lock = spec_path.parent, threading.Lock()
+    threads = [threading.Thread(target=_lane, args=(lane, runs, work, repo, lock)) for lane in lanes if lane]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""The campaign queue: each job's state from the spec, the committed runs and the work directory (done, collect,
+resume the furthest interrupted run, new), bad specs in one line, and one real job run and collected."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from cone_mj import rundir
+from cone_mj.experiment import campaign_queue as cq
+from cone_mj.experiment.cli import compose
+from cone_mj.experiment.schema import to_plain
+
+SPEC = """
+experiments:
+  tiny:
+    overrides: [protocol=smoke, protocol.generations=1, render=false]
+    methods: [cne, ccga]
+    seeds: [0, 1]
+"""
+
+
+def fake_run(d: Path, method: str, seed: int, generations_done: int = 0, finished: bool = False) -> Path:
+    """A run directory as the runner leaves it: config.yaml, metrics rows, summary.json when finished."""
+    d.mkdir(parents=True)
+    config = to_plain(compose(["protocol=smoke", "protocol.generations=1", f"method={method}", f"seed={seed}"]))
+    rundir.write_config(d, config)
+    (d / rundir.METRICS).write_text("generation\n" + "".join(f"{g}\n" for g in range(generations_done)))
+    if finished:
+        (d / rundir.SUMMARY).write_text(json.dumps({"complete": True}))
+    return d
+
+
+def test_each_job_is_done_collected_resumed_or_new(tmp_path):
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC)
+    runs, work = tmp_path / "runs", tmp_path / "work"
+    jobs = cq.expand(cq.read_spec(spec))
+    assert [j.name for j in jobs] == ["cne_team2_seed0", "ccga_team2_seed0", "cne_team2_seed1", "ccga_team2_seed1"]
+    (runs / "tiny" / "cne_team2_seed0").mkdir(parents=True)
+    (runs / "tiny" / "cne_team2_seed0" / rundir.SUMMARY).write_text("{}")
+    finished = fake_run(work / "old-sweep" / "3_ccga_team2_seed0", "ccga", 0, 1, finished=True)
+    fake_run(work / "a" / "0_cne_team2_seed1", "cne", 1, 2)
+    furthest = fake_run(work / "b" / "1_cne_team2_seed1", "cne", 1, 5)
+    fake_run(work / "src-abc1234" / "docs" / "x" / "ccga_team2_seed1", "ccga", 1, 1, finished=True)  # a worktree's
+    fake_run(work / "c" / "other", "ccga", 1, 0).joinpath(rundir.CONFIG).write_text("a: [")  # damaged: not a run
+    got = [(j.name, state, d) for j, state, d in cq.states(jobs, runs, work)]
+    assert got == [("cne_team2_seed0", "done", runs / "tiny" / "cne_team2_seed0"),
+                   ("ccga_team2_seed0", "collect", finished),
+                   ("cne_team2_seed1", "resume", furthest),
+                   ("ccga_team2_seed1", "new", work / "tiny" / "ccga_team2_seed1")]  # fmt: skip
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("experiments: []", "it needs a mapping 'experiments:"),
+    ("experiments: {a: {overrides: [], methods: [cne]}}", "experiment 'a' needs overrides, methods, seeds"),
+    ("experiments: {a: {overrides: [], methods: [cne], seeds: [-1]}}", "seeds=[-1] is not allowed"),
+    ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], gens: 3}}", "experiment 'a' needs"),
+    ("experiments: {a: {overrides: [x], methods: [cne], seeds: [0]", "tiny.yaml: while parsing"),
+    ("experiments: {a: {overrides: [protocol=nope], methods: [cne], seeds: [0]}}", "protocol=nope is not allowed"),
+])  # fmt: skip
+def test_a_bad_spec_is_one_line_and_runs_nothing(tmp_path, capsys, text, message):
+    (tmp_path / "tiny.yaml").write_text(text)
+    code = cq.main([str(tmp_path / "tiny.yaml"), "--work", str(tmp_path / "work")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and message in err, err
+    assert not (tmp_path / "work").exists()
+
+
+def test_one_job_runs_and_is_collected_then_the_campaign_is_done(tmp_path, capsys):
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
+    work = tmp_path / "work"
+    assert cq.main([str(spec), "--work", str(work), "--lanes", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "tiny/cne_team2_seed0 ended with exit code 0" in out, out
+    committed = tmp_path / "runs" / "tiny" / "cne_team2_seed0"
+    assert (committed / rundir.SUMMARY).is_file() and not (committed / rundir.CHECKPOINT).exists()
+    assert (work / "tiny" / "cne_team2_seed0" / rundir.METRICS).is_file() and (work / "logs").is_dir()
+    assert cq.main([str(spec), "--work", str(work), "--dry-run"]) == 0
+    assert "1 of 1 done" in capsys.readouterr().out
