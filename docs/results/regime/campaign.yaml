@@ -1,6 +1,7 @@
 # The regime campaign (issue 18) as jobs: python -m cone_mj.experiment.campaign_queue docs/results/regime/campaign.yaml
 # --work DIR resumes what was interrupted, starts what is missing and collects into runs/<experiment>/ (HOW.md).
-# Each experiment runs from its commit (a worktree under DIR): da3e517 is the lock's commit; search needs b92b19c.
+# Each experiment runs from its commit (a worktree under DIR): da3e517 is the lock's commit; protocol=search
+# exists from b92b19c on (same lock).
 experiments:
   h2-valtask3-lab:  # H2: the paper's capture rule for validation task 3 (three predators immobilize the prey)
     overrides: [task=validation, task.task_id=3, protocol=lab]
@@ -16,4 +17,4 @@ experiments:
     overrides: [protocol=lab, protocol.generations=150]
     methods: [cone]
     seeds: [0, 1, 2]
-    commit: b92b19c
+    commit: da3e517
