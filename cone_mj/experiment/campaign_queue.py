@@ -181,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
             raise SpecError(f"--lanes={args.lanes} is not allowed: it must be an integer >= 1")
         spec_path = Path(args.spec).resolve()
         runs, work = spec_path.parent / "runs", Path(args.work).resolve()
+        if work.exists() and not work.is_dir():
+            raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
         plan = states(expand(read_spec(spec_path)), runs, work)
     except SpecError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)

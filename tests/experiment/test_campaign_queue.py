@@ -69,6 +69,16 @@ def test_a_bad_spec_is_one_line_and_runs_nothing(tmp_path, capsys, text, message
     assert not (tmp_path / "work").exists()
 
 
+def test_bad_options_are_one_line(tmp_path, capsys):
+    (tmp_path / "campaign.yaml").write_text(SPEC)
+    (tmp_path / "afile").write_text("")
+    for args, message in ((["--work", str(tmp_path / "w"), "--lanes", "0"], "--lanes=0 is not allowed"),
+                          (["--work", str(tmp_path / "afile")], "is a file, not a directory")):  # fmt: skip
+        code = cq.main([str(tmp_path / "campaign.yaml"), *args])
+        err = capsys.readouterr().err
+        assert code == 2 and err.count("\n") == 1 and message in err, err
+
+
 def test_one_job_runs_and_is_collected_then_the_campaign_is_done(tmp_path, capsys):
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
