@@ -164,7 +164,10 @@ def _lane(tasks: list, runs: Path, work: Path, repo: Path, lock: threading.Lock)
         from cone_mj.experiment.campaign import collect
 
         with lock:
-            written, skipped = collect([run_dir], runs / job.experiment)
+            try:
+                written, skipped = collect([run_dir], runs / job.experiment)
+            except (ValueError, OSError) as e:  # e.g. another run already committed under this name
+                written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
             for line in [*map(str, written), *skipped]:
                 print(f"{PROG}: collect {line}", flush=True)
 

@@ -91,3 +91,17 @@ def test_one_job_runs_and_is_collected_then_the_campaign_is_done(tmp_path, capsy
     assert (work / "tiny" / "cne_team2_seed0" / rundir.METRICS).is_file() and (work / "logs").is_dir()
     assert cq.main([str(spec), "--work", str(work), "--dry-run"]) == 0
     assert "1 of 1 done" in capsys.readouterr().out
+
+
+def test_a_finished_run_that_cannot_be_collected_is_one_line_and_the_queue_goes_on(tmp_path, capsys):
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
+    done = fake_run(tmp_path / "work" / "old" / "cne_team2_seed0", "cne", 0, 1, finished=True)
+    for name in ("best_team.npz", "versions.json"):
+        (done / name).write_text("x")
+    partial = tmp_path / "runs" / "tiny" / "cne_team2_seed0"  # a half-copied folder of another run, no summary
+    partial.mkdir(parents=True)
+    (partial / "config.yaml").write_text("other: 1\n")
+    assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "1"]) == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if "collect" in line and "not collected" in line]
+    assert len(lines) == 1 and "already holds another run" in lines[0], lines
