@@ -1,0 +1,6 @@
+- seed=0
+- method=cone
+- task=validation
+- task.task_id=3
+- protocol=lab
+- workers=1
