@@ -26,14 +26,16 @@ NEEDED = ("config.yaml", "metrics.csv", "summary.json", "best_team.npz", "versio
 KEPT = (*NEEDED, str(OVERRIDES))
 
 
-def run_name(run_dir: Path) -> str:
-    """`<method>_<task tag>_seed<N>` from the run's config (unique within one experiment of a campaign)."""
-    from cone_mj.analysis.results import _config
-    from cone_mj.rundir.config import task_tag
+def name_of(config: dict) -> str:
+    """`<method>_<task tag>_seed<N>`: a committed run's folder (unique within one experiment of a campaign)."""
+    return f"{config['method']['name']}_{rundir.task_tag(config['task'])}_seed{config['seed']}"
 
-    c = _config(run_dir)
-    t = c["task"]
-    return f"{c['method']['name']}_{task_tag(t)}_seed{c['seed']}"
+
+def run_name(run_dir: Path) -> str:
+    """The committed folder name of a run directory, from its config."""
+    from cone_mj.analysis.results import _config
+
+    return name_of(_config(run_dir))
 
 
 def missing(run_dir: Path) -> list[str]:

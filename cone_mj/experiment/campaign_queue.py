@@ -76,6 +76,7 @@ def identity(config: dict) -> tuple:
 
 def expand(spec: dict[str, dict]) -> list[Job]:
     """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
+    from cone_mj.experiment.campaign import name_of
     from cone_mj.experiment.cli import UsageError, compose
     from cone_mj.experiment.schema import to_plain
 
@@ -88,10 +89,8 @@ def expand(spec: dict[str, dict]) -> list[Job]:
                     config = to_plain(compose([*overrides, f"method={method}", f"seed={seed}"]))
                 except UsageError as err:
                     raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
-                key = identity(config)
                 commit = None if e.get("commit") is None else str(e["commit"])
-                jobs.append(Job(exp, method, seed, overrides, commit,
-                                f"{method}_{key[2]}_seed{seed}", key))  # fmt: skip
+                jobs.append(Job(exp, method, seed, overrides, commit, name_of(config), identity(config)))
     return jobs
 
 
@@ -141,19 +140,29 @@ def source(repo: Path, work: Path, commit: str) -> Path:
     return path
 
 
-def _lane(tasks: list, runs: Path, work: Path, repo: Path, lock: threading.Lock) -> None:
+def sources(jobs: list[Job], repo: Path, work: Path) -> dict[str, Path | str]:
+    """commit -> its worktree, each made once before any lane starts (or the one-line reason it cannot be)."""
+    found: dict[str, Path | str] = {}
+    for commit in dict.fromkeys(j.commit for j in jobs if j.commit is not None):
+        try:
+            found[commit] = source(repo, work, commit)
+        except (SpecError, subprocess.CalledProcessError) as e:
+            found[commit] = one_line(e)
+    return found
+
+
+def _lane(tasks: list, runs: Path, work: Path, code_of: dict, lock: threading.Lock) -> None:
     logs = work / "logs"
     logs.mkdir(parents=True, exist_ok=True)
     for job, state, run_dir in tasks:
         if state in ("new", "resume"):
             env = dict(os.environ)
-            try:
-                if job.commit is not None:  # the job's own code, apart from the checkout
-                    env["PYTHONPATH"] = str(source(repo, work, job.commit))
-            except (SpecError, subprocess.CalledProcessError) as e:
-                with lock:
-                    print(f"{PROG}: {job.experiment}/{job.name} skipped: {one_line(e)}", flush=True)
-                continue
+            if job.commit is not None:  # the job's own code, apart from the checkout
+                if isinstance(code_of[job.commit], str):
+                    with lock:
+                        print(f"{PROG}: {job.experiment}/{job.name} skipped: {code_of[job.commit]}", flush=True)
+                    continue
+                env["PYTHONPATH"] = str(code_of[job.commit])
             cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
             with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
                 code = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
@@ -198,8 +207,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     todo.sort(key=lambda t: ("collect", "resume", "new").index(t[1]))  # stable: the spec's order within each
     lanes = [todo[i::args.lanes] for i in range(args.lanes)]
-    repo, lock = spec_path.parent, threading.Lock()
-    threads = [threading.Thread(target=_lane, args=(lane, runs, work, repo, lock)) for lane in lanes if lane]
+    code_of = sources([t[0] for t in todo if t[1] != "collect"], spec_path.parent, work)
+    lock = threading.Lock()
+    threads = [threading.Thread(target=_lane, args=(lane, runs, work, code_of, lock)) for lane in lanes if lane]
     for t in threads:
         t.start()
     for t in threads:
