@@ -21,6 +21,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from cone_mj.analysis import protocol_keys
 from cone_mj.analysis.discovery import CONFIG, METRICS, LoadError, find_runs, natural  # noqa: F401 (re-exported)
 from cone_mj.core.checks import one_line
 
@@ -206,7 +207,7 @@ def _split(metrics: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     return wide, long.sort_values(["generation", "population"], kind="stable").reset_index(drop=True)
 
 
-def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]]:
+def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str], dict]:
     config = _config(run_dir)
     summary = _summary(run_dir)
     metrics = _metrics(run_dir, summary is not None)
@@ -223,7 +224,7 @@ def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]]
         head = pd.DataFrame({k: [v] * len(frame) for k, v in ident.items()}, index=frame.index)
         return pd.concat([head, frame], axis=1)
 
-    return row, tag(wide), tag(long), keys
+    return row, tag(wide), tag(long), keys, config
 
 
 # -- many runs ------------------------------------------------------------------------------------------
@@ -240,10 +241,10 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
         from cone_mj.core.progress import bar
 
         dirs = bar(dirs, "loading runs")
-    rows, gens, pops, keys, errors = [], [], [], [], []
+    rows, gens, pops, keys, errors, configs = [], [], [], [], [], []
     for d in dirs:
         try:
-            row, gen, pop, k = _frames(d)
+            row, gen, pop, k, config = _frames(d)
         except LoadError as e:
             if on_error is None:
                 raise
@@ -253,10 +254,16 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
         rows.append(row)
         gens.append(gen)
         pops.append(pop)
+        configs.append(config)
         keys += [x for x in k if x not in keys]
     if not rows:  # nothing to report: the (first) reason is the one line
         raise errors[0] if len(errors) == 1 else LoadError(f"{path_or_glob}: none of its {len(errors)} runs could "
                                                            f"be read; the first: {errors[0]}")  # fmt: skip
+    settings = [protocol_keys.settings(c) for c in configs]  # e.g. protocol.generations, which config.yaml keeps
+    keys += [k for k in protocol_keys.varying([r["protocol"] for r in rows], settings) if k not in keys]
+    for row, config in zip(rows, configs, strict=True):  # a key another run was given: this run's config value
+        for k in keys:
+            row.setdefault(k, _get(config, k))
     runs = pd.DataFrame(rows)
     for k in keys:  # a key one run was given is a column of every frame
         if k not in runs.columns:
@@ -265,9 +272,8 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
     frames = []
     for parts in (gens, pops):
         frame = _concat(parts)
-        for k in extra:
-            if k not in frame.columns:
-                frame[k] = frame["path"].map(runs.set_index("path")[k])
+        for k in extra:  # the runs frame's value, also for a run that was not given the key
+            frame[k] = frame["path"].map(runs.set_index("path")[k])
         frames.append(frame[list(ID_COLUMNS) + extra + [c for c in frame.columns if c not in ID_COLUMNS
                                                             and c not in extra]])  # fmt: skip
     runs = runs[list(ID_COLUMNS) + extra + [c for c in runs.columns if c not in ID_COLUMNS and c not in extra]]

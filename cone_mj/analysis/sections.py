@@ -15,7 +15,7 @@ from cone_mj.analysis.results import Runs, natural
 FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here join this family
 FIG15 = ("cone", "cone-1", "cone-2", "cone-3", "cone-4")  # Sect. 4.6
 # keys that tell data sets apart besides the task and the method (a varying one splits every test)
-CONTEXT = ("protocol", "physics", "prey", "approach_weight", "idle_exclusion")
+CONTEXT = ("protocol", "physics", "prey", "approach_weight", "approach_rule", "idle_exclusion")
 _NOT_CONTEXT = {"method", "seed", "task", "workers", "eval", "eval.workers", "experiment"}  # and task.<selector>;
 # a preset sets only the axes of a sweep
 VALUE_NAMES = {"test_capture_fitness": "held-out capture fitness of the run's best team (summary.json test)",

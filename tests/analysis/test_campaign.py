@@ -119,3 +119,55 @@ def test_a_run_whose_process_still_holds_it_is_not_collected(sweep, tmp_path, ca
         hold.kill()
         hold.wait()
     assert rundir.LOCK not in campaign.KEPT
+
+
+def test_runs_that_differ_only_in_a_protocol_setting_are_two_data_sets_not_repeats(collected, tmp_path, capsys):
+    """Without overrides.yaml (runs rebuilt from tidy CSVs) protocol.generations must still split 3 from 2
+    generations, which would otherwise pool (or be left out as repeats); a run not given a key shows its value."""
+    import yaml
+
+    camp = tmp_path / "camp"
+    shutil.copytree(collected, camp / "short")
+    for name in ("cone_team2_seed0", "cne_team2_seed0"):
+        longer = camp / "long" / name
+        shutil.copytree(collected / name, longer)
+        config = yaml.safe_load((longer / "config.yaml").read_text())
+        config["protocol"]["generations"] += 1
+        (longer / "config.yaml").write_text(yaml.safe_dump(config))
+    for overrides in camp.glob("*/*/.hydra/overrides.yaml"):
+        overrides.unlink()
+    runs = load_runs(camp)
+    assert "protocol.generations" in runs.overrides
+    assert sorted(runs.runs["protocol.generations"]) == [2, 2, 2, 2, 3, 3]
+    assert sorted(runs.generations.drop_duplicates("path")["protocol.generations"]) == [2, 2, 2, 2, 3, 3]
+    assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines", "--no-behaviour"]) == 0
+    assert "left out" not in capsys.readouterr().err
+    stats = pd.read_csv(tmp_path / "rep" / "stats_fig14_test_capture_fitness.csv")
+    assert sorted(stats.loc[stats["method"] == "cone", "protocol.generations"]) == [2, 3]
+    tests = pd.read_csv(tmp_path / "rep" / "tests_fig14_test_capture_fitness.csv")
+    assert len(tests) == 6 + 1  # the four methods' pairs at 2 generations, cne-cone at 3
+    assert "protocol.generations" not in load_runs(camp / "short").overrides  # nothing varies there: no new key
+
+
+def test_a_key_given_to_some_runs_reads_each_other_runs_config_value(collected, tmp_path, capsys):
+    """H3 gives protocol.generations=150 on its command line and the lab runs do not: theirs reads 50 (it read
+    as missing, so CONE at 150 generations was a repeat of CONE at 50 of the same seed and was left out)."""
+    import yaml
+
+    camp = tmp_path / "camp"
+    given, plain = camp / "h3" / "cone_team2_seed0", camp / "lab" / "cone_team2_seed0"
+    shutil.copytree(collected / "cone_team2_seed0", given)
+    shutil.copytree(collected / "cone_team2_seed0", plain)
+    config = yaml.safe_load((given / "config.yaml").read_text())
+    config["protocol"]["generations"] = 3
+    (given / "config.yaml").write_text(yaml.safe_dump(config))
+    for run, more in ((given, ["protocol.generations=3"]), (plain, [])):
+        hydra = run / ".hydra" / "overrides.yaml"
+        kept = [o for o in yaml.safe_load(hydra.read_text()) if "generations" not in o]
+        hydra.write_text(yaml.safe_dump(kept + more))
+    runs = load_runs(camp)
+    assert sorted(runs.runs["protocol.generations"]) == [2, 3]
+    assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines", "--no-behaviour"]) == 0
+    assert "left out" not in capsys.readouterr().err
+    stats = pd.read_csv(tmp_path / "rep" / "stats_fig14_test_capture_fitness.csv")
+    assert sorted(stats["protocol.generations"]) == [2, 3]
