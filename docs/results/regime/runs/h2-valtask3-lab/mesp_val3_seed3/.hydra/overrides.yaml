@@ -1,0 +1,6 @@
+- seed=3
+- method=mesp
+- task=validation
+- task.task_id=3
+- protocol=lab
+- workers=1
