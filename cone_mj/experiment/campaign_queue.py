@@ -24,7 +24,8 @@ from cone_mj import rundir
 from cone_mj.core.checks import one_line
 
 PROG = "python -m cone_mj.experiment.campaign_queue"
-KEYS = {"overrides", "methods", "seeds", "commit"}
+KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.experiment.verdicts
+VERDICT_KEYS = {"question", "focus", "against"}
 
 
 class SpecError(ValueError):
@@ -65,6 +66,11 @@ def read_spec(path: str | Path) -> dict[str, dict]:
         for key in ("overrides", "methods"):
             if not isinstance(e[key], list) or not all(isinstance(v, str) for v in e[key]):
                 raise SpecError(f"{path}: experiment {name!r}: {key} must be a list of strings")
+        v = e.get("verdict")
+        if v is not None and (not isinstance(v, dict) or set(v) - VERDICT_KEYS
+                              or not all(isinstance(x, str) for x in v.values())):  # fmt: skip
+            raise SpecError(f"{path}: experiment {name!r}: verdict={v!r} is not allowed: a mapping of "
+                            f"{', '.join(sorted(VERDICT_KEYS))} to strings")  # fmt: skip
     return experiments
 
 

@@ -1,0 +1,116 @@
+"""Each hypothesis of a campaign judged from its report: `python -m cone_mj.experiment.verdicts SPEC --report DIR`.
+
+SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focus, against}) is judged on the
+report's runs.csv and baselines.csv (cone-mj-report's tidy runs and the baselines' rows): its runs are those committed under
+`runs/<experiment>/`, `against` names another folder of runs/ whose methods are the rivals (else the experiment's
+own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per verdict.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from cone_mj.analysis import verdicts
+from cone_mj.analysis.baselines import BASELINES
+from cone_mj.analysis.sections import table
+from cone_mj.core.checks import one_line
+from cone_mj.experiment.campaign_queue import SpecError, read_spec
+
+PROG = "python -m cone_mj.experiment.verdicts"
+# what fixes a baseline row's held-out lifetimes, besides any protocol.<key> column it has
+_MATCH = ("task_tag", "protocol", "physics", "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule")
+
+
+def folder_of(path) -> str | None:
+    """The experiment folder of a committed run (`.../runs/<experiment>/<run>`), None for a baseline row."""
+    if not isinstance(path, str) or not path:
+        return None
+    parts = Path(path).parts
+    return parts[-2] if len(parts) >= 2 else None
+
+
+def rows_of(runs: pd.DataFrame, folder: str) -> pd.DataFrame:
+    """The runs of one experiment folder and the baseline rows scored on their held-out lifetimes."""
+    mine = runs[runs["path"].map(folder_of) == folder]
+    base = runs[runs["method"].isin(BASELINES) & runs["path"].map(folder_of).isna()]
+    if mine.empty or base.empty:
+        return mine
+    keys = [k for k in runs.columns if k in _MATCH or k.startswith("protocol.")]
+
+    def matches(b) -> bool:
+        cols = [k for k in keys if pd.notna(b[k])]
+        return bool((mine[cols] == b[cols].to_numpy()).all(axis=1).any())
+
+    return pd.concat([mine, base[base.apply(matches, axis=1)]], ignore_index=True)
+
+
+def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[tuple[str, dict, verdicts.Verdict, float]]:
+    """(experiment, its verdict block, verdict, median wall seconds of its runs) per experiment with a block."""
+    runs = runs.assign(series=runs["method"].astype(str))
+    out = []
+    for name, e in spec.items():
+        block = e.get("verdict")
+        if not block:
+            continue
+        data = rows_of(runs, name)
+        rivals = rows_of(runs, block["against"]) if block.get("against") else None
+        if rivals is not None and rivals.empty:
+            raise SpecError(f"experiment {name!r}: against={block['against']!r} has no runs in the report")
+        v = verdicts.judge(data, block.get("focus", "cone"), value, rivals)
+        wall = data.loc[~data["method"].isin(BASELINES), "wall_seconds"]
+        out.append((name, block, v, float(wall.median()) if wall.notna().any() else math.nan))
+    return out
+
+
+def markdown(judged, value: str) -> str:
+    lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1], "\n"]
+    for name, block, v, wall in judged:
+        lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n"]
+        if v.seeds_needed is not None and math.isfinite(v.seeds_needed) and wall == wall:
+            n_methods = len(v.pairs) + 1
+            lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {n_methods} methods x {wall / 3600:.2f} h "
+                      f"(this experiment's median run) = about {v.seeds_needed * n_methods * wall / 3600:.0f} "
+                      "core-hours.\n\n"]  # fmt: skip
+        order = pd.DataFrame(v.order, columns=["series", "mean", "sd", "n"])
+        if v.order:
+            lines += ["Measured order:\n\n", table(order), "\n", table(v.pairs), "\nAgainst the baselines:\n\n",
+                      table(v.baselines) if not v.baselines.empty else "(no baseline rows in the report)\n"]
+    return "".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    ap.add_argument("spec", help="the campaign.yaml")
+    ap.add_argument("--report", required=True, help="a cone-mj-report output folder of the campaign's runs")
+    ap.add_argument("--value", default="test_capture_fitness", choices=["test_capture_fitness", "best_fitness"])
+    args = ap.parse_args(argv)
+    report = Path(args.report)
+    try:
+        spec = read_spec(args.spec)
+        if not (report / "runs.csv").is_file():
+            raise SpecError(f"{report}: no runs.csv there: give a cone-mj-report output folder")
+        runs = pd.read_csv(report / "runs.csv")
+        if (report / "baselines.csv").is_file():  # the report keeps the baselines' rows apart
+            runs = pd.concat([runs, pd.read_csv(report / "baselines.csv")], ignore_index=True)
+        judged = judge_all(spec, runs, args.value)
+    except (SpecError, pd.errors.ParserError, OSError) as e:
+        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
+        return 2
+    if not judged:
+        print(f"{PROG}: error: no experiment of {args.spec} has a verdict block", file=sys.stderr)
+        return 2
+    (report / "verdicts.md").write_text(markdown(judged, args.value))
+    pd.DataFrame([{"experiment": n, "verdict": v.word, "sentence": v.sentence, "seeds_needed": v.seeds_needed,
+                   "median_run_seconds": w} for n, _, v, w in judged]).to_csv(report / "verdicts.csv", index=False)
+    for n, _, v, _ in judged:
+        print(f"{n}: {v.sentence}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

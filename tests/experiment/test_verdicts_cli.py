@@ -1,0 +1,87 @@
+"""`python -m cone_mj.experiment.verdicts`: each experiment with a verdict block judged on a report's runs.csv,
+its baselines matched by held-out lifetimes, the rivals of `against` from another folder; bad input in one line."""
+
+import pandas as pd
+import pytest
+
+from cone_mj.experiment.verdicts import main, rows_of
+
+SPEC = """
+experiments:
+  h2:
+    overrides: [task=validation, task.task_id=3, protocol=lab]
+    methods: [cne, cone]
+    seeds: [0, 1, 2]
+    verdict: {question: "does CONE lead?", focus: cone}
+  h3:
+    overrides: [protocol=lab, protocol.generations=150]
+    methods: [cone]
+    seeds: [0, 1, 2]
+    verdict: {question: "does CONE at 150 beat the 50s?", against: lab}
+"""
+
+
+def _run(folder, method, tag, seed, value, gens=50):
+    return {"run": f"{method}_{tag}_seed{seed}", "method": method, "task_tag": tag, "protocol": "lab", "seed": seed,
+            "protocol.generations": gens, "complete": True, "path": f"/c/runs/{folder}/{method}_{tag}_seed{seed}",
+            "test_capture_fitness": value, "wall_seconds": 3600.0}  # fmt: skip
+
+
+def _baseline(kind, tag, seed, value, gens=50):
+    return {"run": f"{kind}_{tag}_seed{seed}", "method": kind, "task_tag": tag, "protocol": "lab", "seed": seed,
+            "protocol.generations": gens, "complete": True, "path": None, "test_capture_fitness": value}
+
+
+@pytest.fixture
+def report(tmp_path):
+    rows = [_run("h2", "cne", "val3", s, v) for s, v in enumerate([40.0, 45, 38])]
+    rows += [_run("h2", "cone", "val3", s, v) for s, v in enumerate([0.0, 1, 0])]
+    rows += [_run("lab", m, "team2", s, v) for m in ("cne", "cone") for s, v in enumerate([100.0, 110, 105])]
+    rows += [_run("h3", "cone", "team2", s, v, 150) for s, v in enumerate([150.0, 160, 155])]
+    base = [_baseline(k, "val3", s, v) for k, v in (("heuristic", 19.0), ("random", 0.0)) for s in range(3)]
+    base += [_baseline("heuristic", "team2", s, 70.0) for s in range(3)]
+    base += [_baseline("heuristic", "team2", s, 71.0, 150) for s in range(3)]
+    out = tmp_path / "report"
+    out.mkdir()
+    pd.DataFrame(rows).to_csv(out / "runs.csv", index=False)  # as cone-mj-report writes them: runs and baselines
+    pd.DataFrame(base).to_csv(out / "baselines.csv", index=False)
+    (tmp_path / "campaign.yaml").write_text(SPEC)
+    return out
+
+
+def test_each_hypothesis_is_judged_and_written(report, capsys):
+    assert main([str(report.parent / "campaign.yaml"), "--report", str(report)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("h2: refuted: cone is significantly below cne")
+    assert out[1].startswith("h3: supported: cone is significantly above cne")
+    table = pd.read_csv(report / "verdicts.csv")
+    assert list(table["verdict"]) == ["refuted", "supported"]
+    text = (report / "verdicts.md").read_text()
+    assert "## h2: does CONE lead?" in text and "## h3: does CONE at 150 beat the 50s?" in text
+    assert "| cone | heuristic | 2 |" in text and "| cone | random | 2 |" in text  # h2's baselines, from baselines.csv
+
+
+def test_baselines_are_matched_by_their_held_out_lifetimes(report):
+    runs = pd.concat([pd.read_csv(report / "runs.csv"), pd.read_csv(report / "baselines.csv")], ignore_index=True)
+    h2, h3 = rows_of(runs, "h2"), rows_of(runs, "h3")
+    assert sorted(h2.loc[h2["path"].isna(), "method"]) == ["heuristic"] * 3 + ["random"] * 3
+    assert list(h3.loc[h3["path"].isna(), "test_capture_fitness"]) == [71.0] * 3  # the 150-generation data set's
+
+
+@pytest.mark.parametrize(("spec", "message"), [
+    ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], verdict: [cone]}}", "verdict=['cone'] is not allowed"),
+    ("experiments: {a: {overrides: [], methods: [cne], seeds: [0]}}", "no experiment of"),
+    ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], verdict: {against: nowhere}}}",
+     "against='nowhere' has no runs in the report"),
+])  # fmt: skip
+def test_bad_input_is_one_line_exit_2(report, tmp_path, capsys, spec, message):
+    (tmp_path / "bad.yaml").write_text(spec)
+    assert main([str(tmp_path / "bad.yaml"), "--report", str(report)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+    assert not (report / "verdicts.md").exists()
+
+
+def test_a_folder_without_runs_csv_is_one_line(report, tmp_path, capsys):
+    assert main([str(report.parent / "campaign.yaml"), "--report", str(tmp_path)]) == 2
+    assert "no runs.csv there" in capsys.readouterr().err
