@@ -160,7 +160,7 @@ def idle_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
 
 def regulation_section(runs: Runs) -> tuple[list[str], dict]:
     """Sect. 3.2's regulation as it ran: how often CONE's GDM and SDM let populations recombine."""
-    frame = regulation_table(runs)
+    frame = regulation_table(runs, ("task_tag", *context_keys(runs)))
     if frame.empty:
         return [], {}
     return ["## CONE's regulation (Sect. 3.2)\n\n",
@@ -179,12 +179,15 @@ def behaviour_section(runs: Runs) -> tuple[list[str], dict]:
     paths, without_team = screen.behaviour_paths(runs)
     if not paths:
         return [], {}
-    per_predator, roles = roles_by_method(paths)
-    per_run, lesion = lesion_by_method(paths)
+    done = runs.complete.set_index("path")
+    keys = ["task_tag", *context_keys(runs)]  # a data set's columns: its team type, protocol and settings
+    labels = {p: {k: done.at[p, k] for k in keys} for p in paths}
+    per_predator, roles = roles_by_method(paths, labels)
+    per_run, lesion = lesion_by_method(paths, labels)
     lines = ["## Roles of the fittest teams (Sects. 4.1-4.3)\n\n",
              "Each complete run's best team replayed on its 10 held-out lifetimes; the fraction of the capture "
              "iterations (captured, the 20 before a capture, or two predators within 0.12 m of the prey) each "
-             "predator spent in each role (docs/behaviour.md), averaged per method; `n_<role>`: predators whose "
+             "predator spent in each role (docs/behaviour.md), averaged per method and data set; `n_<role>`: predators whose "
              "most frequent role it is.\n\n", table(roles),
              "\n## Behavioural lesion (Sect. 4.8, Table 4)\n\n",
              "The same teams with every predator's flanker and knocker behaviour replaced by the heuristic "

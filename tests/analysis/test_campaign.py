@@ -171,3 +171,27 @@ def test_a_key_given_to_some_runs_reads_each_other_runs_config_value(collected, 
     assert "left out" not in capsys.readouterr().err
     stats = pd.read_csv(tmp_path / "rep" / "stats_fig14_test_capture_fitness.csv")
     assert sorted(stats["protocol.generations"]) == [2, 3]
+
+
+def test_two_experiments_runs_of_one_name_are_two_rows_in_the_regulation_role_and_lesion_tables(collected, tmp_path):
+    """H1, H3 and the lab comparison each hold a cone_team2_seed0: keyed by name, the tables merged (or dropped)
+    them; now each is its own row and the means are per data set."""
+    import yaml
+
+    camp = tmp_path / "camp"
+    lab, h3 = camp / "lab" / "cone_team2_seed0", camp / "h3" / "cone_team2_seed0"
+    shutil.copytree(collected / "cone_team2_seed0", lab)
+    shutil.copytree(collected / "cone_team2_seed0", h3)
+    config = yaml.safe_load((h3 / "config.yaml").read_text())
+    config["protocol"]["generations"] = 3
+    (h3 / "config.yaml").write_text(yaml.safe_dump(config))
+    assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines"]) == 0
+    rep = tmp_path / "rep"
+    regulation = pd.read_csv(rep / "regulation.csv")
+    assert sorted(regulation["protocol.generations"]) == [2, 3] and len(regulation) == 2
+    assert regulation["generations"].tolist() == [2, 2]  # each run's own metrics, not the two summed
+    roles, lesion = pd.read_csv(rep / "roles.csv"), pd.read_csv(rep / "lesion.csv")
+    assert roles["path"].nunique() == 2 and len(lesion) == 2
+    for name in ("roles_by_method.csv", "lesion_by_method.csv"):
+        means = pd.read_csv(rep / name)
+        assert sorted(means["protocol.generations"]) == [2, 3] and set(means["task_tag"]) == {"team2"}
