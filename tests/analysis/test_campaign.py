@@ -149,22 +149,30 @@ def test_runs_that_differ_only_in_a_protocol_setting_are_two_data_sets_not_repea
     assert "protocol.generations" not in load_runs(camp / "short").overrides  # nothing varies there: no new key
 
 
+def _lab_and_longer(collected, camp):
+    """camp/h3 and camp/lab each with a copy of cone_team2_seed0, h3's config with one more generation (as H3)."""
+    import yaml
+
+    given, plain = camp / "h3" / "cone_team2_seed0", camp / "lab" / "cone_team2_seed0"
+    shutil.copytree(collected / "cone_team2_seed0", given)
+    shutil.copytree(collected / "cone_team2_seed0", plain)
+    config = yaml.safe_load((given / "config.yaml").read_text())
+    config["protocol"]["generations"] += 1
+    (given / "config.yaml").write_text(yaml.safe_dump(config))
+    return given, plain
+
+
 def test_a_key_given_to_some_runs_reads_each_other_runs_config_value(collected, tmp_path, capsys):
     """H3 gives protocol.generations=150 on its command line and the lab runs do not: theirs reads 50 (it read
     as missing, so CONE at 150 generations was a repeat of CONE at 50 of the same seed and was left out)."""
     import yaml
 
-    camp = tmp_path / "camp"
-    given, plain = camp / "h3" / "cone_team2_seed0", camp / "lab" / "cone_team2_seed0"
-    shutil.copytree(collected / "cone_team2_seed0", given)
-    shutil.copytree(collected / "cone_team2_seed0", plain)
-    config = yaml.safe_load((given / "config.yaml").read_text())
-    config["protocol"]["generations"] = 3
-    (given / "config.yaml").write_text(yaml.safe_dump(config))
+    given, plain = _lab_and_longer(collected, tmp_path / "camp")
     for run, more in ((given, ["protocol.generations=3"]), (plain, [])):
         hydra = run / ".hydra" / "overrides.yaml"
         kept = [o for o in yaml.safe_load(hydra.read_text()) if "generations" not in o]
         hydra.write_text(yaml.safe_dump(kept + more))
+    camp = tmp_path / "camp"
     runs = load_runs(camp)
     assert sorted(runs.runs["protocol.generations"]) == [2, 3]
     assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines", "--no-behaviour"]) == 0
@@ -176,15 +184,8 @@ def test_a_key_given_to_some_runs_reads_each_other_runs_config_value(collected, 
 def test_two_experiments_runs_of_one_name_are_two_rows_in_the_regulation_role_and_lesion_tables(collected, tmp_path):
     """H1, H3 and the lab comparison each hold a cone_team2_seed0: keyed by name, the tables merged (or dropped)
     them; now each is its own row and the means are per data set."""
-    import yaml
-
     camp = tmp_path / "camp"
-    lab, h3 = camp / "lab" / "cone_team2_seed0", camp / "h3" / "cone_team2_seed0"
-    shutil.copytree(collected / "cone_team2_seed0", lab)
-    shutil.copytree(collected / "cone_team2_seed0", h3)
-    config = yaml.safe_load((h3 / "config.yaml").read_text())
-    config["protocol"]["generations"] = 3
-    (h3 / "config.yaml").write_text(yaml.safe_dump(config))
+    _lab_and_longer(collected, camp)
     assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines"]) == 0
     rep = tmp_path / "rep"
     regulation = pd.read_csv(rep / "regulation.csv")
