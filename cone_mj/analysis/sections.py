@@ -16,8 +16,11 @@ FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here joi
 FIG15 = ("cone", "cone-1", "cone-2", "cone-3", "cone-4")  # Sect. 4.6
 # keys that tell data sets apart besides the task and the method (a varying one splits every test)
 CONTEXT = ("protocol", "physics", "prey", "approach_weight", "approach_rule", "idle_exclusion")
-_NOT_CONTEXT = {"method", "seed", "task", "workers", "eval", "eval.workers", "experiment"}  # and task.<selector>;
-# a preset sets only the axes of a sweep
+# keys that never change a result (how a run was executed or shown) or name what the tables group by anyway;
+# and task.<selector>, eval.*, render.*; a preset (experiment) sets only the axes of a sweep
+_NOT_CONTEXT = {"method", "seed", "task", "workers", "eval", "experiment", "render", "resume",
+                "allow_version_change"}  # fmt: skip
+_NOT_CONTEXT_PREFIXES = ("eval.", "render.", "hydra.")
 VALUE_NAMES = {"test_capture_fitness": "held-out capture fitness of the run's best team (summary.json test)",
                "best_fitness": "best fitness of the run (the fitness that was selected on)"}  # fmt: skip
 
@@ -47,7 +50,8 @@ def context_keys(runs: Runs) -> list[str]:
     from cone_mj.tasks.registry import selectors
 
     not_context = _NOT_CONTEXT | {f"task.{s}" for s in selectors()}
-    keys = list(CONTEXT) + [k for k in runs.overrides if k not in CONTEXT and k not in not_context]
+    keys = list(CONTEXT) + [k for k in runs.overrides if k not in CONTEXT and k not in not_context
+                            and not k.startswith(_NOT_CONTEXT_PREFIXES)]  # fmt: skip
     frame = runs.runs
     return [k for k in keys if k in frame and frame[k].astype(str).nunique() > 1]
 

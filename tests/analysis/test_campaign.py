@@ -196,3 +196,14 @@ def test_two_experiments_runs_of_one_name_are_two_rows_in_the_regulation_role_an
     for name in ("roles_by_method.csv", "lesion_by_method.csv"):
         means = pd.read_csv(rep / name)
         assert sorted(means["protocol.generations"]) == [2, 3] and set(means["task_tag"]) == {"team2"}
+
+
+def test_keys_that_change_no_result_never_split_the_data_sets(collected):
+    """render, resume, eval.* and hydra.* that differ between runs (one shown, one not) are not data sets."""
+    from cone_mj.analysis.sections import context_keys
+
+    runs = load_runs(collected)
+    for key in ("render", "resume", "eval.workers", "hydra.job.name", "protocol.iterations"):
+        runs.runs[key] = [f"{key}-{i}" for i in range(len(runs.runs))]
+        runs.overrides += [] if key in runs.overrides else [key]
+    assert context_keys(runs) == ["protocol.iterations"]  # a setting of the protocol does split them
