@@ -1,0 +1,6 @@
+- seed=1
+- method=cne
+- task=validation
+- task.task_id=3
+- protocol=lab
+- workers=1
