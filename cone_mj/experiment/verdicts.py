@@ -50,7 +50,8 @@ def rows_of(runs: pd.DataFrame, folder: str) -> pd.DataFrame:
 
 
 def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[tuple[str, dict, verdicts.Verdict, float]]:
-    """(experiment, its verdict block, verdict, median wall seconds of its runs) per experiment with a block."""
+    """(experiment, its verdict block, verdict, hours of one seed of every compared method: the focus method's and
+    each rival's median run) per experiment with a block."""
     runs = runs.assign(series=runs["method"].astype(str))
     out = []
     for name, e in spec.items():
@@ -61,20 +62,25 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[tuple[str, dic
         rivals = rows_of(runs, block["against"]) if block.get("against") else None
         if rivals is not None and rivals.empty:
             raise SpecError(f"experiment {name!r}: against={block['against']!r} has no runs in the report")
+        if rivals is not None:  # e.g. `cone [lab-team2]`, apart from the experiment's own cone
+            rivals = rivals.assign(series=rivals["method"].astype(str) + f" [{block['against']}]")
         v = verdicts.judge(data, block.get("focus", "cone"), value, rivals)
-        wall = data.loc[~data["method"].isin(BASELINES), "wall_seconds"]
-        out.append((name, block, v, float(wall.median()) if wall.notna().any() else math.nan))
+        ran = pd.concat([data, rivals]) if rivals is not None else data
+        ran = ran[~ran["method"].isin(BASELINES)]
+        compared = [block.get("focus", "cone"), *v.pairs["b"]]
+        medians = [ran.loc[ran["series"] == s, "wall_seconds"].median() for s in compared]
+        hours = math.fsum(medians) / 3600 if medians and all(m == m for m in medians) else math.nan
+        out.append((name, block, v, hours))
     return out
 
 
 def markdown(judged, value: str) -> str:
     lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1], "\n"]
-    for name, block, v, wall in judged:
+    for name, block, v, hours in judged:
         lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n"]
-        if v.seeds_needed is not None and math.isfinite(v.seeds_needed) and wall == wall:
-            n_methods = len(v.pairs) + 1
-            lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {n_methods} methods x {wall / 3600:.2f} h "
-                      f"(this experiment's median run) = about {v.seeds_needed * n_methods * wall / 3600:.0f} "
+        if v.seeds_needed is not None and math.isfinite(v.seeds_needed) and hours == hours:
+            lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {hours:.2f} h (one median run of each of the "
+                      f"{len(v.pairs) + 1} compared methods, one core) = about {v.seeds_needed * hours:.0f} "
                       "core-hours.\n\n"]  # fmt: skip
         order = pd.DataFrame(v.order, columns=["series", "mean", "sd", "n"])
         if v.order:
@@ -106,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     (report / "verdicts.md").write_text(markdown(judged, args.value))
     pd.DataFrame([{"experiment": n, "verdict": v.word, "sentence": v.sentence, "seeds_needed": v.seeds_needed,
-                   "median_run_seconds": w} for n, _, v, w in judged]).to_csv(report / "verdicts.csv", index=False)
+                   "hours_per_seed": h} for n, _, v, h in judged]).to_csv(report / "verdicts.csv", index=False)
     for n, _, v, _ in judged:
         print(f"{n}: {v.sentence}")
     return 0

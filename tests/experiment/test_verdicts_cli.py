@@ -18,13 +18,19 @@ experiments:
     methods: [cone]
     seeds: [0, 1, 2]
     verdict: {question: "does CONE at 150 beat the 50s?", against: lab}
+  h1:
+    overrides: [protocol=search]
+    methods: [cne, cone]
+    seeds: [0, 1, 2]
+    verdict: {question: "does CONE lead in search?"}
 """
 
 
-def _run(folder, method, tag, seed, value, gens=50):
-    return {"run": f"{method}_{tag}_seed{seed}", "method": method, "task_tag": tag, "protocol": "lab", "seed": seed,
-            "protocol.generations": gens, "complete": True, "path": f"/c/runs/{folder}/{method}_{tag}_seed{seed}",
-            "test_capture_fitness": value, "wall_seconds": 3600.0}  # fmt: skip
+def _run(folder, method, tag, seed, value, gens=50, protocol="lab", wall=3600.0):
+    return {"run": f"{method}_{tag}_seed{seed}", "method": method, "task_tag": tag, "protocol": protocol,
+            "seed": seed, "protocol.generations": gens, "complete": True,
+            "path": f"/c/runs/{folder}/{method}_{tag}_seed{seed}", "test_capture_fitness": value,
+            "wall_seconds": wall}  # fmt: skip
 
 
 def _baseline(kind, tag, seed, value, gens=50):
@@ -37,7 +43,9 @@ def report(tmp_path):
     rows = [_run("h2", "cne", "val3", s, v) for s, v in enumerate([40.0, 45, 38])]
     rows += [_run("h2", "cone", "val3", s, v) for s, v in enumerate([0.0, 1, 0])]
     rows += [_run("lab", m, "team2", s, v) for m in ("cne", "cone") for s, v in enumerate([100.0, 110, 105])]
-    rows += [_run("h3", "cone", "team2", s, v, 150) for s, v in enumerate([150.0, 160, 155])]
+    rows += [_run("h3", "cone", "team2", s, v, 150, wall=3 * 3600.0) for s, v in enumerate([150.0, 160, 155])]
+    rows += [_run("h1", m, "team2", s, v, protocol="search", wall=w) for m, vs, w in
+             (("cone", [10.0, 30, 20], 7200.0), ("cne", [15.0, 25, 18], 3600.0)) for s, v in enumerate(vs)]
     base = [_baseline(k, "val3", s, v) for k, v in (("heuristic", 19.0), ("random", 0.0)) for s in range(3)]
     base += [_baseline("heuristic", "team2", s, 70.0) for s in range(3)]
     base += [_baseline("heuristic", "team2", s, 71.0, 150) for s in range(3)]
@@ -53,9 +61,14 @@ def test_each_hypothesis_is_judged_and_written(report, capsys):
     assert main([str(report.parent / "campaign.yaml"), "--report", str(report)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0].startswith("h2: refuted: cone is significantly below cne")
-    assert out[1].startswith("h3: supported: cone is significantly above cne")
+    assert out[1].startswith("h3: supported: cone is significantly above cne [lab] (p = ")
+    assert "cone [lab] (p = " in out[1]  # the rivals' CONE at 50 generations, named apart from the focus
+    assert out[2].startswith("h1: undecided: cone is not significantly different from cne (p = ")
     table = pd.read_csv(report / "verdicts.csv")
-    assert list(table["verdict"]) == ["refuted", "supported"]
+    assert list(table["verdict"]) == ["refuted", "supported", "undecided"]
+    assert list(table["hours_per_seed"]) == [2.0, 3.0 + 2.0, 3.0]  # the compared methods' median runs
+    n = table["seeds_needed"].iloc[2]
+    assert n > 3 and f"Cost of that run: {n:.0f} seeds x 3.00 h" in (report / "verdicts.md").read_text()
     text = (report / "verdicts.md").read_text()
     assert "## h2: does CONE lead?" in text and "## h3: does CONE at 150 beat the 50s?" in text
     assert "| cone | heuristic | 2 |" in text and "| cone | random | 2 |" in text  # h2's baselines, from baselines.csv
