@@ -71,6 +71,9 @@ def read_spec(path: str | Path) -> dict[str, dict]:
                               or not all(isinstance(x, str) for x in v.values())):  # fmt: skip
             raise SpecError(f"{path}: experiment {name!r}: verdict={v!r} is not allowed: a mapping of "
                             f"{', '.join(sorted(VERDICT_KEYS))} to strings")  # fmt: skip
+        if v is not None and v.get("focus", "cone") not in e["methods"]:
+            raise SpecError(f"{path}: experiment {name!r}: verdict focus={v.get('focus', 'cone')!r} is not allowed: "
+                            f"it must be one of its methods ({', '.join(e['methods'])})")  # fmt: skip
     return experiments
 
 

@@ -84,7 +84,9 @@ def test_baselines_are_matched_by_their_held_out_lifetimes(report):
 @pytest.mark.parametrize(("spec", "message"), [
     ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], verdict: [cone]}}", "verdict=['cone'] is not allowed"),
     ("experiments: {a: {overrides: [], methods: [cne], seeds: [0]}}", "no experiment of"),
-    ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], verdict: {against: nowhere}}}",
+    ("experiments: {a: {overrides: [], methods: [cne, cone], seeds: [0], verdict: {focus: conee}}}",
+     "verdict focus='conee' is not allowed: it must be one of its methods (cne, cone)"),
+    ("experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {against: nowhere}}}",
      "against='nowhere' has no runs in the report"),
 ])  # fmt: skip
 def test_bad_input_is_one_line_exit_2(report, tmp_path, capsys, spec, message):
