@@ -89,6 +89,24 @@ def markdown(judged, value: str) -> str:
     return "".join(lines)
 
 
+NEEDED = ("method", "path", "complete", "seed", "task_tag", "protocol")
+
+
+def _read(path: Path, value: str) -> pd.DataFrame:
+    """A report's tidy CSV; SpecError (one line) when it is empty, cut short or lacks a needed column."""
+    text = path.read_text()
+    if text and not text.endswith("\n"):
+        raise SpecError(f"{path} is cut short (it does not end with a line break): make the report again")
+    try:
+        frame = pd.read_csv(path)
+    except (pd.errors.EmptyDataError, pd.errors.ParserError) as e:
+        raise SpecError(f"{path} is not a report's table: {one_line(e)}") from None
+    missing = [c for c in (*NEEDED, value) if c not in frame.columns]
+    if missing:
+        raise SpecError(f"{path} is not a cone-mj-report table: it lacks {', '.join(missing)}")
+    return frame
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     ap.add_argument("spec", help="the campaign.yaml")
@@ -100,11 +118,11 @@ def main(argv: list[str] | None = None) -> int:
         spec = read_spec(args.spec)
         if not (report / "runs.csv").is_file():
             raise SpecError(f"{report}: no runs.csv there: give a cone-mj-report output folder")
-        runs = pd.read_csv(report / "runs.csv")
+        runs = _read(report / "runs.csv", args.value)
         if (report / "baselines.csv").is_file():  # the report keeps the baselines' rows apart
-            runs = pd.concat([runs, pd.read_csv(report / "baselines.csv")], ignore_index=True)
+            runs = pd.concat([runs, _read(report / "baselines.csv", args.value)], ignore_index=True)
         judged = judge_all(spec, runs, args.value)
-    except (SpecError, pd.errors.ParserError, OSError) as e:
+    except (SpecError, OSError) as e:
         print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
         return 2
     if not judged:

@@ -100,3 +100,17 @@ def test_bad_input_is_one_line_exit_2(report, tmp_path, capsys, spec, message):
 def test_a_folder_without_runs_csv_is_one_line(report, tmp_path, capsys):
     assert main([str(report.parent / "campaign.yaml"), "--report", str(tmp_path)]) == 2
     assert "no runs.csv there" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("", "is not a report's table: No columns to parse"),
+    ("a,b\n1,2\n", "is not a cone-mj-report table: it lacks method, path"),
+    (None, "is cut short (it does not end with a line break)"),
+])  # fmt: skip
+def test_an_empty_foreign_or_cut_runs_csv_is_one_line(report, capsys, text, message):
+    path = report / "runs.csv"
+    path.write_text(path.read_text()[:700] if text is None else text)
+    assert main([str(report.parent / "campaign.yaml"), "--report", str(report)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+    assert not (report / "verdicts.md").exists()
