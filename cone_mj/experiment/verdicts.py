@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from cone_mj import rundir
 from cone_mj.analysis import verdicts
 from cone_mj.analysis.baselines import BASELINES
 from cone_mj.analysis.sections import table
@@ -128,9 +129,14 @@ def main(argv: list[str] | None = None) -> int:
     if not judged:
         print(f"{PROG}: error: no experiment of {args.spec} has a verdict block", file=sys.stderr)
         return 2
-    (report / "verdicts.md").write_text(markdown(judged, args.value))
-    pd.DataFrame([{"experiment": n, "verdict": v.word, "sentence": v.sentence, "seeds_needed": v.seeds_needed,
-                   "hours_per_seed": h} for n, _, v, h in judged]).to_csv(report / "verdicts.csv", index=False)
+    table_ = pd.DataFrame([{"experiment": n, "verdict": v.word, "sentence": v.sentence, "seeds_needed": v.seeds_needed,
+                            "hours_per_seed": h} for n, _, v, h in judged])  # fmt: skip
+    try:  # whole files or none (a full disk, a kill): the previous verdicts stay
+        rundir.atomic_write(report / "verdicts.md", markdown(judged, args.value).encode())
+        rundir.atomic_write(report / "verdicts.csv", table_.to_csv(index=False).encode())
+    except OSError as e:
+        print(f"{PROG}: error: cannot write into {report}: {one_line(e)}", file=sys.stderr)
+        return 2
     for n, _, v, _ in judged:
         print(f"{n}: {v.sentence}")
     return 0
