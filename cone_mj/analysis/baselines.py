@@ -73,7 +73,7 @@ def score(kind: str, setup, lifetimes: int | None = None) -> dict:
 
 
 # the run-table columns a baseline row shares with its runs (everything that fixes its held-out lifetimes)
-_SHARED = ("task", "team_type", "task_id", "task_tag", "protocol", "physics", "prey", "seed", "idle_exclusion",
+SHARED = ("task", "team_type", "task_id", "task_tag", "protocol", "physics", "prey", "seed", "idle_exclusion",
            "approach_weight", "approach_rule")  # fmt: skip
 
 
@@ -82,7 +82,7 @@ def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFr
     columns: method = heuristic | random, test_* as a run's held-out test. `setup_of(path)` rebuilds a run's Setup.
     """
     done = runs[runs["complete"].astype(bool)]
-    keys = [k for k in dict.fromkeys([*_SHARED, *context]) if k in done.columns]
+    keys = [k for k in dict.fromkeys([*SHARED, *context]) if k in done.columns]
     rows = []
     for _, group in done.groupby(keys, sort=False, dropna=False):
         first = group.iloc[0]

@@ -130,8 +130,8 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     scored = _with_baselines(runs, context, out) if baselines else runs
     stats_lines, stats_csvs = stats_section(scored, context)
     idle_lines, idle_csvs = idle_section(runs, context)
-    regulation_lines, regulation_csvs = regulation_section(runs)
-    behaviour_lines, behaviour_csvs = behaviour_section(runs) if behaviour else ([], {})
+    regulation_lines, regulation_csvs = regulation_section(runs, context)
+    behaviour_lines, behaviour_csvs = behaviour_section(runs, context) if behaviour else ([], {})
     for filename, frame in {**stats_csvs, **idle_csvs, **regulation_csvs, **behaviour_csvs}.items():
         frame.to_csv(out / filename, index=False)
     done, total = int(runs.runs["complete"].sum()), len(runs.runs)

@@ -162,9 +162,9 @@ def idle_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     return lines, csvs
 
 
-def regulation_section(runs: Runs) -> tuple[list[str], dict]:
+def regulation_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     """Sect. 3.2's regulation as it ran: how often CONE's GDM and SDM let populations recombine."""
-    frame = regulation_table(runs, ("task_tag", *context_keys(runs)))
+    frame = regulation_table(runs, ("task_tag", *context))
     if frame.empty:
         return [], {}
     return ["## CONE's regulation (Sect. 3.2)\n\n",
@@ -176,7 +176,7 @@ def regulation_section(runs: Runs) -> tuple[list[str], dict]:
             table(frame)], {"regulation.csv": frame}  # fmt: skip
 
 
-def behaviour_section(runs: Runs) -> tuple[list[str], dict]:
+def behaviour_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     """Roles of the fittest teams and the Sect. 4.8 lesion, replayed on each complete run's held-out lifetimes."""
     from cone_mj.analysis.behaviour_tables import lesion_by_method, roles_by_method
 
@@ -184,7 +184,7 @@ def behaviour_section(runs: Runs) -> tuple[list[str], dict]:
     if not paths:
         return [], {}
     done = runs.complete.set_index("path")
-    keys = ["task_tag", *context_keys(runs)]  # a data set's columns: its team type, protocol and settings
+    keys = ["task_tag", *context]  # a data set's columns: its team type, protocol and settings
     labels = {p: {k: done.at[p, k] for k in keys} for p in paths}
     per_predator, roles = roles_by_method(paths, labels)
     per_run, lesion = lesion_by_method(paths, labels)

@@ -48,6 +48,10 @@ def seeds_for_power(d: float, threshold: float, power: float = POWER) -> float:
     return math.inf
 
 
+def _is_baseline(series: str) -> bool:
+    return series.split(" [")[0] in BASELINES
+
+
 def _values(frame: pd.DataFrame, value: str) -> dict[str, np.ndarray]:
     data = stats.fittest(frame, value)
     return {s: g[value].to_numpy(float) for s, g in data.groupby("series", sort=False)}
@@ -65,17 +69,17 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
         return Verdict("undecided", [], pd.DataFrame(columns=list(stats.PAIR_COLUMNS)),
                        pd.DataFrame(columns=list(stats.PAIR_COLUMNS)), None,
                        f"undecided: no complete run of {focus} yet (the runs hold {', '.join(own) or 'none'}).")
-    methods = [s for s in own if s.split(" [")[0] not in BASELINES]
+    methods = [s for s in own if not _is_baseline(s)]
     if rivals is None:
         others = {s: v for s, v in own.items() if s in methods and s != focus}
         family = len(list(itertools.combinations(methods, 2)))
     else:
-        others = {s: v for s, v in _values(rivals, value).items() if s.split(" [")[0] not in BASELINES}
+        others = {s: v for s, v in _values(rivals, value).items() if not _is_baseline(s)}
         family = len(others)
     threshold = alpha / max(family, 1)
     pairs = pd.DataFrame([{"a": focus, "b": s, "comparisons": family, **stats.pair_test(own[focus], v, threshold)}
                           for s, v in others.items()], columns=list(stats.PAIR_COLUMNS))  # fmt: skip
-    base = {s: v for s, v in own.items() if s.split(" [")[0] in BASELINES}
+    base = {s: v for s, v in own.items() if _is_baseline(s)}
     baselines = pd.DataFrame([{"a": focus, "b": s, "comparisons": len(base),
                                **stats.pair_test(own[focus], v, alpha / len(base))} for s, v in base.items()],
                              columns=list(stats.PAIR_COLUMNS))  # fmt: skip

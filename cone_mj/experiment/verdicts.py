@@ -17,14 +17,12 @@ import pandas as pd
 
 from cone_mj import rundir
 from cone_mj.analysis import verdicts
-from cone_mj.analysis.baselines import BASELINES
+from cone_mj.analysis.baselines import BASELINES, SHARED
 from cone_mj.analysis.sections import table
 from cone_mj.core.checks import one_line
 from cone_mj.experiment.campaign_queue import SpecError, read_spec
 
 PROG = "python -m cone_mj.experiment.verdicts"
-# what fixes a baseline row's held-out lifetimes, besides any protocol.<key> column it has
-_MATCH = ("task_tag", "protocol", "physics", "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule")
 
 
 def folder_of(path) -> str | None:
@@ -41,7 +39,7 @@ def rows_of(runs: pd.DataFrame, folder: str) -> pd.DataFrame:
     base = runs[runs["method"].isin(BASELINES) & runs["path"].map(folder_of).isna()]
     if mine.empty or base.empty:
         return mine
-    keys = [k for k in runs.columns if k in _MATCH or k.startswith("protocol.")]
+    keys = [k for k in runs.columns if k in SHARED or k.startswith("protocol.")]  # what fixes held-out lifetimes
 
     def matches(b) -> bool:
         cols = [k for k in keys if pd.notna(b[k])]
