@@ -13,8 +13,8 @@ REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gd
 def regulation_table(runs: Runs, keys: tuple[str, ...] = ()) -> pd.DataFrame:
     """Per run of the CONE family: its GST and SST at the first and last generation, the generations in which
     the SDM let a population pair through and in which populations recombined, and the genotype distances.
-    Runs are told apart by directory (two experiments' cone_team2_seed0 are two rows); `keys`: the data-set
-    columns to show (e.g. task_tag, protocol)."""
+    Runs are told apart by directory, kept as `path` (two experiments' cone_team2_seed0 are two rows); `keys`:
+    the data-set columns to show (e.g. task_tag, protocol)."""
     gens = runs.generations
     if not set(REGULATION) <= set(gens) or gens["gst"].isna().all():
         return pd.DataFrame()
@@ -23,7 +23,8 @@ def regulation_table(runs: Runs, keys: tuple[str, ...] = ()) -> pd.DataFrame:
         g = g.sort_values("generation")
         info = runs.runs.loc[runs.runs["path"] == path].iloc[0]
         rows.append({
-            "run": info["run"], "method": info["method"], **{k: info.get(k) for k in keys}, "seed": info["seed"],
+            "run": info["run"], "path": path, "method": info["method"], **{k: info.get(k) for k in keys},
+            "seed": info["seed"],
             "generations": len(g),
             "gst_first": g["gst"].iloc[0], "gst_last": g["gst"].iloc[-1],
             "sst_first": g["sst"].iloc[0], "sst_last": g["sst"].iloc[-1],

@@ -173,7 +173,7 @@ def regulation_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]
             "populations recombined (the GDM found sub-populations closer than GST); recombinations in all; the "
             "smallest genotype distance between candidate sub-populations (`gdm_min`: over the run, and the median "
             "of the per-generation minimum); the best team's held-out capture fitness.\n\n",
-            table(frame)], {"regulation.csv": frame}  # fmt: skip
+            table(frame, [c for c in frame.columns if c != "path"])], {"regulation.csv": frame}  # fmt: skip
 
 
 def behaviour_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:

@@ -35,7 +35,7 @@ def _groups(frame: pd.DataFrame, by) -> list:
     return sorted(groups, key=lambda kg: [natural(v) for v in kg[0]])
 
 
-def _ks(x: np.ndarray) -> tuple[float, float]:
+def ks_normal(x: np.ndarray) -> tuple[float, float]:
     """KS test of x against a normal with x's mean and sd (NaN when n < 3 or sd = 0)."""
     if len(x) < 3 or np.std(x) == 0:
         return np.nan, np.nan
@@ -48,7 +48,7 @@ def describe(runs: pd.DataFrame, value: str, by: list[str]) -> pd.DataFrame:
     rows = []
     for key, group in _groups(fittest(runs, value), by):
         x = group[value].to_numpy(dtype=float)
-        d, p = _ks(x)
+        d, p = ks_normal(x)
         rows.append({**dict(zip(by, key, strict=True)), "n": len(x), "mean": float(np.mean(x)),
                      "sd": float(np.std(x, ddof=1)) if len(x) > 1 else np.nan,
                      "ks_statistic": d, "ks_p": p, "normal": bool(p >= ALPHA) if p == p else None})  # fmt: skip

@@ -26,8 +26,9 @@ MAX_SEEDS = 10_000  # beyond this a difference is treated as none a campaign cou
 @dataclasses.dataclass
 class Verdict:
     word: str  # supported | refuted | undecided
-    order: list[tuple[str, float, float, int]]  # (series, mean, sd, n), best first
+    order: list[tuple[str, float, float, int, float]]  # (series, mean, sd, n, KS p against a normal), best first
     pairs: pd.DataFrame  # the focus method against each rival (stats.PAIR_COLUMNS)
+    family: pd.DataFrame  # every pair of the family the threshold divides by (the paper's table of tests)
     baselines: pd.DataFrame  # the focus method against each baseline
     seeds_needed: float | None  # per method, for a decisive run (undecided only); inf: equal means
     sentence: str
@@ -66,8 +67,8 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
     """
     own = _values(runs, value)
     if focus not in own:  # a campaign half done: nothing to judge yet
-        return Verdict("undecided", [], pd.DataFrame(columns=list(stats.PAIR_COLUMNS)),
-                       pd.DataFrame(columns=list(stats.PAIR_COLUMNS)), None,
+        empty = pd.DataFrame(columns=list(stats.PAIR_COLUMNS))
+        return Verdict("undecided", [], empty, empty, empty, None,
                        f"undecided: no complete run of {focus} yet (the runs hold {', '.join(own) or 'none'}).")
     methods = [s for s in own if not _is_baseline(s)]
     if rivals is None:
@@ -79,6 +80,12 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
     threshold = alpha / max(family, 1)
     pairs = pd.DataFrame([{"a": focus, "b": s, "comparisons": family, **stats.pair_test(own[focus], v, threshold)}
                           for s, v in others.items()], columns=list(stats.PAIR_COLUMNS))  # fmt: skip
+    if rivals is None:  # the rest of the family: the rivals among themselves
+        rest = [{"a": a, "b": b, "comparisons": family, **stats.pair_test(own[a], own[b], threshold)}
+                for a, b in itertools.combinations([m for m in methods if m != focus], 2)]  # fmt: skip
+        family_ = pd.concat([pairs, pd.DataFrame(rest, columns=list(stats.PAIR_COLUMNS))], ignore_index=True)
+    else:
+        family_ = pairs
     base = {s: v for s, v in own.items() if _is_baseline(s)}
     baselines = pd.DataFrame([{"a": focus, "b": s, "comparisons": len(base),
                                **stats.pair_test(own[focus], v, alpha / len(base))} for s, v in base.items()],
@@ -86,8 +93,8 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
     above = (pairs["mean_a"] > pairs["mean_b"]) & pairs["t_significant"]
     below = (pairs["mean_a"] < pairs["mean_b"]) & pairs["t_significant"]
     everyone = {focus: own[focus], **others, **base}
-    order = sorted(((s, float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else math.nan, len(v))
-                    for s, v in everyone.items()), key=lambda r: -r[1])  # fmt: skip
+    order = sorted(((s, float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else math.nan, len(v),
+                     stats.ks_normal(v)[1]) for s, v in everyone.items()), key=lambda r: -r[1])  # fmt: skip
     needed = None
     if pairs.empty:
         word, why = "undecided", "there is no rival to compare with"
@@ -107,7 +114,7 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
         sentence += ("; too few runs to estimate what would decide it" if math.isnan(needed) else
                      "; no number of seeds decides it (equal means)" if math.isinf(needed) else
                      f"; a decisive run needs about {needed:.0f} seeds per method at the measured effect sizes")  # fmt: skip
-    return Verdict(word, order, pairs, baselines, needed, sentence + ".")
+    return Verdict(word, order, pairs, family_, baselines, needed, sentence + ".")
 
 
 def _p(row) -> str:

@@ -73,7 +73,13 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[tuple[str, dic
     return out
 
 
-def markdown(judged, value: str) -> str:
+REGULATION_COLUMNS = ("run", "seed", "generations", "gst_first", "gst_last", "sst_first", "sst_last",
+                      "generations_with_pairs", "generations_recombining", "recombinations", "test_capture_fitness")
+
+
+def markdown(judged, value: str, regulation: pd.DataFrame | None = None) -> str:
+    """verdicts.md: per experiment its verdict, the measured order (with KS), the family's tests, the baselines
+    and the regulation of its CONE runs (the report's regulation.csv rows of its folder)."""
     lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1], "\n"]
     for name, block, v, hours in judged:
         lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n"]
@@ -81,17 +87,34 @@ def markdown(judged, value: str) -> str:
             lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {hours:.2f} h (one median run of each of the "
                       f"{len(v.pairs) + 1} compared methods, one core) = about {v.seeds_needed * hours:.0f} "
                       "core-hours.\n\n"]  # fmt: skip
-        order = pd.DataFrame(v.order, columns=["series", "mean", "sd", "n"])
-        if v.order:
-            lines += ["Measured order:\n\n", table(order), "\n", table(v.pairs), "\nAgainst the baselines:\n\n",
-                      table(v.baselines) if not v.baselines.empty else "(no baseline rows in the report)\n"]
+        if not v.order:
+            continue
+        order = pd.DataFrame(v.order, columns=["series", "mean", "sd", "n", "ks_p"])
+        lines += ["Measured order (mean and sd over runs; `ks_p`: KS test against a normal, empty below 3 runs or "
+                  "for a constant):\n\n", table(order),
+                  "\nThe family's tests (independent t-test at the Bonferroni threshold, Mann-Whitney U, Cohen's d; "
+                  f"the verdict reads the rows with {block.get('focus', 'cone')}):\n\n", table(v.family),
+                  "\nAgainst the baselines:\n\n",
+                  table(v.baselines) if not v.baselines.empty else "(no baseline rows in the report)\n"]  # fmt: skip
+        own = _regulation_of(regulation, name)
+        if own is not None:
+            lines += ["\nCONE's regulation per run (the report's regulation.csv):\n\n",
+                      table(own, list(REGULATION_COLUMNS))]
     return "".join(lines)
+
+
+def _regulation_of(regulation: pd.DataFrame | None, folder: str) -> pd.DataFrame | None:
+    """The regulation rows of one experiment folder's runs (None when the report has none)."""
+    if regulation is None or "path" not in regulation.columns:
+        return None
+    own = regulation[regulation["path"].map(folder_of) == folder]
+    return own if not own.empty else None
 
 
 NEEDED = ("method", "path", "complete", "seed", "task_tag", "protocol")
 
 
-def _read(path: Path, value: str) -> pd.DataFrame:
+def _read(path: Path, needed: tuple[str, ...]) -> pd.DataFrame:
     """A report's tidy CSV; SpecError (one line) when it is empty, cut short or lacks a needed column."""
     text = path.read_text()
     if text and not text.endswith("\n"):
@@ -100,7 +123,7 @@ def _read(path: Path, value: str) -> pd.DataFrame:
         frame = pd.read_csv(path)
     except (pd.errors.EmptyDataError, pd.errors.ParserError) as e:
         raise SpecError(f"{path} is not a report's table: {one_line(e)}") from None
-    missing = [c for c in (*NEEDED, value) if c not in frame.columns]
+    missing = [c for c in needed if c not in frame.columns]
     if missing:
         raise SpecError(f"{path} is not a cone-mj-report table: it lacks {', '.join(missing)}")
     return frame
@@ -117,10 +140,12 @@ def main(argv: list[str] | None = None) -> int:
         spec = read_spec(args.spec)
         if not (report / "runs.csv").is_file():
             raise SpecError(f"{report}: no runs.csv there: give a cone-mj-report output folder")
-        runs = _read(report / "runs.csv", args.value)
+        runs = _read(report / "runs.csv", (*NEEDED, args.value))
         if (report / "baselines.csv").is_file():  # the report keeps the baselines' rows apart
-            runs = pd.concat([runs, _read(report / "baselines.csv", args.value)], ignore_index=True)
+            runs = pd.concat([runs, _read(report / "baselines.csv", (*NEEDED, args.value))], ignore_index=True)
         judged = judge_all(spec, runs, args.value)
+        regulation = report / "regulation.csv"  # absent when no CONE run is in yet
+        regulation = _read(regulation, ("path", *REGULATION_COLUMNS)) if regulation.is_file() else None
     except (SpecError, OSError) as e:
         print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
         return 2
@@ -130,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     table_ = pd.DataFrame([{"experiment": n, "verdict": v.word, "sentence": v.sentence, "seeds_needed": v.seeds_needed,
                             "hours_per_seed": h} for n, _, v, h in judged])  # fmt: skip
     try:  # whole files or none (a full disk, a kill): the previous verdicts stay
-        rundir.atomic_write(report / "verdicts.md", markdown(judged, args.value).encode())
+        rundir.atomic_write(report / "verdicts.md", markdown(judged, args.value, regulation).encode())
         rundir.atomic_write(report / "verdicts.csv", table_.to_csv(index=False).encode())
     except OSError as e:
         print(f"{PROG}: error: cannot write into {report}: {one_line(e)}", file=sys.stderr)

@@ -33,6 +33,9 @@ def test_cone_far_above_every_rival_is_supported():
     assert list(v.pairs["b"]) == ["cne", "ccga"] and set(v.pairs["threshold"]) == {0.05 / 3}
     assert list(v.baselines["b"]) == ["heuristic"] and v.baselines["t_significant"].all()
     assert v.sentence.startswith("supported: cone is significantly above cne (p = ")
+    assert [(r.a, r.b) for r in v.family.itertuples()] == [("cone", "cne"), ("cone", "ccga"), ("cne", "ccga")]
+    assert v.family["t_significant"].all() and set(v.family["threshold"]) == {0.05 / 3}  # the paper's whole table
+    assert v.order[0][4] == pytest.approx(0.99975, abs=1e-4)  # KS p of cone's five values against a normal
 
 
 def test_a_rival_significantly_above_cone_refutes_it():
@@ -55,7 +58,7 @@ def test_rivals_from_another_experiment_set_the_family():
     lab = frame({m: [10.0 + i for i in range(5)] for m in ("cne", "ccga", "mesp", "cone")})
     v = verdicts.judge(frame({"cone": [50.0, 52, 49, 51, 50]}), "cone", rivals=lab)
     assert list(v.pairs["b"]) == ["cne", "ccga", "mesp", "cone"] and set(v.pairs["threshold"]) == {0.05 / 4}
-    assert v.word == "supported"
+    assert v.word == "supported" and v.family.equals(v.pairs)  # the rivals' own family is their experiment's
 
 
 def test_no_run_of_the_focus_yet_is_undecided_not_an_error():

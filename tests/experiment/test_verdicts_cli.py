@@ -53,6 +53,11 @@ def report(tmp_path):
     out.mkdir()
     pd.DataFrame(rows).to_csv(out / "runs.csv", index=False)  # as cone-mj-report writes them: runs and baselines
     pd.DataFrame(base).to_csv(out / "baselines.csv", index=False)
+    regulation = [{"run": r["run"], "path": r["path"], "method": "cone", "seed": r["seed"], "generations": 50,
+                   "gst_first": 0.1, "gst_last": 0.2 + r["seed"], "sst_first": 0.1, "sst_last": 0.05,
+                   "generations_with_pairs": 3, "generations_recombining": 1, "recombinations": 2,
+                   "test_capture_fitness": r["test_capture_fitness"]} for r in rows if r["method"] == "cone"]
+    pd.DataFrame(regulation).to_csv(out / "regulation.csv", index=False)
     (tmp_path / "campaign.yaml").write_text(SPEC)
     return out
 
@@ -72,6 +77,21 @@ def test_each_hypothesis_is_judged_and_written(report, capsys):
     text = (report / "verdicts.md").read_text()
     assert "## h2: does CONE lead?" in text and "## h3: does CONE at 150 beat the 50s?" in text
     assert "| cone | heuristic | 2 |" in text and "| cone | random | 2 |" in text  # h2's baselines, from baselines.csv
+    h2, h3, h1 = text.split("\n## ")[1:]
+    assert "| series | mean | sd | n | ks_p |" in h2
+    assert h1.count("| cone_team2_seed") == 3 and "| cone_val3_seed" not in h1  # each folder's own CONE runs
+    assert h2.count("| cone_val3_seed") == 3 and "| 2.2 |" in h2  # seed 2's gst_last
+    assert h3.count("| cone_team2_seed") == 3 and "| 150 |" in h3
+
+
+def test_the_family_table_holds_the_rivals_among_themselves(report):
+    runs = pd.read_csv(report / "runs.csv")
+    extra = runs[(runs["path"].str.contains("/h2/")) & (runs["method"] == "cne")].assign(method="mesp")
+    extra["path"] = extra["path"].str.replace("cne_", "mesp_")
+    pd.concat([runs, extra]).to_csv(report / "runs.csv", index=False)
+    assert main([str(report.parent / "campaign.yaml"), "--report", str(report)]) == 0
+    h2 = (report / "verdicts.md").read_text().split("\n## ")[1]
+    assert "| cne | mesp | 3 |" in h2 and "| cone | mesp | 3 |" in h2  # the whole family, as the paper tabulates
 
 
 def test_baselines_are_matched_by_their_held_out_lifetimes(report):
