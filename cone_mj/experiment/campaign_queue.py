@@ -1,9 +1,10 @@
 """Continue a campaign from its spec: resume what was interrupted, start what is missing, collect what finished.
 
 `python -m cone_mj.experiment.campaign_queue docs/results/<campaign>/campaign.yaml --work DIR` reads the spec
-(each experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's state (committed
-under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs the rest in
-`--lanes` queues of one-worker runs, each from a worktree of its commit, collecting each run as it finishes.
+(each experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's
+state (committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs
+the rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each
+from a worktree of its commit, collecting each run as it finishes.
 A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
 plan. Committing the collected runs stays with the person (`git add docs/results/<campaign>/runs`).
 """
@@ -13,6 +14,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
+import queue
 import subprocess
 import sys
 import threading
@@ -160,10 +162,15 @@ def sources(jobs: list[Job], repo: Path, work: Path) -> dict[str, Path | str]:
     return found
 
 
-def _lane(tasks: list, runs: Path, work: Path, code_of: dict, lock: threading.Lock) -> None:
+def _lane(tasks: queue.SimpleQueue, runs: Path, work: Path, code_of: dict, lock: threading.Lock) -> None:
+    """One core's queue: take the next job the other lanes have not taken, until none is left."""
     logs = work / "logs"
     logs.mkdir(parents=True, exist_ok=True)
-    for job, state, run_dir in tasks:
+    while True:
+        try:
+            job, state, run_dir = tasks.get_nowait()
+        except queue.Empty:
+            return
         if state in ("new", "resume"):
             env = dict(os.environ)
             if job.commit is not None:  # the job's own code, apart from the checkout
@@ -215,10 +222,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.dry_run or not todo:
         return 0
     todo.sort(key=lambda t: ("collect", "resume", "new").index(t[1]))  # stable: the spec's order within each
-    lanes = [todo[i::args.lanes] for i in range(args.lanes)]
+    tasks = queue.SimpleQueue()  # one queue the lanes share: a lane that ends a short job takes the next one
+    for t in todo:
+        tasks.put(t)
     code_of = sources([t[0] for t in todo if t[1] != "collect"], spec_path.parent, work)
     lock = threading.Lock()
-    threads = [threading.Thread(target=_lane, args=(lane, runs, work, code_of, lock)) for lane in lanes if lane]
+    threads = [threading.Thread(target=_lane, args=(tasks, runs, work, code_of, lock))
+               for _ in range(min(args.lanes, len(todo)))]  # fmt: skip
     for t in threads:
         t.start()
     for t in threads:

@@ -105,3 +105,31 @@ def test_a_finished_run_that_cannot_be_collected_is_one_line_and_the_queue_goes_
     assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "1"]) == 0
     lines = [line for line in capsys.readouterr().out.splitlines() if "collect" in line and "not collected" in line]
     assert len(lines) == 1 and "already holds another run" in lines[0], lines
+
+
+def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp_path, monkeypatch, capsys):
+    """Two lanes, the first job slow: the other lane takes the three short ones (a split of the jobs between the
+    lanes up front would leave the third behind the slow one)."""
+    import threading
+
+    from cone_mj.experiment import campaign
+
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC)  # cne and ccga, seeds 0 and 1: four new jobs
+    short_done, ran = threading.Semaphore(0), []
+
+    def fake_run(cmd, **kwargs):
+        name = next(a for a in cmd if a.startswith("hydra.run.dir=")).rsplit("/", 1)[1]
+        ran.append((name, threading.current_thread().name))
+        if name == "cne_team2_seed0":  # the first job, slow: it ends only once the three others have
+            assert all(short_done.acquire(timeout=10) for _ in range(3)), "the short jobs waited behind it"
+        else:
+            short_done.release()
+        return type("Done", (), {"returncode": 0})()
+
+    monkeypatch.setattr(cq.subprocess, "run", fake_run)
+    monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
+    assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "2"]) == 0
+    slow_lane = dict(ran)["cne_team2_seed0"]
+    assert [n for n, lane in ran if lane == slow_lane] == ["cne_team2_seed0"]
+    assert sorted(n for n, _ in ran) == ["ccga_team2_seed0", "ccga_team2_seed1", "cne_team2_seed0", "cne_team2_seed1"]
