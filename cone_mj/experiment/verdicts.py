@@ -9,6 +9,7 @@ own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one lin
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -48,9 +49,18 @@ def rows_of(runs: pd.DataFrame, folder: str) -> pd.DataFrame:
     return pd.concat([mine, base[base.apply(matches, axis=1)]], ignore_index=True)
 
 
-def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[tuple[str, dict, verdicts.Verdict, float]]:
-    """(experiment, its verdict block, verdict, hours of one seed of every compared method: the focus method's and
-    each rival's median run) per experiment with a block."""
+@dataclasses.dataclass
+class Judged:
+    name: str  # the experiment
+    block: dict  # its verdict block
+    verdict: verdicts.Verdict
+    hours_per_seed: float  # one seed of every compared method: the focus method's and each rival's median run
+    runs: int  # the experiment's own complete runs so far
+    core_hours: float  # what they took (their wall_seconds, one core each)
+
+
+def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
+    """Each experiment with a verdict block judged, with the compute its runs took."""
     runs = runs.assign(series=runs["method"].astype(str))
     out = []
     for name, e in spec.items():
@@ -67,9 +77,12 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[tuple[str, dic
         ran = pd.concat([data, rivals]) if rivals is not None else data
         ran = ran[~ran["method"].isin(BASELINES)]
         compared = [block.get("focus", "cone"), *v.pairs["b"]]
-        medians = [ran.loc[ran["series"] == s, "wall_seconds"].median() for s in compared]
+        medians = [ran.loc[ran["series"] == s, "wall_seconds"].median() if "wall_seconds" in ran else math.nan
+                   for s in compared]  # fmt: skip
         hours = math.fsum(medians) / 3600 if medians and all(m == m for m in medians) else math.nan
-        out.append((name, block, v, hours))
+        own = data[~data["method"].isin(BASELINES) & data["complete"].astype(bool)]
+        spent = own["wall_seconds"].fillna(0) if "wall_seconds" in own else []
+        out.append(Judged(name, block, v, hours, len(own), math.fsum(spent) / 3600))
     return out
 
 
@@ -81,8 +94,11 @@ def markdown(judged, value: str, regulation: pd.DataFrame | None = None) -> str:
     """verdicts.md: per experiment its verdict, the measured order (with KS), the family's tests, the baselines
     and the regulation of its CONE runs (the report's regulation.csv rows of its folder)."""
     lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1], "\n"]
-    for name, block, v, hours in judged:
-        lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n"]
+    for j in judged:
+        name, block, v, hours = j.name, j.block, j.verdict, j.hours_per_seed
+        lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n",
+                  f"Compute so far: {j.runs} complete runs, {j.core_hours:.1f} core-hours (their wall time, one core "
+                  "each).\n\n"]  # fmt: skip
         if v.seeds_needed is not None and math.isfinite(v.seeds_needed) and hours == hours:
             lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {hours:.2f} h (one median run of each of the "
                       f"{len(v.pairs) + 1} compared methods, one core) = about {v.seeds_needed * hours:.0f} "
@@ -152,16 +168,17 @@ def main(argv: list[str] | None = None) -> int:
     if not judged:
         print(f"{PROG}: error: no experiment of {args.spec} has a verdict block", file=sys.stderr)
         return 2
-    table_ = pd.DataFrame([{"experiment": n, "verdict": v.word, "sentence": v.sentence, "seeds_needed": v.seeds_needed,
-                            "hours_per_seed": h} for n, _, v, h in judged])  # fmt: skip
+    table_ = pd.DataFrame([{"experiment": j.name, "verdict": j.verdict.word, "sentence": j.verdict.sentence,
+                            "seeds_needed": j.verdict.seeds_needed, "hours_per_seed": j.hours_per_seed,
+                            "runs": j.runs, "core_hours": j.core_hours} for j in judged])  # fmt: skip
     try:  # whole files or none (a full disk, a kill): the previous verdicts stay
         rundir.atomic_write(report / "verdicts.md", markdown(judged, args.value, regulation).encode())
         rundir.atomic_write(report / "verdicts.csv", table_.to_csv(index=False).encode())
     except OSError as e:
         print(f"{PROG}: error: cannot write into {report}: {one_line(e)}", file=sys.stderr)
         return 2
-    for n, _, v, _ in judged:
-        print(f"{n}: {v.sentence}")
+    for j in judged:
+        print(f"{j.name}: {j.verdict.sentence}")
     return 0
 
 

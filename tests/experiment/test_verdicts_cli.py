@@ -72,12 +72,14 @@ def test_each_hypothesis_is_judged_and_written(report, capsys):
     table = pd.read_csv(report / "verdicts.csv")
     assert list(table["verdict"]) == ["refuted", "supported", "undecided"]
     assert list(table["hours_per_seed"]) == [2.0, 3.0 + 2.0, 3.0]  # the compared methods' median runs
+    assert list(table["runs"]) == [6, 3, 6] and list(table["core_hours"]) == [6.0, 9.0, 9.0]  # what each took
     n = table["seeds_needed"].iloc[2]
     assert n > 3 and f"Cost of that run: {n:.0f} seeds x 3.00 h" in (report / "verdicts.md").read_text()
     text = (report / "verdicts.md").read_text()
     assert "## h2: does CONE lead?" in text and "## h3: does CONE at 150 beat the 50s?" in text
     assert "| cone | heuristic | 2 |" in text and "| cone | random | 2 |" in text  # h2's baselines, from baselines.csv
     h2, h3, h1 = text.split("\n## ")[1:]
+    assert "Compute so far: 3 complete runs, 9.0 core-hours" in h3
     assert "| series | mean | sd | n | ks_p |" in h2
     assert h1.count("| cone_team2_seed") == 3 and "| cone_val3_seed" not in h1  # each folder's own CONE runs
     assert h2.count("| cone_val3_seed") == 3 and "| 2.2 |" in h2  # seed 2's gst_last
