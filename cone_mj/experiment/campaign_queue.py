@@ -4,7 +4,8 @@
 (each experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's
 state (committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs
 the rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each
-from a worktree of its commit, collecting each run as it finishes.
+from a worktree of its commit, collecting each run as it finishes. A lane holds a job's lock file while it runs
+it, so a second queue on the same DIR takes the other jobs.
 A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
 plan. Committing the collected runs stays with the person (`git add docs/results/<campaign>/runs`).
 """
@@ -12,7 +13,9 @@ plan. Committing the collected runs stays with the person (`git add docs/results
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
+import fcntl
 import os
 import queue
 import subprocess
@@ -171,30 +174,59 @@ def _lane(tasks: queue.SimpleQueue, runs: Path, work: Path, code_of: dict, lock:
             job, state, run_dir = tasks.get_nowait()
         except queue.Empty:
             return
-        if state in ("new", "resume"):
-            env = dict(os.environ)
-            if job.commit is not None:  # the job's own code, apart from the checkout
-                if isinstance(code_of[job.commit], str):
-                    with lock:
-                        print(f"{PROG}: {job.experiment}/{job.name} skipped: {code_of[job.commit]}", flush=True)
-                    continue
-                env["PYTHONPATH"] = str(code_of[job.commit])
-            cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
-            with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
-                code = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
-            with lock:
-                print(f"{PROG}: {job.experiment}/{job.name} ended with exit code {code}", flush=True)
-            if code != 0:
+        with _claim(work, job) as held:
+            if not held:
+                with lock:
+                    print(f"{PROG}: {job.experiment}/{job.name} skipped: another queue on this --work runs it",
+                          flush=True)  # fmt: skip
                 continue
-        from cone_mj.experiment.campaign import collect
+            job, state, run_dir = states([job], runs, work)[0]  # as it stands now, not as planned
+            if state != "done":
+                _run_and_collect(job, state, run_dir, runs, logs, code_of, lock)
 
+
+@contextlib.contextmanager
+def _claim(work: Path, job: Job):
+    """True while this process holds the job's lock file under work/locks/ (False: another queue holds it), so two
+    queues on one --work never run, resume or collect the same job at once."""
+    locks = work / "locks"
+    locks.mkdir(parents=True, exist_ok=True)
+    with open(locks / f"{job.experiment}_{job.name}.lock", "w") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            yield False
+            return
+        yield True  # the lock goes with the file's closing
+
+
+def _run_and_collect(job: Job, state: str, run_dir: Path, runs: Path, logs: Path, code_of: dict,
+                     lock: threading.Lock) -> None:
+    """Run a new or interrupted job to its end (a one-worker run from its commit's worktree), then collect it."""
+    if state in ("new", "resume"):
+        env = dict(os.environ)
+        if job.commit is not None:  # the job's own code, apart from the checkout
+            if isinstance(code_of[job.commit], str):
+                with lock:
+                    print(f"{PROG}: {job.experiment}/{job.name} skipped: {code_of[job.commit]}", flush=True)
+                return
+            env["PYTHONPATH"] = str(code_of[job.commit])
+        cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
+        with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
+            code = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
         with lock:
-            try:
-                written, skipped = collect([run_dir], runs / job.experiment)
-            except (ValueError, OSError) as e:  # e.g. another run already committed under this name
-                written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
-            for line in [*map(str, written), *skipped]:
-                print(f"{PROG}: collect {line}", flush=True)
+            print(f"{PROG}: {job.experiment}/{job.name} ended with exit code {code}", flush=True)
+        if code != 0:
+            return
+    from cone_mj.experiment.campaign import collect
+
+    with lock:
+        try:
+            written, skipped = collect([run_dir], runs / job.experiment)
+        except (ValueError, OSError) as e:  # e.g. another run already committed under this name
+            written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
+        for line in [*map(str, written), *skipped]:
+            print(f"{PROG}: collect {line}", flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -225,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
     tasks = queue.SimpleQueue()  # one queue the lanes share: a lane that ends a short job takes the next one
     for t in todo:
         tasks.put(t)
-    code_of = sources([t[0] for t in todo if t[1] != "collect"], spec_path.parent, work)
+    code_of = sources([t[0] for t in todo], spec_path.parent, work)  # all: a state can change before a lane takes it
     lock = threading.Lock()
     threads = [threading.Thread(target=_lane, args=(tasks, runs, work, code_of, lock))
                for _ in range(min(args.lanes, len(todo)))]  # fmt: skip

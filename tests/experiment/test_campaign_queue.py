@@ -133,3 +133,34 @@ def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp
     slow_lane = dict(ran)["cne_team2_seed0"]
     assert [n for n, lane in ran if lane == slow_lane] == ["cne_team2_seed0"]
     assert sorted(n for n, _ in ran) == ["ccga_team2_seed0", "ccga_team2_seed1", "cne_team2_seed0", "cne_team2_seed1"]
+
+
+def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatch, capsys):
+    """Two queues started on the same --work (a second session, or a second terminal): a job one of them holds is
+    skipped by the other, and a job that finished meanwhile is collected, not run again."""
+    import threading
+    import time
+
+    from cone_mj.experiment import campaign
+
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC)  # four new jobs
+    work, ran = tmp_path / "work", []
+
+    def run_stub(cmd, **kwargs):
+        arg = dict(a.split("=", 1) for a in cmd if "=" in a)
+        ran.append(Path(arg["hydra.run.dir"]).name)
+        time.sleep(0.3)
+        fake_run(Path(arg["hydra.run.dir"]), arg["method"], int(arg["seed"]), 1, finished=True)
+        return type("Done", (), {"returncode": 0})()
+
+    monkeypatch.setattr(cq.subprocess, "run", run_stub)
+    monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
+    queues = [threading.Thread(target=cq.main, args=([str(spec), "--work", str(work), "--lanes", "1"],))
+              for _ in range(2)]  # fmt: skip
+    for q in queues:
+        q.start()
+    for q in queues:
+        q.join()
+    assert sorted(ran) == ["ccga_team2_seed0", "ccga_team2_seed1", "cne_team2_seed0", "cne_team2_seed1"], ran
+    assert "skipped: another queue on this --work runs it" in capsys.readouterr().out
