@@ -5,9 +5,11 @@
 state (committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs
 the rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each
 from a worktree of its commit, collecting each run as it finishes. A lane holds a job's lock file while it runs
-it, so a second queue on the same DIR takes the other jobs.
+it, so a second queue on the same DIR takes the other jobs. SIGTERM (or Ctrl-C) stops the queue and its runs
+after their last checkpoint; `--park` stops it and copies the interrupted runs into `parked/` beside `runs/`
+(cone_mj.experiment.parking), from where the next queue, on any machine, resumes them.
 A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
-plan. Committing the collected runs stays with the person (`git add docs/results/<campaign>/runs`).
+plan. Committing the collected (and parked) runs stays with the person (`git add docs/results/<campaign>`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ import dataclasses
 import fcntl
 import os
 import queue
+import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -27,6 +31,7 @@ import yaml
 
 from cone_mj import rundir
 from cone_mj.core.checks import one_line
+from cone_mj.experiment import parking
 
 PROG = "python -m cone_mj.experiment.campaign_queue"
 KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.experiment.verdicts
@@ -108,34 +113,36 @@ def expand(spec: dict[str, dict]) -> list[Job]:
     return jobs
 
 
-def _rows(run_dir: Path) -> int:
-    metrics = run_dir / rundir.METRICS
-    return max(0, len(metrics.read_text().splitlines()) - 1) if metrics.is_file() else 0
-
-
-def states(jobs: list[Job], runs: Path, work: Path) -> list[tuple[Job, str, Path | None]]:
-    """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted:
-    the directory with most generations), new."""
+def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:
+    """identity -> the run directories under root (not Hydra's copies, nor the worktrees' committed runs)."""
     found: dict[tuple, list[Path]] = {}
-    for config in sorted(work.rglob(rundir.CONFIG)) if work.is_dir() else []:
+    for config in sorted(root.rglob(rundir.CONFIG)) if root is not None and root.is_dir() else []:
         d = config.parent
-        if ".hydra" in d.parts or any(part.startswith("src-") for part in d.relative_to(work).parts):
-            continue  # Hydra's copies, and the worktrees' committed runs
+        if ".hydra" in d.parts or any(p.startswith(("src-", ".")) for p in d.relative_to(root).parts):
+            continue  # Hydra's copies, the worktrees' committed runs and half-written copies
         try:
             found.setdefault(identity(rundir.migrate(rundir.read_config(d))), []).append(d)
         except (ValueError, KeyError, TypeError):
             continue  # not a run directory of this version
+    return found
+
+
+def states(jobs: list[Job], runs: Path, work: Path, parked: Path | None = None) -> list[tuple[Job, str, Path | None]]:
+    """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted: the
+    directory with most generations), unpark (a parked copy under `parked` is further than any under work), new."""
+    found, kept = _run_dirs(work), _run_dirs(parked)
     out = []
     for job in jobs:
         if (runs / job.experiment / job.name / rundir.SUMMARY).is_file():
             out.append((job, "done", runs / job.experiment / job.name))
             continue
-        dirs = found.get(job.identity, [])
+        dirs, copies = found.get(job.identity, []), kept.get(job.identity, [])
         finished = [d for d in dirs if (d / rundir.SUMMARY).is_file()]
         if finished:
             out.append((job, "collect", finished[0]))
-        elif dirs:
-            out.append((job, "resume", max(dirs, key=_rows)))
+        elif dirs or copies:
+            best = max([*dirs, *copies], key=parking.rows)  # the first of equals: work before parked
+            out.append((job, "resume" if best in dirs else "unpark", best))
         else:
             out.append((job, "new", work / job.experiment / job.name))
     return out
@@ -165,24 +172,58 @@ def sources(jobs: list[Job], repo: Path, work: Path) -> dict[str, Path | str]:
     return found
 
 
-def _lane(tasks: queue.SimpleQueue, runs: Path, work: Path, code_of: dict, lock: threading.Lock) -> None:
-    """One core's queue: take the next job the other lanes have not taken, until none is left."""
-    logs = work / "logs"
+@dataclasses.dataclass
+class Queue:
+    """What the lanes share: the jobs, where they go, the worktrees, the print lock and the running children."""
+
+    tasks: queue.SimpleQueue
+    runs: Path
+    work: Path
+    parked: Path
+    code_of: dict
+    lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
+    stop: threading.Event = dataclasses.field(default_factory=threading.Event)
+    children: set = dataclasses.field(default_factory=set)
+
+    def say(self, line: str) -> None:
+        with self.lock:
+            print(f"{PROG}: {line}", flush=True)
+
+    def terminate(self, signum=signal.SIGTERM, frame=None) -> None:
+        """SIGTERM to the queue: no new job starts, and the running ones stop (after their last checkpoint)."""
+        self.stop.set()
+        for child in list(self.children):
+            child.send_signal(signal.SIGTERM)
+
+
+def _call(cmd: list[str], env: dict, log, q: Queue) -> int:
+    """Run one job's process to its end (or the queue's stop); its exit code."""
+    child = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
+    q.children.add(child)
+    if q.stop.is_set():  # the stop came between the lane's check and the start
+        child.send_signal(signal.SIGTERM)
+    try:
+        return child.wait()
+    finally:
+        q.children.discard(child)
+
+
+def _lane(q: Queue) -> None:
+    """One core's queue: take the next job the other lanes have not taken, until none is left or the queue stops."""
+    logs = q.work / "logs"
     logs.mkdir(parents=True, exist_ok=True)
-    while True:
+    while not q.stop.is_set():
         try:
-            job, state, run_dir = tasks.get_nowait()
+            job, state, run_dir = q.tasks.get_nowait()
         except queue.Empty:
             return
-        with _claim(work, job) as held:
+        with _claim(q.work, job) as held:
             if not held:
-                with lock:
-                    print(f"{PROG}: {job.experiment}/{job.name} skipped: another queue on this --work runs it",
-                          flush=True)  # fmt: skip
+                q.say(f"{job.experiment}/{job.name} skipped: another queue on this --work runs it")
                 continue
-            job, state, run_dir = states([job], runs, work)[0]  # as it stands now, not as planned
+            job, state, run_dir = states([job], q.runs, q.work, q.parked)[0]  # as it stands now, not as planned
             if state != "done":
-                _run_and_collect(job, state, run_dir, runs, logs, code_of, lock)
+                _run_and_collect(job, state, run_dir, logs, q)
 
 
 @contextlib.contextmanager
@@ -200,33 +241,58 @@ def _claim(work: Path, job: Job):
         yield True  # the lock goes with the file's closing
 
 
-def _run_and_collect(job: Job, state: str, run_dir: Path, runs: Path, logs: Path, code_of: dict,
-                     lock: threading.Lock) -> None:
-    """Run a new or interrupted job to its end (a one-worker run from its commit's worktree), then collect it."""
+def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) -> None:
+    """Run a new or interrupted job to its end (a one-worker run from its commit's worktree), then collect it and
+    delete its parked copy."""
+    if state == "unpark":
+        run_dir = parking.unpark(run_dir, q.work / job.experiment / job.name)
+        q.say(f"{job.experiment}/{job.name} unparked into {run_dir}")
+        state = "resume"
     if state in ("new", "resume"):
         env = dict(os.environ)
         if job.commit is not None:  # the job's own code, apart from the checkout
-            if isinstance(code_of[job.commit], str):
-                with lock:
-                    print(f"{PROG}: {job.experiment}/{job.name} skipped: {code_of[job.commit]}", flush=True)
+            if isinstance(q.code_of[job.commit], str):
+                q.say(f"{job.experiment}/{job.name} skipped: {q.code_of[job.commit]}")
                 return
-            env["PYTHONPATH"] = str(code_of[job.commit])
+            env["PYTHONPATH"] = str(q.code_of[job.commit])
         cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
         with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
-            code = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
-        with lock:
-            print(f"{PROG}: {job.experiment}/{job.name} ended with exit code {code}", flush=True)
+            code = _call(cmd, env, log, q)
+        q.say(f"{job.experiment}/{job.name} ended with exit code {code}")
         if code != 0:
             return
     from cone_mj.experiment.campaign import collect
 
-    with lock:
+    with q.lock:
         try:
-            written, skipped = collect([run_dir], runs / job.experiment)
+            written, skipped = collect([run_dir], q.runs / job.experiment)
         except (ValueError, OSError) as e:  # e.g. another run already committed under this name
             written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
         for line in [*map(str, written), *skipped]:
             print(f"{PROG}: collect {line}", flush=True)
+    _drop_parked(job, q)
+
+
+def _drop_parked(job: Job, q: Queue) -> None:
+    """A committed job's parked copy is no longer needed: delete it (the person commits the deletion)."""
+    copy = q.parked / job.experiment / job.name
+    if copy.is_dir() and (q.runs / job.experiment / job.name / rundir.SUMMARY).is_file():
+        shutil.rmtree(copy)
+        q.say(f"{job.experiment}/{job.name}: its parked copy {copy} is deleted (commit the deletion)")
+
+
+def _park(jobs: list[Job], runs: Path, work: Path, parked: Path) -> int:
+    """Stop the queues on work, then copy every interrupted run into parked/ (to be committed)."""
+    stopped = parking.stop_queues(work)
+    if stopped:
+        print(f"{PROG}: stopped the queue{'s' if len(stopped) > 1 else ''} {', '.join(map(str, stopped))}")
+    lines = [parking.park(d, parked / job.experiment / job.name)
+             for job, state, d in states(jobs, runs, work, parked) if state == "resume"]  # fmt: skip
+    for line in lines or ["nothing to park: no interrupted run under --work"]:
+        print(f"{PROG}: {line}")
+    if any(line.startswith("parked ") for line in lines):
+        print(f"{PROG}: commit them: git add {parked} && git commit -m 'campaign: unfinished runs parked'")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -235,36 +301,58 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--work", required=True, help="where the run directories, worktrees and logs go")
     p.add_argument("--lanes", type=int, default=2, help="queues run side by side, one core each (default 2)")
     p.add_argument("--dry-run", action="store_true", help="print each job's state and stop")
+    p.add_argument("--park", action="store_true",
+                   help="stop the queues on --work and copy their interrupted runs into parked/ beside runs/, to "
+                        "commit; the next queue, on any machine, resumes them from there")  # fmt: skip
     args = p.parse_args(argv)
     try:
         if args.lanes < 1:
             raise SpecError(f"--lanes={args.lanes} is not allowed: it must be an integer >= 1")
+        if args.park and args.dry_run:
+            raise SpecError("--park and --dry-run are not allowed together: --dry-run shows what --park would keep")
         spec_path = Path(args.spec).resolve()
         runs, work = spec_path.parent / "runs", Path(args.work).resolve()
+        parked = spec_path.parent / parking.FOLDER
         if work.exists() and not work.is_dir():
             raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
-        plan = states(expand(read_spec(spec_path)), runs, work)
+        jobs = expand(read_spec(spec_path))
     except SpecError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
+    if args.park:
+        return _park(jobs, runs, work, parked)
+    plan = states(jobs, runs, work, parked)
     for job, state, run_dir in plan:
         print(f"{state:8} {job.experiment}/{job.name}  {run_dir}")
     todo = [t for t in plan if t[1] != "done"]
     print(f"{PROG}: {len(plan) - len(todo)} of {len(plan)} done; {len(todo)} to collect, resume or run")
     if args.dry_run or not todo:
         return 0
-    todo.sort(key=lambda t: ("collect", "resume", "new").index(t[1]))  # stable: the spec's order within each
-    tasks = queue.SimpleQueue()  # one queue the lanes share: a lane that ends a short job takes the next one
+    todo.sort(key=lambda t: ("collect", "resume", "unpark", "new").index(t[1]))  # stable: the spec's order within
+    q = Queue(queue.SimpleQueue(), runs, work, parked, sources([t[0] for t in todo], spec_path.parent, work))
     for t in todo:
-        tasks.put(t)
-    code_of = sources([t[0] for t in todo], spec_path.parent, work)  # all: a state can change before a lane takes it
-    lock = threading.Lock()
-    threads = [threading.Thread(target=_lane, args=(tasks, runs, work, code_of, lock))
-               for _ in range(min(args.lanes, len(todo)))]  # fmt: skip
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+        q.tasks.put(t)  # one queue the lanes share: a lane that ends a short job takes the next one
+    pid_file = parking.register(work)
+    in_main = threading.current_thread() is threading.main_thread()  # signals reach only the main thread's handlers
+    previous = signal.signal(signal.SIGTERM, q.terminate) if in_main else None
+    threads = [threading.Thread(target=_lane, args=(q,)) for _ in range(min(args.lanes, len(todo)))]
+    try:
+        for t in threads:
+            t.start()
+        while any(t.is_alive() for t in threads):
+            try:
+                for t in threads:
+                    t.join(timeout=0.5)
+            except KeyboardInterrupt:  # Ctrl-C: the terminal's SIGINT reached the runs too (one process group)
+                q.stop.set()
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
+        pid_file.unlink(missing_ok=True)
+    if q.stop.is_set():
+        print(f"{PROG}: stopped; the same command continues, and --park keeps the interrupted runs in the "
+              f"repository (for another machine)")  # fmt: skip
+        return 128 + signal.SIGTERM
     return 0
 
 

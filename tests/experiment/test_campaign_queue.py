@@ -118,16 +118,16 @@ def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp
     spec.write_text(SPEC)  # cne and ccga, seeds 0 and 1: four new jobs
     short_done, ran = threading.Semaphore(0), []
 
-    def fake_run(cmd, **kwargs):
+    def fake_call(cmd, env, log, q):
         name = next(a for a in cmd if a.startswith("hydra.run.dir=")).rsplit("/", 1)[1]
         ran.append((name, threading.current_thread().name))
         if name == "cne_team2_seed0":  # the first job, slow: it ends only once the three others have
             assert all(short_done.acquire(timeout=10) for _ in range(3)), "the short jobs waited behind it"
         else:
             short_done.release()
-        return type("Done", (), {"returncode": 0})()
+        return 0
 
-    monkeypatch.setattr(cq.subprocess, "run", fake_run)
+    monkeypatch.setattr(cq, "_call", fake_call)
     monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
     assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "2"]) == 0
     slow_lane = dict(ran)["cne_team2_seed0"]
@@ -147,14 +147,14 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
     spec.write_text(SPEC)  # four new jobs
     work, ran = tmp_path / "work", []
 
-    def run_stub(cmd, **kwargs):
+    def run_stub(cmd, env, log, q):
         arg = dict(a.split("=", 1) for a in cmd if "=" in a)
         ran.append(Path(arg["hydra.run.dir"]).name)
         time.sleep(0.3)
         fake_run(Path(arg["hydra.run.dir"]), arg["method"], int(arg["seed"]), 1, finished=True)
-        return type("Done", (), {"returncode": 0})()
+        return 0
 
-    monkeypatch.setattr(cq.subprocess, "run", run_stub)
+    monkeypatch.setattr(cq, "_call", run_stub)
     monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
     queues = [threading.Thread(target=cq.main, args=([str(spec), "--work", str(work), "--lanes", "1"],))
               for _ in range(2)]  # fmt: skip
@@ -164,3 +164,53 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
         q.join()
     assert sorted(ran) == ["ccga_team2_seed0", "ccga_team2_seed1", "cne_team2_seed0", "cne_team2_seed1"], ran
     assert "skipped: another queue on this --work runs it" in capsys.readouterr().out
+
+
+def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one(tmp_path, capsys):
+    """--park stops the queue mid-run and copies the interrupted run (checkpoint too) beside runs/; with the work
+    directory gone (a new machine), the next queue copies it back, resumes it, collects it and deletes the parked
+    copy, and the committed run equals one run without a stop."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from .helpers import cli, same_results
+
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
+                    .replace("protocol.generations=1", "protocol.generations=6"))  # fmt: skip
+    work, parked = tmp_path / "work", tmp_path / "parked" / "tiny" / "cne_team2_seed0"
+    proc = subprocess.Popen([sys.executable, "-m", "cone_mj.experiment.campaign_queue", str(spec), "--work",
+                             str(work), "--lanes", "1"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
+    state = work / "tiny" / "cne_team2_seed0" / "checkpoint" / "state.json"
+    deadline = time.monotonic() + 240
+    while not (state.is_file() and json.loads(state.read_text())["runner"]["generation"] >= 2):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.05)
+    assert cq.main([str(spec), "--work", str(work), "--park"]) == 0
+    out = capsys.readouterr().out
+    assert proc.wait(timeout=60) == 128 + signal.SIGTERM, proc.communicate()
+    assert "stopped; the same command continues" in proc.communicate()[0]
+    assert f"stopped the queue {proc.pid}" in out and f"-> {parked}" in out, out
+    assert (parked / "checkpoint" / "state.json").is_file() and not (parked / rundir.LOCK).exists()
+    assert not (parked / rundir.SUMMARY).exists() and 2 <= cq.parking.rows(parked) < 6
+    assert cq.main([str(spec), "--work", str(work), "--park"]) == 0  # again: nothing newer to keep
+    assert "already parked" in capsys.readouterr().out
+
+    import shutil
+
+    shutil.rmtree(work)  # the machine is gone; the repository (runs/ and parked/) is not
+    assert cq.main([str(spec), "--work", str(work), "--dry-run"]) == 0
+    assert f"unpark   tiny/cne_team2_seed0  {parked}" in capsys.readouterr().out
+    assert cq.main([str(spec), "--work", str(work), "--lanes", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "unparked into" in out and "its parked copy" in out and not parked.exists(), out
+    committed = tmp_path / "runs" / "tiny" / "cne_team2_seed0"
+    assert json.loads((committed / rundir.SUMMARY).read_text())["segments"] == 2
+
+    straight = tmp_path / "straight"
+    code, _, err = cli(capsys, "protocol=smoke", "protocol.generations=6", "render=false", "method=cne", "seed=0",
+                       "workers=1", f"hydra.run.dir={straight}")  # fmt: skip
+    assert code == 0, err
+    same_results(straight, committed)
