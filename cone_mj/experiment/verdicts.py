@@ -21,7 +21,7 @@ from cone_mj.analysis import verdicts
 from cone_mj.analysis.baselines import BASELINES, SHARED
 from cone_mj.analysis.sections import table
 from cone_mj.core.checks import one_line
-from cone_mj.experiment.campaign_queue import SpecError, read_spec
+from cone_mj.experiment.campaign_spec import SpecError, read_spec
 
 PROG = "python -m cone_mj.experiment.verdicts"
 

@@ -1,0 +1,152 @@
+"""A campaign's jobs: its spec (campaign.yaml) read and checked, each job's identity, and each job's state from the
+committed runs, the work directory and the parked copies (done, collect, resume, unpark, new)."""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from cone_mj import rundir
+from cone_mj.core.checks import one_line
+from cone_mj.experiment import parking
+
+KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.experiment.verdicts
+VERDICT_KEYS = {"question", "focus", "against"}
+
+
+class SpecError(ValueError):
+    """A campaign spec that cannot be read (one line)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    experiment: str
+    method: str
+    seed: int
+    overrides: tuple[str, ...]
+    commit: str | None  # None: the running checkout's code
+    name: str = ""  # <method>_<task tag>_seed<N>, as cone-mj-collect names the committed run
+    identity: tuple = ()  # what a run directory must match to be this job's
+
+    def command(self, run_dir: Path) -> list[str]:
+        return [sys.executable, "-m", "cone_mj", *self.overrides, f"method={self.method}", f"seed={self.seed}",
+                "workers=1", f"hydra.run.dir={run_dir}"]  # fmt: skip
+
+
+def read_spec(path: str | Path) -> dict[str, dict]:
+    """experiment -> {overrides, methods, seeds, commit}; SpecError naming the bad entry."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise SpecError(f"{path}: {one_line(e)}") from None
+    experiments = data.get("experiments") if isinstance(data, dict) else None
+    if not isinstance(experiments, dict) or not experiments:
+        raise SpecError(f"{path}: it needs a mapping 'experiments: {{NAME: {{overrides, methods, seeds, commit}}}}'")
+    for name, e in experiments.items():
+        if not isinstance(e, dict) or set(e) - KEYS or not {"overrides", "methods", "seeds"} <= set(e):
+            raise SpecError(f"{path}: experiment {name!r} needs overrides, methods, seeds (and may give commit)")
+        seeds = e["seeds"]
+        if not isinstance(seeds, list) or not seeds or any(type(s) is not int or s < 0 for s in seeds):
+            raise SpecError(f"{path}: experiment {name!r}: seeds={seeds!r} is not allowed: a list of integers >= 0")
+        for key in ("overrides", "methods"):
+            if not isinstance(e[key], list) or not all(isinstance(v, str) for v in e[key]):
+                raise SpecError(f"{path}: experiment {name!r}: {key} must be a list of strings")
+        v = e.get("verdict")
+        if v is not None and (not isinstance(v, dict) or set(v) - VERDICT_KEYS
+                              or not all(isinstance(x, str) for x in v.values())):  # fmt: skip
+            raise SpecError(f"{path}: experiment {name!r}: verdict={v!r} is not allowed: a mapping of "
+                            f"{', '.join(sorted(VERDICT_KEYS))} to strings")  # fmt: skip
+        if v is not None and v.get("focus", "cone") not in e["methods"]:
+            raise SpecError(f"{path}: experiment {name!r}: verdict focus={v.get('focus', 'cone')!r} is not allowed: "
+                            f"it must be one of its methods ({', '.join(e['methods'])})")  # fmt: skip
+    return experiments
+
+
+def identity(config: dict) -> tuple:
+    """What makes two runs the same job: method, seed, task tag, protocol and its generations."""
+    return (config["method"]["name"], int(config["seed"]), rundir.task_tag(config["task"]),
+            config["protocol"]["name"], int(config["protocol"]["generations"]))  # fmt: skip
+
+
+def expand(spec: dict[str, dict]) -> list[Job]:
+    """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
+    from cone_mj.experiment.campaign import name_of
+    from cone_mj.experiment.cli import UsageError, compose
+    from cone_mj.experiment.schema import to_plain
+
+    jobs = []
+    for exp, e in spec.items():
+        for seed in e["seeds"]:
+            for method in e["methods"]:
+                overrides = tuple(e["overrides"])
+                try:
+                    config = to_plain(compose([*overrides, f"method={method}", f"seed={seed}"]))
+                except UsageError as err:
+                    raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
+                commit = None if e.get("commit") is None else str(e["commit"])
+                jobs.append(Job(exp, method, seed, overrides, commit, name_of(config), identity(config)))
+    return jobs
+
+
+def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:
+    """identity -> the run directories under root (not Hydra's copies, nor the worktrees' committed runs)."""
+    found: dict[tuple, list[Path]] = {}
+    for config in sorted(root.rglob(rundir.CONFIG)) if root is not None and root.is_dir() else []:
+        d = config.parent
+        if ".hydra" in d.parts or any(p.startswith(("src-", ".")) for p in d.relative_to(root).parts):
+            continue  # Hydra's copies, the worktrees' committed runs and half-written copies
+        try:
+            found.setdefault(identity(rundir.migrate(rundir.read_config(d))), []).append(d)
+        except (ValueError, KeyError, TypeError):
+            continue  # not a run directory of this version
+    return found
+
+
+def states(jobs: list[Job], runs: Path, work: Path, parked: Path | None = None) -> list[tuple[Job, str, Path | None]]:
+    """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted: the
+    directory with most generations), unpark (a parked copy under `parked` is further than any under work), new."""
+    found, kept = _run_dirs(work), _run_dirs(parked)
+    out = []
+    for job in jobs:
+        if (runs / job.experiment / job.name / rundir.SUMMARY).is_file():
+            out.append((job, "done", runs / job.experiment / job.name))
+            continue
+        dirs, copies = found.get(job.identity, []), kept.get(job.identity, [])
+        finished = [d for d in dirs if (d / rundir.SUMMARY).is_file()]
+        if finished:
+            out.append((job, "collect", finished[0]))
+        elif dirs or copies:
+            best = max([*dirs, *copies], key=parking.rows)  # the first of equals: work before parked
+            out.append((job, "resume" if best in dirs else "unpark", best))
+        else:
+            out.append((job, "new", work / job.experiment / job.name))
+    return out
+
+
+def source(repo: Path, work: Path, commit: str) -> Path:
+    """A worktree of `commit` under work/ (made once), so edits to the checkout never reach a running job."""
+    sha = subprocess.run(["git", "-C", str(repo), "rev-parse", "--short=7", commit], capture_output=True,
+                         text=True).stdout.strip()  # fmt: skip
+    if not sha:
+        raise SpecError(f"commit={commit!r} is not allowed: it is not a commit of {repo}")
+    path = work / f"src-{sha}"
+    if not path.is_dir():
+        subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(path), sha], check=True,
+                       capture_output=True)  # fmt: skip
+    return path
+
+
+def sources(jobs: list[Job], repo: Path, work: Path) -> dict[str, Path | str]:
+    """commit -> its worktree, each made once before any lane starts (or the one-line reason it cannot be)."""
+    found: dict[str, Path | str] = {}
+    for commit in dict.fromkeys(j.commit for j in jobs if j.commit is not None):
+        try:
+            found[commit] = source(repo, work, commit)
+        except (SpecError, subprocess.CalledProcessError) as e:
+            found[commit] = one_line(e)
+    return found
