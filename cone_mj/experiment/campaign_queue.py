@@ -6,10 +6,11 @@ state (committed under `runs/<experiment>/`, finished or interrupted somewhere u
 the rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each
 from a worktree of its commit, collecting each run as it finishes. A lane holds a job's lock file while it runs
 it, so a second queue on the same DIR takes the other jobs. SIGTERM (or Ctrl-C) stops the queue and its runs
-after their last checkpoint; `--park` stops it and copies the interrupted runs into `parked/` beside `runs/`
-(cone_mj.experiment.parking), from where the next queue, on any machine, resumes them.
+after their last checkpoint; `--park --park-dir DIR` stops it and copies the interrupted runs into DIR (storage
+that outlives the machine, never the repository: cone_mj.experiment.parking), from where the next queue given
+`--park-dir DIR`, on any machine, resumes them.
 A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
-plan. Committing the collected (and parked) runs stays with the person (`git add docs/results/<campaign>`).
+plan. Committing the collected runs stays with the person (`git add docs/results/<campaign>/runs`).
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ class Queue:
     tasks: queue.SimpleQueue
     runs: Path
     work: Path
-    parked: Path
+    parked: Path | None
     code_of: dict
     lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
     stop: threading.Event = dataclasses.field(default_factory=threading.Event)
@@ -140,8 +141,8 @@ def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) 
 
 def _drop_parked(job: Job, q: Queue) -> None:
     """A committed job's parked copy is no longer needed: delete it (the person commits the deletion)."""
-    copy = q.parked / job.experiment / job.name
-    if copy.is_dir() and (q.runs / job.experiment / job.name / rundir.SUMMARY).is_file():
+    copy = None if q.parked is None else q.parked / job.experiment / job.name
+    if copy is not None and copy.is_dir() and (q.runs / job.experiment / job.name / rundir.SUMMARY).is_file():
         shutil.rmtree(copy)
         q.say(f"{job.experiment}/{job.name}: its parked copy {copy} is deleted (commit the deletion)")
 
@@ -156,7 +157,7 @@ def _park(jobs: list[Job], runs: Path, work: Path, parked: Path) -> int:
     for line in lines or ["nothing to park: no interrupted run under --work"]:
         print(f"{PROG}: {line}")
     if any(line.startswith("parked ") for line in lines):
-        print(f"{PROG}: commit them: git add {parked} && git commit -m 'campaign: unfinished runs parked'")
+        print(f"{PROG}: the next queue resumes them with --park-dir {parked}")
     return 0
 
 
@@ -167,8 +168,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--lanes", type=int, default=2, help="queues run side by side, one core each (default 2)")
     p.add_argument("--dry-run", action="store_true", help="print each job's state and stop")
     p.add_argument("--park", action="store_true",
-                   help="stop the queues on --work and copy their interrupted runs into parked/ beside runs/, to "
-                        "commit; the next queue, on any machine, resumes them from there")  # fmt: skip
+                   help="stop the queues on --work and copy their interrupted runs into --park-dir")
+    p.add_argument("--park-dir", help="where parked runs go and are resumed from: storage that outlives the machine, "
+                                      "never the repository (they hold checkpoints)")  # fmt: skip
     args = p.parse_args(argv)
     try:
         if args.lanes < 1:
@@ -177,7 +179,13 @@ def main(argv: list[str] | None = None) -> int:
             raise SpecError("--park and --dry-run are not allowed together: --dry-run shows what --park would keep")
         spec_path = Path(args.spec).resolve()
         runs, work = spec_path.parent / "runs", Path(args.work).resolve()
-        parked = spec_path.parent / parking.FOLDER
+        parked = Path(args.park_dir).resolve() if args.park_dir else None
+        if args.park and parked is None:
+            raise SpecError("--park needs --park-dir DIR: parked runs hold checkpoints, which never go into the "
+                            "repository")  # fmt: skip
+        if parked is not None and parking.in_repository(parked):
+            raise SpecError(f"--park-dir={args.park_dir} is not allowed: it is inside a git repository, and parked "
+                            "runs hold checkpoints, which are never committed")  # fmt: skip
         if work.exists() and not work.is_dir():
             raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
         jobs = expand(read_spec(spec_path))

@@ -1,10 +1,10 @@
 """Parking a campaign's unfinished runs in the repository, so a session that ends mid-run loses nothing.
 
-A machine that does not outlive its session takes its interrupted runs with it. `campaign_queue --park` stops the
-queues on a work directory and copies each interrupted run (its checkpoint included) into
-`docs/results/<campaign>/parked/<experiment>/<name>/`, to be committed; the next queue, on any machine, copies it
-back under its work directory and resumes it (bit for bit, as any resume), and deletes the parked copy once the run
-is collected. Parked runs are the only checkpoints a campaign commits, and only until their run finishes.
+A machine that does not outlive its session takes its interrupted runs with it. `campaign_queue --park --park-dir
+DIR` stops the queues on a work directory and copies each interrupted run (its checkpoint included) into
+`DIR/<experiment>/<name>/`, on storage that outlives the machine and never inside a git repository (a campaign
+commits no checkpoint); the next queue given `--park-dir DIR`, on any machine, copies it back under its work
+directory, resumes it (bit for bit, as any resume) and deletes the parked copy once the run is collected.
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ from pathlib import Path
 
 from cone_mj import rundir
 
-FOLDER = "parked"  # beside the campaign's runs/
 QUEUE_PID = "queue-{pid}.pid"  # one per queue running on a work directory
 
 
@@ -41,6 +40,14 @@ def copy_run(src: Path, dest: Path) -> None:
             tmp.rename(dest)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def in_repository(path: Path) -> bool:
+    """Whether `path` (or the folder it would be made in) lies inside a git work tree."""
+    for d in (path, *path.parents):
+        if (d / ".git").exists():
+            return True
+    return False
 
 
 def rows(run_dir: Path) -> int:

@@ -167,8 +167,8 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
 
 
 def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one(tmp_path, capsys):
-    """--park stops the queue mid-run and copies the interrupted run (checkpoint too) beside runs/; with the work
-    directory gone (a new machine), the next queue copies it back, resumes it, collects it and deletes the parked
+    """--park stops the queue mid-run and copies the interrupted run (checkpoint too) into --park-dir; with the work
+    directory gone (a new machine), the next queue given --park-dir copies it back, resumes it, collects it and deletes the parked
     copy, and the committed run equals one run without a stop."""
     import signal
     import subprocess
@@ -188,22 +188,23 @@ def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one
     while not (state.is_file() and json.loads(state.read_text())["runner"]["generation"] >= 2):
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
         time.sleep(0.05)
-    assert cq.main([str(spec), "--work", str(work), "--park"]) == 0
+    park = ["--park-dir", str(tmp_path / "parked")]
+    assert cq.main([str(spec), "--work", str(work), "--park", *park]) == 0
     out = capsys.readouterr().out
     assert proc.wait(timeout=60) == 128 + signal.SIGTERM, proc.communicate()
     assert "stopped; the same command continues" in proc.communicate()[0]
     assert f"stopped the queue {proc.pid}" in out and f"-> {parked}" in out, out
     assert (parked / "checkpoint" / "state.json").is_file() and not (parked / rundir.LOCK).exists()
     assert not (parked / rundir.SUMMARY).exists() and 2 <= cq.parking.rows(parked) < 6
-    assert cq.main([str(spec), "--work", str(work), "--park"]) == 0  # again: nothing newer to keep
+    assert cq.main([str(spec), "--work", str(work), "--park", *park]) == 0  # again: nothing newer to keep
     assert "already parked" in capsys.readouterr().out
 
     import shutil
 
-    shutil.rmtree(work)  # the machine is gone; the repository (runs/ and parked/) is not
-    assert cq.main([str(spec), "--work", str(work), "--dry-run"]) == 0
+    shutil.rmtree(work)  # the machine is gone; the repository (runs/) and the parking storage are not
+    assert cq.main([str(spec), "--work", str(work), "--dry-run", *park]) == 0
     assert f"unpark   tiny/cne_team2_seed0  {parked}" in capsys.readouterr().out
-    assert cq.main([str(spec), "--work", str(work), "--lanes", "1"]) == 0
+    assert cq.main([str(spec), "--work", str(work), "--lanes", "1", *park]) == 0
     out = capsys.readouterr().out
     assert "unparked into" in out and "its parked copy" in out and not parked.exists(), out
     committed = tmp_path / "runs" / "tiny" / "cne_team2_seed0"
@@ -214,3 +215,16 @@ def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one
                        "workers=1", f"hydra.run.dir={straight}")  # fmt: skip
     assert code == 0, err
     same_results(straight, committed)
+
+
+def test_parking_needs_a_directory_outside_the_repository(tmp_path, capsys):
+    """Parked runs hold checkpoints, which a campaign never commits: --park without --park-dir, or with one inside
+    a git work tree, is one line and parks nothing."""
+    (tmp_path / "campaign.yaml").write_text(SPEC)
+    (tmp_path / "repo" / ".git").mkdir(parents=True)
+    for args, message in ((["--park"], "--park needs --park-dir DIR"),
+                          (["--park", "--park-dir", str(tmp_path / "repo" / "parked")], "inside a git repository")):  # fmt: skip
+        code = cq.main([str(tmp_path / "campaign.yaml"), "--work", str(tmp_path / "w"), *args])
+        err = capsys.readouterr().err
+        assert code == 2 and err.count("\n") == 1 and message in err, err
+    assert not (tmp_path / "repo" / "parked").exists()

@@ -1,5 +1,0 @@
-- protocol=lab
-- protocol.generations=150
-- method=cone
-- seed=0
-- workers=1
