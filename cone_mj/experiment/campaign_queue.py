@@ -120,7 +120,9 @@ def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) 
             if isinstance(q.code_of[job.commit], str):
                 q.say(f"{job.experiment}/{job.name} skipped: {q.code_of[job.commit]}")
                 return
-            env["PYTHONPATH"] = str(q.code_of[job.commit])
+            # PYTHONSAFEPATH: `python -m` would otherwise put the working directory (the checkout, whose cone_mj
+            # then shadows the worktree's) first on sys.path
+            env["PYTHONPATH"], env["PYTHONSAFEPATH"] = str(q.code_of[job.commit]), "1"
         cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
         with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
             code = _call(cmd, env, log, q)
@@ -223,8 +225,8 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signal.SIGTERM, previous)
         pid_file.unlink(missing_ok=True)
     if q.stop.is_set():
-        print(f"{PROG}: stopped; the same command continues, and --park keeps the interrupted runs in the "
-              f"repository (for another machine)")  # fmt: skip
+        print(f"{PROG}: stopped; the same command continues, and --park --park-dir DIR keeps the interrupted "
+              f"runs on storage outside the repository (for another machine)")  # fmt: skip
         return 128 + signal.SIGTERM
     return 0
 

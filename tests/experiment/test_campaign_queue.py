@@ -228,3 +228,29 @@ def test_parking_needs_a_directory_outside_the_repository(tmp_path, capsys):
         err = capsys.readouterr().err
         assert code == 2 and err.count("\n") == 1 and message in err, err
     assert not (tmp_path / "repo" / "parked").exists()
+
+
+def test_a_job_runs_the_code_of_its_commit_not_the_checkout_it_is_started_from(tmp_path, monkeypatch, capsys):
+    """A spec's `commit:` pins a job's code: the job's process imports cone_mj from that commit's worktree even
+    when the queue starts from the checkout (where `python -m` puts the working directory first on sys.path)."""
+    import cone_mj
+    from cone_mj.experiment import campaign
+
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
+                    .replace("seeds: [0]", "seeds: [0]\n    commit: abc1234"))  # fmt: skip
+    worktree = tmp_path / "work" / "src-abc1234"
+    (worktree / "cone_mj").mkdir(parents=True)
+    (worktree / "cone_mj" / "__init__.py").write_text("")
+    (worktree / "cone_mj" / "__main__.py").write_text(
+        "import pathlib, sys\n"
+        "out = pathlib.Path(next(a for a in sys.argv if a.startswith('hydra.run.dir=')).split('=', 1)[1])\n"
+        "out.mkdir(parents=True)\n"
+        "(out / 'imported_from').write_text(__file__)\n")  # fmt: skip
+    monkeypatch.setattr(cq, "sources", lambda jobs, repo, work: {"abc1234": worktree})
+    monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
+    monkeypatch.chdir(Path(cone_mj.__file__).resolve().parents[1])  # the checkout, as HOW.md starts the queue
+    assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "1"]) == 0
+    marker = tmp_path / "work" / "tiny" / "cne_team2_seed0" / "imported_from"
+    assert marker.is_file(), capsys.readouterr().out
+    assert Path(marker.read_text()).resolve() == (worktree / "cone_mj" / "__main__.py").resolve()
