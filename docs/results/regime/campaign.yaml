@@ -1,7 +1,13 @@
 # The regime campaign (issue 18) as jobs: python -m cone_mj.experiment.campaign_queue docs/results/regime/campaign.yaml
 # --work DIR resumes what was interrupted, starts what is missing and collects into runs/<experiment>/ (HOW.md).
-# Each experiment runs from its commit (a worktree under DIR): da3e517 is the lock's commit; protocol=search
-# exists from b92b19c on (same lock). `verdict` is each hypothesis' question for cone_mj.experiment.verdicts (HOW.md).
+# Each experiment runs from its commit (a worktree under DIR). Before ad138fb that pin did not hold: `python -m`
+# put the checkout first on sys.path, so every job ran the checkout's code of its day, which each run's
+# versions.json names (H2: da3e517 for 8 runs, later main commits for 12; H3 seeds 0 and 1 started at 0de6169).
+# Those commits keep the lock's numeric pins (mujoco 4.0.1, numpy 2.4.6) and the golden runs; da3e517 re-run
+# reproduces generations 0-1 of H2 cne seed 4 (run at c246adc) and H3 cone seed 0 (0de6169) in every metric
+# (HOW.md). So H3 and H1 run from ad138fb, the first commit whose pin holds and which can resume H3's runs (their
+# config.yaml has keys da3e517 does not know). `verdict` is each hypothesis' question for
+# cone_mj.experiment.verdicts (HOW.md).
 # The queue takes the jobs in this order. H3 comes before H1 (the issue lists H1 first, "most information per
 # core-hour first"): measured here, H3's verdict costs about 13 core-hours (3 runs) and H1's about 90 (20 runs).
 experiments:
@@ -15,12 +21,12 @@ experiments:
     overrides: [protocol=lab, protocol.generations=150]
     methods: [cone]
     seeds: [0, 1, 2]
-    commit: da3e517
+    commit: ad138fb
     verdict: {question: "does CONE at 150 generations beat the four methods at 50 (lab-team2)?", focus: cone,
               against: lab-team2}
   h1-search:  # H1: a search-dominated arena
     overrides: [protocol=search]
     methods: [cne, ccga, mesp, cone]
     seeds: [0, 1, 2, 3, 4]
-    commit: b92b19c
+    commit: ad138fb
     verdict: {question: "does CONE lead in a search-dominated arena?", focus: cone}
