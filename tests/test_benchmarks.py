@@ -29,6 +29,7 @@ ARGS = {
     "evaluations": ["--teams", "2", "--epochs", "1", "--iterations", "3", "--workers", "1"],
     "capture_agreement": ["--team-types", "2", "--epochs", "2", "--iterations", "20"],
     "behaviour_stats": ["--teams", "2", "--epochs", "1", "--iterations", "10"],
+    "simd_kernels": ["--no-golden"],
     "regime": ["--tiny", "--protocols", "smoke", "--tasks", "pursuit:2"],
     "random_baseline": ["--teams", "2", "protocol=smoke", "protocol.iterations=10", "protocol.n_epochs=1"],
     "gpu": ["--physics", "planar", "--team-types", "2", "--nworld", "2", "--iterations", "2", "--cpu-sims", "2",
