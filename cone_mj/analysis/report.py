@@ -99,10 +99,27 @@ def _parquet(runs: Runs, out: Path) -> None:
             print(f"{PROG}: {name}.parquet skipped ({e}); {name}.csv has the data", file=sys.stderr)
 
 
+def _csv(frame: pd.DataFrame, file: Path) -> None:
+    """One tidy CSV, its `path` column relative to the working directory where under it (a report made from a
+    repository's root names its runs as the repository does, the same on every machine)."""
+    if "path" in frame.columns:
+        frame = frame.assign(path=frame["path"].map(_relative))
+    frame.to_csv(file, index=False)
+
+
+def _relative(path):
+    if not isinstance(path, str) or not path:
+        return path
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:  # outside the working directory: as found
+        return path
+
+
 def _with_baselines(runs: Runs, context: list[str], out: Path) -> Runs:
     """The runs frame with the heuristic and random teams' rows (baselines.csv), for the tables and Fig. 14."""
     rows = baseline_rows(runs.runs, context, setup_of)
-    rows.to_csv(out / "baselines.csv", index=False)
+    _csv(rows, out / "baselines.csv")
     if rows.empty:
         return runs
     frame = pd.concat([runs.runs, rows], ignore_index=True)
@@ -125,7 +142,7 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     for path, why in left:
         print(f"{PROG}: warning: left out {path}: {why}", file=sys.stderr)
     for name in FRAMES:
-        getattr(runs, name).to_csv(out / f"{name}.csv", index=False)
+        _csv(getattr(runs, name), out / f"{name}.csv")
     _parquet(runs, out)
     scored = _with_baselines(runs, context, out) if baselines else runs
     stats_lines, stats_csvs = stats_section(scored, context)
@@ -133,7 +150,7 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     regulation_lines, regulation_csvs = regulation_section(runs, context)
     behaviour_lines, behaviour_csvs = behaviour_section(runs, context) if behaviour else ([], {})
     for filename, frame in {**stats_csvs, **idle_csvs, **regulation_csvs, **behaviour_csvs}.items():
-        frame.to_csv(out / filename, index=False)
+        _csv(frame, out / filename)
     done, total = int(runs.runs["complete"].sum()), len(runs.runs)
     head = [f"# cone_mj report: {source}\n\n",
             f"Made {_dt.datetime.now(_dt.UTC).strftime('%Y-%m-%d %H:%M UTC')} by `{PROG}`. {total} runs, {done} "
