@@ -212,13 +212,15 @@ def test_keys_that_change_no_result_never_split_the_data_sets(collected):
 def test_the_report_names_runs_relative_to_the_working_directory(collected, tmp_path, monkeypatch):
     """Made from a repository's root, the tidy CSVs name each run by its path in the repository, so a committed
     report is the same on every machine; runs outside the working directory keep their path as found."""
-    root = collected.parent.parent  # .../campaign: runs/smoke/<run>
+    root = tmp_path / "repo"  # its own copy: other tests add folders beside the shared one
+    shutil.copytree(collected, root / "runs" / "smoke")
     monkeypatch.chdir(root)
     assert report(["runs", "--out", str(tmp_path / "rep"), "--no-baselines", "--no-behaviour"]) == 0
     paths = set(pd.read_csv(tmp_path / "rep" / "runs.csv")["path"])
     assert paths == {f"runs/smoke/{p.name}" for p in collected.iterdir()}, paths
     regulation = pd.read_csv(tmp_path / "rep" / "regulation.csv")
     assert list(regulation["path"]) == ["runs/smoke/cone_team2_seed0"]
-    monkeypatch.chdir(tmp_path)
-    assert report([str(collected), "--out", str(tmp_path / "rep2"), "--no-baselines", "--no-behaviour"]) == 0
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    assert report([str(root / "runs"), "--out", str(tmp_path / "rep2"), "--no-baselines", "--no-behaviour"]) == 0
     assert all(p.startswith(str(root)) for p in pd.read_csv(tmp_path / "rep2" / "runs.csv")["path"])
