@@ -1,4 +1,5 @@
-"""Version drift between the runs of one report: which runs used other mujoco, dm_control, numpy or cone_mj.
+"""Version drift between the runs of one report: which runs used other mujoco, dm_control, numpy or cone_mj, or
+ran where numpy dispatches other SIMD kernels.
 
 Physics and numerics depend on these versions (docs/reproducibility.md), so a comparison across them is
 flagged above the report's tables rather than left to the reader to find in runs.csv.
@@ -8,7 +9,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-PACKAGES = ("mujoco", "dm_control", "numpy", "cone_mj")
+PACKAGES = ("mujoco", "dm_control", "numpy", "cone_mj", "numpy_simd")  # numpy_simd: numpy's kernels for the CPU
 
 
 def version_drift(runs: pd.DataFrame) -> list[tuple[str, dict[str, list[str]]]]:
@@ -38,7 +39,8 @@ def drift_lines(runs: pd.DataFrame) -> list[str]:
     if not found:
         return []
     lines = ["**Version drift.** These runs did not all use the same versions; numbers made under different "
-             "mujoco or numpy versions can differ for that reason alone (docs/reproducibility.md):\n"]  # fmt: skip
+             "mujoco or numpy versions, or numpy SIMD kernels (`numpy_simd`, chosen by CPU), can differ for that "
+             "reason alone (docs/reproducibility.md):\n"]  # fmt: skip
     for name, groups in found:
         parts = "; ".join(f"{v}: {len(rs)} run{'s' * (len(rs) != 1)} ({_names(rs)})" for v, rs in groups.items())
         lines.append(f"- {name}: {parts}\n")

@@ -28,7 +28,29 @@ def versions(extra: tuple[str, ...] = ()) -> dict:
         except metadata.PackageNotFoundError:
             found[name] = None
     found["cone_mj_commit"] = source_commit()
+    found["cpu"], found["numpy_simd"] = cpu_model(), numpy_simd()
     return found
+
+
+def cpu_model() -> str | None:
+    """The CPU's model name: numpy picks its SIMD kernels by CPU, and some of them reach results
+    (docs/reproducibility.md, "Across CPUs")."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or None
+
+
+def numpy_simd() -> str | None:
+    """The SIMD groups numpy dispatches to on this CPU beyond its baseline (e.g. 'X86_V3'), '' for none."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:  # a numpy without this (private) table: unknown, not a difference
+        return None
+    return " ".join(f for f in __cpu_dispatch__ if __cpu_features__.get(f))
 
 
 def source_commit() -> str | None:

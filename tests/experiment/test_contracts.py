@@ -207,3 +207,33 @@ def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_
     path.write_text(json.dumps({k: v for k, v in recorded.items() if k != "cone_mj_commit"}))  # an older run
     code, _, err = cli(capsys, f"resume={finished_run}")
     assert code == 0 and "warning" not in err
+
+
+def test_a_run_records_its_cpu_and_numpy_kernels_and_a_resume_on_other_kernels_warns(finished_run, capsys):
+    """numpy picks SIMD kernels by CPU and some reach results (docs/reproducibility.md): versions.json names the
+    CPU and numpy's dispatch groups, a resume where numpy dispatches others warns (not refused: the same
+    versions), and the report flags runs made on other kernels."""
+    import json
+
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    path = finished_run / "versions.json"
+    recorded = json.loads(path.read_text())
+    assert recorded["numpy_simd"] == " ".join(f for f in __cpu_dispatch__ if __cpu_features__.get(f))
+    assert recorded["cpu"] and isinstance(recorded["cpu"], str)
+    path.write_text(json.dumps({**recorded, "numpy_simd": "X86_V3 X86_V4 AVX512_ICL", "cpu": "Other CPU"}))
+    code, _, err = cli(capsys, f"resume={finished_run}")
+    assert code == 0 and err.count("\n") == 1 and "numpy_simd X86_V3 X86_V4 AVX512_ICL ->" in err, err
+    assert "cpu Other CPU ->" in err and "may differ" in err
+    path.write_text(json.dumps(recorded))
+
+
+def test_the_report_flags_runs_made_on_other_numpy_kernels():
+    import pandas as pd
+
+    from cone_mj.analysis.drift import drift_lines
+
+    runs = pd.DataFrame({"run": ["a", "b", "c"], "versions_numpy_simd": ["X86_V3", "X86_V3", "X86_V3 X86_V4"]})
+    text = "".join(drift_lines(runs))
+    assert "- numpy_simd: X86_V3: 2 runs (`a`, `b`); X86_V3 X86_V4: 1 run (`c`)" in text, text
+    assert drift_lines(runs.iloc[:2]) == []
