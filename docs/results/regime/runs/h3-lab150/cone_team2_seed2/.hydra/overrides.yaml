@@ -1,0 +1,5 @@
+- protocol=lab
+- protocol.generations=150
+- method=cone
+- seed=2
+- workers=1
