@@ -1,0 +1,4 @@
+- protocol=search
+- method=cne
+- seed=0
+- workers=1
