@@ -16,10 +16,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 from pathlib import Path
+
+from cone_mj.rundir.provenance import cpu_model, numpy_simd
 
 OUT = Path(__file__).parent / "results" / "simd_kernels.json"
 ROOT = Path(__file__).resolve().parents[1]
@@ -77,9 +78,7 @@ def _child(code: str, disable: str, *args: str) -> str:
 def settings() -> dict[str, str]:
     """Setting name -> NPY_DISABLE_CPU_FEATURES: full dispatch, then numpy held below each group it found here
     (disabling a group disables the ones above it too, so each setting names them all)."""
-    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
-
-    found = [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
+    found = (numpy_simd() or "").split()
     out = {"full dispatch": ""}
     for i in range(len(found)):
         out[f"without {' '.join(found[i:])}"] = " ".join(found[i:])
@@ -92,16 +91,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-golden", action="store_true", help="only the kernel hashes (seconds, not a minute)")
     args = p.parse_args(argv)
     import numpy as np
-
-    cpu = next((ln.split(":", 1)[1].strip() for ln in Path("/proc/cpuinfo").read_text().splitlines()
-                if ln.startswith("model name")), platform.processor())  # fmt: skip
     from numpy._core._multiarray_umath import __cpu_baseline__
 
+    cpu, plan = cpu_model(), settings()
     result: dict = {"cpu": cpu, "numpy": np.__version__, "numpy_baseline": list(__cpu_baseline__),
                     "settings": {}}  # fmt: skip
-    hashes = {name: json.loads(_child(PROBE, dis)) for name, dis in settings().items()}
+    hashes = {name: json.loads(_child(PROBE, dis)) for name, dis in plan.items()}
     full = hashes["full dispatch"]
-    for name, dis in settings().items():
+    for name, dis in plan.items():
         row = {"NPY_DISABLE_CPU_FEATURES": dis, "kernels_differing": [k for k in full if hashes[name][k] != full[k]]}
         if not args.no_golden:
             for tanh in ("numpy", "portable"):

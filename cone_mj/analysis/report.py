@@ -103,15 +103,16 @@ def _csv(frame: pd.DataFrame, file: Path) -> None:
     """One tidy CSV, its `path` column relative to the working directory where under it (a report made from a
     repository's root names its runs as the repository does, the same on every machine)."""
     if "path" in frame.columns:
-        frame = frame.assign(path=frame["path"].map(_relative))
+        here = Path.cwd().resolve()
+        frame = frame.assign(path=frame["path"].map(lambda p: _relative(p, here)))
     frame.to_csv(file, index=False)
 
 
-def _relative(path):
+def _relative(path, here: Path):
     if not isinstance(path, str) or not path:
         return path
     try:
-        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+        return str(Path(path).resolve().relative_to(here))
     except ValueError:  # outside the working directory: as found
         return path
 

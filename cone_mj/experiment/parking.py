@@ -1,4 +1,5 @@
-"""Parking a campaign's unfinished runs in the repository, so a session that ends mid-run loses nothing.
+"""Parking a campaign's unfinished runs on storage that outlives the machine, so a session that ends mid-run
+loses nothing.
 
 A machine that does not outlive its session takes its interrupted runs with it. `campaign_queue --park --park-dir
 DIR` stops the queues on a work directory and copies each interrupted run (its checkpoint included) into
