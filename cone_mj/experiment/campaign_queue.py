@@ -30,7 +30,7 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.core.checks import one_line
-from cone_mj.experiment import parking
+from cone_mj.experiment import parking, progress
 from cone_mj.experiment.campaign_spec import Job, SpecError, expand, read_spec, sources, states
 
 __all__ = ["Job", "SpecError", "expand", "main", "read_spec", "states"]  # the spec's side: campaign_spec
@@ -197,10 +197,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.park:
         return _park(jobs, runs, work, parked)
     plan = states(jobs, runs, work, parked)
+    live = 0
     for job, state, run_dir in plan:
-        print(f"{state:8} {job.experiment}/{job.name}  {run_dir}")
+        shown, extra = state, ""
+        if state in ("resume", "unpark"):  # in flight or interrupted: how far, and whether a process runs it now
+            shown = "running" if state == "resume" and progress.running(run_dir) else state
+            live, extra = live + (shown == "running"), f"  ({progress.summary(run_dir)})"
+        print(f"{shown:8} {job.experiment}/{job.name}  {run_dir}{extra}")
     todo = [t for t in plan if t[1] != "done"]
-    print(f"{PROG}: {len(plan) - len(todo)} of {len(plan)} done; {len(todo)} to collect, resume or run")
+    now = f" ({live} of them running now)" if live else ""
+    print(f"{PROG}: {len(plan) - len(todo)} of {len(plan)} done; {len(todo)} to collect, resume or run{now}")
     if args.dry_run or not todo:
         return 0
     todo.sort(key=lambda t: ("collect", "resume", "unpark", "new").index(t[1]))  # stable: the spec's order within
