@@ -10,7 +10,8 @@ after their last checkpoint; `--park --park-dir DIR` stops it and copies the int
 that outlives the machine, never the repository: cone_mj.experiment.parking), from where the next queue given
 `--park-dir DIR`, on any machine, resumes them.
 A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
-plan. Committing the collected runs stays with the person (`git add docs/results/<campaign>/runs`).
+plan. `--commit` commits each collected run as it lands (its folder alone, its held-out figures in the message:
+cone_mj.experiment.commit_run); without it committing stays with the person (`git add docs/results/<campaign>/runs`).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.core.checks import one_line
-from cone_mj.experiment import parking, progress
+from cone_mj.experiment import commit_run, parking, progress
 from cone_mj.experiment.campaign_spec import Job, SpecError, expand, read_spec, sources, states
 
 __all__ = ["Job", "SpecError", "expand", "main", "read_spec", "states"]  # the spec's side: campaign_spec
@@ -47,6 +48,7 @@ class Queue:
     work: Path
     parked: Path | None
     code_of: dict
+    commit: str | None = None  # the campaign's name when each collected run is committed (--commit)
     lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
     stop: threading.Event = dataclasses.field(default_factory=threading.Event)
     children: set = dataclasses.field(default_factory=set)
@@ -138,6 +140,9 @@ def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) 
             written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
         for line in [*map(str, written), *skipped]:
             print(f"{PROG}: collect {line}", flush=True)
+        for run in written if q.commit is not None else []:
+            print(f"{PROG}: commit {commit_run.commit(run, commit_run.message(q.commit, job.experiment, run))}",
+                  flush=True)  # fmt: skip
     _drop_parked(job, q)
 
 
@@ -169,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--work", required=True, help="where the run directories, worktrees and logs go")
     p.add_argument("--lanes", type=int, default=2, help="queues run side by side, one core each (default 2)")
     p.add_argument("--dry-run", action="store_true", help="print each job's state and stop")
+    p.add_argument("--commit", action="store_true",
+                   help="commit each collected run (its folder alone) with its held-out figures in the message")
     p.add_argument("--park", action="store_true",
                    help="stop the queues on --work and copy their interrupted runs into --park-dir")
     p.add_argument("--park-dir", help="where parked runs go and are resumed from: storage that outlives the machine, "
@@ -190,6 +197,8 @@ def main(argv: list[str] | None = None) -> int:
                             "runs hold checkpoints, which are never committed")  # fmt: skip
         if work.exists() and not work.is_dir():
             raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
+        if args.commit and commit_run.repository(spec_path.parent) is None:
+            raise SpecError(f"--commit is not allowed here: {spec_path.parent} is in no git repository")
         jobs = expand(read_spec(spec_path))
     except SpecError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
@@ -210,7 +219,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.dry_run or not todo:
         return 0
     todo.sort(key=lambda t: ("collect", "resume", "unpark", "new").index(t[1]))  # stable: the spec's order within
-    q = Queue(queue.SimpleQueue(), runs, work, parked, sources([t[0] for t in todo], spec_path.parent, work))
+    q = Queue(queue.SimpleQueue(), runs, work, parked, sources([t[0] for t in todo], spec_path.parent, work),
+              spec_path.parent.name if args.commit else None)
     for t in todo:
         q.tasks.put(t)  # one queue the lanes share: a lane that ends a short job takes the next one
     pid_file = parking.register(work)

@@ -254,3 +254,65 @@ def test_a_job_runs_the_code_of_its_commit_not_the_checkout_it_is_started_from(t
     marker = tmp_path / "work" / "tiny" / "cne_team2_seed0" / "imported_from"
     assert marker.is_file(), capsys.readouterr().out
     assert Path(marker.read_text()).resolve() == (worktree / "cone_mj" / "__main__.py").resolve()
+
+
+def _git(repo: Path, *args: str) -> str:
+    import subprocess
+
+    return subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True, text=True).stdout
+
+
+def test_commit_commits_each_collected_run_alone_with_its_figures(tmp_path, monkeypatch, capsys):
+    """--commit: a collected run lands in its own commit (its folder only, whatever else is staged), and the
+    message gives its held-out figures; outside a git repository --commit is one line and runs nothing."""
+    for k in ("GIT_AUTHOR_NAME", "GIT_COMMITTER_NAME"):
+        monkeypatch.setenv(k, "test")
+    for k in ("GIT_AUTHOR_EMAIL", "GIT_COMMITTER_EMAIL"):
+        monkeypatch.setenv(k, "test@example.com")
+    repo = tmp_path / "repo"
+    spec = repo / "docs" / "results" / "tiny" / "campaign.yaml"
+    spec.parent.mkdir(parents=True)
+    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
+    _git(repo, "init", "-q")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-q", "-m", "start")
+    (repo / "notes.txt").write_text("staged, not the run's\n")
+    _git(repo, "add", "notes.txt")
+    work = tmp_path / "work"
+    done = fake_run(work / "sweep" / "0_cne_team2_seed0", "cne", 0, 1, finished=True)
+    test = {"lifetimes": 10, "capture_fitness": 39.6, "capture_fitness_sd": 39.857, "lifetimes_with_capture": 6}
+    (done / rundir.SUMMARY).write_text(json.dumps({"complete": True, "test": test, "wall_seconds": 5160.0}))
+    for f in ("versions.json", "best_team.npz"):
+        (done / f).write_text("{}")
+    assert cq.main([str(spec), "--work", str(work), "--commit"]) == 0
+    out = capsys.readouterr().out
+    assert "commit " in out and "committed as" in out, out
+    assert _git(repo, "log", "-1", "--format=%s").strip() == (
+        "tiny campaign tiny: cne_team2_seed0 collected (held-out capture 39.6 +- 39.86, 6 of 10 lifetimes; wall 1 h "
+        "26 min)")  # fmt: skip
+    files = _git(repo, "show", "--name-only", "--format=", "HEAD").split()
+    assert files and all(f.startswith("docs/results/tiny/runs/tiny/cne_team2_seed0/") for f in files), files
+    assert _git(repo, "diff", "--cached", "--name-only").split() == ["notes.txt"]  # still staged, not committed
+    outside = tmp_path / "outside" / "campaign.yaml"
+    outside.parent.mkdir()
+    outside.write_text(spec.read_text())
+    assert cq.main([str(outside), "--work", str(tmp_path / "w2"), "--commit"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--commit is not allowed here" in err and "in no git repository" in err, err
+    assert not (tmp_path / "w2").exists()
+
+
+def test_a_commit_that_git_refuses_is_one_line_and_leaves_the_run_collected(tmp_path):
+    from cone_mj.experiment import commit_run
+
+    repo = tmp_path / "repo"
+    run = repo / "runs" / "x" / "cne_team2_seed0"
+    run.mkdir(parents=True)
+    (run / rundir.SUMMARY).write_text("{")  # cut short: the message leaves the figures out
+    _git(repo, "init", "-q")
+    (repo / ".git" / "index.lock").write_text("")  # another git command holds the index
+    assert commit_run.message("c", "x", run) == "c campaign x: cne_team2_seed0 collected"
+    line = commit_run.commit(run, "c campaign x: cne_team2_seed0 collected")
+    assert line.startswith(f"{run}: not committed: ") and line.endswith("commit it by hand"), line
+    assert "\n" not in line and (run / rundir.SUMMARY).is_file()
+    assert commit_run.commit(tmp_path / "elsewhere", "m").endswith("it is in no git repository")
