@@ -12,6 +12,7 @@ import pandas as pd
 from cone_mj import rundir
 
 PROC_LOCKS = Path("/proc/locks")
+RECENT = 10  # generations the pace is read from
 
 
 def running(run_dir: Path, proc_locks: Path = PROC_LOCKS) -> bool:
@@ -41,7 +42,7 @@ def _device_inode(parts: list[str]) -> tuple[int, int, int] | None:
 
 def summary(run_dir: Path) -> str:
     """How far the run is, from its metrics.csv and config.yaml, e.g. '4 of 50 generations done; 170 s a
-    generation, median; about 2 h 10 min left'; what it cannot read is left out, never an error."""
+    generation, median of the last 4; about 2 h 10 min left'; what it cannot read is left out, never an error."""
     try:
         metrics = pd.read_csv(run_dir / rundir.METRICS)
     except (OSError, pd.errors.EmptyDataError, pd.errors.ParserError):
@@ -53,9 +54,9 @@ def summary(run_dir: Path) -> str:
         total = None
     parts = [f"{done} of {total} generations done" if total else f"{done} generation{'s' * (done != 1)} done"]
     seconds = pd.to_numeric(metrics.get("seconds", pd.Series(dtype=float)), errors="coerce").dropna()
-    if not seconds.empty:
-        pace = float(seconds.median())
-        parts.append(f"{pace:.0f} s a generation, median")
+    if not seconds.empty:  # the recent pace: a run's speed moves with the machine's load and the task's contacts
+        pace = float(seconds.iloc[-RECENT:].median())
+        parts.append(f"{pace:.0f} s a generation, median of the last {min(len(seconds), RECENT)}")
         if total and total > done:
             parts.append(f"about {duration((total - done) * pace)} left")
     return "; ".join(parts)

@@ -43,9 +43,16 @@ def test_the_summary_reads_generations_pace_and_time_left(tmp_path):
     (d / rundir.CONFIG).unlink()
     rundir.write_config(d, config)
     (d / rundir.METRICS).write_text("generation,seconds\n0,90\n1,100\n2,130\n")
-    assert progress.summary(d) == "3 of 10 generations done; 100 s a generation, median; about 12 min left"
+    assert progress.summary(d) == ("3 of 10 generations done; 100 s a generation, median of the last 3; about 12 min "
+                                   "left")  # fmt: skip
     (d / rundir.METRICS).write_text("generation,seconds\n0,90\n1,x\n")  # a damaged cell is left out
-    assert progress.summary(d) == "2 of 10 generations done; 90 s a generation, median; about 12 min left"
+    assert progress.summary(d) == "2 of 10 generations done; 90 s a generation, median of the last 1; about 12 min left"
+    slow_then_quiet = [400] * 5 + [60] * progress.RECENT  # a test suite shared the machine, then it had it alone
+    (d / rundir.METRICS).write_text("generation,seconds\n" + "".join(f"{g},{s}\n" for g, s in enumerate(slow_then_quiet)))
+    config["protocol"]["generations"] = 25
+    (d / rundir.CONFIG).unlink()
+    rundir.write_config(d, config)
+    assert progress.summary(d) == "15 of 25 generations done; 60 s a generation, median of the last 10; about 10 min left"
     (d / rundir.METRICS).write_text("")
     assert progress.summary(d) == "no generation done"
     (d / rundir.CONFIG).write_text("a: [")
