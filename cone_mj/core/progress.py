@@ -23,6 +23,16 @@ def duration(seconds: float) -> str:
     return f"{s // 3600}h{(s % 3600) // 60:02d}m"
 
 
+def spoken(seconds: float) -> str:
+    """'40 s', '35 min', '2 h 10 min': a duration as the docs and commit messages write it."""
+    if seconds != seconds or seconds == float("inf") or seconds < 0:
+        return "unknown"
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    minutes = round(seconds / 60)
+    return f"{minutes // 60} h {minutes % 60} min" if minutes >= 60 else f"{minutes} min"
+
+
 def bar(items: Iterable, desc: str) -> Iterable:
     """`items` wrapped in a tqdm bar on stderr that goes away when done (hidden when stderr is not a terminal)."""
     from tqdm import tqdm

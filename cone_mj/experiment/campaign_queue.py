@@ -31,7 +31,7 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.core.checks import one_line
-from cone_mj.experiment import commit_run, parking, progress
+from cone_mj.experiment import commit_run, in_flight, parking
 from cone_mj.experiment.campaign_spec import Job, SpecError, expand, read_spec, sources, states
 
 __all__ = ["Job", "SpecError", "expand", "main", "read_spec", "states"]  # the spec's side: campaign_spec
@@ -210,8 +210,8 @@ def main(argv: list[str] | None = None) -> int:
     for job, state, run_dir in plan:
         shown, extra = state, ""
         if state in ("resume", "unpark"):  # in flight or interrupted: how far, and whether a process runs it now
-            shown = "running" if state == "resume" and progress.running(run_dir) else state
-            live, extra = live + (shown == "running"), f"  ({progress.summary(run_dir)})"
+            shown = "running" if state == "resume" and in_flight.running(run_dir) else state
+            live, extra = live + (shown == "running"), f"  ({in_flight.summary(run_dir)})"
         print(f"{shown:8} {job.experiment}/{job.name}  {run_dir}{extra}")
     todo = [t for t in plan if t[1] != "done"]
     now = f" ({live} of them running now)" if live else ""

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.core.checks import one_line
-from cone_mj.experiment.progress import duration
+from cone_mj.core.progress import spoken
 
 
 def repository(path: Path) -> Path | None:
@@ -35,7 +35,7 @@ def message(campaign: str, experiment: str, run: Path) -> str:
         pass
     wall = summary.get("wall_seconds") if isinstance(summary, dict) else None
     if isinstance(wall, int | float):
-        figures.append(f"wall {duration(wall)}")
+        figures.append(f"wall {spoken(wall)}")
     said = f" ({'; '.join(figures)})" if figures else ""
     return f"{campaign} campaign {experiment}: {run.name} collected{said}"
 

@@ -7,21 +7,22 @@ import os
 import pytest
 
 from cone_mj import rundir
+from cone_mj.core.progress import spoken
 from cone_mj.experiment import campaign_queue as cq
-from cone_mj.experiment import progress
+from cone_mj.experiment import in_flight
 from tests.experiment.test_campaign_queue import SPEC, fake_run
 
-linux = pytest.mark.skipif(not progress.PROC_LOCKS.is_file(), reason="needs the kernel's lock table (/proc/locks)")
+linux = pytest.mark.skipif(not in_flight.PROC_LOCKS.is_file(), reason="needs the kernel's lock table (/proc/locks)")
 
 
 @linux
 def test_a_run_counts_as_running_only_while_a_process_holds_its_lock(tmp_path):
     d = fake_run(tmp_path / "run", "cne", 0, 2)
-    assert not progress.running(d)  # no lock file yet
+    assert not in_flight.running(d)  # no lock file yet
     with rundir.lock(d):
-        assert progress.running(d)
-        assert not progress.running(fake_run(tmp_path / "other", "cne", 1, 2))
-    assert (d / rundir.LOCK).is_file() and not progress.running(d)  # the file stays, the lock went with its holder
+        assert in_flight.running(d)
+        assert not in_flight.running(fake_run(tmp_path / "other", "cne", 1, 2))
+    assert (d / rundir.LOCK).is_file() and not in_flight.running(d)  # the file stays, the lock went with its holder
 
 
 def test_the_lock_table_is_matched_by_device_and_inode_not_by_the_pid_in_the_file(tmp_path):
@@ -30,10 +31,10 @@ def test_the_lock_table_is_matched_by_device_and_inode_not_by_the_pid_in_the_fil
     st = (d / rundir.LOCK).stat()
     table = tmp_path / "locks"
     table.write_text(f"1: FLOCK  ADVISORY  WRITE 77 {os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino + 1} 0 EOF\n")
-    assert not progress.running(d, table)
+    assert not in_flight.running(d, table)
     table.write_text(f"1: FLOCK  ADVISORY  WRITE 77 {os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino} 0 EOF\n")
-    assert progress.running(d, table)
-    assert not progress.running(d, tmp_path / "no-such-table")
+    assert in_flight.running(d, table)
+    assert not in_flight.running(d, tmp_path / "no-such-table")
 
 
 def test_the_summary_reads_generations_pace_and_time_left(tmp_path):
@@ -43,27 +44,27 @@ def test_the_summary_reads_generations_pace_and_time_left(tmp_path):
     (d / rundir.CONFIG).unlink()
     rundir.write_config(d, config)
     (d / rundir.METRICS).write_text("generation,seconds\n0,90\n1,100\n2,130\n")
-    assert progress.summary(d) == ("3 of 10 generations done; 100 s a generation, median of the last 3; about 12 min "
+    assert in_flight.summary(d) == ("3 of 10 generations done; 100 s a generation, median of the last 3; about 12 min "
                                    "left")  # fmt: skip
     (d / rundir.METRICS).write_text("generation,seconds\n0,90\n1,x\n")  # a damaged cell is left out
-    assert progress.summary(d) == "2 of 10 generations done; 90 s a generation, median of the last 1; about 12 min left"
-    slow_then_quiet = [400] * 5 + [60] * progress.RECENT  # a test suite shared the machine, then it had it alone
+    assert in_flight.summary(d) == "2 of 10 generations done; 90 s a generation, median of the last 1; about 12 min left"
+    slow_then_quiet = [400] * 5 + [60] * in_flight.RECENT  # a test suite shared the machine, then it had it alone
     (d / rundir.METRICS).write_text("generation,seconds\n" + "".join(f"{g},{s}\n" for g, s in enumerate(slow_then_quiet)))
     config["protocol"]["generations"] = 25
     (d / rundir.CONFIG).unlink()
     rundir.write_config(d, config)
-    assert progress.summary(d) == "15 of 25 generations done; 60 s a generation, median of the last 10; about 10 min left"
+    assert in_flight.summary(d) == "15 of 25 generations done; 60 s a generation, median of the last 10; about 10 min left"
     (d / rundir.METRICS).write_text("")
-    assert progress.summary(d) == "no generation done"
+    assert in_flight.summary(d) == "no generation done"
     (d / rundir.CONFIG).write_text("a: [")
     (d / rundir.METRICS).write_text("generation\n0\n")
-    assert progress.summary(d) == "1 generation done"
+    assert in_flight.summary(d) == "1 generation done"
 
 
 @pytest.mark.parametrize(("seconds", "text"), [(40, "40 s"), (700, "12 min"), (7800, "2 h 10 min"),
-                                               (3599, "1 h 0 min"), (float("nan"), "unknown")])
+                                               (3599, "1 h 0 min"), (float("nan"), "unknown"), (-1, "unknown")])
 def test_durations_read_as_a_person_writes_them(seconds, text):
-    assert progress.duration(seconds) == text
+    assert spoken(seconds) == text
 
 
 @linux

@@ -3,13 +3,13 @@ generations done, their pace and the time left, so whoever picks the campaign up
 
 from __future__ import annotations
 
-import math
 import os
 from pathlib import Path
 
 import pandas as pd
 
 from cone_mj import rundir
+from cone_mj.core.progress import spoken
 
 PROC_LOCKS = Path("/proc/locks")
 RECENT = 10  # generations the pace is read from
@@ -58,15 +58,5 @@ def summary(run_dir: Path) -> str:
         pace = float(seconds.iloc[-RECENT:].median())
         parts.append(f"{pace:.0f} s a generation, median of the last {min(len(seconds), RECENT)}")
         if total and total > done:
-            parts.append(f"about {duration((total - done) * pace)} left")
+            parts.append(f"about {spoken((total - done) * pace)} left")
     return "; ".join(parts)
-
-
-def duration(seconds: float) -> str:
-    """'2 h 10 min', '35 min' or '40 s'."""
-    if not math.isfinite(seconds) or seconds < 0:
-        return "unknown"
-    if seconds < 60:
-        return f"{seconds:.0f} s"
-    minutes = round(seconds / 60)
-    return f"{minutes // 60} h {minutes % 60} min" if minutes >= 60 else f"{minutes} min"
