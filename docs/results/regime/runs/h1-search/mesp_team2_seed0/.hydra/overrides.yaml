@@ -1,0 +1,4 @@
+- protocol=search
+- method=mesp
+- seed=0
+- workers=1
