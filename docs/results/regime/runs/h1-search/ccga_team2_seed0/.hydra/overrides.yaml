@@ -1,0 +1,4 @@
+- protocol=search
+- method=ccga
+- seed=0
+- workers=1
