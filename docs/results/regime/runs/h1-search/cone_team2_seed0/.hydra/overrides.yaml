@@ -1,0 +1,4 @@
+- protocol=search
+- method=cone
+- seed=0
+- workers=1
