@@ -1,0 +1,4 @@
+- protocol=search
+- method=cne
+- seed=1
+- workers=1
