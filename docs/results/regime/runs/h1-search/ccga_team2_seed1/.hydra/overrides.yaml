@@ -1,0 +1,4 @@
+- protocol=search
+- method=ccga
+- seed=1
+- workers=1
