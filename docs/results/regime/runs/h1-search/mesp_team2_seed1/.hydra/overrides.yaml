@@ -1,0 +1,4 @@
+- protocol=search
+- method=mesp
+- seed=1
+- workers=1
