@@ -1,0 +1,4 @@
+- protocol=search
+- method=cne
+- seed=2
+- workers=1
