@@ -1,0 +1,4 @@
+- protocol=search
+- method=cone
+- seed=1
+- workers=1
