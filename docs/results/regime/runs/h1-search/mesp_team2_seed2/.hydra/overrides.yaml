@@ -1,0 +1,4 @@
+- protocol=search
+- method=mesp
+- seed=2
+- workers=1
