@@ -1,0 +1,4 @@
+- protocol=search
+- method=ccga
+- seed=2
+- workers=1
