@@ -1,0 +1,4 @@
+- protocol=search
+- method=cne
+- seed=3
+- workers=1
