@@ -1,0 +1,4 @@
+- protocol=search
+- method=cone
+- seed=2
+- workers=1
