@@ -221,9 +221,10 @@ def test_a_run_records_its_cpu_and_numpy_kernels_and_a_resume_on_other_kernels_w
     recorded = json.loads(path.read_text())
     assert recorded["numpy_simd"] == " ".join(f for f in __cpu_dispatch__ if __cpu_features__.get(f))
     assert recorded["cpu"] and isinstance(recorded["cpu"], str)
-    path.write_text(json.dumps({**recorded, "numpy_simd": "X86_V3 X86_V4 AVX512_ICL", "cpu": "Other CPU"}))
+    other = "X86_V3" if recorded["numpy_simd"] == "X86_V3 X86_V4 AVX512_ICL" else "X86_V3 X86_V4 AVX512_ICL"
+    path.write_text(json.dumps({**recorded, "numpy_simd": other, "cpu": "Other CPU"}))  # other than this host's
     code, _, err = cli(capsys, f"resume={finished_run}")
-    assert code == 0 and err.count("\n") == 1 and "numpy_simd X86_V3 X86_V4 AVX512_ICL ->" in err, err
+    assert code == 0 and err.count("\n") == 1 and f"numpy_simd {other} ->" in err, err
     assert "cpu Other CPU ->" in err and "may differ" in err
     path.write_text(json.dumps(recorded))
 
