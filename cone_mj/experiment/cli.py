@@ -62,8 +62,17 @@ def _check_not_a_sweep(overrides: list[str]) -> None:
 
 
 # -- composing without running (tests, notebooks) ----------------------------------------------
+_COMPOSE_LOCK = threading.Lock()  # Hydra's GlobalHydra is one per process: threads compose one at a time
+
+
 def compose(overrides: list[str]):
-    """The composed config (DictConfig) of one job, with Hydra's compose API; UsageError (one line) otherwise."""
+    """The composed config (DictConfig) of one job, with Hydra's compose API; UsageError (one line) otherwise.
+    Safe from several threads at once (two campaign queues in one process): they take turns."""
+    with _COMPOSE_LOCK:
+        return _compose(overrides)
+
+
+def _compose(overrides: list[str]):
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra

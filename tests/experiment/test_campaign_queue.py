@@ -146,10 +146,13 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC)  # four new jobs
     work, ran = tmp_path / "work", []
+    both_running = threading.Barrier(2)  # the first two jobs overlap, one in each queue, however slow the host
 
     def run_stub(cmd, env, log, q):
         arg = dict(a.split("=", 1) for a in cmd if "=" in a)
         ran.append(Path(arg["hydra.run.dir"]).name)
+        if len(ran) <= 2:
+            both_running.wait(timeout=20)
         time.sleep(0.3)
         fake_run(Path(arg["hydra.run.dir"]), arg["method"], int(arg["seed"]), 1, finished=True)
         return 0

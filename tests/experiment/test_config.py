@@ -195,3 +195,29 @@ def test_the_largest_seed_runs_and_resumes(tmp_path, monkeypatch, capsys):
     [run] = run_dirs(tmp_path)
     code, out, err = cli(capsys, f"resume={run}")
     assert code == 0 and "already finished" in out, err
+
+
+def test_compose_from_several_threads_at_once_succeeds_in_each():
+    """Hydra's GlobalHydra is one per process: two campaign queues in one process (threads) composed at once and one
+    failed with 'GlobalHydra is already initialized' (CI, stop 33). compose holds a lock, so each thread gets its config."""
+    import threading
+
+    from cone_mj.experiment.cli import compose
+
+    barrier, errors, seeds = threading.Barrier(6), [], []
+
+    def work(seed):
+        barrier.wait()
+        try:
+            for _ in range(5):
+                seeds.append(compose([f"seed={seed}"]).seed)
+        except Exception as e:  # noqa: BLE001 - any failure in a thread is the bug
+            errors.append(repr(e))
+
+    threads = [threading.Thread(target=work, args=(s,)) for s in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors[:2]
+    assert sorted(seeds) == sorted(s for s in range(6) for _ in range(5))
