@@ -66,8 +66,7 @@ _COMPOSE_LOCK = threading.Lock()  # Hydra's GlobalHydra is one per process: thre
 
 
 def compose(overrides: list[str]):
-    """The composed config (DictConfig) of one job, with Hydra's compose API; UsageError (one line) otherwise.
-    Safe from several threads at once (two campaign queues in one process): they take turns."""
+    """The composed config (DictConfig) of one job (Hydra's compose API; threads take turns); UsageError otherwise."""
     with _COMPOSE_LOCK:
         return _compose(overrides)
 
