@@ -3,7 +3,9 @@
 SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focus, against}) is judged on the
 report's runs.csv and baselines.csv (cone-mj-report's tidy runs and the baselines' rows): its runs are those committed under
 `runs/<experiment>/`, `against` names another folder of runs/ whose methods are the rivals (else the experiment's
-own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per verdict.
+own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per verdict; `--value` judges
+another column (e.g. test_fitness, the training fitness on the held-out lifetimes) into DIR/verdicts_<value>.*,
+beside the capture verdicts, not over them.
 """
 
 from __future__ import annotations
@@ -128,6 +130,7 @@ def _regulation_of(regulation: pd.DataFrame | None, folder: str) -> pd.DataFrame
 
 
 NEEDED = ("method", "path", "complete", "seed", "task_tag", "protocol")
+DEFAULT_VALUE = "test_capture_fitness"  # the paper's fitness, held out: the verdicts the campaign READMEs quote
 
 
 def _read(path: Path, needed: tuple[str, ...]) -> pd.DataFrame:
@@ -149,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     ap.add_argument("spec", help="the campaign.yaml")
     ap.add_argument("--report", required=True, help="a cone-mj-report output folder of the campaign's runs")
-    ap.add_argument("--value", default="test_capture_fitness", choices=["test_capture_fitness", "best_fitness"])
+    ap.add_argument("--value", default=DEFAULT_VALUE, choices=[DEFAULT_VALUE, "test_fitness", "best_fitness"])
     args = ap.parse_args(argv)
     report = Path(args.report)
     try:
@@ -171,9 +174,10 @@ def main(argv: list[str] | None = None) -> int:
     table_ = pd.DataFrame([{"experiment": j.name, "verdict": j.verdict.word, "sentence": j.verdict.sentence,
                             "seeds_needed": j.verdict.seeds_needed, "hours_per_seed": j.hours_per_seed,
                             "runs": j.runs, "core_hours": j.core_hours} for j in judged])  # fmt: skip
+    stem = "verdicts" if args.value == DEFAULT_VALUE else f"verdicts_{args.value}"
     try:  # whole files or none (a full disk, a kill): the previous verdicts stay
-        rundir.atomic_write(report / "verdicts.md", markdown(judged, args.value, regulation).encode())
-        rundir.atomic_write(report / "verdicts.csv", table_.to_csv(index=False).encode())
+        rundir.atomic_write(report / f"{stem}.md", markdown(judged, args.value, regulation).encode())
+        rundir.atomic_write(report / f"{stem}.csv", table_.to_csv(index=False).encode())
     except OSError as e:
         print(f"{PROG}: error: cannot write into {report}: {one_line(e)}", file=sys.stderr)
         return 2

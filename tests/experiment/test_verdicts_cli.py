@@ -86,6 +86,25 @@ def test_each_hypothesis_is_judged_and_written(report, capsys):
     assert h3.count("| cone_team2_seed") == 3 and "| 150 |" in h3
 
 
+def test_another_value_is_judged_beside_the_capture_verdicts_not_over_them(report, capsys):
+    """--value test_fitness (the training fitness held out, which still orders methods whose capture is all 0, as in
+    H1) writes verdicts_test_fitness.*; the capture verdicts.md, written first, stays as it was."""
+    for name in ("runs.csv", "baselines.csv"):
+        frame = pd.read_csv(report / name)
+        flipped = frame["method"].eq("cone") & frame["path"].astype(str).str.contains("/h2/")
+        frame.assign(test_fitness=frame["test_capture_fitness"].where(~flipped, 100.0)).to_csv(report / name, index=False)
+    spec = str(report.parent / "campaign.yaml")
+    assert main([spec, "--report", str(report)]) == 0
+    capture = (report / "verdicts.md").read_text()
+    capsys.readouterr()
+    assert main([spec, "--report", str(report), "--value", "test_fitness"]) == 0
+    assert capsys.readouterr().out.startswith("h2: supported: cone is significantly above cne")
+    assert (report / "verdicts.md").read_text() == capture and "**refuted: cone is significantly below cne" in capture
+    assert pd.read_csv(report / "verdicts.csv")["verdict"].iloc[0] == "refuted"
+    assert pd.read_csv(report / "verdicts_test_fitness.csv")["verdict"].iloc[0] == "supported"
+    assert (report / "verdicts_test_fitness.md").read_text().startswith("# Verdicts (test_fitness of each run's")
+
+
 def test_the_family_table_holds_the_rivals_among_themselves(report):
     runs = pd.read_csv(report / "runs.csv")
     extra = runs[(runs["path"].str.contains("/h2/")) & (runs["method"] == "cne")].assign(method="mesp")
