@@ -1,0 +1,4 @@
+- protocol=search
+- method=ccga
+- seed=3
+- workers=1
