@@ -1,0 +1,4 @@
+- protocol=search
+- method=mesp
+- seed=3
+- workers=1
