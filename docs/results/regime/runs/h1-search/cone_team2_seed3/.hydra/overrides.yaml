@@ -1,0 +1,4 @@
+- protocol=search
+- method=cone
+- seed=3
+- workers=1
