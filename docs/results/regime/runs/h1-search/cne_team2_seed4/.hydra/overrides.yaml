@@ -1,0 +1,4 @@
+- protocol=search
+- method=cne
+- seed=4
+- workers=1
