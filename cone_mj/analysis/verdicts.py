@@ -30,7 +30,7 @@ class Verdict:
     pairs: pd.DataFrame  # the focus method against each rival (stats.PAIR_COLUMNS)
     family: pd.DataFrame  # every pair of the family the threshold divides by (the paper's table of tests)
     baselines: pd.DataFrame  # the focus method against each baseline
-    seeds_needed: float | None  # per method, for a decisive run (undecided only); inf: equal means
+    seeds_needed: float | None  # per method, for a decisive run (undecided only); inf: equal means or over MAX_SEEDS
     sentence: str
 
 
@@ -95,7 +95,7 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
     everyone = {focus: own[focus], **others, **base}
     order = sorted(((s, float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else math.nan, len(v),
                      stats.ks_normal(v)[1]) for s, v in everyone.items()), key=lambda r: -r[1])  # fmt: skip
-    needed = None
+    needed, equal = None, False
     if pairs.empty:
         word, why = "undecided", "there is no rival to compare with"
     elif below.any():
@@ -108,11 +108,14 @@ def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", r
         open_ = pairs[~above]
         needs = [seeds_for_power(d, threshold) for d in open_["cohens_d"]]
         needed = math.nan if any(math.isnan(n) for n in needs) else max(needs)
+        equal = any(d == 0 for d in open_["cohens_d"])  # inf from equal means, not from a d too small to show
         why = "not significantly different from " + ", ".join(_p(r) for r in open_.itertuples())
     sentence = f"{word}: {focus} is {why} (t-test at {threshold:.3g}, {family} comparisons)"
     if needed is not None:
         sentence += ("; too few runs to estimate what would decide it" if math.isnan(needed) else
-                     "; no number of seeds decides it (equal means)" if math.isinf(needed) else
+                     "; no number of seeds decides it (equal means)" if math.isinf(needed) and equal else
+                     f"; no campaign decides it (over {MAX_SEEDS:,} seeds per method at the measured effect sizes)"
+                     if math.isinf(needed) else
                      f"; a decisive run needs about {needed:.0f} seeds per method at the measured effect sizes")  # fmt: skip
     return Verdict(word, order, pairs, family_, baselines, needed, sentence + ".")
 

@@ -54,6 +54,18 @@ def test_overlapping_runs_are_undecided_with_the_seeds_a_decisive_run_needs():
     assert f"about {v.seeds_needed:.0f} seeds per method" in v.sentence
 
 
+def test_a_difference_too_small_for_any_campaign_is_not_called_equal_means():
+    """d = 0.03 (H1's training fitness, CONE vs CCGA) needs more than MAX_SEEDS seeds: the sentence says so, and
+    keeps "equal means" for means that are equal (H1's held-out capture, all 0)."""
+    tiny = verdicts.judge(frame({"cone": [10.0, 12, 8, 10.3], "ccga": [10.0, 12, 8, 10.2]}), "cone")
+    assert tiny.word == "undecided" and 0 < abs(float(tiny.pairs["cohens_d"].iloc[0])) < 0.05
+    assert "equal means" not in tiny.sentence
+    assert tiny.sentence.endswith(f"no campaign decides it (over {verdicts.MAX_SEEDS:,} seeds per method at the "
+                                  "measured effect sizes).")  # fmt: skip
+    zero = verdicts.judge(frame({"cone": [0.0, 0, 0], "cne": [0.0, 0, 0], "ccga": [0.0, 1.6, 0]}), "cone")
+    assert zero.sentence.endswith("no number of seeds decides it (equal means).")
+
+
 def test_rivals_from_another_experiment_set_the_family():
     lab = frame({m: [10.0 + i for i in range(5)] for m in ("cne", "ccga", "mesp", "cone")})
     v = verdicts.judge(frame({"cone": [50.0, 52, 49, 51, 50]}), "cone", rivals=lab)
