@@ -35,7 +35,8 @@ class Verdict:
 
 
 def seeds_for_power(d: float, threshold: float, power: float = POWER) -> float:
-    """Seeds per group for a two-sided two-sample t-test at `threshold` to detect |d| with `power` (inf if d = 0)."""
+    """Seeds per group for a two-sided two-sample t-test at `threshold` to detect |d| with `power` (inf if d = 0 or
+    if more than MAX_SEEDS would be needed)."""
     d = abs(float(d))
     if math.isnan(d):  # fewer than two runs in a group: no estimate
         return math.nan
