@@ -1,0 +1,4 @@
+- protocol=search
+- method=mesp
+- seed=4
+- workers=1
