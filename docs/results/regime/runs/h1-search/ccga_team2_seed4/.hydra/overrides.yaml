@@ -1,0 +1,4 @@
+- protocol=search
+- method=ccga
+- seed=4
+- workers=1
