@@ -1,0 +1,4 @@
+- protocol=search
+- method=cone
+- seed=4
+- workers=1
