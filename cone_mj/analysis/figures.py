@@ -60,25 +60,46 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def split_series(series: str) -> tuple[str, str]:
+    """`cone [protocol=lab, protocol.generations=150]` -> (`cone`, `protocol=lab, protocol.generations=150`): the
+    method or baseline and its context (sections.series_of), empty for a plain name."""
+    base, _, context = str(series).partition(" [")
+    return base, context.removesuffix("]")
+
+
+def _context_text(task: str, context: str) -> str:
+    """A group's caption: the task and its context one key per line, without the `protocol.` prefix."""
+    return "\n".join([task, *(part.replace("protocol.", "") for part in context.split(", ") if part)])
+
+
 def learning_curves(generations: pd.DataFrame, path: Path, methods: list[str], title: str, by: str = "method") -> Path:
-    """Best, max capture and mean capture fitness per generation per method (or other series `by`): mean and a
-    95 % bootstrap band over seeds."""
-    colors = _colors(methods)
-    fig, axes = plt.subplots(1, len(CURVES), figsize=(4.2 * len(CURVES), 3.4))
-    for ax, (col, label) in zip(axes, CURVES, strict=True):
-        for m in methods:
-            rows = generations[generations[by] == m]
-            if rows.empty or col not in rows:
-                continue
-            b = band(rows, col)
-            n = rows["seed"].nunique()
-            ax.plot(b.index, b["mean"], color=colors[m], label=f"{m} ({n} seed{'s' * (n != 1)})")
-            ax.fill_between(b.index, b["low"], b["high"], color=colors[m], alpha=0.2, linewidth=0)
-        ax.set_xlabel("generation")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
+    """Best, max capture and mean capture fitness per generation per method: mean and a 95 % bootstrap band over
+    seeds; a row of panels per context (the bracketed part of a series name), so runs of different arenas or
+    budgets are not drawn over each other; the legend beside the panels, never over them."""
+    names = list(dict.fromkeys(split_series(m)[0] for m in methods))
+    contexts = list(dict.fromkeys(split_series(m)[1] for m in methods if (generations[by] == m).any())) or [""]
+    colors = _colors(names)
+    fig, axes = plt.subplots(len(contexts), len(CURVES), figsize=(4.2 * len(CURVES) + 1.6, 3.0 * len(contexts) + 0.4),
+                             squeeze=False)  # fmt: skip
+    for row, context in zip(axes, contexts, strict=True):
+        for ax, (col, label) in zip(row, CURVES, strict=True):
+            for m in methods:
+                name, ctx = split_series(m)
+                rows = generations[generations[by] == m]
+                if ctx != context or rows.empty or col not in rows:
+                    continue
+                b = band(rows, col)
+                n = rows["seed"].nunique()
+                ax.plot(b.index, b["mean"], color=colors[name], label=f"{name} ({n} seed{'s' * (n != 1)})")
+                ax.fill_between(b.index, b["low"], b["high"], color=colors[name], alpha=0.2, linewidth=0)
+            ax.set_xlabel("generation")
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        if context:
+            row[0].set_title(context.replace("protocol.", ""), fontsize=8, loc="left")
+        if row[0].lines:
+            row[-1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.suptitle(f"{title}: mean over seeds, 95 % bootstrap band")
     return _save(fig, path)
 
@@ -109,46 +130,56 @@ def _baseline_of(series: str, baselines) -> str | None:
 
 def bars(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], path: Path, ylabel: str,
          title: str, by: str = "method", baselines=()) -> Path:  # fmt: skip
-    """Grouped bars (Fig. 14/15 style): mean per task and method, sd error bars, '*' over a method that is
-    significantly above every other one (t-test at the Bonferroni threshold). Series named in `baselines` are
-    grey hatched bars, and the heuristic team's mean is a dashed line across its task's group, so a reader sees
-    at once which methods beat the hand-written chaser."""
+    """Grouped bars (Fig. 14/15 style), written to `path`: see bars_figure."""
+    return _save(bars_figure(table, pairs, methods, ylabel, title, by=by, baselines=baselines), path)
+
+
+def bars_figure(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[str], ylabel: str, title: str,
+                by: str = "method", baselines=()):  # fmt: skip
+    """Mean per method with sd error bars, a group of bars per task and context (the bracketed part of a series
+    name), '*' over a method significantly above every other one of its group (t-test at the Bonferroni
+    threshold). Series named in `baselines` are grey hatched bars, and the heuristic team's mean is a dashed line
+    across its own group, so a reader sees at once which methods beat the hand-written chaser."""
+    names = list(dict.fromkeys(split_series(m)[0] for m in methods))
     tasks = list(dict.fromkeys(table["task_tag"]))
-    colors = _colors([m for m in methods if not _baseline_of(m, baselines)])
-    colors.update({m: BASELINE_STYLE[_baseline_of(m, baselines)][0] for m in methods if _baseline_of(m, baselines)})
-    width = 0.8 / max(len(methods), 1)
-    fig, ax = plt.subplots(figsize=(max(6.5, 0.35 * len(tasks) * max(len(methods), 2) + 2), 4.0))
+    contexts = list(dict.fromkeys(split_series(m)[1] for m in methods))
+    table = table[table[by].isin(methods)].assign(_name=lambda t: t[by].map(lambda s: split_series(s)[0]),
+                                                  _context=lambda t: t[by].map(lambda s: split_series(s)[1]))  # fmt: skip
+    groups = sorted(set(zip(table["task_tag"], table["_context"], strict=True)),
+                    key=lambda g: (tasks.index(g[0]), contexts.index(g[1])))  # fmt: skip
+    colors = _colors([n for n in names if not _baseline_of(n, baselines)])
+    colors.update({n: BASELINE_STYLE[_baseline_of(n, baselines)][0] for n in names if _baseline_of(n, baselines)})
+    most = max([int(((table["task_tag"] == t) & (table["_context"] == c)).sum()) for t, c in groups] + [2])
+    width = 0.8 / most
+    fig, ax = plt.subplots(figsize=(max(6.5, 0.3 * len(groups) * most + 3.5), 4.2))
     top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0
     top = top if top > 0 else 1.0
-    for j, m in enumerate(methods):
-        rows = table[table[by] == m].set_index("task_tag")
-        xs = [i + (j - (len(methods) - 1) / 2) * width for i, t in enumerate(tasks) if t in rows.index]
-        here = [t for t in tasks if t in rows.index]
-        if not here:
-            continue
-        means, sds = rows.loc[here, "mean"].to_numpy(float), rows.loc[here, "sd"].fillna(0).to_numpy(float)
-        kind = _baseline_of(m, baselines)
-        ax.bar(xs, means, width, yerr=sds, capsize=3, color=colors[m], label=m,
-               hatch=BASELINE_STYLE[kind][1] if kind else None, edgecolor="dimgrey" if kind else None)  # fmt: skip
-        if kind == "heuristic":
-            for i, t in enumerate(tasks):
-                if t in rows.index:
-                    ax.hlines(float(rows.loc[t, "mean"]), i - 0.45, i + 0.45, colors="black", linestyles="--",
-                              linewidth=1, label="heuristic team (mean)" if i == tasks.index(here[0]) else None)  # fmt: skip
-        for x, t, mean, sd in zip(xs, here, means, sds, strict=True):
-            if kind:
-                continue
-            present = [s for s in table.loc[table["task_tag"] == t, by] if not _baseline_of(s, baselines)]
-            mark = _marks(pairs, t, m, present)
+    labelled: set[str] = set()
+    for i, (task, context) in enumerate(groups):
+        rows = table[(table["task_tag"] == task) & (table["_context"] == context)]
+        rows = rows.set_index("_name").loc[[n for n in names if n in set(rows["_name"])]]
+        present = [s for s in rows[by] if not _baseline_of(s, baselines)]
+        for j, (name, r) in enumerate(rows.iterrows()):
+            x, mean, sd = i + (j - (len(rows) - 1) / 2) * width, float(r["mean"]), float(np.nan_to_num(r["sd"]))
+            kind = _baseline_of(name, baselines)
+            ax.bar(x, mean, width, yerr=sd, capsize=3, color=colors[name], label=None if name in labelled else name,
+                   hatch=BASELINE_STYLE[kind][1] if kind else None, edgecolor="dimgrey" if kind else None)  # fmt: skip
+            labelled.add(name)
+            if kind == "heuristic":
+                ax.hlines(mean, i - 0.45, i + 0.45, colors="black", linestyles="--", linewidth=1,
+                          label=None if "line" in labelled else "heuristic team (mean)")  # fmt: skip
+                labelled.add("line")
+            mark = "" if kind else _marks(pairs, task, r[by], present)
             if mark:
                 ax.text(x, mean + sd + 0.03 * top, mark, ha="center", va="bottom", fontsize=12)
-    ax.set_xticks(range(len(tasks)), tasks)
+    ax.set_xticks(range(len(groups)), [_context_text(t, c) for t, c in groups], fontsize=8)
     ax.set_ylabel(ylabel)
-    ax.set_ylim(0, top * (1.4 if baselines else 1.15))  # room for the legend above the bars
+    ax.set_ylim(0, top * 1.15)
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=8, ncol=min(len(methods), 5))
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(title, fontsize=10)
-    return _save(fig, path)
+    fig.tight_layout()  # room for the legend beside the axes
+    return fig
 
 
 def composition(populations: pd.DataFrame, path: Path, methods: list[str], title: str, by: str = "method") -> Path:
@@ -165,7 +196,9 @@ def composition(populations: pd.DataFrame, path: Path, methods: list[str], title
             if "S" in part and part["S"].notna().any():
                 b = band(part, "S")
                 ax_s.plot(b.index, b["mean"], color=pop_colors[i])
-        ax_s.set_ylabel(f"{m}\nS (mean over seeds)", fontsize=8)
+        name, context = split_series(m)
+        ax_s.set_title(f"{name}  {context.replace('protocol.', '')}".strip(), fontsize=8, loc="left")
+        ax_s.set_ylabel("S (mean over seeds)", fontsize=8)
         ax_s.set_ylim(0, 1)
         ax_s.grid(alpha=0.3)
         if "label" in rows:
@@ -184,7 +217,7 @@ def composition(populations: pd.DataFrame, path: Path, methods: list[str], title
     fig.legend(handles, names, loc="lower center", ncol=min(len(names), 8), fontsize=8, frameon=False)
     fig.suptitle(f"{title}: S per population (left), behaviour labels of the populations' fittest controllers (right)",
                  fontsize=10)  # fmt: skip
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.tight_layout(rect=(0, 0.9 / fig.get_figheight(), 1, 1 - 0.5 / fig.get_figheight()))  # legend below, title above
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
