@@ -151,7 +151,7 @@ def bars_figure(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[s
     colors.update({n: BASELINE_STYLE[_baseline_of(n, baselines)][0] for n in names if _baseline_of(n, baselines)})
     most = max([int(((table["task_tag"] == t) & (table["_context"] == c)).sum()) for t, c in groups] + [2])
     width = 0.8 / most
-    fig, ax = plt.subplots(figsize=(max(6.5, 0.3 * len(groups) * most + 3.5), 4.2))
+    fig, ax = plt.subplots(figsize=(max(8.0, 0.3 * len(groups) * most + 3.5), 4.2))
     top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0
     top = top if top > 0 else 1.0
     labelled: set[str] = set()

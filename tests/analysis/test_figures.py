@@ -75,3 +75,17 @@ def test_learning_curves_draw_a_row_per_context_with_plain_method_names(monkeypa
     for ax in axes:
         assert [line.get_label() for line in ax.lines] == ["cne (2 seeds)", "cone (2 seeds)"]
     figures.plt.close(made[0])
+
+
+def test_the_report_title_of_a_one_group_figure_is_not_cut_at_the_edges():
+    t = bar_table()
+    t = t[t["series"].str.endswith(f"[{LAB}]") & (t["task_tag"] == "team2")]
+    title = ("Fig. 14-style: held-out capture fitness of each run's fittest team\n"
+             "mean and sd over runs; * = significantly above every other (t-test, Bonferroni)")
+    fig = figures.bars_figure(t, None, list(t["series"]), "capture", title, by="series",
+                              baselines=("heuristic", "random"))
+    fig.canvas.draw()
+    box = fig.axes[0].title.get_window_extent()
+    assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1
+    figures.plt.close(fig)
+
