@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
+from cone_mj.analysis.series import name_of, split_series  # noqa: E402
 from cone_mj.tasks.behaviour import LABELS  # noqa: E402
 
 CURVES = (("best_fitness", "best fitness"), ("max_capture_fitness", "max capture fitness"),
@@ -60,16 +61,14 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def split_series(series: str) -> tuple[str, str]:
-    """`cone [protocol=lab, protocol.generations=150]` -> (`cone`, `protocol=lab, protocol.generations=150`): the
-    method or baseline and its context (sections.series_of), empty for a plain name."""
-    base, _, context = str(series).partition(" [")
-    return base, context.removesuffix("]")
+def _short(context: str) -> str:
+    """A context as a caption: its keys without the `protocol.` prefix."""
+    return context.replace("protocol.", "")
 
 
 def _context_text(task: str, context: str) -> str:
-    """A group's caption: the task and its context one key per line, without the `protocol.` prefix."""
-    return "\n".join([task, *(part.replace("protocol.", "") for part in context.split(", ") if part)])
+    """A group's caption: the task and its context one key per line."""
+    return "\n".join([task, *(part for part in _short(context).split(", ") if part)])
 
 
 def learning_curves(generations: pd.DataFrame, path: Path, methods: list[str], title: str, by: str = "method") -> Path:
@@ -97,7 +96,7 @@ def learning_curves(generations: pd.DataFrame, path: Path, methods: list[str], t
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
         if context:
-            row[0].set_title(context.replace("protocol.", ""), fontsize=8, loc="left")
+            row[0].set_title(_short(context), fontsize=8, loc="left")
         if row[0].lines:
             row[-1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.suptitle(f"{title}: mean over seeds, 95 % bootstrap band")
@@ -124,7 +123,7 @@ def _marks(pairs: pd.DataFrame, task, method: str, present: list[str]) -> str:
 
 
 def _baseline_of(series: str, baselines) -> str | None:
-    name = series.split(" [")[0]
+    name = name_of(series)
     return name if name in baselines else None
 
 
@@ -149,7 +148,7 @@ def bars_figure(table: pd.DataFrame, pairs: pd.DataFrame | None, methods: list[s
                     key=lambda g: (tasks.index(g[0]), contexts.index(g[1])))  # fmt: skip
     colors = _colors([n for n in names if not _baseline_of(n, baselines)])
     colors.update({n: BASELINE_STYLE[_baseline_of(n, baselines)][0] for n in names if _baseline_of(n, baselines)})
-    most = max([int(((table["task_tag"] == t) & (table["_context"] == c)).sum()) for t, c in groups] + [2])
+    most = max(int(table.groupby(["task_tag", "_context"]).size().max()) if len(table) else 0, 2)  # bars in a group
     width = 0.8 / most
     fig, ax = plt.subplots(figsize=(max(8.0, 0.3 * len(groups) * most + 3.5), 4.2))
     top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0
@@ -197,7 +196,7 @@ def composition(populations: pd.DataFrame, path: Path, methods: list[str], title
                 b = band(part, "S")
                 ax_s.plot(b.index, b["mean"], color=pop_colors[i])
         name, context = split_series(m)
-        ax_s.set_title(f"{name}  {context.replace('protocol.', '')}".strip(), fontsize=8, loc="left")
+        ax_s.set_title(f"{name}  {_short(context)}".strip(), fontsize=8, loc="left")
         ax_s.set_ylabel("S (mean over seeds)", fontsize=8)
         ax_s.set_ylim(0, 1)
         ax_s.grid(alpha=0.3)

@@ -30,10 +30,10 @@ from cone_mj.analysis.sections import (
     idle_section,
     regulation_section,
     runs_section,
-    series_of,
     stats_section,
     tests_of,
 )
+from cone_mj.analysis.series import name_of, series_of
 from cone_mj.analysis.teams import setup_of
 from cone_mj.core.progress import bar
 
@@ -50,7 +50,7 @@ def _figures(runs: Runs, figdir: Path, context: list[str], scored: Runs | None =
     order += [m for m in dict.fromkeys(runs.runs["method"]) if m not in order]
     order += [b for b in BASELINES if b not in order]
     series = sorted(set(gens["series"]) | set(done["series"]),
-                    key=lambda s: (order.index(s.split(" [")[0]), s))  # fmt: skip
+                    key=lambda s: (order.index(name_of(s)), s))  # fmt: skip
     jobs = []
     for task in dict.fromkeys(runs.runs["task_tag"]):
         g, p = gens[gens["task_tag"] == task], pops[pops["task_tag"] == task]
@@ -68,7 +68,7 @@ def _figures(runs: Runs, figdir: Path, context: list[str], scored: Runs | None =
         data = done[done["method"].isin(shown)]
         if "test_capture_fitness" not in data or data["test_capture_fitness"].isna().all():
             continue
-        fam_series = [s for s in series if s.split(" [")[0] in shown]
+        fam_series = [s for s in series if name_of(s) in shown]
         table_ = tests_of(data, shown, [], "test_capture_fitness", group="series", within=["task_tag"])[0]
         pairs = tests_of(data[data["method"].isin(family)], family, [], "test_capture_fitness", group="series",
                        within=["task_tag"])[1]  # fmt: skip

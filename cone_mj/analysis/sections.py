@@ -68,14 +68,6 @@ def families(methods: list[str]) -> list[tuple[str, list[str]]]:
     return out
 
 
-def series_of(frame: pd.DataFrame, context: list[str]) -> pd.Series:
-    """Method plus the varying context (e.g. `cone [idle_exclusion=True]`), a line or bar per value."""
-    if not context:
-        return frame["method"].astype(str)
-    extra = frame[context].astype(str).apply(lambda r: ", ".join(f"{k}={v}" for k, v in r.items()), axis=1)
-    return frame["method"].astype(str) + " [" + extra + "]"
-
-
 # -- sections -------------------------------------------------------------------------------------------
 def runs_section(runs: Runs) -> list[str]:
     cols = ["run", "method", "task_tag", "seed", *context_keys(runs), "complete", "generations_done",

@@ -18,6 +18,7 @@ from scipy import stats as sps
 
 from cone_mj.analysis import stats
 from cone_mj.analysis.baselines import BASELINES
+from cone_mj.analysis.series import name_of
 
 POWER = 0.8
 MAX_SEEDS = 10_000  # beyond this a difference is treated as none a campaign could show
@@ -51,7 +52,7 @@ def seeds_for_power(d: float, threshold: float, power: float = POWER) -> float:
 
 
 def _is_baseline(series: str) -> bool:
-    return series.split(" [")[0] in BASELINES
+    return name_of(series) in BASELINES
 
 
 def _values(frame: pd.DataFrame, value: str) -> dict[str, np.ndarray]:

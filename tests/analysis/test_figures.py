@@ -3,6 +3,7 @@
 import numpy as np
 import pandas as pd
 
+from cone_mj.analysis import figures
 from cone_mj.analysis.figures import band
 
 
@@ -28,8 +29,6 @@ def test_one_run_has_no_band_and_the_band_is_reproducible():
 
 
 # -- the figures' layout: one group (bars) or row (curves) per context, legends beside the plots ----------------
-from cone_mj.analysis import figures  # noqa: E402
-
 LAB, SEARCH = "protocol=lab, protocol.arena_side=0.8", "protocol=search, protocol.arena_side=2.0"
 
 
@@ -88,4 +87,3 @@ def test_the_report_title_of_a_one_group_figure_is_not_cut_at_the_edges():
     box = fig.axes[0].title.get_window_extent()
     assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1
     figures.plt.close(fig)
-

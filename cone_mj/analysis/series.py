@@ -1,0 +1,26 @@
+"""A series name, `method [key=value, ...]`: a method or baseline plus the context keys that split the data sets
+(a line, a bar or a row of the report per value). One module writes and reads the form."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+
+def series_of(frame: pd.DataFrame, context: list[str]) -> pd.Series:
+    """Method plus the varying context (e.g. `cone [idle_exclusion=True]`), a line or bar per value."""
+    if not context:
+        return frame["method"].astype(str)
+    extra = frame[context].astype(str).apply(lambda r: ", ".join(f"{k}={v}" for k, v in r.items()), axis=1)
+    return frame["method"].astype(str) + " [" + extra + "]"
+
+
+def split_series(series: str) -> tuple[str, str]:
+    """`cone [protocol=lab, protocol.generations=150]` -> (`cone`, `protocol=lab, protocol.generations=150`): the
+    method or baseline and its context, empty for a plain name."""
+    base, _, context = str(series).partition(" [")
+    return base, context.removesuffix("]")
+
+
+def name_of(series: str) -> str:
+    """The method or baseline of a series name."""
+    return split_series(series)[0]
