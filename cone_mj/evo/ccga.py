@@ -18,6 +18,7 @@ import dataclasses
 import numpy as np
 
 from cone_mj.core import checks
+from cone_mj.evo.credit import CREDIT
 from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, n_elite, rank
 from cone_mj.evo.params import EvoParams
@@ -30,12 +31,14 @@ class CCGAParams(EvoParams):
     elite_evaluation: bool = True  # Sect. 3.7: re-evaluate elite genotypes next to random elites
     elite_evaluations: int | None = None  # teams per generation; None: CONE's count, floor(f * (P // u))
     elite_evaluation_overwrites: bool = True  # the re-evaluation replaces the elite genotype's fitness
+    credit: str = "focal"  # focal (the paper's text) | participations (ESP's rule); cone_mj.evo.credit
 
 
     def __post_init__(self):
         super().__post_init__()
         for name in ("elite_evaluation", "elite_evaluation_overwrites"):
             checks.boolean(name, getattr(self, name))
+        checks.choice("credit", self.credit, CREDIT)
         if self.elite_evaluations is None:
             object.__setattr__(
                 self,
@@ -74,6 +77,7 @@ class CCGA(Method):
             t = np.arange(n * size)
             idx[t, t // size] = t % size
             self._idx = idx
+            self._participants.append(idx)
             return "genotypes", st.genomes[pops[None, :], idx]
         if phase == 1 and p.elite_evaluation and p.elite_evaluations > 0:
             e, t = p.n_elite, np.arange(p.elite_evaluations)
@@ -89,7 +93,11 @@ class CCGA(Method):
 
     def _receive(self, phase, result):
         t = np.arange(len(self._idx))
-        if phase == 0:
+        if phase == 0 and self.params.credit == "participations":  # genotype (i, r) in every team it plays i in
+            idx = np.concatenate(self._participants)  # (trials x T, n)
+            pops = np.arange(self.params.n_predators)
+            self._assign_participations(pops[None, :] * self.params.population_size + idx, pops[None, :])
+        elif phase == 0:
             pop = t // self.params.population_size
             self._assign((pop, self._idx[t, pop]), result, t, pop)
         elif self.params.elite_evaluation_overwrites:

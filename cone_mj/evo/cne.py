@@ -9,6 +9,7 @@ crossover, children replace the population, burst mutation.
 from __future__ import annotations
 
 import dataclasses
+from typing import ClassVar
 
 import numpy as np
 
@@ -22,6 +23,9 @@ from cone_mj.evo.specialization import specialization
 class CNEParams(EvoParams):
     """CNE settings: the shared ones (population_size default 600, Table 3's total)."""
 
+    refused: ClassVar[dict[str, str]] = {
+        "credit": "CNE has no partners: each genotype is scored by its own homogeneous team, so there is one credit",
+    }
 
     def population_for(self, scale: float = 1.0) -> int:
         """One population that spends the whole budget (Table 3's total, 600, plus CONE's elite teams)."""

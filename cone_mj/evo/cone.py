@@ -21,6 +21,7 @@ from cone_mj.evo.method import State
 from cone_mj.evo.operators import breed_between, rank
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.regulation import (
+    GDM,
     adapt_gst,
     adapt_sst,
     all_pairs,
@@ -53,7 +54,7 @@ class CONEParams(MESPParams):
     delta_sst: float = 0.05
     initial_gst: float | None = None  # None: U[0, 1] (Sect. 2.3)
     initial_sst: float | None = None
-
+    gdm: str = "pairwise"  # the genotype distance: pairwise (mean over elite pairs, today's) | centroid
 
     def __post_init__(self):
         super().__post_init__()
@@ -63,6 +64,7 @@ class CONEParams(MESPParams):
         checks.integer("sst_window", self.sst_window, 1)
         for name in ("delta_gst", "delta_sst"):
             checks.real(name, getattr(self, name), 0.0, 1.0)
+        checks.choice("gdm", self.gdm, tuple(GDM))
         for name in ("initial_gst", "initial_sst"):
             if getattr(self, name) is not None:
                 checks.real(name, getattr(self, name), 0.0, 1.0)
@@ -154,14 +156,17 @@ class CONE(MESP):
     def _breed(self, summary):
         st, p, n = self.state, self.params, self.params.n_predators
         gst, sst = st.gst, st.sst
-        pop_pairs, matches, distances = [], [], []
+        pop_pairs, matches, distances, floor = [], [], [], None
+        elites = elite_portions(st.genomes, st.fitness, p.n_elite) if n >= 2 else None
+        if n >= 2:  # the smallest distance of any sub-population pair: the floor GST is compared against
+            floor = min(d for d, *_ in candidate_distances(elites, all_pairs(n), p.gdm))
         if n >= 2 and p.between_recombination:
             S = summary["pop_S"]
             if p.use_sdm:
                 pop_pairs = sdm_candidates(S, summary["pop_label"], S < p.bst, sst)
             else:
                 pop_pairs = all_pairs(n)
-            edges = candidate_distances(elite_portions(st.genomes, st.fitness, p.n_elite), pop_pairs)
+            edges = candidate_distances(elites, pop_pairs, p.gdm)
             distances = [d for d, *_ in edges]
             matches = gdm_match(edges, gst if p.use_gdm else None)
         new = np.empty_like(st.genomes)
@@ -189,6 +194,7 @@ class CONE(MESP):
             # GDM distances of the candidate sub-population pairs, next to the GST they are compared with
             "gdm_min": float(np.min(distances)) if distances else None,
             "gdm_median": float(np.median(distances)) if distances else None,
+            "gdm_floor": floor,  # over every sub-population pair of every population pair, candidates or not
             "between_pairs": [[int(i), int(a), int(j), int(b)] for i, a, j, b, _ in matches],
         }
 

@@ -17,7 +17,9 @@ from typing import ClassVar
 
 import numpy as np
 
+from cone_mj.core import checks
 from cone_mj.core.layout import neurons_to_controller
+from cone_mj.evo.credit import CREDIT
 from cone_mj.evo.method import Method
 from cone_mj.evo.operators import breed_within, rank
 from cone_mj.evo.params import EvoParams
@@ -28,6 +30,11 @@ class MESPParams(EvoParams):
     """MESP settings: population_size is per population (Table 3: 100), split into hidden_units sub-populations."""
 
     neuron_subpopulations: ClassVar[bool] = True
+    credit: str = "focal"  # focal (the paper's text) | participations (ESP's rule); cone_mj.evo.credit
+
+    def __post_init__(self):
+        super().__post_init__()
+        checks.choice("credit", self.credit, CREDIT)
 
     def population_for(self, scale: float = 1.0) -> int:
         """Genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8; Table 3's
@@ -63,10 +70,16 @@ class MESP(Method):
         idx = st.rng.integers(m, size=(len(t), n, u))
         idx[t, t // (u * m), (t // m) % u] = t % m
         self._idx = idx
+        self._participants.append(idx)
         return "genotypes", self._controllers(idx)
 
     def _receive(self, phase, result):
-        u, m = self.params.hidden_units, self.params.group_size
+        p = self.params
+        n, u, m = p.n_predators, p.hidden_units, p.group_size
+        if p.credit == "participations":  # genotype (i, j, r) in every team whose neuron j of predator i it is
+            idx = np.concatenate(self._participants)  # (trials x T, n, u)
+            keys = (np.arange(n)[:, None] * u + np.arange(u)[None, :]) * m + idx
+            return self._assign_participations(keys.reshape(len(idx), n * u), np.repeat(np.arange(n), u)[None])
         t = np.arange(len(self._idx))
         pop, sub = t // (u * m), (t // m) % u
         self._assign((pop, sub, t % m), result, t, pop)

@@ -17,12 +17,14 @@ import numpy as np
 from cone_mj.core import checks
 from cone_mj.core.layout import N_HIDDEN, NEURON_GENES
 from cone_mj.core.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json, validation_seeds
+from cone_mj.evo.credit import participation_credit
 from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.specialization import specialization
 from cone_mj.evo.state import EvalRequest, State, pool_trials
 
-_LAYOUT_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES}  # states saved before these fields
+# states saved before these fields had these values (each applies to the methods whose Params have it)
+_FIELD_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES, "credit": "focal", "gdm": "pairwise"}
 
 
 class Method:
@@ -40,6 +42,10 @@ class Method:
             cls.Params.method = cls.name
 
     def __init__(self, params: EvoParams | None = None, *, seed: int = 0, **overrides):
+        refused = sorted(set(overrides) & set(self.Params.refused))
+        if refused:
+            raise checks.CheckError(refused[0], overrides[refused[0]], self.Params.refused[refused[0]],
+                                    f"{refused[0]} is not allowed for {self.name}: {self.Params.refused[refused[0]]}")
         if params is None:
             params = self.Params(**overrides)
         elif overrides:
@@ -116,6 +122,8 @@ class Method:
             top = float(np.max(capture))
             self._max_capture = top if math.isnan(self._max_capture) else max(self._max_capture, top)
         self.state.labels = tuple(result.labels)
+        if self._phase == 0:
+            self._phase0_result = result  # every trial's teams apart (credit=participations reads them)
         if self._phase == 0 and self.params.trials > 1:
             result = pool_trials(result, self.params.trials)
         self._receive(self._phase, result)
@@ -218,6 +226,7 @@ class Method:
 
     def _reset_generation(self) -> None:
         self._phase, self._pending, self._evaluated = 0, None, False
+        self._participants, self._phase0_result = [], None  # phase 0's team indices (one per trial), its result
         self._summary = self._validation = self._validation_capture = None
         self._validation_evaluations = 0
         self._evaluations = self._iterations = 0
@@ -231,6 +240,18 @@ class Method:
         st.switches[index] = np.asarray(result.switches)[teams, predators]
         st.possible[index] = np.asarray(result.possible)[teams, predators]
         st.label[index] = np.argmax(np.asarray(result.label_counts)[teams, predators], axis=-1)
+
+    def _assign_participations(self, keys: np.ndarray, predators: np.ndarray) -> None:
+        """credit=participations: every genotype takes the mean fitness of all phase-0 teams it took part in
+        (keys (T, k) flat genotype indices over every trial, predators the predator each plays) and their
+        summed behaviour counts."""
+        st = self.state
+        c = participation_credit(keys, predators, self._phase0_result, st.fitness.size)
+        shape = st.fitness.shape
+        st.fitness = c["fitness"].reshape(shape)
+        st.switches = c["switches"].reshape(shape)
+        st.possible = c["possible"].reshape(shape)
+        st.label = np.argmax(c["label_counts"], axis=-1).reshape(shape)
 
     def _genotype_spec(self, index: tuple) -> tuple[float, int]:
         """(S, label index) of the evaluation that set the fitness of the genotype at `index`."""
@@ -280,8 +301,7 @@ class Method:
         if d.get("method") != self.name:
             raise ValueError(f"state of method {d.get('method')!r} cannot be loaded into {self.name!r}")
         mine = json.loads(json.dumps(dataclasses.asdict(self.params)))
-        # states saved before the layout fields existed had the default layout
-        theirs = {**_LAYOUT_DEFAULTS, **json.loads(json.dumps(d["params"]))}
+        theirs = {**{k: v for k, v in _FIELD_DEFAULTS.items() if k in mine}, **json.loads(json.dumps(d["params"]))}
         if mine != theirs:
             diff = sorted(k for k in mine if mine.get(k) != theirs.get(k))
             raise ValueError(f"state was saved with different parameters: {', '.join(diff)}")

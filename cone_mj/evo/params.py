@@ -46,6 +46,7 @@ class EvoParams:
 
     method: ClassVar[str] = ""  # the registry name of the Method whose Params this is (set by Method)
     neuron_subpopulations: ClassVar[bool] = False  # MESP/CONE: one sub-population per hidden neuron
+    refused: ClassVar[dict[str, str]] = {}  # parameters other methods have that this one refuses: key -> why
 
     def __post_init__(self):
         object.__setattr__(self, "n_predators", checks.integer("n_predators", self.n_predators, 1))

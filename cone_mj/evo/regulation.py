@@ -46,11 +46,23 @@ def subpopulation_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.abs(a[..., :, None, :] - b[..., None, :, :]).mean(axis=(-3, -2, -1))
 
 
-def candidate_distances(elites: np.ndarray, pop_pairs) -> list[tuple[float, int, int, int, int]]:
-    """(distance, i, a, j, b) of every sub-population pair (i, a) x (j, b) of the candidate population pairs."""
-    edges = []
+def centroid_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The other reading of the paper's average weight difference: the mean absolute gene difference between
+    the two sub-populations' mean (elite) genotypes; 0 for two copies of one sub-population and near 0 for
+    sub-populations drawn from one distribution, growing as they diverge. Shapes as `subpopulation_distance`."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.abs(a.mean(axis=-2) - b.mean(axis=-2)).mean(axis=-1)
+
+
+GDM = {"pairwise": subpopulation_distance, "centroid": centroid_distance}  # CONEParams.gdm -> distance
+
+
+def candidate_distances(elites: np.ndarray, pop_pairs, gdm: str = "pairwise") -> list[tuple[float, int, int, int, int]]:
+    """(distance, i, a, j, b) of every sub-population pair (i, a) x (j, b) of the candidate population pairs,
+    by the genotype distance `gdm` (a key of GDM)."""
+    distance, edges = GDM[gdm], []
     for i, j in pop_pairs:
-        d = subpopulation_distance(elites[i][:, None], elites[j][None, :])  # (u, u)
+        d = distance(elites[i][:, None], elites[j][None, :])  # (u, u)
         u = d.shape[0]
         edges += [(float(d[a, b]), i, a, j, b) for a in range(u) for b in range(u)]
     return edges

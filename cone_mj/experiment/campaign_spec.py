@@ -68,9 +68,11 @@ def read_spec(path: str | Path) -> dict[str, dict]:
 
 
 def identity(config: dict) -> tuple:
-    """What makes two runs the same job: method, seed, task tag, protocol and its generations."""
+    """What makes two runs the same job: method, seed, task tag, protocol and its generations, and the method
+    parameters given (credit=participations is another job than the default)."""
+    params = tuple(sorted((str(k), str(v)) for k, v in dict(config["method"].get("params") or {}).items()))
     return (config["method"]["name"], int(config["seed"]), rundir.task_tag(config["task"]),
-            config["protocol"]["name"], int(config["protocol"]["generations"]))  # fmt: skip
+            config["protocol"]["name"], int(config["protocol"]["generations"]), params)  # fmt: skip
 
 
 def expand(spec: dict[str, dict]) -> list[Job]:

@@ -164,6 +164,8 @@ def checked_method(data: dict, task: TaskSpec) -> dict:
         if key in ("n_predators", "population_size"):
             owner = "task" if key == "n_predators" else "method.population_size"
             raise ConfigError(f"{keys[key]} is not allowed: it is set by {owner}")
+        if key in entry.Params.refused:
+            raise ConfigError(f"{keys[key]} is not allowed for {m['name']}: {entry.Params.refused[key]}")
         if key not in names:
             allowed = ", ".join(f for f in names if f not in ("n_predators", "population_size"))
             raise ConfigError(f"{keys[key]} is not a parameter of {m['name']}: allowed are {allowed}")

@@ -319,3 +319,15 @@ def test_a_commit_that_git_refuses_is_one_line_and_leaves_the_run_collected(tmp_
     assert line.startswith(f"{run}: not committed: ") and line.endswith("commit it by hand"), line
     assert "\n" not in line and (run / rundir.SUMMARY).is_file()
     assert commit_run.commit(tmp_path / "elsewhere", "m").endswith("it is in no git repository")
+
+
+def test_a_job_is_told_apart_by_its_method_parameters():
+    """E1's CONE (credit=participations) and E4's CONE (more parameters) are other jobs than the default CONE."""
+    from cone_mj.experiment.campaign_spec import identity
+
+    base = {"method": {"name": "cone", "params": {}}, "seed": 0, "task": {"name": "pursuit", "team_type": 2},
+            "protocol": {"name": "lab", "generations": 50}}
+    credit = {**base, "method": {"name": "cone", "params": {"credit": "participations"}}}
+    e4 = {**base, "method": {"name": "cone", "params": {"credit": "participations", "gdm": "centroid"}}}
+    assert len({identity(base), identity(credit), identity(e4)}) == 3
+    assert identity(base) == identity({**base, "method": {"name": "cone"}})  # configs without params
