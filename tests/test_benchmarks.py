@@ -7,6 +7,7 @@ import importlib.util
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
@@ -31,6 +32,7 @@ ARGS = {
     "behaviour_stats": ["--teams", "2", "--epochs", "1", "--iterations", "10"],
     "simd_kernels": ["--no-golden"],
     "regime": ["--tiny", "--protocols", "smoke", "--tasks", "pursuit:2"],
+    "credit": ["--tiny", "--methods", "cne", "mesp"],
     "random_baseline": ["--teams", "2", "protocol=smoke", "protocol.iterations=10", "protocol.n_epochs=1"],
     "gpu": ["--physics", "planar", "--team-types", "2", "--nworld", "2", "--iterations", "2", "--cpu-sims", "2",
             "--cpu-iterations", "2"],
@@ -52,3 +54,21 @@ def test_benchmark_runs_small_and_writes_json(name, tmp_path, capsys):
     data = json.loads(out.read_text())
     assert data, f"{name} wrote an empty JSON"
     assert capsys.readouterr().out.strip(), f"{name} printed nothing"
+
+
+def test_credit_icc_and_spearman_against_known_values():
+    credit = load("credit")
+    x = np.arange(10.0)[:, None].repeat(2, axis=1)
+    assert credit.icc1(x) == 1.0 and credit.spearman(x[:, 0], x[:, 1]) == pytest.approx(1.0)
+    # one-way ICC(1) of a textbook table (Shrout & Fleiss 1979, 6 targets x 4 judges): 0.17
+    sf = np.array([[9, 2, 5, 8], [6, 1, 3, 2], [8, 4, 6, 8], [7, 1, 2, 6], [10, 5, 6, 9], [6, 2, 4, 7]], float)
+    assert credit.icc1(sf) == pytest.approx(0.17, abs=0.005)
+    rng = np.random.default_rng(0)
+    assert abs(credit.icc1(rng.normal(size=(4000, 2)))) < 0.05
+
+
+def test_credit_reads_every_rule_from_the_same_evaluations(tmp_path):
+    data = load("credit").main(["--tiny", "--methods", "ccga", "--out", str(tmp_path / "c.json")])
+    rules = {r["credit"]: r for r in data["rows"]}
+    assert set(rules) == {"focal", "participations"}
+    assert rules["focal"]["seconds"] == rules["participations"]["seconds"]  # one evaluation per round for both
