@@ -10,6 +10,16 @@ from cone_mj.analysis.results import Runs
 REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gdm_min")
 
 
+def floor_columns(g: pd.DataFrame) -> dict:
+    """The distance floor (gdm_floor: the smallest distance of any sub-population pair, recorded since issue 37)
+    at the first and last generation, and the generations whose GST lay above it (the GDM could let a pair
+    through); NaN for runs recorded before it."""
+    if "gdm_floor" not in g or g["gdm_floor"].isna().all():
+        return {"floor_first": float("nan"), "floor_last": float("nan"), "generations_gst_above_floor": float("nan")}
+    return {"floor_first": g["gdm_floor"].iloc[0], "floor_last": g["gdm_floor"].iloc[-1],
+            "generations_gst_above_floor": int((g["gst"] > g["gdm_floor"]).sum())}
+
+
 def regulation_table(runs: Runs, keys: tuple[str, ...] = ()) -> pd.DataFrame:
     """Per run of the CONE family: its GST and SST at the first and last generation, the generations in which
     the SDM let a population pair through and in which populations recombined, and the genotype distances.
@@ -32,6 +42,7 @@ def regulation_table(runs: Runs, keys: tuple[str, ...] = ()) -> pd.DataFrame:
             "generations_recombining": int((g["n_between_recombinations"] > 0).sum()),
             "recombinations": int(g["n_between_recombinations"].sum()),
             "gdm_min": g["gdm_min"].min(), "gdm_min_median": g["gdm_min"].median(),
+            **floor_columns(g),
             "test_capture_fitness": info.get("test_capture_fitness"),
         })  # fmt: skip
     return pd.DataFrame(rows)

@@ -164,7 +164,10 @@ def regulation_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]
             "which the SDM let at least one population pair through (`generations_with_pairs`) and in which two "
             "populations recombined (the GDM found sub-populations closer than GST); recombinations in all; the "
             "smallest genotype distance between candidate sub-populations (`gdm_min`: over the run, and the median "
-            "of the per-generation minimum); the best team's held-out capture fitness.\n\n",
+            "of the per-generation minimum); the floor those distances cannot go below (`floor_first`, `floor_last`: the "
+            "smallest distance of any sub-population pair, candidate or not) and the generations whose GST lay above "
+            "it (`generations_gst_above_floor`: only then can the GDM let a pair through; empty for runs recorded "
+            "before the floor was); the best team's held-out capture fitness.\n\n",
             table(frame, [c for c in frame.columns if c != "path"])], {"regulation.csv": frame}  # fmt: skip
 
 

@@ -63,6 +63,9 @@ def test_the_regulation_table_sums_the_cone_runs_metrics(made, sweep):
     assert int(reg["recombinations"][0]) == sum(int(r["n_between_recombinations"]) for r in rows)
     assert int(reg["generations_with_pairs"][0]) == sum(int(r["n_candidate_pairs"]) > 0 for r in rows)
     assert float(reg["gst_first"][0]) == pytest.approx(float(rows[0]["gst"]), rel=1e-3)
+    assert float(reg["floor_last"][0]) == pytest.approx(float(rows[-1]["gdm_floor"]), rel=1e-3)
+    above = sum(float(r["gst"]) > float(r["gdm_floor"]) for r in rows)
+    assert int(reg["generations_gst_above_floor"][0]) == above
     assert (made / "regulation.csv").is_file()
 
 
