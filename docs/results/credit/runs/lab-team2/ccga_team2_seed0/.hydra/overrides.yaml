@@ -1,0 +1,7 @@
+- method=ccga
+- protocol=lab
+- seed=0
+- protocol.physics=planar
+- protocol.arena_side=0.8
+- protocol.approach_rule=closest_k
+- protocol.approach_weight=0.3

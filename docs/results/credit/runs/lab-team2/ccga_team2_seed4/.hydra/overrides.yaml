@@ -1,0 +1,3 @@
+- method=ccga
+- protocol=lab
+- seed=4

@@ -1,0 +1,3 @@
+- method=cne
+- protocol=lab
+- seed=3

@@ -1,0 +1,3 @@
+- method=cone
+- protocol=lab
+- seed=4

@@ -1,0 +1,3 @@
+- method=mesp
+- protocol=lab
+- seed=4
