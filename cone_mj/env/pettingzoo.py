@@ -1,7 +1,8 @@
 """A PettingZoo parallel face: each predator is an agent (needs `pettingzoo` and `gymnasium`).
 
-Agent `predator_i` observes its own IR and light rings and commands its two
-wheels; every agent gets the team's reward. `state()` is the dm_control
+Agent `predator_i` observes its own IR and light rings, by default as one Box (16,) (IR then light, the
+layout SuperSuit's wrappers and most MARL libraries take; `env.layout` names the slices), or as the Dict
+{ir, light} with observation="dict"; it commands its two wheels and every agent gets the team's reward. `state()` is the dm_control
 `state` observation (every robot's pose and velocity) for centralised critics.
 Seeding and episodes are those of the Gymnasium face (cone_mj.env.gym). `step` before `reset` or
 after every agent is done raises ResetNeeded, an AssertionError as PettingZoo's own order checks raise.
@@ -26,6 +27,7 @@ with needs("cone_mj.env.pettingzoo"):
 
 AGENT_KEYS = ("ir", "light")  # the per-predator rows of the dm_control observation
 CALL = "env.step(actions)"
+OBSERVATIONS = ("box", "dict")
 
 
 class ResetNeeded(gymnasium.error.ResetNeeded, AssertionError):
@@ -33,19 +35,28 @@ class ResetNeeded(gymnasium.error.ResetNeeded, AssertionError):
 
 
 class PursuitParallelEnv(ParallelEnv):
-    """pettingzoo.ParallelEnv over cone_mj.load(task, **kwargs)."""
+    """pettingzoo.ParallelEnv over cone_mj.load(task, **kwargs); observation="box" (default) or "dict"."""
 
     metadata = {"render_modes": [], "name": "cone_mj_pursuit_v0"}
 
-    def __init__(self, task: str = "pursuit", **kwargs):
+    def __init__(self, task: str = "pursuit", *, observation: str = "box", render_mode: str | None = None, **kwargs):
+        if observation not in OBSERVATIONS:
+            raise ValueError(f"observation={observation!r} is not allowed: use 'box' (one array per agent, IR then light) "
+                             "or 'dict' ({ir, light})")
+        if render_mode is not None:
+            raise ValueError(f"render_mode={render_mode!r} is not allowed: the PettingZoo face does not render "
+                             "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)")
         self.env = load(task, **kwargs)
+        self.render_mode, self._dict = None, observation == "dict"
         n = self.env.action_spec().shape[0]
         self.possible_agents = [f"predator_{i}" for i in range(n)]
         self.agents: list[str] = []
         obs_spec = self.env.observation_spec()
-        self._obs_space = spaces.Dict({k: box(obs_spec[k].replace(shape=obs_spec[k].shape[1:],
-                                                                   minimum=0.0, maximum=1.0))
-                                       for k in AGENT_KEYS})  # fmt: skip
+        rows = {k: box(obs_spec[k].replace(shape=obs_spec[k].shape[1:], minimum=0.0, maximum=1.0)) for k in AGENT_KEYS}
+        ends = np.cumsum([rows[k].shape[0] for k in AGENT_KEYS])
+        self.layout = {k: slice(int(e - rows[k].shape[0]), int(e)) for k, e in zip(AGENT_KEYS, ends, strict=True)}
+        self._obs_space = (spaces.Dict(rows) if self._dict
+                           else spaces.Box(0.0, 1.0, (int(ends[-1]),), np.float64))  # fmt: skip
         self._act_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
         self.state_space = box(obs_spec["state"])
         self._last = None
@@ -58,7 +69,10 @@ class PursuitParallelEnv(ParallelEnv):
 
     def _split(self, observation) -> dict:
         self._last = observation
-        return {a: {k: observation[k][i] for k in AGENT_KEYS} for i, a in enumerate(self.possible_agents)}
+        if self._dict:
+            return {a: {k: observation[k][i] for k in AGENT_KEYS} for i, a in enumerate(self.possible_agents)}
+        rows = np.concatenate([observation[k] for k in AGENT_KEYS], axis=1)
+        return {a: rows[i] for i, a in enumerate(self.possible_agents)}
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         if seed is not None:
