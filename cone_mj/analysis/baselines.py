@@ -99,9 +99,8 @@ def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFr
 
 def baseline_tests(runs: pd.DataFrame, family: list[str], value: str, within: list[str],
                    alpha: float = 0.05) -> pd.DataFrame:  # fmt: skip
-    """Each method of `family` against each baseline present, per data set of `within`: the t-test, U and d of
-    stats.pair_test at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise
-    tests keep their threshold)."""
+    """Each method of `family` against each baseline present, per data set of `within`: stats.pair_test's tests
+    at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise tests keep theirs)."""
     from cone_mj.analysis import stats
 
     rows = []

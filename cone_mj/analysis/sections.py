@@ -97,10 +97,14 @@ def tests_of(runs: pd.DataFrame, family: list[str], context: list[str], value: s
 def stats_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
     lines, csvs = ["## Statistics (Sect. 4.5)\n\n",
                    "Per team type (task) and method the fittest team of each complete run; mean and sd over runs; "
-                   "KS test of each data set against a normal with its own mean and sd (`normal`: p >= 0.05); "
-                   "independent t-tests between every pair of methods present, significant when p < 0.05 / the "
-                   "number of pairs (Bonferroni, `threshold`); Mann-Whitney U at the same threshold; Cohen's d "
-                   "(a - b over the pooled sd).\n"], {}  # fmt: skip
+                   "the interquartile mean with its 95 % stratified bootstrap interval (`iqm`, `iqm_low`, `iqm_high`); "
+                   "Shapiro-Wilk normality (`normal`: p >= 0.05) and the paper's KS test against a normal with the "
+                   "set's own mean and sd (`ks_*`, lenient). Between every pair of methods present, at 0.05 / the "
+                   "number of pairs (Bonferroni, `threshold`): `test`, `p`, `significant` decide (Welch's t, or the "
+                   "paired t over shared seeds for runs paired by construction, `pairing`); `t`, `t_p`, "
+                   "`t_significant` are the paper's Student t; Mann-Whitney U, exact without ties and a permutation "
+                   "test with ties (`u_rule`); Cohen's d (a - b over the pooled sd); P(a > b) with its 95 % bootstrap "
+                   "interval (`p_improvement*`). The rules: docs/experiments.md, \"Statistics\".\n"], {}  # fmt: skip
     methods = list(dict.fromkeys(runs.complete["method"]))
     present = [b for b in BASELINES if b in methods]
     for name, family in families([m for m in methods if m not in BASELINES]):

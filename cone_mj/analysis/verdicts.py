@@ -1,7 +1,9 @@
-"""A hypothesis' verdict from its runs: is the focus method (CONE) above every rival, with the paper's tests?
+"""A hypothesis' verdict from its runs: is the focus method (CONE) above every rival?
 
-supported: the focus method's mean is above every rival's and each t-test is significant at the Bonferroni
-threshold; refuted: some rival is significantly above it; undecided: neither. An undecided verdict says how many
+supported: the focus method's mean is above every rival's, each difference significant at the family's Bonferroni
+threshold (Welch's t, or the paired t for runs paired by construction); refuted: some rival is significantly above
+it; comparable: neither, and each rival it is not significantly above is equivalent to it within the campaign's
+margin (two one-sided tests at the same threshold); undecided: none of these. An undecided verdict says how many
 seeds per method a decisive run would need (a two-sided t-test at the threshold with 80 % power, for the
 measured Cohen's d of the closest undecided pair).
 """
@@ -16,21 +18,27 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from cone_mj.analysis import stats
+from cone_mj.analysis import inference, pairing, stats
 from cone_mj.analysis.baselines import BASELINES
 from cone_mj.analysis.series import name_of
 
 POWER = 0.8
 MAX_SEEDS = 10_000  # beyond this a difference is treated as none a campaign could show
+PAIR_COLUMNS = (*stats.PAIR_COLUMNS, "margin", "tost_p", "equivalent")  # TOST: |mean a - mean b| < margin
+ORDER_COLUMNS = ("series", "mean", "sd", "n", "iqm", "iqm_low", "iqm_high", "shapiro_p", "ks_p")
+
+
+class FamilyError(ValueError):
+    """A stated Bonferroni family smaller than the comparisons a verdict makes (one line)."""
 
 
 @dataclasses.dataclass
 class Verdict:
-    word: str  # supported | refuted | undecided
-    order: list[tuple[str, float, float, int, float]]  # (series, mean, sd, n, KS p against a normal), best first
-    pairs: pd.DataFrame  # the focus method against each rival (stats.PAIR_COLUMNS)
+    word: str  # supported | refuted | comparable | undecided
+    order: pd.DataFrame  # ORDER_COLUMNS per series, best mean first
+    pairs: pd.DataFrame  # the focus method against each rival (PAIR_COLUMNS)
     family: pd.DataFrame  # every pair of the family the threshold divides by (the paper's table of tests)
-    baselines: pd.DataFrame  # the focus method against each baseline
+    baselines: pd.DataFrame  # each of the experiment's methods against each baseline
     seeds_needed: float | None  # per method, for a decisive run (undecided only); inf: equal means or over MAX_SEEDS
     sentence: str
 
@@ -55,77 +63,118 @@ def _is_baseline(series: str) -> bool:
     return name_of(series) in BASELINES
 
 
-def _values(frame: pd.DataFrame, value: str) -> dict[str, np.ndarray]:
+def _rows(frame: pd.DataFrame, value: str) -> dict[str, pd.DataFrame]:
     data = stats.fittest(frame, value)
-    return {s: g[value].to_numpy(float) for s, g in data.groupby("series", sort=False)}
+    return {s: g for s, g in data.groupby("series", sort=False)}
+
+
+def _test(ra: pd.DataFrame, rb: pd.DataFrame, value: str, threshold: float, margin: float | None) -> dict:
+    """stats.pair_test of two series' runs (paired where they are by construction) and TOST at the margin."""
+    xa, xb = ra[value].to_numpy(float), rb[value].to_numpy(float)
+    paired = pairing.pair(ra, rb, value)
+    out = stats.pair_test(xa, xb, threshold, paired)
+    tost = math.nan if margin is None else inference.tost(xa, xb, margin, paired[:2] if paired else None)
+    return {**out, "margin": margin, "tost_p": tost, "equivalent": bool(tost < threshold)}
+
+
+def _family(stated: dict | None, question: str, made: int) -> int:
+    """The comparisons a question's threshold divides alpha by: the stated family (at least those made), or those made."""
+    if stated is None or stated.get(question) is None:
+        return max(made, 1)
+    if int(stated[question]) < made:
+        raise FamilyError(f"family.{question}={stated[question]} is smaller than the {made} comparisons the verdict "
+                          "makes")  # fmt: skip
+    return int(stated[question])
+
+
+def _table(rows: list[dict]) -> pd.DataFrame:
+    return pd.DataFrame(rows, columns=list(PAIR_COLUMNS))
 
 
 def judge(runs: pd.DataFrame, focus: str, value: str = "test_capture_fitness", rivals: pd.DataFrame | None = None,
-          alpha: float = stats.ALPHA) -> Verdict:  # fmt: skip
+          alpha: float = stats.ALPHA, family: dict | None = None, margin: float | None = None) -> Verdict:  # fmt: skip
     """The verdict on `focus` (a series of runs["series"]) in `runs` (the experiment's runs and baselines).
 
-    Without `rivals`, every method of `runs` is a rival and the threshold is alpha over all pairs of its methods
-    (the paper's family); with `rivals` (another experiment's runs), each of their methods is one, alpha over them.
+    Without `rivals`, every method of `runs` is a rival and the family is all pairs of its methods (the paper's);
+    with `rivals` (another experiment's runs), each of their methods is one. `family` ({methods, baselines}: the
+    comparisons each question's threshold divides alpha by) overrides those counts; `margin` is the TOST's.
     """
-    own = _values(runs, value)
+    own = _rows(runs, value)
     if focus not in own:  # a campaign half done: nothing to judge yet
-        empty = pd.DataFrame(columns=list(stats.PAIR_COLUMNS))
-        return Verdict("undecided", [], empty, empty, empty, None,
+        empty = _table([])
+        return Verdict("undecided", pd.DataFrame(columns=list(ORDER_COLUMNS)), empty, empty, empty, None,
                        f"undecided: no complete run of {focus} yet (the runs hold {', '.join(own) or 'none'}).")
     methods = [s for s in own if not _is_baseline(s)]
     if rivals is None:
         others = {s: v for s, v in own.items() if s in methods and s != focus}
-        family = len(list(itertools.combinations(methods, 2)))
+        combos = list(itertools.combinations(methods, 2))
     else:
-        others = {s: v for s, v in _values(rivals, value).items() if not _is_baseline(s)}
-        family = len(others)
-    threshold = alpha / max(family, 1)
-    pairs = pd.DataFrame([{"a": focus, "b": s, "comparisons": family, **stats.pair_test(own[focus], v, threshold)}
-                          for s, v in others.items()], columns=list(stats.PAIR_COLUMNS))  # fmt: skip
-    if rivals is None:  # the rest of the family: the rivals among themselves
-        rest = [{"a": a, "b": b, "comparisons": family, **stats.pair_test(own[a], own[b], threshold)}
-                for a, b in itertools.combinations([m for m in methods if m != focus], 2)]  # fmt: skip
-        family_ = pd.concat([pairs, pd.DataFrame(rest, columns=list(stats.PAIR_COLUMNS))], ignore_index=True)
-    else:
-        family_ = pairs
+        others = {s: v for s, v in _rows(rivals, value).items() if not _is_baseline(s)}
+        combos = [(focus, s) for s in others]
+    size = _family(family, "methods", len(combos))
+    threshold = alpha / size
+    pairs = _table([{"a": focus, "b": s, "comparisons": size, **_test(own[focus], v, value, threshold, margin)}
+                    for s, v in others.items()])  # fmt: skip
+    rest = [{"a": a, "b": b, "comparisons": size, **_test(own[a], own[b], value, threshold, margin)}
+            for a, b in combos if focus not in (a, b)]  # the rest of the family: the rivals among themselves
+    family_ = pd.concat([pairs, _table(rest)], ignore_index=True) if rest else pairs
     base = {s: v for s, v in own.items() if _is_baseline(s)}
-    baselines = pd.DataFrame([{"a": focus, "b": s, "comparisons": len(base),
-                               **stats.pair_test(own[focus], v, alpha / len(base))} for s, v in base.items()],
-                             columns=list(stats.PAIR_COLUMNS))  # fmt: skip
-    above = (pairs["mean_a"] > pairs["mean_b"]) & pairs["t_significant"]
-    below = (pairs["mean_a"] < pairs["mean_b"]) & pairs["t_significant"]
+    against = [(m, s) for m in methods for s in base]
+    bsize = _family(family, "baselines", len(against)) if against else 0
+    baselines = _table([{"a": m, "b": s, "comparisons": bsize, **_test(own[m], v, value, alpha / bsize, margin)}
+                        for m, s in against for v in [base[s]]])  # fmt: skip
     everyone = {focus: own[focus], **others, **base}
-    order = sorted(((s, float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else math.nan, len(v),
-                     stats.ks_normal(v)[1]) for s, v in everyone.items()), key=lambda r: -r[1])  # fmt: skip
-    needed, equal = None, False
-    if pairs.empty:
-        word, why = "undecided", "there is no rival to compare with"
-    elif below.any():
-        word = "refuted"
-        why = "significantly below " + ", ".join(_p(r) for r in pairs[below].itertuples())
-    elif above.all():
-        word, why = "supported", "significantly above " + ", ".join(_p(r) for r in pairs.itertuples())
-    else:
-        word = "undecided"
-        open_ = pairs[~above]
-        needs = [seeds_for_power(d, threshold) for d in open_["cohens_d"]]
-        needed = math.nan if any(math.isnan(n) for n in needs) else max(needs)
-        equal = any(d == 0 for d in open_["cohens_d"])  # inf from equal means, not from a d too small to show
-        why = "not significantly different from " + ", ".join(_p(r) for r in open_.itertuples())
-    sentence = f"{word}: {focus} is {why} (t-test at {threshold:.3g}, {family} comparisons)"
+    order = pd.DataFrame([_describe(s, g[value].to_numpy(float)) for s, g in everyone.items()],
+                         columns=list(ORDER_COLUMNS)).sort_values("mean", ascending=False, kind="stable")  # fmt: skip
+    word, needed, why = _word(pairs, threshold)
+    sentence = f"{word}: {focus} is {why} (at {alpha:g}/{size} = {threshold:.3g})"
     if needed is not None:
+        equal = any(d == 0 for d in pairs.loc[~pairs["significant"], "cohens_d"])  # inf from equal means
         sentence += ("; too few runs to estimate what would decide it" if math.isnan(needed) else
                      "; no number of seeds decides it (equal means)" if math.isinf(needed) and equal else
                      f"; no campaign decides it (over {MAX_SEEDS:,} seeds per method at the measured effect sizes)"
                      if math.isinf(needed) else
                      f"; a decisive run needs about {needed:.0f} seeds per method at the measured effect sizes")  # fmt: skip
-    return Verdict(word, order, pairs, family_, baselines, needed, sentence + ".")
+    return Verdict(word, order.reset_index(drop=True), pairs, family_, baselines, needed, sentence + ".")
 
 
-def _p(row) -> str:
-    if row.t_p != row.t_p:  # fewer than two runs on a side
-        return f"{row.b} (n = {row.n_a} and {row.n_b}: too few runs to test)"
-    return f"{row.b} (p = {row.t_p:.2g}, d = {row.cohens_d:.2f})"
+def _describe(series: str, x) -> dict:
+    iqm = inference.iqm_interval(x)
+    return {"series": series, "mean": float(np.mean(x)), "sd": float(np.std(x, ddof=1)) if len(x) > 1 else math.nan,
+            "n": len(x), "iqm": iqm[0], "iqm_low": iqm[1], "iqm_high": iqm[2], "shapiro_p": inference.shapiro(x)[1],
+            "ks_p": stats.ks_normal(x)[1]}  # fmt: skip
 
 
-__all__ = ["POWER", "Verdict", "judge", "seeds_for_power"]
+def _word(pairs: pd.DataFrame, threshold: float) -> tuple[str, float | None, str]:
+    """The verdict's word, the seeds a decisive run needs (undecided only) and why, from the focus's pairs."""
+    above = (pairs["mean_a"] > pairs["mean_b"]) & pairs["significant"]
+    below = (pairs["mean_a"] < pairs["mean_b"]) & pairs["significant"]
+    if pairs.empty:
+        return "undecided", None, "without a rival to compare with"
+    if below.any():
+        return "refuted", None, "significantly below " + ", ".join(_p(r) for r in pairs[below].itertuples())
+    if above.all():
+        return "supported", None, "significantly above " + ", ".join(_p(r) for r in pairs.itertuples())
+    open_ = pairs[~above]
+    if open_["equivalent"].all():
+        return "comparable", None, "equivalent to " + ", ".join(_p(r, tost=True) for r in open_.itertuples())
+    needs = [seeds_for_power(d, threshold) for d in open_["cohens_d"]]
+    needed = math.nan if any(math.isnan(n) for n in needs) else max(needs)
+    return "undecided", needed, "not significantly different from " + ", ".join(
+        _p(r, tost=True) for r in open_.itertuples())
+
+
+def _p(row, tost: bool = False) -> str:
+    """A pair in a verdict's sentence: its deciding test's p and d, and the TOST's when `tost`."""
+    if row.p != row.p and not (tost and row.tost_p == row.tost_p):
+        if min(row.n_a, row.n_b) < 2:
+            return f"{row.b} (n = {row.n_a} and {row.n_b}: too few runs to test)"
+        return f"{row.b} (two different constants: no t-test, d = {row.cohens_d:.2f})"
+    test = "Welch" if row.test == "welch" else f"paired t over {row.n_pairs} {row.pairing} runs,"
+    out = f"{row.b} ({test} p = {row.p:.2g}, d = {row.cohens_d:.2f}"
+    if tost and row.tost_p == row.tost_p:
+        out += f"; {'' if row.equivalent else 'not '}equivalent within +-{row.margin:g}: TOST p = {row.tost_p:.2g}"
+    return out + ")"
+
+
+__all__ = ["ORDER_COLUMNS", "PAIR_COLUMNS", "POWER", "FamilyError", "Verdict", "judge", "seeds_for_power"]

@@ -15,7 +15,8 @@ from cone_mj.core.checks import one_line
 from cone_mj.experiment import parking
 
 KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.experiment.verdicts
-VERDICT_KEYS = {"question", "focus", "against"}
+VERDICT_KEYS = {"question", "focus", "against", "family", "margin"}
+FAMILY_KEYS = ("methods", "baselines")  # family: the comparisons each question's Bonferroni threshold divides 0.05 by
 
 
 class SpecError(ValueError):
@@ -57,14 +58,32 @@ def read_spec(path: str | Path) -> dict[str, dict]:
             if not isinstance(e[key], list) or not all(isinstance(v, str) for v in e[key]):
                 raise SpecError(f"{path}: experiment {name!r}: {key} must be a list of strings")
         v = e.get("verdict")
-        if v is not None and (not isinstance(v, dict) or set(v) - VERDICT_KEYS
-                              or not all(isinstance(x, str) for x in v.values())):  # fmt: skip
-            raise SpecError(f"{path}: experiment {name!r}: verdict={v!r} is not allowed: a mapping of "
-                            f"{', '.join(sorted(VERDICT_KEYS))} to strings")  # fmt: skip
+        if v is not None:
+            _check_verdict(path, name, v)
         if v is not None and v.get("focus", "cone") not in e["methods"]:
             raise SpecError(f"{path}: experiment {name!r}: verdict focus={v.get('focus', 'cone')!r} is not allowed: "
                             f"it must be one of its methods ({', '.join(e['methods'])})")  # fmt: skip
     return experiments
+
+
+def _check_verdict(path: Path, name: str, v) -> None:
+    """A verdict block: question, focus, against strings; family {methods, baselines} positive integers; margin
+    {value column: a positive number} (TOST's); SpecError naming what is wrong."""
+    where = f"{path}: experiment {name!r}: verdict"
+    if not isinstance(v, dict) or set(v) - VERDICT_KEYS:
+        raise SpecError(f"{where}={v!r} is not allowed: a mapping of {', '.join(sorted(VERDICT_KEYS))}")
+    text = {k: x for k, x in v.items() if k in ("question", "focus", "against")}
+    if not all(isinstance(x, str) for x in text.values()):
+        raise SpecError(f"{where}={v!r} is not allowed: question, focus and against are strings")
+    family, margin = v.get("family"), v.get("margin")
+    if family is not None and (not isinstance(family, dict) or set(family) - set(FAMILY_KEYS)
+                               or not all(type(n) is int and n > 0 for n in family.values())):  # fmt: skip
+        raise SpecError(f"{where} family={family!r} is not allowed: a mapping of {', '.join(FAMILY_KEYS)} to "
+                        "integers > 0 (the comparisons each question's Bonferroni threshold divides 0.05 by)")  # fmt: skip
+    if margin is not None and (not isinstance(margin, dict) or not margin or not all(
+            isinstance(k, str) and type(m) in (int, float) and m > 0 for k, m in margin.items())):  # fmt: skip
+        raise SpecError(f"{where} margin={margin!r} is not allowed: a mapping of value columns (e.g. "
+                        "test_capture_fitness) to numbers > 0 (the equivalence tests' margin, in the value's units)")
 
 
 def identity(config: dict) -> tuple:

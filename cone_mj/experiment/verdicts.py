@@ -1,6 +1,8 @@
 """Each hypothesis of a campaign judged from its report: `python -m cone_mj.experiment.verdicts SPEC --report DIR`.
 
-SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focus, against}) is judged on the
+SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focus, against, family, margin}:
+family {methods: N, baselines: M}, the comparisons each question's Bonferroni threshold divides 0.05 by; margin
+{value: m}, the equivalence tests' margin in the value's units; both required) is judged on the
 report's runs.csv and baselines.csv (cone-mj-report's tidy runs and the baselines' rows): its runs are those committed under
 `runs/<experiment>/`, `against` names another folder of runs/ whose methods are the rivals (else the experiment's
 own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per verdict; `--value` judges
@@ -23,7 +25,7 @@ from cone_mj.analysis import verdicts
 from cone_mj.analysis.baselines import BASELINES, SHARED
 from cone_mj.analysis.sections import table
 from cone_mj.core.checks import one_line
-from cone_mj.experiment.campaign_spec import SpecError, read_spec
+from cone_mj.experiment.campaign_spec import FAMILY_KEYS, SpecError, read_spec
 
 PROG = "python -m cone_mj.experiment.verdicts"
 
@@ -61,8 +63,22 @@ class Judged:
     core_hours: float  # what they took (their wall_seconds, one core each)
 
 
+def needs(spec: dict, value: str, where: str = "") -> None:
+    """SpecError (one line) naming the first verdict block without its family (methods, baselines) or margin."""
+    for name, e in spec.items():
+        block = e.get("verdict") or {}
+        family = block.get("family") or {}
+        for key in [k for k in FAMILY_KEYS if k not in family] if block else []:
+            raise SpecError(f"{where}experiment {name!r}: its verdict has no family.{key} (verdict: {{family: {{methods: N, "
+                            "baselines: M}}: the comparisons each question's Bonferroni threshold divides 0.05 by)")
+        if block and value not in (block.get("margin") or {}):
+            raise SpecError(f"{where}experiment {name!r}: its verdict has no margin for {value} (verdict: {{margin: "
+                            f"{{{value}: m}}}}: the equivalence tests' margin, in the value's units)")
+
+
 def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
     """Each experiment with a verdict block judged, with the compute its runs took."""
+    needs(spec, value)
     runs = runs.assign(series=runs["method"].astype(str))
     out = []
     for name, e in spec.items():
@@ -75,7 +91,11 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
             raise SpecError(f"experiment {name!r}: against={block['against']!r} has no runs in the report")
         if rivals is not None:  # e.g. `cone [lab-team2]`, apart from the experiment's own cone
             rivals = rivals.assign(series=rivals["method"].astype(str) + f" [{block['against']}]")
-        v = verdicts.judge(data, block.get("focus", "cone"), value, rivals)
+        try:
+            v = verdicts.judge(data, block.get("focus", "cone"), value, rivals, family=block["family"],
+                               margin=float(block["margin"][value]))  # fmt: skip
+        except verdicts.FamilyError as err:
+            raise SpecError(f"experiment {name!r}: verdict {err}") from None
         ran = pd.concat([data, rivals]) if rivals is not None else data
         ran = ran[~ran["method"].isin(BASELINES)]
         compared = [block.get("focus", "cone"), *v.pairs["b"]]
@@ -93,9 +113,10 @@ REGULATION_COLUMNS = ("run", "seed", "generations", "gst_first", "gst_last", "ss
 
 
 def markdown(judged, value: str, regulation: pd.DataFrame | None = None) -> str:
-    """verdicts.md: per experiment its verdict, the measured order (with KS), the family's tests, the baselines
-    and the regulation of its CONE runs (the report's regulation.csv rows of its folder)."""
-    lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1], "\n"]
+    """verdicts.md: per experiment its verdict, the measured order (IQM, Shapiro-Wilk, KS), the family's tests,
+    the baselines and the regulation of its CONE runs (the report's regulation.csv rows of its folder)."""
+    lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1],
+             "\n", STATISTICS]
     for j in judged:
         name, block, v, hours = j.name, j.block, j.verdict, j.hours_per_seed
         lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n",
@@ -105,15 +126,15 @@ def markdown(judged, value: str, regulation: pd.DataFrame | None = None) -> str:
             lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {hours:.2f} h (one median run of each of the "
                       f"{len(v.pairs) + 1} compared methods, one core) = about {v.seeds_needed * hours:.0f} "
                       "core-hours.\n\n"]  # fmt: skip
-        if not v.order:
+        if v.order.empty:
             continue
-        order = pd.DataFrame(v.order, columns=["series", "mean", "sd", "n", "ks_p"])
-        lines += ["Measured order (mean and sd over runs; `ks_p`: KS test against a normal, empty below 3 runs or "
-                  "for a constant):\n\n", table(order),
-                  "\nThe family's tests (independent t-test at the Bonferroni threshold, Mann-Whitney U, Cohen's d; "
-                  f"the verdict reads the rows with {block.get('focus', 'cone')}):\n\n", table(v.family),
-                  "\nAgainst the baselines:\n\n",
-                  table(v.baselines) if not v.baselines.empty else "(no baseline rows in the report)\n"]  # fmt: skip
+        lines += ["Measured order (mean and sd over runs; IQM [95 % CI]; `shapiro_p`: Shapiro-Wilk, `ks_p`: the "
+                  "paper's KS, both empty below 3 runs or for a constant):\n\n", table(v.order),
+                  f"\nThe family's tests at 0.05/{v.family['comparisons'].max()} (the verdict reads the rows with "
+                  f"{block.get('focus', 'cone')}; `test`, `p`, `significant` decide):\n\n", table(v.family, SHOWN),
+                  "\nAgainst the baselines" + (f" at 0.05/{v.baselines['comparisons'].max()}" if not v.baselines.empty
+                                                else "") + ":\n\n",
+                  table(v.baselines, SHOWN) if not v.baselines.empty else "(no baseline rows in the report)\n"]  # fmt: skip
         own = _regulation_of(regulation, name)
         if own is not None:
             lines += ["\nCONE's regulation per run (the report's regulation.csv):\n\n",
@@ -129,6 +150,20 @@ def _regulation_of(regulation: pd.DataFrame | None, folder: str) -> pd.DataFrame
     return own if not own.empty else None
 
 
+STATISTICS = """
+The tests (docs/experiments.md, "Statistics"): `test`, `p`, `significant` decide: Welch's t, or the paired t over
+the seeds two series share when their runs are paired by construction (`pairing`: `continued`, one run's
+metrics.csv the other's first rows; `shared starts`, the same method, seed, task and protocol); `t`, `t_p`,
+`t_significant` are the paper's Student t; Mann-Whitney U is exact without ties and a permutation test with ties
+(`u_rule`); `tost_p` tests equivalence within +-`margin` (two one-sided Welch or paired t-tests, `equivalent` at the
+same threshold); `p_improvement`: P(a > b), ties half, with its 95 % bootstrap interval; IQM: the interquartile
+mean with its 95 % stratified bootstrap interval (percentile, 10,000 resamples).
+"""
+
+# the columns of verdicts.md's tables of tests (the statistics themselves, welch_t and paired_t, are in the report)
+SHOWN = ["a", "b", "comparisons", "n_a", "n_b", "mean_a", "mean_b", "threshold", "test", "n_pairs", "p", "significant",
+         "welch_p", "cohens_d", "p_improvement", "p_improvement_low", "p_improvement_high", "margin", "tost_p",
+         "equivalent", "t_p", "t_significant", "u", "u_p", "u_rule", "u_significant"]  # fmt: skip
 NEEDED = ("method", "path", "complete", "seed", "task_tag", "protocol")
 DEFAULT_VALUE = "test_capture_fitness"  # the paper's fitness, held out: the verdicts the campaign READMEs quote
 
@@ -157,6 +192,7 @@ def main(argv: list[str] | None = None) -> int:
     report = Path(args.report)
     try:
         spec = read_spec(args.spec)
+        needs(spec, args.value, f"{args.spec}: ")
         if not (report / "runs.csv").is_file():
             raise SpecError(f"{report}: no runs.csv there: give a cone-mj-report output folder")
         runs = _read(report / "runs.csv", (*NEEDED, args.value))

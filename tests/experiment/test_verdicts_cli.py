@@ -1,5 +1,6 @@
 """`python -m cone_mj.experiment.verdicts`: each experiment with a verdict block judged on a report's runs.csv,
-its baselines matched by held-out lifetimes, the rivals of `against` from another folder; bad input in one line."""
+its baselines matched by held-out lifetimes, the rivals of `against` from another folder, the Bonferroni families and
+the equivalence margin from the campaign file; bad input (a family or margin missing) in one line."""
 
 import pandas as pd
 import pytest
@@ -12,17 +13,17 @@ experiments:
     overrides: [task=validation, task.task_id=3, protocol=lab]
     methods: [cne, cone]
     seeds: [0, 1, 2]
-    verdict: {question: "does CONE lead?", focus: cone}
+    verdict: {question: "does CONE lead?", focus: cone, family: {methods: 1, baselines: 4}, margin: {test_capture_fitness: 10, test_fitness: 10}}
   h3:
     overrides: [protocol=lab, protocol.generations=150]
     methods: [cone]
     seeds: [0, 1, 2]
-    verdict: {question: "does CONE at 150 beat the 50s?", against: lab}
+    verdict: {question: "does CONE at 150 beat the 50s?", against: lab, family: {methods: 2, baselines: 1}, margin: {test_capture_fitness: 10, test_fitness: 10}}
   h1:
     overrides: [protocol=search]
     methods: [cne, cone]
     seeds: [0, 1, 2]
-    verdict: {question: "does CONE lead in search?"}
+    verdict: {question: "does CONE lead in search?", family: {methods: 1, baselines: 2}, margin: {test_capture_fitness: 10, test_fitness: 10}}
 """
 
 
@@ -43,7 +44,7 @@ def report(tmp_path):
     rows = [_run("h2", "cne", "val3", s, v) for s, v in enumerate([40.0, 45, 38])]
     rows += [_run("h2", "cone", "val3", s, v) for s, v in enumerate([0.0, 1, 0])]
     rows += [_run("lab", m, "team2", s, v) for m in ("cne", "cone") for s, v in enumerate([100.0, 110, 105])]
-    rows += [_run("h3", "cone", "team2", s, v, 150, wall=3 * 3600.0) for s, v in enumerate([150.0, 160, 155])]
+    rows += [_run("h3", "cone", "team2", s, v, 150, wall=3 * 3600.0) for s, v in enumerate([150.0, 162, 154])]
     rows += [_run("h1", m, "team2", s, v, protocol="search", wall=w) for m, vs, w in
              (("cone", [10.0, 30, 20], 7200.0), ("cne", [15.0, 25, 18], 3600.0)) for s, v in enumerate(vs)]
     base = [_baseline(k, "val3", s, v) for k, v in (("heuristic", 19.0), ("random", 0.0)) for s in range(3)]
@@ -66,9 +67,11 @@ def test_each_hypothesis_is_judged_and_written(report, capsys):
     assert main([str(report.parent / "campaign.yaml"), "--report", str(report)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0].startswith("h2: refuted: cone is significantly below cne")
-    assert out[1].startswith("h3: supported: cone is significantly above cne [lab] (p = ")
-    assert "cone [lab] (p = " in out[1]  # the rivals' CONE at 50 generations, named apart from the focus
-    assert out[2].startswith("h1: undecided: cone is not significantly different from cne (p = ")
+    assert out[1].startswith("h3: supported: cone is significantly above cne [lab] (Welch p = ")
+    # the rivals' CONE at 50 generations, named apart from the focus, and paired with it: the same seeds and starts
+    assert "cone [lab] (paired t over 3 shared starts runs, p = " in out[1]
+    assert out[2].startswith("h1: undecided: cone is not significantly different from cne (Welch p = ")
+    assert "not equivalent within +-10: TOST p = " in out[2]
     table = pd.read_csv(report / "verdicts.csv")
     assert list(table["verdict"]) == ["refuted", "supported", "undecided"]
     assert list(table["hours_per_seed"]) == [2.0, 3.0 + 2.0, 3.0]  # the compared methods' median runs
@@ -77,10 +80,10 @@ def test_each_hypothesis_is_judged_and_written(report, capsys):
     assert n > 3 and f"Cost of that run: {n:.0f} seeds x 3.00 h" in (report / "verdicts.md").read_text()
     text = (report / "verdicts.md").read_text()
     assert "## h2: does CONE lead?" in text and "## h3: does CONE at 150 beat the 50s?" in text
-    assert "| cone | heuristic | 2 |" in text and "| cone | random | 2 |" in text  # h2's baselines, from baselines.csv
+    assert "| cone | heuristic | 4 |" in text and "| cne | random | 4 |" in text  # h2's baselines: its stated family
     h2, h3, h1 = text.split("\n## ")[1:]
     assert "Compute so far: 3 complete runs, 9.0 core-hours" in h3
-    assert "| series | mean | sd | n | ks_p |" in h2
+    assert "| series | mean | sd | n | iqm | iqm_low | iqm_high | shapiro_p | ks_p |" in h2
     assert h1.count("| cone_team2_seed") == 3 and "| cone_val3_seed" not in h1  # each folder's own CONE runs
     assert h2.count("| cone_val3_seed") == 3 and "| 2.2 |" in h2  # seed 2's gst_last
     assert h3.count("| cone_team2_seed") == 3 and "| 150 |" in h3
@@ -105,12 +108,19 @@ def test_another_value_is_judged_beside_the_capture_verdicts_not_over_them(repor
     assert (report / "verdicts_test_fitness.md").read_text().startswith("# Verdicts (test_fitness of each run's")
 
 
-def test_the_family_table_holds_the_rivals_among_themselves(report):
+def test_the_family_table_holds_the_rivals_among_themselves(report, capsys):
+    """Three methods make three pairs: a stated family of one is refused in one line, one of three holds them."""
     runs = pd.read_csv(report / "runs.csv")
     extra = runs[(runs["path"].str.contains("/h2/")) & (runs["method"] == "cne")].assign(method="mesp")
     extra["path"] = extra["path"].str.replace("cne_", "mesp_")
     pd.concat([runs, extra]).to_csv(report / "runs.csv", index=False)
-    assert main([str(report.parent / "campaign.yaml"), "--report", str(report)]) == 0
+    spec = report.parent / "campaign.yaml"
+    assert main([str(spec), "--report", str(report)]) == 2
+    err = capsys.readouterr().err
+    assert "experiment 'h2': verdict family.methods=1 is smaller than the 3 comparisons the verdict makes" in err
+    assert len(err.strip().splitlines()) == 1 and not (report / "verdicts.md").exists()
+    spec.write_text(spec.read_text().replace("family: {methods: 1, baselines: 4}", "family: {methods: 3, baselines: 6}"))
+    assert main([str(spec), "--report", str(report)]) == 0
     h2 = (report / "verdicts.md").read_text().split("\n## ")[1]
     assert "| cne | mesp | 3 |" in h2 and "| cone | mesp | 3 |" in h2  # the whole family, as the paper tabulates
 
@@ -127,8 +137,14 @@ def test_baselines_are_matched_by_their_held_out_lifetimes(report):
     ("experiments: {a: {overrides: [], methods: [cne], seeds: [0]}}", "no experiment of"),
     ("experiments: {a: {overrides: [], methods: [cne, cone], seeds: [0], verdict: {focus: conee}}}",
      "verdict focus='conee' is not allowed: it must be one of its methods (cne, cone)"),
-    ("experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {against: nowhere}}}",
-     "against='nowhere' has no runs in the report"),
+    ("experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {against: nowhere, family: {methods: 1, "
+     "baselines: 1}, margin: {test_capture_fitness: 10, test_fitness: 10}}}}", "against='nowhere' has no runs in the report"),
+    ("experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {margin: {test_capture_fitness: 10, test_fitness: 10}}}}",
+     "experiment 'a': its verdict has no family.methods (verdict: {family: {methods: N, baselines: M}"),
+    ("experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {family: {methods: 3, baselines: 2}}}}",
+     "experiment 'a': its verdict has no margin for test_capture_fitness (verdict: {margin: {test_capture_fitness: m}"),
+    ("experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {family: {methods: 0}}}}",
+     "verdict family={'methods': 0} is not allowed: a mapping of methods, baselines to integers > 0"),
 ])  # fmt: skip
 def test_bad_input_is_one_line_exit_2(report, tmp_path, capsys, spec, message):
     (tmp_path / "bad.yaml").write_text(spec)
