@@ -1,6 +1,7 @@
 """How repeatable a genotype's credit is, per method and credit rule (issue 37; SPEC §12).
 
-    python benchmarks/credit.py [--methods cne ccga mesp cone] [--rounds 2] [--from RUN_DIR ...] [overrides ...]
+    python benchmarks/credit.py [--methods cne ccga mesp cone] [--rounds 2] [--from RUN_DIR ...] [--append]
+                                [overrides ...]
 
 A generation's genotypes are evaluated in `--rounds` independent rounds (fresh random partners, the
 generation's own start positions: lab shares one set per generation), and each rule's credit is read from
@@ -105,11 +106,13 @@ def credits(plan, state, rules, rounds, evaluate):
 
 def main(argv=None) -> dict:
     ap = Parser(prog="credit.py", description=__doc__.splitlines()[0])
-    ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
+    ap.add_argument("--methods", nargs="*", default=list(METHODS), choices=METHODS,
+                    help="fresh populations (generation 0); none with --from: only the run directories")
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--from", dest="runs", nargs="*", default=[], help="run directories with a checkpoint")
     ap.add_argument("--tiny", action="store_true", help="smoke scale (the test)")
     ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument("--append", action="store_true", help="keep --out's other rows (same population: replaced)")
     ap.add_argument("overrides", nargs="*", help="config overrides for the fresh populations (e.g. seed=1)")
     args = ap.parse_args(argv)
     if args.rounds < 2:
@@ -127,6 +130,10 @@ def main(argv=None) -> dict:
                          "icc": icc1(x), "mean_credit": float(x.mean()), "seconds": seconds})  # fmt: skip
             print(f"credit.py: {label} g{generation} {rule}: spearman {rows[-1]['spearman']:.3f}, "
                   f"ICC {rows[-1]['icc']:.3f} ({seconds:.0f} s)", file=sys.stderr, flush=True)
+    if args.append and args.out.is_file():
+        mine = {(r["source"], r["generation"], r["credit"]) for r in rows}
+        kept = [r for r in json.loads(args.out.read_text())["rows"] if (r["source"], r["generation"], r["credit"]) not in mine]
+        rows = kept + rows
     result = {"rounds": args.rounds, "overrides": overrides, "round_seed": ROUND_SEED, "rows": rows}
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=1) + "\n")
