@@ -9,17 +9,42 @@ is cone_mj.env.vector.
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
-from cone_mj.env.observation import observation_arrays, state_bound
+from cone_mj.env.observation import observation_arrays, observation_specs, state_bound
+from cone_mj.rundir.memory import _size as size_text
+from cone_mj.rundir.memory import available_bytes
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import BatchSim
 from cone_mj.world.world import World
+
+# an environment's observation is held about this many times over in a step (sensing, the arrays, the copies
+# returned); measured peaks were 0.85-0.9 of the estimate on both physics (team types 2 and 10)
+OBSERVATION_COPIES = 10
+
+
+def bytes_per_env(spec: TaskSpec, model: mujoco.MjModel) -> int:
+    """Memory one environment of a batch needs: its mujoco.batch state and sensors, and its observations."""
+    state = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION) + model.nsensordata
+    observation = sum(int(np.prod(s.shape)) for s in observation_specs(spec).values())
+    return 8 * (state + OBSERVATION_COPIES * observation)
+
+
+def check_fits(spec: TaskSpec, model: mujoco.MjModel, n: int, available: int | None = None) -> None:
+    """One line (a CheckError on num_envs) when n environments need more memory than is available."""
+    available = available_bytes() if available is None else available
+    each = bytes_per_env(spec, model)
+    if n * each > available:
+        raise checks.CheckError("num_envs", n, "too large for this machine",
+                                f"num_envs={n} is not allowed: the environments would need about "
+                                f"{size_text(n * each)} of memory ({size_text(each)} each) and "
+                                f"{size_text(available)} is available")
 
 
 class EpisodeBatch:
@@ -33,6 +58,7 @@ class EpisodeBatch:
     def __init__(self, spec: TaskSpec, n: int, *, prey=None, nthread: int = 1):
         self.spec, self.n = spec, checks.integer("num_envs", n, 1)
         self.world = World(spec.world)
+        check_fits(spec, self.world.model, self.n)
         self.sim = BatchSim(self.world.model, n, nthread=checks.integer("nthread", nthread, 0))
         self.prey = make_prey(prey)
         self.scorer = Scorer(spec, n)

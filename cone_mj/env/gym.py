@@ -4,7 +4,8 @@ One episode is one epoch, as in dm_control; `reset(seed=s)` restarts the
 episode stream so that the episode is epoch 0 of evaluation seed s (the fast
 evaluator's), and `reset()` goes on to the next epoch. `terminated` is a
 capture that ends the epoch (validation tasks 1-2), `truncated` the epoch's end;
-`step` before `reset` or after either raises gymnasium's ResetNeeded.
+`step` before `reset` or after either raises gymnasium's ResetNeeded. The reset info's "episode_index" is
+the epoch; "episode" is left to gymnasium's RecordEpisodeStatistics.
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ class PursuitGymEnv(gymnasium.Env):
             self.env.task.reseed(seed)
         ts = self.env.reset()
         self._ended = None
-        return dict(ts.observation), {"episode": self.env.task.episode}
+        return dict(ts.observation), {"episode_index": self.env.task.episode}
 
     def step(self, action):
         if self._ended == "before":
@@ -71,8 +72,9 @@ class PursuitGymEnv(gymnasium.Env):
         return None
 
 
-# gymnasium.make("cone_mj/Pursuit-v0", team_type=2) and gymnasium.make_vec(..., num_envs=N) (the vector
-# entry point, one mujoco.batch) once this module is imported, or name it: "cone_mj.env.gym:cone_mj/Pursuit-v0"
+# gymnasium.make("cone_mj/Pursuit-v0", team_type=2) and gymnasium.make_vec(..., num_envs=N) (the vector entry
+# point, one mujoco.batch): registered on `import gymnasium` by the installed cone_mj_registration
+# (cone_mj/env/site/, the same ids), and here for a checkout used without pip install
 ENV_IDS = {"cone_mj/Pursuit-v0": "pursuit", "cone_mj/Validation-v0": "validation"}
 
 

@@ -15,7 +15,7 @@ from cone_mj.core.optional import needs
 with needs("cone_mj.env.sb3"):
     from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
-    from cone_mj.env.vector import PursuitVectorEnv
+    from cone_mj.env.vector import INDEX, PursuitVectorEnv
 
 
 class SB3VecEnv(VecEnv):
@@ -32,7 +32,7 @@ class SB3VecEnv(VecEnv):
         obs, info = self.envs.reset(seed=seeds)
         self._reset_seeds()
         self._reset_options()
-        self.reset_infos = [{"episode_index": int(e)} for e in info["episode"]]
+        self.reset_infos = [{INDEX: int(e)} for e in info[INDEX]]
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:

@@ -4,7 +4,9 @@ Environment i is the Gymnasium face (cone_mj.env.gym) with its own episode strea
 the others by the evaluator's world code (cone_mj.env.batch): with seed s it gives the very trajectory a
 PursuitGymEnv reset with seed s gives. Autoreset is gymnasium's default NEXT_STEP: the step after an
 environment's episode ended resets it (its action is ignored, its reward 0) and returns the first
-observation of its next episode.
+observation of its next episode. info["episode_index"] (mask "_episode_index") is the epoch each environment
+reset into; "episode" is left to gymnasium's RecordEpisodeStatistics ({r, l, t}). After close() every call
+raises gymnasium's ClosedEnvironmentError.
 """
 
 from __future__ import annotations
@@ -23,13 +25,14 @@ from cone_mj.tasks.registry import get_task
 
 with needs("cone_mj.make_vec (cone_mj.env.vector)"):
     from gymnasium import spaces
-    from gymnasium.error import ResetNeeded
+    from gymnasium.error import ClosedEnvironmentError, ResetNeeded
     from gymnasium.vector import AutoresetMode, VectorEnv
     from gymnasium.vector.utils import batch_space
 
     from cone_mj.env.gym import box
 
 CALL = "envs.step(actions)"
+INDEX = "episode_index"  # the info key of the epoch an environment reset into (SB3's adapter uses it too)
 
 
 class PursuitVectorEnv(VectorEnv):
@@ -64,7 +67,12 @@ class PursuitVectorEnv(VectorEnv):
         self._autoreset = np.zeros(n, bool)  # ended last step: reset at this one
         self._started = False
 
+    def _check_open(self, call: str) -> None:
+        if self.closed:
+            raise ClosedEnvironmentError(f"Cannot call envs.{call}() after envs.close(): make a new vector env")
+
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
+        self._check_open("reset")
         n = self.num_envs
         mask = np.ones(n, bool)
         if options and "reset_mask" in options:
@@ -87,9 +95,10 @@ class PursuitVectorEnv(VectorEnv):
         self.batch.observe()
         self._autoreset[ids] = False
         self._started = True
-        return self.batch.observation(), {"episode": self.batch.episode.copy(), "_episode": mask}
+        return self.batch.observation(), {INDEX: self.batch.episode.copy(), f"_{INDEX}": mask}
 
     def step(self, actions):
+        self._check_open("step")
         if not self._started:
             raise ResetNeeded("Cannot call envs.step() before calling envs.reset()")
         cmd = as_wheels(actions, self.action_space.shape, call=CALL, name="actions",
@@ -102,7 +111,7 @@ class PursuitVectorEnv(VectorEnv):
         infos = {}
         if ending.any():
             self.batch.start(np.flatnonzero(ending))
-            infos = {"episode": self.batch.episode.copy(), "_episode": ending.copy()}
+            infos = {INDEX: self.batch.episode.copy(), f"_{INDEX}": ending.copy()}
         self.batch.observe()
         self._autoreset = terminated | truncated
         return self.batch.observation(), rewards, terminated, truncated, infos

@@ -30,7 +30,7 @@ def test_reset_seed_is_the_evaluator_seed():
     fresh = cone_mj.load("pursuit", team_type=2, seed=4, **OPTS).reset().observation
     assert np.array_equal(obs["state"], fresh["state"])
     nxt, info = env.reset()
-    assert info["episode"] == 1 and not np.array_equal(nxt["state"], obs["state"])
+    assert info["episode_index"] == 1 and not np.array_equal(nxt["state"], obs["state"])
 
 
 def test_episode_ends_truncated_at_the_epoch_end():

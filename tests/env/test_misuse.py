@@ -64,7 +64,7 @@ def test_gym_step_after_the_episode_ended_is_reset_needed(task, kw, side, how):
         env.step(np.ones((n, 2)))
     assert one_line(e) == f"Cannot call env.step() after the episode ended ({how}): call env.reset() first"
     _, info = env.reset()
-    assert info["episode"] == 1
+    assert info["episode_index"] == 1
     env.step(np.ones((n, 2)))
 
 

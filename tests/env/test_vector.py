@@ -78,11 +78,11 @@ def test_streams_out_of_step_and_a_reset_mask():
     kw = dict(team_type=2, arena_side=1.0, iterations=30, prey="braitenberg")
     vec = cone_mj.make_vec("pursuit", 3, seed=0, **kw)
     _, info = vec.reset()
-    assert info["episode"].tolist() == [0, 0, 0]
+    assert info["episode_index"].tolist() == [0, 0, 0]
     _, info = vec.reset(seed=[None, 5, None])
-    assert info["episode"].tolist() == [1, 0, 1]
+    assert info["episode_index"].tolist() == [1, 0, 1]
     obs, info = vec.reset(options={"reset_mask": np.array([False, True, False])})
-    assert info["episode"].tolist() == [1, 1, 1] and info["_episode"].tolist() == [False, True, False]
+    assert info["episode_index"].tolist() == [1, 1, 1] and info["_episode_index"].tolist() == [False, True, False]
     single = PursuitGymEnv("pursuit", **kw)
     single.reset(seed=5)
     assert np.array_equal(obs["state"][1], single.reset()[0]["state"])
@@ -170,3 +170,51 @@ def test_braitenberg_noise_of_streams_out_of_step_is_their_own():
     for i, t in enumerate(ts):
         u1, sign1 = shared._noise(int(t), 2)
         assert np.array_equal(u[i], u1[i]) and np.array_equal(sign[i], sign1[i])
+
+
+def test_reset_and_step_after_close_are_one_line():
+    """gymnasium's convention (AsyncVectorEnv's): any call after close() raises ClosedEnvironmentError."""
+    from gymnasium.error import ClosedEnvironmentError
+
+    vec = _vec()
+    vec.reset(seed=0)
+    vec.close()
+    vec.close()  # a second close is a no-op, as VectorEnv's
+    for call, run in (("step", lambda: vec.step(np.zeros((N, 3, 2)))), ("reset", vec.reset)):
+        with pytest.raises(ClosedEnvironmentError) as e:
+            run()
+        assert str(e.value) == f"Cannot call envs.{call}() after envs.close(): make a new vector env"
+
+
+def test_too_many_environments_are_one_line_with_a_memory_estimate(monkeypatch):
+    import cone_mj.env.batch as batch
+
+    with pytest.raises(ValueError) as e:
+        cone_mj.make_vec("pursuit", 10**12)  # far beyond any machine: no bad_alloc
+    assert str(e.value).startswith("num_envs=1000000000000 is not allowed: the environments would need about ")
+    monkeypatch.setattr(batch, "available_bytes", lambda: 10**9)
+    with pytest.raises(ValueError) as e:
+        cone_mj.make_vec("pursuit", 10**7)
+    assert str(e.value) == ("num_envs=10000000 is not allowed: the environments would need about 78.7 GB of memory "
+                            "(7.87 kB each) and 1 GB is available")
+    assert cone_mj.make_vec("pursuit", 1000).num_envs == 1000  # 7.9 MB fit
+
+
+def test_the_memory_estimate_bounds_the_measured_peak():
+    """A subprocess's peak resident memory growth for 3,000 environments (a reset and 3 steps) is 50-100 % of
+    the estimate, on both physics."""
+    import subprocess
+    import sys
+
+    probe = ("import sys, numpy as np, cone_mj\n"
+             "def hwm():\n"
+             "    return next(int(l.split()[1]) * 1024 for l in open('/proc/self/status') if l.startswith('VmHWM'))\n"
+             "from cone_mj.env.batch import bytes_per_env\n"
+             "v = cone_mj.make_vec('pursuit', 1, team_type=10, physics=sys.argv[1]); v.reset(seed=0)\n"
+             "v.step(np.zeros(v.action_space.shape)); base = hwm(); n = 3000\n"
+             "v = cone_mj.make_vec('pursuit', n, team_type=10, physics=sys.argv[1], seed=0); v.reset(seed=0)\n"
+             "for _ in range(3): v.step(np.zeros(v.action_space.shape))\n"
+             "print((hwm() - base) / (n * bytes_per_env(v.task, v.batch.world.model)))\n")
+    for physics in PHYSICS:
+        out = subprocess.run([sys.executable, "-c", probe, physics], capture_output=True, text=True, check=True)
+        assert 0.5 < float(out.stdout) <= 1.0, physics
