@@ -17,7 +17,8 @@ def report(message: str, code: int = 2) -> int:
 
 
 def override_value(overrides: list[str], key: str) -> str | None:
-    for o in overrides:
+    """The value `key` gets from the overrides: the last one given wins, as in Hydra (`workers=0 workers=abc`: abc)."""
+    for o in reversed(overrides):
         k, sep, v = o.partition("=")
         if sep and k.lstrip("+~") == key:
             return v
