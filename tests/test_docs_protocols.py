@@ -80,3 +80,15 @@ def test_the_readme_row_states_the_yaml(name):
     missing = [w for w in wanted if w not in row]
     assert missing == [], f"README's {name} row does not say {missing}"
     assert set(re.findall(r"(\d+) generations", row.replace(",", ""))) == {str(p["generations"])}
+
+
+def test_the_size_bounds_docs_protocols_states_are_the_code_s():
+    """docs/protocols.md names each size key's upper bound as the checks hold it (issue 36, case 7)."""
+    from cone_mj.experiment.plan import SIZE_MAX
+    from cone_mj.tasks.spec import MAX_ITERATIONS
+    from cone_mj.world.config import MAX_ARENA_SIDE
+
+    text = " ".join((ROOT / "docs" / "protocols.md").read_text().split())
+    for key, most in {**SIZE_MAX, "iterations": MAX_ITERATIONS}.items():
+        assert f"`protocol.{key}` 1-{most:,}" in text, key
+    assert f"to {MAX_ARENA_SIDE:g} m" in text

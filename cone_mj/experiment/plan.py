@@ -23,6 +23,8 @@ from cone_mj.rundir.settings import ConfigError, Setup, check, make_factory, set
 # the parts of a config that change results (a resumed run must match them); eval, workers, render, resume do not
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 SEED_MAX = 2**63 - 1  # seeds travel as int64 (checkpoints, best_team.npz)
+# the protocol's sizes a researcher would not reach (docs/protocols.md): beyond them a run or a generation never ends
+SIZE_MAX = {"generations": 1_000_000, "n_epochs": 10_000}  # 2,000 and 1,000 x the paper's 500 and 10
 
 
 @dataclass(frozen=True)
@@ -79,8 +81,8 @@ def _typed(data) -> dict:
 def check_runner_keys(data: dict) -> None:
     """The runner's own keys: how long and from which seed the run goes, what it draws at the end."""
     p = data["protocol"]
-    for key in ("generations", "n_epochs"):
-        check(f"protocol.{key}", checks.integer, p[key], 1)
+    for key, most in SIZE_MAX.items():
+        check(f"protocol.{key}", checks.integer, p[key], 1, most)
     check("protocol.population_scale", checks.real, p["population_scale"], 0.0, 1.0, open_low=True)
     check("seed", checks.integer, data["seed"], 0, SEED_MAX)
     check("workers", checks.integer, data["workers"], 0, null="one per core")

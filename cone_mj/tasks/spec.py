@@ -9,6 +9,7 @@ from cone_mj.world.capture import check_rule
 from cone_mj.world.config import WorldConfig
 
 APPROACH_RULES = ("kth", "closest_k")  # cone_mj.tasks.fitness.approach_term
+MAX_ITERATIONS = 100_000  # iterations per epoch: 100 x the paper's 1,000 (2.8 h simulated); beyond, an epoch never ends
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,7 +31,7 @@ class TaskSpec:
         check_rule(self.rule, self.k)
         for name in ("idle_exclusion", "end_on_capture"):
             checks.boolean(name, getattr(self, name))
-        checks.integer("iterations", self.iterations, 1)
+        checks.integer("iterations", self.iterations, 1, MAX_ITERATIONS)
         checks.real("eps_fraction", self.eps_fraction, 0.0, 1.0, open_low=True, open_high=True)
         checks.real("approach_weight", self.approach_weight, 0.0, 1.0, what="0: the paper's fitness alone")
         checks.choice("approach_rule", self.approach_rule, APPROACH_RULES)

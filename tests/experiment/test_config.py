@@ -126,9 +126,16 @@ BAD = [
     (["seed=abc"], "seed=abc is not allowed: it must be an integer"),
     (["seed=-1"], "seed=-1 is not allowed: it must be an integer >= 0"),
     (["workers=-1"], "workers=-1 is not allowed"),
+    (["workers=0", "workers=abc"], "workers=abc is not allowed: it must be an integer"),  # the value that won
+    (["protocol.generations=3", "protocol.generations=x"], "protocol.generations=x is not allowed: it must be an integer"),
+    (["protocol.iterations=100000000000"], "protocol.iterations=100000000000 is not allowed: it must be an integer in "
+                                           "1-100000"),
+    (["protocol.n_epochs=10001"], "protocol.n_epochs=10001 is not allowed: it must be an integer in 1-10000"),
+    (["protocol.generations=1000001"], "protocol.generations=1000001 is not allowed: it must be an integer in 1-1000000"),
+    (["protocol.arena_side=101"], "protocol.arena_side=101.0 is not allowed: it must be at most 100 m"),
     (["idle_exclusion=maybe"], "idle_exclusion=maybe is not allowed: it must be true or false"),
     (["protocol.idle_exclusion=null"], "protocol.idle_exclusion=null is not allowed: it must not be null"),
-    (["protocol.generations=0"], "protocol.generations=0 is not allowed: it must be an integer >= 1"),
+    (["protocol.generations=0"], "protocol.generations=0 is not allowed: it must be an integer in 1-1000000"),
     (["protocol.population_scale=2"], "protocol.population_scale=2.0 is not allowed: it must be a number in (0, 1]"),
     (["+method.params.zzz=1"], "method.params.zzz is not a parameter of cone"),
     (["method.params.bst=0.4"], "add a new entry with +method.params.bst=0.4"),
