@@ -137,6 +137,10 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     left = list(left or [])
     left += screen.missing_files(runs)
     runs = screen.without(runs, [p for p, _ in left])
+    left += screen.unreadable_teams(runs)  # a damaged or foreign best_team.npz: the run is left out, not the report
+    runs = screen.without(runs, [p for p, _ in left])
+    if runs.runs.empty:  # nothing left to report: the (first) reason is the one line
+        raise LoadError(f"{source}: none of its runs can be reported; {left[0][0]}: {left[0][1]}")
     context = context_keys(runs)
     repeated = screen.duplicates(runs, context)
     runs, left = screen.without(runs, [p for p, _ in repeated]), left + repeated

@@ -1,5 +1,5 @@
-"""What a report leaves out, and says so: unreadable runs, finished runs missing a file, and a second run of
-the same method, task and seed in one data set (which would count twice in every test)."""
+"""What a report leaves out, and says so: unreadable runs, finished runs missing a file, runs whose best team is
+damaged, and a second run of the same method, task and seed in one data set (which would count twice in every test)."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import dataclasses
 from pathlib import Path
 
 from cone_mj.analysis.results import Runs
+from cone_mj.core.checks import one_line
 
 # a finished run (it has summary.json) without one of these cannot be reported
 REQUIRED = ("config.yaml", "metrics.csv")
@@ -19,6 +20,21 @@ def missing_files(runs: Runs) -> list[tuple[str, str]]:
         lack = [f for f in REQUIRED if not (Path(path) / f).is_file()]
         if lack:
             out.append((path, f"it lacks {', '.join(lack)}"))
+    return out
+
+
+def unreadable_teams(runs: Runs) -> list[tuple[str, str]]:
+    """(path, reason) for each run whose best_team.npz is there but is not a best team of that run (damaged, a
+    foreign file, or a team of another shape): left out, as a damaged summary or metrics file is."""
+    from cone_mj.analysis.video import load_best_team
+
+    out = []
+    for path in runs.runs["path"]:
+        if (Path(path) / "best_team.npz").is_file():
+            try:
+                load_best_team(path)
+            except (OSError, ValueError) as e:  # LoadError is a ValueError
+                out.append((path, one_line(e)))
     return out
 
 
@@ -56,4 +72,4 @@ def behaviour_paths(runs: Runs) -> tuple[list[str], list[str]]:
     return has, [p for p in paths if p not in has]
 
 
-__all__ = ["behaviour_paths", "duplicates", "left_out_lines", "missing_files", "without"]
+__all__ = ["behaviour_paths", "duplicates", "left_out_lines", "missing_files", "unreadable_teams", "without"]

@@ -31,7 +31,6 @@ from cone_mj.evaluate.pools.shared import (
 )
 from cone_mj.evaluate.result import EvalResult, concatenate
 
-
 CONNECT_TIMEOUT = 10.0  # seconds a Ray address gets to answer before the run ends (eval=ray eval.address=...)
 # a gRPC server (Ray's GCS and its client server) answers HTTP/2's connection preface with a SETTINGS frame
 _H2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
@@ -77,7 +76,7 @@ def reach(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
             s.settimeout(timeout)
             s.sendall(_H2_PREFACE)
             head = s.recv(9)
-    except socket.timeout:
+    except TimeoutError:
         raise RuntimeError(f"no Ray cluster answers at eval.address={named}: no reply within {timeout:g} s") from None
     except OSError as e:
         raise RuntimeError(f"no Ray cluster answers at eval.address={named}: {e.strerror or e}") from None
