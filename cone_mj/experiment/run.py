@@ -159,7 +159,7 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
                                  f"workers={'auto' if plan.workers is None else plan.workers}"),
         file=out, flush=True,
     )  # fmt: skip
-    bar = Progress(plan.generations, done, enabled=progress)
+    bar = Progress(plan.generations, done, enabled=progress, log=out)  # off a terminal: a line per generation in out
     state = {"columns": runner["columns"], "metrics": metrics_file}
 
     def on_generation(record: dict, m) -> None:
