@@ -5,9 +5,11 @@ rewards normalised (VecNormalize: the capture step pays the iterations left, up 
 `--eval-every` steps the deterministic policy meets the same held-out episodes (seeds 10,000 + i, epoch 0);
 the learning curve is their capture rate against the environment steps, beside the training episodes'
 capture rate and the hand-written heuristic predator and random wheels on the held-out episodes.
-Needs the `rl` extra (`pip install -e '.[rl]'`, torch on CPU is enough).
+Needs the `rl` extra (`pip install -e '.[rl]'`, torch on CPU is enough). It writes under runs/ unless told
+otherwise (`--out`); `--smoke` runs it at its smallest scale (seconds: tests/test_docs_snippets.py). The figure
+of docs/interfaces.md:
 
-    python examples/ppo_validation1.py --steps 400000 --out docs/img/ppo_validation1.png
+    python examples/ppo_validation1.py --steps 1200000 --eval-every 60000 --out docs/img/ppo_validation1.png
 """
 
 from __future__ import annotations
@@ -23,7 +25,12 @@ import cone_mj
 from cone_mj.control import HeuristicPredator
 from cone_mj.env import as_observation
 
+REQUIRES = ("stable_baselines3", "torch")  # beyond cone_mj's own dependencies (the `rl` extra)
 EVAL_SEED = 10_000
+OUT = "runs/examples/ppo_validation1.png"  # the default --out: never the committed docs/img/
+# --smoke: the smallest run that goes through every step (a rollout, an update, a held-out evaluation, the figure)
+SMOKE = dict(steps=256, envs=4, n_steps=32, batch_size=64, n_epochs=1, iterations=20, arena_side=0.6,
+             eval_every=128, eval_episodes=4)
 TASK = dict(task_id=1, arena_side=1.5, iterations=150, physics="planar")  # the world of this example
 
 
@@ -110,7 +117,7 @@ def train(args) -> dict:
     curve["steps"].append(model.num_timesteps)
     curve["held_out"].append(held_out_capture(policy, args.eval_episodes, task))
     return dict(curve=curve, task=task, wall_s=wall, cpu_s=cpu, total_steps=int(model.num_timesteps),
-                args={k: v for k, v in vars(args).items() if k != "out"})
+                args={k: v for k, v in vars(args).items() if k not in ("out", "smoke")})
 
 
 def plot(result: dict, base: dict, out: Path) -> None:
@@ -137,7 +144,7 @@ def plot(result: dict, base: dict, out: Path) -> None:
     print(f"wrote {out}")
 
 
-def main(argv=None):
+def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=400_000)
     p.add_argument("--envs", type=int, default=64)
@@ -151,8 +158,17 @@ def main(argv=None):
     p.add_argument("--eval-every", type=int, default=40_000)
     p.add_argument("--eval-episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", default="docs/img/ppo_validation1.png", help="the PNG; its data go next to it as .json")
-    args = p.parse_args(argv)
+    p.add_argument("--out", default=OUT, help=f"the PNG; its data go next to it as .json (default {OUT})")
+    p.add_argument("--smoke", action="store_true", help="the smallest scale, seconds: " +
+                   " ".join(f"--{k.replace('_', '-')} {v}" for k, v in SMOKE.items()))  # fmt: skip
+    return p
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    if args.smoke:
+        for key, value in SMOKE.items():
+            setattr(args, key, value)
     result = train(args)
     task = result["task"]
     base = baselines(args.eval_episodes, task)
