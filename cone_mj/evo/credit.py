@@ -36,3 +36,12 @@ def participation_credit(keys: np.ndarray, predators: np.ndarray, result, size: 
 
     return {"fitness": fitness, "switches": total(result.switches), "possible": total(result.possible),
             "label_counts": label_counts}
+
+
+def assign_participations(state, credit: dict[str, np.ndarray]) -> None:
+    """A method state's fitness and behaviour summaries from `participation_credit` (label: the most counted)."""
+    shape = state.fitness.shape
+    state.fitness = credit["fitness"].reshape(shape)
+    state.switches = credit["switches"].reshape(shape)
+    state.possible = credit["possible"].reshape(shape)
+    state.label = np.argmax(credit["label_counts"], axis=-1).reshape(shape)

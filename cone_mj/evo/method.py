@@ -7,7 +7,6 @@ batches; the whole state round-trips through `state_dict()` without pickle.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import time
 from typing import Any, ClassVar
@@ -15,16 +14,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from cone_mj.core import checks
-from cone_mj.core.layout import N_HIDDEN, NEURON_GENES
-from cone_mj.core.seeds import evaluation_seeds, method_rng, rng_from_json, rng_to_json, validation_seeds
-from cone_mj.evo.credit import participation_credit
+from cone_mj.core.seeds import evaluation_seeds, method_rng, validation_seeds
+from cone_mj.evo.credit import assign_participations, participation_credit
 from cone_mj.evo.operators import burst_mutate, rank
-from cone_mj.evo.params import EvoParams
+from cone_mj.evo.params import EvoParams, check_saved_params
 from cone_mj.evo.specialization import specialization
-from cone_mj.evo.state import EvalRequest, State, pool_trials
-
-# states saved before these fields had these values (each applies to the methods whose Params have it)
-_FIELD_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES, "credit": "focal", "gdm": "pairwise"}
+from cone_mj.evo.state import EvalRequest, State, pool_trials, restore_fields, state_fields
 
 
 class Method:
@@ -242,16 +237,10 @@ class Method:
         st.label[index] = np.argmax(np.asarray(result.label_counts)[teams, predators], axis=-1)
 
     def _assign_participations(self, keys: np.ndarray, predators: np.ndarray) -> None:
-        """credit=participations: every genotype takes the mean fitness of all phase-0 teams it took part in
-        (keys (T, k) flat genotype indices over every trial, predators the predator each plays) and their
-        summed behaviour counts."""
-        st = self.state
-        c = participation_credit(keys, predators, self._phase0_result, st.fitness.size)
-        shape = st.fitness.shape
-        st.fitness = c["fitness"].reshape(shape)
-        st.switches = c["switches"].reshape(shape)
-        st.possible = c["possible"].reshape(shape)
-        st.label = np.argmax(c["label_counts"], axis=-1).reshape(shape)
+        """credit=participations: each genotype takes the mean over every phase-0 team it took part in (keys
+        (T, k) flat genotype indices over every trial; predators: the predator each plays); cone_mj.evo.credit."""
+        assign_participations(self.state, participation_credit(keys, predators, self._phase0_result,
+                                                               self.state.fitness.size))
 
     def _genotype_spec(self, index: tuple) -> tuple[float, int]:
         """(S, label index) of the evaluation that set the fitness of the genotype at `index`."""
@@ -284,37 +273,14 @@ class Method:
         """The state as numpy arrays and JSON-able scalars (Generator state as JSON text)."""
         if self._phase != 0 or self._pending is not None:
             raise RuntimeError("state_dict() is only available between generations (after advance())")
-        out: dict[str, Any] = {"method": self.name, "seed": self.seed, "params": dataclasses.asdict(self.params)}
-        for f in dataclasses.fields(self.state):
-            value = getattr(self.state, f.name)
-            if isinstance(value, np.random.Generator):
-                value = rng_to_json(value)
-            elif isinstance(value, np.ndarray):
-                value = value.copy()
-            elif isinstance(value, tuple):
-                value = list(value)
-            out[f.name] = value
-        return out
+        return {"method": self.name, "seed": self.seed, "params": dataclasses.asdict(self.params),
+                **state_fields(self.state)}
 
     def load_state_dict(self, d: dict[str, Any]) -> None:
         """Restore a `state_dict()` of the same method with the same parameters."""
         if d.get("method") != self.name:
             raise ValueError(f"state of method {d.get('method')!r} cannot be loaded into {self.name!r}")
-        mine = json.loads(json.dumps(dataclasses.asdict(self.params)))
-        theirs = {**{k: v for k, v in _FIELD_DEFAULTS.items() if k in mine}, **json.loads(json.dumps(d["params"]))}
-        if mine != theirs:
-            diff = sorted(k for k in mine if mine.get(k) != theirs.get(k))
-            raise ValueError(f"state was saved with different parameters: {', '.join(diff)}")
+        check_saved_params(self.params, d["params"])
         self.seed = int(d["seed"])
-        for f in dataclasses.fields(self.state):
-            current, value = getattr(self.state, f.name), d[f.name]
-            if isinstance(current, np.random.Generator):
-                value = rng_from_json(str(value))
-            elif isinstance(current, np.ndarray):
-                value = np.array(value, dtype=current.dtype)
-            elif isinstance(current, tuple):
-                value = tuple(str(x) for x in value)
-            elif value is not None and isinstance(current, int) and not isinstance(current, bool):
-                value = int(value)
-            setattr(self.state, f.name, value)
+        restore_fields(self.state, d)
         self._reset_generation()

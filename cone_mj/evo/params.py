@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from typing import ClassVar
 
@@ -12,6 +13,8 @@ from cone_mj.evo.operators import BEYOND, n_elite
 from cone_mj.evo.specialization import check_bst
 
 TOTAL_GENOTYPES = 600  # Table 3: "Total number of genotypes 600"
+# states saved before these fields had these values (each applies to the methods whose Params have it)
+_FIELD_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES, "credit": "focal", "gdm": "pairwise"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -159,3 +162,13 @@ class EvoParams:
     @property
     def gene_span(self) -> float:
         return float(self.gene_high - self.gene_low)
+
+
+def check_saved_params(params: EvoParams, saved: dict) -> None:
+    """ValueError naming the fields in which a saved state's parameters differ from `params` (fields added
+    since it was saved count as their old value)."""
+    mine = json.loads(json.dumps(dataclasses.asdict(params)))
+    theirs = {**{k: v for k, v in _FIELD_DEFAULTS.items() if k in mine}, **json.loads(json.dumps(saved))}
+    if mine != theirs:
+        diff = sorted(k for k in mine if mine.get(k) != theirs.get(k))
+        raise ValueError(f"state was saved with different parameters: {', '.join(diff)}")

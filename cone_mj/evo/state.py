@@ -6,6 +6,8 @@ import dataclasses
 
 import numpy as np
 
+from cone_mj.core.seeds import rng_from_json, rng_to_json
+
 
 @dataclasses.dataclass(frozen=True)
 class EvalRequest:
@@ -64,3 +66,33 @@ def pool_trials(result, trials: int) -> PooledResult:
         label_counts=fold(result.label_counts, np.sum), labels=tuple(result.labels),
         iterations=int(result.iterations),
     )  # fmt: skip
+
+
+def state_fields(state: State) -> dict:
+    """Every field of a method state as numpy arrays and JSON-able values (a Generator as JSON text)."""
+    out = {}
+    for f in dataclasses.fields(state):
+        value = getattr(state, f.name)
+        if isinstance(value, np.random.Generator):
+            value = rng_to_json(value)
+        elif isinstance(value, np.ndarray):
+            value = value.copy()
+        elif isinstance(value, tuple):
+            value = list(value)
+        out[f.name] = value
+    return out
+
+
+def restore_fields(state: State, d: dict) -> None:
+    """The fields of `state_fields` back into a state, each in the type the state holds."""
+    for f in dataclasses.fields(state):
+        current, value = getattr(state, f.name), d[f.name]
+        if isinstance(current, np.random.Generator):
+            value = rng_from_json(str(value))
+        elif isinstance(current, np.ndarray):
+            value = np.array(value, dtype=current.dtype)
+        elif isinstance(current, tuple):
+            value = tuple(str(x) for x in value)
+        elif value is not None and isinstance(current, int) and not isinstance(current, bool):
+            value = int(value)
+        setattr(state, f.name, value)
