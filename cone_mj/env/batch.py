@@ -14,10 +14,9 @@ import numpy as np
 
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
+from cone_mj.core.memory import available_bytes, size_text
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.env.observation import observation_arrays, observation_specs, state_bound
-from cone_mj.rundir.memory import _size as size_text
-from cone_mj.rundir.memory import available_bytes
 from cone_mj.tasks.fitness import Scorer
 from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
