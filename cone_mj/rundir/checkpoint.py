@@ -16,8 +16,9 @@ A reader that finds `state.json` pointing at `state.next.npz` (killed between
 too, so a hand edit (an RNG state, a threshold) is refused rather than
 silently changing the resumed run. Anything else that does not match is
 reported as a damaged checkpoint, a file of another format as a foreign one.
-A write that fails (a full disk) removes its partial files and leaves the
-previous checkpoint as it was.
+A write that fails (a full disk) or is interrupted (SIGINT, SIGTERM) before the
+commit removes its partial files and leaves the previous checkpoint as it was;
+one interrupted after it keeps the new one: always the old or the new, never neither.
 """
 
 from __future__ import annotations
@@ -84,14 +85,26 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
         "runner": _plain(runner),
     }
     doc["sha256"] = _doc_sha256(doc)
+    body = (json.dumps(doc, indent=1, allow_nan=True) + "\n").encode()
     try:
         atomic_write(folder / NEXT_NPZ, data)
-        atomic_write(folder / STATE_JSON, (json.dumps(doc, indent=1, allow_nan=True) + "\n").encode())
-    except BaseException:  # nothing committed: the previous checkpoint stands, without the partial arrays
-        (folder / NEXT_NPZ).unlink(missing_ok=True)
+        atomic_write(folder / STATE_JSON, body)
+    except BaseException:  # a full disk, an interrupt: the previous checkpoint stands, without the partial arrays
+        if not _committed(folder, body):  # raised after the commit (in its directory fsync): the arrays it names stay
+            (folder / NEXT_NPZ).unlink(missing_ok=True)
         raise
     os.replace(folder / NEXT_NPZ, folder / STATE_NPZ)
     fsync_dir(folder)
+
+
+def _committed(folder: Path, body: bytes) -> bool:
+    """True when `state.json` already is `body` (the commit happened); when it cannot be told, True (keep the arrays)."""
+    try:
+        return (folder / STATE_JSON).read_bytes() == body
+    except FileNotFoundError:
+        return False
+    except OSError:
+        return True
 
 
 def exists(folder: str | Path) -> bool:

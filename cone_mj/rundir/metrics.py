@@ -94,38 +94,40 @@ class MetricsFile:
         """Reopen after a kill: the checkpoint says `rows` rows exist, the last being `last_row`.
 
         The file may lag by that one row (killed between checkpoint and append; it is appended
-        now) and may end in a half-written line (dropped). Anything else raises ValueError.
+        now) and may end in a half-written line (dropped). Anything else raises ValueError, before
+        anything is written.
         """
         path = Path(path)
-        if not path.exists():
+        text = path.read_text() if path.exists() else ""
+        keep = text.rfind("\n") + 1  # a half line written when the run was killed goes
+        lines = text[:keep].splitlines(keepends=True)
+        if not lines:  # missing or emptied: only a first generation can be told again from the checkpoint
             if rows > 1:
-                raise ValueError(f"{path} is missing but the checkpoint has {rows} generations")
-            made = cls.create(path, columns)
-            if rows == 1:
-                made.append(last_row)
-            return made
-        text = path.read_text()
-        if text and not text.endswith("\n"):  # half a line written when the run was killed
-            keep = text.rfind("\n") + 1
-            os.truncate(path, len(text[:keep].encode()))
-            text = text[:keep]
-        lines = text.splitlines(keepends=True)
-        if not lines:
-            with open(path, "a") as f:
-                f.write(header(columns))
-            lines = [header(columns)]
-        if lines[0] != header(columns):
-            raise ValueError(f"{path} has other columns than the checkpoint (foreign or damaged file)")
-        have = len(lines) - 1
-        made = cls(path, columns, have)
-        if have == rows:
-            if rows and lines[-1] != last_row:
-                raise ValueError(f"{path} ends in another row than the checkpoint's generation (foreign or damaged)")
-        elif have == rows - 1:
-            made.append(last_row)
+                what = "empty" if path.exists() else "missing"
+                raise ValueError(f"{path} is {what} but the checkpoint has {rows} generations (foreign or damaged)")
+            made = cls.create(path, columns) if not path.exists() else cls._rewrite(path, columns)
         else:
-            raise ValueError(f"{path} has {have} generations but the checkpoint has {rows} (foreign or damaged)")
+            if lines[0] != header(columns):
+                raise ValueError(f"{path} has other columns than the checkpoint (foreign or damaged file)")
+            have = len(lines) - 1
+            if have == rows:
+                if rows and lines[-1] != last_row:
+                    raise ValueError(f"{path} ends in another row than the checkpoint's generation "
+                                     "(foreign or damaged)")  # fmt: skip
+            elif have != rows - 1:
+                raise ValueError(f"{path} has {have} generations but the checkpoint has {rows} (foreign or damaged)")
+            if keep < len(text):
+                os.truncate(path, len(text[:keep].encode()))
+            made = cls(path, columns, have)
+        if made.rows == rows - 1:
+            made.append(last_row)
         return made
+
+    @classmethod
+    def _rewrite(cls, path: Path, columns: list[str]) -> MetricsFile:
+        """The header alone, written whole over an empty file."""
+        atomic_write(path, header(columns).encode())
+        return cls(path, columns, 0)
 
 
 def read(path: str | Path) -> list[dict[str, str]]:
