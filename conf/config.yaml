@@ -37,6 +37,7 @@ hydra:
       Usage: cone-mj [override ...]          one run, written to runs/<time>_<method>_<task>_<protocol>_seed<seed>/
              cone-mj -m [override ...]       a sweep (comma lists), written to runs/multirun/<time>/<job>/
              cone-mj resume=runs/<dir>       continue a run from its last complete generation
+             cone-mj resume=runs/multirun/<time>  continue a sweep (complete jobs are skipped)
              (python -m cone_mj is the same program; python -m cone_mj.play plays one heuristic epoch)
 
       Overrides (name=value):

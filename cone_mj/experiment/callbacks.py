@@ -11,7 +11,6 @@ sweepers with search spaces (optuna) have their jobs planned as they start.
 
 from __future__ import annotations
 
-import itertools
 from pathlib import Path
 from typing import Any
 
@@ -19,9 +18,13 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, open_dict, read_write
 
 from cone_mj import rundir
-from cone_mj.experiment import job
+from cone_mj.experiment import job, sweeps
 from cone_mj.experiment.errors import hydra_error
 from cone_mj.experiment.plan import ConfigError
+from cone_mj.experiment.sweeps import job_key, job_overrides, sweep_jobs
+
+__all__ = ["Refused", "ValidateJobs", "job_key", "job_overrides", "sweep_jobs"]
+SWEEP: list[Path] = []  # the sweep directory of this process's sweep, once chosen (what an interrupt continues)
 
 
 def _given(config: DictConfig, key: str) -> str | None:
@@ -42,66 +45,58 @@ def _set(config: DictConfig, key: str, value: str) -> None:
         node[leaf] = value
 
 
+def _check_given(config: DictConfig, key: str, target: Path) -> None:
+    """A directory given on the command line must not hold anything yet (a new run never reuses a directory),
+    unless it holds the same sweep (which then continues); ConfigError otherwise."""
+    if key == "hydra.sweep.dir" and sweeps.same_sweep(target, config):
+        return
+    if rundir.holds_run(target) or (target.exists() and not rundir.only_hydra_files(target)):
+        other = " (another sweep: continue that one with resume= of it)" if sweeps.is_sweep_dir(target) else ""
+        raise ConfigError(f"{key}={target} is not allowed: it exists and a new run never reuses a directory{other}")
+
+
 def _fresh_dir(config: DictConfig, key: str) -> tuple[Path, Path | None, tuple[Path, ...]]:
-    """Reserve a new directory for `key` (hydra.run.dir or hydra.sweep.dir): (where, what was reserved, the parents
-    created for it); one given on the command line must not hold anything yet (a new run never reuses a directory)."""
-    given = _given(config, key)
-    if given is not None:
-        if rundir.holds_run(given) or (Path(given).exists() and not rundir.only_hydra_files(given)):
-            raise ConfigError(f"{key}={given} is not allowed: it exists and a new run never reuses a directory")
-        return Path(given), None, ()
+    """Reserve and lock a directory for `key` (hydra.run.dir or hydra.sweep.dir) before Hydra writes into it:
+    (where, itself when this process made it, the parents created for it). Of several processes given one directory exactly one gets it; the others
+    are refused (Refused, one line) and touch nothing of it."""
     node = config.hydra
     for part in key.split(".")[1:]:
         node = node[part]
     target = Path(str(node))
     created = tuple(rundir.missing_parents(target))
-    reserved = rundir.reserve(target)
-    _set(config, key, str(reserved))
-    return reserved, reserved, created
-
-
-def job_overrides(config: DictConfig) -> list[str]:
-    """The sweep as the sweeper sees it: hydra.sweeper.params (e.g. an experiment preset's axes), each replaced
-    by the command line's override of the same key, then the command line's others."""
-    given = [str(o) for o in config.hydra.overrides.task]
-    keys = {o.partition("=")[0].lstrip("+~") for o in given}
-    params = config.hydra.sweeper.get("params") or {}
-    return [f"{k}={v}" for k, v in params.items() if str(k).lstrip("+~") not in keys] + given
-
-
-def sweep_jobs(overrides: list[str]) -> list[list[str]] | None:
-    """The override list of every job of a sweep of lists and ranges (as the basic sweeper runs them),
-    or None when a sweep override is a search space (interval, tag) that only its sweeper can expand."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    parsed = OverridesParser.create().parse_overrides(overrides)
-    axes = []
-    for o in parsed:
-        if not o.is_sweep_override():
-            axes.append([o.input_line])
-        elif o.is_discrete_sweep():
-            key = o.get_key_element()
-            axes.append([f"{key}={v}" for v in o.sweep_string_iterator()])
+    if _given(config, key) is None:
+        reserved = rundir.reserve(target)  # a directory of its own: no other process can hold it
+        _set(config, key, str(reserved))
+        rundir.acquire(reserved)
+        return reserved, reserved, created
+    try:
+        _check_given(config, key, target)
+        try:
+            target.mkdir(parents=True)
+        except FileExistsError:
+            made = False
         else:
-            return None
-    return [list(job) for job in itertools.product(*axes)]
+            made = True
+        try:
+            rundir.acquire(target)
+        except rundir.Busy as e:
+            raise Refused(str(e), 1) from None
+        if made:
+            rundir.register(target, list(created))
+        else:
+            _check_given(config, key, target)  # filled by another process before the lock was ours
+    except ConfigError as e:
+        raise Refused(str(e)) from None
+    return target, target if made else None, created
 
 
 class Refused(SystemExit):
     """A job refused before it started: Hydra turns a callback's Exception into a warning and goes on,
-    so the refusal travels as a SystemExit (exit code 2) that carries the one-line message."""
+    so the refusal travels as a SystemExit (exit code 2, 1 for a directory in use) with the one-line message."""
 
-    def __init__(self, message: str):
-        super().__init__(2)
+    def __init__(self, message: str, code: int = 2):
+        super().__init__(code)
         self.message = message
-
-
-def job_key(overrides) -> tuple[str, ...]:
-    """A job's overrides in one canonical form (key=value, sorted): the same job however a sweeper spelled it."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    parsed = OverridesParser.create().parse_overrides([str(o) for o in overrides])
-    return tuple(sorted(f"{o.get_key_element()}={o.get_value_element_as_str()}" for o in parsed))
 
 
 def plan(config: DictConfig):
@@ -125,10 +120,7 @@ class ValidateJobs(Callback):
         if config.get("resume") is not None:
             raise Refused("resume= continues a run in place: give it alone, e.g. cone-mj resume=runs/<dir>")
         planned = plan(config)
-        try:
-            _, _, self.created = _fresh_dir(config, "hydra.run.dir")
-        except ConfigError as e:
-            raise Refused(str(e)) from None
+        _, _, self.created = _fresh_dir(config, "hydra.run.dir")
         self.plans = {job_key(config.hydra.overrides.task): planned}
 
     def on_multirun_start(self, config: DictConfig, config_name: str | None = None, **kwargs: Any) -> None:
@@ -144,13 +136,15 @@ class ValidateJobs(Callback):
             if cfg.get("resume") is not None:
                 raise Refused("resume= continues one run: do not combine it with -m")
             plans[job_key(overrides)] = plan(cfg)
-        try:
-            where, self.sweep, self.created = _fresh_dir(config, "hydra.sweep.dir")
-        except ConfigError as e:
-            raise Refused(str(e)) from None
+        continued = sweeps.is_sweep_dir(Path(str(config.hydra.sweep.dir)))
+        where, self.sweep, self.created = _fresh_dir(config, "hydra.sweep.dir")
         self.plans = plans
+        SWEEP[:] = [where]
         count = f"{len(listed)} jobs" if listed is not None else "jobs chosen by the sweeper"
-        print(f"cone-mj: a sweep of {count} in {where}/", flush=True)
+        if continued:
+            print(f"cone-mj: continuing the sweep of {count} in {where}/ (complete jobs are skipped)", flush=True)
+        else:
+            print(f"cone-mj: a sweep of {count} in {where}/", flush=True)
 
     def on_job_start(self, config: DictConfig, *, task_function: Any = None, **kwargs: Any) -> None:
         if isinstance(task_function, job.Job):

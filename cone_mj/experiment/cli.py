@@ -7,7 +7,8 @@ plans each job before Hydra writes anything and hands the Plan to the job
 `cone-mj: error: ...`, exit code 2, and no run directory: Hydra's composition
 errors are read from the exceptions' own fields (the group's options, the
 key, the schema's type), never from their text. `resume=runs/<dir>` continues
-a run in place without Hydra's main (its config comes from config.yaml).
+a run in place without Hydra's main (its config comes from config.yaml), and
+`resume=<sweep dir>` a sweep through it (its overrides come from multirun.yaml).
 """
 
 from __future__ import annotations
@@ -20,19 +21,11 @@ from pathlib import Path
 
 from cone_mj.core.checks import error_line
 from cone_mj.experiment import config_dir, stopping
-from cone_mj.experiment.errors import PROG, hydra_error, override_value
+from cone_mj.experiment.errors import PROG, UsageError, hydra_error, override_value
 from cone_mj.experiment.errors import report as _error
 
 CONFIG_NAME = "config"
 _MULTIRUN = ("-m", "--multirun")
-# overrides allowed next to resume= (they do not change results); render= applies to this resume only
-_RESUME_KEYS = ("workers", "eval", "render")
-# given with resume=: continue a run although mujoco or numpy differ from the versions it started with
-ALLOW_VERSIONS = "allow_version_change"
-
-
-class UsageError(ValueError):
-    """A bad command line (one line)."""
 
 
 def version_line() -> str:
@@ -109,6 +102,7 @@ def _hydra(argv: list[str]) -> int:
 
     from cone_mj import rundir
     from cone_mj.core.paths import conf_dir
+    from cone_mj.experiment import callbacks
     from cone_mj.experiment.callbacks import Refused
     from cone_mj.experiment.job import Job
     from cone_mj.experiment.schema import register
@@ -122,7 +116,14 @@ def _hydra(argv: list[str]) -> int:
     try:
         app()
     except Refused as e:  # the callback refused a job before anything was written
-        return _error(e.message)
+        return _error(e.message, e.code)
+    except stopping.Stopped as e:  # an interrupted job, its line printed: what it wrote is kept
+        return e.code
+    except KeyboardInterrupt as e:  # between jobs of a sweep, or before a run began
+        rundir.release_unused()
+        sweep = [d for d in callbacks.SWEEP if (d / "multirun.yaml").is_file()]
+        print("\n" + (stopping.continue_line(e, sweep[0]) if sweep else stopping.unstarted_line(e)), file=sys.stderr)
+        return stopping.code(e)
     except SystemExit as e:  # --help, argparse's usage line, or a job's one-line error
         code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
         if code:  # a refused job on a launcher's worker process: its sweep directory holds no run
@@ -144,6 +145,8 @@ def _hydra(argv: list[str]) -> int:
         return _error(message)
     finally:
         rundir.forget_reservations()
+        rundir.release_all()
+        callbacks.SWEEP.clear()
         sys.argv = saved_argv
         if saved_env is None:
             os.environ.pop("HYDRA_FULL_ERROR", None)
@@ -168,7 +171,8 @@ def _unwritable(e: OSError) -> str:
     from cone_mj import rundir
 
     path = Path(e.filename) if e.filename else _hydra_file(e)
-    if path is not None and path.parent.name == ".hydra" and rundir.remove_if_empty_run(path.parent.parent):
+    begun = None if path is None or path.parent.name != ".hydra" else path.parent.parent
+    if begun is not None and (not begun.exists() or rundir.remove_if_empty_run(begun)):  # or released as unused
         return f"cannot write {path}: {e.strerror or e}; nothing of the run was kept: fix that and start it again"
     return f"cannot write {path or 'a file'}: {e.strerror or e}"
 
@@ -185,36 +189,19 @@ def _hydra_file(e: OSError) -> Path | None:
 
 
 # -- resume -------------------------------------------------------------------------------------
-def resume(path: str, others: list[str]) -> int:
+def resume(value: str, others: list[str]) -> int:
+    """Continue the run (or the sweep) in the directory `resume=` names, with its own config."""
     from cone_mj import rundir
+    from cone_mj.experiment import resuming, sweeps
     from cone_mj.experiment.plan import ConfigError, plan
-    from cone_mj.experiment.run import RunError, run_experiment
     from cone_mj.experiment.schema import to_plain
-    from cone_mj.experiment.summary import format_summary
-    from cone_mj.rundir.checkpoint import CheckpointError
     from cone_mj.rundir.config import migrate
 
-    if not path.strip():
-        raise UsageError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")
-    allow = [o for o in others if o.partition("=")[0] == ALLOW_VERSIONS]
-    others = [o for o in others if o not in allow]
-    allowed = False
-    for o in allow:
-        value = o.partition("=")[2].strip().lower()
-        if value not in ("true", "false"):
-            raise UsageError(f"{o} is not allowed: {ALLOW_VERSIONS}= takes true or false")
-        allowed = value == "true"
-    for o in others:
-        key = o.partition("=")[0].lstrip("+~")
-        if key.split(".")[0] not in _RESUME_KEYS:
-            raise UsageError(
-                f"{o} is not allowed with resume=: the run keeps its own config ({path}/config.yaml); "
-                "only workers=, eval= and render= may be given"
-            )
-    try:
-        saved = migrate(rundir.read_config(path))
-    except ValueError as e:
-        raise UsageError(str(e)) from None
+    path = resuming.path_of(value)
+    if sweeps.is_sweep_dir(path):
+        return _hydra(_checked(sweeps.continue_argv, path, others))
+    others, allowed = resuming.split(path, others)
+    saved = _checked(lambda: migrate(rundir.read_config(path)))
     if others:  # new evaluation or render settings: compose them on top of the run's evaluation pool
         keys = {o.partition("=")[0].lstrip("+~").split(".")[0] for o in others}
         pool = (saved.get("eval") or {}).get("pool", "local")
@@ -224,29 +211,13 @@ def resume(path: str, others: list[str]) -> int:
             saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
         if "render" in keys:
             saved = {**saved, "render": fresh["render"]}
-    changed = rundir.version_changes(path, rundir.NUMERIC)
-    if changed and not allowed:
-        raise UsageError(
-            f"{path} was started under other versions ({', '.join(changed)}): its remaining generations would "
-            f"differ from an uninterrupted run; install the run's versions (make setup installs the lock) or "
-            f"give {ALLOW_VERSIONS}=true to continue anyway"
-        )
+    resuming.check_versions(path, allowed)
     saved["resume"] = str(path)
     try:
         p = plan(saved)
     except ConfigError as e:
         raise UsageError(f"{path}/config.yaml: {e}") from None
-    try:
-        summary = run_experiment(p, Path(path), resume=True)
-    except (CheckpointError, ValueError) as e:
-        raise UsageError(str(e)) from None
-    except RunError as e:
-        return _error(str(e), 1)
-    except KeyboardInterrupt as e:
-        print(f"\n{PROG}: {stopping.word(e)}; continue with: {PROG} resume={path}", file=sys.stderr)
-        return getattr(e, "code", 130)
-    print(format_summary(summary), flush=True)
-    return 0
+    return resuming.run(p, path)
 
 
 def _checked(fn, *args):
@@ -265,6 +236,9 @@ def main(argv: list[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, stopping.on_sigterm)
     try:
         return _main(argv)
+    except KeyboardInterrupt as e:  # before a run or sweep began (one that began prints its own command)
+        print(f"\n{stopping.unstarted_line(e)}", file=sys.stderr)
+        return stopping.code(e)
     finally:
         signal.signal(signal.SIGTERM, previous)
 
@@ -284,8 +258,9 @@ def _main(argv: list[str] | None) -> int:
                 raise UsageError("resume= continues one run: do not combine it with -m")
             if "--cfg" in argv or "-c" in argv or "--info" in argv or "-i" in argv:
                 raise UsageError("resume= cannot be combined with --cfg or --info")
-            _check_not_a_sweep(overrides)
-            return resume(path, [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"])
+            others = [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"]
+            _check_not_a_sweep(others)  # the path is no override of Hydra's: any path a shell gives
+            return resume(path, others)
         if not flags:
             _check_not_a_sweep(overrides)
         _checked(config_dir.check, argv)

@@ -10,6 +10,10 @@ from cone_mj.core.checks import error_line, one_line
 PROG = "cone-mj"
 
 
+class UsageError(ValueError):
+    """A bad command line (one line)."""
+
+
 def report(message: str, code: int = 2) -> int:
     """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
     print(f"{PROG}: error: {message}", file=sys.stderr)

@@ -14,9 +14,10 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.core.checks import error_line
-from cone_mj.experiment import stopping
+from cone_mj.experiment import resuming, stopping, sweeps
 from cone_mj.experiment.errors import PROG, report
 from cone_mj.experiment.plan import ConfigError, Plan, plan
+from cone_mj.experiment.sweeps import MULTIRUN
 
 
 def plan_job(config) -> Plan:
@@ -40,14 +41,15 @@ class Ticket:
 
     def clean(self, run_dir: Path) -> None:
         rundir.remove_if_empty_run(run_dir)
-        if self.sweep is not None and self.sweep.is_dir() and {q.name for q in self.sweep.iterdir()} <= {"multirun.yaml"}:
+        if self.sweep is not None and self.sweep.is_dir() and {q.name for q in self.sweep.iterdir()} <= {MULTIRUN, rundir.LOCK}:
             shutil.rmtree(self.sweep)
         rundir.remove_empty(list(self.created))
 
 
 class Job:
     """The task function (a callable, so the callback can hand it the job's Ticket); returns the run's best fitness
-    (for sweepers)."""
+    (for sweepers). In a sweep, a job whose directory holds a run continues it (the callback admits only a fresh
+    sweep directory or the same sweep again) or, when complete, is skipped."""
 
     def __init__(self) -> None:
         self.ticket: Ticket | None = None
@@ -55,28 +57,57 @@ class Job:
     def __call__(self, cfg) -> float:
         from hydra.core.hydra_config import HydraConfig
 
-        from cone_mj.experiment.run import RunError, run_experiment
+        from cone_mj.experiment.run import RunBusy, RunError, run_experiment
         from cone_mj.experiment.summary import format_summary
 
         hc = HydraConfig.get()
         run_dir = Path(hc.runtime.output_dir)
         ticket, self.ticket = self.ticket or Ticket(), None
-        if str(hc.mode) == "RunMode.MULTIRUN":
+        sweep = str(hc.mode) == "RunMode.MULTIRUN"
+        if sweep:
             print(f"{PROG}: job {hc.job.num}: {' '.join(hc.overrides.task)}", flush=True)
+        resume = sweep and rundir.holds_run(run_dir)
         try:
             p = ticket.plan if ticket.plan is not None else plan_job(cfg)
-            if rundir.holds_run(run_dir):
-                raise ConfigError(f"run directory {run_dir} already holds a run; continue it with resume={run_dir}")
+            if rundir.holds_run(run_dir) and not sweep:
+                raise ConfigError(f"run directory {run_dir} already holds a run; continue it with "
+                                  f"{stopping.resume_command(run_dir)}")  # fmt: skip
+            done = sweeps.job_done(run_dir, p.render) if resume else None
+            if done is not None:
+                print(f"{PROG}: job {hc.job.num}: complete, skipped ({run_dir})", flush=True)
+                return float(done["best_fitness"] if done.get("best_fitness") is not None else "nan")
+            if resume:
+                resuming.check_versions(run_dir, False)
         except ConfigError as e:
             ticket.clean(run_dir)
             raise SystemExit(report(str(e))) from None
+        except ValueError as e:  # a job directory the continued sweep cannot resume: kept as it is
+            raise SystemExit(report(str(e))) from None
         try:
-            summary = run_experiment(p, run_dir)
-        except RunError as e:
-            ticket.clean(run_dir)
+            summary = run_experiment(p, run_dir, resume=resume)
+        except RunBusy as e:  # another process runs this directory: nothing of it is touched
             raise SystemExit(report(str(e), 1)) from None
+        except RunError as e:
+            if not resume:
+                ticket.clean(run_dir)
+            raise SystemExit(report(str(e), 1)) from None
+        except ValueError as e:  # a damaged or foreign run in a continued sweep's job directory: kept as it is
+            raise SystemExit(report(str(e))) from None
         except KeyboardInterrupt as e:
-            print(f"\n{PROG}: {stopping.word(e)}; continue with: {PROG} resume={run_dir}", file=sys.stderr)
-            raise SystemExit(getattr(e, "code", 130)) from None
+            raise stopping.Stopped(_stopped(e, run_dir, hc, ticket)) from None
         print(format_summary(summary), flush=True)
         return float(summary["best_fitness"])
+
+
+def _stopped(e: KeyboardInterrupt, run_dir: Path, hc, ticket: Ticket) -> int:
+    """Print how an interrupted job continues (its sweep, or its run) and return the exit code; a run that wrote
+    nothing yet leaves no directory."""
+    if str(hc.mode) == "RunMode.MULTIRUN":
+        line = stopping.continue_line(e, hc.sweep.dir)
+    elif rundir.holds_run(run_dir):
+        line = stopping.continue_line(e, run_dir)
+    else:
+        ticket.clean(run_dir)
+        line = stopping.unstarted_line(e)
+    print("\n" + line, file=sys.stderr)
+    return stopping.code(e)

@@ -21,6 +21,7 @@ from pathlib import Path
 from cone_mj import rundir
 from cone_mj.core.checks import error_line
 from cone_mj.core.progress import Progress
+from cone_mj.experiment import stopping
 from cone_mj.experiment.plan import Plan
 from cone_mj.experiment.pools import POOLS
 from cone_mj.experiment.summary import finish
@@ -31,6 +32,10 @@ class RunError(RuntimeError):
     """A run that could not start its evaluation backend, or stopped part-way (one line, for the user)."""
 
 
+class RunBusy(RunError):
+    """Another process runs this directory: nothing of it may be touched (one line)."""
+
+
 def make_pool(plan: Plan):
     """Where the plan's evaluations run: its entry of the pool table (local processes, Ray actors, a Warp device)."""
     return POOLS[plan.pool].build(plan)
@@ -39,7 +44,8 @@ def make_pool(plan: Plan):
 def _check_fresh(run_dir: Path) -> None:
     if rundir.holds_run(run_dir):
         raise ValueError(
-            f"run directory {run_dir} already holds a run; a new run never reuses one (continue it with resume={run_dir})"
+            f"run directory {run_dir} already holds a run; a new run never reuses one "
+            f"(continue it with {stopping.resume_command(run_dir)})"
         )
 
 
@@ -59,14 +65,14 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
         with rundir.lock(run_dir):
             return _run(plan, run_dir, resume, sys.stdout if out is None else out, progress)
     except rundir.Busy as e:
-        raise RunError(str(e)) from None
+        raise RunBusy(str(e)) from None
     except OSError as e:  # a full disk, a read-only folder: every file keeps its last complete state
         where = e.filename or run_dir
         if not resume and rundir.only_hydra_files(run_dir):  # no run file was written: nothing to continue
             raise RunError(f"cannot write {where}: {e.strerror or e}; nothing of the run was kept: fix that and "
                            "start it again") from None  # fmt: skip
         raise RunError(f"cannot write {where}: {e.strerror or e}; the run stopped at its last complete generation "
-                       f"(continue it with cone-mj resume={run_dir} once that is fixed)") from None
+                       f"(continue it with {stopping.resume_command(run_dir)} once that is fixed)") from None
 
 
 def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
@@ -133,6 +139,7 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
+        if not resume or (done == 0 and not (run_dir / rundir.VERSIONS).exists()):  # stopped before it wrote them
             rundir.write_versions(run_dir, POOLS[plan.pool].packages)
         _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
                progress)
@@ -188,6 +195,6 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
         train(method, pool, plan.generations - done, callback=on_generation)
     except RuntimeError as e:  # a worker died or raised: the last complete generation is kept
         raise RunError(f"{error_line(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
-                       f"(continue it with cone-mj resume={run_dir})") from e
+                       f"(continue it with {stopping.resume_command(run_dir)})") from e
     finally:
         bar.close()

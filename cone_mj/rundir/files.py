@@ -1,12 +1,10 @@
-"""A run directory as such: the names of its files, writing them whole or not at all, its lock, reserving a fresh
-one and removing one Hydra made for a run that never started."""
+"""A run directory as such: the names of its files, writing them whole or not at all, reserving a fresh one and
+removing one Hydra made for a run that never started (its lock: `rundir.lock`)."""
 
 from __future__ import annotations
 
-import contextlib
 import datetime as _dt
 import errno
-import fcntl
 import itertools
 import os
 import shutil
@@ -45,10 +43,15 @@ def reserve(base: str | Path) -> Path:
     while True:
         try:
             path.mkdir()
-            _RESERVED.append((path, parents))
+            register(path, parents)
             return path
         except FileExistsError:
             path, k = Path(f"{base}-{k}"), k + 1
+
+
+def register(path: Path, parents: list[Path]) -> None:
+    """Count a directory this process made (and the parents made for it) as reserved: removed again if unused."""
+    _RESERVED.append((Path(path), parents))
 
 
 def forget_reservations() -> None:
@@ -106,29 +109,6 @@ def holds_run(path: str | Path) -> bool:
     """True when `path` already holds (part of) a cone_mj run."""
     path = Path(path)
     return path.is_dir() and any((path / name).exists() for name in RUN_FILES)
-
-
-class Busy(RuntimeError):
-    """The run directory is being run by another process (one line)."""
-
-
-@contextlib.contextmanager
-def lock(run_dir: str | Path):
-    """Hold the run directory's lock for the block; Busy at once when another process holds it."""
-    path = Path(run_dir) / LOCK
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
-            raise Busy(f"run directory {run_dir} is in use by another cone-mj process (pid {holder}): "
-                       "wait for it to end; two processes must never run one directory") from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-        yield
-    finally:
-        os.close(fd)  # closing releases the lock
 
 
 def atomic_write(target: str | Path, data: bytes, *, exclusive: bool = False) -> None:
