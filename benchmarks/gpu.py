@@ -16,6 +16,15 @@ rate; on Warp's CPU device, core-hours from the CPU-second rate (that
 device is this process's one core, and the machine may be shared).
 Without a GPU it runs on Warp's CPU device at tiny sizes and says so: those
 figures are not GPU figures.
+
+Then the host's work per batch iteration, before (loop=host: the host runs
+controllers and scoring, one copy each way per iteration) and after
+(loop=device: the whole iteration on the device), at --host-work-nworld
+(default 256 and 1,024): kernel launches, host<->device copies, the host's
+Python time outside launches and copies, and the launches' own host cost
+(an empty launch's, measured); per world-iteration that is what bounds one
+process when the device is infinitely fast. On CUDA the device loop replays
+a captured graph: 1 launch an iteration (or an epoch).
 """
 
 from __future__ import annotations
@@ -86,6 +95,61 @@ def warp_rate(task, nworld: int, device: str, deterministic: bool = True) -> dic
             "solver_limit_worlds": sim.solver_limit_worlds()}
 
 
+def host_work(task, nworld: int, device: str, loop: str, launch_s: float) -> dict:
+    """The host's work per batch iteration of one timed rollout (after an untimed one) of eval=warp's loop."""
+    from cone_mj.evaluate.warp_evaluator import WarpEvaluator
+    from cone_mj.evaluate.warp_meter import HostMeter
+
+    ev = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld, loop=loop)
+    seeds, epochs = np.arange(nworld, dtype=np.uint64), np.zeros(nworld, dtype=int)
+    ev.rollout(nets(task, nworld), seeds, epochs)
+    predators = nets(task, nworld)
+    with HostMeter() as meter:
+        wall = time.perf_counter()
+        ev.rollout(predators, seeds, epochs)
+        wall = time.perf_counter() - wall
+    ev.release()
+    T = task.iterations
+    python = max(0.0, wall - meter.seconds["launches"] - meter.seconds["copies"])
+    graph_launches = 1 if on_cuda(device) and loop == "device" else meter.launches / T
+    host_s = python / T + graph_launches * launch_s
+    return {"loop": loop, "nworld": nworld, "iterations": T, "launches_per_iteration": meter.launches / T,
+            "copies_per_iteration": meter.copies / T, "copies_per_batch": meter.copies, "copy_counts": meter.counts,
+            "python_ms_per_iteration": 1e3 * python / T, "launch_us": 1e6 * launch_s,
+            "inside_launches_ms_per_iteration": 1e3 * meter.seconds["launches"] / T,
+            "inside_copies_ms_per_iteration": 1e3 * meter.seconds["copies"] / T,
+            "host_us_per_world_iteration": 1e6 * host_s / nworld,
+            "python_us_per_world_iteration": 1e6 * python / T / nworld,
+            "graph_host_us_per_world_iteration": 1e6 * (python / T + launch_s) / nworld}
+
+
+def on_cuda(device: str) -> bool:
+    return device != "cpu"
+
+
+def report_host_work(args, device: str) -> list:
+    from cone_mj.evaluate.warp_meter import launch_cost
+
+    launch_s = launch_cost(device)
+    print(f"host work per batch iteration (one empty launch costs the host {1e6 * launch_s:.1f} us):")
+    out = []
+    for physics in args.physics:
+        task = get_task("pursuit", team_type=2, physics=physics, arena_side=args.arena_side,
+                        iterations=args.host_work_iterations)
+        for nworld in args.host_work_nworld:
+            for loop in ("host", "device"):
+                r = host_work(task, nworld, device, loop, launch_s)
+                r["physics"] = physics
+                out.append(r)
+                print(f"  {physics:6s} nworld {nworld:5d} loop={loop:6s}: {r['launches_per_iteration']:.0f} launches, "
+                      f"{r['copies_per_iteration']:.2f} copies ({r['copies_per_batch']} a batch), Python outside them "
+                      f"{r['python_ms_per_iteration']:.2f} ms an iteration: host {r['host_us_per_world_iteration']:.2f}"
+                      f" us a world-iteration with the launches ({r['python_us_per_world_iteration']:.3f} Python "
+                      f"alone; {r['graph_host_us_per_world_iteration']:.3f} with one graph launch an iteration)",
+                      flush=True)
+    return out
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--device", default=None, help="cpu, cuda or cuda:N (default: cuda when Warp sees a GPU, else cpu)")
@@ -99,6 +163,10 @@ def main(argv=None):
     p.add_argument("--arena-side", type=float, default=10.0)
     p.add_argument("--no-determinism", action="store_true",
                    help="Warp's non-deterministic mode (the cost of eval=warp's deterministic contacts and sums)")
+    p.add_argument("--host-work-nworld", type=int, nargs="*", default=None,
+                   help="default 256 1024 (--nworld's sizes when given); none: skip the host-work table")
+    p.add_argument("--host-work-iterations", type=int, default=5, help="iterations of each host-work rollout")
+    p.add_argument("--host-work-only", action="store_true", help="only the host-work table (no throughput rows)")
     p.add_argument("--out", default=None, help="default benchmarks/results/gpu_<cuda|cpu_device>.json")
     args = p.parse_args(argv)
 
@@ -117,7 +185,7 @@ def main(argv=None):
     else:
         print("no GPU: Warp's CPU device at tiny sizes; these figures check the path, they do not measure a GPU")
     rows = []
-    for physics in args.physics:
+    for physics in [] if args.host_work_only else args.physics:
         for team_type in args.team_types:
             task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=args.arena_side,
                             iterations=iterations)
@@ -165,11 +233,15 @@ def main(argv=None):
               f"{1e6 / max(b['host_cpu_us_per_world_iteration'], 1e-9):,.0f} world-iterations/s")
         row["best"] = {"nworld": b["nworld"], "device_hours_paper_run": hours, "cores_equivalent": b["cores_equivalent"],
                        "host_cap_world_iterations_per_s": 1e6 / max(b["host_cpu_us_per_world_iteration"], 1e-9)}
+    if args.host_work_nworld is None:
+        args.host_work_nworld = args.nworld or [256, 1024]
+    work = report_host_work(args, device) if args.host_work_nworld else []
     out = Path(args.out or f"benchmarks/results/gpu_{'cuda' if on_gpu else 'cpu_device'}.json")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps({"device": device, "gpu": on_gpu, "machine": platform.machine(),
                                "paper_world_iterations": PAPER_WORLD_ITERATIONS, "config": vars(args),
-                               "versions": versions(), "rows": rows}, indent=1) + "\n")
+                               "versions": versions(), "rows": rows,
+                               "host_work": work}, indent=1) + "\n")
     print(f"wrote {out}")
 
 

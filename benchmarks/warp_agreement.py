@@ -9,7 +9,11 @@ target 1e-4 m), the sensing pass at C MuJoCo's states (IR and contact
 decisions), scripted capture scenes (pinned, pushed, squeezed, free), the
 heuristic predators' iterations immobilized per epoch on team types 1, 2
 and 7 (target: within 15 %), random teams' fitness ranks (target: Spearman
->= 0.9) and the same seed twice (target: identical).
+>= 0.9) and the same seed twice (target: identical). Then eval=warp's device
+loop (the whole iteration on the device, issue 40) against eval=local and
+the host loop: trajectories of random nets in open space (1e-4 m over 50
+iterations), a trained team's capture score over --epochs epochs (15 %) and
+--teams random teams' ranks (Spearman >= 0.9); --no-loop skips them.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import time
 from pathlib import Path
 
 from cone_mj.evaluate import warp_agreement as agree
+from cone_mj.evaluate import warp_loop_agreement as loop_agree
 from cone_mj.world.config import PHYSICS
 
 
@@ -32,6 +37,29 @@ def versions() -> dict:
     return run_versions(extra=WARP_PACKAGES)
 
 
+def device_loop(args, device: str) -> list:
+    """The device loop's checks against eval=local and the host loop, printed and returned."""
+    rows = []
+    for physics in args.physics:
+        t = loop_agree.loop_trajectory_error(physics, n_worlds=args.trajectory_worlds, device=device)
+        print(f"{physics:6s} device loop trajectories: max position error {t['max_error_m_device_vs_c']:.2e} m "
+              f"against C MuJoCo, {t['max_error_m_device_vs_host_loop']:.2e} m against the host loop over "
+              f"{t['iterations']} iterations ({t['worlds']} worlds, {t['touches']} touches; target 1e-4 m)", flush=True)
+        c = loop_agree.loop_capture_statistics(physics, epochs=args.epochs, iterations=args.iterations, device=device)
+        print(f"{physics:6s} device loop, trained team over {c['epochs']} epochs: capture score local "
+              f"{c['local_mean']:.2f}, host loop {c['host_loop_mean']:.2f}, device loop {c['device_loop_mean']:.2f}: "
+              f"{c['device_loop_vs_local_relative_difference']:+.1%} against local, "
+              f"{c['device_loop_vs_host_loop_relative_difference']:+.1%} against the host loop (target 15 %); epochs "
+              f"with a capture {c['local_epochs_with_capture']:.2f} / {c['device_loop_epochs_with_capture']:.2f}",
+              flush=True)
+        r = loop_agree.loop_rank_agreement(physics, teams=args.teams, iterations=args.iterations, device=device)
+        print(f"{physics:6s} device loop, {r['teams']} random teams: Spearman {r['spearman_device_vs_local']:.3f} "
+              f"against local, {r['spearman_device_vs_host_loop']:.3f} against the host loop (target >= 0.9)",
+              flush=True)
+        rows.append({"physics": physics, "trajectories": t, "captures": c, "ranks": r})
+    return rows
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--device", default="cpu")
@@ -41,6 +69,8 @@ def main(argv=None):
     p.add_argument("--iterations", type=int, default=300, help="capture statistics and ranks: iterations per epoch")
     p.add_argument("--teams", type=int, default=64, help="fitness ranks: random teams")
     p.add_argument("--trajectory-worlds", type=int, default=16)
+    p.add_argument("--no-loop", action="store_true", help="skip the device loop's checks")
+    p.add_argument("--loop-only", action="store_true", help="only the device loop's checks")
     p.add_argument("--out", default="benchmarks/results/warp_agreement_cpu_device.json")
     args = p.parse_args(argv)
     from cone_mj.evaluate.warp_device import resolve_device
@@ -49,7 +79,8 @@ def main(argv=None):
     started = time.perf_counter()
     out = {"config": vars(args), "device": device, "machine": platform.machine(), "versions": versions(),
            "trajectories": [], "sensing": [], "scripted": [], "captures": [], "ranks": [], "repeats": []}
-    for physics in args.physics:
+    out["loop"] = [] if args.no_loop else device_loop(args, device)
+    for physics in [] if args.loop_only else args.physics:
         for settle in ((True, False) if physics == "wheels" else (True,)):
             r = agree.trajectory_error(physics, n_worlds=args.trajectory_worlds, settle=settle, device=device)
             out["trajectories"].append(r)
@@ -64,13 +95,13 @@ def main(argv=None):
               f"contact flips {s['contact_decision_flips']} of {s['contacts']} contacts "
               f"(+{s['contact_threshold_cases']} at 0), distance max difference {s['contact_distance_max_diff_m']:.1e} m",
               flush=True)
-    for physics in args.physics:
+    for physics in [] if args.loop_only else args.physics:
         r = agree.scripted_captures(physics, device=device)
         out["scripted"].append(r)
         print(f"{physics:6s} scripted scenes: {r['touches']} contacts, {r['captures']} captures over "
               f"{r['iterations']} iterations; contact flips {r['touch_flips']}, capture flips {r['capture_flips']} "
               f"(+{r['threshold_cases']} at eps)", flush=True)
-    for physics in args.physics:
+    for physics in [] if args.loop_only else args.physics:
         for team_type in args.team_types:
             c = agree.capture_statistics(team_type, physics, epochs=args.epochs, iterations=args.iterations,
                                          device=device)
@@ -78,7 +109,7 @@ def main(argv=None):
             print(f"{physics:6s} team type {team_type}: iterations immobilized per epoch CPU {c['cpu_mean']:.2f} "
                   f"(+- {c['cpu_sem']:.2f}), Warp {c['warp_mean']:.2f}: {c['relative_difference']:+.1%} "
                   f"(target within 15 %); epochs identical {c['epochs_identical']}/{c['epochs']}", flush=True)
-    for physics in args.physics:
+    for physics in [] if args.loop_only else args.physics:
         r = agree.rank_agreement(physics, teams=args.teams, iterations=args.iterations, device=device)
         out["ranks"].append(r)
         print(f"{physics:6s} {r['teams']} random teams: Spearman fitness {r['spearman_fitness']:.3f}, capture "

@@ -129,9 +129,12 @@ class WarpSim:
         np.copyto(self.sensordata, self._d.sensordata.numpy())
         self._clock("copies", wall, cpu)
 
-    def check_overflow(self) -> None:
-        """RuntimeError when any world ran out of contacts or constraint rows (its physics would be wrong)."""
-        bad = self._d.overflow.numpy() & int(FATAL_OVERFLOW)
+    def check_overflow(self, flags: np.ndarray | None = None) -> None:
+        """RuntimeError when any world ran out of contacts or constraint rows (its physics would be wrong).
+
+        flags: the overflow flags already downloaded (the device loop's results row), else read from the device.
+        """
+        bad = (self._d.overflow.numpy() if flags is None else flags) & int(FATAL_OVERFLOW)
         if bad.any():
             worlds = np.flatnonzero(bad)
             names = mjw.OverflowType(int(np.bitwise_or.reduce(bad[worlds]))).name
@@ -193,6 +196,15 @@ class WarpSim:
             mjw.sensor_pos(self._m, self._d)
         finally:
             opt.disableflags = self._step_flags
+
+    def device_step(self, nstep: int) -> None:
+        """nstep substeps from the device's own ctrl: launches only, no copy (the device loop's iteration)."""
+        for _ in range(nstep):
+            mjw.step(self._m, self._d)
+
+    def device_sense(self) -> None:
+        """The sensing pass at the device's state: launches only, no copy."""
+        self._sense()
 
     def _run(self, key, fn) -> None:
         """Launch fn's kernels; on CUDA (graphs) capture them once and replay the graph."""

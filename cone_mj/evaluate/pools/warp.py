@@ -3,8 +3,8 @@
 `WarpEvaluationPool(factory, device=..., nworld=...)` has the interface of
 `cone_mj.evaluate.pools.local.EvaluationPool` (`evaluate(teams, seeds,
 context=)`, `n_predators`, `n_epochs`, `last_stats`, `close()`). There are no
-workers: the device runs the worlds in parallel, the host runs the
-controllers and the scoring. Warp is imported when the pool is built, never
+workers: the device runs the worlds in parallel and (loop="device", the
+default) the controllers and the scoring too. Warp is imported when the pool is built, never
 by eval=local or eval=ray.
 """
 
@@ -23,13 +23,14 @@ class WarpEvaluationPool(Closing):
 
     accepts_context = True
 
-    def __init__(self, factory, *, device: str = "cpu", nworld: int | None = None, deterministic: bool = True):
+    def __init__(self, factory, *, device: str = "cpu", nworld: int | None = None, deterministic: bool = True,
+                 loop: str = "device"):
         from cone_mj.evaluate.warp_device import resolve_device
         from cone_mj.evaluate.warp_evaluator import WarpEvaluator
 
         self.device = resolve_device(device)
         self._evaluator = WarpEvaluator.from_factory(factory, device=self.device, nworld=nworld,
-                                                     deterministic=deterministic)
+                                                     deterministic=deterministic, loop=loop)
         self.n_predators, self.n_epochs = int(self._evaluator.n_predators), int(self._evaluator.n_epochs)
         self.nworld = self._evaluator.max_sims
         self.last_stats: dict = {}

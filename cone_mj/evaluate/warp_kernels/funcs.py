@@ -4,6 +4,8 @@ Each mirrors one host function (named in its docstring) in float32, apart
 from the counter-based noise, which is the same uint64 hash as world/noise.py.
 """
 
+# ruff: noqa: UP018  (Warp: a variable a loop changes is declared with its type, float(0.0) / int(0))
+
 from __future__ import annotations
 
 import math

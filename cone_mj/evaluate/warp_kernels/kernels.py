@@ -5,6 +5,8 @@ Every kernel reads and writes device arrays only, so an iteration launches
 them with no host copy, and on CUDA one graph replays it.
 """
 
+# ruff: noqa: UP018  (Warp: a variable a loop changes is declared with its type, float(0.0) / int(0))
+
 from __future__ import annotations
 
 from cone_mj.evaluate.warp_import import import_warp

@@ -1,0 +1,211 @@
+"""eval=warp's device loop: a batch of epochs with readings, commands and scores on the device throughout.
+
+Per batch the host uploads the genotypes, the start poses and the prey's
+noise seeds (3 copies up) and downloads one array of results (1 copy down);
+an iteration launches act, the substeps, the sensing pass, score and advance
+with no copy, and on CUDA replays them as one captured graph (the whole
+epoch as one graph where Warp has capture_while). Policies it has no kernel
+for (the heuristic predator, batched prey nets, other labellers) and traces
+run the host loop (rollout.run_epochs) instead.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from cone_mj.control import PredatorNet
+from cone_mj.control.braitenberg import BraitenbergPrey
+from cone_mj.control.nets import PreyNet
+from cone_mj.core.layout import N_HIDDEN, N_IR, N_LIGHT, NEURON_GENES
+from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
+from cone_mj.evaluate.rollout import EpochResults
+from cone_mj.evaluate.warp_import import import_warp
+from cone_mj.evaluate.warp_kernels import kernels as K
+from cone_mj.tasks.behaviour import MotorLabeller, make_labeller
+from cone_mj.world import sensors
+
+wp, mjw = import_warp()
+RULES = {"collision": K.COLLISION, "contact_k": K.CONTACT_K, "immobilized": K.IMMOBILIZED}
+APPROACH = {"kth": K.KTH, "closest_k": K.CLOSEST_K}
+
+
+def supports(predators, prey, labeller, trace: bool = False) -> bool:
+    """Whether the device loop has kernels for these policies (else eval=warp runs the host loop)."""
+    shared_net = isinstance(prey, PreyNet) and prey.w_hidden.ndim == 2
+    return (not trace and type(predators) is PredatorNet and (shared_net or type(prey) is BraitenbergPrey)
+            and type(make_labeller(labeller)) is MotorLabeller)
+
+
+def pack_genomes(predators: PredatorNet) -> np.ndarray:
+    """(B, n, N_HIDDEN, NEURON_GENES) float32: each neuron's input weights, then its 2 output weights."""
+    return np.concatenate([predators.w_in, np.swapaxes(predators.w_out, -1, -2)], axis=-1).astype(np.float32)
+
+
+@dataclasses.dataclass
+class Buffers:
+    """The device state of one batch size: controller state, accumulators, readings and the results row."""
+
+    arrays: dict
+    graph: object = None
+
+    def __getattr__(self, name):
+        try:
+            return self.arrays[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+class DeviceLoop:
+    """Runs batches of epochs of one world, task, prey and labeller on WarpSims, the iteration on the device."""
+
+    def __init__(self, world, task, prey, labeller=None, device: str = "cpu", epoch_graph: bool = True):
+        self.world, self.task, self.prey = world, task, prey
+        self.labeller = make_labeller(labeller)
+        self.device, self.epoch_graph = wp.get_device(device), epoch_graph
+        self.copies = {"up": 0, "down": 0}  # host<->device copies made by run (the counting test reads them)
+        lay, cfg = world.layout, world.cfg
+        npred, nprey = cfg.n_predators, cfg.n_prey
+        top = np.array([cfg.wheel_speed(prey=n.startswith("prey")) for n in lay.names])
+        brait = prey if isinstance(prey, BraitenbergPrey) else BraitenbergPrey()
+        net = prey if isinstance(prey, PreyNet) else PreyNet(np.zeros((5, N_IR)), np.zeros((2, 5)))
+        with wp.ScopedDevice(self.device):  # constants of the evaluator: uploaded once, not per batch
+            c = {"qpos_adr": lay.qpos_adr, "ir_adr": lay.ir_adr, "ctrl_idx": lay.ctrl_idx,
+                 "contact_adr": lay.contact_adr.reshape(npred, nprey)}
+            self._const = {k: wp.array(np.ascontiguousarray(v, dtype=np.int32)) for k, v in c.items()}
+            f32 = {"top": top, "light_angles": sensors.LIGHT_ANGLES, "prey_w_hidden": net.w_hidden,
+                   "prey_w_out": net.w_out, "brait": np.stack([brait._left, brait._right, brait._rear])}
+            self._const.update({k: wp.array(np.ascontiguousarray(v, dtype=np.float32)) for k, v in f32.items()})
+        self._brait = brait
+        self._free = int(cfg.physics == "wheels")
+        self._buffers: dict[int, Buffers] = {}
+
+    # -- set-up ----------------------------------------------------------------
+    def buffers(self, n: int) -> Buffers:
+        """The device arrays of a batch of n worlds (allocated once per size, zeroed per batch on the device)."""
+        if n not in self._buffers:
+            npred, R, L = self.task.n_predators, self.world.cfg.n_robots, len(self.labeller.labels)
+            shapes = {"genomes": ((n, npred, N_HIDDEN, NEURON_GENES), wp.float32),
+                      "hidden": ((n, npred, N_HIDDEN), wp.float32), "prey_seeds": ((n,), wp.uint64),
+                      "clock": ((1,), wp.int32), "going": ((1,), wp.int32), "done": ((n,), wp.int32),
+                      "prev": ((n, npred), wp.int32), "counts": ((n, npred, L), wp.int32),
+                      "switches": ((n, npred), wp.int32), "possible": ((n, npred), wp.int32),
+                      "ir": ((n, R, N_IR), wp.float32), "light": ((n, npred, N_LIGHT), wp.float32),
+                      "command": ((n, R, 2), wp.float32), "start_xy": ((n, R, 2), wp.float32),
+                      "proximity": ((n, npred), wp.float32), "capture": ((n,), wp.float64),
+                      "approach": ((n,), wp.float64), "idle_count": ((n, npred), wp.int32),
+                      "capture_time": ((n,), wp.int32), "steps": ((n,), wp.int32),
+                      "out": ((n, npred * (3 + L) + 4), wp.float64)}
+            self._buffers[n] = Buffers({k: wp.zeros(s, dtype=t, device=self.device) for k, (s, t) in shapes.items()})
+        return self._buffers[n]
+
+    def _upload(self, dst, src: np.ndarray) -> None:
+        dst.assign(src)
+        self.copies["up"] += 1
+
+    def start(self, sim, bufs: Buffers, genomes: np.ndarray, starts: np.ndarray, prey_seeds: np.ndarray) -> None:
+        """Reset every world on the device, upload genotypes, starts and seeds, sense the start."""
+        qpos = np.tile(self.world.model.qpos0, (sim.nsim, 1))
+        self.world._pose.write(qpos, starts)
+        with wp.ScopedDevice(self.device):
+            mjw.reset_data(sim._m, sim._d)
+            self._upload(bufs.genomes, genomes)
+            self._upload(sim._d.qpos, qpos.astype(np.float32))
+            self._upload(bufs.prey_seeds, prey_seeds)
+            sim._d.qvel.zero_()
+            sim._d.ctrl.zero_()
+            for name in ("hidden", "clock", "done", "counts", "switches", "possible", "capture", "approach",
+                         "idle_count", "steps"):
+                bufs.arrays[name].zero_()
+            bufs.prev.fill_(-1)
+            bufs.capture_time.fill_(-1)
+            bufs.going.fill_(1)
+            sim.device_sense()
+        sim._host_state = False  # the device holds the state now; the host mirrors are stale
+
+    # -- the iteration -----------------------------------------------------------
+    def act(self, qpos, sensordata, ctrl, bufs: Buffers) -> None:
+        c, cfg, lab, b = self._const, self.world.cfg, self.labeller, self._brait
+        wp.launch(K.act, dim=(qpos.shape[0], cfg.n_robots), device=self.device, inputs=[
+            qpos, sensordata, ctrl, c["qpos_adr"], c["ir_adr"], c["ctrl_idx"], c["top"], self._free,
+            cfg.n_predators, cfg.n_prey, cfg.sensor_range, cfg.light_aperture / 2, c["light_angles"], bufs.genomes,
+            bufs.hidden, K.PREY_NET if isinstance(self.prey, PreyNet) else K.PREY_BRAITENBERG, c["prey_w_hidden"],
+            c["prey_w_out"], c["brait"], b._front[0], b._front[1], b.jitter, bufs.prey_seeds, bufs.clock,
+            lab.idle, lab.arc, bufs.done, bufs.prev, bufs.counts, bufs.switches, bufs.possible, bufs.ir,
+            bufs.light, bufs.command, bufs.start_xy])
+
+    def score(self, qpos, sensordata, bufs: Buffers) -> None:
+        c, cfg, task = self._const, self.world.cfg, self.task
+        wp.launch(K.score, dim=qpos.shape[0], device=self.device, inputs=[
+            qpos, sensordata, c["qpos_adr"], c["contact_adr"], self._free, cfg.n_predators, cfg.n_prey,
+            bufs.start_xy, bufs.clock, task.iterations, RULES[task.rule], task.k, task.capture_eps,
+            int(task.end_on_capture), int(task.idle_exclusion), task.idle_eps, task.approach_weight,
+            APPROACH[task.approach_rule], cfg.sensor_range, bufs.proximity, bufs.done, bufs.capture, bufs.approach,
+            bufs.idle_count, bufs.capture_time, bufs.steps])
+
+    def advance(self, bufs: Buffers) -> None:
+        wp.launch(K.advance, dim=1, device=self.device, inputs=[bufs.clock, self.task.iterations, bufs.going])
+
+    def iteration(self, sim, bufs: Buffers) -> None:
+        """act, the substeps, the sensing pass, score, advance: launches only."""
+        d = sim._d
+        self.act(d.qpos, d.sensordata, d.ctrl, bufs)
+        sim.device_step(self.world.cfg.n_substeps)
+        sim.device_sense()
+        self.score(d.qpos, d.sensordata, bufs)
+        self.advance(bufs)
+
+    def loop(self, sim, bufs: Buffers) -> None:
+        """task.iterations iterations: launched one by one, or (CUDA) as a captured graph."""
+        T = self.task.iterations
+        if not sim.device.is_cuda:
+            for _ in range(T):
+                self.iteration(sim, bufs)
+            return
+        with wp.ScopedDevice(sim.device):
+            if bufs.graph is None:
+                bufs.graph = self._capture(sim, bufs)
+            kind, graph = bufs.graph
+            for _ in range(1 if kind == "epoch" else T):
+                wp.capture_launch(graph)
+
+    def _capture(self, sim, bufs: Buffers):
+        """("epoch", the whole epoch as one graph) with capture_while, else ("iteration", one iteration's)."""
+        if self.epoch_graph and hasattr(wp, "capture_while"):
+            try:
+                with wp.ScopedCapture() as capture:
+                    wp.capture_while(bufs.going, lambda: self.iteration(sim, bufs))
+                return "epoch", capture.graph
+            except Exception:  # conditional graph nodes need CUDA 12.4 drivers: fall back to one iteration
+                pass
+        with wp.ScopedCapture() as capture:
+            self.iteration(sim, bufs)
+        return "iteration", capture.graph
+
+    # -- a batch ---------------------------------------------------------------
+    def run(self, sim, predators: PredatorNet, seeds: np.ndarray, epochs: np.ndarray) -> EpochResults:
+        """Epoch epochs[b] of seed seeds[b] for each b (run_epochs' streams), on the device from start to scores."""
+        streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
+        starts = np.stack([self.world.sample_starts(rng) for rng, _ in streams])
+        noise = np.array([n for _, n in streams], dtype=np.uint64)
+        bufs = self.buffers(sim.nsim)
+        self.start(sim, bufs, pack_genomes(predators), starts, prey_noise_seeds(noise))
+        self.loop(sim, bufs)
+        return self.results(sim, bufs)
+
+    def results(self, sim, bufs: Buffers) -> EpochResults:
+        """One download: every world's row of results, split into EpochResults (overflow checked first)."""
+        npred, L = self.task.n_predators, len(self.labeller.labels)
+        wp.launch(K.gather, dim=sim.nsim, device=self.device, inputs=[
+            npred, L, int(self.task.idle_exclusion), bufs.capture, bufs.approach, bufs.idle_count,
+            bufs.capture_time, bufs.switches, bufs.possible, bufs.counts, bufs.steps, sim._d.overflow, bufs.out])
+        out = bufs.out.numpy().copy()
+        self.copies["down"] += 1
+        sim.check_overflow(out[:, -1].astype(np.int64))
+        cols = np.cumsum([0, npred, 1, 1, npred, npred, npred * L, 1])
+        part = [out[:, a:b] for a, b in zip(cols[:-1], cols[1:], strict=True)]
+        as_int = lambda a: np.rint(a).astype(np.int64)  # noqa: E731
+        return EpochResults(fitness=part[0], capture=part[1][:, 0], capture_time=as_int(part[2][:, 0]),
+                            switches=as_int(part[3]), possible=as_int(part[4]),
+                            label_counts=as_int(part[5]).reshape(-1, npred, L), iterations=int(part[6].sum()))
