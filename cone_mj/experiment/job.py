@@ -41,8 +41,9 @@ class Ticket:
 
     def clean(self, run_dir: Path) -> None:
         rundir.remove_if_empty_run(run_dir)
-        if self.sweep is not None and self.sweep.is_dir() and {q.name for q in self.sweep.iterdir()} <= {MULTIRUN, rundir.LOCK}:
-            shutil.rmtree(self.sweep)
+        sweep = self.sweep
+        if sweep is not None and sweep.is_dir() and {q.name for q in sweep.iterdir()} <= {MULTIRUN, rundir.LOCK}:
+            shutil.rmtree(sweep)
         rundir.remove_empty(list(self.created))
 
 
