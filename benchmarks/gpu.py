@@ -104,23 +104,34 @@ def host_work(task, nworld: int, device: str, loop: str, launch_s: float) -> dic
     seeds, epochs = np.arange(nworld, dtype=np.uint64), np.zeros(nworld, dtype=int)
     ev.rollout(nets(task, nworld), seeds, epochs)
     predators = nets(task, nworld)
+    in_loop = {}
+    if loop == "device":  # the iterations alone, apart from the batch's set-up (starts, uploads, the results)
+        inner = ev._device_loop.loop
+
+        def timed(sim, bufs):
+            before, t = sum(meter.seconds.values()), time.perf_counter()
+            inner(sim, bufs)
+            in_loop["python"] = time.perf_counter() - t - (sum(meter.seconds.values()) - before)
+        ev._device_loop.loop = timed
     with HostMeter() as meter:
         wall = time.perf_counter()
         ev.rollout(predators, seeds, epochs)
         wall = time.perf_counter() - wall
     ev.release()
     T = task.iterations
-    python = max(0.0, wall - meter.seconds["launches"] - meter.seconds["copies"])
+    python = max(0.0, wall - sum(meter.seconds.values()))  # the loop's own Python: outside physics, launches, copies
     graph_launches = 1 if on_cuda(device) and loop == "device" else meter.launches / T
     host_s = python / T + graph_launches * launch_s
     return {"loop": loop, "nworld": nworld, "iterations": T, "launches_per_iteration": meter.launches / T,
             "copies_per_iteration": meter.copies / T, "copies_per_batch": meter.copies, "copy_counts": meter.counts,
             "python_ms_per_iteration": 1e3 * python / T, "launch_us": 1e6 * launch_s,
             "inside_launches_ms_per_iteration": 1e3 * meter.seconds["launches"] / T,
+            "inside_physics_ms_per_iteration": 1e3 * meter.seconds["physics"] / T,
             "inside_copies_ms_per_iteration": 1e3 * meter.seconds["copies"] / T,
             "host_us_per_world_iteration": 1e6 * host_s / nworld,
             "python_us_per_world_iteration": 1e6 * python / T / nworld,
-            "graph_host_us_per_world_iteration": 1e6 * (python / T + launch_s) / nworld}
+            "graph_host_us_per_world_iteration": 1e6 * (python / T + launch_s) / nworld,
+            "loop_python_us_per_world_iteration": 1e6 * in_loop["python"] / T / nworld if in_loop else None}
 
 
 def on_cuda(device: str) -> bool:
@@ -142,10 +153,14 @@ def report_host_work(args, device: str) -> list:
                 r["physics"] = physics
                 out.append(r)
                 print(f"  {physics:6s} nworld {nworld:5d} loop={loop:6s}: {r['launches_per_iteration']:.0f} launches, "
-                      f"{r['copies_per_iteration']:.2f} copies ({r['copies_per_batch']} a batch), Python outside them "
-                      f"{r['python_ms_per_iteration']:.2f} ms an iteration: host {r['host_us_per_world_iteration']:.2f}"
+                      f"{r['copies_per_iteration']:.2f} copies ({r['copies_per_batch']} a batch), the loop's Python "
+                      f"{r['python_ms_per_iteration']:.2f} ms an iteration (MuJoCo Warp's calls "
+                      f"{r['inside_physics_ms_per_iteration']:.0f} ms): host {r['host_us_per_world_iteration']:.2f}"
                       f" us a world-iteration with the launches ({r['python_us_per_world_iteration']:.3f} Python "
-                      f"alone; {r['graph_host_us_per_world_iteration']:.3f} with one graph launch an iteration)",
+                      f"alone with the set-up; {r['graph_host_us_per_world_iteration']:.3f} with one graph launch "
+                      f"an iteration" + ("" if r["loop_python_us_per_world_iteration"] is None else
+                                         f"; the iterations' Python alone {r['loop_python_us_per_world_iteration']:.4f}")
+                      + ")",
                       flush=True)
     return out
 

@@ -11,7 +11,8 @@ import time
 
 from cone_mj.evaluate.warp_import import import_warp
 
-wp, _ = import_warp()
+wp, mjw = import_warp()
+PHYSICS = ("step", "forward", "fwd_kinematics", "collision", "sensor_pos", "reset_data")  # MuJoCo Warp's passes
 LAUNCHES = ("launch", "launch_tiled", "capture_launch")
 COPIES = ("assign", "numpy")  # wp.array methods that move data between host and device (numpy: device to host)
 
@@ -20,8 +21,8 @@ class HostMeter:
     """Counts (calls) and seconds (wall, inside the calls) of launches and copies while active."""
 
     def __init__(self):
-        self.counts = {k: 0 for k in (*LAUNCHES, "copy", *COPIES, "device_copy")}
-        self.seconds = {"launches": 0.0, "copies": 0.0}
+        self.counts = {k: 0 for k in (*PHYSICS, *LAUNCHES, "copy", *COPIES, "device_copy")}
+        self.seconds = {"physics": 0.0, "launches": 0.0, "copies": 0.0}  # physics: inside MuJoCo Warp's calls
         self._saved: list = []
         self._depth = 0  # a copy inside a launch (or the reverse) is timed once
 
@@ -44,6 +45,8 @@ class HostMeter:
         return wrapped
 
     def __enter__(self) -> HostMeter:
+        for name in PHYSICS:
+            self._patch(mjw, name, "physics")
         for name in LAUNCHES:
             self._patch(wp, name, "launches")
         self._patch(wp, "copy", "copies")
