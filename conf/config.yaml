@@ -6,6 +6,7 @@ defaults:
   - protocol: quick
   - prey: evolved
   - eval: local
+  - logger: csv     # csv | tensorboard | mlflow | wandb, several as logger=[tensorboard,mlflow]
   - _self_
   # cone-mj prints its own lines; Hydra's logging setup would replace every logging handler of the process
   - override hydra/job_logging: none
@@ -47,6 +48,7 @@ hydra:
         protocol=NAME          ${cone_mj_options:protocol}  (scale of the run, SPEC §7, §11) (default quick)
         prey=NAME              ${cone_mj_options:prey}  (the shipped evolved prey, as the paper) (default evolved)
         eval=NAME              ${cone_mj_options:eval}  (process pool, Ray actors, or MuJoCo Warp) (default local)
+        logger=NAME            ${cone_mj_options:logger}; several: logger=[tensorboard,mlflow]  (default csv)
         seed=N                 run seed >= 0                                                (default 0)
         workers=N              evaluation processes / actors; null = one per core, 0 = in-process (default null)
         idle_exclusion=BOOL    true: -1 per predator per stationary iteration (Sect. 4.7); false: off;
@@ -67,6 +69,7 @@ hydra:
         +task.options.NAME=VALUE   (e.g. +task.options.predator_speed=0.4)   prey.file=FILE.npz
         eval.address=ADDR (eval=ray: a cluster, e.g. auto)   eval.chunks_per_worker=N
         eval.device=cpu|cuda|cuda:N  eval.nworld=N  (eval=warp: the Warp device, worlds per batch)
+        logger.tracking_uri=URI (mlflow; null: runs/mlflow/)  logger.experiment=NAME  logger.wandb_mode=offline|online
 
       Examples:
         cone-mj method=cone task=pursuit task.team_type=2 protocol=quick seed=3

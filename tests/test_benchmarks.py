@@ -33,6 +33,7 @@ ARGS = {
     "simd_kernels": ["--no-golden"],
     "regime": ["--tiny", "--protocols", "smoke", "--tasks", "pursuit:2"],
     "credit": ["--tiny", "--methods", "cne", "mesp"],
+    "loggers": ["--generations", "2"],
     "random_baseline": ["--teams", "2", "protocol=smoke", "protocol.iterations=10", "protocol.n_epochs=1"],
     "gpu": ["--physics", "planar", "--team-types", "2", "--nworld", "2", "--iterations", "2", "--cpu-sims", "2",
             "--cpu-iterations", "2"],

@@ -65,7 +65,7 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
     from hydra.errors import HydraException, MissingConfigException, OverrideParseException
     from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
 
-    from cone_mj.experiment.groups import ordered
+    from cone_mj.experiment.groups import group_options, ordered
     from cone_mj.experiment.plan import ConfigError, unknown_key
     from cone_mj.experiment.schema import allowed_keys
 
@@ -75,7 +75,7 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
         return f"cannot read the overrides: {one_line(e)}"
     if isinstance(e, MissingConfigException) and e.missing_cfg_file and "/" in e.missing_cfg_file:
         group, _, option = e.missing_cfg_file.rpartition("/")
-        options = ordered(group, e.options or [])
+        options = ordered(group, e.options or group_options(group))  # a list (logger=[a,b]) names no options
         allowed = f"choose one of {', '.join(options)}" if options else f"there is no config group {group!r}"
         if group.startswith("hydra/"):
             allowed += " (other launchers and sweepers are plugins to install: see docs/scaling.md)"

@@ -29,6 +29,10 @@ def group_options(group: str) -> tuple[str, ...]:
         from cone_mj.experiment.pools import POOLS
 
         return tuple(POOLS)
+    if group == "logger":
+        from cone_mj.experiment.loggers import LOGGERS
+
+        return LOGGERS
     return {"protocol": PROTOCOLS}.get(group, ())
 
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from cone_mj.core import checks
 from cone_mj.core.checks import one_line
+from cone_mj.experiment import loggers
 from cone_mj.experiment.pools import checked_pool
 from cone_mj.experiment.schema import structured, to_plain
 from cone_mj.rundir.config import task_tag
@@ -89,6 +90,7 @@ def check_runner_keys(data: dict) -> None:
     check("protocol.idle_exclusion", checks.boolean, p["idle_exclusion"])
     check("idle_exclusion", checks.boolean, data["idle_exclusion"], null="the protocol's")
     check("render", checks.boolean, data["render"])
+    loggers.check(data)  # logger.* (conf/logger/)
     resume = data["resume"]
     if resume is not None and not str(resume).strip():
         raise ConfigError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")

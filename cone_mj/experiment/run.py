@@ -21,7 +21,7 @@ from pathlib import Path
 from cone_mj import rundir
 from cone_mj.core.checks import error_line
 from cone_mj.core.progress import Progress
-from cone_mj.experiment import stopping
+from cone_mj.experiment import loggers, stopping
 from cone_mj.experiment.plan import Plan
 from cone_mj.experiment.pools import POOLS
 from cone_mj.experiment.summary import finish
@@ -130,26 +130,32 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     segments = int(runner.get("segments", 0)) + 1
     if plan.generations - done <= 0:
         print(f"cone-mj: {run_dir} already finished all {plan.generations} generations", file=out)
-        return finish(plan, run_dir, method, prior_elapsed, segments - 1)
+        return loggers.start(plan.config, run_dir, True).finish(finish(plan, run_dir, method, prior_elapsed,
+                                                                       segments - 1))  # fmt: skip
 
     try:  # before anything is written: a backend that cannot start leaves no run behind
         pool = make_pool(plan)
     except Exception as e:
         raise RunError(f"eval={plan.pool}: the evaluation backend did not start: {error_line(e)}") from e
+    logs = loggers.Loggers({})
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
         if not resume or (done == 0 and not (run_dir / rundir.VERSIONS).exists()):  # stopped before it wrote them
             rundir.write_versions(run_dir, POOLS[plan.pool].packages)
+        logs = loggers.start(plan.config, run_dir, resume)  # after config.yaml: mirrors of the run's files
         _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
-               progress)
+               progress, logs)
+    except BaseException:
+        logs.close(False)
+        raise
     finally:
         pool.close()
-    return finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments)
+    return logs.finish(finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments))
 
 
 def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, metrics_file, started: float,
-           prior_elapsed: float, segments: int, out, progress) -> None:
+           prior_elapsed: float, segments: int, out, progress, logs) -> None:
     """The generations left, each committed (checkpoint, metrics row, best team) as it ends."""
     ck_dir = run_dir / rundir.CHECKPOINT
     done, p = method.state.generation, method.params
@@ -186,6 +192,7 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
             state["metrics"] = metrics.MetricsFile.create(run_dir / rundir.METRICS, state["columns"])
         state["metrics"].append(line)
         best_team.write_best_team(run_dir, plan, m)
+        logs.generation(flat)  # a copy of the row just committed (a failing logger: one warning, then off)
         rate = record["evaluations"] / record["seconds"] if record["seconds"] > 0 else None
         bar.update(m.state.generation, record["best_fitness"], rate, m.state.run_best_fitness)
 

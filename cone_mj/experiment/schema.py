@@ -71,12 +71,25 @@ class EvalConfig:
 
 
 @dataclass
+class LoggerConfig:
+    """Where a run's metrics are mirrored beside metrics.csv (conf/logger/*.yaml; several: logger=[a,b])."""
+
+    tensorboard: bool = False  # <run>/tensorboard/ event files
+    mlflow: bool = False  # a run in an MLflow store
+    wandb: bool = False  # a Weights & Biases run
+    tracking_uri: str | None = None  # mlflow: null = sqlite store runs/mlflow/ beside the run; or http://host:5000 ...
+    experiment: str | None = None  # mlflow experiment / wandb project; null: the sweep's directory, else cone_mj
+    wandb_mode: str = "offline"  # offline | online | disabled
+
+
+@dataclass
 class Config:
     method: MethodConfig = field(default_factory=MethodConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
     protocol: ProtocolConfig = field(default_factory=ProtocolConfig)
     prey: PreyConfig = field(default_factory=PreyConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
     seed: int = 0
     workers: int | None = None
     idle_exclusion: bool | None = None  # null: the protocol's choice (quick: true), else true/false
