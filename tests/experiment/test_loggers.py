@@ -6,6 +6,7 @@ from __future__ import annotations
 import socket
 import sys
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -75,6 +76,7 @@ def test_mlflow_run_has_params_metric_history_and_artifacts(tmp_path, store):
             [(g, r[column]) for g, r in enumerate(rows)], column  # fmt: skip
     assert df["metrics.test/capture_fitness"][0] == summary["test"]["capture_fitness"]
     assert [a.path for a in client.list_artifacts(run_id)] == ["best_team.npz"]  # render=false: no figures
+    assert df["artifact_uri"][0].startswith((Path(store.removeprefix("sqlite:///")).parent / "artifacts").as_uri())
 
 
 def test_resume_continues_the_same_logged_run_without_a_step_twice(tmp_path, store, monkeypatch):

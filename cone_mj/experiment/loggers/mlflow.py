@@ -53,6 +53,8 @@ class MLflowLogger:
             store = default_store(ctx.run_dir)
             store.mkdir(parents=True, exist_ok=True)
             uri = f"sqlite:///{store / 'mlflow.db'}"
+        elif uri.startswith("sqlite:///"):  # artifacts beside the database, never ./mlruns of the working directory
+            store = Path(uri.removeprefix("sqlite:///")).parent
         probe(uri)
         self.uri, self.client = uri, MlflowClient(tracking_uri=uri)
         self.run_id = saved.get("run_id")
