@@ -10,13 +10,17 @@ from cone_mj.rundir import memory
 from .helpers import cli
 
 
-@pytest.mark.parametrize(("override", "key"), [("method.population_size=100000000", "method.population_size"),
-                                               ("protocol.n_epochs=1000000000", "protocol.n_epochs")])  # fmt: skip
-def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize(("override", "key", "why"), [
+    ("method.population_size=100000000", "method.population_size", "the run would need about"),
+    ("protocol.n_epochs=1000000000", "protocol.n_epochs", "it must be an integer in 1-10000"),  # the bound first
+    # within the bound, the estimate names the larger part: the epochs
+    ("method.population_size=5000000 protocol.n_epochs=10000", "protocol.n_epochs", "the run would need about"),
+])  # fmt: skip
+def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, why, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, override, "workers=0", "render=false")
+    code, out, err = cli(capsys, *override.split(), "workers=0", "render=false")
     assert code == 2 and err.count("\n") == 1, err
-    assert f"{override} is not allowed: the run would need about" in err and "is available" in err, err
+    assert f"{key}=" in err and f"is not allowed: {why}" in err, err
     assert not (tmp_path / "runs").exists()
 
 
