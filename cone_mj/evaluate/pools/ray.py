@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import socket
+import sys
 import time
 
 import numpy as np
@@ -95,6 +96,12 @@ class _Actor:
     def shape(self) -> tuple[int, int]:
         return int(self.evaluator.n_predators), int(self.evaluator.n_epochs)
 
+    def node(self) -> str:
+        """The Ray node this actor runs on (its id, shortened, and IP): what a lost actor's line names."""
+        import ray
+
+        return f"{ray.get_runtime_context().get_node_id()[:12]} ({ray.util.get_node_ip_address()})"
+
     def evaluate(self, teams, seeds):
         return self.evaluator.evaluate(teams, seeds)
 
@@ -120,6 +127,8 @@ class RayEvaluationPool(Closing):
         self._ray, self.timeout, self.chunks_per_worker = ray, timeout, int(chunks_per_worker)
         self.last_stats: dict = {}
         self._closed, self._started_ray, self._actors = False, False, []
+        self._lost: set[int] = set()  # actors whose node (or process) died: their chunks go to the others
+        self.nodes: list[str] = []
         env = {"env_vars": {k: "1" for k in BLAS_VARS}}  # one BLAS thread per actor, as in the local pool
         actor_env = None
         if not ray.is_initialized():  # the job's runtime env: every worker starts single-threaded
@@ -143,6 +152,7 @@ class RayEvaluationPool(Closing):
         try:
             self._actors = [actor_cls.options(**options).remote(factory) for _ in range(self.n_workers)]
             shapes = set(ray.get([a.shape.remote() for a in self._actors], timeout=startup_timeout))
+            self.nodes = ray.get([a.node.remote() for a in self._actors], timeout=startup_timeout)
         except Exception as e:
             self.close()
             raise RuntimeError(f"Ray evaluation actors failed to build their evaluators: {last_line(e)}") from e
@@ -161,7 +171,7 @@ class RayEvaluationPool(Closing):
         bounds = chunk_bounds(len(teams), self.n_workers, self.chunks_per_worker)
         n_chunks = len(bounds) - 1
         todo = list(range(n_chunks))[::-1]
-        idle = list(range(self.n_workers))
+        idle = [a for a in range(len(self._actors)) if a not in self._lost]
         running: dict = {}  # object ref -> (actor, chunk)
         results: dict[int, EvalResult] = {}
         deadline = None if self.timeout is None else time.monotonic() + self.timeout
@@ -180,11 +190,29 @@ class RayEvaluationPool(Closing):
                 try:
                     results[c] = ray.get(ref)
                 except Exception as e:
-                    self._fail(c, bounds, context, "failed", last_line(e), e)
+                    if not self._node_lost(a, c, bounds, context, e):
+                        self._fail(c, bounds, context, "failed", last_line(e), e)
+                    todo.append(c)  # the same teams and seeds again, on an actor left: the same results
+                    continue
                 idle.append(a)
         result = results[0] if len(teams) == 0 else concatenate([results[c] for c in range(n_chunks)])
         self.last_stats = batch_stats(len(teams), time.perf_counter() - started)
         return result
+
+    def _node_lost(self, a: int, c: int, bounds, context, error) -> bool:
+        """An actor that died (its node lost, or its process killed): True, after one line, when others are left
+        to evaluate its chunk again; False (the batch fails, naming the node) when it was the last."""
+        if not isinstance(error, self._ray.exceptions.RayActorError):
+            return False
+        self._lost.add(a)
+        left = len(self._actors) - len(self._lost)
+        where = f"Ray node {self.nodes[a]} was lost with actor {a} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} "
+        where += f"of {context or 'the batch'}"
+        if left == 0:
+            self._fail(c, bounds, context, "failed", f"{where}, and no actor is left", error)
+        print(f"cone-mj: warning: {where}: they are evaluated again on the {left} actor{'s' * (left > 1)} left "
+              "(the same results)", file=sys.stderr, flush=True)  # fmt: skip
+        return True
 
     def _fail(self, c, bounds, context, what, reason: str = "", cause=None):
         self.close()
