@@ -1,6 +1,8 @@
 """eval=ray on a two-node Ray cluster on this machine (ray.cluster_utils.Cluster: a head and a worker node, one CPU
 each, one actor on each): the run of eval=local bit for bit, and again when the worker node is killed in the middle
-of a generation (its actor's teams are evaluated again on the head's actor; one warning line names the node)."""
+of a generation (its actor's teams are evaluated again on the head's actor; one warning line names the node); a
+head killed mid-run ends it in one line, and resume= then finishes it as eval=local's run. The tests run in order
+(one cluster: 2 nodes, then the head alone, then none)."""
 
 from __future__ import annotations
 
@@ -77,6 +79,31 @@ def test_a_node_killed_mid_generation_changes_nothing(cluster, local, tmp_path, 
     assert len(err) == 1, err
     assert err[0].startswith("cone-mj: warning: Ray node ") and "was lost with actor 1 while evaluating teams " in err[0]
     assert "of generation 1 (genotypes): they are evaluated again on the 1 actor left (the same results)" in err[0]
+    same_results(local, run)
+
+
+def test_a_head_that_goes_away_is_one_line_and_resume_finishes_the_run(cluster, local, tmp_path):
+    """The head node (its GCS) is removed in generation 1 under a `cone-mj` process: exit 1 with one line within
+    seconds (not Ray's own a minute later), generation 0 kept, and resume= on eval=local ends as eval=local did."""
+    from .helpers import cli_process
+
+    c, _ = cluster  # the worker node went in the test above: the head's one CPU is left
+    run = tmp_path / "run"
+    job = cli_process(tmp_path, *on_cluster(c)[:-1], "workers=1", f"hydra.run.dir={run}")
+    rows, deadline = run / "metrics.csv", time.monotonic() + 120
+    while time.monotonic() < deadline and not (rows.exists() and len(rows.read_text().splitlines()) >= 2):
+        time.sleep(0.02)
+    time.sleep(0.3)
+    c.remove_node(c.head_node, allow_graceful=False)
+    gone = time.monotonic()
+    _, err = job.communicate(timeout=60)
+    assert job.returncode == 1 and time.monotonic() - gone < 30
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("cone-mj: error: Ray evaluation actor failed while evaluating teams ")
+    assert "the Ray cluster's head went away (its GCS at " in lines[0] and f"resume={run}" in lines[0]
+    assert len(rows.read_text().splitlines()) == 2  # generation 0, whole
+    run_experiment(validate([*RUN, "workers=2"])[1], run, resume=True)
     same_results(local, run)
 
 

@@ -32,6 +32,7 @@ from cone_mj.evaluate.pools.shared import (
 )
 from cone_mj.evaluate.result import EvalResult, concatenate
 
+HEAD_CHECK = 5.0  # seconds: while a batch waits this long for a result, the head's GCS must still answer
 CONNECT_TIMEOUT = 10.0  # seconds a Ray address gets to answer before the run ends (eval=ray eval.address=...)
 # a gRPC server (Ray's GCS and its client server) answers HTTP/2's connection preface with a SETTINGS frame
 _H2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
@@ -181,10 +182,12 @@ class RayEvaluationPool(Closing):
                 part = slice(bounds[c], bounds[c + 1])
                 running[self._actors[a].evaluate.remote(teams[part], seeds[part])] = (a, c)
             left = None if deadline is None else max(deadline - time.monotonic(), 0.0)
-            ready, _ = ray.wait(list(running), num_returns=1, timeout=left)
+            ready, _ = ray.wait(list(running), num_returns=1, timeout=HEAD_CHECK if left is None else min(left, HEAD_CHECK))
             if not ready:
                 a, c = next(iter(running.values()))
-                self._fail(c, bounds, context, f"timed out after {self.timeout} s")
+                self._check_head(c, bounds, context)
+                if deadline is not None and time.monotonic() >= deadline:
+                    self._fail(c, bounds, context, f"timed out after {self.timeout} s")
             for ref in ready:
                 a, c = running.pop(ref)
                 try:
@@ -204,6 +207,7 @@ class RayEvaluationPool(Closing):
         to evaluate its chunk again; False (the batch fails, naming the node) when it was the last."""
         if not isinstance(error, self._ray.exceptions.RayActorError):
             return False
+        self._check_head(c, bounds, context)
         self._lost.add(a)
         left = len(self._actors) - len(self._lost)
         where = f"Ray node {self.nodes[a]} was lost with actor {a} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} "
@@ -213,6 +217,19 @@ class RayEvaluationPool(Closing):
         print(f"cone-mj: warning: {where}: they are evaluated again on the {left} actor{'s' * (left > 1)} left "
               "(the same results)", file=sys.stderr, flush=True)  # fmt: skip
         return True
+
+    def _check_head(self, c: int, bounds, context) -> None:
+        """Stop the batch in one line when the cluster's head (its GCS) no longer answers: Ray itself would end
+        this process a minute later (gcs_rpc_server_reconnect_timeout_s) with a line of its own."""
+        try:
+            gcs = self._ray.get_runtime_context().gcs_address
+        except Exception:  # Ray Client: no GCS address to probe
+            return
+        try:
+            reach(gcs, HEAD_CHECK)
+        except RuntimeError:
+            self._fail(c, bounds, context, "failed", f"the Ray cluster's head went away (its GCS at {gcs} does not "
+                       "answer)")  # fmt: skip
 
     def _fail(self, c, bounds, context, what, reason: str = "", cause=None):
         self.close()
