@@ -77,7 +77,7 @@ def test_a_node_killed_mid_generation_changes_nothing(cluster, local, tmp_path, 
     err = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
     assert killed == [1] and summary["complete"]
     assert len(err) == 1, err
-    assert err[0].startswith("cone-mj: warning: Ray node ") and "was lost with actor 1 while evaluating teams " in err[0]
+    assert err[0].startswith("cone-mj: warning: Ray actor 1 on node ") and "was lost (its node or process died)" in err[0]
     assert "of generation 1 (genotypes): they are evaluated again on the 1 actor left (the same results)" in err[0]
     same_results(local, run)
 

@@ -210,7 +210,8 @@ class RayEvaluationPool(Closing):
         self._check_head(c, bounds, context)
         self._lost.add(a)
         left = len(self._actors) - len(self._lost)
-        where = f"Ray node {self.nodes[a]} was lost with actor {a} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} "
+        where = f"Ray actor {a} on node {self.nodes[a]} was lost (its node or process died) while evaluating teams "
+        where += f"{bounds[c]}-{bounds[c + 1] - 1} "
         where += f"of {context or 'the batch'}"
         if left == 0:
             self._fail(c, bounds, context, "failed", f"{where}, and no actor is left", error)
