@@ -233,3 +233,31 @@ def test_logger_csv_is_the_run_directory_alone(tmp_path):
     run = tmp_path / "run"
     run_experiment(validate([*RUN, "protocol.generations=1"])[1], run)
     assert not (run / "loggers.json").exists() and not (run / "tensorboard").exists()
+
+
+def test_wandb_offline_for_real(tmp_path, monkeypatch):
+    """The installed wandb, offline: the run's files under <run>/wandb/ with the id of loggers.json, and resume=
+    opens the same id again (W&B's offline files have no Python reader: the stand-in above checks the steps)."""
+    pytest.importorskip("wandb")
+    import json
+
+    for key in ("WANDB_MODE", "WANDB_API_KEY", "WANDB_DIR"):
+        monkeypatch.delenv(key, raising=False)
+    run, args = tmp_path / "run", [*RUN, "logger=wandb"]
+    real = hub.Loggers.generation
+
+    def stop_at_1(self, flat):
+        real(self, flat)
+        if flat["generation"] == 1:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(hub.Loggers, "generation", stop_at_1)
+    with pytest.raises(KeyboardInterrupt):
+        run_experiment(validate(args)[1], run)
+    monkeypatch.setattr(hub.Loggers, "generation", real)
+    summary = run_experiment(validate(args)[1], run, resume=True)
+    state = json.loads((run / "loggers.json").read_text())["wandb"]
+    assert summary["complete"] and state["step"] == 2 and state["finished"] is True
+    runs = sorted((run / "wandb").glob("offline-run-*"))
+    assert runs and all(r.name.endswith("-" + state["id"]) for r in runs)  # one per segment (named to the second)
+    assert all((r / f"run-{state['id']}.wandb").is_file() for r in runs)
