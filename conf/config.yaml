@@ -55,7 +55,7 @@ hydra:
                                null: the protocol's choice (false in every shipped protocol)     (default null)
         render=BOOL            at the end, draw curves.png and film the best team on a held-out lifetime
                                (capture.mp4, capture.png) in the run directory; false skips them (default true)
-        resume=DIR             continue runs/<dir>; only workers=, eval=, render= (and allow_version_change=true,
+        resume=DIR             continue runs/<dir>; only workers=, eval=, render=, logger= (and allow_version_change=true,
                                to continue under other mujoco/numpy versions) may be given with it
 
       Finer settings (key=value):

@@ -211,6 +211,8 @@ def resume(value: str, others: list[str]) -> int:
             saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
         if "render" in keys:
             saved = {**saved, "render": fresh["render"]}
+        if "logger" in keys:  # mirrors for this resume: a logger given now gets the rows so far, then the rest
+            saved = {**saved, "logger": fresh["logger"]}
     resuming.check_versions(path, allowed)
     saved["resume"] = str(path)
     try:

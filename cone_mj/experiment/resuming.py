@@ -12,7 +12,7 @@ from cone_mj.experiment.errors import UsageError
 from cone_mj.experiment.errors import report as _error
 
 # overrides allowed next to resume= (they do not change results); render= applies to this resume only
-RESUME_KEYS = ("workers", "eval", "render")
+RESUME_KEYS = ("workers", "eval", "render", "logger")
 # given with resume=: continue a run although mujoco or numpy differ from the versions it started with
 ALLOW_VERSIONS = "allow_version_change"
 
@@ -47,7 +47,7 @@ def split(path: Path, others: list[str]) -> tuple[list[str], bool]:
         if key.split(".")[0] not in RESUME_KEYS:
             raise UsageError(
                 f"{o} is not allowed with resume=: the run keeps its own config ({path}/config.yaml); "
-                "only workers=, eval= and render= may be given"
+                "only workers=, eval=, render= and logger= may be given"
             )
     return others, allowed
 

@@ -12,7 +12,7 @@ from pathlib import Path
 from cone_mj import rundir
 
 MULTIRUN = "multirun.yaml"  # Hydra's record of a sweep, in its directory
-FREE_KEYS = ("workers", "eval", "render")  # change no result: a continued sweep may give them other values
+FREE_KEYS = ("workers", "eval", "render", "logger")  # change no result: a continued sweep may give them other values
 
 
 def _key(override: str) -> str:
@@ -102,12 +102,12 @@ def hydra_quote(value) -> str:
 
 def continue_argv(sweep_dir: str | Path, others: list[str]) -> list[str]:
     """The command line (without the program) that continues the sweep in `sweep_dir`: its own overrides, those of
-    `others` (workers=, eval=, render=) replacing theirs, into the same directory."""
+    `others` (workers=, eval=, render=, logger=) replacing theirs, into the same directory."""
     config = saved(sweep_dir)
     bad = [o for o in others if _key(o).split(".")[0] not in FREE_KEYS]
     if bad:
         raise ValueError(f"{bad[0]} is not allowed with resume= of a sweep: its jobs keep their config; only "
-                         "workers=, eval= and render= may be given")  # fmt: skip
+                         "workers=, eval=, render= and logger= may be given")  # fmt: skip
     replaced = {_key(o).split(".")[0] for o in others}
     hydra = [str(o) for o in config.hydra.overrides.hydra if _key(o) not in ("hydra.sweep.dir", "hydra.mode")]
     task = [str(o) for o in config.hydra.overrides.task if _key(o).split(".")[0] not in replaced]

@@ -261,3 +261,17 @@ def test_wandb_offline_for_real(tmp_path, monkeypatch):
     runs = sorted((run / "wandb").glob("offline-run-*"))
     assert runs and all(r.name.endswith("-" + state["id"]) for r in runs)  # one per segment (named to the second)
     assert all((r / f"run-{state['id']}.wandb").is_file() for r in runs)
+
+
+def test_a_logger_given_with_resume_gets_the_rows_so_far(tmp_path, capsys):
+    """`cone-mj resume=<finished csv run> logger=tensorboard`: every generation and the test, once each."""
+    run = tmp_path / "run"
+    run_experiment(validate(RUN)[1], run)
+    code, _, err = cli(capsys, f"resume={run}", "logger=tensorboard")
+    assert code == 0, err
+    got, rows = scalars_of(run), numeric_rows(run)
+    assert all([s for s, _ in got[column]] == [0, 1, 2] for column in rows[0])
+    assert [s for s, _ in got["test/fitness"]] == [3]
+    code, _, err = cli(capsys, f"resume={run}", "logger=tensorboard")  # again: nothing logged twice
+    assert code == 0, err
+    assert scalars_of(run)["best_fitness"] == got["best_fitness"] and len(scalars_of(run)["test/fitness"]) == 1
