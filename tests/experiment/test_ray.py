@@ -93,8 +93,29 @@ def test_reach_accepts_a_running_cluster():
     from cone_mj.evaluate.pools.ray import reach
 
     assert not ray.is_initialized()
-    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False, logging_level="ERROR")
+    ray.init(address="local", num_cpus=1, include_dashboard=False, log_to_driver=False, logging_level="ERROR")
     try:
         reach(ray.get_runtime_context().gcs_address, 5.0)
     finally:
         ray.shutdown()
+
+
+def test_eval_ray_without_an_address_starts_its_own_ray_beside_another_one(tmp_path, monkeypatch):
+    """A Ray cluster already running on this machine (`ray start`, another test's Cluster) is not joined by
+    eval.address=null: that would refuse num_cpus ("When connecting to an existing cluster ...")."""
+    import ray
+    from ray.cluster_utils import Cluster
+
+    from cone_mj.evaluate.pools.ray import RayEvaluationPool
+    from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
+
+    other = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
+    try:
+        pool = RayEvaluationPool(SyntheticTeamEvaluator, n_workers=1)
+        try:
+            assert len(pool.nodes) == 1 and ray.get_runtime_context().gcs_address != other.address
+        finally:
+            pool.close()
+    finally:
+        other.shutdown()
+    assert not ray.is_initialized()

@@ -136,7 +136,9 @@ class RayEvaluationPool(Closing):
             quiet = {"include_dashboard": False, "log_to_driver": False, "logging_level": "ERROR"}
             if address is None:
                 cpus = default_workers() if n_workers is None else int(n_workers)
-                ray.init(num_cpus=cpus, runtime_env=env, **quiet)
+                # "local": a new Ray of our own, even if another is running on this machine (ray.init() alone would
+                # join the latest one `ray start` left, and refuse num_cpus there)
+                ray.init(address="local", num_cpus=cpus, runtime_env=env, **quiet)
             else:
                 reach(address, connect_timeout)  # ray.init would retry an unreachable address for minutes
                 ray.init(address=address, runtime_env=env, **{k: v for k, v in quiet.items() if k != "include_dashboard"})
