@@ -184,22 +184,28 @@ class FakeWandb(types.ModuleType):
         return self.Run()
 
 
-def test_wandb_is_offline_and_resume_continues_its_run_id(tmp_path, monkeypatch):
-    fake = FakeWandb()
-    monkeypatch.setitem(sys.modules, "wandb", fake)
-    run, args = tmp_path / "run", [*RUN, "logger=wandb"]
+def stopped_then_resumed(args, run, monkeypatch) -> dict:
+    """Run `args` into `run`, stopped (KeyboardInterrupt) at generation 1 once the loggers got its row, then
+    resume it; the resumed run's summary."""
     real = hub.Loggers.generation
 
-    def stop_at_2(self, flat):
+    def stop_at_1(self, flat):
         real(self, flat)
         if flat["generation"] == 1:
             raise KeyboardInterrupt
 
-    monkeypatch.setattr(hub.Loggers, "generation", stop_at_2)
+    monkeypatch.setattr(hub.Loggers, "generation", stop_at_1)
     with pytest.raises(KeyboardInterrupt):
         run_experiment(validate(args)[1], run)
     monkeypatch.setattr(hub.Loggers, "generation", real)
-    run_experiment(validate(args)[1], run, resume=True)
+    return run_experiment(validate(args)[1], run, resume=True)
+
+
+def test_wandb_is_offline_and_resume_continues_its_run_id(tmp_path, monkeypatch):
+    fake = FakeWandb()
+    monkeypatch.setitem(sys.modules, "wandb", fake)
+    run = tmp_path / "run"
+    stopped_then_resumed([*RUN, "logger=wandb"], run, monkeypatch)
     first, second = fake.inits
     assert first["mode"] == "offline" and first["resume"] == "allow" and first["dir"] == str(run)
     assert first["config"]["method.name"] == "cone" and second["config"] is None
@@ -243,19 +249,8 @@ def test_wandb_offline_for_real(tmp_path, monkeypatch):
 
     for key in ("WANDB_MODE", "WANDB_API_KEY", "WANDB_DIR"):
         monkeypatch.delenv(key, raising=False)
-    run, args = tmp_path / "run", [*RUN, "logger=wandb"]
-    real = hub.Loggers.generation
-
-    def stop_at_1(self, flat):
-        real(self, flat)
-        if flat["generation"] == 1:
-            raise KeyboardInterrupt
-
-    monkeypatch.setattr(hub.Loggers, "generation", stop_at_1)
-    with pytest.raises(KeyboardInterrupt):
-        run_experiment(validate(args)[1], run)
-    monkeypatch.setattr(hub.Loggers, "generation", real)
-    summary = run_experiment(validate(args)[1], run, resume=True)
+    run = tmp_path / "run"
+    summary = stopped_then_resumed([*RUN, "logger=wandb"], run, monkeypatch)
     state = json.loads((run / "loggers.json").read_text())["wandb"]
     assert summary["complete"] and state["step"] == 2 and state["finished"] is True
     runs = sorted((run / "wandb").glob("offline-run-*"))
