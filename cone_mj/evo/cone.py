@@ -157,16 +157,17 @@ class CONE(MESP):
         st, p, n = self.state, self.params, self.params.n_predators
         gst, sst = st.gst, st.sst
         pop_pairs, matches, distances, floor = [], [], [], None
-        elites = elite_portions(st.genomes, st.fitness, p.n_elite) if n >= 2 else None
-        if n >= 2:  # the smallest distance of any sub-population pair: the floor GST is compared against
-            floor = min(d for d, *_ in candidate_distances(elites, all_pairs(n), p.gdm))
+        if n >= 2:  # every sub-population pair's distance, once: the floor, and the candidates' edges below
+            every = candidate_distances(elite_portions(st.genomes, st.fitness, p.n_elite), all_pairs(n), p.gdm)
+            floor = min(d for d, *_ in every)
         if n >= 2 and p.between_recombination:
             S = summary["pop_S"]
             if p.use_sdm:
                 pop_pairs = sdm_candidates(S, summary["pop_label"], S < p.bst, sst)
             else:
                 pop_pairs = all_pairs(n)
-            edges = candidate_distances(elites, pop_pairs, p.gdm)
+            wanted = set(pop_pairs)
+            edges = [e for e in every if (e[1], e[3]) in wanted]  # gdm_match sorts them: the order is immaterial
             distances = [d for d, *_ in edges]
             matches = gdm_match(edges, gst if p.use_gdm else None)
         new = np.empty_like(st.genomes)

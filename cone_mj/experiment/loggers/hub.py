@@ -19,8 +19,7 @@ from cone_mj.rundir.settings import ConfigError
 from cone_mj.rundir.settings import check as check_key
 
 LOGGERS = ("csv", "tensorboard", "mlflow", "wandb")  # conf/logger/<name>.yaml; csv: the run directory alone
-MIRRORS = {"tensorboard": "tensorboard", "mlflow": "mlflow", "wandb": "wandb"}  # logger -> its module here
-PACKAGES = {"tensorboard": ("tensorboard",), "mlflow": ("mlflow",), "wandb": ("wandb",)}  # what a missing one is
+MIRRORS = ("tensorboard", "mlflow", "wandb")  # each the name of its module here and of the package it needs
 STATE = "loggers.json"  # in the run directory: each logger's run id, so resume= continues the same logged run
 WANDB_MODES = ("offline", "online", "disabled")
 FILES = (rundir.BEST_TEAM, rundir.CURVES, rundir.VIDEO)  # the artifacts, where a logger has them
@@ -147,11 +146,11 @@ def _saved(run_dir: Path) -> dict:
 def _open(name: str, settings: dict, ctx: Context, saved: dict):
     """One logger, or None after its one warning line (package missing, server unreachable, any failure)."""
     try:
-        module = importlib.import_module(f"cone_mj.experiment.loggers.{MIRRORS[name]}")
+        module = importlib.import_module(f"cone_mj.experiment.loggers.{name}")
         return module.open_logger(settings, ctx, saved)
     except ImportError as e:
         missing = (getattr(e, "name", None) or "").split(".")[0]
-        if missing in PACKAGES[name]:
+        if missing == name:
             warn(f"logger={name} needs {missing}: pip install 'cone_mj[{name}]'; the run goes on without it")
             return None
         warn(f"logger={name} did not start: {error_line(e)}; the run goes on without it")
