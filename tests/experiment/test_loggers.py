@@ -3,6 +3,7 @@ resume= without a step twice, and a logger that fails is one warning line while 
 
 from __future__ import annotations
 
+import re
 import socket
 import sys
 import types
@@ -254,7 +255,9 @@ def test_wandb_offline_for_real(tmp_path, monkeypatch):
     state = json.loads((run / "loggers.json").read_text())["wandb"]
     assert summary["complete"] and state["step"] == 2 and state["finished"] is True
     runs = sorted((run / "wandb").glob("offline-run-*"))
-    assert runs and all(r.name.endswith("-" + state["id"]) for r in runs)  # one per segment (named to the second)
+    # one directory per segment, named to the second; W&B appends -1, -2 when two segments start in the same second
+    named = re.compile(rf"offline-run-\d{{8}}_\d{{6}}-{re.escape(state['id'])}(-\d+)?")
+    assert runs and all(named.fullmatch(r.name) for r in runs), [r.name for r in runs]
     assert all((r / f"run-{state['id']}.wandb").is_file() for r in runs)
 
 
