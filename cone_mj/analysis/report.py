@@ -35,6 +35,7 @@ from cone_mj.analysis.sections import (
 )
 from cone_mj.analysis.series import name_of, series_of
 from cone_mj.analysis.teams import setup_of
+from cone_mj.core import messages
 from cone_mj.core.progress import bar
 
 PROG = "cone-mj-report"
@@ -145,7 +146,7 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     repeated = screen.duplicates(runs, context)
     runs, left = screen.without(runs, [p for p, _ in repeated]), left + repeated
     for path, why in left:
-        print(f"{PROG}: warning: left out {path}: {why}", file=sys.stderr)
+        messages.warning(f"left out {path}: {why}", PROG)
     for name in FRAMES:
         _csv(getattr(runs, name), out / f"{name}.csv")
     _parquet(runs, out)
@@ -172,7 +173,7 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     (out / "report.md").write_text("".join(body))
     drift = drift_summary(runs.runs)
     if drift:
-        print(f"{PROG}: warning: {drift} (listed at the top of report.md)", file=sys.stderr)
+        messages.warning(f"{drift} (listed at the top of report.md)", PROG)
 
 
 # -- the command ----------------------------------------------------------------------------------------
@@ -238,7 +239,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         out = write_report(args.source, args.out, behaviour=not args.no_behaviour, baselines=not args.no_baselines)
     except (LoadError, ReportError) as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
+        messages.error(str(e), PROG)
         return 2
     print(f"{PROG}: wrote {out / 'report.md'}")
     return 0

@@ -3,11 +3,10 @@ the exceptions' own fields (the group's options, OmegaConf's key, the schema's t
 
 from __future__ import annotations
 
-import sys
-
+from cone_mj.core import messages
 from cone_mj.core.checks import error_line, one_line
 
-PROG = "cone-mj"
+PROG = messages.PROG  # the program name of cone-mj's own lines (stopping, job)
 
 
 class UsageError(ValueError):
@@ -16,7 +15,7 @@ class UsageError(ValueError):
 
 def report(message: str, code: int = 2) -> int:
     """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
-    print(f"{PROG}: error: {message}", file=sys.stderr)
+    messages.error(message)
     return code
 
 

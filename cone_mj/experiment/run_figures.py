@@ -5,13 +5,13 @@ warning line, never the run."""
 from __future__ import annotations
 
 import os
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
 from cone_mj import rundir
+from cone_mj.core import messages
 from cone_mj.core.checks import error_line
 
 RENDER_SIZE = 512  # pixels of the video's arena (a quick run's 2 x 150 frames: about 16 s on 2 busy cores)
@@ -23,8 +23,7 @@ def warn(what: str, error: BaseException) -> None:
     from cone_mj.core.gl import is_gl_error, render_error
 
     reason = error_line(render_error(error) if is_gl_error(error) else error)
-    print(f"cone-mj: warning: {what}: {reason}; the run is complete (render=false skips it)", file=sys.stderr,
-          flush=True)  # fmt: skip
+    messages.warning(f"{what}: {reason}; the run is complete (render=false skips it)")
 
 
 def render(plan, run_dir: Path, summary: dict, heldout: np.ndarray) -> dict:

@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import os
 import socket
-import sys
 import time
 
 import numpy as np
 
+from cone_mj.core import messages
 from cone_mj.core.checks import last_line
 from cone_mj.evaluate.pools.shared import (
     BLAS_VARS,
@@ -217,8 +217,8 @@ class RayEvaluationPool(Closing):
         where += f"of {context or 'the batch'}"
         if left == 0:
             self._fail(c, bounds, context, "failed", f"{where}, and no actor is left", error)
-        print(f"cone-mj: warning: {where}: they are evaluated again on the {left} actor{'s' * (left > 1)} left "
-              "(the same results)", file=sys.stderr, flush=True)  # fmt: skip
+        messages.warning(f"{where}: they are evaluated again on the {left} actor{'s' * (left > 1)} left "
+                         "(the same results)")
         return True
 
     def _check_head(self, c: int, bounds, context) -> None:

@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import importlib
 import json
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from cone_mj import rundir
-from cone_mj.core import checks
+from cone_mj.core import checks, messages
 from cone_mj.core.checks import error_line
 from cone_mj.experiment.loggers.values import params, scalars, test_scalars
 from cone_mj.rundir import metrics
@@ -39,7 +38,7 @@ def enabled(settings: dict) -> list[str]:
 
 
 def warn(line: str) -> None:
-    print(f"cone-mj: warning: {line}", file=sys.stderr, flush=True)
+    messages.warning(line)
 
 
 @dataclass
