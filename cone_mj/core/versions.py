@@ -29,7 +29,9 @@ def own() -> str:
 
 def line() -> str:
     """cone_mj's version and the versions its results depend on, in one line (the CLI's --version)."""
-    return f"{own()} (mujoco {package('mujoco')}, numpy {package('numpy')}, python {platform.python_version()})"
+    return (
+        f"{own()} (mujoco {package('mujoco')}, numpy {package('numpy')}, python {platform.python_version()})"
+    )
 
 
 def recorded(extra: tuple[str, ...] = ()) -> dict:
