@@ -20,7 +20,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from cone_mj.rundir.provenance import cpu_model, numpy_simd
+from cone_mj.core.versions import cpu_model, numpy_simd
 
 OUT = Path(__file__).parent / "results" / "simd_kernels.json"
 ROOT = Path(__file__).resolve().parents[1]

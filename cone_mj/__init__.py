@@ -6,7 +6,14 @@ from cone_mj.core import gl_import
 # No OpenGL library until the first render, which chooses the backend (EGL by default; cone_mj.core.gl).
 gl_import.defer()
 
-__version__ = "0.1.0"
+
+def __getattr__(name: str):
+    """`cone_mj.__version__`: the installed package's version (core/versions.py), read when asked."""
+    if name == "__version__":
+        from cone_mj.core import versions
+
+        return versions.own()
+    raise AttributeError(f"module 'cone_mj' has no attribute {name!r}")
 
 
 def load(task, **kwargs):

@@ -13,7 +13,7 @@ from cone_mj.evaluate.warp_import import import_warp
 
 DEFAULT_NWORLD = {"cpu": 256, "cuda": 8192}  # worlds per batch when eval.nworld is null
 MEMORY_SHARE = 0.8  # at most this share of the device's free memory goes to the worlds' data
-WARP_PACKAGES = ("mujoco-warp", "warp-lang")  # the packages eval=warp's numbers depend on, beside rundir.VERSIONED
+WARP_PACKAGES = ("mujoco-warp", "warp-lang")  # eval=warp's numbers depend on these too (versions.json)
 _DEVICE = re.compile(r"cpu|cuda(:[0-9]+)?")
 
 

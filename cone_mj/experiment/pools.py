@@ -92,7 +92,7 @@ class Pool:
     check: Callable[[dict], None]
     build: Callable[[object], object]
     resolve: Callable[[dict, object], dict] = lambda ev, task: {}
-    packages: tuple[str, ...] = ()  # beyond rundir's VERSIONED, the packages its numbers depend on (versions.json)
+    packages: tuple[str, ...] = ()  # its packages beyond core.versions.VERSIONED (versions.json)
 
 
 POOLS = {  # listing order: the local process pool, Ray actors, MuJoCo Warp (cone_mj.evaluate.pools.*)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.core import versions
 from cone_mj.experiment import stopping
 from cone_mj.experiment.errors import UsageError
 from cone_mj.experiment.errors import report as _error
@@ -54,7 +55,7 @@ def split(path: Path, others: list[str]) -> tuple[list[str], bool]:
 
 def check_versions(path: Path, allowed: bool) -> None:
     """Refuse (one line) to continue a run under another mujoco or numpy than it started with, unless allowed."""
-    changed = rundir.version_changes(path, rundir.NUMERIC)
+    changed = rundir.version_changes(path, versions.NUMERIC)
     if changed and not allowed:
         raise UsageError(
             f"{path} was started under other versions ({', '.join(changed)}): its remaining generations would "

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj import rundir
+from cone_mj.core import versions
 from cone_mj.core.progress import duration
 from cone_mj.experiment import run_figures
 from cone_mj.experiment.plan import Plan
@@ -79,7 +80,7 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "wall_seconds": float(elapsed),
         "segments": int(segments),
         "run_dir": str(run_dir),
-        "versions": rundir.versions(POOLS[plan.pool].packages),
+        "versions": versions.recorded(POOLS[plan.pool].packages),
         "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
         "render": None,  # render=false, or not drawn yet
     }

@@ -41,19 +41,12 @@ from cone_mj.rundir.files import (
     stamp,
 )  # fmt: skip
 from cone_mj.rundir.lockfile import Busy, acquire, lock, release, release_all
-from cone_mj.rundir.provenance import (
-    NUMERIC,
-    VERSIONED,
-    source_commit,
-    version_changes,
-    versions,
-    write_versions,
-)
+from cone_mj.rundir.provenance import version_changes, write_versions
 
 __all__ = [
-    "BEST_TEAM", "CHECKPOINT", "CONFIG", "CURVES", "HYDRA_FILES", "LOCK", "METRICS", "NUMERIC", "RENDERED",
-    "RUN_FILES", "STILL", "SUMMARY", "TMP_SUFFIX", "VERSIONED", "VERSIONS", "VIDEO", "Busy", "acquire",
+    "BEST_TEAM", "CHECKPOINT", "CONFIG", "CURVES", "HYDRA_FILES", "LOCK", "METRICS", "RENDERED",
+    "RUN_FILES", "STILL", "SUMMARY", "TMP_SUFFIX", "VERSIONS", "VIDEO", "Busy", "acquire",
     "atomic_write", "forget_reservations", "fsync_dir", "holds_run", "lock", "migrate", "missing_parents", "only_hydra_files", "read_config",
-    "register", "release", "release_all", "release_unused", "remove_empty", "remove_if_empty_run", "reserve", "source_commit",
-    "stamp", "task_tag", "version_changes", "versions", "write_config", "write_versions",
+    "register", "release", "release_all", "release_unused", "remove_empty", "remove_if_empty_run", "reserve",
+    "stamp", "task_tag", "version_changes", "write_config", "write_versions",
 ]  # fmt: skip
