@@ -23,17 +23,16 @@ import yaml
 
 from cone_mj.analysis import protocol_keys
 from cone_mj.analysis.discovery import CONFIG, METRICS, LoadError, find_runs, natural  # noqa: F401 (re-exported)
+from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
 from cone_mj.core.checks import one_line
 
 SUMMARY = "summary.json"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
-ID_COLUMNS = ("run", "sweep", "method", "task", "team_type", "task_id", "task_tag", "protocol", "physics",
-              "prey", "seed", "idle_exclusion", "approach_weight", "approach_rule", "complete", "path")  # fmt: skip
+ID_COLUMNS = ("run", "sweep", *RESULT_COLUMNS, "complete", "path")
 REQUIRED_METRICS = ("generation", "best_fitness", "mean_fitness", "max_capture_fitness", "mean_capture_fitness")
 _POP = re.compile(r"pop(\d+)_(.+)")
 _SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight",
                  "approach_rule", "physics"}
-DEFAULT_APPROACH_RULE = "kth"  # runs written before protocol.approach_rule existed
 
 
 @dataclass
@@ -97,24 +96,11 @@ def overrides(run_dir: Path) -> dict[str, str]:
     return {k.lstrip("+~"): v for k, sep, v in pairs if sep}
 
 
-def identity(run_dir: Path, config: dict, complete: bool) -> dict:
-    """The identity columns of a run (ID_COLUMNS) from its config."""
-    from cone_mj.rundir.config import task_tag
-    from cone_mj.rundir.settings import physics
-
-    t, p = config["task"], config["protocol"]
-    idle = config.get("idle_exclusion")
+def identity_columns(run_dir: Path, config: dict, complete: bool) -> dict:
+    """The identity columns of a run (ID_COLUMNS): where it lies and its result keys (analysis/identity.py)."""
     parent = run_dir.parent
-    return {
-        "run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
-        "method": config["method"]["name"], "task": t["name"], "team_type": t.get("team_type"),
-        "task_id": t.get("task_id"), "task_tag": task_tag(t),
-        "protocol": p["name"], "physics": physics(config)[0],
-        "prey": _get(config, "prey"),
-        "seed": config["seed"], "idle_exclusion": bool(p.get("idle_exclusion") if idle is None else idle),
-        "approach_weight": p.get("approach_weight"), "approach_rule": p.get("approach_rule", DEFAULT_APPROACH_RULE),
-        "complete": complete, "path": str(run_dir),
-    }  # fmt: skip
+    return {"run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
+            **result_columns(config), "complete": complete, "path": str(run_dir)}
 
 
 def _metrics(run_dir: Path, complete: bool) -> pd.DataFrame:
@@ -213,7 +199,7 @@ def _frames(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str],
     metrics = _metrics(run_dir, summary is not None)
     given = overrides(run_dir)
     keys = list(given)
-    ident = identity(run_dir, config, summary is not None)
+    ident = identity_columns(run_dir, config, summary is not None)
     for k, text in given.items():  # the config's value; a key that is no config value (+experiment=) its text
         value = _get(config, k)
         ident.setdefault(k, text if value is None and text not in ("null", "~") else value)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from cone_mj.analysis.identity import RESULT_KEYS
 from cone_mj.core import checks
 from cone_mj.core.checks import one_line
 from cone_mj.experiment import loggers
@@ -21,8 +22,6 @@ from cone_mj.experiment.schema import structured, to_plain
 from cone_mj.rundir.config import task_tag
 from cone_mj.rundir.settings import ConfigError, Setup, check, make_factory, setup
 
-# the parts of a config that change results (a resumed run must match them); eval, workers, render, resume do not
-RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 SEED_MAX = 2**63 - 1  # seeds travel as int64 (checkpoints, best_team.npz)
 # the protocol's sizes a researcher would not reach (docs/protocols.md): beyond them a run or a generation never ends
 SIZE_MAX = {"generations": 1_000_000, "n_epochs": 10_000}  # 2,000 and 1,000 x the paper's 500 and 10
