@@ -22,6 +22,9 @@ STILL = "capture.png"  # at the end (render=true): that video's frame of the fir
 RENDERED = (CURVES, VIDEO, STILL)
 LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
 HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
+OVERRIDES = ".hydra/overrides.yaml"  # Hydra's copy of the command line's overrides
+TRANSFER = "transfer.json"  # cone_mj.campaign.transfer: the best team in both physics
+RECONSTRUCTED = "RECONSTRUCTED.md"  # a run folder rebuilt from tidy CSVs (cone_mj.campaign.tidy) says so
 RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT, *RENDERED)
 TMP_SUFFIX = ".tmp"  # atomic_write's temporary files: .<name>.<pid>-<n>.tmp beside the target
 _TMP_SERIAL = itertools.count()
