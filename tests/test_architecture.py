@@ -24,6 +24,8 @@ LAYERS = {
     "analysis": {"core", "world", "control", "tasks", "evaluate", "evo", "rundir"},
     "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "analysis"},
 }
+# the campaign tools, above the runner and the read side
+LAYERS["campaign"] = {"experiment", *LAYERS["experiment"]}
 MAX_LINES = 300  # a module longer than this holds more than one concept: split it by concept
 
 
@@ -159,6 +161,33 @@ def test_evo_never_imports_mujoco_or_dm_control():
             "print(sorted(m for m in ('mujoco', 'dm_control') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+# subprocess's and os's ways to start a program
+_RUNNERS = set("run Popen call check_call check_output getoutput system popen execvp spawnvp".split())
+
+
+def git_calls(path: Path) -> list[int]:
+    """The lines of `path` that start git: a subprocess or os call of "git ..." or ["git", ...]."""
+    lines = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if not isinstance(node, ast.Call):
+            continue
+        name = node.func.attr if isinstance(node.func, ast.Attribute) else getattr(node.func, "id", "")
+        command = [*node.args[:1], *(k.value for k in node.keywords if k.arg == "args")]
+        for c in command:
+            first = c.elts[0] if isinstance(c, ast.List | ast.Tuple) and c.elts else c
+            text = first.value if isinstance(first, ast.Constant) and isinstance(first.value, str) else ""
+            if name in _RUNNERS and text.split()[:1] == ["git"]:
+                lines.append(node.lineno)
+    return lines
+
+
+def test_the_library_never_runs_git():
+    """No module of cone_mj starts git: a person's script does (tools/campaign.py; docs/experiments.md)."""
+    calls = [f"{p.relative_to(PKG.parent)}:{n}" for p in PKG.rglob("*.py") for n in git_calls(p)]
+    assert calls == []
+    assert git_calls(PKG.parent / "tools" / "campaign.py")  # the check sees git where it is run
 
 
 def test_nothing_imports_hydras_private_api():
