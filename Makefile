@@ -14,7 +14,7 @@ UV_VERSION := 0.13.15
 
 # the first run: CONE and CNE at protocol quick, the report with the baselines, the fittest team filmed
 run: setup
-	$(PY) -m cone_mj.experiment.first_run
+	$(PY) -m cone_mj.campaign.first_run
 
 # the tests on every core (pytest-xdist; a file's tests stay on one worker); TEST_WORKERS=0 runs them in one process
 TEST_WORKERS ?= auto

@@ -11,7 +11,12 @@ def series_of(frame: pd.DataFrame, context: list[str]) -> pd.Series:
     if not context:
         return frame["method"].astype(str)
     extra = frame[context].astype(str).apply(lambda r: ", ".join(f"{k}={v}" for k, v in r.items()), axis=1)
-    return frame["method"].astype(str) + " [" + extra + "]"
+    return with_context(frame["method"], extra)
+
+
+def with_context(methods: pd.Series, context: str | pd.Series) -> pd.Series:
+    """Each method (or baseline) with its context in brackets, e.g. `cone [lab-team2]`: the form split_series reads."""
+    return methods.astype(str) + " [" + context + "]"
 
 
 def split_series(series: str) -> tuple[str, str]:

@@ -8,7 +8,7 @@ import pytest
 
 from cone_mj.analysis.report import main as report
 from cone_mj.analysis.results import load_runs
-from cone_mj.experiment import campaign
+from cone_mj.campaign import collect
 
 WHERE = ("run", "sweep", "path")  # columns that name where a run lies, not what it is
 
@@ -25,7 +25,7 @@ def _frames(runs):
 @pytest.fixture(scope="module")
 def collected(sweep, tmp_path_factory):
     into = tmp_path_factory.mktemp("campaign") / "runs" / "smoke"
-    assert campaign.main([str(sweep), "--into", str(into)]) == 0
+    assert collect.main([str(sweep), "--into", str(into)]) == 0
     return into
 
 
@@ -34,20 +34,20 @@ def test_the_committed_layout_round_trips(sweep, collected):
     assert names == ["ccga_team2_seed0", "cne_team2_seed0", "cone_team2_seed0", "mesp_team2_seed0"]
     for run in collected.iterdir():
         kept = sorted(str(p.relative_to(run)) for p in run.rglob("*") if p.is_file())
-        assert kept == sorted(campaign.KEPT)  # no checkpoint, no lock, no Hydra log
+        assert kept == sorted(collect.KEPT)  # no checkpoint, no lock, no Hydra log
     a, b = _frames(load_runs(sweep)), _frames(load_runs(collected))
     for name in a:
         pd.testing.assert_frame_equal(a[name], b[name], check_dtype=False)
 
 
 def test_collecting_again_is_a_no_op_and_another_run_under_a_name_is_refused(sweep, collected, capsys):
-    assert campaign.main([str(sweep), "--into", str(collected)]) == 0
+    assert collect.main([str(sweep), "--into", str(collected)]) == 0
     out = capsys.readouterr()
     assert "0 collected, 4 skipped" in out.out and out.err.count("already collected") == 4
     other = collected.parent / "other"
     shutil.copytree(collected, other)
     (other / "cne_team2_seed0" / "metrics.csv").write_text("changed\n")
-    assert campaign.main([str(sweep), "--into", str(other)]) == 2
+    assert collect.main([str(sweep), "--into", str(other)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "already holds another run" in err and "cne_team2_seed0" in err
 
@@ -57,7 +57,7 @@ def test_an_unfinished_run_is_skipped_by_collect(sweep, tmp_path, capsys):
     shutil.copytree(sweep, src)
     (run,) = [p for p in src.iterdir() if p.name.endswith("_mesp_team2_seed0")]
     (run / "summary.json").unlink()
-    assert campaign.main([str(src), "--into", str(tmp_path / "into")]) == 0
+    assert collect.main([str(src), "--into", str(tmp_path / "into")]) == 0
     out = capsys.readouterr()
     assert "3 collected, 1 skipped" in out.out and "no summary.json" in out.err
 
@@ -84,7 +84,7 @@ def test_runs_rebuilt_from_a_reports_tidy_csvs_read_back_as_the_same_frames(swee
     rep = tmp_path / "rep"
     assert report([str(sweep), "--out", str(rep), "--no-baselines", "--no-behaviour"]) == 0
     into = tmp_path / "rebuilt"
-    assert campaign.main(["--from-tidy", str(rep), "--into", str(into)]) == 0
+    assert collect.main(["--from-tidy", str(rep), "--into", str(into)]) == 0
     assert "4 collected" in capsys.readouterr().out
     for run in into.iterdir():
         assert (run / "RECONSTRUCTED.md").is_file() and not (run / "best_team.npz").exists()
@@ -94,9 +94,9 @@ def test_runs_rebuilt_from_a_reports_tidy_csvs_read_back_as_the_same_frames(swee
         cols = [c for c in a[name].columns if c in b[name].columns]
         assert set(a[name].columns) - set(cols) <= {"render"}
         pd.testing.assert_frame_equal(a[name][cols], b[name][cols], check_dtype=False)
-    assert campaign.main(["--from-tidy", str(rep), "--into", str(into)]) == 2  # never over an existing run
+    assert collect.main(["--from-tidy", str(rep), "--into", str(into)]) == 2  # never over an existing run
     assert "already exists" in capsys.readouterr().err
-    assert campaign.main(["--into", str(into)]) == 2
+    assert collect.main(["--into", str(into)]) == 2
     assert "either run or sweep directories or --from-tidy" in capsys.readouterr().err
 
 
@@ -112,13 +112,13 @@ def test_a_run_whose_process_still_holds_it_is_not_collected(sweep, tmp_path, ca
                              str(run)], stdout=subprocess.PIPE, text=True)  # fmt: skip
     try:
         assert hold.stdout.readline().strip() == "locked"
-        assert campaign.main([str(run), "--into", str(tmp_path / "into")]) == 0
+        assert collect.main([str(run), "--into", str(tmp_path / "into")]) == 0
         out = capsys.readouterr()
         assert "0 collected, 1 skipped" in out.out and "still running" in out.err
     finally:
         hold.kill()
         hold.wait()
-    assert rundir.LOCK not in campaign.KEPT
+    assert rundir.LOCK not in collect.KEPT
 
 
 def test_runs_that_differ_only_in_a_protocol_setting_are_two_data_sets_not_repeats(collected, tmp_path, capsys):

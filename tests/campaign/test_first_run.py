@@ -7,7 +7,7 @@ import sys
 
 import pandas as pd
 
-from cone_mj.experiment import first_run
+from cone_mj.campaign import first_run
 
 SMOKE = ["--protocol", "smoke", "workers=0", "protocol.generations=2", "protocol.iterations=20"]
 
@@ -34,7 +34,7 @@ def test_without_a_gl_backend_the_video_is_one_warning_and_the_rest_completes(tm
     if probe.stdout.strip() != "None":
         env["MUJOCO_GL"] = "disable"  # OSMesa is installed here: turn rendering off instead
     sweep = tmp_path / "first"
-    res = subprocess.run([sys.executable, "-m", "cone_mj.experiment.first_run", "--out", str(sweep), *SMOKE],
+    res = subprocess.run([sys.executable, "-m", "cone_mj.campaign.first_run", "--out", str(sweep), *SMOKE],
                          capture_output=True, text=True, env=env, cwd=tmp_path)  # fmt: skip
     assert res.returncode == 0, res.stderr[-2000:]
     warnings = [x for x in res.stderr.splitlines() if "capture video not rendered" in x]

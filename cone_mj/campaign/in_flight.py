@@ -1,4 +1,4 @@
-"""How far a campaign's unfinished job is, for `campaign_queue --dry-run`: whether a live process runs it now, the
+"""How far a campaign's unfinished job is, for the queue's `--dry-run`: whether a live process runs it now, the
 generations done, their pace and the time left, so whoever picks the campaign up sees what is in flight."""
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Parking a campaign's unfinished runs on storage that outlives the machine, so a session that ends mid-run
 loses nothing.
 
-A machine that does not outlive its session takes its interrupted runs with it. `campaign_queue --park --park-dir
+A machine that does not outlive its session takes its interrupted runs with it. The queue's `--park --park-dir
 DIR` stops the queues on a work directory and copies each interrupted run (its checkpoint included) into
 `DIR/<experiment>/<name>/`, on storage that outlives the machine and never inside a git repository (a campaign
 commits no checkpoint); the next queue given `--park-dir DIR`, on any machine, copies it back under its work
@@ -20,6 +20,8 @@ from pathlib import Path
 from cone_mj import rundir
 
 QUEUE_PID = "queue-{pid}.pid"  # one per queue running on a work directory
+# what a live queue's command line holds: cone_mj.campaign.queue, tools/campaign.py, an earlier campaign_queue
+QUEUE_MARK = "campaign"
 
 
 def copy_run(src: Path, dest: Path) -> None:
@@ -29,8 +31,7 @@ def copy_run(src: Path, dest: Path) -> None:
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
     os.chmod(tmp, 0o755)
     try:
-        shutil.copytree(src, tmp, dirs_exist_ok=True,
-                        ignore=lambda _d, names: [n for n in names if n == rundir.LOCK or n.endswith(rundir.TMP_SUFFIX)])  # fmt: skip
+        shutil.copytree(src, tmp, dirs_exist_ok=True, ignore=_lock_and_half_written)
         if dest.exists():
             old = dest.with_name(f".{dest.name}.old")
             shutil.rmtree(old, ignore_errors=True)
@@ -43,8 +44,13 @@ def copy_run(src: Path, dest: Path) -> None:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def _lock_and_half_written(_directory: str, names: list[str]) -> list[str]:
+    return [n for n in names if n == rundir.LOCK or n.endswith(rundir.TMP_SUFFIX)]
+
+
 def in_repository(path: Path) -> bool:
-    """Whether `path` (or the folder it would be made in) lies inside a git work tree."""
+    """Whether `path` (or the folder it would be made in) lies inside a git work tree: a `.git` above it (git is
+    never run)."""
     for d in (path, *path.parents):
         if (d / ".git").exists():
             return True
@@ -95,7 +101,7 @@ def stop_queues(work: Path, timeout: float = 600.0) -> list[int]:
     for path in sorted(work.glob(QUEUE_PID.format(pid="*"))) if work.is_dir() else []:
         try:
             pid = int(path.read_text().strip())
-            alive = "campaign_queue" in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+            alive = QUEUE_MARK in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
         except (OSError, ValueError):
             alive = False
         if alive and pid != os.getpid():

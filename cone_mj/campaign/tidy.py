@@ -1,9 +1,10 @@
 """Run folders rebuilt from a report's tidy CSVs, for a campaign whose run directories are gone.
 
 Each row of runs.csv becomes `<into>/<run>/` with config.yaml (composed from the run's overrides, today's
-defaults, checked against the row), metrics.csv (generations.csv plus populations.csv in metrics' wide form),
-summary.json and versions.json (from the row), .hydra/overrides.yaml, and RECONSTRUCTED.md saying so. No best
-team survives in tidy data: such runs are left out of the role and lesion tables, and nothing else needs one.
+defaults, checked against the row's identity columns), metrics.csv (generations.csv plus populations.csv in
+metrics' wide form), summary.json and versions.json (from the row), .hydra/overrides.yaml, and RECONSTRUCTED.md
+saying so. No best team survives in tidy data: such runs are left out of the role and lesion tables, and nothing
+else needs one.
 """
 
 from __future__ import annotations
@@ -15,12 +16,14 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from cone_mj import rundir
+from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
 from cone_mj.analysis.results import ID_COLUMNS
+from cone_mj.rundir.files import OVERRIDES, RECONSTRUCTED
 from cone_mj.tasks.registry import selectors
 
 _GROUPS = ("test", "versions", "render")  # summary.json's nested blocks, flattened as <group>_<key> in runs.csv
 _POP_VALUES = ("best_fitness", "S", "label", "specialized")
-_CHECKED = ("method", "task", "protocol", "physics", "seed", "approach_weight", "approach_rule")  # + the selectors
 
 
 _TOP = {"workers", "render", "eval"}  # top-level config keys a command line may set, beside the identity columns
@@ -98,26 +101,23 @@ def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
             raise ValueError(f"{run} already exists: rebuild into an empty folder")
         overrides = _overrides(row, runs.columns)
         config = _config(overrides)
-        task = config["task"]
-        got = {"method": config["method"]["name"], "task": task["name"], **{s: task.get(s) for s in selectors()},
-               "protocol": config["protocol"]["name"],
-               "physics": config["protocol"]["physics"], "seed": config["seed"],
-               "approach_weight": config["protocol"]["approach_weight"],
-               "approach_rule": config["protocol"]["approach_rule"]}  # fmt: skip
-        for k in (*_CHECKED, *(s for s in selectors() if s in row)):
+        got = {**result_columns(config), **{s: config["task"].get(s) for s in selectors()}}
+        # the rebuilt run must read back with its row's identity: every result column, the task's selectors too
+        for k in dict.fromkeys((*RESULT_COLUMNS, *(s for s in selectors() if s in row))):
             if _plain(row[k]) != got[k] and not (isinstance(got[k], float) and math.isclose(got[k], row[k])):
                 raise ValueError(f"{row['run']}: today's config gives {k}={got[k]!r}, the tidy row {row[k]!r}")
-        (run / ".hydra").mkdir(parents=True)
-        (run / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-        (run / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(overrides))
-        _metrics(gens[gens["run"] == row["run"]], pops[pops["run"] == row["run"]]).to_csv(run / "metrics.csv",
-                                                                                          index=False)  # fmt: skip
+        (run / OVERRIDES).parent.mkdir(parents=True)
+        (run / rundir.CONFIG).write_text(yaml.safe_dump(config, sort_keys=False))
+        (run / OVERRIDES).write_text(yaml.safe_dump(overrides))
+        metrics = _metrics(gens[gens["run"] == row["run"]], pops[pops["run"] == row["run"]])
+        metrics.to_csv(run / rundir.METRICS, index=False)
         summary = _summary(row, source)
-        (run / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
-        (run / "versions.json").write_text(json.dumps(summary.get("versions", {}), indent=1) + "\n")
-        (run / "RECONSTRUCTED.md").write_text(
-            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.experiment.tidy_runs: the "
-            "run directory itself is gone. config.yaml is today's composition of the overrides in "
-            ".hydra/overrides.yaml; no best_team.npz survives.\n")  # fmt: skip
+        (run / rundir.SUMMARY).write_text(json.dumps(summary, indent=1) + "\n")
+        (run / rundir.VERSIONS).write_text(json.dumps(summary.get("versions", {}), indent=1) + "\n")
+        (run / RECONSTRUCTED).write_text(
+            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.campaign.tidy: the run "
+            f"directory itself is gone. {rundir.CONFIG} is today's composition of the overrides in {OVERRIDES}; no "
+            f"{rundir.BEST_TEAM} survives.\n"
+        )
         written.append(run)
     return written

@@ -1,17 +1,18 @@
 """Continue a campaign from its spec: resume what was interrupted, start what is missing, collect what finished.
 
-`python -m cone_mj.experiment.campaign_queue docs/results/<campaign>/campaign.yaml --work DIR` reads the spec
-(each experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's
-state (committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs
-the rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each
-from a worktree of its commit, collecting each run as it finishes. A lane holds a job's lock file while it runs
-it, so a second queue on the same DIR takes the other jobs. SIGTERM (or Ctrl-C) stops the queue and its runs
-after their last checkpoint; `--park --park-dir DIR` stops it and copies the interrupted runs into DIR (storage
-that outlives the machine, never the repository: cone_mj.experiment.parking), from where the next queue given
-`--park-dir DIR`, on any machine, resumes them.
+`python -m cone_mj.campaign.queue docs/results/<campaign>/campaign.yaml --work DIR` reads the spec (each
+experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's state
+(committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs the
+rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each from
+its commit's worktree (`--code COMMIT=DIR`, else DIR/src-<commit>), collecting each run as it finishes. A lane
+holds a job's lock file while it runs it, so a second queue on the same DIR takes the other jobs. SIGTERM (or
+Ctrl-C) stops the queue and its runs after their last checkpoint; `--park --park-dir DIR` stops it and copies the
+interrupted runs into DIR (storage that outlives the machine, never the repository: cone_mj.campaign.parking),
+from where the next queue given `--park-dir DIR`, on any machine, resumes them.
 A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
-plan. `--commit` commits each collected run as it lands (its folder alone, its held-out figures in the message:
-cone_mj.experiment.commit_run); without it committing stays with the person (`git add docs/results/<campaign>/runs`).
+plan. Nothing here runs git: `python tools/campaign.py` runs this queue after making the pinned commits'
+worktrees, and with `--commit` commits each collected run as it lands (its folder alone); without it committing
+stays with the person (`git add docs/results/<campaign>/runs`).
 """
 
 from __future__ import annotations
@@ -27,16 +28,17 @@ import signal
 import subprocess
 import sys
 import threading
+from collections.abc import Callable
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.campaign import in_flight, parking
+from cone_mj.campaign.spec import CampaignJob, SpecError, code_dirs, expand, read_spec, states
+from cone_mj.core import messages
 from cone_mj.core.checks import one_line
-from cone_mj.experiment import commit_run, in_flight, parking
-from cone_mj.experiment.campaign_spec import Job, SpecError, expand, read_spec, sources, states
 
-__all__ = ["Job", "SpecError", "expand", "main", "read_spec", "states"]  # the spec's side: campaign_spec
-
-PROG = "python -m cone_mj.experiment.campaign_queue"
+PROG = "python -m cone_mj.campaign.queue"
+Then = Callable[[Path, str], str | None]  # after each collected run (its folder, its experiment): a line to print
 
 
 @dataclasses.dataclass
@@ -47,8 +49,8 @@ class Queue:
     runs: Path
     work: Path
     parked: Path | None
-    code_of: dict
-    commit: str | None = None  # the campaign's name when each collected run is committed (--commit)
+    code_of: dict[str, Path]  # a pinned commit -> the directory its jobs import cone_mj from
+    then: Then | None = None  # run after each collected run, under the print lock (tools/campaign.py: git commit)
     lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
     stop: threading.Event = dataclasses.field(default_factory=threading.Event)
     children: set = dataclasses.field(default_factory=set)
@@ -95,7 +97,7 @@ def _lane(q: Queue) -> None:
 
 
 @contextlib.contextmanager
-def _claim(work: Path, job: Job):
+def _claim(work: Path, job: CampaignJob):
     """True while this process holds the job's lock file under work/locks/ (False: another queue holds it), so two
     queues on one --work never run, resume or collect the same job at once."""
     locks = work / "locks"
@@ -109,7 +111,7 @@ def _claim(work: Path, job: Job):
         yield True  # the lock goes with the file's closing
 
 
-def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) -> None:
+def _run_and_collect(job: CampaignJob, state: str, run_dir: Path, logs: Path, q: Queue) -> None:
     """Run a new or interrupted job to its end (a one-worker run from its commit's worktree), then collect it and
     delete its parked copy."""
     if state == "unpark":
@@ -119,9 +121,6 @@ def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) 
     if state in ("new", "resume"):
         env = dict(os.environ)
         if job.commit is not None:  # the job's own code, apart from the checkout
-            if isinstance(q.code_of[job.commit], str):
-                q.say(f"{job.experiment}/{job.name} skipped: {q.code_of[job.commit]}")
-                return
             # PYTHONSAFEPATH: `python -m` would otherwise put the working directory (the checkout, whose cone_mj
             # then shadows the worktree's) first on sys.path
             env["PYTHONPATH"], env["PYTHONSAFEPATH"] = str(q.code_of[job.commit]), "1"
@@ -131,7 +130,7 @@ def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) 
         q.say(f"{job.experiment}/{job.name} ended with exit code {code}")
         if code != 0:
             return
-    from cone_mj.experiment.campaign import collect
+    from cone_mj.campaign.collect import collect
 
     with q.lock:
         try:
@@ -140,13 +139,13 @@ def _run_and_collect(job: Job, state: str, run_dir: Path, logs: Path, q: Queue) 
             written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
         for line in [*map(str, written), *skipped]:
             print(f"{PROG}: collect {line}", flush=True)
-        for run in written if q.commit is not None else []:
-            print(f"{PROG}: commit {commit_run.commit(run, commit_run.message(q.commit, job.experiment, run))}",
-                  flush=True)  # fmt: skip
+        for line in [q.then(run, job.experiment) for run in written] if q.then is not None else []:
+            if line:
+                print(f"{PROG}: {line}", flush=True)
     _drop_parked(job, q)
 
 
-def _drop_parked(job: Job, q: Queue) -> None:
+def _drop_parked(job: CampaignJob, q: Queue) -> None:
     """A committed job's parked copy is no longer needed: delete it (the person commits the deletion)."""
     copy = None if q.parked is None else q.parked / job.experiment / job.name
     if copy is not None and copy.is_dir() and (q.runs / job.experiment / job.name / rundir.SUMMARY).is_file():
@@ -154,13 +153,13 @@ def _drop_parked(job: Job, q: Queue) -> None:
         q.say(f"{job.experiment}/{job.name}: its parked copy {copy} is deleted (commit the deletion)")
 
 
-def _park(jobs: list[Job], runs: Path, work: Path, parked: Path) -> int:
+def _park(jobs: list[CampaignJob], runs: Path, work: Path, parked: Path) -> int:
     """Stop the queues on work, then copy every interrupted run into parked/ (to be committed)."""
     stopped = parking.stop_queues(work)
     if stopped:
         print(f"{PROG}: stopped the queue{'s' if len(stopped) > 1 else ''} {', '.join(map(str, stopped))}")
-    lines = [parking.park(d, parked / job.experiment / job.name)
-             for job, state, d in states(jobs, runs, work, parked) if state == "resume"]  # fmt: skip
+    plan = states(jobs, runs, work, parked)
+    lines = [parking.park(d, parked / job.experiment / job.name) for job, state, d in plan if state == "resume"]
     for line in lines or ["nothing to park: no interrupted run under --work"]:
         print(f"{PROG}: {line}")
     if any(line.startswith("parked ") for line in lines):
@@ -168,19 +167,36 @@ def _park(jobs: list[Job], runs: Path, work: Path, parked: Path) -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
+def _code(pairs: list[str]) -> dict[str, Path]:
+    """--code COMMIT=DIR, each: commit -> DIR; SpecError naming a malformed one."""
+    given = {}
+    for pair in pairs:
+        commit, sep, path = pair.partition("=")
+        if not sep or not commit or not path:
+            raise SpecError(f"--code={pair} is not allowed: it must be COMMIT=DIR (a worktree of that commit)")
+        given[commit] = Path(path).resolve()
+    return given
+
+
+def _arguments(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     p.add_argument("spec", help="the campaign's campaign.yaml (its runs/ folder sits beside it)")
     p.add_argument("--work", required=True, help="where the run directories, worktrees and logs go")
     p.add_argument("--lanes", type=int, default=2, help="queues run side by side, one core each (default 2)")
     p.add_argument("--dry-run", action="store_true", help="print each job's state and stop")
-    p.add_argument("--commit", action="store_true",
-                   help="commit each collected run (its folder alone) with its held-out figures in the message")
+    p.add_argument("--code", action="append", default=[], metavar="COMMIT=DIR",
+                   help="the directory a pinned commit's jobs run from (default: WORK/src-COMMIT)")
     p.add_argument("--park", action="store_true",
                    help="stop the queues on --work and copy their interrupted runs into --park-dir")
-    p.add_argument("--park-dir", help="where parked runs go and are resumed from: storage that outlives the machine, "
-                                      "never the repository (they hold checkpoints)")  # fmt: skip
-    args = p.parse_args(argv)
+    p.add_argument("--park-dir", help="where parked runs go and are resumed from: storage that outlives the "
+                   "machine, never the repository (they hold checkpoints)")
+    return p.parse_args(argv)
+
+
+def main(argv: list[str] | None = None, code: Callable[[str], Path] | None = None, then: Then | None = None) -> int:
+    """The queue; `code(commit)` gives a pinned commit's worktree not given by --code (tools/campaign.py makes
+    it), `then(run, experiment)` runs after each collected run (tools/campaign.py commits it)."""
+    args = _arguments(argv)
     try:
         if args.lanes < 1:
             raise SpecError(f"--lanes={args.lanes} is not allowed: it must be an integer >= 1")
@@ -191,21 +207,23 @@ def main(argv: list[str] | None = None) -> int:
         parked = Path(args.park_dir).resolve() if args.park_dir else None
         if args.park and parked is None:
             raise SpecError("--park needs --park-dir DIR: parked runs hold checkpoints, which never go into the "
-                            "repository")  # fmt: skip
+                            "repository")
         if parked is not None and parking.in_repository(parked):
             raise SpecError(f"--park-dir={args.park_dir} is not allowed: it is inside a git repository, and parked "
-                            "runs hold checkpoints, which are never committed")  # fmt: skip
+                            "runs hold checkpoints, which are never committed")
         if work.exists() and not work.is_dir():
             raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
-        if args.commit and commit_run.repository(spec_path.parent) is None:
-            raise SpecError(f"--commit is not allowed here: {spec_path.parent} is in no git repository")
+        given = _code(args.code)
         jobs = expand(read_spec(spec_path))
+        if args.park:
+            return _park(jobs, runs, work, parked)
+        plan = states(jobs, runs, work, parked)
+        todo = [t for t in plan if t[1] != "done"]
+        pinned = [] if args.dry_run else [job.commit for job, _, _ in todo if job.commit is not None]
+        code_of = code_dirs(pinned, work, given, code, args.spec)  # each made once before any lane starts
     except SpecError as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
+        messages.error(str(e), PROG)
         return 2
-    if args.park:
-        return _park(jobs, runs, work, parked)
-    plan = states(jobs, runs, work, parked)
     live = 0
     for job, state, run_dir in plan:
         shown, extra = state, ""
@@ -213,14 +231,12 @@ def main(argv: list[str] | None = None) -> int:
             shown = "running" if state == "resume" and in_flight.running(run_dir) else state
             live, extra = live + (shown == "running"), f"  ({in_flight.summary(run_dir)})"
         print(f"{shown:8} {job.experiment}/{job.name}  {run_dir}{extra}")
-    todo = [t for t in plan if t[1] != "done"]
     now = f" ({live} of them running now)" if live else ""
     print(f"{PROG}: {len(plan) - len(todo)} of {len(plan)} done; {len(todo)} to collect, resume or run{now}")
     if args.dry_run or not todo:
         return 0
     todo.sort(key=lambda t: ("collect", "resume", "unpark", "new").index(t[1]))  # stable: the spec's order within
-    q = Queue(queue.SimpleQueue(), runs, work, parked, sources([t[0] for t in todo], spec_path.parent, work),
-              spec_path.parent.name if args.commit else None)
+    q = Queue(queue.SimpleQueue(), runs, work, parked, code_of, then)
     for t in todo:
         q.tasks.put(t)  # one queue the lanes share: a lane that ends a short job takes the next one
     pid_file = parking.register(work)
@@ -242,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
         pid_file.unlink(missing_ok=True)
     if q.stop.is_set():
         print(f"{PROG}: stopped; the same command continues, and --park --park-dir DIR keeps the interrupted "
-              f"runs on storage outside the repository (for another machine)")  # fmt: skip
+              f"runs on storage outside the repository (for another machine)")
         return 128 + signal.SIGTERM
     return 0
 

@@ -1,11 +1,11 @@
-"""python -m cone_mj.experiment.transfer RUN_DIR: a smoke run's best team in both physics."""
+"""python -m cone_mj.campaign.transfer RUN_DIR: a smoke run's best team in both physics."""
 
 import json
 
 import pytest
 
-from cone_mj.experiment import transfer
-from cone_mj.experiment.cli import main as cone_mj_main
+from cone_mj.campaign import transfer
+from tests.experiment.helpers import run as cone_mj
 
 
 @pytest.fixture(scope="module")
@@ -14,7 +14,7 @@ def smoke_run(tmp_path_factory):
     root = tmp_path_factory.mktemp("transfer")
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(root)
-        assert cone_mj_main(["protocol=smoke", "workers=0", "+protocol.method_params.init_low=-1.0"]) == 0
+        assert cone_mj("protocol=smoke", "workers=0", "+protocol.method_params.init_low=-1.0") == 0
     (run,) = (root / "runs").iterdir()
     return run
 

@@ -7,10 +7,10 @@ import os
 import pytest
 
 from cone_mj import rundir
+from cone_mj.campaign import in_flight
+from cone_mj.campaign import queue as cq
 from cone_mj.core.progress import spoken
-from cone_mj.experiment import campaign_queue as cq
-from cone_mj.experiment import in_flight
-from tests.experiment.test_campaign_queue import SPEC, fake_run
+from tests.campaign.test_queue import SPEC, fake_run
 
 linux = pytest.mark.skipif(not in_flight.PROC_LOCKS.is_file(), reason="needs the kernel's lock table (/proc/locks)")
 

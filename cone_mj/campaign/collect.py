@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import filecmp
+import json
 import os
 import shutil
 import sys
@@ -18,12 +19,14 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.analysis.discovery import LoadError, find_runs
+from cone_mj.core import messages
+from cone_mj.core.progress import spoken
+from cone_mj.rundir.files import OVERRIDES
 
 PROG = "cone-mj-collect"
-OVERRIDES = Path(".hydra") / "overrides.yaml"
 # what a committed run holds; each is small (best_team.npz: a few KB)
-NEEDED = ("config.yaml", "metrics.csv", "summary.json", "best_team.npz", "versions.json")
-KEPT = (*NEEDED, str(OVERRIDES))
+NEEDED = (rundir.CONFIG, rundir.METRICS, rundir.SUMMARY, rundir.BEST_TEAM, rundir.VERSIONS)
+KEPT = (*NEEDED, OVERRIDES)
 
 
 def name_of(config: dict) -> str:
@@ -99,6 +102,27 @@ def _copy(run_dir: Path, into: Path, name: str) -> None:
         raise
 
 
+def collected_line(campaign: str, experiment: str, run: Path) -> str:
+    """'<campaign> campaign <experiment>: <run> collected (held-out capture 39.6 +- 39.86, 6 of 10 lifetimes;
+    wall 1 h 26 min)', from the run's summary.json (what it lacks is left out): a collected run's commit message."""
+    try:
+        summary = json.loads((run / rundir.SUMMARY).read_text())
+    except (OSError, ValueError):
+        summary = {}
+    figures = []
+    test = summary.get("test") if isinstance(summary, dict) else None
+    try:
+        figures.append(f"held-out capture {test['capture_fitness']:.4g} +- {test['capture_fitness_sd']:.4g}, "
+                       f"{test['lifetimes_with_capture']} of {test['lifetimes']} lifetimes")
+    except (TypeError, KeyError, ValueError):
+        pass
+    wall = summary.get("wall_seconds") if isinstance(summary, dict) else None
+    if isinstance(wall, int | float):
+        figures.append(f"wall {spoken(wall)}")
+    said = f" ({'; '.join(figures)})" if figures else ""
+    return f"{campaign} campaign {experiment}: {run.name} collected{said}"
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command line: exit 0 listing what it wrote, 2 with one line on bad input."""
     parser = argparse.ArgumentParser(prog=PROG, description="Copy finished runs' small files (no checkpoints) "
@@ -109,17 +133,17 @@ def main(argv: list[str] | None = None) -> int:
                         "(runs.csv, generations.csv, populations.csv) whose run directories are gone")  # fmt: skip
     args = parser.parse_args(argv)
     if bool(args.sources) == bool(args.from_tidy):
-        print(f"{PROG}: error: give either run or sweep directories or --from-tidy REPORT_DIR", file=sys.stderr)
+        messages.error("give either run or sweep directories or --from-tidy REPORT_DIR", PROG)
         return 2
     try:
         if args.from_tidy:
-            from cone_mj.experiment.tidy_runs import from_tidy
+            from cone_mj.campaign.tidy import from_tidy
 
             written, skipped = from_tidy(args.from_tidy, args.into), []
         else:
             written, skipped = collect(args.sources, args.into)
     except (LoadError, ValueError, OSError, KeyError) as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
+        messages.error(str(e), PROG)
         return 2
     for line in skipped:
         print(f"{PROG}: skipped {line}", file=sys.stderr)

@@ -9,7 +9,9 @@ from pathlib import Path
 import pytest
 
 from cone_mj import rundir
-from cone_mj.experiment import campaign_queue as cq
+from cone_mj.campaign import collect, parking
+from cone_mj.campaign import queue as cq
+from cone_mj.campaign.spec import expand, read_spec, states
 from cone_mj.experiment.cli import compose
 from cone_mj.experiment.schema import to_plain
 
@@ -37,7 +39,7 @@ def test_each_job_is_done_collected_resumed_or_new(tmp_path):
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC)
     runs, work = tmp_path / "runs", tmp_path / "work"
-    jobs = cq.expand(cq.read_spec(spec))
+    jobs = expand(read_spec(spec))
     assert [j.name for j in jobs] == ["cne_team2_seed0", "ccga_team2_seed0", "cne_team2_seed1", "ccga_team2_seed1"]
     (runs / "tiny" / "cne_team2_seed0").mkdir(parents=True)
     (runs / "tiny" / "cne_team2_seed0" / rundir.SUMMARY).write_text("{}")
@@ -46,7 +48,7 @@ def test_each_job_is_done_collected_resumed_or_new(tmp_path):
     furthest = fake_run(work / "b" / "1_cne_team2_seed1", "cne", 1, 5)
     fake_run(work / "src-abc1234" / "docs" / "x" / "ccga_team2_seed1", "ccga", 1, 1, finished=True)  # a worktree's
     fake_run(work / "c" / "other", "ccga", 1, 0).joinpath(rundir.CONFIG).write_text("a: [")  # damaged: not a run
-    got = [(j.name, state, d) for j, state, d in cq.states(jobs, runs, work)]
+    got = [(j.name, state, d) for j, state, d in states(jobs, runs, work)]
     assert got == [("cne_team2_seed0", "done", runs / "tiny" / "cne_team2_seed0"),
                    ("ccga_team2_seed0", "collect", finished),
                    ("cne_team2_seed1", "resume", furthest),
@@ -112,8 +114,6 @@ def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp
     lanes up front would leave the third behind the slow one)."""
     import threading
 
-    from cone_mj.experiment import campaign
-
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC)  # cne and ccga, seeds 0 and 1: four new jobs
     short_done, ran = threading.Semaphore(0), []
@@ -128,7 +128,7 @@ def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp
         return 0
 
     monkeypatch.setattr(cq, "_call", fake_call)
-    monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
+    monkeypatch.setattr(collect, "collect", lambda dirs, dest: ([], []))
     assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "2"]) == 0
     slow_lane = dict(ran)["cne_team2_seed0"]
     assert [n for n, lane in ran if lane == slow_lane] == ["cne_team2_seed0"]
@@ -140,8 +140,6 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
     skipped by the other, and a job that finished meanwhile is collected, not run again."""
     import threading
     import time
-
-    from cone_mj.experiment import campaign
 
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC)  # four new jobs
@@ -158,7 +156,7 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
         return 0
 
     monkeypatch.setattr(cq, "_call", run_stub)
-    monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
+    monkeypatch.setattr(collect, "collect", lambda dirs, dest: ([], []))
     queues = [threading.Thread(target=cq.main, args=([str(spec), "--work", str(work), "--lanes", "1"],))
               for _ in range(2)]  # fmt: skip
     for q in queues:
@@ -178,13 +176,13 @@ def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one
     import sys
     import time
 
-    from .helpers import cli, same_results
+    from tests.experiment.helpers import cli, same_results
 
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
                     .replace("protocol.generations=1", "protocol.generations=6"))  # fmt: skip
     work, parked = tmp_path / "work", tmp_path / "parked" / "tiny" / "cne_team2_seed0"
-    proc = subprocess.Popen([sys.executable, "-m", "cone_mj.experiment.campaign_queue", str(spec), "--work",
+    proc = subprocess.Popen([sys.executable, "-m", "cone_mj.campaign.queue", str(spec), "--work",
                              str(work), "--lanes", "1"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
     state = work / "tiny" / "cne_team2_seed0" / "checkpoint" / "state.json"
     deadline = time.monotonic() + 240
@@ -198,7 +196,7 @@ def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one
     assert "stopped; the same command continues" in proc.communicate()[0]
     assert f"stopped the queue {proc.pid}" in out and f"-> {parked}" in out, out
     assert (parked / "checkpoint" / "state.json").is_file() and not (parked / rundir.LOCK).exists()
-    assert not (parked / rundir.SUMMARY).exists() and 2 <= cq.parking.rows(parked) < 6
+    assert not (parked / rundir.SUMMARY).exists() and 2 <= parking.rows(parked) < 6
     assert cq.main([str(spec), "--work", str(work), "--park", *park]) == 0  # again: nothing newer to keep
     assert "already parked" in capsys.readouterr().out
 
@@ -233,101 +231,55 @@ def test_parking_needs_a_directory_outside_the_repository(tmp_path, capsys):
     assert not (tmp_path / "repo" / "parked").exists()
 
 
-def test_a_job_runs_the_code_of_its_commit_not_the_checkout_it_is_started_from(tmp_path, monkeypatch, capsys):
-    """A spec's `commit:` pins a job's code: the job's process imports cone_mj from that commit's worktree even
-    when the queue starts from the checkout (where `python -m` puts the working directory first on sys.path)."""
-    import cone_mj
-    from cone_mj.experiment import campaign
+PINNED = SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]\n    commit: abc1234")
 
-    spec = tmp_path / "campaign.yaml"
-    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
-                    .replace("seeds: [0]", "seeds: [0]\n    commit: abc1234"))  # fmt: skip
-    worktree = tmp_path / "work" / "src-abc1234"
-    (worktree / "cone_mj").mkdir(parents=True)
-    (worktree / "cone_mj" / "__init__.py").write_text("")
-    (worktree / "cone_mj" / "__main__.py").write_text(
+
+def fake_worktree(path: Path) -> Path:
+    """A worktree whose cone_mj only writes, into the run directory, which file it was imported from."""
+    (path / "cone_mj").mkdir(parents=True)
+    (path / "cone_mj" / "__init__.py").write_text("")
+    (path / "cone_mj" / "__main__.py").write_text(
         "import pathlib, sys\n"
         "out = pathlib.Path(next(a for a in sys.argv if a.startswith('hydra.run.dir=')).split('=', 1)[1])\n"
         "out.mkdir(parents=True)\n"
-        "(out / 'imported_from').write_text(__file__)\n")  # fmt: skip
-    monkeypatch.setattr(cq, "sources", lambda jobs, repo, work: {"abc1234": worktree})
-    monkeypatch.setattr(campaign, "collect", lambda dirs, dest: ([], []))
+        "(out / 'imported_from').write_text(__file__)\n"
+    )
+    return path
+
+
+@pytest.mark.parametrize("where", ["work", "code"])
+def test_a_job_runs_the_code_of_its_commit_not_the_checkout_it_is_started_from(tmp_path, monkeypatch, capsys, where):
+    """A spec's `commit:` pins a job's code: the job's process imports cone_mj from that commit's worktree (under
+    --work as src-<commit>, or the --code COMMIT=DIR given) even when the queue starts from the checkout (where
+    `python -m` puts the working directory first on sys.path)."""
+    import cone_mj
+
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(PINNED)
+    worktree = fake_worktree(tmp_path / "work" / "src-abc1234" if where == "work" else tmp_path / "elsewhere")
+    code = [] if where == "work" else ["--code", f"abc1234={worktree}"]
+    monkeypatch.setattr(collect, "collect", lambda dirs, dest: ([], []))
     monkeypatch.chdir(Path(cone_mj.__file__).resolve().parents[1])  # the checkout, as HOW.md starts the queue
-    assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "1"]) == 0
+    assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "1", *code]) == 0
     marker = tmp_path / "work" / "tiny" / "cne_team2_seed0" / "imported_from"
     assert marker.is_file(), capsys.readouterr().out
     assert Path(marker.read_text()).resolve() == (worktree / "cone_mj" / "__main__.py").resolve()
 
 
-def _git(repo: Path, *args: str) -> str:
-    import subprocess
-
-    return subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True, text=True).stdout
-
-
-def test_commit_commits_each_collected_run_alone_with_its_figures(tmp_path, monkeypatch, capsys):
-    """--commit: a collected run lands in its own commit (its folder only, whatever else is staged), and the
-    message gives its held-out figures; outside a git repository --commit is one line and runs nothing."""
-    for k in ("GIT_AUTHOR_NAME", "GIT_COMMITTER_NAME"):
-        monkeypatch.setenv(k, "test")
-    for k in ("GIT_AUTHOR_EMAIL", "GIT_COMMITTER_EMAIL"):
-        monkeypatch.setenv(k, "test@example.com")
-    repo = tmp_path / "repo"
-    spec = repo / "docs" / "results" / "tiny" / "campaign.yaml"
-    spec.parent.mkdir(parents=True)
-    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
-    _git(repo, "init", "-q")
-    _git(repo, "add", ".")
-    _git(repo, "commit", "-q", "-m", "start")
-    (repo / "notes.txt").write_text("staged, not the run's\n")
-    _git(repo, "add", "notes.txt")
+def test_a_pinned_commit_without_its_worktree_is_one_line_naming_it_and_runs_nothing(tmp_path, capsys):
+    """The queue runs no git: a missing worktree is refused in one line naming it and the tools/ command that
+    makes it; --dry-run needs none; a malformed --code is one line too."""
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(PINNED)
     work = tmp_path / "work"
-    done = fake_run(work / "sweep" / "0_cne_team2_seed0", "cne", 0, 1, finished=True)
-    test = {"lifetimes": 10, "capture_fitness": 39.6, "capture_fitness_sd": 39.857, "lifetimes_with_capture": 6}
-    (done / rundir.SUMMARY).write_text(json.dumps({"complete": True, "test": test, "wall_seconds": 5160.0}))
-    for f in ("versions.json", "best_team.npz"):
-        (done / f).write_text("{}")
-    assert cq.main([str(spec), "--work", str(work), "--commit"]) == 0
-    out = capsys.readouterr().out
-    assert "commit " in out and "committed as" in out, out
-    assert _git(repo, "log", "-1", "--format=%s").strip() == (
-        "tiny campaign tiny: cne_team2_seed0 collected (held-out capture 39.6 +- 39.86, 6 of 10 lifetimes; wall 1 h "
-        "26 min)")  # fmt: skip
-    files = _git(repo, "show", "--name-only", "--format=", "HEAD").split()
-    assert files and all(f.startswith("docs/results/tiny/runs/tiny/cne_team2_seed0/") for f in files), files
-    assert _git(repo, "diff", "--cached", "--name-only").split() == ["notes.txt"]  # still staged, not committed
-    outside = tmp_path / "outside" / "campaign.yaml"
-    outside.parent.mkdir()
-    outside.write_text(spec.read_text())
-    assert cq.main([str(outside), "--work", str(tmp_path / "w2"), "--commit"]) == 2
+    assert cq.main([str(spec), "--work", str(work), "--lanes", "1"]) == 2
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and out == "", (out, err)
+    assert f"commit abc1234 has no worktree: {work / 'src-abc1234'} is missing" in err, err
+    assert f"python tools/campaign.py {spec} --work {work} makes it" in err, err
+    assert not (work / "tiny").exists()
+    assert cq.main([str(spec), "--work", str(work), "--dry-run"]) == 0
+    assert "new      tiny/cne_team2_seed0" in capsys.readouterr().out
+    assert cq.main([str(spec), "--work", str(work), "--code", "abc1234"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "--commit is not allowed here" in err and "in no git repository" in err, err
-    assert not (tmp_path / "w2").exists()
-
-
-def test_a_commit_that_git_refuses_is_one_line_and_leaves_the_run_collected(tmp_path):
-    from cone_mj.experiment import commit_run
-
-    repo = tmp_path / "repo"
-    run = repo / "runs" / "x" / "cne_team2_seed0"
-    run.mkdir(parents=True)
-    (run / rundir.SUMMARY).write_text("{")  # cut short: the message leaves the figures out
-    _git(repo, "init", "-q")
-    (repo / ".git" / "index.lock").write_text("")  # another git command holds the index
-    assert commit_run.message("c", "x", run) == "c campaign x: cne_team2_seed0 collected"
-    line = commit_run.commit(run, "c campaign x: cne_team2_seed0 collected")
-    assert line.startswith(f"{run}: not committed: ") and line.endswith("commit it by hand"), line
-    assert "\n" not in line and (run / rundir.SUMMARY).is_file()
-    assert commit_run.commit(tmp_path / "elsewhere", "m").endswith("it is in no git repository")
-
-
-def test_a_job_is_told_apart_by_its_method_parameters():
-    """E1's CONE (credit=participations) and E4's CONE (more parameters) are other jobs than the default CONE."""
-    from cone_mj.experiment.campaign_spec import identity
-
-    base = {"method": {"name": "cone", "params": {}}, "seed": 0, "task": {"name": "pursuit", "team_type": 2},
-            "protocol": {"name": "lab", "generations": 50}}
-    credit = {**base, "method": {"name": "cone", "params": {"credit": "participations"}}}
-    e4 = {**base, "method": {"name": "cone", "params": {"credit": "participations", "gdm": "centroid"}}}
-    assert len({identity(base), identity(credit), identity(e4)}) == 3
-    assert identity(base) == identity({**base, "method": {"name": "cone"}})  # configs without params
+    assert err.count("\n") == 1 and "--code=abc1234 is not allowed: it must be COMMIT=DIR" in err, err

@@ -1,4 +1,4 @@
-"""`make run` / `python -m cone_mj.first_run`: the benchmark's question in miniature.
+"""`make run` / `python -m cone_mj.campaign.first_run`: the benchmark's question in miniature.
 
 CONE and CNE evolve team type 2 at protocol `quick` (seed 0), one job after the other in one sweep directory;
 then `cone-mj-report` compares them with the heuristic and random teams on the same held-out lifetimes, the
@@ -14,6 +14,9 @@ import sys
 import time
 from pathlib import Path
 
+from cone_mj import rundir
+from cone_mj.core import messages
+
 METHODS = ("cone", "cne")
 PROTOCOL = "quick"
 PROG = "cone-mj-first-run"
@@ -26,12 +29,12 @@ def _jobs(methods, seed: int, extra: list[str], sweep: Path, protocol: str = PRO
 
 def _evolve(jobs, out, protocol: str = PROTOCOL) -> float:
     """Run each job with the cone-mj CLI (its own progress bar shows the generation and ETA); wall seconds."""
-    from cone_mj.experiment.cli import main as cli
+    import subprocess  # each job is a cone-mj process: the CLI reads its own process's command line
 
     started = time.perf_counter()
     for i, (method, args) in enumerate(jobs):
         print(f"{PROG}: job {i + 1} of {len(jobs)}: {method} on team type 2, protocol {protocol}", file=out, flush=True)
-        code = cli(args)
+        code = subprocess.call([sys.executable, "-m", "cone_mj", *args])
         if code != 0:
             raise SystemExit(code)
     return time.perf_counter() - started
@@ -52,7 +55,7 @@ def summary_lines(report_dir: Path) -> list[str]:
 
 
 def film_fittest(sweep: Path, report_dir: Path) -> tuple[str, dict] | None:
-    """capture.mp4 / capture.png in the sweep directory: the fittest method's best team on the first held-out
+    """capture.mp4 and capture.png (rundir.VIDEO, STILL) in the sweep directory: the fittest method's best team on the first held-out
     lifetime in which it captures (None when no run has a best team)."""
     import pandas as pd
 
@@ -65,14 +68,14 @@ def film_fittest(sweep: Path, report_dir: Path) -> tuple[str, dict] | None:
         return None
     best = runs.iloc[0]
     run_dir = Path(best["path"])
-    summary = json.loads((run_dir / "summary.json").read_text())
+    summary = json.loads((run_dir / rundir.SUMMARY).read_text())
     per = summary["test"]["capture_per_lifetime"]
     lifetime = next((i for i, c in enumerate(per) if c > 0), 0)
     setup = load_best_team(run_dir).setup
     epochs = min(setup.factory.n_epochs, max(1, RENDER_FRAMES // setup.task.iterations))
-    _, _, video = render_capture(run_dir, sweep / "capture.mp4", epochs=epochs,
-                                 seed=int(heldout_seeds(int(best["seed"]))[lifetime]), png=sweep / "capture.png",
-                                 size=RENDER_SIZE)  # fmt: skip
+    seed = int(heldout_seeds(int(best["seed"]))[lifetime])
+    _, _, video = render_capture(run_dir, sweep / rundir.VIDEO, epochs=epochs, seed=seed, png=sweep / rundir.STILL,
+                                 size=RENDER_SIZE)
     return str(best["method"]), {**video, "lifetime": lifetime}
 
 
@@ -84,9 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("overrides", nargs="*", help="more cone-mj overrides for both runs, e.g. workers=1")
     args = parser.parse_args(argv)
     if args.seed < 0:
-        print(f"{PROG}: error: --seed {args.seed} is not allowed: a seed is >= 0", file=sys.stderr)
+        messages.error(f"--seed {args.seed} is not allowed: a seed is >= 0", PROG)
         return 2
-    from cone_mj import rundir
     from cone_mj.analysis.report import write_report
 
     sweep = Path(args.out) if args.out else rundir.reserve(Path("runs") / "first" / rundir.stamp())
@@ -106,7 +108,8 @@ def main(argv: list[str] | None = None) -> int:
         fc = video["first_capture"]
         moment = (f"first capture at epoch {fc['epoch'] + 1}, iteration {fc['iteration'] + 1}" if fc else
                   "no capture in it: no held-out lifetime of any run captures")  # fmt: skip
-        print(f"capture.mp4, capture.png: {method}'s best team on held-out lifetime {video['lifetime'] + 1} ({moment})")
+        print(f"{rundir.VIDEO}, {rundir.STILL}: {method}'s best team on held-out lifetime {video['lifetime'] + 1} "
+              f"({moment})")
     print(f"report: {report / 'report.md'} (learning curves of both methods: {report / 'figures' / 'curves_team2.png'})")
     print(f"evolution {evolved:.0f} s, all {time.perf_counter() - started:.0f} s; at this scale CNE usually wins: "
           "the paper's claim needs the paper's regime (docs/results/regime/)")

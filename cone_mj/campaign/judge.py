@@ -1,4 +1,4 @@
-"""Each hypothesis of a campaign judged from its report: `python -m cone_mj.experiment.verdicts SPEC --report DIR`.
+"""Each hypothesis of a campaign judged from its report: `python -m cone_mj.campaign.judge SPEC --report DIR`.
 
 SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focus, against, family, margin}:
 family {methods: N, baselines: M}, the comparisons each question's Bonferroni threshold divides 0.05 by; margin
@@ -24,10 +24,12 @@ from cone_mj import rundir
 from cone_mj.analysis import verdicts
 from cone_mj.analysis.baselines import BASELINES, SHARED
 from cone_mj.analysis.sections import table
+from cone_mj.analysis.series import series_of, with_context
+from cone_mj.campaign.spec import FAMILY_KEYS, SpecError, read_spec
+from cone_mj.core import messages
 from cone_mj.core.checks import one_line
-from cone_mj.experiment.campaign_spec import FAMILY_KEYS, SpecError, read_spec
 
-PROG = "python -m cone_mj.experiment.verdicts"
+PROG = "python -m cone_mj.campaign.judge"
 
 
 def folder_of(path) -> str | None:
@@ -79,7 +81,7 @@ def needs(spec: dict, value: str, where: str = "") -> None:
 def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
     """Each experiment with a verdict block judged, with the compute its runs took."""
     needs(spec, value)
-    runs = runs.assign(series=runs["method"].astype(str))
+    runs = runs.assign(series=series_of(runs, []))
     out = []
     for name, e in spec.items():
         block = e.get("verdict")
@@ -90,7 +92,7 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
         if rivals is not None and rivals.empty:
             raise SpecError(f"experiment {name!r}: against={block['against']!r} has no runs in the report")
         if rivals is not None:  # e.g. `cone [lab-team2]`, apart from the experiment's own cone
-            rivals = rivals.assign(series=rivals["method"].astype(str) + f" [{block['against']}]")
+            rivals = rivals.assign(series=with_context(rivals["method"], block["against"]))
         try:
             v = verdicts.judge(data, block.get("focus", "cone"), value, rivals, family=block["family"],
                                margin=float(block["margin"][value]))  # fmt: skip
@@ -202,10 +204,10 @@ def main(argv: list[str] | None = None) -> int:
         regulation = report / "regulation.csv"  # absent when no CONE run is in yet
         regulation = _read(regulation, ("path", *REGULATION_COLUMNS)) if regulation.is_file() else None
     except (SpecError, OSError) as e:
-        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
+        messages.error(one_line(e), PROG)
         return 2
     if not judged:
-        print(f"{PROG}: error: no experiment of {args.spec} has a verdict block", file=sys.stderr)
+        messages.error(f"no experiment of {args.spec} has a verdict block", PROG)
         return 2
     table_ = pd.DataFrame([{"experiment": j.name, "verdict": j.verdict.word, "sentence": j.verdict.sentence,
                             "seeds_needed": j.verdict.seeds_needed, "hours_per_seed": j.hours_per_seed,
@@ -215,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
         rundir.atomic_write(report / f"{stem}.md", markdown(judged, args.value, regulation).encode())
         rundir.atomic_write(report / f"{stem}.csv", table_.to_csv(index=False).encode())
     except OSError as e:
-        print(f"{PROG}: error: cannot write into {report}: {one_line(e)}", file=sys.stderr)
+        messages.error(f"cannot write into {report}: {one_line(e)}", PROG)
         return 2
     for j in judged:
         print(f"{j.name}: {j.verdict.sentence}")

@@ -1,11 +1,11 @@
-"""`python -m cone_mj.experiment.verdicts`: each experiment with a verdict block judged on a report's runs.csv,
+"""`python -m cone_mj.campaign.judge`: each experiment with a verdict block judged on a report's runs.csv,
 its baselines matched by held-out lifetimes, the rivals of `against` from another folder, the Bonferroni families and
 the equivalence margin from the campaign file; bad input (a family or margin missing) in one line."""
 
 import pandas as pd
 import pytest
 
-from cone_mj.experiment.verdicts import main, rows_of
+from cone_mj.campaign.judge import main, rows_of
 
 SPEC = """
 experiments:

@@ -1,6 +1,6 @@
 """A run's best team on its held-out lifetimes in both physics: does what was learnt transfer?
 
-    python -m cone_mj.experiment.transfer RUN_DIR [--lifetimes 10]
+    python -m cone_mj.campaign.transfer RUN_DIR [--lifetimes 10]
 
 Evaluates RUN_DIR/best_team.npz with the run's own task, protocol and prey on
 the held-out lifetimes of summary.json (the same seeds), once in the physics
@@ -18,11 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
+from cone_mj import rundir
+from cone_mj.core import messages
 from cone_mj.core.checks import one_line
-from cone_mj.rundir.files import atomic_write
+from cone_mj.rundir.files import TRANSFER, atomic_write
 from cone_mj.world.config import PHYSICS
 
-PROG = "python -m cone_mj.experiment.transfer"
+PROG = "python -m cone_mj.campaign.transfer"
 
 
 def in_physics(factory, physics: str):
@@ -37,10 +39,10 @@ def transfer(run_dir: str | Path, lifetimes: int = 10) -> dict:
     from cone_mj.rundir.heldout import heldout_seeds
 
     run_dir = Path(run_dir)
-    config, best = run_dir / "config.yaml", run_dir / "best_team.npz"
+    config, best = run_dir / rundir.CONFIG, run_dir / rundir.BEST_TEAM
     if not config.is_file() or not best.is_file():
         raise ValueError(f"RUN_DIR={str(run_dir)!r} is not allowed: it must be a cone_mj run directory "
-                         "with config.yaml and best_team.npz")
+                         f"with {rundir.CONFIG} and {rundir.BEST_TEAM}")
     import yaml
 
     plan = make_plan(yaml.safe_load(config.read_text()))
@@ -71,7 +73,7 @@ def main(argv=None) -> int:
             raise ValueError(f"--lifetimes={args.lifetimes} is not allowed: it must be an integer >= 1")
         result = transfer(args.run_dir, args.lifetimes)
     except ValueError as e:
-        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
+        messages.error(one_line(e), PROG)
         return 2
     for r in result["rows"]:
         print(f"{r['physics']:>7}{' (trained)' if r['trained'] else '          '}: capture fitness "
@@ -80,7 +82,7 @@ def main(argv=None) -> int:
     ratio = result["transfer_ratio"]
     print("transfer ratio (other / trained capture fitness): " + ("n/a (no capture when trained)" if ratio is None
                                                                    else f"{ratio:.3f}"))
-    atomic_write(Path(args.run_dir) / "transfer.json", (json.dumps(result, indent=2) + "\n").encode())
+    atomic_write(Path(args.run_dir) / TRANSFER, (json.dumps(result, indent=2) + "\n").encode())
     return 0
 
 

@@ -1,22 +1,24 @@
-"""A campaign's jobs: its spec (campaign.yaml) read and checked, each job's identity, and each job's state from the
-committed runs, the work directory and the parked copies (done, collect, resume, unpark, new)."""
+"""A campaign's jobs: its spec (campaign.yaml) read and checked, each job's key (analysis/identity.py) and each
+job's state from the committed runs, the work directory and the parked copies (done, collect, resume, unpark,
+new)."""
 
 from __future__ import annotations
 
 import dataclasses
-import subprocess
 import sys
 from pathlib import Path
 
 import yaml
 
 from cone_mj import rundir
+from cone_mj.analysis.identity import job_key
+from cone_mj.campaign import parking
 from cone_mj.core.checks import one_line
-from cone_mj.experiment import parking
 
-KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.experiment.verdicts
+KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.campaign.judge
 VERDICT_KEYS = {"question", "focus", "against", "family", "margin"}
 FAMILY_KEYS = ("methods", "baselines")  # family: the comparisons each question's Bonferroni threshold divides 0.05 by
+WORKTREE_PREFIX = "src-"  # <work>/src-<commit>: a pinned commit's worktree (tools/campaign.py makes it)
 
 
 class SpecError(ValueError):
@@ -24,14 +26,16 @@ class SpecError(ValueError):
 
 
 @dataclasses.dataclass(frozen=True)
-class Job:
+class CampaignJob:
+    """One method and seed of an experiment, the command that runs it and the key its run directories match."""
+
     experiment: str
     method: str
     seed: int
     overrides: tuple[str, ...]
     commit: str | None  # None: the running checkout's code
     name: str = ""  # <method>_<task tag>_seed<N>, as cone-mj-collect names the committed run
-    identity: tuple = ()  # what a run directory must match to be this job's
+    key: tuple = ()  # what a run directory must match to be this job's: analysis.identity.job_key of its config
 
     def command(self, run_dir: Path) -> list[str]:
         return [sys.executable, "-m", "cone_mj", *self.overrides, f"method={self.method}", f"seed={self.seed}",
@@ -86,17 +90,9 @@ def _check_verdict(path: Path, name: str, v) -> None:
                         "test_capture_fitness) to numbers > 0 (the equivalence tests' margin, in the value's units)")
 
 
-def identity(config: dict) -> tuple:
-    """What makes two runs the same job: method, seed, task tag, protocol and its generations, and the method
-    parameters given (credit=participations is another job than the default)."""
-    params = tuple(sorted((str(k), str(v)) for k, v in dict(config["method"].get("params") or {}).items()))
-    return (config["method"]["name"], int(config["seed"]), rundir.task_tag(config["task"]),
-            config["protocol"]["name"], int(config["protocol"]["generations"]), params)  # fmt: skip
-
-
-def expand(spec: dict[str, dict]) -> list[Job]:
+def expand(spec: dict[str, dict]) -> list[CampaignJob]:
     """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
-    from cone_mj.experiment.campaign import name_of
+    from cone_mj.campaign.collect import name_of
     from cone_mj.experiment.cli import UsageError, compose
     from cone_mj.experiment.schema import to_plain
 
@@ -110,25 +106,26 @@ def expand(spec: dict[str, dict]) -> list[Job]:
                 except UsageError as err:
                     raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
                 commit = None if e.get("commit") is None else str(e["commit"])
-                jobs.append(Job(exp, method, seed, overrides, commit, name_of(config), identity(config)))
+                jobs.append(CampaignJob(exp, method, seed, overrides, commit, name_of(config), job_key(config)))
     return jobs
 
 
 def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:
-    """identity -> the run directories under root (not Hydra's copies, nor the worktrees' committed runs)."""
+    """job key -> the run directories under root (not Hydra's copies, nor the worktrees' committed runs)."""
     found: dict[tuple, list[Path]] = {}
     for config in sorted(root.rglob(rundir.CONFIG)) if root is not None and root.is_dir() else []:
         d = config.parent
-        if ".hydra" in d.parts or any(p.startswith(("src-", ".")) for p in d.relative_to(root).parts):
+        if rundir.HYDRA_FILES.intersection(d.parts) or any(p.startswith((WORKTREE_PREFIX, ".")) for p in d.relative_to(root).parts):
             continue  # Hydra's copies, the worktrees' committed runs and half-written copies
         try:
-            found.setdefault(identity(rundir.migrate(rundir.read_config(d))), []).append(d)
+            found.setdefault(job_key(rundir.migrate(rundir.read_config(d))), []).append(d)
         except (ValueError, KeyError, TypeError):
             continue  # not a run directory of this version
     return found
 
 
-def states(jobs: list[Job], runs: Path, work: Path, parked: Path | None = None) -> list[tuple[Job, str, Path | None]]:
+def states(jobs: list[CampaignJob], runs: Path, work: Path,
+           parked: Path | None = None) -> list[tuple[CampaignJob, str, Path | None]]:
     """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted: the
     directory with most generations), unpark (a parked copy under `parked` is further than any under work), new."""
     found, kept = _run_dirs(work), _run_dirs(parked)
@@ -137,7 +134,7 @@ def states(jobs: list[Job], runs: Path, work: Path, parked: Path | None = None) 
         if (runs / job.experiment / job.name / rundir.SUMMARY).is_file():
             out.append((job, "done", runs / job.experiment / job.name))
             continue
-        dirs, copies = found.get(job.identity, []), kept.get(job.identity, [])
+        dirs, copies = found.get(job.key, []), kept.get(job.key, [])
         finished = [d for d in dirs if (d / rundir.SUMMARY).is_file()]
         if finished:
             out.append((job, "collect", finished[0]))
@@ -149,25 +146,14 @@ def states(jobs: list[Job], runs: Path, work: Path, parked: Path | None = None) 
     return out
 
 
-def source(repo: Path, work: Path, commit: str) -> Path:
-    """A worktree of `commit` under work/ (made once), so edits to the checkout never reach a running job."""
-    sha = subprocess.run(["git", "-C", str(repo), "rev-parse", "--short=7", commit], capture_output=True,
-                         text=True).stdout.strip()  # fmt: skip
-    if not sha:
-        raise SpecError(f"commit={commit!r} is not allowed: it is not a commit of {repo}")
-    path = work / f"src-{sha}"
-    if not path.is_dir():
-        subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(path), sha], check=True,
-                       capture_output=True)  # fmt: skip
-    return path
-
-
-def sources(jobs: list[Job], repo: Path, work: Path) -> dict[str, Path | str]:
-    """commit -> its worktree, each made once before any lane starts (or the one-line reason it cannot be)."""
-    found: dict[str, Path | str] = {}
-    for commit in dict.fromkeys(j.commit for j in jobs if j.commit is not None):
-        try:
-            found[commit] = source(repo, work, commit)
-        except (SpecError, subprocess.CalledProcessError) as e:
-            found[commit] = one_line(e)
+def code_dirs(commits, work: Path, given: dict[str, Path], make=None, spec: str = "SPEC") -> dict[str, Path]:
+    """commit -> the directory whose cone_mj its jobs run: `given` (--code COMMIT=DIR), else `make(commit)` (a
+    caller that makes worktrees, e.g. tools/campaign.py), else <work>/src-<commit>; SpecError naming one missing."""
+    found = {}
+    for commit in dict.fromkeys(commits):
+        path = given.get(commit) or (make(commit) if make is not None else work / f"{WORKTREE_PREFIX}{commit}")
+        if not Path(path).is_dir():
+            raise SpecError(f"commit {commit} has no worktree: {path} is missing (python tools/campaign.py {spec} "
+                            f"--work {work} makes it, or give --code {commit}=DIR)")
+        found[commit] = Path(path)
     return found
