@@ -1,4 +1,4 @@
-# The credit campaign (issue 37) as jobs: python -m cone_mj.experiment.campaign_queue docs/results/credit/campaign.yaml
+# The credit campaign (issue 37) as jobs: python tools/campaign.py docs/results/credit/campaign.yaml
 # --work DIR resumes what was interrupted, starts what is missing and collects into runs/<experiment>/ (HOW.md).
 # Is the committed ranking (CNE > CCGA > CONE ~ MESP) a credit artefact? Every experiment is lab, team type 2,
 # evolved prey, 5 seeds, compared against the committed lab reference (focal credit, seeds 0-4:

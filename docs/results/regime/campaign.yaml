@@ -1,4 +1,4 @@
-# The regime campaign (issue 18) as jobs: python -m cone_mj.experiment.campaign_queue docs/results/regime/campaign.yaml
+# The regime campaign (issue 18) as jobs: python tools/campaign.py docs/results/regime/campaign.yaml
 # --work DIR resumes what was interrupted, starts what is missing and collects into runs/<experiment>/ (HOW.md).
 # Each experiment runs from its commit (a worktree under DIR). Before ad138fb that pin did not hold: `python -m`
 # put the checkout first on sys.path, so every job ran the checkout's code of its day, which each run's
@@ -7,7 +7,7 @@
 # reproduces generations 0-1 of H2 cne seed 4 (run at c246adc) and H3 cone seed 0 (0de6169) in every metric
 # (HOW.md). So H3 and H1 run from ad138fb, the first commit whose pin holds and which can resume H3's runs (their
 # config.yaml has keys da3e517 does not know). `verdict` is each hypothesis' question for
-# cone_mj.experiment.verdicts (HOW.md), with its Bonferroni families and its equivalence margin (issue 37):
+# cone_mj.campaign.judge (HOW.md), with its Bonferroni families and its equivalence margin (issue 37):
 # family.methods: the comparisons the methods' threshold divides 0.05 by (all pairs of the experiment's methods, as
 # the paper tabulates them, or the focus against each rival of `against`); family.baselines: those of the baselines'
 # question (each of the experiment's methods against the heuristic and random teams); margin: per judged value, the
