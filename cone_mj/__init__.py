@@ -1,11 +1,6 @@
 """cone_mj: a MuJoCo multi-robot pursuit-evasion benchmark and the reference
 implementation of CONE, MESP, CCGA and CNE."""
 
-from cone_mj.core import gl_import
-
-# No OpenGL library until the first render, which chooses the backend (EGL by default; cone_mj.core.gl).
-gl_import.defer()
-
 
 def __getattr__(name: str):
     """`cone_mj.__version__`: the installed package's version (core/versions.py), read when asked."""

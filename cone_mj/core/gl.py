@@ -1,10 +1,9 @@
 """Offscreen OpenGL chosen at the first render (EGL by default), and one line when rendering cannot start.
 
-MuJoCo and dm_control load their OpenGL backend's libraries when imported;
-`cone_mj.core.gl_import` makes them import with none, so that loading,
-resetting and stepping environments or the evaluator maps no GL library (a
-Mesa EGL in the process makes a later `import triton` crash). The first
-render calls `ensure_backend`, which picks the backend and only then loads it.
+MuJoCo and dm_control load their OpenGL backend's libraries when imported (none that map GL with
+MUJOCO_GL unset: glfw's loads it only for a context); cone_mj patches neither. Every cone_mj render
+calls `ensure_backend`, which picks the backend and only then loads it, re-importing their two backend
+modules, so loading and stepping maps no GL library (a Mesa EGL makes a later `import triton` crash).
 """
 
 from __future__ import annotations
@@ -64,7 +63,7 @@ def _load(name: str) -> None:
     check_backend(name)
     if name:
         os.environ["MUJOCO_GL"] = name  # what the backend modules read; spawned processes inherit the choice
-    _state["chosen"] = name  # from now on gl_import's finder imports them as they are
+    _state["chosen"] = name
     try:
         for module in BACKEND_MODULES:
             if module in sys.modules:  # re-run their own choice, now with MUJOCO_GL set

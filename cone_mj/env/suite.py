@@ -8,12 +8,10 @@ are the very functions the fast evaluator runs.
 from __future__ import annotations
 
 import collections
+import warnings
 
 import mujoco
 import numpy as np
-from dm_control.mujoco import engine
-from dm_control.mujoco.wrapper import core as mj_core
-from dm_control.rl import control
 from dm_env import specs
 
 from cone_mj.control.prey import make_prey
@@ -30,6 +28,14 @@ from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world import iteration
 from cone_mj.world.sim import DataSim
 from cone_mj.world.world import Observation, World
+
+# dm_control's import runs glfw.init(), which warns without a display; cone_mj's first render chooses the
+# backend (core/gl.py), so that warning says nothing here. Only the warning is silenced, nothing is set.
+with warnings.catch_warnings():
+    warnings.filterwarnings("ignore", module="glfw")
+    from dm_control.mujoco import engine
+    from dm_control.mujoco.wrapper import core as mj_core
+    from dm_control.rl import control
 
 
 class Physics(engine.Physics):
