@@ -8,7 +8,7 @@ import os
 import re
 from pathlib import Path
 
-CONFIG, METRICS = "config.yaml", "metrics.csv"
+from cone_mj.rundir.files import CONFIG, HYDRA_DIR, METRICS
 
 
 class LoadError(ValueError):
@@ -26,9 +26,9 @@ def find_runs(path_or_glob: str | Path) -> list[Path]:
         configs = [root / CONFIG] if (root / CONFIG).is_file() else _configs_under(root)
         for c in configs:
             d = c.parent
-            if d.name == ".hydra" or any(p.name == ".hydra" for p in d.parents):
+            if d.name == HYDRA_DIR or any(p.name == HYDRA_DIR for p in d.parents):
                 continue
-            if (d / ".hydra").is_dir() or (d / METRICS).is_file():
+            if (d / HYDRA_DIR).is_dir() or (d / METRICS).is_file():
                 found.append(d.absolute())
     if not found:
         raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")

@@ -22,12 +22,11 @@ import pandas as pd
 import yaml
 
 from cone_mj.analysis import protocol_keys
-from cone_mj.analysis.discovery import CONFIG, METRICS, LoadError, find_runs, natural  # noqa: F401 (re-exported)
+from cone_mj.analysis.discovery import LoadError, find_runs, natural  # noqa: F401 (re-exported)
 from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
 from cone_mj.core.checks import one_line
+from cone_mj.rundir.files import CONFIG, METRICS, OVERRIDES, SUMMARY
 
-SUMMARY = "summary.json"
-OVERRIDES = Path(".hydra") / "overrides.yaml"
 ID_COLUMNS = ("run", "sweep", *RESULT_COLUMNS, "complete", "path")
 REQUIRED_METRICS = ("generation", "best_fitness", "mean_fitness", "max_capture_fitness", "mean_capture_fitness")
 _POP = re.compile(r"pop(\d+)_(.+)")

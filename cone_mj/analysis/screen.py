@@ -8,9 +8,10 @@ from pathlib import Path
 
 from cone_mj.analysis.results import Runs
 from cone_mj.core.checks import one_line
+from cone_mj.rundir.files import BEST_TEAM, CONFIG, METRICS
 
 # a finished run (it has summary.json) without one of these cannot be reported
-REQUIRED = ("config.yaml", "metrics.csv")
+REQUIRED = (CONFIG, METRICS)
 
 
 def missing_files(runs: Runs) -> list[tuple[str, str]]:
@@ -30,7 +31,7 @@ def unreadable_teams(runs: Runs) -> list[tuple[str, str]]:
 
     out = []
     for path in runs.runs["path"]:
-        if (Path(path) / "best_team.npz").is_file():
+        if (Path(path) / BEST_TEAM).is_file():
             try:
                 load_best_team(path)
             except (OSError, ValueError) as e:  # LoadError is a ValueError
@@ -68,7 +69,7 @@ def left_out_lines(left: list[tuple[str, str]]) -> list[str]:
 def behaviour_paths(runs: Runs) -> tuple[list[str], list[str]]:
     """(complete runs with a best team to replay, those without best_team.npz)."""
     paths = list(runs.complete["path"])
-    has = [p for p in paths if (Path(p) / "best_team.npz").is_file()]
+    has = [p for p in paths if (Path(p) / BEST_TEAM).is_file()]
     return has, [p for p in paths if p not in has]
 
 

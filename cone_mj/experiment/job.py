@@ -17,7 +17,7 @@ from cone_mj.core.checks import error_line
 from cone_mj.experiment import resuming, stopping, sweeps
 from cone_mj.experiment.errors import PROG, report
 from cone_mj.experiment.plan import ConfigError, Plan, plan
-from cone_mj.experiment.sweeps import MULTIRUN
+from cone_mj.rundir.files import MULTIRUN
 
 
 def plan_job(config) -> Plan:

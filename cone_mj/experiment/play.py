@@ -53,7 +53,7 @@ def _write(out: Path, task, ev, res, team_type: int, seed: int, prey: str, fitne
     summary = {"task": task.name, "seed": seed, "prey": prey, "team_fitness": fitness,
                "iterations": task.iterations, "arena_side": task.world.arena_side,
                "captured_iterations": int(res.capture[0])}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (out / rundir.SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
 
 
 def play_team(run_dir: str | Path, video: str | Path | None = None, epochs: int | None = None,
@@ -71,11 +71,11 @@ def play_team(run_dir: str | Path, video: str | Path | None = None, epochs: int 
     out_dir = None
     if video is None:
         out_dir = rundir.reserve(Path(runs) / f"{rundir.stamp()}_play_{Path(run_dir).resolve().name}")
-        video = out_dir / "capture.mp4"
+        video = out_dir / rundir.VIDEO
     try:
         mp4, _, summary = render_capture(run_dir, video, epochs, seed, iterations=iterations)
         if out_dir is not None:
-            (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+            (out_dir / rundir.SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
     except BaseException as e:
         if out_dir is not None:
             shutil.rmtree(out_dir, ignore_errors=True)

@@ -10,8 +10,8 @@ import re
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.rundir.files import MULTIRUN
 
-MULTIRUN = "multirun.yaml"  # Hydra's record of a sweep, in its directory
 FREE_KEYS = ("workers", "eval", "render", "logger")  # change no result: a continued sweep may give them other values
 
 

@@ -21,8 +21,11 @@ VIDEO = "capture.mp4"  # at the end (render=true): the best team on one held-out
 STILL = "capture.png"  # at the end (render=true): that video's frame of the first capture (or its last frame)
 RENDERED = (CURVES, VIDEO, STILL)
 LOCK = ".lock"  # held (flock) by the one process running the run; the kernel frees it when that process dies
-HYDRA_FILES = {".hydra", "cone_mj.log"}  # what Hydra itself writes into a run directory
-OVERRIDES = ".hydra/overrides.yaml"  # Hydra's copy of the command line's overrides
+HYDRA_DIR = ".hydra"  # Hydra's record of a job: config.yaml, hydra.yaml, overrides.yaml
+LOG = "cone_mj.log"  # the job's log (Hydra's job logging)
+HYDRA_FILES = {HYDRA_DIR, LOG}  # what Hydra itself writes into a run directory
+OVERRIDES = f"{HYDRA_DIR}/overrides.yaml"  # Hydra's copy of the command line's overrides
+MULTIRUN = "multirun.yaml"  # Hydra's record of a sweep, in the sweep's directory
 TRANSFER = "transfer.json"  # cone_mj.campaign.transfer: the best team in both physics
 RECONSTRUCTED = "RECONSTRUCTED.md"  # a run folder rebuilt from tidy CSVs (cone_mj.campaign.tidy) says so
 RUN_FILES = (CONFIG, VERSIONS, METRICS, BEST_TEAM, SUMMARY, CHECKPOINT, *RENDERED)
@@ -64,8 +67,8 @@ def forget_reservations() -> None:
 
 def _unused(path: Path) -> bool:
     """True when `path` holds no run: only Hydra's files (multirun.yaml, .hydra/) and job directories without one."""
-    return path.is_dir() and all(p.name in HYDRA_FILES or p.name in (LOCK, "multirun.yaml")
-                                 or (p.is_dir() and only_hydra_files(p)) for p in path.iterdir())  # fmt: skip
+    kept = (*HYDRA_FILES, LOCK, MULTIRUN)
+    return path.is_dir() and all(p.name in kept or only_hydra_files(p) for p in path.iterdir())
 
 
 def release_unused() -> list[Path]:
