@@ -1,4 +1,5 @@
-"""`python -m cone_mj` / `cone-mj`: the experiment runner (a Hydra app; `cone-mj --help`).
+"""`python -m cone_mj` / `cone-mj`: the experiment runner (a Hydra app; `cone-mj --help`), on this process's
+command line.
 
 Playing one heuristic epoch moved to `python -m cone_mj.play`.
 """
@@ -8,10 +9,10 @@ from __future__ import annotations
 import sys
 
 
-def main(argv=None) -> int:
+def main() -> int:
     from cone_mj.experiment.cli import main as cli_main
 
-    return cli_main(argv)
+    return cli_main()
 
 
 if __name__ == "__main__":

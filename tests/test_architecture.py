@@ -193,6 +193,58 @@ def test_the_library_never_runs_git():
 def test_nothing_imports_hydras_private_api():
     bad = [str(p) for p in PKG.rglob("*.py") if any(n.startswith("hydra._internal") for n in imports_of(p))]
     assert bad == []
+    internal = [f"{p}: {n}" for p in PKG.rglob("*.py") for n in imports_of(p) if "_internal" in n.split(".")]
+    assert internal == []  # no package's _internal modules (Hydra's, or any other's)
+
+
+_FRAME_ATTRS = {"tb_frame", "f_locals", "f_globals", "f_back", "_getframe"}
+_FRAME_CALLS = {"currentframe", "stack", "trace", "getouterframes", "getinnerframes", "getframeinfo"}
+
+
+def frame_reads(source: str) -> list[int]:
+    """The lines of `source` that read stack frames: sys._getframe, inspect's frame calls, their fields."""
+    lines = []
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Attribute):
+            continue
+        of_inspect = node.attr in _FRAME_CALLS and getattr(node.value, "id", "") == "inspect"
+        if node.attr in _FRAME_ATTRS or of_inspect:
+            lines.append(node.lineno)
+    return sorted(lines)
+
+
+def process_global_writes(source: str) -> list[int]:
+    """The lines of `source` that rewrite sys.argv (assigned, sliced, patched or mutated) or swap
+    HYDRA_FULL_ERROR (anything but one os.environ.setdefault of it)."""
+    lines = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Assign | ast.AugAssign | ast.AnnAssign):
+            for t in node.targets if isinstance(node, ast.Assign) else [node.target]:
+                base = t.value if isinstance(t, ast.Subscript) else t
+                if ast.unparse(base) == "sys.argv":
+                    lines.append(node.lineno)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            call, args = ast.unparse(node.func), [ast.unparse(a) for a in node.args]
+            if call.startswith("sys.argv.") or args[:2] == ["sys", "'argv'"]:
+                lines.append(node.lineno)
+            if "'HYDRA_FULL_ERROR'" in args and call != "os.environ.setdefault":
+                lines.append(node.lineno)
+        if isinstance(node, ast.Subscript) and ast.unparse(node.slice) == "'HYDRA_FULL_ERROR'":
+            lines.append(node.lineno)
+    return sorted(lines)
+
+
+def test_the_cli_reads_no_frames_and_swaps_no_process_globals():
+    """The CLI stands on Hydra's public API: no stack frame is read (a traceback's locals named the file Hydra
+    failed to write), sys.argv is the process's own (Hydra reads it), HYDRA_FULL_ERROR is only defaulted."""
+    sources = {p.relative_to(PKG.parent): p.read_text() for p in PKG.rglob("*.py")}
+    assert [f"{p}:{n}" for p, text in sources.items() for n in frame_reads(text)] == []
+    assert [f"{p}:{n}" for p, text in sources.items() for n in process_global_writes(text)] == []
+    seen = (
+        "import sys, os, inspect\nsys.argv = ['x']\nsys.argv[1:] = []\nos.environ['HYDRA_FULL_ERROR'] = '1'\n"
+        "os.environ.pop('HYDRA_FULL_ERROR')\nf = sys._getframe()\ninspect.stack()\ntb.tb_frame.f_locals\n"
+    )
+    assert (frame_reads(seen), process_global_writes(seen)) == ([6, 7, 8, 8], [2, 3, 4, 5])  # the checks see
 
 
 def test_error_messages_are_cut_to_one_line_in_one_home():

@@ -23,10 +23,10 @@ SUMMARY_KEYS = ("best_fitness", "best_generation", "test", "evaluations")
 
 
 def _run(name: str, out: Path) -> Path:
-    from cone_mj.experiment.cli import main
+    from tests.experiment.helpers import run
 
     run_dir = out / name
-    code = main([*RUNS[name], f"hydra.run.dir={run_dir}"])
+    code = run(*RUNS[name], f"hydra.run.dir={run_dir}")
     assert code == 0, f"golden run {name} failed (exit {code})"
     return run_dir
 

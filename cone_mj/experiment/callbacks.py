@@ -11,6 +11,7 @@ sweepers with search spaces (optuna) have their jobs planned as they start.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -23,8 +24,24 @@ from cone_mj.experiment.errors import hydra_error
 from cone_mj.experiment.plan import ConfigError
 from cone_mj.experiment.sweeps import job_key, job_overrides, sweep_jobs
 
-__all__ = ["Refused", "ValidateJobs", "job_key", "job_overrides", "sweep_jobs"]
-SWEEP: list[Path] = []  # the sweep directory of this process's sweep, once chosen (what an interrupt continues)
+__all__ = ["BEGUN", "Begun", "Refused", "ValidateJobs", "job_key", "job_overrides", "sweep_jobs"]
+
+
+@dataclass
+class Begun:
+    """What this process's Hydra command has begun, for the CLI's edge to tell: the sweep directory once
+    chosen (what an interrupt continues), the .hydra/ directory Hydra writes a run's config into (what a
+    failed write names), and whether a job started here (its exception is a cone_mj bug, not Hydra's)."""
+
+    sweep: Path | None = None
+    hydra_dir: Path | None = None
+    job: bool = False
+
+    def clear(self) -> None:
+        self.sweep, self.hydra_dir, self.job = None, None, False
+
+
+BEGUN = Begun()
 
 
 def _given(config: DictConfig, key: str) -> str | None:
@@ -51,14 +68,18 @@ def _check_given(config: DictConfig, key: str, target: Path) -> None:
     if key == "hydra.sweep.dir" and sweeps.same_sweep(target, config):
         return
     if rundir.holds_run(target) or (target.exists() and not rundir.only_hydra_files(target)):
-        other = " (another sweep: continue that one with resume= of it)" if sweeps.is_sweep_dir(target) else ""
-        raise ConfigError(f"{key}={target} is not allowed: it exists and a new run never reuses a directory{other}")
+        other = (
+            " (another sweep: continue that one with resume= of it)" if sweeps.is_sweep_dir(target) else ""
+        )
+        raise ConfigError(
+            f"{key}={target} is not allowed: it exists and a new run never reuses a directory{other}"
+        )
 
 
 def _fresh_dir(config: DictConfig, key: str) -> tuple[Path, Path | None, tuple[Path, ...]]:
     """Reserve and lock a directory for `key` (hydra.run.dir or hydra.sweep.dir) before Hydra writes into it:
-    (where, itself when this process made it, the parents created for it). Of several processes given one directory exactly one gets it; the others
-    are refused (Refused, one line) and touch nothing of it."""
+    (where, itself when this process made it, the parents created for it). Of several processes given one
+    directory exactly one gets it; the others are refused (Refused, one line) and touch nothing of it."""
     node = config.hydra
     for part in key.split(".")[1:]:
         node = node[part]
@@ -91,8 +112,8 @@ def _fresh_dir(config: DictConfig, key: str) -> tuple[Path, Path | None, tuple[P
 
 
 class Refused(SystemExit):
-    """A job refused before it started: Hydra turns a callback's Exception into a warning and goes on,
-    so the refusal travels as a SystemExit (exit code 2, 1 for a directory in use) with the one-line message."""
+    """A job refused before it started: Hydra turns a callback's Exception into a warning and goes on, so the
+    refusal travels as a SystemExit (exit code 2, 1 for a directory in use) with the one-line message."""
 
     def __init__(self, message: str, code: int = 2):
         super().__init__(code)
@@ -108,8 +129,8 @@ def plan(config: DictConfig):
 
 
 class ValidateJobs(Callback):
-    """Plan every job before Hydra writes anything, give each run a directory of its own, and hand each job its
-    Plan and what was reserved for it (removed again when no run starts)."""
+    """Plan every job before Hydra writes anything, give each run a directory of its own, and hand each job
+    its Plan and what was reserved for it (removed again when no run starts)."""
 
     def __init__(self) -> None:
         self.plans: dict[tuple[str, ...], Any] = {}  # job_key -> Plan
@@ -120,7 +141,9 @@ class ValidateJobs(Callback):
         if config.get("resume") is not None:
             raise Refused("resume= continues a run in place: give it alone, e.g. cone-mj resume=runs/<dir>")
         planned = plan(config)
-        _, _, self.created = _fresh_dir(config, "hydra.run.dir")
+        where, _, self.created = _fresh_dir(config, "hydra.run.dir")
+        subdir = config.hydra.output_subdir
+        BEGUN.hydra_dir = where.absolute() / str(subdir) if subdir is not None else None
         self.plans = {job_key(config.hydra.overrides.task): planned}
 
     def on_multirun_start(self, config: DictConfig, config_name: str | None = None, **kwargs: Any) -> None:
@@ -139,14 +162,18 @@ class ValidateJobs(Callback):
         continued = sweeps.is_sweep_dir(Path(str(config.hydra.sweep.dir)))
         where, self.sweep, self.created = _fresh_dir(config, "hydra.sweep.dir")
         self.plans = plans
-        SWEEP[:] = [where]
+        BEGUN.sweep = where
         count = f"{len(listed)} jobs" if listed is not None else "jobs chosen by the sweeper"
         if continued:
-            print(f"cone-mj: continuing the sweep of {count} in {where}/ (complete jobs are skipped)", flush=True)
+            print(
+                f"cone-mj: continuing the sweep of {count} in {where}/ (complete jobs are skipped)",
+                flush=True,
+            )
         else:
             print(f"cone-mj: a sweep of {count} in {where}/", flush=True)
 
     def on_job_start(self, config: DictConfig, *, task_function: Any = None, **kwargs: Any) -> None:
+        BEGUN.job = True
         if isinstance(task_function, job.Job):
             planned = self.plans.pop(job_key(config.hydra.overrides.task), None)
             task_function.ticket = job.Ticket(planned, self.sweep, self.created)

@@ -1,43 +1,33 @@
 """`cone-mj` / `python -m cone_mj`: the Hydra app (conf/ groups method, task, protocol, prey, eval).
 
-Hydra composes and runs every job itself (so --config-dir, search-path groups,
-launchers and sweepers work); the `ValidateJobs` callback of conf/config.yaml
-plans each job before Hydra writes anything and hands the Plan to the job
-(`job.Job`, the task function), which runs it. Any bad value ends with one line
-`cone-mj: error: ...`, exit code 2, and no run directory: Hydra's composition
-errors are read from the exceptions' own fields (the group's options, the
-key, the schema's type), never from their text. `resume=runs/<dir>` continues
-a run in place without Hydra's main (its config comes from config.yaml), and
-`resume=<sweep dir>` a sweep through it (its overrides come from multirun.yaml).
+Hydra's `hydra.main` reads the process's own command line (sys.argv, which cone-mj never rewrites) and
+composes and runs every job itself (so --config-dir, search-path groups, launchers and sweepers work); the
+`ValidateJobs` callback of conf/config.yaml plans each job before Hydra writes anything and hands the Plan to
+the job (`job.Job`, the task function). Before Hydra starts, cone-mj settles its own words and the refusals
+Hydra would give in many lines (`command.Command`, docs/architecture.md). Hydra raises its errors (its
+HYDRA_FULL_ERROR=1, set for the program unless the user set it) and the edge here tells each in one line
+`cone-mj: error: ...`, exit code 2, from the exception's own fields. `resume=runs/<dir>` continues a run in
+place without Hydra's main; `resume=<sweep dir>` continues a sweep with the command line its multirun.yaml
+recorded, in a child process (Hydra reads one command line per process).
 """
 
 from __future__ import annotations
 
 import os
+import shlex
 import signal
 import sys
 import threading
 from pathlib import Path
 
+from cone_mj.core import versions
 from cone_mj.core.checks import error_line
-from cone_mj.experiment import config_dir, stopping
-from cone_mj.experiment.errors import PROG, UsageError, hydra_error, override_value
+from cone_mj.experiment import callbacks, config_dir, stopping
+from cone_mj.experiment.command import MULTIRUN, SHOWS, Command
+from cone_mj.experiment.errors import PROG, UsageError, hydra_error
 from cone_mj.experiment.errors import report as _error
 
 CONFIG_NAME = "config"
-_MULTIRUN = ("-m", "--multirun")
-
-
-def version_line() -> str:
-    """cone_mj's version and the versions its results depend on."""
-    import platform
-
-    import mujoco
-    import numpy
-
-    from cone_mj import __version__
-
-    return f"{PROG} {__version__} (mujoco {mujoco.__version__}, numpy {numpy.__version__}, python {platform.python_version()})"
 
 
 def _check_not_a_sweep(overrides: list[str]) -> None:
@@ -59,7 +49,7 @@ _COMPOSE_LOCK = threading.Lock()  # Hydra's GlobalHydra is one per process: thre
 
 
 def compose(overrides: list[str]):
-    """The composed config (DictConfig) of one job (Hydra's compose API; threads take turns); UsageError otherwise."""
+    """The composed config of one job (Hydra's compose API; threads take turns), or UsageError."""
     with _COMPOSE_LOCK:
         return _compose(overrides)
 
@@ -96,23 +86,21 @@ def validate(overrides: list[str]):
 
 
 # -- the Hydra app --------------------------------------------------------------------------------
-def _hydra(argv: list[str]) -> int:
-    """Run the Hydra app with this command line; Hydra's errors come back as exceptions, told in one line."""
+def _hydra(command: Command) -> int:
+    """Run the Hydra app on this process's command line; Hydra's errors come back as exceptions, each told in
+    one line."""
     import hydra
 
     from cone_mj import rundir
     from cone_mj.core.paths import conf_dir
-    from cone_mj.experiment import callbacks
     from cone_mj.experiment.callbacks import Refused
     from cone_mj.experiment.job import Job
     from cone_mj.experiment.schema import register
 
     register()
     app = hydra.main(config_path=str(conf_dir()), config_name=CONFIG_NAME, version_base="1.3")(Job())
-    saved_argv, saved_env = sys.argv, os.environ.get("HYDRA_FULL_ERROR")
-    sys.argv = [PROG, *argv]
-    os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra raises instead of printing many lines (hydra.cc: debugging)
     rundir.forget_reservations()
+    callbacks.BEGUN.clear()
     try:
         app()
     except Refused as e:  # the callback refused a job before anything was written
@@ -121,8 +109,12 @@ def _hydra(argv: list[str]) -> int:
         return e.code
     except KeyboardInterrupt as e:  # between jobs of a sweep, or before a run began
         rundir.release_unused()
-        sweep = [d for d in callbacks.SWEEP if (d / "multirun.yaml").is_file()]
-        print("\n" + (stopping.continue_line(e, sweep[0]) if sweep else stopping.unstarted_line(e)), file=sys.stderr)
+        sweep = callbacks.BEGUN.sweep
+        began = sweep is not None and (sweep / "multirun.yaml").is_file()
+        print(
+            "\n" + (stopping.continue_line(e, sweep) if began else stopping.unstarted_line(e)),
+            file=sys.stderr,
+        )
         return stopping.code(e)
     except SystemExit as e:  # --help, argparse's usage line, or a job's one-line error
         code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
@@ -130,62 +122,47 @@ def _hydra(argv: list[str]) -> int:
             rundir.release_unused()
         return code
     except Exception as e:
-        from hydra.errors import HydraException
-
         rundir.release_unused()  # a sweep directory reserved for a sweeper or launcher that then failed
-        if isinstance(e, OSError) and not isinstance(e, HydraException):  # Hydra's MissingConfigException is one
-            return _error(_unwritable(e), 1)  # .hydra/ on a full disk or a read-only folder, before the job ran
-        outside = not isinstance(e, HydraException) and _raised_outside_cone_mj(e)  # before hydra_error re-raises
-        try:
-            message = hydra_error(e, [a for a in argv if "=" in a])
-        except Exception:  # not one of Hydra's composition errors: a plugin's, or a cone_mj bug (its traceback)
-            if not outside:
-                raise
-            message = f"Hydra's sweeper or launcher failed: {type(e).__name__}: {error_line(e)}"
-        return _error(message)
+        return _failed(e, command)
     finally:
         rundir.forget_reservations()
         rundir.release_all()
-        callbacks.SWEEP.clear()
-        sys.argv = saved_argv
-        if saved_env is None:
-            os.environ.pop("HYDRA_FULL_ERROR", None)
-        else:
-            os.environ["HYDRA_FULL_ERROR"] = saved_env
+        callbacks.BEGUN.clear()
     return 0
 
 
-def _raised_outside_cone_mj(e: BaseException) -> bool:
-    """True when no cone_mj frame lies below this module's in `e`'s traceback: Hydra or one of its plugins (a
-    sweeper's or launcher's setting) raised it, not a job (a cone_mj bug keeps its traceback)."""
-    package = Path(__file__).resolve().parents[1]
-    tb, ours = e.__traceback__, []
-    while tb is not None:
-        ours.append(package in Path(tb.tb_frame.f_code.co_filename).resolve().parents)
-        tb = tb.tb_next
-    return not any(ours[1:])
+def _failed(e: Exception, command: Command) -> int:
+    """The one line of an exception Hydra raised: a file it could not write, one of its composition errors
+    (from the exception's fields), or its sweeper's or launcher's own failure. An exception after a job
+    started in this process is a cone_mj bug: it keeps its traceback."""
+    from hydra.errors import HydraException
+
+    if isinstance(e, OSError) and not isinstance(e, HydraException):  # Hydra's MissingConfigException is one
+        return _error(_unwritable(e), 1)  # .hydra/ on a full disk or a read-only folder, before the job ran
+    try:
+        return _error(hydra_error(e, command.overrides))
+    except Exception:  # not one of Hydra's composition errors: a plugin's, or a cone_mj bug (its traceback)
+        if callbacks.BEGUN.job:
+            raise
+        return _error(f"Hydra's sweeper or launcher failed: {type(e).__name__}: {error_line(e)}")
 
 
 def _unwritable(e: OSError) -> str:
-    """One line for a file Hydra could not write; the run directory it began is removed if it holds only Hydra's."""
+    """One line for a file Hydra could not write: the file when the error names it, else the directory Hydra
+    was writing the run's config into (no public API says which file); the run directory it began is removed
+    if it holds only Hydra's files."""
     from cone_mj import rundir
 
-    path = Path(e.filename) if e.filename else _hydra_file(e)
-    begun = None if path is None or path.parent.name != ".hydra" else path.parent.parent
-    if begun is not None and (not begun.exists() or rundir.remove_if_empty_run(begun)):  # or released as unused
-        return f"cannot write {path}: {e.strerror or e}; nothing of the run was kept: fix that and start it again"
-    return f"cannot write {path or 'a file'}: {e.strerror or e}"
-
-
-def _hydra_file(e: OSError) -> Path | None:
-    """The file Hydra was saving when `e` was raised (its _save_config(cfg, filename, output_dir) frame), if any."""
-    tb, found = e.__traceback__, None
-    while tb is not None:
-        names = tb.tb_frame.f_locals
-        if isinstance(names.get("filename"), str) and names.get("output_dir") is not None:
-            found = Path(str(names["output_dir"])) / names["filename"]
-        tb = tb.tb_next
-    return found
+    began = callbacks.BEGUN
+    path = Path(e.filename) if e.filename else began.hydra_dir
+    hydra_dir = path.parent if e.filename else path
+    begun = hydra_dir.parent if hydra_dir is not None and hydra_dir.name == ".hydra" else None
+    kept_nothing = begun is not None and (not begun.exists() or rundir.remove_if_empty_run(begun))
+    if kept_nothing:  # removed here, or already released as unused
+        kept = "nothing of the run was kept: fix that and start it again"
+        return f"cannot write {path}: {e.strerror or e}; {kept}"
+    where = path or (f"into {began.sweep}" if began.sweep is not None else "a file")
+    return f"cannot write {where}: {e.strerror or e}"
 
 
 # -- resume -------------------------------------------------------------------------------------
@@ -199,7 +176,7 @@ def resume(value: str, others: list[str]) -> int:
 
     path = resuming.path_of(value)
     if sweeps.is_sweep_dir(path):
-        return _hydra(_checked(sweeps.continue_argv, path, others))
+        return _child(_checked(sweeps.continue_argv, path, others))
     others, allowed = resuming.split(path, others)
     saved = _checked(lambda: migrate(rundir.read_config(path)))
     if others:  # new evaluation or render settings: compose them on top of the run's evaluation pool
@@ -211,7 +188,7 @@ def resume(value: str, others: list[str]) -> int:
             saved = {**saved, "eval": fresh["eval"], "workers": fresh["workers"]}
         if "render" in keys:
             saved = {**saved, "render": fresh["render"]}
-        if "logger" in keys:  # mirrors for this resume: a logger given now gets the rows so far, then the rest
+        if "logger" in keys:  # mirrors for this resume: a logger given now gets the rows so far, then more
             saved = {**saved, "logger": fresh["logger"]}
     resuming.check_versions(path, allowed)
     saved["resume"] = str(path)
@@ -220,6 +197,22 @@ def resume(value: str, others: list[str]) -> int:
     except ConfigError as e:
         raise UsageError(f"{path}/config.yaml: {e}") from None
     return resuming.run(p, path)
+
+
+def _child(argv: list[str]) -> int:
+    """`cone-mj argv` in a child process sharing this one's terminal and output: Hydra reads one command line
+    per process (a continued sweep's is the one its multirun.yaml recorded). The child has a process group of
+    its own, so a signal reaches it once: this process passes Ctrl-C or SIGTERM on and waits for its line."""
+    import subprocess
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    child = subprocess.Popen([sys.executable, "-m", "cone_mj", *argv], process_group=0)
+    while True:
+        try:
+            return child.wait()
+        except KeyboardInterrupt as e:
+            child.send_signal(signal.SIGTERM if isinstance(e, stopping.Terminated) else signal.SIGINT)
 
 
 def _checked(fn, *args):
@@ -231,13 +224,16 @@ def _checked(fn, *args):
 
 
 # -- entry ----------------------------------------------------------------------------------------
-def main(argv: list[str] | None = None) -> int:
-    """`cone-mj [overrides]`: a run, a sweep (-m) or a resume; every bad value ends in one line."""
+def main() -> int:
+    """`cone-mj [flags] [overrides]`, from this process's command line: a run, a sweep (-m) or a resume; every
+    bad value ends in one line."""
+    os.environ.setdefault("HYDRA_FULL_ERROR", "1")  # Hydra raises instead of printing many lines (hydra.cc)
+    command = Command(tuple(sys.argv[1:]))
     if threading.current_thread() is not threading.main_thread():
-        return _main(argv)
+        return _main(command)
     previous = signal.signal(signal.SIGTERM, stopping.on_sigterm)
     try:
-        return _main(argv)
+        return _main(command)
     except KeyboardInterrupt as e:  # before a run or sweep began (one that began prints its own command)
         print(f"\n{stopping.unstarted_line(e)}", file=sys.stderr)
         return stopping.code(e)
@@ -245,33 +241,51 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, previous)
 
 
-def _main(argv: list[str] | None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if "--version" in argv:
-        print(version_line())
+def _main(command: Command) -> int:
+    if command.flag(("--version",)):  # Hydra's own --version names Hydra's
+        print(f"{PROG} {versions.line()}")
         return 0
-    flags = [a for a in argv if a in _MULTIRUN]  # allowed anywhere, as in `cone-mj seed=1 -m method=a,b`
-    argv = flags + [a for a in argv if a not in flags]
-    overrides = [a for a in argv if "=" in a and not a.startswith("-")]
     try:
-        path = override_value(overrides, "resume")
-        if path is not None and path != "null":
-            if flags:
-                raise UsageError("resume= continues one run: do not combine it with -m")
-            if "--cfg" in argv or "-c" in argv or "--info" in argv or "-i" in argv:
-                raise UsageError("resume= cannot be combined with --cfg or --info")
-            others = [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"]
-            _check_not_a_sweep(others)  # the path is no override of Hydra's: any path a shell gives
-            return resume(path, others)
-        if not flags:
-            _check_not_a_sweep(overrides)
-        _checked(config_dir.check, argv)
-        shows = [a for a in argv if a in ("--cfg", "-c", "--info", "-i", "--shell-completion", "-sc")]
-        if shows and flags:
-            raise UsageError(f"{shows[0]} shows one job: do not combine it with {flags[0]} (drop {flags[0]} to see a "
-                             "job's config; a sweep's jobs are checked before the first one runs)")  # fmt: skip
-        if ("--cfg" in argv or "-c" in argv) and not flags:
-            validate(overrides + config_dir.search_path(argv))  # Hydra prints the config without running the job's checks
+        _before_hydra(command)
+        path = command.value("resume")
+        if path is not None and path != "null":  # the path is no override of Hydra's: any path a shell gives
+            return resume(path, _without_resume(command.overrides))
     except UsageError as e:
         return _error(str(e))
-    return _hydra(argv)
+    return _hydra(command)
+
+
+def _before_hydra(command: Command) -> None:
+    """The refusals settled before Hydra runs (UsageError, one line): resume= with Hydra's flags, a list
+    without -m (Hydra's message spans five lines), --cfg or --info of a sweep (a traceback), a --config-dir
+    that is missing or shadows a shipped option (Hydra would take the shipped one), a job's values before
+    --cfg prints them (Hydra prints them unchecked), a flag between overrides (Hydra's usage text)."""
+    overrides, multirun, shows = command.overrides, command.flag(MULTIRUN), command.flag(SHOWS)
+    path = command.value("resume")
+    if path is not None and path != "null":
+        if multirun:
+            raise UsageError("resume= continues one run: do not combine it with -m")
+        if command.flag(("--cfg", "-c", "--info", "-i")):
+            raise UsageError("resume= cannot be combined with --cfg or --info")
+        _check_not_a_sweep(_without_resume(overrides))
+        return
+    if not multirun:
+        _check_not_a_sweep(overrides)
+    _checked(config_dir.check, command.config_dirs())
+    if shows and multirun:
+        raise UsageError(
+            f"{shows} shows one job: do not combine it with {multirun} (drop {multirun} to see a "
+            "job's config; a sweep's jobs are checked before the first one runs)"
+        )
+    if command.flag(("--cfg", "-c")) and not multirun:
+        validate(overrides + config_dir.search_path(command.config_dirs()))
+    between = command.flag_between_overrides()
+    if between is not None:
+        raise UsageError(
+            f"{between} is not allowed between overrides (Hydra reads them as one run of words): give "
+            f"the flags first, {PROG} {shlex.join(command.flags_first())}"
+        )
+
+
+def _without_resume(overrides: list[str]) -> list[str]:
+    return [o for o in overrides if o.partition("=")[0].lstrip("+~") != "resume"]

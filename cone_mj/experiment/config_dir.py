@@ -1,33 +1,23 @@
-"""A user's --config-dir: its directories, the compose API's search path for them, and the shipped options it
-may not shadow (Hydra would silently take the shipped one: its config directory comes first in the search path)."""
+"""A user's --config-dir (command.Command reads its directories): the compose API's search path for them, and
+the shipped options it may not shadow (Hydra would silently take the shipped one: its config directory comes
+first in the search path)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 
-def config_dirs(argv: list[str]) -> list[str]:
-    """The directories given with --config-dir / -cd."""
-    dirs = []
-    for i, a in enumerate(argv):
-        if a in ("--config-dir", "-cd") and i + 1 < len(argv):
-            dirs.append(argv[i + 1])
-        elif a.startswith("--config-dir="):
-            dirs.append(a.partition("=")[2])
-    return dirs
+def search_path(dirs: list[str]) -> list[str]:
+    """The override that puts --config-dir's directories on the compose API's search path, as Hydra's does."""
+    paths = [f"file://{Path(d).resolve()}" for d in dirs]
+    return [f"hydra.searchpath=[{','.join(paths)}]"] if paths else []
 
 
-def search_path(argv: list[str]) -> list[str]:
-    """The override that puts --config-dir's directories on the compose API's search path, as Hydra's CLI does."""
-    dirs = [f"file://{Path(d).resolve()}" for d in config_dirs(argv)]
-    return [f"hydra.searchpath=[{','.join(dirs)}]"] if dirs else []
-
-
-def check(argv: list[str]) -> None:
+def check(dirs: list[str]) -> None:
     """A user's --config-dir may add options, not shadow shipped ones (docs/architecture.md)."""
     from cone_mj.core.paths import conf_dir
 
-    for given in config_dirs(argv):
+    for given in dirs:
         if not Path(given).is_dir():
             raise ValueError(f"--config-dir {given} is not allowed: no such directory")
         clashes = shadowed_options(given, str(conf_dir()))
@@ -46,7 +36,9 @@ def shadowed_options(config_dir: str, shipped: str) -> list[str]:
         for option in sorted(group.glob("*.yaml")):
             mine = user / group.name / option.name
             if mine.is_file():
-                found.append(f"{mine} is not allowed: it has the name of the shipped option "
-                             f"{group.name}={option.stem}, which would win; rename it (e.g. "
-                             f"{group.name}/{option.stem}_mine.yaml, then {group.name}={option.stem}_mine)")  # fmt: skip
+                found.append(
+                    f"{mine} is not allowed: it has the name of the shipped option "
+                    f"{group.name}={option.stem}, which would win; rename it (e.g. "
+                    f"{group.name}/{option.stem}_mine.yaml, then {group.name}={option.stem}_mine)"
+                )
     return found

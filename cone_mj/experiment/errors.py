@@ -1,5 +1,6 @@
 """One line for every way a command line can be wrong: Hydra's composition errors and the planner's, told from
-the exceptions' own fields (the group's options, OmegaConf's key, the schema's type), never from their text."""
+the exceptions' own fields (the group's options, OmegaConf's key, the schema's type), never from their text.
+"""
 
 from __future__ import annotations
 
@@ -14,13 +15,13 @@ class UsageError(ValueError):
 
 
 def report(message: str, code: int = 2) -> int:
-    """Print one line `cone-mj: error: ...`; return the exit code (2: bad command line, 1: a run that failed)."""
+    """Print one line `cone-mj: error: ...`; return the exit code (2: a bad command line, 1: a failed run)."""
     messages.error(message)
     return code
 
 
 def override_value(overrides: list[str], key: str) -> str | None:
-    """The value `key` gets from the overrides: the last one given wins, as in Hydra (`workers=0 workers=abc`: abc)."""
+    """The value `key` gets from the overrides: the last one wins, as in Hydra (`workers=0 workers=a`: a)."""
     for o in reversed(overrides):
         k, sep, v = o.partition("=")
         if sep and k.lstrip("+~") == key:
@@ -35,8 +36,12 @@ def _type_reason(key: str, value: str | None) -> str:
     kind = field_type(key) or ""
     if value in ("null", "~") and "None" not in kind:
         return "it must not be null"
-    for name, reason in (("bool", "it must be true or false"), ("int", "it must be an integer"),
-                         ("float", "it must be a number"), ("str", "it must be text")):
+    for name, reason in (
+        ("bool", "it must be true or false"),
+        ("int", "it must be an integer"),
+        ("float", "it must be a number"),
+        ("str", "it must be text"),
+    ):
         if name in kind:
             return reason
     return "it does not fit the schema"
@@ -51,8 +56,10 @@ def _yaml_error(e: BaseException) -> str | None:
         seen.add(id(e))
         if isinstance(e, yaml.MarkedYAMLError) and e.problem_mark is not None:
             mark = e.problem_mark
-            return (f"{mark.name}: not valid YAML: {e.problem} (line {mark.line + 1}, column {mark.column + 1}); "
-                    "fix the file or remove it from --config-dir")  # fmt: skip
+            return (
+                f"{mark.name}: not valid YAML: {e.problem} (line {mark.line + 1}, column {mark.column + 1}); "
+                "fix the file or remove it from --config-dir"
+            )
         if isinstance(e, yaml.YAMLError):
             return f"a config file is not valid YAML: {error_line(e)}"
         e = e.__cause__ or e.__context__

@@ -1,6 +1,7 @@
-"""The config groups of conf/ and the registry each one mirrors: a conf/<group>/<option>.yaml per registered name
-(tests/experiment/test_registries.py holds them together); the order is the one listings and errors use. A method
-registered from another package needs no YAML: `config_stored` gives it a structured default in Hydra's ConfigStore."""
+"""The config groups of conf/ and the registry each one mirrors: a conf/<group>/<option>.yaml per registered
+name (tests/experiment/test_registries.py holds them together); the order is the one listings and errors use.
+A method registered from another package needs no YAML: `config_stored` gives it a structured default in
+Hydra's ConfigStore."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ from importlib import resources
 from pathlib import Path
 
 GROUPS = ("method", "task", "protocol", "prey", "eval")  # the config groups of conf/ with a registry
-PROTOCOLS = ("smoke", "quick", "lab", "search", "paper")  # the scales of SPEC §7 (and §11's search), smallest first
+# the scales of SPEC §7 (and §11's search), smallest first
+PROTOCOLS = ("smoke", "quick", "lab", "search", "paper")
 
 
 def group_options(group: str) -> tuple[str, ...]:
@@ -40,13 +42,15 @@ def selectors_text(indent: int = 2) -> str:
     """`--help`'s lines for the task registry's selectors, one per family (the cone_mj_selectors resolver)."""
     from cone_mj.tasks.registry import TASKS
 
-    lines = [f"{f'task.{f.selector}=N':<23}task={f.name}: {f.selector.replace('_', ' ')} {f.range_text}".ljust(84) + f" (default {f.default})"
-             for f in TASKS.values()]  # fmt: skip
+    lines = []
+    for f in TASKS.values():
+        what = f"{f'task.{f.selector}=N':<23}task={f.name}: {f.selector.replace('_', ' ')} {f.range_text}"
+        lines.append(what.ljust(84) + f" (default {f.default})")
     return ("\n" + " " * indent).join(lines)
 
 
 def ordered(group: str, options) -> list[str]:
-    """Options as listed: the registered ones in registry order, then any others (e.g. from --config-dir) sorted."""
+    """Options as listed: the registered ones in registry order, then the others (e.g. --config-dir's) sorted."""
     known = group_options(group)
     options = list(options)
     return [o for o in known if o in options] + sorted(o for o in options if o not in known)
@@ -58,7 +62,8 @@ def options_text(group: str) -> str:
 
 
 def _plugin_search_path() -> list[str]:
-    """The paths the installed Hydra SearchPathPlugins add (an outside package's own conf/, docs/extending.md)."""
+    """The paths the installed Hydra SearchPathPlugins add (an outside package's own conf/,
+    docs/extending.md)."""
     from hydra.core.config_search_path import ConfigSearchPath, SearchPathElement
     from hydra.core.plugins import Plugins
     from hydra.plugins.search_path_plugin import SearchPathPlugin
@@ -91,7 +96,9 @@ def _yaml_in(path: str, group: str, option: str) -> bool:
         scheme, rest = "file", path
     try:
         if scheme == "pkg":
-            found = resources.files(rest.replace("/", ".").rstrip("."))  # a namespace package's joins one part
+            found = resources.files(
+                rest.replace("/", ".").rstrip(".")
+            )  # a namespace package's joins one part
             return found.joinpath(group).joinpath(f"{option}.yaml").is_file()
         return scheme == "file" and (Path(rest) / group / f"{option}.yaml").is_file()
     except (ImportError, OSError, TypeError):
@@ -99,8 +106,9 @@ def _yaml_in(path: str, group: str, option: str) -> bool:
 
 
 def config_stored(group: str = "method") -> tuple[str, ...]:
-    """The registered options with no YAML in conf/ or a SearchPathPlugin's path: Hydra's ConfigStore holds their
-    default (a YAML of the same name next to one would make Hydra validate it against it, with a warning)."""
+    """The registered options with no YAML in conf/ or a SearchPathPlugin's path: Hydra's ConfigStore holds
+    their default (a YAML of the same name next to one would make Hydra validate it against it, with a
+    warning)."""
     from cone_mj.core.paths import conf_dir
 
     paths = [str(conf_dir())] + _plugin_search_path()

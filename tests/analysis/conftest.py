@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from cone_mj.experiment.cli import main
+from tests.experiment.helpers import run
 
 METHODS = ("cne", "ccga", "mesp", "cone")
 SMOKE = ["protocol=smoke", "workers=0", "protocol.generations=2", "protocol.iterations=20", "render=false"]
@@ -17,7 +17,7 @@ def sweep_in(where: Path, overrides: list[str]) -> Path:
     old = os.getcwd()
     os.chdir(where)
     try:
-        assert main(["-m", *overrides]) == 0
+        assert run("-m", *overrides) == 0
     finally:
         os.chdir(old)
     (sweep,) = (where / "runs" / "multirun").iterdir()

@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 
@@ -19,10 +20,17 @@ ROOT = Path(__file__).resolve().parents[2]
 SMOKE = ["protocol=smoke", "workers=0", "render=false"]
 
 
+def run(*args: str) -> int:
+    """Run `cone-mj args` in this process, its command line in sys.argv as a shell gives it (the CLI reads the
+    process's own command line, as Hydra does); the exit code."""
+    with mock.patch.object(sys, "argv", ["cone-mj", *args]):
+        return main()
+
+
 def cli(capsys, *args: str) -> tuple[int, str, str]:
     """Run `cone-mj args` in this process: (exit code, stdout, stderr)."""
     capsys.readouterr()
-    code = main(list(args))
+    code = run(*args)
     out = capsys.readouterr()
     return code, out.out, out.err
 

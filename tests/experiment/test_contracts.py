@@ -9,9 +9,7 @@ import sys
 
 import pytest
 
-from cone_mj.experiment.cli import main
-
-from .helpers import SMOKE, cli
+from .helpers import SMOKE, cli, run
 
 HOLD_LOCK = """
 import sys, time
@@ -25,7 +23,7 @@ with rundir.lock(sys.argv[1]):
 @pytest.fixture(scope="module")
 def _finished_template(tmp_path_factory):
     root = tmp_path_factory.mktemp("finished")
-    assert main([*SMOKE, "protocol.generations=1", f"hydra.run.dir={root / 'run'}"]) == 0
+    assert run(*SMOKE, "protocol.generations=1", f"hydra.run.dir={root / 'run'}") == 0
     return root / "run"
 
 

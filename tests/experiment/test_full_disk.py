@@ -34,5 +34,6 @@ def test_a_full_disk_at_hydras_own_files_keeps_nothing_and_says_so(tmp_path, mon
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, "protocol=smoke", "workers=0", "render=false", f"hydra.run.dir={tmp_path / 'run'}")
     assert code == 1 and err.count("\n") == 1 and "Traceback" not in err, err
-    assert "/run/.hydra/config.yaml: No space left on device; nothing of the run was kept" in err, err
+    # Hydra's error names no file and no public API says which it was writing: the line names its directory
+    assert "/run/.hydra: No space left on device; nothing of the run was kept" in err, err
     assert not (tmp_path / "run").exists()

@@ -24,7 +24,7 @@ OPTUNA = ["-m", "hydra/sweeper=optuna", "hydra.sweeper.n_trials=2", "hydra.sweep
 
 def test_an_optuna_sweep_over_a_method_parameter_runs_every_trial(tmp_path, monkeypatch, capsys, quiet_optuna):
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, *SMOKE, *OPTUNA, "+method.params.mutation_p=interval(0.01,0.2)")
+    code, out, err = cli(capsys, *OPTUNA, *SMOKE, "+method.params.mutation_p=interval(0.01,0.2)")
     assert code == 0, err
     jobs = sorted(p for p in (tmp_path / "runs" / "multirun").glob("*/*") if (p / "summary.json").is_file())
     assert len(jobs) == 2
@@ -35,7 +35,7 @@ def test_an_optuna_sweep_over_a_method_parameter_runs_every_trial(tmp_path, monk
 def test_a_bad_value_in_an_optuna_sweep_gives_one_line_and_no_run_directory(tmp_path, monkeypatch, capsys,
                                                                             quiet_optuna):
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, *SMOKE, *OPTUNA, "+method.params.mutation_p=interval(2.0,3.0)")
+    code, out, err = cli(capsys, *OPTUNA, *SMOKE, "+method.params.mutation_p=interval(2.0,3.0)")
     assert code == 2
     assert err.count("\n") == 1 and "method.params.mutation_p=" in err and "is not allowed" in err, err
     assert not (tmp_path / "runs").exists()
@@ -43,7 +43,7 @@ def test_a_bad_value_in_an_optuna_sweep_gives_one_line_and_no_run_directory(tmp_
 
 def test_a_bad_value_in_an_optuna_sweep_on_joblib_workers_leaves_no_run_directory(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
-    proc = cli_process(tmp_path, *SMOKE, *OPTUNA, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+    proc = cli_process(tmp_path, *OPTUNA, *SMOKE, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
                        "hydra.sweeper.sampler.seed=1", "+method.params.mutation_p=interval(2.0,3.0)")  # fmt: skip
     _, err = proc.communicate(timeout=600)
     code, lines = proc.returncode, [line for line in err.splitlines() if line.startswith("cone-mj")]
@@ -55,7 +55,7 @@ def test_a_bad_value_in_an_optuna_sweep_on_joblib_workers_leaves_no_run_director
 def test_a_sweeper_that_fails_after_the_sweep_directory_is_reserved_is_one_line_and_leaves_nothing(
         tmp_path, monkeypatch, capsys, quiet_optuna):
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, *SMOKE, *OPTUNA, "hydra.sweeper.direction=sideways",
+    code, out, err = cli(capsys, *OPTUNA, *SMOKE, "hydra.sweeper.direction=sideways",
                          "+method.params.mutation_p=interval(0.01,0.2)")  # fmt: skip
     assert code == 2 and err.startswith("cone-mj: error: Hydra's sweeper or launcher failed: ValueError: ")
     assert err.count("\n") == 1 and "direction" in err, err

@@ -9,11 +9,11 @@ from cone_mj.play import main
 
 def make_smoke_run(where):
     """A one-generation smoke run (about 3 s) made in `where`; its run directory."""
-    from cone_mj.experiment.cli import main as cli
+    from tests.experiment.helpers import run as cli
 
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(where)
-        cli(["protocol=smoke", "workers=0", "protocol.generations=1"])
+        cli("protocol=smoke", "workers=0", "protocol.generations=1")
     (run,) = (where / "runs").iterdir()
     return run
 

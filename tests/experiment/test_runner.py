@@ -212,7 +212,7 @@ def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(run, "make_pool", unreachable)
-    code, out, err = cli(capsys, *SMOKE, *sweep)
+    code, out, err = cli(capsys, *sweep, *SMOKE)
     assert code == 1
     assert err == ("cone-mj: error: eval=local: the evaluation backend did not start: Could not find any running "
                    "Ray instance.; Please specify the one to connect to.\n")
@@ -272,7 +272,7 @@ def test_every_methods_best_team_is_chosen_by_its_validation_score(tmp_path, mon
     from cone_mj.rundir import read_config
 
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, *SMOKE, "protocol.generations=2", "-m", "method=cne,ccga,mesp,cone")
+    code, out, err = cli(capsys, "-m", *SMOKE, "protocol.generations=2", "method=cne,ccga,mesp,cone")
     assert code == 0, err
     runs = sorted(p for p in (tmp_path / "runs" / "multirun").glob("*/*") if (p / "summary.json").is_file())
     assert len(runs) == 4

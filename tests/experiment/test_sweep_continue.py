@@ -1,7 +1,8 @@
 """A sweep interrupted in any job, or between two, continues with the one command its last line names
 (`cone-mj resume=<sweep dir>`): complete jobs are skipped, the partial one resumed, the rest run, and every job
 ends equal to an uninterrupted sweep's (issue 36 case 3). Running the same sweep into its directory again is the
-same; another sweep there is refused in one line."""
+same; another sweep there is refused in one line. A continued sweep runs in a child process (Hydra reads one
+command line per process), so its output is captured at the file descriptors (capfd)."""
 
 from __future__ import annotations
 
@@ -23,11 +24,11 @@ def reference(tmp_path_factory):
     import contextlib
     import io
 
-    from cone_mj.experiment.cli import main
+    from tests.experiment.helpers import run
 
     root = tmp_path_factory.mktemp("sweep")
     with contextlib.redirect_stdout(io.StringIO()):
-        assert main([*SWEEP, f"hydra.sweep.dir={root / 'sweep'}"]) == 0
+        assert run(*SWEEP, f"hydra.sweep.dir={root / 'sweep'}") == 0
     return {job: _result(root / "sweep" / job) for job in JOBS}
 
 
@@ -50,7 +51,7 @@ CASES = [(20, signal.SIGINT), (N_POINTS + 14, signal.SIGTERM), (2 * N_POINTS + 4
 
 
 @pytest.mark.parametrize("at, sig", CASES, ids=["job0", "job1-commit", "job2-end", "between-jobs"])
-def test_an_interrupted_sweep_continues_with_the_command_it_prints(reference, tmp_path, monkeypatch, capsys, at,
+def test_an_interrupted_sweep_continues_with_the_command_it_prints(reference, tmp_path, monkeypatch, capfd, at,
                                                                     sig):  # fmt: skip
     monkeypatch.chdir(tmp_path)
     sweep = tmp_path / "sweep"
@@ -59,14 +60,14 @@ def test_an_interrupted_sweep_continues_with_the_command_it_prints(reference, tm
             _between_jobs(mp, 1, sig)
         else:
             Points(mp, at, False, sig)
-        code, _, err = cli(capsys, *SWEEP, f"hydra.sweep.dir={sweep}")
+        code, _, err = cli(capfd, *SWEEP, f"hydra.sweep.dir={sweep}")
     assert code == 128 + sig, err
     last = err.strip().splitlines()[-1]
     word = "terminated (SIGTERM)" if sig == signal.SIGTERM else "interrupted"
     assert last == f"cone-mj: {word}; continue with: cone-mj resume={sweep}", err
     done = [j for j in JOBS if (sweep / j / "summary.json").is_file()]
     kept = {j: (sweep / j / "summary.json").read_bytes() for j in done}
-    code, out, err = cli(capsys, *shlex.split(last.partition("continue with: ")[2])[1:])
+    code, out, err = cli(capfd, *shlex.split(last.partition("continue with: ")[2])[1:])
     assert code == 0, err
     assert out.count("complete, skipped") == len(done)
     for job in JOBS:
@@ -76,22 +77,22 @@ def test_an_interrupted_sweep_continues_with_the_command_it_prints(reference, tm
 
 
 def test_the_same_sweep_again_into_its_directory_continues_it_and_another_is_refused(reference, tmp_path,
-                                                                                     monkeypatch, capsys):  # fmt: skip
+                                                                                     monkeypatch, capfd):  # fmt: skip
     monkeypatch.chdir(tmp_path)
     sweep = tmp_path / "sweep"
     with monkeypatch.context() as mp:
         Points(mp, N_POINTS + 30, True, signal.SIGINT)
-        assert cli(capsys, *SWEEP, f"hydra.sweep.dir={sweep}")[0] == 130
-    code, out, err = cli(capsys, *SWEEP, "workers=0", f"hydra.sweep.dir={sweep}")  # the same sweep
+        assert cli(capfd, *SWEEP, f"hydra.sweep.dir={sweep}")[0] == 130
+    code, out, err = cli(capfd, *SWEEP, "workers=0", f"hydra.sweep.dir={sweep}")  # the same sweep
     assert code == 0, err
     assert "continuing the sweep of 3 jobs" in out and out.count("complete, skipped") == 1
     for job in JOBS:
         _same(_result(sweep / job), reference[job])
-    code, out, err = cli(capsys, f"resume={sweep}")  # a complete sweep: every job skipped
+    code, out, err = cli(capfd, f"resume={sweep}")  # a complete sweep: every job skipped
     assert code == 0 and out.count("complete, skipped") == 3, err
     before = {p: p.read_bytes() for p in sweep.rglob("*") if p.is_file()}
-    code, _, err = cli(capsys, *SWEEP[:-1], "seed=0,1", f"hydra.sweep.dir={sweep}")  # another sweep
+    code, _, err = cli(capfd, *SWEEP[:-1], "seed=0,1", f"hydra.sweep.dir={sweep}")  # another sweep
     assert code == 2 and err.count("\n") == 1 and "another sweep" in err, err
-    code, _, err = cli(capsys, f"resume={sweep}", "seed=3")
+    code, _, err = cli(capfd, f"resume={sweep}", "seed=3")
     assert code == 2 and err.count("\n") == 1 and "seed=3 is not allowed with resume=" in err, err
     assert {p: p.read_bytes() for p in sweep.rglob("*") if p.is_file()} == before

@@ -84,11 +84,11 @@ def _reference(root, args):
     import contextlib
     import io
 
-    from cone_mj.experiment.cli import main
+    from tests.experiment.helpers import run
 
     with pytest.MonkeyPatch.context() as mp, contextlib.redirect_stdout(io.StringIO()):
         points = Points(mp)
-        assert main([*args, f"hydra.run.dir={root / 'run'}"]) == 0
+        assert run(*args, f"hydra.run.dir={root / 'run'}") == 0
     return _result(root / "run"), points.calls
 
 
