@@ -26,6 +26,8 @@ from cone_mj.experiment import callbacks, config_dir, stopping
 from cone_mj.experiment.command import MULTIRUN, SHOWS, Command
 from cone_mj.experiment.errors import PROG, UsageError, hydra_error
 from cone_mj.experiment.errors import report as _error
+from cone_mj.rundir.files import HYDRA_DIR
+from cone_mj.rundir.files import MULTIRUN as MULTIRUN_FILE
 
 CONFIG_NAME = "config"
 
@@ -110,7 +112,7 @@ def _hydra(command: Command) -> int:
     except KeyboardInterrupt as e:  # between jobs of a sweep, or before a run began
         rundir.release_unused()
         sweep = callbacks.BEGUN.sweep
-        began = sweep is not None and (sweep / "multirun.yaml").is_file()
+        began = sweep is not None and (sweep / MULTIRUN_FILE).is_file()
         print(
             "\n" + (stopping.continue_line(e, sweep) if began else stopping.unstarted_line(e)),
             file=sys.stderr,
@@ -156,7 +158,7 @@ def _unwritable(e: OSError) -> str:
     began = callbacks.BEGUN
     path = Path(e.filename) if e.filename else began.hydra_dir
     hydra_dir = path.parent if e.filename else path
-    begun = hydra_dir.parent if hydra_dir is not None and hydra_dir.name == ".hydra" else None
+    begun = hydra_dir.parent if hydra_dir is not None and hydra_dir.name == HYDRA_DIR else None
     kept_nothing = begun is not None and (not begun.exists() or rundir.remove_if_empty_run(begun))
     if kept_nothing:  # removed here, or already released as unused
         kept = "nothing of the run was kept: fix that and start it again"
