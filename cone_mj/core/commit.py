@@ -1,5 +1,5 @@
-"""The git commit a source checkout is at, read from its .git files (the library runs no git): HEAD, a symbolic
-ref resolved through refs/ or packed-refs, a worktree's .git file and commondir."""
+"""The git commit a source checkout is at, read from its .git files (the library runs no git): HEAD, a
+symbolic ref resolved through refs/ or packed-refs, a worktree's .git file and commondir."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ _DEPTH = 5  # symbolic refs followed at most (git's own limit is higher; a loop 
 
 
 def source_commit(start: str | Path) -> str | None:
-    """The commit checked out in the git repository holding `start` (its nearest ancestor with a .git), or None
-    outside a repository or when its refs cannot be read (e.g. the reftable format)."""
+    """The commit checked out in the git repository holding `start` (its nearest ancestor with a .git), or
+    None outside a repository or when its refs cannot be read (e.g. the reftable format)."""
     git_dir = _git_dir(Path(start).resolve())
     if git_dir is None:
         return None
@@ -41,7 +41,8 @@ def _git_dir(start: Path) -> Path | None:
 
 
 def _common_dir(git_dir: Path) -> Path:
-    """Where the shared refs live: a worktree's git directory names it in `commondir`; else the directory itself."""
+    """Where the shared refs live: a worktree's git directory names it in `commondir`; else the git
+    directory itself."""
     common = _read(git_dir / "commondir")
     return (git_dir / common).resolve() if common else git_dir
 

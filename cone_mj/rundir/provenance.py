@@ -11,7 +11,8 @@ from cone_mj.rundir.files import VERSIONS, atomic_write
 
 
 def write_versions(run_dir: Path, extra: tuple[str, ...] = ()) -> None:
-    """Record this process's versions (and those of `extra` packages, e.g. eval=warp's) in a new run directory."""
+    """Record this process's versions (and those of `extra` packages, e.g. eval=warp's) in a new run
+    directory."""
     atomic_write(Path(run_dir) / VERSIONS, (json.dumps(versions.recorded(extra), indent=1) + "\n").encode())
 
 

@@ -79,8 +79,8 @@ def test_importing_cone_mj_and_its_faces_after_mujoco_changes_nothing_of_theirs(
 
 
 def test_importing_cone_mj_and_its_faces_first_does_what_importing_their_dependencies_does():
-    """cone_mj and its faces first: the finders, environment and backend choice are those of importing the same
-    other packages alone (what they do at import is theirs), and no OpenGL."""
+    """cone_mj and its faces first: the finders, environment and backend choice are those of importing the
+    same other packages alone (what they do at import is theirs), and no OpenGL."""
     got = _run("cone_mj first", FACES)
     plain = _run("plain", got["others"])
     assert got["opengl"] == plain["opengl"] == [] and got["backends"] == plain["backends"]

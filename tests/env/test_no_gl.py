@@ -59,7 +59,8 @@ def _run(case: str, mujoco_gl: str | None) -> dict:
                          timeout=300)
     assert out.returncode == 0, out.stderr
     got = json.loads(out.stdout.strip().splitlines()[-1])
-    return {**got, **{k: [n for n in got[k] if n.startswith(GL_LIBS)] for k in ("imported", "before", "after")}}
+    gl = {k: [n for n in got[k] if n.startswith(GL_LIBS)] for k in ("imported", "before", "after")}
+    return {**got, **gl}
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc/self/maps")

@@ -27,11 +27,11 @@ except RuntimeError as e:
 
 
 def _render(first: str, *late: str, **extra) -> dict[str, str]:
-    """WARNING, FRAME or ERROR lines of SCRIPT run without a display and without MUJOCO_GL (plus extra; `late`:
-    the MUJOCO_GL set after the imports)."""
+    """WARNING, FRAME or ERROR lines of SCRIPT run without a display and without MUJOCO_GL (plus extra;
+    `late`: the MUJOCO_GL set after the imports)."""
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")}
-    out = subprocess.run([sys.executable, "-c", SCRIPT, first, *late], env={**env, **extra}, capture_output=True,
-                         text=True, timeout=120)
+    cmd = [sys.executable, "-c", SCRIPT, first, *late]
+    out = subprocess.run(cmd, env={**env, **extra}, capture_output=True, text=True, timeout=120)
     return dict(line.split(" ", 1) for line in out.stdout.splitlines() if line.startswith(("WARNING", "FRAME", "ERROR")))
 
 
@@ -56,8 +56,11 @@ def test_a_backend_that_cannot_render_is_told_in_one_line():
     assert "set MUJOCO_GL=egl" in lines["ERROR"]
 
 
-@pytest.mark.parametrize("value,late,expect", [("disable", False, "MUJOCO_GL=disable turns rendering off"),
-                                               ("nonsense", True, "MUJOCO_GL='nonsense' could not be loaded")])
+@pytest.mark.parametrize(
+    "value,late,expect",
+    [("disable", False, "MUJOCO_GL=disable turns rendering off"),
+     ("nonsense", True, "MUJOCO_GL='nonsense' could not be loaded")],
+)
 def test_a_mujoco_gl_that_cannot_render_is_refused_in_one_line(value, late, expect):
     lines = _render("cone_mj first", value) if late else _render("cone_mj first", MUJOCO_GL=value)
     assert lines["ERROR"].startswith("rendering failed: ") and expect in lines["ERROR"], lines
@@ -66,6 +69,6 @@ def test_a_mujoco_gl_that_cannot_render_is_refused_in_one_line(value, late, expe
 def test_an_unknown_mujoco_gl_before_mujocos_import_is_mujocos_own_refusal():
     """cone_mj patches no import (issue 38): mujoco itself refuses the value when it is imported."""
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    out = subprocess.run([sys.executable, "-c", SCRIPT, "cone_mj first"], env={**env, "MUJOCO_GL": "nonsense"},
-                         capture_output=True, text=True, timeout=120)
+    cmd, env = [sys.executable, "-c", SCRIPT, "cone_mj first"], {**env, "MUJOCO_GL": "nonsense"}
+    out = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
     assert out.returncode == 1 and "invalid value for environment variable MUJOCO_GL: nonsense" in out.stderr
