@@ -268,3 +268,39 @@ def test_one_line_of_an_empty_or_multiline_message():
     assert one_line(ValueError("\n  first\nsecond\n")) == "first"
     assert last_line(RuntimeError("Traceback\n  File x\nValueError: bad\n")) == "ValueError: bad"
     assert error_line(RuntimeError("boom\n  at x\nValueError: bad")) == "boom; ValueError: bad"
+
+
+def file_name_literals(source: str, names: set[str]) -> list[int]:
+    """Lines where a string literal (not a docstring, not a piece of an f-string) is one of `names`."""
+    tree = ast.parse(source)
+    skip = set()
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and body:
+            if isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+                skip.add(id(body[0].value))
+        if isinstance(node, ast.JoinedStr):
+            skip.update(id(v) for v in node.values)
+    return sorted(
+        n.lineno
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Constant) and n.value in names and id(n) not in skip
+    )
+
+
+def test_run_directory_file_names_have_one_home():
+    """rundir/files.py names the files of a run directory (and Hydra's in it); no other module spells one as a
+    string literal (docstrings and comments may name them)."""
+    from cone_mj.rundir import files
+
+    values = [v for k, v in vars(files).items() if k.isupper() and isinstance(v, str) and k != "TMP_SUFFIX"]
+    names = {*values, *(Path(v).name for v in values), *files.HYDRA_FILES}
+    spelled = [
+        f"{p.relative_to(PKG.parent)}:{n}"
+        for p in PKG.rglob("*.py")
+        if p != PKG / "rundir" / "files.py"
+        for n in file_name_literals(p.read_text(), names)
+    ]
+    assert spelled == []
+    seen = '"""summary.json"""\nx = "summary.json"\ny = f"{x}.lock"\nz = run / ".hydra"\n'
+    assert file_name_literals(seen, names) == [2, 4]  # the check sees them
