@@ -9,11 +9,11 @@ from pathlib import Path
 
 import numpy as np
 
-from cone_mj.analysis.discovery import CONFIG, LoadError
+from cone_mj.analysis.discovery import LoadError
 from cone_mj.analysis.results import _config
 from cone_mj.core.checks import one_line
 from cone_mj.rundir.best_team import read_best_team
-from cone_mj.rundir.files import BEST_TEAM
+from cone_mj.rundir.files import BEST_TEAM, CONFIG
 from cone_mj.rundir.settings import ConfigError, setup
 
 

@@ -56,7 +56,7 @@ class Context:
 def sweep_of(run_dir: Path) -> str | None:
     """The sweep directory a job's run directory lies in (it holds multirun.yaml), as a name; None otherwise."""
     parent = run_dir.resolve().parent
-    if not (parent / "multirun.yaml").is_file():
+    if not (parent / rundir.files.MULTIRUN).is_file():
         return None
     try:
         return str(parent.relative_to(Path.cwd().resolve()))
