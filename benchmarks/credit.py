@@ -67,8 +67,8 @@ def source_setups(methods, overrides, runs):
     """(label, generation, Setup, state_dict or None) for each fresh method and each run directory's checkpoint."""
     from cone_mj import rundir
     from cone_mj.experiment.cli import validate
+    from cone_mj.resolve.setup import setup
     from cone_mj.rundir import checkpoint
-    from cone_mj.rundir.settings import setup
 
     for name in methods:
         yield name, 0, validate(["protocol=lab", f"method={name}", "seed=0", *overrides])[1], None

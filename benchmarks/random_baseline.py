@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.core.layout import CONTROLLER_GENES
+from cone_mj.core.seeds import heldout_seeds
 from cone_mj.experiment.cli import validate
-from cone_mj.rundir.heldout import heldout_seeds
 
 
 def main(argv=None) -> dict:

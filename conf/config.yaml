@@ -1,6 +1,6 @@
 # cone-mj: evolve a predator team with one method on one task (SPEC §7-8). `cone-mj --help` lists the overrides.
 defaults:
-  - config_schema   # the structured schema (cone_mj.experiment.schema.Config): unknown keys and bad types fail
+  - config_schema   # the structured schema (cone_mj.resolve.config_schema.Config): unknown keys and bad types fail
   - method: cone
   - task: pursuit
   - protocol: quick

@@ -20,9 +20,10 @@ LAYERS = {
     "tasks": {"core", "world"},
     "evaluate": {"core", "world", "control", "tasks"},
     "env": {"core", "world", "control", "tasks"},
-    "rundir": {"core", "world", "control", "tasks", "evaluate", "evo"},
-    "analysis": {"core", "world", "control", "tasks", "evaluate", "evo", "rundir"},
-    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "analysis"},
+    "rundir": {"core"},
+    "resolve": {"core", "world", "control", "tasks", "evaluate", "evo"},
+    "analysis": {"core", "world", "control", "tasks", "evaluate", "evo", "rundir", "resolve"},
+    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "resolve", "analysis"},
 }
 # the campaign tools, above the runner and the read side
 LAYERS["campaign"] = {"experiment", *LAYERS["experiment"]}

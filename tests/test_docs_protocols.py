@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from cone_mj.evo.params import EvoParams
-from cone_mj.experiment.schema import ProtocolConfig
+from cone_mj.resolve.config_schema import ProtocolConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 PROTOCOLS = sorted(p.stem for p in (ROOT / "conf" / "protocol").glob("*.yaml"))

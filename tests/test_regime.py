@@ -12,8 +12,8 @@ import pytest
 
 from cone_mj.analysis.baselines import random_teams
 from cone_mj.control import HeuristicPredator, PredatorNet
+from cone_mj.core.seeds import heldout_seeds
 from cone_mj.experiment.cli import validate
-from cone_mj.rundir.heldout import heldout_seeds
 from cone_mj.world.config import SENSOR_RANGE
 from cone_mj.world.sensors import light_readings
 from cone_mj.world.world import World

@@ -19,7 +19,7 @@ BASELINES = ("heuristic", "random")
 
 def heldout(setup, lifetimes: int | None = None) -> np.ndarray:
     """The evaluation seeds of a run's held-out test."""
-    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 
     return heldout_seeds(setup.seed, lifetimes or TEST_LIFETIMES)
 

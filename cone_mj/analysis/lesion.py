@@ -62,7 +62,7 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
     """A run's best team on its held-out lifetimes, unlesioned and lesioned: capture fitness (iterations with the
     prey immobilized, the paper's fitness) of each, the percentage, and the share of predator-iterations switched."""
     from cone_mj.analysis.video import load_best_team, replay
-    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 
     best = load_best_team(run_dir)
     seeds = heldout_seeds(best.setup.seed, lifetimes or TEST_LIFETIMES)

@@ -119,7 +119,7 @@ def composition(roles: np.ndarray, mask: np.ndarray, n_roles: int = len(ROLES)) 
 def team_roles(run_dir, lifetimes: int | None = None, iterations: int | None = None, controller=None) -> dict:
     """Replay a run's best team on its held-out lifetimes and label them: trace, roles, mask, evaluator, result."""
     from cone_mj.analysis.video import load_best_team, replay
-    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 
     best = load_best_team(run_dir)
     seeds = [int(s) for s in heldout_seeds(best.setup.seed, lifetimes or TEST_LIFETIMES)]

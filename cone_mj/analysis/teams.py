@@ -1,4 +1,4 @@
-"""A run's best team with the Setup rebuilt from its config.yaml (`cone_mj.rundir.settings`: the evaluator and
+"""A run's best team with the Setup rebuilt from its config.yaml (`cone_mj.resolve.setup`: the evaluator and
 method the run itself used), so the read side replays or scores it in the run's own task and settings."""
 
 from __future__ import annotations
@@ -12,9 +12,10 @@ import numpy as np
 from cone_mj.analysis.discovery import LoadError
 from cone_mj.analysis.results import _config
 from cone_mj.core.checks import one_line
+from cone_mj.resolve.config_error import ConfigError
+from cone_mj.resolve.setup import setup
 from cone_mj.rundir.best_team import read_best_team
 from cone_mj.rundir.files import BEST_TEAM, CONFIG
-from cone_mj.rundir.settings import ConfigError, setup
 
 
 @dataclass

@@ -23,7 +23,7 @@ class RunTeam:
     """A run's best team and its Setup (task, evaluator factory) rebuilt from its config.yaml, ready to replay."""
 
     run_dir: Path
-    setup: object  # cone_mj.rundir.settings.Setup
+    setup: object  # cone_mj.resolve.setup.Setup
     team: np.ndarray  # (n_predators, controller_genes), default 144
 
     def evaluator(self, n_epochs: int | None = None, iterations: int | None = None):
@@ -39,7 +39,7 @@ class RunTeam:
 
     def default_seed(self) -> int:
         """The evaluation seed of the run's first held-out lifetime (summary.json's test)."""
-        from cone_mj.rundir.heldout import heldout_seeds
+        from cone_mj.core.seeds import heldout_seeds
 
         return int(heldout_seeds(self.setup.seed)[0])
 

@@ -15,6 +15,7 @@ import numpy as np
 # spawn keys under the run seed (apart from each other)
 METHOD_KEY, EVAL_KEY, VALIDATION_KEY = 0, 1, 2  # the method's Generator, the evaluations, validation
 HELDOUT_KEY = 0x7E57  # the held-out test (summary.json) and every replay of the best team
+TEST_LIFETIMES = 10  # held-out lifetimes on which summary.json reports the best team
 RANDOM_TEAMS_KEY = 0xBA5E  # the baselines' random teams
 NOISE_KEY = 1  # under an epoch's sequence: the controller noise seed
 PREY_SALT = np.uint64(0x5EED)  # the prey's noise seed is the epoch's controller noise seed ^ this
@@ -39,7 +40,7 @@ def validation_seeds(seed: int, n: int) -> np.ndarray:
     return ss.generate_state(n, dtype=np.uint64) if n else np.zeros(0, dtype=np.uint64)
 
 
-def heldout_seeds(seed: int, n: int) -> np.ndarray:
+def heldout_seeds(seed: int, n: int = TEST_LIFETIMES) -> np.ndarray:
     """Evaluation seeds of the held-out test, from the run seed, apart from every evolution seed."""
     return np.random.SeedSequence(entropy=int(seed), spawn_key=(HELDOUT_KEY,)).generate_state(n, np.uint64)
 

@@ -47,7 +47,7 @@ class Method:
             params = dataclasses.replace(params, **overrides)
         if not isinstance(params, self.Params):
             raise ValueError(f"{self.name} needs {self.Params.__name__}, got {type(params).__name__}")
-        checks.integer("seed", seed, 0)
+        checks.run_seed("seed", seed)
         self.params, self.seed = params, int(seed)
         self.state = self._initial_state(method_rng(self.seed))
         self._reset_generation()

@@ -18,11 +18,19 @@ _FIELD_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES, "cred
 
 
 @dataclasses.dataclass(frozen=True)
+class BudgetShare:
+    """`population_size=BudgetShare(scale)`: the method's share of the equal budget at `scale` x the paper's
+    populations (protocol.population_scale), computed once, as the Params are built; None is BudgetShare(1.0)."""
+
+    scale: float = 1.0
+
+
+@dataclasses.dataclass(frozen=True)
 class EvoParams:
     """Static settings shared by all methods; every default is SPEC §5 / Table 3."""
 
     n_predators: int
-    population_size: int | None = None  # genotypes per population; None: the equal budget (population_for())
+    population_size: int | None = None  # genotypes per population; None (or a BudgetShare): the equal budget
     elite_fraction: float = 0.25  # Table 3 (Sect. 3.3.4 says 20 %)
     mutation_p: float = 0.05  # burst mutation probability per gene
     mutation_scale: float = 0.3  # Cauchy scale
@@ -64,8 +72,9 @@ class EvoParams:
         checks.real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
         checks.integer("trials", self.trials, 1, 1000)
         checks.integer("validation_lifetimes", self.validation_lifetimes, 0, 1000)
-        if self.population_size is None:
-            object.__setattr__(self, "population_size", self.population_for())
+        if self.population_size is None or isinstance(self.population_size, BudgetShare):
+            scale = 1.0 if self.population_size is None else self.population_size.scale
+            object.__setattr__(self, "population_size", self.population_for(scale))
         checks.integer("population_size", self.population_size, 1)
         checks.real("mutation_p", self.mutation_p, 0.0, 1.0)
         checks.real("mutation_scale", self.mutation_scale, 0.0, math.inf, open_low=True)

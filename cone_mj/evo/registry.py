@@ -117,13 +117,26 @@ def get(name: str) -> MethodEntry:
     return methods()[key]
 
 
-def make_method(name: str, seed: int = 0, **params) -> Method:
-    """A method by registered name (cne, ccga, mesp, cone, an ablation cone-1..cone-4, or an entry point's)."""
-    entry = get(name)
+def _with_fixed(entry: MethodEntry, params: dict) -> dict:
+    """The given parameters and those the name fixes; ValueError when a given one contradicts a fixed one."""
     clash = {k for k in entry.fixed if k in params and params[k] != entry.fixed[k]}
     if clash:
         raise ValueError(f"{entry.name} fixes {', '.join(sorted(clash))}; do not override it")
-    return entry.cls(seed=seed, **{**params, **entry.fixed})
+    return {**params, **entry.fixed}
+
+
+def make_method(name: str, seed: int = 0, **params) -> Method:
+    """A method by registered name (cne, ccga, mesp, cone, an ablation cone-1..cone-4, or an entry point's)."""
+    entry = get(name)
+    return entry.cls(seed=seed, **_with_fixed(entry, params))
+
+
+def make_params(name: str, **params) -> EvoParams:
+    """A registered method's Params, checked and sized, without building the Method (no arrays): what the runner
+    validates a config with and then hands the Method it runs (`population_size=BudgetShare(scale)` for the
+    method's share of the budget at a scale)."""
+    entry = get(name)
+    return entry.Params(**_with_fixed(entry, params))
 
 
 def default_population_size(name: str, n_predators: int, **params) -> int:

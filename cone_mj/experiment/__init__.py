@@ -14,6 +14,6 @@
 from __future__ import annotations
 
 from cone_mj.experiment.plan import ConfigError, Plan, plan
-from cone_mj.experiment.schema import Config
+from cone_mj.resolve.config_schema import Config
 
 __all__ = ["Config", "ConfigError", "Plan", "plan"]

@@ -28,7 +28,7 @@ def group_options(group: str) -> tuple[str, ...]:
 
         return tuple(PREY_POLICIES)
     if group == "eval":
-        from cone_mj.experiment.pools import POOLS
+        from cone_mj.experiment.pool_choice import POOLS
 
         return tuple(POOLS)
     if group == "logger":

@@ -1,12 +1,12 @@
 """From a composed config to a `Plan`: everything one run needs, resolved and checked (SPEC §7).
 
-Every value is checked once, by its owner: the world and task options by
-WorldConfig/TaskSpec (through the task registry), the method's by its Params,
-the prey by its loader, all through `cone_mj.rundir.settings` (which the read
-side uses to rebuild a run's evaluator), the pool by its entry in
-`experiment/pools.py`; this module checks only the runner's own keys (schema
-types, generations, seed, workers) and maps an owner's `CheckError` to the
-config key the user typed.
+Every value is checked once, by its owner: the keys and their types by the
+schema, the world and task options by WorldConfig/TaskSpec (through the task
+registry), the method's by its Params, the prey by its loader, all through
+`cone_mj.resolve` (which the read side uses to rebuild a run's evaluator),
+the pool by its entry in `experiment/pool_choice.py`; this module checks only
+the runner's own keys (generations, seed, workers) and maps an owner's
+`CheckError` to the config key the user typed.
 """
 
 from __future__ import annotations
@@ -17,12 +17,13 @@ from cone_mj.analysis.identity import RESULT_KEYS
 from cone_mj.core import checks
 from cone_mj.core.checks import one_line
 from cone_mj.experiment import loggers
-from cone_mj.experiment.pools import checked_pool
-from cone_mj.experiment.schema import structured, to_plain
-from cone_mj.rundir.config import task_tag
-from cone_mj.rundir.settings import ConfigError, Setup, check, make_factory, setup
+from cone_mj.experiment.pool_choice import checked_pool
+from cone_mj.experiment.schema import to_plain
+from cone_mj.resolve.config_error import ConfigError, check
+from cone_mj.resolve.config_schema import typed
+from cone_mj.resolve.setup import Setup, resolved
+from cone_mj.resolve.task import make_factory, task_tag
 
-SEED_MAX = 2**63 - 1  # seeds travel as int64 (checkpoints, best_team.npz)
 # the protocol's sizes a researcher would not reach (docs/protocols.md): beyond them a run or a generation never ends
 SIZE_MAX = {"generations": 1_000_000, "n_epochs": 10_000}  # 2,000 and 1,000 x the paper's 500 and 10
 
@@ -67,11 +68,11 @@ def unknown_key(error) -> ConfigError:
 
 
 def _typed(data) -> dict:
-    """Plain data checked against the schema (unknown keys, wrong types), as a plain dict."""
+    """Plain data checked against the schema (unknown keys, wrong types), as a plain dict in today's keys."""
     from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
     try:
-        return to_plain(structured(data))
+        return typed(data)
     except (ConfigAttributeError, ConfigKeyError) as e:
         raise unknown_key(e) from None
     except OmegaConfBaseException as e:
@@ -84,7 +85,7 @@ def check_runner_keys(data: dict) -> None:
     for key, most in SIZE_MAX.items():
         check(f"protocol.{key}", checks.integer, p[key], 1, most)
     check("protocol.population_scale", checks.real, p["population_scale"], 0.0, 1.0, open_low=True)
-    check("seed", checks.integer, data["seed"], 0, SEED_MAX)
+    check("seed", checks.run_seed, data["seed"])
     check("workers", checks.integer, data["workers"], 0, null="one per core")
     check("protocol.idle_exclusion", checks.boolean, p["idle_exclusion"])
     check("idle_exclusion", checks.boolean, data["idle_exclusion"], null="the protocol's")
@@ -100,8 +101,18 @@ def plan(cfg) -> Plan:
     data = _typed(cfg if isinstance(cfg, dict) else to_plain(cfg))
     ev = data["eval"]
     check_runner_keys(data)
-    pool = checked_pool(ev)  # where evaluations run (experiment/pools.py)
-    factory = make_factory(data)  # the task and the prey; then the method (rundir/settings.py)
-    return setup(data, factory, cls=Plan, generations=data["protocol"]["generations"], pool=pool.name,
-                 workers=ev["workers"], chunks_per_worker=ev["chunks_per_worker"], address=ev["address"],
-                 render=bool(data["render"]), nworld=ev["nworld"], **pool.resolve(ev, factory.spec()))  # fmt: skip
+    pool = checked_pool(ev)  # where evaluations run (experiment/pool_choice.py)
+    factory = make_factory(data)  # the task and the prey (resolve/task.py)
+    placed = pool.resolve(ev, factory.spec())  # what the pool needs the task for (warp: the device)
+    setup = resolved(data, factory)  # then the method, its Params built once (resolve/method_params.py)
+    return Plan(
+        **vars(setup),  # the Setup's fields, then where and how long the run goes
+        generations=data["protocol"]["generations"],
+        pool=pool.name,
+        workers=ev["workers"],
+        chunks_per_worker=ev["chunks_per_worker"],
+        address=ev["address"],
+        render=bool(data["render"]),
+        nworld=ev["nworld"],
+        **placed,
+    )

@@ -23,7 +23,7 @@ from cone_mj.core.checks import error_line
 from cone_mj.core.progress import Progress
 from cone_mj.experiment import loggers, stopping
 from cone_mj.experiment.plan import Plan
-from cone_mj.experiment.pools import POOLS
+from cone_mj.experiment.pool_choice import POOLS
 from cone_mj.experiment.summary import finish
 from cone_mj.rundir import best_team, checkpoint, metrics
 

@@ -11,11 +11,11 @@ import numpy as np
 from cone_mj import rundir
 from cone_mj.core import versions
 from cone_mj.core.progress import duration
+from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 from cone_mj.experiment import run_figures
 from cone_mj.experiment.plan import Plan
-from cone_mj.experiment.pools import POOLS
+from cone_mj.experiment.pool_choice import POOLS
 from cone_mj.rundir import best_team, metrics
-from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
 
 
 def heldout_test(plan: Plan, method) -> dict | None:

@@ -28,7 +28,7 @@ def test_every_stream_gives_the_numbers_it_gave_before_the_move():
 
 
 def test_the_callers_use_the_one_home():
-    from cone_mj.rundir.heldout import TEST_LIFETIMES, heldout_seeds
+    from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 
     np.testing.assert_array_equal(heldout_seeds(3), seeds.heldout_seeds(3, TEST_LIFETIMES))
     assert seeds.evaluation_seeds(1, 0, 0, 0).shape == (0,) and 0 <= seeds.fresh_seed() < 2**32

@@ -4,8 +4,9 @@ half-made run directory before)."""
 import pytest
 
 from cone_mj.core.checks import CheckError
+from cone_mj.core.memory import available_bytes
 from cone_mj.evo.registry import get
-from cone_mj.rundir import memory
+from cone_mj.resolve.method_params import check_fits
 
 from .helpers import cli
 
@@ -26,10 +27,10 @@ def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, why,
 
 def test_the_estimate_names_the_larger_part_and_passes_what_fits():
     params = get("cne").Params(n_predators=3, population_size=146)
-    memory.check_fits(params, 10, "method.population_size", available=10**9)  # the paper's sizes fit in 1 GB
+    check_fits(params, 10, "method.population_size", available=10**9)  # the paper's sizes fit in 1 GB
     with pytest.raises(CheckError, match=r"^protocol\.n_epochs=1000 is not allowed"):  # 37 MB of epochs, 2 MB of genes
-        memory.check_fits(params, 1000, "method.population_size", available=10**7)
+        check_fits(params, 1000, "method.population_size", available=10**7)
     big = get("cne").Params(n_predators=3, population_size=10**6)
     with pytest.raises(CheckError, match=r"^protocol\.population_scale=1000000 is not allowed"):
-        memory.check_fits(big, 1, "protocol.population_scale", available=10**9)
-    assert memory.available_bytes() > 0
+        check_fits(big, 1, "protocol.population_scale", available=10**9)
+    assert available_bytes() > 0

@@ -7,7 +7,7 @@ from cone_mj.evaluate.pools.shared import MAX_WORKERS_PER_CORE, default_workers
 from cone_mj.experiment import run
 from cone_mj.experiment.cli import UsageError, validate
 from cone_mj.experiment.groups import group_options
-from cone_mj.experiment.pools import POOLS
+from cone_mj.experiment.pool_choice import POOLS
 
 
 def test_the_eval_group_is_the_pool_table():
@@ -36,7 +36,7 @@ def test_a_pools_own_packages_are_recorded_in_versions_json(tmp_path):
     """eval=warp's numbers depend on mujoco-warp and warp-lang too: its runs record them (issue 21)."""
     import json
 
-    from cone_mj.experiment.pools import POOLS
+    from cone_mj.experiment.pool_choice import POOLS
     from cone_mj.rundir import write_versions
 
     assert POOLS["warp"].packages == ("mujoco-warp", "warp-lang") and POOLS["local"].packages == ()

@@ -8,8 +8,8 @@ import json
 import imageio_ffmpeg
 import numpy as np
 
+from cone_mj.core.seeds import heldout_seeds
 from cone_mj.experiment.summary import format_summary
-from cone_mj.rundir.heldout import heldout_seeds
 from tests.experiment.helpers import cli, run_dirs
 
 # render is on by default; a generation of 1 epoch x 20 iterations a lifetime

@@ -1,6 +1,6 @@
 """Every file the runner writes into a run directory is written whole or not at all (files.atomic_write): a disk
 that fills up halfway through a write leaves the previous file intact (or none: never a 0-byte config.yaml) and
-no temporary file; an earlier version's config is migrated with the schema's own defaults."""
+no temporary file."""
 
 import errno
 import json
@@ -70,19 +70,3 @@ def test_no_file_of_a_new_run_is_left_empty_or_partial_on_a_full_disk(tmp_path, 
     assert json.loads((tmp_path / files.VERSIONS).read_text())["python"]
     with pytest.raises(FileExistsError):  # a run never replaces its config
         config.write_config(tmp_path, {"seed": 1})
-
-
-def test_migrate_fills_an_earlier_configs_keys_with_the_schemas_defaults():
-    from cone_mj.experiment.schema import Config, ProtocolConfig, to_plain
-
-    protocol = ProtocolConfig(name="quick", generations=1, n_epochs=1, iterations=1, arena_side=1.0)
-    today = to_plain(Config(protocol=protocol))
-    for group, keys in config.FILLED.items():
-        assert {k: today[group][k] for k in keys} == keys, group
-    assert {k: today[k] for k in config.FILLED_TOP} == config.FILLED_TOP
-    old = {"seed": 3, "method": {"name": "cne"}, "task": {"name": "pursuit", "team_type": 4},
-           "protocol": {"name": "quick", "n_epochs": 2}, "prey": {"name": "evolved"}, "eval": {"backend": "local"}}
-    new = config.migrate(old)
-    assert new["eval"] == {"pool": "local"} and new["task"]["team_type"] == 4 and new["seed"] == 3
-    assert new["protocol"]["approach_rule"] == "kth" and new["protocol"]["physics"] == "wheels"
-    assert config.migrate(new) == new and old["protocol"] == {"name": "quick", "n_epochs": 2}  # the input stays

@@ -34,7 +34,7 @@ BUILD = """
 import numpy as np
 import cone_mj
 from cone_mj.evaluate.factory import EvaluatorFactory
-from cone_mj.rundir.config import task_tag
+from cone_mj.resolve.task import task_tag
 from cone_mj.tasks import TASK_NAMES, ALL_TASKS, get_task
 from cone_mj.tasks.registry import SELECTORS, TASKS
 

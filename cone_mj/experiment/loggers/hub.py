@@ -13,9 +13,9 @@ from cone_mj import rundir
 from cone_mj.core import checks, messages
 from cone_mj.core.checks import error_line
 from cone_mj.experiment.loggers.values import params, scalars, test_scalars
+from cone_mj.resolve.config_error import ConfigError
+from cone_mj.resolve.config_error import check as check_key
 from cone_mj.rundir import metrics
-from cone_mj.rundir.settings import ConfigError
-from cone_mj.rundir.settings import check as check_key
 
 LOGGERS = ("csv", "tensorboard", "mlflow", "wandb")  # conf/logger/<name>.yaml; csv: the run directory alone
 MIRRORS = ("tensorboard", "mlflow", "wandb")  # each the name of its module here and of the package it needs

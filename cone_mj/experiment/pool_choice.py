@@ -1,6 +1,6 @@
-"""The evaluation pools (conf/eval/<name>.yaml): one table, name -> its checks of the eval.* keys and how to build
-it, read by the config groups (groups.py), the planner (plan.py) and the runner (run.py). The worker count is
-checked here, once per run, before any process starts."""
+"""What eval= may choose (conf/eval/<name>.yaml): one table, name -> a `PoolChoice`, its checks of the eval.* keys
+and how to build its pool (cone_mj.evaluate.pools), read by the config groups (groups.py), the planner (plan.py)
+and the runner (run.py). The worker count is checked here, once per run, before any process starts."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from cone_mj.core import checks
 from cone_mj.evaluate.warp_device import WARP_PACKAGES  # a name only: importing it loads no Warp
-from cone_mj.rundir.settings import ConfigError, check
+from cone_mj.resolve.config_error import ConfigError, check
 
 # what ray.init(address=...) accepts: an existing cluster (auto, local), its GCS (host:port) or a Ray client
 _RAY_ADDRESS = re.compile(r"auto|local|(ray://)?(\[[0-9A-Fa-f:]+\]|[A-Za-z0-9][A-Za-z0-9._-]*):[0-9]{1,5}")
@@ -84,9 +84,9 @@ def _build_warp(plan):
 
 
 @dataclass(frozen=True)
-class Pool:
-    """Where evaluations run: `check(eval)` checks the eval.* keys this pool reads, `resolve(eval, task)` the
-    Plan fields it needs the task for (warp: the device), `build(plan)` starts it."""
+class PoolChoice:
+    """A choice of where evaluations run: `check(eval)` checks the eval.* keys its pool reads, `resolve(eval, task)`
+    the Plan fields it needs the task for (warp: the device), `build(plan)` starts the pool."""
 
     name: str
     check: Callable[[dict], None]
@@ -96,19 +96,21 @@ class Pool:
 
 
 POOLS = {  # listing order: the local process pool, Ray actors, MuJoCo Warp (cone_mj.evaluate.pools.*)
-    "local": Pool("local", _local, _build_local),
-    "ray": Pool("ray", _ray, _build_ray),
-    "warp": Pool("warp", _warp, _build_warp, _warp_device, packages=WARP_PACKAGES),
+    "local": PoolChoice("local", _local, _build_local),
+    "ray": PoolChoice("ray", _ray, _build_ray),
+    "warp": PoolChoice("warp", _warp, _build_warp, _warp_device, packages=WARP_PACKAGES),
 }
 
 
-def checked_pool(ev: dict) -> Pool:
-    """The pool eval= names, with the keys every pool shares checked and no key of another pool set."""
+def checked_pool(ev: dict) -> PoolChoice:
+    """The choice eval= names, with the keys every pool shares checked and no key of another pool set."""
     check("eval.pool", checks.choice, ev["pool"], tuple(POOLS))
     check("eval.nworld", checks.integer, ev["nworld"], 1, null="the device's default")
     for key, (owner, unset) in _OWN_KEYS.items():
         if ev[key] != unset and ev["pool"] != owner:
-            raise ConfigError(f"eval.{key}={ev[key]!r} is not allowed with eval={ev['pool']}: it is for eval={owner}")
+            raise ConfigError(
+                f"eval.{key}={ev[key]!r} is not allowed with eval={ev['pool']}: it is for eval={owner}"
+            )
     check("eval.chunks_per_worker", checks.integer, ev["chunks_per_worker"], 1)
     pool = POOLS[ev["pool"]]
     pool.check(ev)
