@@ -1,11 +1,12 @@
-"""A campaign's queue with git: each pinned commit's worktree made before the queue starts, and with `--commit`
-each collected run committed as it lands (its folder alone, its held-out figures in the message), so a campaign
-whose machines do not outlive their sessions loses no finished run to a session that ends before someone commits.
+"""A campaign's queue with git: each pinned commit's worktree made before the queue starts, and with
+`--commit` each collected run committed as it lands (its folder alone, its held-out figures in the message),
+so a campaign whose machines do not outlive their sessions loses no finished run to a session that ends before
+someone commits.
 
     python tools/campaign.py docs/results/<campaign>/campaign.yaml --work DIR [--commit] [the queue's options]
 
-cone_mj never runs git (docs/experiments.md, "Campaigns that outlive a session"): this script is where a campaign
-does, around the library's queue (`python -m cone_mj.campaign.queue`, whose options it passes on).
+cone_mj never runs git (docs/experiments.md, "Campaigns that outlive a session"): this script is where a
+campaign does, around the library's queue (`python -m cone_mj.campaign.queue`, whose options it passes on).
 """
 
 from __future__ import annotations
@@ -49,8 +50,8 @@ def worktree(repo: Path, work: Path, commit: str) -> Path:
 
 
 def commit(run: Path, text: str) -> str:
-    """Commit the run's folder, and nothing else the index holds, with `text`; one line saying what happened (a
-    failure, e.g. another git command holding the index, leaves the run collected for the person to commit)."""
+    """Commit the run's folder, and nothing else the index holds, with `text`; one line saying what happened
+    (a failure, e.g. another git command holding the index, leaves the run collected, to commit by hand)."""
     repo = repository(run)
     if repo is None:
         return f"{run}: not committed: it is in no git repository"
@@ -67,12 +68,18 @@ def commit(run: Path, text: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0],
-                                epilog="Every other option is the queue's: python -m cone_mj.campaign.queue --help")
+    p = argparse.ArgumentParser(
+        prog=PROG,
+        description=__doc__.split("\n\n")[0],
+        epilog="Every other option is the queue's: python -m cone_mj.campaign.queue --help",
+    )
     p.add_argument("spec", help="the campaign's campaign.yaml (its runs/ folder sits beside it)")
     p.add_argument("--work", required=True, help="where the run directories, worktrees and logs go")
-    p.add_argument("--commit", action="store_true",
-                   help="commit each collected run (its folder alone) with its held-out figures in the message")
+    p.add_argument(
+        "--commit",
+        action="store_true",
+        help="commit each collected run (its folder alone) with its held-out figures in the message",
+    )
     args, rest = p.parse_known_args(argv)
     folder, work = Path(args.spec).resolve().parent, Path(args.work).resolve()
     if args.commit and repository(folder) is None:
@@ -82,8 +89,11 @@ def main(argv: list[str] | None = None) -> int:
     def then(run: Path, experiment: str) -> str:
         return f"commit {commit(run, collected_line(folder.name, experiment, run))}"
 
-    return queue.main([args.spec, "--work", args.work, *rest], code=lambda c: worktree(folder, work, c),
-                      then=then if args.commit else None)
+    return queue.main(
+        [args.spec, "--work", args.work, *rest],
+        code=lambda c: worktree(folder, work, c),
+        then=then if args.commit else None,
+    )
 
 
 if __name__ == "__main__":

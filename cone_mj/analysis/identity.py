@@ -1,15 +1,27 @@
 """What identifies a run's result, once: the config keys that change it (`RESULT_KEYS`). The runner's resume
-check, the read side's identity columns, the tidy rebuild's checks and a campaign's job keys derive from it."""
+check, the read side's identity columns, the tidy rebuild's checks and a campaign's job keys follow it."""
 
 from __future__ import annotations
 
 from cone_mj.rundir.config import task_tag
 
-# the parts of a config that change results (a resumed run must match them); eval, workers, render, resume do not
+# the parts of a config that change results (a resumed run must match them); not eval, workers, render, resume
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
 # the result keys as the read side's identity columns: a group's name and the fields a report splits it by
-RESULT_COLUMNS = ("method", "task", "team_type", "task_id", "task_tag", "protocol", "physics", "prey", "seed",
-                  "idle_exclusion", "approach_weight", "approach_rule")
+RESULT_COLUMNS = (
+    "method",
+    "task",
+    "team_type",
+    "task_id",
+    "task_tag",
+    "protocol",
+    "physics",
+    "prey",
+    "seed",
+    "idle_exclusion",
+    "approach_weight",
+    "approach_rule",
+)
 DEFAULT_APPROACH_RULE = "kth"  # runs written before protocol.approach_rule existed
 
 
@@ -20,17 +32,30 @@ def result_columns(config: dict) -> dict:
     t, p = config["task"], config["protocol"]
     idle, prey = config.get("idle_exclusion"), config.get("prey")
     return {
-        "method": config["method"]["name"], "task": t["name"], "team_type": t.get("team_type"),
-        "task_id": t.get("task_id"), "task_tag": task_tag(t), "protocol": p["name"], "physics": physics(config)[0],
-        "prey": prey.get("name") if isinstance(prey, dict) else prey, "seed": config["seed"],
+        "method": config["method"]["name"],
+        "task": t["name"],
+        "team_type": t.get("team_type"),
+        "task_id": t.get("task_id"),
+        "task_tag": task_tag(t),
+        "protocol": p["name"],
+        "physics": physics(config)[0],
+        "prey": prey.get("name") if isinstance(prey, dict) else prey,
+        "seed": config["seed"],
         "idle_exclusion": bool(p.get("idle_exclusion") if idle is None else idle),
-        "approach_weight": p.get("approach_weight"), "approach_rule": p.get("approach_rule", DEFAULT_APPROACH_RULE),
+        "approach_weight": p.get("approach_weight"),
+        "approach_rule": p.get("approach_rule", DEFAULT_APPROACH_RULE),
     }
 
 
 def job_key(config: dict) -> tuple:
-    """What a campaign tells its jobs apart by, of the result keys: the method and the parameters given, the seed,
-    the task tag, the protocol and its generations (credit=participations is another job than the default)."""
+    """What a campaign tells its jobs apart by, of the result keys: the method and the parameters given, the
+    seed, the task tag, the protocol and its generations (credit=participations is another job)."""
     params = tuple(sorted((str(k), str(v)) for k, v in dict(config["method"].get("params") or {}).items()))
-    return (config["method"]["name"], int(config["seed"]), task_tag(config["task"]), config["protocol"]["name"],
-            int(config["protocol"]["generations"]), params)
+    return (
+        config["method"]["name"],
+        int(config["seed"]),
+        task_tag(config["task"]),
+        config["protocol"]["name"],
+        int(config["protocol"]["generations"]),
+        params,
+    )

@@ -1,9 +1,9 @@
-"""Campaigns in the repository (SPEC §11): each finished run's small files under docs/results/<campaign>/runs/.
+"""Campaigns in the repository (SPEC §11): finished runs' small files in docs/results/<campaign>/runs/.
 
-`cone-mj-collect RUN_OR_SWEEP... --into docs/results/<campaign>/runs/<experiment>` copies what a report needs of
-every complete run (config, overrides, versions, metrics, summary, best team; never checkpoints or videos) into
-one folder per run, named `<method>_<task>_seed<N>`, so a campaign that moves between machines keeps its results
-and `cone-mj-report` regenerates from the repository alone. Collecting again is a no-op for runs already there.
+`cone-mj-collect RUN_OR_SWEEP... --into docs/results/<campaign>/runs/<experiment>` copies what a report needs
+of every complete run (config, overrides, versions, metrics, summary, best team; never checkpoints or videos)
+into one folder per run, named `<method>_<task>_seed<N>`, so a campaign that moves between machines keeps its
+results and `cone-mj-report` regenerates from the repository alone. Collecting again is a no-op.
 """
 
 from __future__ import annotations
@@ -17,11 +17,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-from cone_mj import rundir
 from cone_mj.analysis.discovery import LoadError, find_runs
 from cone_mj.core import messages
 from cone_mj.core.progress import spoken
 from cone_mj.rundir.files import OVERRIDES
+
+from cone_mj import rundir
 
 PROG = "cone-mj-collect"
 # what a committed run holds; each is small (best_team.npz: a few KB)
@@ -30,7 +31,7 @@ KEPT = (*NEEDED, OVERRIDES)
 
 
 def name_of(config: dict) -> str:
-    """`<method>_<task tag>_seed<N>`: a committed run's folder (unique within one experiment of a campaign)."""
+    """`<method>_<task tag>_seed<N>`: a committed run's folder (unique within a campaign's experiment)."""
     return f"{config['method']['name']}_{rundir.task_tag(config['task'])}_seed{config['seed']}"
 
 
@@ -48,7 +49,8 @@ def missing(run_dir: Path) -> list[str]:
 
 def _same(a: Path, b: Path) -> bool:
     return all(
-        (a / f).is_file() == (b / f).is_file() and (not (a / f).is_file() or filecmp.cmp(a / f, b / f, shallow=False))
+        (a / f).is_file() == (b / f).is_file()
+        and (not (a / f).is_file() or filecmp.cmp(a / f, b / f, shallow=False))
         for f in KEPT
     )
 
@@ -68,12 +70,16 @@ def collect(sources: list[str | Path], into: str | Path) -> tuple[list[Path], li
         name = run_name(d)
         target = into / name
         if any(n == name for _, n in plan):
-            raise ValueError(f"{d} and another source run are both {name}: collect them into different experiments")
+            raise ValueError(
+                f"{d} and another source run are both {name}: collect them into different experiments"
+            )
         if target.exists():
             if _same(d, target):
                 skipped.append(f"{d}: already collected as {target}")
                 continue
-            raise ValueError(f"{target} already holds another run than {d}: collect into another experiment folder")
+            raise ValueError(
+                f"{target} already holds another run than {d}: collect into another experiment folder"
+            )
         plan.append((d, name))
     into.mkdir(parents=True, exist_ok=True)
     for d, name in plan:
@@ -81,7 +87,9 @@ def collect(sources: list[str | Path], into: str | Path) -> tuple[list[Path], li
             with rundir.lock(d):  # a run still drawing its figures rewrites summary.json: wait for it to end
                 _copy(d, into, name)
         except rundir.Busy:
-            skipped.append(f"{d}: still running (its process holds the run directory); collect it when it ends")
+            skipped.append(
+                f"{d}: still running (its process holds the run directory); collect it when it ends"
+            )
             continue
         written.append(into / name)
     return written, skipped
@@ -104,7 +112,7 @@ def _copy(run_dir: Path, into: Path, name: str) -> None:
 
 def collected_line(campaign: str, experiment: str, run: Path) -> str:
     """'<campaign> campaign <experiment>: <run> collected (held-out capture 39.6 +- 39.86, 6 of 10 lifetimes;
-    wall 1 h 26 min)', from the run's summary.json (what it lacks is left out): a collected run's commit message."""
+    wall 1 h 26 min)', from the run's summary.json (what it lacks is left out): its commit message."""
     try:
         summary = json.loads((run / rundir.SUMMARY).read_text())
     except (OSError, ValueError):
@@ -112,8 +120,10 @@ def collected_line(campaign: str, experiment: str, run: Path) -> str:
     figures = []
     test = summary.get("test") if isinstance(summary, dict) else None
     try:
-        figures.append(f"held-out capture {test['capture_fitness']:.4g} +- {test['capture_fitness_sd']:.4g}, "
-                       f"{test['lifetimes_with_capture']} of {test['lifetimes']} lifetimes")
+        figures.append(
+            f"held-out capture {test['capture_fitness']:.4g} +- {test['capture_fitness_sd']:.4g}, "
+            f"{test['lifetimes_with_capture']} of {test['lifetimes']} lifetimes"
+        )
     except (TypeError, KeyError, ValueError):
         pass
     wall = summary.get("wall_seconds") if isinstance(summary, dict) else None
@@ -125,12 +135,23 @@ def collected_line(campaign: str, experiment: str, run: Path) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """The command line: exit 0 listing what it wrote, 2 with one line on bad input."""
-    parser = argparse.ArgumentParser(prog=PROG, description="Copy finished runs' small files (no checkpoints) "
-                                     "into a campaign folder that is committed with the repository.")  # fmt: skip
-    parser.add_argument("sources", nargs="*", metavar="RUN_OR_SWEEP", help="run or sweep directories (or globs)")
-    parser.add_argument("--into", required=True, help="the experiment folder, e.g. docs/results/regime/runs/h2")
-    parser.add_argument("--from-tidy", metavar="REPORT_DIR", help="rebuild the runs of a report's tidy CSVs "
-                        "(runs.csv, generations.csv, populations.csv) whose run directories are gone")  # fmt: skip
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Copy finished runs' small files (no checkpoints) "
+        "into a campaign folder that is committed with the repository.",
+    )
+    parser.add_argument(
+        "sources", nargs="*", metavar="RUN_OR_SWEEP", help="run or sweep directories (or globs)"
+    )
+    parser.add_argument(
+        "--into", required=True, help="the experiment folder, e.g. docs/results/regime/runs/h2"
+    )
+    parser.add_argument(
+        "--from-tidy",
+        metavar="REPORT_DIR",
+        help="rebuild the runs of a report's tidy CSVs "
+        "(runs.csv, generations.csv, populations.csv) whose run directories are gone",
+    )
     args = parser.parse_args(argv)
     if bool(args.sources) == bool(args.from_tidy):
         messages.error("give either run or sweep directories or --from-tidy REPORT_DIR", PROG)

@@ -1,5 +1,6 @@
-"""How far a campaign's unfinished job is, for the queue's `--dry-run`: whether a live process runs it now, the
-generations done, their pace and the time left, so whoever picks the campaign up sees what is in flight."""
+"""How far a campaign's unfinished job is, for the queue's `--dry-run`: whether a live process runs it now,
+the generations done, their pace and the time left, so whoever picks the campaign up sees what is in
+flight."""
 
 from __future__ import annotations
 
@@ -16,9 +17,9 @@ RECENT = 10  # generations the pace is read from
 
 
 def running(run_dir: Path, proc_locks: Path = PROC_LOCKS) -> bool:
-    """True when a live process holds the run directory's lock. Read from the kernel's lock table, never by taking
-    the lock: a queue claiming the run at that instant would otherwise find it busy. False where there is no such
-    table (not Linux) or no lock file."""
+    """True when a live process holds the run directory's lock. Read from the kernel's lock table, never by
+    taking the lock: a queue claiming the run at that instant would otherwise find it busy. False where there
+    is no such table (not Linux) or no lock file."""
     try:
         st = (run_dir / rundir.LOCK).stat()
         table = proc_locks.read_text()
@@ -42,7 +43,8 @@ def _device_inode(parts: list[str]) -> tuple[int, int, int] | None:
 
 def summary(run_dir: Path) -> str:
     """How far the run is, from its metrics.csv and config.yaml, e.g. '4 of 50 generations done; 170 s a
-    generation, median of the last 4; about 2 h 10 min left'; what it cannot read is left out, never an error."""
+    generation, median of the last 4; about 2 h 10 min left'; what it cannot read is left out, never an
+    error."""
     try:
         metrics = pd.read_csv(run_dir / rundir.METRICS)
     except (OSError, pd.errors.EmptyDataError, pd.errors.ParserError):
@@ -54,7 +56,8 @@ def summary(run_dir: Path) -> str:
         total = None
     parts = [f"{done} of {total} generations done" if total else f"{done} generation{'s' * (done != 1)} done"]
     seconds = pd.to_numeric(metrics.get("seconds", pd.Series(dtype=float)), errors="coerce").dropna()
-    if not seconds.empty:  # the recent pace: a run's speed moves with the machine's load and the task's contacts
+    # the recent pace: a run's speed moves with the machine's load and the task's contacts
+    if not seconds.empty:
         pace = float(seconds.iloc[-RECENT:].median())
         parts.append(f"{pace:.0f} s a generation, median of the last {min(len(seconds), RECENT)}")
         if total and total > done:

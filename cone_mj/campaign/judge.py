@@ -1,13 +1,13 @@
 """Each hypothesis of a campaign judged from its report: `python -m cone_mj.campaign.judge SPEC --report DIR`.
 
 SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focus, against, family, margin}:
-family {methods: N, baselines: M}, the comparisons each question's Bonferroni threshold divides 0.05 by; margin
-{value: m}, the equivalence tests' margin in the value's units; both required) is judged on the
-report's runs.csv and baselines.csv (cone-mj-report's tidy runs and the baselines' rows): its runs are those committed under
-`runs/<experiment>/`, `against` names another folder of runs/ whose methods are the rivals (else the experiment's
-own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per verdict; `--value` judges
-another column (e.g. test_fitness, the training fitness on the held-out lifetimes) into DIR/verdicts_<value>.*,
-beside the capture verdicts, not over them.
+family {methods: N, baselines: M}, the comparisons each question's Bonferroni threshold divides 0.05 by;
+margin {value: m}, the equivalence tests' margin in the value's units; both required) is judged on the
+report's runs.csv and baselines.csv (cone-mj-report's tidy runs and the baselines' rows): its runs are those
+committed under `runs/<experiment>/`, `against` names another folder of runs/ whose methods are the rivals
+(else the experiment's own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per
+verdict; `--value` judges another column (e.g. test_fitness, the training fitness on the held-out lifetimes)
+into DIR/verdicts_<value>.*, beside the capture verdicts, not over them.
 """
 
 from __future__ import annotations
@@ -46,7 +46,8 @@ def rows_of(runs: pd.DataFrame, folder: str) -> pd.DataFrame:
     base = runs[runs["method"].isin(BASELINES) & runs["path"].map(folder_of).isna()]
     if mine.empty or base.empty:
         return mine
-    keys = [k for k in runs.columns if k in SHARED or k.startswith("protocol.")]  # what fixes held-out lifetimes
+    # what fixes held-out lifetimes
+    keys = [k for k in runs.columns if k in SHARED or k.startswith("protocol.")]
 
     def matches(b) -> bool:
         cols = [k for k in keys if pd.notna(b[k])]
@@ -66,16 +67,22 @@ class Judged:
 
 
 def needs(spec: dict, value: str, where: str = "") -> None:
-    """SpecError (one line) naming the first verdict block without its family (methods, baselines) or margin."""
+    """SpecError (one line) naming the first verdict block without its family (methods, baselines) or
+    margin."""
     for name, e in spec.items():
         block = e.get("verdict") or {}
         family = block.get("family") or {}
         for key in [k for k in FAMILY_KEYS if k not in family] if block else []:
-            raise SpecError(f"{where}experiment {name!r}: its verdict has no family.{key} (verdict: {{family: {{methods: N, "
-                            "baselines: M}}: the comparisons each question's Bonferroni threshold divides 0.05 by)")
+            raise SpecError(
+                f"{where}experiment {name!r}: its verdict has no family.{key} (verdict: {{family: "
+                "{methods: N, baselines: M}}: the comparisons each question's Bonferroni threshold divides "
+                "0.05 by)"
+            )
         if block and value not in (block.get("margin") or {}):
-            raise SpecError(f"{where}experiment {name!r}: its verdict has no margin for {value} (verdict: {{margin: "
-                            f"{{{value}: m}}}}: the equivalence tests' margin, in the value's units)")
+            raise SpecError(
+                f"{where}experiment {name!r}: its verdict has no margin for {value} (verdict: {{margin: "
+                f"{{{value}: m}}}}: the equivalence tests' margin, in the value's units)"
+            )
 
 
 def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
@@ -94,15 +101,23 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
         if rivals is not None:  # e.g. `cone [lab-team2]`, apart from the experiment's own cone
             rivals = rivals.assign(series=with_context(rivals["method"], block["against"]))
         try:
-            v = verdicts.judge(data, block.get("focus", "cone"), value, rivals, family=block["family"],
-                               margin=float(block["margin"][value]))  # fmt: skip
+            v = verdicts.judge(
+                data,
+                block.get("focus", "cone"),
+                value,
+                rivals,
+                family=block["family"],
+                margin=float(block["margin"][value]),
+            )
         except verdicts.FamilyError as err:
             raise SpecError(f"experiment {name!r}: verdict {err}") from None
         ran = pd.concat([data, rivals]) if rivals is not None else data
         ran = ran[~ran["method"].isin(BASELINES)]
         compared = [block.get("focus", "cone"), *v.pairs["b"]]
-        medians = [ran.loc[ran["series"] == s, "wall_seconds"].median() if "wall_seconds" in ran else math.nan
-                   for s in compared]  # fmt: skip
+        medians = [
+            ran.loc[ran["series"] == s, "wall_seconds"].median() if "wall_seconds" in ran else math.nan
+            for s in compared
+        ]
         hours = math.fsum(medians) / 3600 if medians and all(m == m for m in medians) else math.nan
         own = data[~data["method"].isin(BASELINES) & data["complete"].astype(bool)]
         spent = own["wall_seconds"].fillna(0) if "wall_seconds" in own else []
@@ -110,37 +125,55 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
     return out
 
 
-REGULATION_COLUMNS = ("run", "seed", "generations", "gst_first", "gst_last", "sst_first", "sst_last",
-                      "generations_with_pairs", "generations_recombining", "recombinations", "test_capture_fitness")
+REGULATION_COLUMNS = tuple(
+    "run seed generations gst_first gst_last sst_first sst_last generations_with_pairs "
+    "generations_recombining recombinations test_capture_fitness".split()
+)
 
 
 def markdown(judged, value: str, regulation: pd.DataFrame | None = None) -> str:
-    """verdicts.md: per experiment its verdict, the measured order (IQM, Shapiro-Wilk, KS), the family's tests,
-    the baselines and the regulation of its CONE runs (the report's regulation.csv rows of its folder)."""
-    lines = [f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n", verdicts.__doc__.split("\n\n")[1],
-             "\n", STATISTICS]
+    """verdicts.md: per experiment its verdict, the measured order (IQM, Shapiro-Wilk, KS), the family's
+    tests, the baselines and the regulation of its CONE runs (the report's regulation.csv rows of its
+    folder)."""
+    lines = [
+        f"# Verdicts ({value} of each run's best team; `{PROG}`)\n\n",
+        verdicts.__doc__.split("\n\n")[1],
+        "\n",
+        STATISTICS,
+    ]
     for j in judged:
         name, block, v, hours = j.name, j.block, j.verdict, j.hours_per_seed
-        lines += [f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n",
-                  f"Compute so far: {j.runs} complete runs, {j.core_hours:.1f} core-hours (their wall time, one core "
-                  "each).\n\n"]  # fmt: skip
+        lines += [
+            f"\n## {name}: {block.get('question', '')}\n\n**{v.sentence}**\n\n",
+            f"Compute so far: {j.runs} complete runs, {j.core_hours:.1f} core-hours (their wall time, one "
+            "core each).\n\n",
+        ]
         if v.seeds_needed is not None and math.isfinite(v.seeds_needed) and hours == hours:
-            lines += [f"Cost of that run: {v.seeds_needed:.0f} seeds x {hours:.2f} h (one median run of each of the "
-                      f"{len(v.pairs) + 1} compared methods, one core) = about {v.seeds_needed * hours:.0f} "
-                      "core-hours.\n\n"]  # fmt: skip
+            lines += [
+                f"Cost of that run: {v.seeds_needed:.0f} seeds x {hours:.2f} h (one median run of each of "
+                f"the {len(v.pairs) + 1} compared methods, one core) = about {v.seeds_needed * hours:.0f} "
+                "core-hours.\n\n"
+            ]
         if v.order.empty:
             continue
-        lines += ["Measured order (mean and sd over runs; IQM [95 % CI]; `shapiro_p`: Shapiro-Wilk, `ks_p`: the "
-                  "paper's KS, both empty below 3 runs or for a constant):\n\n", table(v.order),
-                  f"\nThe family's tests at 0.05/{v.family['comparisons'].max()} (the verdict reads the rows with "
-                  f"{block.get('focus', 'cone')}; `test`, `p`, `significant` decide):\n\n", table(v.family, SHOWN),
-                  "\nAgainst the baselines" + (f" at 0.05/{v.baselines['comparisons'].max()}" if not v.baselines.empty
-                                                else "") + ":\n\n",
-                  table(v.baselines, SHOWN) if not v.baselines.empty else "(no baseline rows in the report)\n"]  # fmt: skip
+        lines += [
+            "Measured order (mean and sd over runs; IQM [95 % CI]; `shapiro_p`: Shapiro-Wilk, `ks_p`: the "
+            "paper's KS, both empty below 3 runs or for a constant):\n\n",
+            table(v.order),
+            f"\nThe family's tests at 0.05/{v.family['comparisons'].max()} (the verdict reads the rows with "
+            f"{block.get('focus', 'cone')}; `test`, `p`, `significant` decide):\n\n",
+            table(v.family, SHOWN),
+            "\nAgainst the baselines"
+            + (f" at 0.05/{v.baselines['comparisons'].max()}" if not v.baselines.empty else "")
+            + ":\n\n",
+            table(v.baselines, SHOWN) if not v.baselines.empty else "(no baseline rows in the report)\n",
+        ]
         own = _regulation_of(regulation, name)
         if own is not None:
-            lines += ["\nCONE's regulation per run (the report's regulation.csv):\n\n",
-                      table(own, list(REGULATION_COLUMNS))]
+            lines += [
+                "\nCONE's regulation per run (the report's regulation.csv):\n\n",
+                table(own, list(REGULATION_COLUMNS)),
+            ]
     return "".join(lines)
 
 
@@ -152,22 +185,33 @@ def _regulation_of(regulation: pd.DataFrame | None, folder: str) -> pd.DataFrame
     return own if not own.empty else None
 
 
-STATISTICS = """
-The tests (docs/experiments.md, "Statistics"): `test`, `p`, `significant` decide: Welch's t, or the paired t over
-the seeds two series share when their runs are paired by construction (`pairing`: `continued`, one run's
-metrics.csv the other's first rows; `shared starts`, the same method, seed, task and protocol); `t`, `t_p`,
-`t_significant` are the paper's Student t; Mann-Whitney U is exact without ties and a permutation test with ties
-(`u_rule`); `tost_p` tests equivalence within +-`margin` (two one-sided Welch or paired t-tests, `equivalent` at the
-same threshold); `p_improvement`: P(a > b), ties half, with its 95 % bootstrap interval; IQM: the interquartile
-mean with its 95 % stratified bootstrap interval (percentile, 10,000 resamples).
-"""
+STATISTICS = (
+    "\n"
+    'The tests (docs/experiments.md, "Statistics"): `test`, `p`, `significant` decide: Welch\'s t, or '
+    "the paired t over\n"
+    "the seeds two series share when their runs are paired by construction (`pairing`: `continued`, "
+    "one run's\n"
+    "metrics.csv the other's first rows; `shared starts`, the same method, seed, task and protocol); "
+    "`t`, `t_p`,\n"
+    "`t_significant` are the paper's Student t; Mann-Whitney U is exact without ties and a permutation "
+    "test with ties\n"
+    "(`u_rule`); `tost_p` tests equivalence within +-`margin` (two one-sided Welch or paired t-tests, "
+    "`equivalent` at the\n"
+    "same threshold); `p_improvement`: P(a > b), ties half, with its 95 % bootstrap interval; IQM: the "
+    "interquartile\n"
+    "mean with its 95 % stratified bootstrap interval (percentile, 10,000 resamples).\n"
+)
 
-# the columns of verdicts.md's tables of tests (the statistics themselves, welch_t and paired_t, are in the report)
-SHOWN = ["a", "b", "comparisons", "n_a", "n_b", "mean_a", "mean_b", "threshold", "test", "n_pairs", "p", "significant",
-         "welch_p", "cohens_d", "p_improvement", "p_improvement_low", "p_improvement_high", "margin", "tost_p",
-         "equivalent", "t_p", "t_significant", "u", "u_p", "u_rule", "u_significant"]  # fmt: skip
+# the columns of verdicts.md's tables of tests (the statistics themselves, welch_t and paired_t, are in the
+# report)
+SHOWN = (
+    "a b comparisons n_a n_b mean_a mean_b threshold test n_pairs p significant welch_p cohens_d "
+    "p_improvement p_improvement_low p_improvement_high margin tost_p equivalent t_p t_significant u u_p "
+    "u_rule u_significant"
+).split()
 NEEDED = ("method", "path", "complete", "seed", "task_tag", "protocol")
-DEFAULT_VALUE = "test_capture_fitness"  # the paper's fitness, held out: the verdicts the campaign READMEs quote
+# the paper's fitness, held out: the verdicts the campaign READMEs quote
+DEFAULT_VALUE = "test_capture_fitness"
 
 
 def _read(path: Path, needed: tuple[str, ...]) -> pd.DataFrame:
@@ -199,7 +243,9 @@ def main(argv: list[str] | None = None) -> int:
             raise SpecError(f"{report}: no runs.csv there: give a cone-mj-report output folder")
         runs = _read(report / "runs.csv", (*NEEDED, args.value))
         if (report / "baselines.csv").is_file():  # the report keeps the baselines' rows apart
-            runs = pd.concat([runs, _read(report / "baselines.csv", (*NEEDED, args.value))], ignore_index=True)
+            runs = pd.concat(
+                [runs, _read(report / "baselines.csv", (*NEEDED, args.value))], ignore_index=True
+            )
         judged = judge_all(spec, runs, args.value)
         regulation = report / "regulation.csv"  # absent when no CONE run is in yet
         regulation = _read(regulation, ("path", *REGULATION_COLUMNS)) if regulation.is_file() else None
@@ -209,9 +255,20 @@ def main(argv: list[str] | None = None) -> int:
     if not judged:
         messages.error(f"no experiment of {args.spec} has a verdict block", PROG)
         return 2
-    table_ = pd.DataFrame([{"experiment": j.name, "verdict": j.verdict.word, "sentence": j.verdict.sentence,
-                            "seeds_needed": j.verdict.seeds_needed, "hours_per_seed": j.hours_per_seed,
-                            "runs": j.runs, "core_hours": j.core_hours} for j in judged])  # fmt: skip
+    table_ = pd.DataFrame(
+        [
+            {
+                "experiment": j.name,
+                "verdict": j.verdict.word,
+                "sentence": j.verdict.sentence,
+                "seeds_needed": j.verdict.seeds_needed,
+                "hours_per_seed": j.hours_per_seed,
+                "runs": j.runs,
+                "core_hours": j.core_hours,
+            }
+            for j in judged
+        ]
+    )
     stem = "verdicts" if args.value == DEFAULT_VALUE else f"verdicts_{args.value}"
     try:  # whole files or none (a full disk, a kill): the previous verdicts stay
         rundir.atomic_write(report / f"{stem}.md", markdown(judged, args.value, regulation).encode())

@@ -25,8 +25,8 @@ QUEUE_MARK = "campaign"
 
 
 def copy_run(src: Path, dest: Path) -> None:
-    """The run directory `src` (all but its lock and half-written files) as `dest`, whole or not at all: written
-    aside, then renamed over an older `dest`."""
+    """The run directory `src` (all but its lock and half-written files) as `dest`, whole or not at all:
+    written aside, then renamed over an older `dest`."""
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
     os.chmod(tmp, 0o755)
@@ -49,8 +49,8 @@ def _lock_and_half_written(_directory: str, names: list[str]) -> list[str]:
 
 
 def in_repository(path: Path) -> bool:
-    """Whether `path` (or the folder it would be made in) lies inside a git work tree: a `.git` above it (git is
-    never run)."""
+    """Whether `path` (or the folder it would be made in) lies inside a git work tree: a `.git` above it (git
+    is never run)."""
     for d in (path, *path.parents):
         if (d / ".git").exists():
             return True
@@ -76,7 +76,7 @@ def park(run_dir: Path, dest: Path) -> str:
 
 
 def unpark(parked: Path, dest: Path) -> Path:
-    """The parked run copied to `dest` under the work directory (an older run there is kept beside it, renamed)."""
+    """The parked run copied to `dest` under the work directory (an older run there is kept, renamed)."""
     if dest.exists():
         n = 1
         while dest.with_name(f"{dest.name}.superseded-{n}").exists():
@@ -95,8 +95,8 @@ def register(work: Path) -> Path:
 
 
 def stop_queues(work: Path, timeout: float = 600.0) -> list[int]:
-    """SIGTERM every live queue registered on `work` (it stops its runs after their last checkpoint) and wait for
-    them to end; the pids stopped. Stale pid files (a queue of a machine gone) are removed."""
+    """SIGTERM every live queue registered on `work` (it stops its runs after their last checkpoint) and wait
+    for them to end; the pids stopped. Stale pid files (a queue of a machine gone) are removed."""
     stopped = []
     for path in sorted(work.glob(QUEUE_PID.format(pid="*"))) if work.is_dir() else []:
         try:

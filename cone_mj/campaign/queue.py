@@ -1,156 +1,35 @@
-"""Continue a campaign from its spec: resume what was interrupted, start what is missing, collect what finished.
+"""Continue a campaign from its spec: resume what was interrupted, start what is missing, collect what
+finished.
 
 `python -m cone_mj.campaign.queue docs/results/<campaign>/campaign.yaml --work DIR` reads the spec (each
-experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's state
-(committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and runs the
-rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared queue, each from
-its commit's worktree (`--code COMMIT=DIR`, else DIR/src-<commit>), collecting each run as it finishes. A lane
-holds a job's lock file while it runs it, so a second queue on the same DIR takes the other jobs. SIGTERM (or
-Ctrl-C) stops the queue and its runs after their last checkpoint; `--park --park-dir DIR` stops it and copies the
-interrupted runs into DIR (storage that outlives the machine, never the repository: cone_mj.campaign.parking),
-from where the next queue given `--park-dir DIR`, on any machine, resumes them.
-A campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
+experiment's overrides, methods, seeds and the commit it runs from; none: this checkout), finds each job's
+state (committed under `runs/<experiment>/`, finished or interrupted somewhere under DIR, or not started) and
+runs the rest as one-worker runs in `--lanes` lanes that take the jobs in the spec's order from one shared
+queue, each from its commit's worktree (`--code COMMIT=DIR`, else DIR/src-<commit>), collecting each run as it
+finishes. A lane holds a job's lock file while it runs it, so a second queue on the same DIR takes the other
+jobs. SIGTERM (or Ctrl-C) stops the queue and its runs after their last checkpoint; `--park --park-dir DIR`
+stops it and copies the interrupted runs into DIR (storage that outlives the machine, never the repository:
+cone_mj.campaign.parking), from where the next queue given `--park-dir DIR`, on any machine, resumes them. A
+campaign that moves machines or outlives a session continues with the same command; `--dry-run` shows the
 plan. Nothing here runs git: `python tools/campaign.py` runs this queue after making the pinned commits'
-worktrees, and with `--commit` commits each collected run as it lands (its folder alone); without it committing
-stays with the person (`git add docs/results/<campaign>/runs`).
+worktrees, and with `--commit` commits each collected run as it lands (its folder alone); without it
+committing stays with the person (`git add docs/results/<campaign>/runs`).
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import dataclasses
-import fcntl
-import os
 import queue
-import shutil
 import signal
-import subprocess
 import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
 
-from cone_mj import rundir
 from cone_mj.campaign import in_flight, parking
+from cone_mj.campaign.lanes import PROG, Queue, Then, lane
 from cone_mj.campaign.spec import CampaignJob, SpecError, code_dirs, expand, read_spec, states
 from cone_mj.core import messages
-from cone_mj.core.checks import one_line
-
-PROG = "python -m cone_mj.campaign.queue"
-Then = Callable[[Path, str], str | None]  # after each collected run (its folder, its experiment): a line to print
-
-
-@dataclasses.dataclass
-class Queue:
-    """What the lanes share: the jobs, where they go, the worktrees, the print lock and the running children."""
-
-    tasks: queue.SimpleQueue
-    runs: Path
-    work: Path
-    parked: Path | None
-    code_of: dict[str, Path]  # a pinned commit -> the directory its jobs import cone_mj from
-    then: Then | None = None  # run after each collected run, under the print lock (tools/campaign.py: git commit)
-    lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
-    stop: threading.Event = dataclasses.field(default_factory=threading.Event)
-    children: set = dataclasses.field(default_factory=set)
-
-    def say(self, line: str) -> None:
-        with self.lock:
-            print(f"{PROG}: {line}", flush=True)
-
-    def terminate(self, signum=signal.SIGTERM, frame=None) -> None:
-        """SIGTERM to the queue: no new job starts, and the running ones stop (after their last checkpoint)."""
-        self.stop.set()
-        for child in list(self.children):
-            child.send_signal(signal.SIGTERM)
-
-
-def _call(cmd: list[str], env: dict, log, q: Queue) -> int:
-    """Run one job's process to its end (or the queue's stop); its exit code."""
-    child = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
-    q.children.add(child)
-    if q.stop.is_set():  # the stop came between the lane's check and the start
-        child.send_signal(signal.SIGTERM)
-    try:
-        return child.wait()
-    finally:
-        q.children.discard(child)
-
-
-def _lane(q: Queue) -> None:
-    """One core's queue: take the next job the other lanes have not taken, until none is left or the queue stops."""
-    logs = q.work / "logs"
-    logs.mkdir(parents=True, exist_ok=True)
-    while not q.stop.is_set():
-        try:
-            job, state, run_dir = q.tasks.get_nowait()
-        except queue.Empty:
-            return
-        with _claim(q.work, job) as held:
-            if not held:
-                q.say(f"{job.experiment}/{job.name} skipped: another queue on this --work runs it")
-                continue
-            job, state, run_dir = states([job], q.runs, q.work, q.parked)[0]  # as it stands now, not as planned
-            if state != "done":
-                _run_and_collect(job, state, run_dir, logs, q)
-
-
-@contextlib.contextmanager
-def _claim(work: Path, job: CampaignJob):
-    """True while this process holds the job's lock file under work/locks/ (False: another queue holds it), so two
-    queues on one --work never run, resume or collect the same job at once."""
-    locks = work / "locks"
-    locks.mkdir(parents=True, exist_ok=True)
-    with open(locks / f"{job.experiment}_{job.name}.lock", "w") as f:
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            yield False
-            return
-        yield True  # the lock goes with the file's closing
-
-
-def _run_and_collect(job: CampaignJob, state: str, run_dir: Path, logs: Path, q: Queue) -> None:
-    """Run a new or interrupted job to its end (a one-worker run from its commit's worktree), then collect it and
-    delete its parked copy."""
-    if state == "unpark":
-        run_dir = parking.unpark(run_dir, q.work / job.experiment / job.name)
-        q.say(f"{job.experiment}/{job.name} unparked into {run_dir}")
-        state = "resume"
-    if state in ("new", "resume"):
-        env = dict(os.environ)
-        if job.commit is not None:  # the job's own code, apart from the checkout
-            # PYTHONSAFEPATH: `python -m` would otherwise put the working directory (the checkout, whose cone_mj
-            # then shadows the worktree's) first on sys.path
-            env["PYTHONPATH"], env["PYTHONSAFEPATH"] = str(q.code_of[job.commit]), "1"
-        cmd = job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
-        with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
-            code = _call(cmd, env, log, q)
-        q.say(f"{job.experiment}/{job.name} ended with exit code {code}")
-        if code != 0:
-            return
-    from cone_mj.campaign.collect import collect
-
-    with q.lock:
-        try:
-            written, skipped = collect([run_dir], q.runs / job.experiment)
-        except (ValueError, OSError) as e:  # e.g. another run already committed under this name
-            written, skipped = [], [f"{run_dir}: not collected: {one_line(e)}"]
-        for line in [*map(str, written), *skipped]:
-            print(f"{PROG}: collect {line}", flush=True)
-        for line in [q.then(run, job.experiment) for run in written] if q.then is not None else []:
-            if line:
-                print(f"{PROG}: {line}", flush=True)
-    _drop_parked(job, q)
-
-
-def _drop_parked(job: CampaignJob, q: Queue) -> None:
-    """A committed job's parked copy is no longer needed: delete it (the person commits the deletion)."""
-    copy = None if q.parked is None else q.parked / job.experiment / job.name
-    if copy is not None and copy.is_dir() and (q.runs / job.experiment / job.name / rundir.SUMMARY).is_file():
-        shutil.rmtree(copy)
-        q.say(f"{job.experiment}/{job.name}: its parked copy {copy} is deleted (commit the deletion)")
 
 
 def _park(jobs: list[CampaignJob], runs: Path, work: Path, parked: Path) -> int:
@@ -159,7 +38,9 @@ def _park(jobs: list[CampaignJob], runs: Path, work: Path, parked: Path) -> int:
     if stopped:
         print(f"{PROG}: stopped the queue{'s' if len(stopped) > 1 else ''} {', '.join(map(str, stopped))}")
     plan = states(jobs, runs, work, parked)
-    lines = [parking.park(d, parked / job.experiment / job.name) for job, state, d in plan if state == "resume"]
+    lines = [
+        parking.park(d, parked / job.experiment / job.name) for job, state, d in plan if state == "resume"
+    ]
     for line in lines or ["nothing to park: no interrupted run under --work"]:
         print(f"{PROG}: {line}")
     if any(line.startswith("parked ") for line in lines):
@@ -173,27 +54,42 @@ def _code(pairs: list[str]) -> dict[str, Path]:
     for pair in pairs:
         commit, sep, path = pair.partition("=")
         if not sep or not commit or not path:
-            raise SpecError(f"--code={pair} is not allowed: it must be COMMIT=DIR (a worktree of that commit)")
+            raise SpecError(
+                f"--code={pair} is not allowed: it must be COMMIT=DIR (a worktree of that commit)"
+            )
         given[commit] = Path(path).resolve()
     return given
 
 
 def _arguments(argv: list[str] | None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     p.add_argument("spec", help="the campaign's campaign.yaml (its runs/ folder sits beside it)")
     p.add_argument("--work", required=True, help="where the run directories, worktrees and logs go")
     p.add_argument("--lanes", type=int, default=2, help="queues run side by side, one core each (default 2)")
     p.add_argument("--dry-run", action="store_true", help="print each job's state and stop")
-    p.add_argument("--code", action="append", default=[], metavar="COMMIT=DIR",
-                   help="the directory a pinned commit's jobs run from (default: WORK/src-COMMIT)")
-    p.add_argument("--park", action="store_true",
-                   help="stop the queues on --work and copy their interrupted runs into --park-dir")
-    p.add_argument("--park-dir", help="where parked runs go and are resumed from: storage that outlives the "
-                   "machine, never the repository (they hold checkpoints)")
+    p.add_argument(
+        "--code",
+        action="append",
+        default=[],
+        metavar="COMMIT=DIR",
+        help="the directory a pinned commit's jobs run from (default: WORK/src-COMMIT)",
+    )
+    p.add_argument(
+        "--park",
+        action="store_true",
+        help="stop the queues on --work and copy their interrupted runs into --park-dir",
+    )
+    p.add_argument(
+        "--park-dir",
+        help="where parked runs go and are resumed from: storage that outlives the "
+        "machine, never the repository (they hold checkpoints)",
+    )
     return p.parse_args(argv)
 
 
-def main(argv: list[str] | None = None, code: Callable[[str], Path] | None = None, then: Then | None = None) -> int:
+def main(
+    argv: list[str] | None = None, code: Callable[[str], Path] | None = None, then: Then | None = None
+) -> int:
     """The queue; `code(commit)` gives a pinned commit's worktree not given by --code (tools/campaign.py makes
     it), `then(run, experiment)` runs after each collected run (tools/campaign.py commits it)."""
     args = _arguments(argv)
@@ -201,16 +97,22 @@ def main(argv: list[str] | None = None, code: Callable[[str], Path] | None = Non
         if args.lanes < 1:
             raise SpecError(f"--lanes={args.lanes} is not allowed: it must be an integer >= 1")
         if args.park and args.dry_run:
-            raise SpecError("--park and --dry-run are not allowed together: --dry-run shows what --park would keep")
+            raise SpecError(
+                "--park and --dry-run are not allowed together: --dry-run shows what --park would keep"
+            )
         spec_path = Path(args.spec).resolve()
         runs, work = spec_path.parent / "runs", Path(args.work).resolve()
         parked = Path(args.park_dir).resolve() if args.park_dir else None
         if args.park and parked is None:
-            raise SpecError("--park needs --park-dir DIR: parked runs hold checkpoints, which never go into the "
-                            "repository")
+            raise SpecError(
+                "--park needs --park-dir DIR: parked runs hold checkpoints, which never go into the "
+                "repository"
+            )
         if parked is not None and parking.in_repository(parked):
-            raise SpecError(f"--park-dir={args.park_dir} is not allowed: it is inside a git repository, and parked "
-                            "runs hold checkpoints, which are never committed")
+            raise SpecError(
+                f"--park-dir={args.park_dir} is not allowed: it is inside a git repository, and parked "
+                "runs hold checkpoints, which are never committed"
+            )
         if work.exists() and not work.is_dir():
             raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
         given = _code(args.code)
@@ -227,7 +129,8 @@ def main(argv: list[str] | None = None, code: Callable[[str], Path] | None = Non
     live = 0
     for job, state, run_dir in plan:
         shown, extra = state, ""
-        if state in ("resume", "unpark"):  # in flight or interrupted: how far, and whether a process runs it now
+        # in flight or interrupted: how far, and whether a process runs it now
+        if state in ("resume", "unpark"):
             shown = "running" if state == "resume" and in_flight.running(run_dir) else state
             live, extra = live + (shown == "running"), f"  ({in_flight.summary(run_dir)})"
         print(f"{shown:8} {job.experiment}/{job.name}  {run_dir}{extra}")
@@ -235,14 +138,16 @@ def main(argv: list[str] | None = None, code: Callable[[str], Path] | None = Non
     print(f"{PROG}: {len(plan) - len(todo)} of {len(plan)} done; {len(todo)} to collect, resume or run{now}")
     if args.dry_run or not todo:
         return 0
-    todo.sort(key=lambda t: ("collect", "resume", "unpark", "new").index(t[1]))  # stable: the spec's order within
+    # stable: the spec's order within
+    todo.sort(key=lambda t: ("collect", "resume", "unpark", "new").index(t[1]))
     q = Queue(queue.SimpleQueue(), runs, work, parked, code_of, then)
     for t in todo:
         q.tasks.put(t)  # one queue the lanes share: a lane that ends a short job takes the next one
     pid_file = parking.register(work)
-    in_main = threading.current_thread() is threading.main_thread()  # signals reach only the main thread's handlers
+    # signals reach only the main thread's handlers
+    in_main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, q.terminate) if in_main else None
-    threads = [threading.Thread(target=_lane, args=(q,)) for _ in range(min(args.lanes, len(todo)))]
+    threads = [threading.Thread(target=lane, args=(q,)) for _ in range(min(args.lanes, len(todo)))]
     try:
         for t in threads:
             t.start()
@@ -250,15 +155,18 @@ def main(argv: list[str] | None = None, code: Callable[[str], Path] | None = Non
             try:
                 for t in threads:
                     t.join(timeout=0.5)
-            except KeyboardInterrupt:  # Ctrl-C: the terminal's SIGINT reached the runs too (one process group)
+            # Ctrl-C: the terminal's SIGINT reached the runs too (one process group)
+            except KeyboardInterrupt:
                 q.stop.set()
     finally:
         if in_main:
             signal.signal(signal.SIGTERM, previous)
         pid_file.unlink(missing_ok=True)
     if q.stop.is_set():
-        print(f"{PROG}: stopped; the same command continues, and --park --park-dir DIR keeps the interrupted "
-              f"runs on storage outside the repository (for another machine)")
+        print(
+            f"{PROG}: stopped; the same command continues, and --park --park-dir DIR keeps the interrupted "
+            f"runs on storage outside the repository (for another machine)"
+        )
         return 128 + signal.SIGTERM
     return 0
 

@@ -1,5 +1,5 @@
-"""A campaign's jobs: its spec (campaign.yaml) read and checked, each job's key (analysis/identity.py) and each
-job's state from the committed runs, the work directory and the parked copies (done, collect, resume, unpark,
+"""A campaign's jobs: its spec (campaign.yaml) read and checked, each job's key (analysis/identity.py) and its
+state from the committed runs, the work directory and the parked copies (done, collect, resume, unpark or
 new)."""
 
 from __future__ import annotations
@@ -9,15 +9,17 @@ import sys
 from pathlib import Path
 
 import yaml
+from cone_mj.core.checks import one_line
+from cone_mj.rundir.files import HYDRA_DIR
 
 from cone_mj import rundir
 from cone_mj.analysis.identity import job_key
 from cone_mj.campaign import parking
-from cone_mj.core.checks import one_line
 
 KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.campaign.judge
 VERDICT_KEYS = {"question", "focus", "against", "family", "margin"}
-FAMILY_KEYS = ("methods", "baselines")  # family: the comparisons each question's Bonferroni threshold divides 0.05 by
+# family: the comparisons each question's Bonferroni threshold divides 0.05 by
+FAMILY_KEYS = ("methods", "baselines")
 WORKTREE_PREFIX = "src-"  # <work>/src-<commit>: a pinned commit's worktree (tools/campaign.py makes it)
 
 
@@ -27,7 +29,7 @@ class SpecError(ValueError):
 
 @dataclasses.dataclass(frozen=True)
 class CampaignJob:
-    """One method and seed of an experiment, the command that runs it and the key its run directories match."""
+    """One method and seed of an experiment: the command that runs it, the key its run directories match."""
 
     experiment: str
     method: str
@@ -35,11 +37,20 @@ class CampaignJob:
     overrides: tuple[str, ...]
     commit: str | None  # None: the running checkout's code
     name: str = ""  # <method>_<task tag>_seed<N>, as cone-mj-collect names the committed run
-    key: tuple = ()  # what a run directory must match to be this job's: analysis.identity.job_key of its config
+    # what a run directory must match to be this job's: analysis.identity.job_key of its config
+    key: tuple = ()
 
     def command(self, run_dir: Path) -> list[str]:
-        return [sys.executable, "-m", "cone_mj", *self.overrides, f"method={self.method}", f"seed={self.seed}",
-                "workers=1", f"hydra.run.dir={run_dir}"]  # fmt: skip
+        return [
+            sys.executable,
+            "-m",
+            "cone_mj",
+            *self.overrides,
+            f"method={self.method}",
+            f"seed={self.seed}",
+            "workers=1",
+            f"hydra.run.dir={run_dir}",
+        ]
 
 
 def read_spec(path: str | Path) -> dict[str, dict]:
@@ -51,13 +62,19 @@ def read_spec(path: str | Path) -> dict[str, dict]:
         raise SpecError(f"{path}: {one_line(e)}") from None
     experiments = data.get("experiments") if isinstance(data, dict) else None
     if not isinstance(experiments, dict) or not experiments:
-        raise SpecError(f"{path}: it needs a mapping 'experiments: {{NAME: {{overrides, methods, seeds, commit}}}}'")
+        raise SpecError(
+            f"{path}: it needs a mapping 'experiments: {{NAME: {{overrides, methods, seeds, commit}}}}'"
+        )
     for name, e in experiments.items():
         if not isinstance(e, dict) or set(e) - KEYS or not {"overrides", "methods", "seeds"} <= set(e):
-            raise SpecError(f"{path}: experiment {name!r} needs overrides, methods, seeds (and may give commit)")
+            raise SpecError(
+                f"{path}: experiment {name!r} needs overrides, methods, seeds (and may give commit)"
+            )
         seeds = e["seeds"]
         if not isinstance(seeds, list) or not seeds or any(type(s) is not int or s < 0 for s in seeds):
-            raise SpecError(f"{path}: experiment {name!r}: seeds={seeds!r} is not allowed: a list of integers >= 0")
+            raise SpecError(
+                f"{path}: experiment {name!r}: seeds={seeds!r} is not allowed: a list of integers >= 0"
+            )
         for key in ("overrides", "methods"):
             if not isinstance(e[key], list) or not all(isinstance(v, str) for v in e[key]):
                 raise SpecError(f"{path}: experiment {name!r}: {key} must be a list of strings")
@@ -65,14 +82,16 @@ def read_spec(path: str | Path) -> dict[str, dict]:
         if v is not None:
             _check_verdict(path, name, v)
         if v is not None and v.get("focus", "cone") not in e["methods"]:
-            raise SpecError(f"{path}: experiment {name!r}: verdict focus={v.get('focus', 'cone')!r} is not allowed: "
-                            f"it must be one of its methods ({', '.join(e['methods'])})")  # fmt: skip
+            raise SpecError(
+                f"{path}: experiment {name!r}: verdict focus={v.get('focus', 'cone')!r} is not allowed: "
+                f"it must be one of its methods ({', '.join(e['methods'])})"
+            )
     return experiments
 
 
 def _check_verdict(path: Path, name: str, v) -> None:
-    """A verdict block: question, focus, against strings; family {methods, baselines} positive integers; margin
-    {value column: a positive number} (TOST's); SpecError naming what is wrong."""
+    """A verdict block: question, focus, against strings; family {methods, baselines} positive integers;
+    margin {value column: a positive number} (TOST's); SpecError naming what is wrong."""
     where = f"{path}: experiment {name!r}: verdict"
     if not isinstance(v, dict) or set(v) - VERDICT_KEYS:
         raise SpecError(f"{where}={v!r} is not allowed: a mapping of {', '.join(sorted(VERDICT_KEYS))}")
@@ -80,21 +99,32 @@ def _check_verdict(path: Path, name: str, v) -> None:
     if not all(isinstance(x, str) for x in text.values()):
         raise SpecError(f"{where}={v!r} is not allowed: question, focus and against are strings")
     family, margin = v.get("family"), v.get("margin")
-    if family is not None and (not isinstance(family, dict) or set(family) - set(FAMILY_KEYS)
-                               or not all(type(n) is int and n > 0 for n in family.values())):  # fmt: skip
-        raise SpecError(f"{where} family={family!r} is not allowed: a mapping of {', '.join(FAMILY_KEYS)} to "
-                        "integers > 0 (the comparisons each question's Bonferroni threshold divides 0.05 by)")  # fmt: skip
-    if margin is not None and (not isinstance(margin, dict) or not margin or not all(
-            isinstance(k, str) and type(m) in (int, float) and m > 0 for k, m in margin.items())):  # fmt: skip
-        raise SpecError(f"{where} margin={margin!r} is not allowed: a mapping of value columns (e.g. "
-                        "test_capture_fitness) to numbers > 0 (the equivalence tests' margin, in the value's units)")
+    if family is not None and (
+        not isinstance(family, dict)
+        or set(family) - set(FAMILY_KEYS)
+        or not all(type(n) is int and n > 0 for n in family.values())
+    ):
+        raise SpecError(
+            f"{where} family={family!r} is not allowed: a mapping of {', '.join(FAMILY_KEYS)} to "
+            "integers > 0 (the comparisons each question's Bonferroni threshold divides 0.05 by)"
+        )
+    if margin is not None and (
+        not isinstance(margin, dict)
+        or not margin
+        or not all(isinstance(k, str) and type(m) in (int, float) and m > 0 for k, m in margin.items())
+    ):
+        raise SpecError(
+            f"{where} margin={margin!r} is not allowed: a mapping of value columns (e.g. "
+            "test_capture_fitness) to numbers > 0 (the equivalence tests' margin, in the value's units)"
+        )
 
 
 def expand(spec: dict[str, dict]) -> list[CampaignJob]:
     """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
-    from cone_mj.campaign.collect import name_of
     from cone_mj.experiment.cli import UsageError, compose
     from cone_mj.experiment.schema import to_plain
+
+    from cone_mj.campaign.collect import name_of
 
     jobs = []
     for exp, e in spec.items():
@@ -106,7 +136,9 @@ def expand(spec: dict[str, dict]) -> list[CampaignJob]:
                 except UsageError as err:
                     raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
                 commit = None if e.get("commit") is None else str(e["commit"])
-                jobs.append(CampaignJob(exp, method, seed, overrides, commit, name_of(config), job_key(config)))
+                jobs.append(
+                    CampaignJob(exp, method, seed, overrides, commit, name_of(config), job_key(config))
+                )
     return jobs
 
 
@@ -115,7 +147,9 @@ def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:
     found: dict[tuple, list[Path]] = {}
     for config in sorted(root.rglob(rundir.CONFIG)) if root is not None and root.is_dir() else []:
         d = config.parent
-        if rundir.HYDRA_FILES.intersection(d.parts) or any(p.startswith((WORKTREE_PREFIX, ".")) for p in d.relative_to(root).parts):
+        if HYDRA_DIR in d.parts or any(
+            p.startswith((WORKTREE_PREFIX, ".")) for p in d.relative_to(root).parts
+        ):
             continue  # Hydra's copies, the worktrees' committed runs and half-written copies
         try:
             found.setdefault(job_key(rundir.migrate(rundir.read_config(d))), []).append(d)
@@ -124,10 +158,12 @@ def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:
     return found
 
 
-def states(jobs: list[CampaignJob], runs: Path, work: Path,
-           parked: Path | None = None) -> list[tuple[CampaignJob, str, Path | None]]:
+def states(
+    jobs: list[CampaignJob], runs: Path, work: Path, parked: Path | None = None
+) -> list[tuple[CampaignJob, str, Path | None]]:
     """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted: the
-    directory with most generations), unpark (a parked copy under `parked` is further than any under work), new."""
+    directory with most generations), unpark (a parked copy under `parked` is further than any under work)
+    or new."""
     found, kept = _run_dirs(work), _run_dirs(parked)
     out = []
     for job in jobs:
@@ -148,12 +184,17 @@ def states(jobs: list[CampaignJob], runs: Path, work: Path,
 
 def code_dirs(commits, work: Path, given: dict[str, Path], make=None, spec: str = "SPEC") -> dict[str, Path]:
     """commit -> the directory whose cone_mj its jobs run: `given` (--code COMMIT=DIR), else `make(commit)` (a
-    caller that makes worktrees, e.g. tools/campaign.py), else <work>/src-<commit>; SpecError naming one missing."""
+    caller that makes worktrees: tools/campaign.py), else <work>/src-<commit>; SpecError names a missing
+    one."""
     found = {}
     for commit in dict.fromkeys(commits):
-        path = given.get(commit) or (make(commit) if make is not None else work / f"{WORKTREE_PREFIX}{commit}")
+        path = given.get(commit) or (
+            make(commit) if make is not None else work / f"{WORKTREE_PREFIX}{commit}"
+        )
         if not Path(path).is_dir():
-            raise SpecError(f"commit {commit} has no worktree: {path} is missing (python tools/campaign.py {spec} "
-                            f"--work {work} makes it, or give --code {commit}=DIR)")
+            raise SpecError(
+                f"commit {commit} has no worktree: {path} is missing (python tools/campaign.py {spec} "
+                f"--work {work} makes it, or give --code {commit}=DIR)"
+            )
         found[commit] = Path(path)
     return found

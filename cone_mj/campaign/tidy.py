@@ -2,9 +2,9 @@
 
 Each row of runs.csv becomes `<into>/<run>/` with config.yaml (composed from the run's overrides, today's
 defaults, checked against the row's identity columns), metrics.csv (generations.csv plus populations.csv in
-metrics' wide form), summary.json and versions.json (from the row), .hydra/overrides.yaml, and RECONSTRUCTED.md
-saying so. No best team survives in tidy data: such runs are left out of the role and lesion tables, and nothing
-else needs one.
+metrics' wide form), summary.json and versions.json (from the row), .hydra/overrides.yaml, and
+RECONSTRUCTED.md saying so. No best team survives in tidy data: such runs are left out of the role and lesion
+tables, and nothing else needs one.
 """
 
 from __future__ import annotations
@@ -15,18 +15,20 @@ from pathlib import Path
 
 import pandas as pd
 import yaml
-
-from cone_mj import rundir
-from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
 from cone_mj.analysis.results import ID_COLUMNS
 from cone_mj.rundir.files import OVERRIDES, RECONSTRUCTED
 from cone_mj.tasks.registry import selectors
 
-_GROUPS = ("test", "versions", "render")  # summary.json's nested blocks, flattened as <group>_<key> in runs.csv
+from cone_mj import rundir
+from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
+
+# summary.json's nested blocks, flattened as <group>_<key> in runs.csv
+_GROUPS = ("test", "versions", "render")
 _POP_VALUES = ("best_fitness", "S", "label", "specialized")
 
 
-_TOP = {"workers", "render", "eval"}  # top-level config keys a command line may set, beside the identity columns
+# top-level config keys a command line may set, beside the identity columns
+_TOP = {"workers", "render", "eval"}
 
 
 def _is_override(column: str) -> bool:
@@ -46,10 +48,12 @@ def _overrides(row: pd.Series, columns) -> list[str]:
         out.append(f"task={row['task']}")
     from cone_mj.experiment.schema import TaskConfig
 
-    default = TaskConfig()  # a selector at the schema's default for the schema's default task is not an override
+    # a selector at the schema's default for the schema's default task is not an override
+    default = TaskConfig()
     for key in selectors():
-        if _plain(row.get(key)) is not None and not (row["task"] == default.name
-                                                      and getattr(default, key, None) == int(row[key])):  # fmt: skip
+        if _plain(row.get(key)) is not None and not (
+            row["task"] == default.name and getattr(default, key, None) == int(row[key])
+        ):
             out.append(f"task.{key}={int(row[key])}")
     for c in columns:
         v = _plain(row[c])
@@ -69,7 +73,7 @@ def _summary(row: pd.Series, source: str) -> dict:
     flat = {k: _plain(v) for k, v in row.items() if k not in ID_COLUMNS and "." not in k}
     out = {k: v for k, v in flat.items() if not any(k.startswith(g + "_") for g in _GROUPS)}
     for g in _GROUPS:
-        block = {k[len(g) + 1:]: v for k, v in flat.items() if k.startswith(g + "_")}
+        block = {k[len(g) + 1 :]: v for k, v in flat.items() if k.startswith(g + "_")}
         if block:
             out[g] = block
     out["reconstructed_from"] = source
@@ -102,10 +106,13 @@ def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
         overrides = _overrides(row, runs.columns)
         config = _config(overrides)
         got = {**result_columns(config), **{s: config["task"].get(s) for s in selectors()}}
-        # the rebuilt run must read back with its row's identity: every result column, the task's selectors too
+        # the rebuilt run must read back with its row's identity: every result column, the task's selectors
+        # too
         for k in dict.fromkeys((*RESULT_COLUMNS, *(s for s in selectors() if s in row))):
             if _plain(row[k]) != got[k] and not (isinstance(got[k], float) and math.isclose(got[k], row[k])):
-                raise ValueError(f"{row['run']}: today's config gives {k}={got[k]!r}, the tidy row {row[k]!r}")
+                raise ValueError(
+                    f"{row['run']}: today's config gives {k}={got[k]!r}, the tidy row {row[k]!r}"
+                )
         (run / OVERRIDES).parent.mkdir(parents=True)
         (run / rundir.CONFIG).write_text(yaml.safe_dump(config, sort_keys=False))
         (run / OVERRIDES).write_text(yaml.safe_dump(overrides))
@@ -115,9 +122,9 @@ def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
         (run / rundir.SUMMARY).write_text(json.dumps(summary, indent=1) + "\n")
         (run / rundir.VERSIONS).write_text(json.dumps(summary.get("versions", {}), indent=1) + "\n")
         (run / RECONSTRUCTED).write_text(
-            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.campaign.tidy: the run "
-            f"directory itself is gone. {rundir.CONFIG} is today's composition of the overrides in {OVERRIDES}; no "
-            f"{rundir.BEST_TEAM} survives.\n"
+            f"Rebuilt from {source} (and its generations.csv, populations.csv) by cone_mj.campaign.tidy: "
+            f"the run directory itself is gone. {rundir.CONFIG} is today's composition of the overrides in "
+            f"{OVERRIDES}; no {rundir.BEST_TEAM} survives.\n"
         )
         written.append(run)
     return written

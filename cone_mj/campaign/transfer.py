@@ -17,12 +17,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
-
-from cone_mj import rundir
 from cone_mj.core import messages
 from cone_mj.core.checks import one_line
 from cone_mj.rundir.files import TRANSFER, atomic_write
 from cone_mj.world.config import PHYSICS
+
+from cone_mj import rundir
 
 PROG = "python -m cone_mj.campaign.transfer"
 
@@ -41,8 +41,10 @@ def transfer(run_dir: str | Path, lifetimes: int = 10) -> dict:
     run_dir = Path(run_dir)
     config, best = run_dir / rundir.CONFIG, run_dir / rundir.BEST_TEAM
     if not config.is_file() or not best.is_file():
-        raise ValueError(f"RUN_DIR={str(run_dir)!r} is not allowed: it must be a cone_mj run directory "
-                         f"with {rundir.CONFIG} and {rundir.BEST_TEAM}")
+        raise ValueError(
+            f"RUN_DIR={str(run_dir)!r} is not allowed: it must be a cone_mj run directory "
+            f"with {rundir.CONFIG} and {rundir.BEST_TEAM}"
+        )
     import yaml
 
     plan = make_plan(yaml.safe_load(config.read_text()))
@@ -55,9 +57,16 @@ def transfer(run_dir: str | Path, lifetimes: int = 10) -> dict:
     for physics in (trained, *[p for p in PHYSICS if p != trained]):
         res = in_physics(plan.factory, physics)().evaluate(teams, seeds)
         capture = np.asarray(res.capture_fitness, dtype=float)
-        rows.append(dict(physics=physics, trained=physics == trained, capture_fitness=float(capture.mean()),
-                         capture_fitness_sd=float(capture.std()), fitness=float(np.mean(res.team_fitness)),
-                         lifetimes_with_capture=int(np.count_nonzero(capture > 0))))
+        rows.append(
+            dict(
+                physics=physics,
+                trained=physics == trained,
+                capture_fitness=float(capture.mean()),
+                capture_fitness_sd=float(capture.std()),
+                fitness=float(np.mean(res.team_fitness)),
+                lifetimes_with_capture=int(np.count_nonzero(capture > 0)),
+            )
+        )
     base = rows[0]["capture_fitness"]
     ratio = rows[1]["capture_fitness"] / base if base else None
     return dict(run_dir=str(run_dir), lifetimes=len(seeds), rows=rows, transfer_ratio=ratio)
@@ -76,12 +85,17 @@ def main(argv=None) -> int:
         messages.error(one_line(e), PROG)
         return 2
     for r in result["rows"]:
-        print(f"{r['physics']:>7}{' (trained)' if r['trained'] else '          '}: capture fitness "
-              f"{r['capture_fitness']:.4g} +- {r['capture_fitness_sd']:.3g} iterations immobilized per epoch, "
-              f"captures in {r['lifetimes_with_capture']}/{result['lifetimes']} lifetimes, fitness {r['fitness']:.4g}")
+        print(
+            f"{r['physics']:>7}{' (trained)' if r['trained'] else '          '}: capture fitness "
+            f"{r['capture_fitness']:.4g} +- {r['capture_fitness_sd']:.3g} iterations immobilized per epoch, "
+            f"captures in {r['lifetimes_with_capture']}/{result['lifetimes']} lifetimes, "
+            f"fitness {r['fitness']:.4g}"
+        )
     ratio = result["transfer_ratio"]
-    print("transfer ratio (other / trained capture fitness): " + ("n/a (no capture when trained)" if ratio is None
-                                                                   else f"{ratio:.3f}"))
+    print(
+        "transfer ratio (other / trained capture fitness): "
+        + ("n/a (no capture when trained)" if ratio is None else f"{ratio:.3f}")
+    )
     atomic_write(Path(args.run_dir) / TRANSFER, (json.dumps(result, indent=2) + "\n").encode())
     return 0
 

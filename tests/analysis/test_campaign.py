@@ -72,7 +72,9 @@ def test_a_run_missing_a_file_or_repeated_is_left_out_in_one_line(collected, tmp
     err = [x for x in capsys.readouterr().err.splitlines() if "left out" in x]
     assert len(err) == 2
     assert "mesp_team2_seed0: it lacks metrics.csv" in err[0]
-    assert "b/cone_team2_seed0: the same method, task and seed as" in err[1] and "a/cone_team2_seed0" in err[1]
+    assert (
+        "b/cone_team2_seed0: the same method, task and seed as" in err[1] and "a/cone_team2_seed0" in err[1]
+    )
     text = (tmp_path / "rep" / "report.md").read_text()
     assert text.index("**Left out of this report**") < text.index("## Runs")
     runs = pd.read_csv(tmp_path / "rep" / "runs.csv")
@@ -90,7 +92,8 @@ def test_runs_rebuilt_from_a_reports_tidy_csvs_read_back_as_the_same_frames(swee
         assert (run / "RECONSTRUCTED.md").is_file() and not (run / "best_team.npz").exists()
     a, b = _frames(load_runs(sweep)), _frames(load_runs(into))
     for name in a:
-        # render=false is not in tidy data (summary.json's render block, None then, replaces it): no result depends on it
+        # render=false is not in tidy data (summary.json's render block, None then, replaces it): no result
+        # depends on it
         cols = [c for c in a[name].columns if c in b[name].columns]
         assert set(a[name].columns) - set(cols) <= {"render"}
         pd.testing.assert_frame_equal(a[name][cols], b[name][cols], check_dtype=False)
@@ -107,9 +110,17 @@ def test_a_run_whose_process_still_holds_it_is_not_collected(sweep, tmp_path, ca
     import subprocess
     import sys
 
-    hold = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom cone_mj import rundir\n"
-                             "with rundir.lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(60)\n",
-                             str(run)], stdout=subprocess.PIPE, text=True)  # fmt: skip
+    hold = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, time\nfrom cone_mj import rundir\n"
+            "with rundir.lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(60)\n",
+            str(run),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         assert hold.stdout.readline().strip() == "locked"
         assert collect.main([str(run), "--into", str(tmp_path / "into")]) == 0
@@ -121,9 +132,12 @@ def test_a_run_whose_process_still_holds_it_is_not_collected(sweep, tmp_path, ca
     assert rundir.LOCK not in collect.KEPT
 
 
-def test_runs_that_differ_only_in_a_protocol_setting_are_two_data_sets_not_repeats(collected, tmp_path, capsys):
+def test_runs_that_differ_only_in_a_protocol_setting_are_two_data_sets_not_repeats(
+    collected, tmp_path, capsys
+):
     """Without overrides.yaml (runs rebuilt from tidy CSVs) protocol.generations must still split 3 from 2
-    generations, which would otherwise pool (or be left out as repeats); a run not given a key shows its value."""
+    generations, which would otherwise pool (or be left out as repeats); a run not given a key shows its
+    value."""
     import yaml
 
     camp = tmp_path / "camp"
@@ -146,11 +160,13 @@ def test_runs_that_differ_only_in_a_protocol_setting_are_two_data_sets_not_repea
     assert sorted(stats.loc[stats["method"] == "cone", "protocol.generations"]) == [2, 3]
     tests = pd.read_csv(tmp_path / "rep" / "tests_fig14_test_capture_fitness.csv")
     assert len(tests) == 6 + 1  # the four methods' pairs at 2 generations, cne-cone at 3
-    assert "protocol.generations" not in load_runs(camp / "short").overrides  # nothing varies there: no new key
+    # nothing varies there: no new key
+    assert "protocol.generations" not in load_runs(camp / "short").overrides
 
 
 def _lab_and_longer(collected, camp):
-    """camp/h3 and camp/lab each with a copy of cone_team2_seed0, h3's config with one more generation (as H3)."""
+    """camp/h3 and camp/lab each with a copy of cone_team2_seed0, h3's config with one more generation (as
+    H3)."""
     import yaml
 
     given, plain = camp / "h3" / "cone_team2_seed0", camp / "lab" / "cone_team2_seed0"
@@ -181,9 +197,11 @@ def test_a_key_given_to_some_runs_reads_each_other_runs_config_value(collected, 
     assert sorted(stats["protocol.generations"]) == [2, 3]
 
 
-def test_two_experiments_runs_of_one_name_are_two_rows_in_the_regulation_role_and_lesion_tables(collected, tmp_path):
-    """H1, H3 and the lab comparison each hold a cone_team2_seed0: keyed by name, the tables merged (or dropped)
-    them; now each is its own row and the means are per data set."""
+def test_two_experiments_runs_of_one_name_are_two_rows_in_the_regulation_role_and_lesion_tables(
+    collected, tmp_path
+):
+    """H1, H3 and the lab comparison each hold a cone_team2_seed0: keyed by name, the tables merged (or
+    dropped) them; now each is its own row and the means are per data set."""
     camp = tmp_path / "camp"
     _lab_and_longer(collected, camp)
     assert report([str(camp), "--out", str(tmp_path / "rep"), "--no-baselines"]) == 0
@@ -210,8 +228,9 @@ def test_keys_that_change_no_result_never_split_the_data_sets(collected):
 
 
 def test_the_report_names_runs_relative_to_the_working_directory(collected, tmp_path, monkeypatch):
-    """Made from a repository's root, the tidy CSVs name each run by its path in the repository, so a committed
-    report is the same on every machine; runs outside the working directory keep their path as found."""
+    """Made from a repository's root, the tidy CSVs name each run by its path in the repository, so a
+    committed report is the same on every machine; runs outside the working directory keep their path as
+    found."""
     root = tmp_path / "repo"  # its own copy: other tests add folders beside the shared one
     shutil.copytree(collected, root / "runs" / "smoke")
     monkeypatch.chdir(root)
@@ -222,5 +241,7 @@ def test_the_report_names_runs_relative_to_the_working_directory(collected, tmp_
     assert list(regulation["path"]) == ["runs/smoke/cone_team2_seed0"]
     (tmp_path / "elsewhere").mkdir()
     monkeypatch.chdir(tmp_path / "elsewhere")
-    assert report([str(root / "runs"), "--out", str(tmp_path / "rep2"), "--no-baselines", "--no-behaviour"]) == 0
+    assert (
+        report([str(root / "runs"), "--out", str(tmp_path / "rep2"), "--no-baselines", "--no-behaviour"]) == 0
+    )
     assert all(p.startswith(str(root)) for p in pd.read_csv(tmp_path / "rep2" / "runs.csv")["path"])

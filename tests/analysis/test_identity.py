@@ -17,7 +17,8 @@ def test_the_identity_columns_and_the_fingerprint_derive_from_the_result_keys():
 
 
 def test_a_job_is_told_apart_by_its_method_parameters():
-    """E1's CONE (credit=participations) and E4's CONE (more parameters) are other jobs than the default CONE."""
+    """E1's CONE (credit=participations) and E4's CONE (more parameters) are other jobs than the default
+    CONE."""
     base = {
         "method": {"name": "cone", "params": {}},
         "seed": 0,

@@ -1,5 +1,6 @@
-"""The campaign queue: each job's state from the spec, the committed runs and the work directory (done, collect,
-resume the furthest interrupted run, new), bad specs in one line, and one real job run and collected."""
+"""The campaign queue: each job's state from the spec, the committed runs and the work directory (done,
+collect, resume the furthest interrupted run, new), bad specs in one line, and one real job run and
+collected."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from cone_mj import rundir
-from cone_mj.campaign import collect, parking
+from cone_mj.campaign import collect, lanes
 from cone_mj.campaign import queue as cq
 from cone_mj.campaign.spec import expand, read_spec, states
 from cone_mj.experiment.cli import compose
@@ -27,7 +28,9 @@ experiments:
 def fake_run(d: Path, method: str, seed: int, generations_done: int = 0, finished: bool = False) -> Path:
     """A run directory as the runner leaves it: config.yaml, metrics rows, summary.json when finished."""
     d.mkdir(parents=True)
-    config = to_plain(compose(["protocol=smoke", "protocol.generations=1", f"method={method}", f"seed={seed}"]))
+    config = to_plain(
+        compose(["protocol=smoke", "protocol.generations=1", f"method={method}", f"seed={seed}"])
+    )
     rundir.write_config(d, config)
     (d / rundir.METRICS).write_text("generation\n" + "".join(f"{g}\n" for g in range(generations_done)))
     if finished:
@@ -40,29 +43,47 @@ def test_each_job_is_done_collected_resumed_or_new(tmp_path):
     spec.write_text(SPEC)
     runs, work = tmp_path / "runs", tmp_path / "work"
     jobs = expand(read_spec(spec))
-    assert [j.name for j in jobs] == ["cne_team2_seed0", "ccga_team2_seed0", "cne_team2_seed1", "ccga_team2_seed1"]
+    assert [j.name for j in jobs] == [
+        "cne_team2_seed0",
+        "ccga_team2_seed0",
+        "cne_team2_seed1",
+        "ccga_team2_seed1",
+    ]
     (runs / "tiny" / "cne_team2_seed0").mkdir(parents=True)
     (runs / "tiny" / "cne_team2_seed0" / rundir.SUMMARY).write_text("{}")
     finished = fake_run(work / "old-sweep" / "3_ccga_team2_seed0", "ccga", 0, 1, finished=True)
     fake_run(work / "a" / "0_cne_team2_seed1", "cne", 1, 2)
     furthest = fake_run(work / "b" / "1_cne_team2_seed1", "cne", 1, 5)
-    fake_run(work / "src-abc1234" / "docs" / "x" / "ccga_team2_seed1", "ccga", 1, 1, finished=True)  # a worktree's
-    fake_run(work / "c" / "other", "ccga", 1, 0).joinpath(rundir.CONFIG).write_text("a: [")  # damaged: not a run
+    # a worktree's
+    fake_run(work / "src-abc1234" / "docs" / "x" / "ccga_team2_seed1", "ccga", 1, 1, finished=True)
+    # damaged: not a run
+    fake_run(work / "c" / "other", "ccga", 1, 0).joinpath(rundir.CONFIG).write_text("a: [")
     got = [(j.name, state, d) for j, state, d in states(jobs, runs, work)]
-    assert got == [("cne_team2_seed0", "done", runs / "tiny" / "cne_team2_seed0"),
-                   ("ccga_team2_seed0", "collect", finished),
-                   ("cne_team2_seed1", "resume", furthest),
-                   ("ccga_team2_seed1", "new", work / "tiny" / "ccga_team2_seed1")]  # fmt: skip
+    assert got == [
+        ("cne_team2_seed0", "done", runs / "tiny" / "cne_team2_seed0"),
+        ("ccga_team2_seed0", "collect", finished),
+        ("cne_team2_seed1", "resume", furthest),
+        ("ccga_team2_seed1", "new", work / "tiny" / "ccga_team2_seed1"),
+    ]
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    ("experiments: []", "it needs a mapping 'experiments:"),
-    ("experiments: {a: {overrides: [], methods: [cne]}}", "experiment 'a' needs overrides, methods, seeds"),
-    ("experiments: {a: {overrides: [], methods: [cne], seeds: [-1]}}", "seeds=[-1] is not allowed"),
-    ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], gens: 3}}", "experiment 'a' needs"),
-    ("experiments: {a: {overrides: [x], methods: [cne], seeds: [0]", "tiny.yaml: while parsing"),
-    ("experiments: {a: {overrides: [protocol=nope], methods: [cne], seeds: [0]}}", "protocol=nope is not allowed"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("experiments: []", "it needs a mapping 'experiments:"),
+        (
+            "experiments: {a: {overrides: [], methods: [cne]}}",
+            "experiment 'a' needs overrides, methods, seeds",
+        ),
+        ("experiments: {a: {overrides: [], methods: [cne], seeds: [-1]}}", "seeds=[-1] is not allowed"),
+        ("experiments: {a: {overrides: [], methods: [cne], seeds: [0], gens: 3}}", "experiment 'a' needs"),
+        ("experiments: {a: {overrides: [x], methods: [cne], seeds: [0]", "tiny.yaml: while parsing"),
+        (
+            "experiments: {a: {overrides: [protocol=nope], methods: [cne], seeds: [0]}}",
+            "protocol=nope is not allowed",
+        ),
+    ],
+)
 def test_a_bad_spec_is_one_line_and_runs_nothing(tmp_path, capsys, text, message):
     (tmp_path / "tiny.yaml").write_text(text)
     code = cq.main([str(tmp_path / "tiny.yaml"), "--work", str(tmp_path / "work")])
@@ -74,8 +95,10 @@ def test_a_bad_spec_is_one_line_and_runs_nothing(tmp_path, capsys, text, message
 def test_bad_options_are_one_line(tmp_path, capsys):
     (tmp_path / "campaign.yaml").write_text(SPEC)
     (tmp_path / "afile").write_text("")
-    for args, message in ((["--work", str(tmp_path / "w"), "--lanes", "0"], "--lanes=0 is not allowed"),
-                          (["--work", str(tmp_path / "afile")], "is a file, not a directory")):  # fmt: skip
+    for args, message in (
+        (["--work", str(tmp_path / "w"), "--lanes", "0"], "--lanes=0 is not allowed"),
+        (["--work", str(tmp_path / "afile")], "is a file, not a directory"),
+    ):
         code = cq.main([str(tmp_path / "campaign.yaml"), *args])
         err = capsys.readouterr().err
         assert code == 2 and err.count("\n") == 1 and message in err, err
@@ -83,7 +106,9 @@ def test_bad_options_are_one_line(tmp_path, capsys):
 
 def test_one_job_runs_and_is_collected_then_the_campaign_is_done(tmp_path, capsys):
     spec = tmp_path / "campaign.yaml"
-    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
+    spec.write_text(
+        SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
+    )
     work = tmp_path / "work"
     assert cq.main([str(spec), "--work", str(work), "--lanes", "1"]) == 0
     out = capsys.readouterr().out
@@ -97,21 +122,26 @@ def test_one_job_runs_and_is_collected_then_the_campaign_is_done(tmp_path, capsy
 
 def test_a_finished_run_that_cannot_be_collected_is_one_line_and_the_queue_goes_on(tmp_path, capsys):
     spec = tmp_path / "campaign.yaml"
-    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
+    spec.write_text(
+        SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
+    )
     done = fake_run(tmp_path / "work" / "old" / "cne_team2_seed0", "cne", 0, 1, finished=True)
     for name in ("best_team.npz", "versions.json"):
         (done / name).write_text("x")
-    partial = tmp_path / "runs" / "tiny" / "cne_team2_seed0"  # a half-copied folder of another run, no summary
+    # a half-copied folder of another run, no summary
+    partial = tmp_path / "runs" / "tiny" / "cne_team2_seed0"
     partial.mkdir(parents=True)
     (partial / "config.yaml").write_text("other: 1\n")
     assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "1"]) == 0
-    lines = [line for line in capsys.readouterr().out.splitlines() if "collect" in line and "not collected" in line]
+    lines = [
+        line for line in capsys.readouterr().out.splitlines() if "collect" in line and "not collected" in line
+    ]
     assert len(lines) == 1 and "already holds another run" in lines[0], lines
 
 
 def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp_path, monkeypatch, capsys):
-    """Two lanes, the first job slow: the other lane takes the three short ones (a split of the jobs between the
-    lanes up front would leave the third behind the slow one)."""
+    """Two lanes, the first job slow: the other lane takes the three short ones (a split of the jobs between
+    the lanes up front would leave the third behind the slow one)."""
     import threading
 
     spec = tmp_path / "campaign.yaml"
@@ -127,24 +157,30 @@ def test_the_lanes_share_one_queue_so_a_long_job_does_not_hold_back_the_next(tmp
             short_done.release()
         return 0
 
-    monkeypatch.setattr(cq, "_call", fake_call)
+    monkeypatch.setattr(lanes, "_call", fake_call)
     monkeypatch.setattr(collect, "collect", lambda dirs, dest: ([], []))
     assert cq.main([str(spec), "--work", str(tmp_path / "work"), "--lanes", "2"]) == 0
     slow_lane = dict(ran)["cne_team2_seed0"]
     assert [n for n, lane in ran if lane == slow_lane] == ["cne_team2_seed0"]
-    assert sorted(n for n, _ in ran) == ["ccga_team2_seed0", "ccga_team2_seed1", "cne_team2_seed0", "cne_team2_seed1"]
+    assert sorted(n for n, _ in ran) == [
+        "ccga_team2_seed0",
+        "ccga_team2_seed1",
+        "cne_team2_seed0",
+        "cne_team2_seed1",
+    ]
 
 
 def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatch, capsys):
-    """Two queues started on the same --work (a second session, or a second terminal): a job one of them holds is
-    skipped by the other, and a job that finished meanwhile is collected, not run again."""
+    """Two queues started on the same --work (a second session, or a second terminal): a job one of them holds
+    is skipped by the other, and a job that finished meanwhile is collected, not run again."""
     import threading
     import time
 
     spec = tmp_path / "campaign.yaml"
     spec.write_text(SPEC)  # four new jobs
     work, ran = tmp_path / "work", []
-    both_running = threading.Barrier(2)  # the first two jobs overlap, one in each queue, however slow the host
+    # the first two jobs overlap, one in each queue, however slow the host
+    both_running = threading.Barrier(2)
 
     def run_stub(cmd, env, log, q):
         arg = dict(a.split("=", 1) for a in cmd if "=" in a)
@@ -155,10 +191,12 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
         fake_run(Path(arg["hydra.run.dir"]), arg["method"], int(arg["seed"]), 1, finished=True)
         return 0
 
-    monkeypatch.setattr(cq, "_call", run_stub)
+    monkeypatch.setattr(lanes, "_call", run_stub)
     monkeypatch.setattr(collect, "collect", lambda dirs, dest: ([], []))
-    queues = [threading.Thread(target=cq.main, args=([str(spec), "--work", str(work), "--lanes", "1"],))
-              for _ in range(2)]  # fmt: skip
+    queues = [
+        threading.Thread(target=cq.main, args=([str(spec), "--work", str(work), "--lanes", "1"],))
+        for _ in range(2)
+    ]
     for q in queues:
         q.start()
     for q in queues:
@@ -167,71 +205,9 @@ def test_two_queues_on_one_work_directory_run_each_job_once(tmp_path, monkeypatc
     assert "skipped: another queue on this --work runs it" in capsys.readouterr().out
 
 
-def test_a_parked_run_resumes_on_another_machine_and_equals_an_uninterrupted_one(tmp_path, capsys):
-    """--park stops the queue mid-run and copies the interrupted run (checkpoint too) into --park-dir; with the work
-    directory gone (a new machine), the next queue given --park-dir copies it back, resumes it, collects it and deletes the parked
-    copy, and the committed run equals one run without a stop."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    from tests.experiment.helpers import cli, same_results
-
-    spec = tmp_path / "campaign.yaml"
-    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
-                    .replace("protocol.generations=1", "protocol.generations=6"))  # fmt: skip
-    work, parked = tmp_path / "work", tmp_path / "parked" / "tiny" / "cne_team2_seed0"
-    proc = subprocess.Popen([sys.executable, "-m", "cone_mj.campaign.queue", str(spec), "--work",
-                             str(work), "--lanes", "1"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
-    state = work / "tiny" / "cne_team2_seed0" / "checkpoint" / "state.json"
-    deadline = time.monotonic() + 240
-    while not (state.is_file() and json.loads(state.read_text())["runner"]["generation"] >= 2):
-        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
-        time.sleep(0.05)
-    park = ["--park-dir", str(tmp_path / "parked")]
-    assert cq.main([str(spec), "--work", str(work), "--park", *park]) == 0
-    out = capsys.readouterr().out
-    assert proc.wait(timeout=60) == 128 + signal.SIGTERM, proc.communicate()
-    assert "stopped; the same command continues" in proc.communicate()[0]
-    assert f"stopped the queue {proc.pid}" in out and f"-> {parked}" in out, out
-    assert (parked / "checkpoint" / "state.json").is_file() and not (parked / rundir.LOCK).exists()
-    assert not (parked / rundir.SUMMARY).exists() and 2 <= parking.rows(parked) < 6
-    assert cq.main([str(spec), "--work", str(work), "--park", *park]) == 0  # again: nothing newer to keep
-    assert "already parked" in capsys.readouterr().out
-
-    import shutil
-
-    shutil.rmtree(work)  # the machine is gone; the repository (runs/) and the parking storage are not
-    assert cq.main([str(spec), "--work", str(work), "--dry-run", *park]) == 0
-    assert f"unpark   tiny/cne_team2_seed0  {parked}" in capsys.readouterr().out
-    assert cq.main([str(spec), "--work", str(work), "--lanes", "1", *park]) == 0
-    out = capsys.readouterr().out
-    assert "unparked into" in out and "its parked copy" in out and not parked.exists(), out
-    committed = tmp_path / "runs" / "tiny" / "cne_team2_seed0"
-    assert json.loads((committed / rundir.SUMMARY).read_text())["segments"] == 2
-
-    straight = tmp_path / "straight"
-    code, _, err = cli(capsys, "protocol=smoke", "protocol.generations=6", "render=false", "method=cne", "seed=0",
-                       "workers=1", f"hydra.run.dir={straight}")  # fmt: skip
-    assert code == 0, err
-    same_results(straight, committed)
-
-
-def test_parking_needs_a_directory_outside_the_repository(tmp_path, capsys):
-    """Parked runs hold checkpoints, which a campaign never commits: --park without --park-dir, or with one inside
-    a git work tree, is one line and parks nothing."""
-    (tmp_path / "campaign.yaml").write_text(SPEC)
-    (tmp_path / "repo" / ".git").mkdir(parents=True)
-    for args, message in ((["--park"], "--park needs --park-dir DIR"),
-                          (["--park", "--park-dir", str(tmp_path / "repo" / "parked")], "inside a git repository")):  # fmt: skip
-        code = cq.main([str(tmp_path / "campaign.yaml"), "--work", str(tmp_path / "w"), *args])
-        err = capsys.readouterr().err
-        assert code == 2 and err.count("\n") == 1 and message in err, err
-    assert not (tmp_path / "repo" / "parked").exists()
-
-
-PINNED = SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]\n    commit: abc1234")
+PINNED = SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace(
+    "seeds: [0, 1]", "seeds: [0]\n    commit: abc1234"
+)
 
 
 def fake_worktree(path: Path) -> Path:
@@ -248,10 +224,12 @@ def fake_worktree(path: Path) -> Path:
 
 
 @pytest.mark.parametrize("where", ["work", "code"])
-def test_a_job_runs_the_code_of_its_commit_not_the_checkout_it_is_started_from(tmp_path, monkeypatch, capsys, where):
-    """A spec's `commit:` pins a job's code: the job's process imports cone_mj from that commit's worktree (under
-    --work as src-<commit>, or the --code COMMIT=DIR given) even when the queue starts from the checkout (where
-    `python -m` puts the working directory first on sys.path)."""
+def test_a_job_runs_the_code_of_its_commit_not_the_checkout_it_is_started_from(
+    tmp_path, monkeypatch, capsys, where
+):
+    """A spec's `commit:` pins a job's code: the job's process imports cone_mj from that commit's worktree
+    (under --work as src-<commit>, or the --code COMMIT=DIR given) even when the queue starts from the
+    checkout (where `python -m` puts the working directory first on sys.path)."""
     import cone_mj
 
     spec = tmp_path / "campaign.yaml"

@@ -1,5 +1,5 @@
-"""tools/campaign.py, where a campaign runs git: the pinned commits' worktrees made before the queue starts, and
-with --commit each collected run committed alone with its held-out figures; refusals in one line."""
+"""tools/campaign.py, where a campaign runs git: the pinned commits' worktrees made before the queue starts,
+and with --commit each collected run committed alone with its held-out figures; refusals in one line."""
 
 from __future__ import annotations
 
@@ -58,13 +58,20 @@ def test_commit_commits_each_collected_run_alone_with_its_figures(tool, git_env,
     repo = tmp_path / "repo"
     spec = repo / "docs" / "results" / "tiny" / "campaign.yaml"
     spec.parent.mkdir(parents=True)
-    spec.write_text(SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]"))
+    spec.write_text(
+        SPEC.replace("methods: [cne, ccga]", "methods: [cne]").replace("seeds: [0, 1]", "seeds: [0]")
+    )
     _repo(repo)
     (repo / "notes.txt").write_text("staged, not the run's\n")
     _git(repo, "add", "notes.txt")
     work = tmp_path / "work"
     done = fake_run(work / "sweep" / "0_cne_team2_seed0", "cne", 0, 1, finished=True)
-    test = {"lifetimes": 10, "capture_fitness": 39.6, "capture_fitness_sd": 39.857, "lifetimes_with_capture": 6}
+    test = {
+        "lifetimes": 10,
+        "capture_fitness": 39.6,
+        "capture_fitness_sd": 39.857,
+        "lifetimes_with_capture": 6,
+    }
     (done / rundir.SUMMARY).write_text(json.dumps({"complete": True, "test": test, "wall_seconds": 5160.0}))
     for f in (rundir.VERSIONS, rundir.BEST_TEAM):
         (done / f).write_text("{}")
@@ -72,18 +79,21 @@ def test_commit_commits_each_collected_run_alone_with_its_figures(tool, git_env,
     out = capsys.readouterr().out
     assert "commit " in out and "committed as" in out, out
     assert _git(repo, "log", "-1", "--format=%s").strip() == (
-        "tiny campaign tiny: cne_team2_seed0 collected (held-out capture 39.6 +- 39.86, 6 of 10 lifetimes; wall 1 h "
-        "26 min)"
+        "tiny campaign tiny: cne_team2_seed0 collected (held-out capture 39.6 +- 39.86, 6 of 10 lifetimes; "
+        "wall 1 h 26 min)"
     )
     files = _git(repo, "show", "--name-only", "--format=", "HEAD").split()
     assert files and all(f.startswith("docs/results/tiny/runs/tiny/cne_team2_seed0/") for f in files), files
-    assert _git(repo, "diff", "--cached", "--name-only").split() == ["notes.txt"]  # still staged, not committed
+    # still staged, not committed
+    assert _git(repo, "diff", "--cached", "--name-only").split() == ["notes.txt"]
     outside = tmp_path / "outside" / "campaign.yaml"
     outside.parent.mkdir()
     outside.write_text(spec.read_text())
     assert tool.main([str(outside), "--work", str(tmp_path / "w2"), "--commit"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "--commit is not allowed here" in err and "in no git repository" in err, err
+    assert err.count("\n") == 1 and "--commit is not allowed here" in err and "in no git repository" in err, (
+        err
+    )
     assert not (tmp_path / "w2").exists()
 
 
@@ -101,7 +111,9 @@ def test_a_commit_that_git_refuses_is_one_line_and_leaves_the_run_collected(tool
     assert tool.commit(tmp_path / "elsewhere", "m").endswith("it is in no git repository")
 
 
-def test_a_pinned_commits_worktree_is_made_and_its_jobs_run_from_it(tool, git_env, tmp_path, monkeypatch, capsys):
+def test_a_pinned_commits_worktree_is_made_and_its_jobs_run_from_it(
+    tool, git_env, tmp_path, monkeypatch, capsys
+):
     """The spec's commit: the script makes its worktree under --work as src-<sha> (once) and the job imports
     cone_mj from there; a commit the repository does not have is one line and runs nothing."""
     repo = fake_worktree(tmp_path / "repo")  # a repository whose cone_mj only says where it was imported from
