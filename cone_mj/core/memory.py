@@ -1,9 +1,13 @@
-"""This machine's free memory and a byte count as text: what every up-front memory check (the runner's sizes,
-the vector env's environments) measures against and prints."""
+"""Memory checked before anything is allocated: this machine's free memory, a byte count as text, and the one
+refusal when a size would need more (a MemoryError and a half-made run directory otherwise)."""
 
 from __future__ import annotations
 
 import os
+
+from cone_mj.core.checks import CheckError
+
+TOO_LARGE = "too large for this machine"  # the reason of check_fits's CheckError
 
 
 def available_bytes() -> int:
@@ -24,3 +28,18 @@ def size_text(n: float) -> str:
         if n >= scale:
             return f"{n / scale:.3g} {unit}"
     return f"{n / 1e3:.3g} kB"
+
+
+def check_fits(key: str, value, need: float, what: str, parts: str, available: int | None = None) -> None:
+    """CheckError naming `key=value` (reason: too large for this machine) when `what` (e.g. "the run") would need
+    more than this machine's free memory: `need` bytes, made of `parts` (their sizes, as text)."""
+    available = available_bytes() if available is None else available
+    if need <= available:
+        return
+    raise CheckError(
+        key,
+        value,
+        TOO_LARGE,
+        f"{key}={value} is not allowed: {what} would need about {size_text(need)} of memory ({parts}) and "
+        f"{size_text(available)} is available",
+    )

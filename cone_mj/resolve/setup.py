@@ -36,10 +36,9 @@ class Setup:
         return get(self.method).cls(self.params, seed=self.seed)
 
 
-def resolved(data: dict, factory=None) -> Setup:
-    """The Setup of a config in today's keys (typed: config_schema.typed): its task and prey (`make_factory`,
-    unless the factory is given, already made) and its method; ConfigError (one line) on a bad value."""
-    factory = make_factory(data) if factory is None else factory
+def resolved(data: dict, factory) -> Setup:
+    """The Setup of a config in today's keys (typed: config_schema.typed) and its evaluator factory (`make_factory`,
+    already made): the method and its Params; ConfigError (one line) on a bad value."""
     task = factory.spec()
     given, params = method_params(data, task)
     return Setup(
@@ -55,4 +54,5 @@ def resolved(data: dict, factory=None) -> Setup:
 
 def setup(config: dict) -> Setup:
     """The Setup of a run's config.yaml, written by any version (migrated once, here); ConfigError on a bad value."""
-    return resolved(migrate(config))
+    data = migrate(config)
+    return resolved(data, make_factory(data))

@@ -1,12 +1,14 @@
 """Sizes are checked against the memory they need before anything is allocated (issue 20: a MemoryError and a
 half-made run directory before)."""
 
+from types import SimpleNamespace
+
 import pytest
 
-from cone_mj.core.checks import CheckError
+from cone_mj.core import memory
 from cone_mj.core.memory import available_bytes
-from cone_mj.evo.registry import get
-from cone_mj.resolve.method_params import check_fits
+from cone_mj.resolve.config_error import ConfigError
+from cone_mj.resolve.method_params import method_params
 
 from .helpers import cli
 
@@ -25,12 +27,20 @@ def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, why,
     assert not (tmp_path / "runs").exists()
 
 
-def test_the_estimate_names_the_larger_part_and_passes_what_fits():
-    params = get("cne").Params(n_predators=3, population_size=146)
-    check_fits(params, 10, "method.population_size", available=10**9)  # the paper's sizes fit in 1 GB
-    with pytest.raises(CheckError, match=r"^protocol\.n_epochs=1000 is not allowed"):  # 37 MB of epochs, 2 MB of genes
-        check_fits(params, 1000, "method.population_size", available=10**7)
-    big = get("cne").Params(n_predators=3, population_size=10**6)
-    with pytest.raises(CheckError, match=r"^protocol\.population_scale=1000000 is not allowed"):
-        check_fits(big, 1, "protocol.population_scale", available=10**9)
+def _method_params(monkeypatch, available, size, n_epochs):
+    """CNE's Params for 3 predators, checked against `available` bytes of memory."""
+    monkeypatch.setattr(memory, "available_bytes", lambda: available)
+    data = {"method": {"name": "cne", "population_size": size, "params": {}},
+            "protocol": {"method_params": {}, "population_scale": 1.0, "n_epochs": n_epochs}}
+    return method_params(data, SimpleNamespace(n_predators=3))
+
+
+def test_the_estimate_names_the_larger_part_and_passes_what_fits(monkeypatch):
     assert available_bytes() > 0
+    assert _method_params(monkeypatch, 10**9, 146, 10)[1].population_size == 146  # the paper's sizes fit in 1 GB
+    with pytest.raises(ConfigError, match=r"^protocol\.n_epochs=1000 is not allowed: the run would need about"):
+        _method_params(monkeypatch, 10**7, 146, 1000)  # 37 MB of epochs, 2 MB of genes
+    with pytest.raises(ConfigError, match=r"^method\.population_size=1000000 is not allowed"):
+        _method_params(monkeypatch, 10**9, 10**6, 1)
+    with pytest.raises(ConfigError, match=r"^protocol\.population_scale=602 is not allowed"):  # CNE's budget share
+        _method_params(monkeypatch, 10**5, None, 1)
