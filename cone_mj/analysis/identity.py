@@ -3,7 +3,7 @@ check, the read side's identity columns, the tidy rebuild's checks and a campaig
 
 from __future__ import annotations
 
-from cone_mj.rundir.config import task_tag
+from cone_mj.resolve.task import task_tag
 
 # the parts of a config that change results (a resumed run must match them); not eval, workers, render, resume
 RESULT_KEYS = ("method", "task", "protocol", "prey", "seed", "idle_exclusion")
@@ -27,7 +27,7 @@ DEFAULT_APPROACH_RULE = "kth"  # runs written before protocol.approach_rule exis
 
 def result_columns(config: dict) -> dict:
     """The RESULT_COLUMNS of a run's config (its task's selectors team_type and task_id, None when absent)."""
-    from cone_mj.rundir.settings import physics
+    from cone_mj.resolve.task import physics
 
     t, p = config["task"], config["protocol"]
     idle, prey = config.get("idle_exclusion"), config.get("prey")

@@ -20,6 +20,7 @@ from pathlib import Path
 from cone_mj.analysis.discovery import LoadError, find_runs
 from cone_mj.core import messages
 from cone_mj.core.progress import spoken
+from cone_mj.resolve.task import task_tag
 from cone_mj.rundir.files import OVERRIDES
 
 from cone_mj import rundir
@@ -32,7 +33,7 @@ KEPT = (*NEEDED, OVERRIDES)
 
 def name_of(config: dict) -> str:
     """`<method>_<task tag>_seed<N>`: a committed run's folder (unique within a campaign's experiment)."""
-    return f"{config['method']['name']}_{rundir.task_tag(config['task'])}_seed{config['seed']}"
+    return f"{config['method']['name']}_{task_tag(config['task'])}_seed{config['seed']}"
 
 
 def run_name(run_dir: Path) -> str:

@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from cone_mj.core import messages
+from cone_mj.core import checks, messages
 
 from cone_mj import rundir
 
@@ -88,7 +88,7 @@ def film_fittest(sweep: Path, report_dir: Path) -> tuple[str, dict] | None:
     import pandas as pd
     from cone_mj.analysis.video import load_best_team, render_capture
     from cone_mj.experiment.run_figures import RENDER_FRAMES, RENDER_SIZE
-    from cone_mj.rundir.heldout import heldout_seeds
+    from cone_mj.core.seeds import heldout_seeds
 
     runs = pd.read_csv(report_dir / "runs.csv").sort_values(
         "test_capture_fitness", ascending=False, kind="stable"
@@ -116,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--protocol", default=PROTOCOL, help=f"the runs' protocol (default {PROTOCOL})")
     parser.add_argument("overrides", nargs="*", help="more cone-mj overrides for both runs, e.g. workers=1")
     args = parser.parse_args(argv)
-    if args.seed < 0:
+    if not checks.is_run_seed(args.seed):
         messages.error(f"--seed {args.seed} is not allowed: a seed is >= 0", PROG)
         return 2
     from cone_mj.analysis.report import write_report

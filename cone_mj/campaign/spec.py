@@ -9,7 +9,8 @@ import sys
 from pathlib import Path
 
 import yaml
-from cone_mj.core.checks import one_line
+from cone_mj.core.checks import is_run_seed, one_line
+from cone_mj.resolve.config_schema import migrate
 from cone_mj.rundir.files import HYDRA_DIR
 
 from cone_mj import rundir
@@ -71,7 +72,7 @@ def read_spec(path: str | Path) -> dict[str, dict]:
                 f"{path}: experiment {name!r} needs overrides, methods, seeds (and may give commit)"
             )
         seeds = e["seeds"]
-        if not isinstance(seeds, list) or not seeds or any(type(s) is not int or s < 0 for s in seeds):
+        if not isinstance(seeds, list) or not seeds or any(not is_run_seed(s) for s in seeds):
             raise SpecError(
                 f"{path}: experiment {name!r}: seeds={seeds!r} is not allowed: a list of integers >= 0"
             )
@@ -152,7 +153,7 @@ def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:
         ):
             continue  # Hydra's copies, the worktrees' committed runs and half-written copies
         try:
-            found.setdefault(job_key(rundir.migrate(rundir.read_config(d))), []).append(d)
+            found.setdefault(job_key(migrate(rundir.read_config(d))), []).append(d)
         except (ValueError, KeyError, TypeError):
             continue  # not a run directory of this version
     return found

@@ -46,7 +46,7 @@ def _overrides(row: pd.Series, columns) -> list[str]:
     out = [f"method={row['method']}", f"protocol={row['protocol']}", f"seed={int(row['seed'])}"]
     if row["task"] != "pursuit":
         out.append(f"task={row['task']}")
-    from cone_mj.experiment.schema import TaskConfig
+    from cone_mj.resolve.config_schema import TaskConfig
 
     # a selector at the schema's default for the schema's default task is not an override
     default = TaskConfig()

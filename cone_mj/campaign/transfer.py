@@ -36,7 +36,7 @@ def in_physics(factory, physics: str):
 def transfer(run_dir: str | Path, lifetimes: int = 10) -> dict:
     """Capture fitness and fitness of the run's best team in each physics, trained one first."""
     from cone_mj.experiment.plan import plan as make_plan
-    from cone_mj.rundir.heldout import heldout_seeds
+    from cone_mj.core.seeds import heldout_seeds
 
     run_dir = Path(run_dir)
     config, best = run_dir / rundir.CONFIG, run_dir / rundir.BEST_TEAM
