@@ -46,11 +46,21 @@ def test_every_entry_refuses_the_same_run_seeds(seed, tmp_path, capsys):
     make_method("cne", seed=2**63 - 1, n_predators=2)  # the largest run seed
 
 
+def _defined(node) -> list[str]:
+    """The names a statement defines: a function's, an assignment's targets."""
+    if isinstance(node, ast.FunctionDef):
+        return [node.name]
+    if isinstance(node, ast.Assign):
+        return [t.id for t in node.targets if isinstance(t, ast.Name)]
+    return []
+
+
 def test_the_held_out_seeds_are_defined_once():
     homes = [
-        str(p.relative_to(PKG))
-        for p in PKG.rglob("*.py")
+        f"{p.relative_to(PKG)}: {name}"
+        for p in sorted(PKG.rglob("*.py"))
         for n in ast.walk(ast.parse(p.read_text()))
-        if isinstance(n, ast.FunctionDef) and n.name in ("heldout_seeds", "TEST_LIFETIMES")
+        for name in _defined(n)
+        if name in ("heldout_seeds", "TEST_LIFETIMES")
     ]
-    assert homes == ["core/seeds.py"]
+    assert homes == ["core/seeds.py: TEST_LIFETIMES", "core/seeds.py: heldout_seeds"]
