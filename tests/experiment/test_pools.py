@@ -1,4 +1,4 @@
-"""The evaluation pools are one table (experiment/pools.py): the eval group lists it, the planner checks each
+"""The evaluation pools are one table (experiment/pool_choice.py): the eval group lists it, the planner checks each
 pool's keys and the worker count from it, the runner builds from it."""
 
 import pytest
