@@ -52,3 +52,28 @@ def test_trials_shrink_the_default_populations_to_keep_the_budget():
 def test_trials_must_be_a_positive_integer(trials):
     with pytest.raises(ValueError, match=f"trials={trials!r} is not allowed: it must be an integer in 1-1000"):
         make_method("cone", n_predators=2, trials=trials)
+
+
+@pytest.mark.parametrize("name", ["cne", "ccga", "mesp", "cone", "cone-4"])
+def test_a_budget_share_is_the_scaled_default_size_computed_as_the_params_are_built(name):
+    """make_params builds a method's Params once, no Method and no arrays: population_size=BudgetShare(scale) is
+    the method's share of the budget at that scale (None: at 1), the same Params a Method of that size gets."""
+    from cone_mj.evo.params import BudgetShare
+    from cone_mj.evo.registry import get, make_params
+
+    entry = get(name)
+    for scale in (0.05, 0.25, 1.0):
+        params = make_params(name, n_predators=3, population_size=BudgetShare(scale), trials=2)
+        probe = entry.Params(n_predators=3, trials=2, **entry.fixed)
+        assert params.population_size == probe.population_for(scale)
+        same = make_method(name, seed=0, n_predators=3, population_size=params.population_size, trials=2).params
+        assert params == same
+    assert make_params(name, n_predators=3) == make_params(name, n_predators=3, population_size=BudgetShare())
+
+
+def test_make_params_refuses_what_the_name_fixes():
+    from cone_mj.evo.registry import make_params
+
+    with pytest.raises(ValueError, match="cone-1 fixes use_gdm; do not override it"):
+        make_params("cone-1", n_predators=2, use_gdm=True)
+    assert make_params("cone-1", n_predators=2, use_gdm=False).use_gdm is False
