@@ -66,8 +66,8 @@ def test_a_budget_share_is_the_scaled_default_size_computed_as_the_params_are_bu
         params = make_params(name, n_predators=3, population_size=BudgetShare(scale), trials=2)
         probe = entry.Params(n_predators=3, trials=2, **entry.fixed)
         assert params.population_size == probe.population_for(scale)
-        same = make_method(name, seed=0, n_predators=3, population_size=params.population_size, trials=2).params
-        assert params == same
+        size = params.population_size
+        assert params == make_method(name, seed=0, n_predators=3, population_size=size, trials=2).params
     assert make_params(name, n_predators=3) == make_params(name, n_predators=3, population_size=BudgetShare())
 
 
