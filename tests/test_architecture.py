@@ -23,7 +23,8 @@ LAYERS = {
     "rundir": {"core"},
     "resolve": {"core", "world", "control", "tasks", "evaluate", "evo"},
     "analysis": {"core", "world", "control", "tasks", "evaluate", "evo", "rundir", "resolve"},
-    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "resolve", "analysis"},
+    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "resolve",
+                   "analysis"},
 }
 # the campaign tools, above the runner and the read side
 LAYERS["campaign"] = {"experiment", *LAYERS["experiment"]}

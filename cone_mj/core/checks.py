@@ -117,13 +117,13 @@ def choice(name: str, value, allowed) -> object:
 
 
 # the seeds a user gives, one range for each kind, [0, END): a run's seed (the runner's seed=, a method's, a
-# campaign's seeds) travels as int64 (checkpoints, best_team.npz); an evaluation's (an episode's) seed is a uint64
+# campaign's seeds) travels as int64 (checkpoints, best_team.npz); an evaluation's (an episode's) is a uint64
 RUN_SEED_END = 2**63
 EVALUATION_SEED_END = 2**64
 
 
 def is_run_seed(value) -> bool:
-    """Whether `value` is a run's seed, an integer in [0, RUN_SEED_END), for an entry that words its own refusal."""
+    """Whether `value` is a run's seed, in [0, RUN_SEED_END): for an entry that words its own refusal."""
     return _is_int(value) and 0 <= value < RUN_SEED_END
 
 
@@ -133,8 +133,8 @@ def run_seed(name: str, value) -> int:
 
 
 def seed(name: str, value) -> int:
-    """An evaluation's (an episode's) seed given by a user: an integer >= 0 and below 2**64 (EVALUATION_SEED_END),
-    the evaluator's uint64 seeds; a run's seed is `run_seed`."""
+    """An evaluation's (an episode's) seed given by a user: an integer >= 0 and below 2**64
+    (EVALUATION_SEED_END), the evaluator's uint64 seeds; a run's seed is `run_seed`."""
     if not (_is_int(value) and 0 <= value < EVALUATION_SEED_END):
         raise CheckError(name, value, "it must be a non-negative integer below 2**64")
     return int(value)

@@ -31,8 +31,8 @@ def size_text(n: float) -> str:
 
 
 def check_fits(key: str, value, need: float, what: str, parts: str, available: int | None = None) -> None:
-    """CheckError naming `key=value` (reason: too large for this machine) when `what` (e.g. "the run") would need
-    more than this machine's free memory: `need` bytes, made of `parts` (their sizes, as text)."""
+    """CheckError naming `key=value` (reason: too large for this machine) when `what` (e.g. "the run") would
+    need more than this machine's free memory: `need` bytes, made of `parts` (their sizes, as text)."""
     available = available_bytes() if available is None else available
     if need <= available:
         return

@@ -20,7 +20,7 @@ _FIELD_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES, "cred
 @dataclasses.dataclass(frozen=True)
 class BudgetShare:
     """`population_size=BudgetShare(scale)`: the method's share of the equal budget at `scale` x the paper's
-    populations (protocol.population_scale), computed once, as the Params are built; None is BudgetShare(1.0)."""
+    populations (protocol.population_scale), computed once, as the Params are built; None: BudgetShare(1)."""
 
     scale: float = 1.0
 

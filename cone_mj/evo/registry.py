@@ -126,15 +126,15 @@ def _with_fixed(entry: MethodEntry, params: dict) -> dict:
 
 
 def make_method(name: str, seed: int = 0, **params) -> Method:
-    """A method by registered name (cne, ccga, mesp, cone, an ablation cone-1..cone-4, or an entry point's)."""
+    """A method by registered name (cne, ccga, mesp, cone, an ablation cone-1..cone-4, an entry point's)."""
     entry = get(name)
     return entry.cls(seed=seed, **_with_fixed(entry, params))
 
 
 def make_params(name: str, **params) -> EvoParams:
-    """A registered method's Params, checked and sized, without building the Method (no arrays): what the runner
-    validates a config with and then hands the Method it runs (`population_size=BudgetShare(scale)` for the
-    method's share of the budget at a scale)."""
+    """A registered method's Params, checked and sized, without building the Method (no arrays): what the
+    runner validates a config with and then hands the Method it runs (`population_size=BudgetShare(scale)`
+    for the method's share of the budget at a scale)."""
     entry = get(name)
     return entry.Params(**_with_fixed(entry, params))
 

@@ -24,14 +24,14 @@ from cone_mj.resolve.config_schema import typed
 from cone_mj.resolve.setup import Setup, resolved
 from cone_mj.resolve.task import make_factory, task_tag
 
-# the protocol's sizes a researcher would not reach (docs/protocols.md): beyond them a run or a generation never ends
+# sizes a researcher would not reach (docs/protocols.md): beyond them a run or a generation never ends
 SIZE_MAX = {"generations": 1_000_000, "n_epochs": 10_000}  # 2,000 and 1,000 x the paper's 500 and 10
 
 
 @dataclass(frozen=True)
 class Plan(Setup):
-    """A validated config, resolved into what a run needs: its Setup (method, evaluator factory, task, seed) and
-    where and how long it runs."""
+    """A validated config, resolved into what a run needs: its Setup (method, evaluator factory, task, seed)
+    and where and how long it runs."""
 
     generations: int = 0
     pool: str = "local"  # where evaluations run: local | ray | warp
@@ -97,7 +97,7 @@ def check_runner_keys(data: dict) -> None:
 
 
 def plan(cfg) -> Plan:
-    """Validate a composed config (DictConfig, dataclass or dict) and resolve it; ConfigError on a bad value."""
+    """A composed config (DictConfig, dataclass or dict), checked and resolved; ConfigError on a bad value."""
     data = _typed(cfg if isinstance(cfg, dict) else to_plain(cfg))
     ev = data["eval"]
     check_runner_keys(data)

@@ -1,6 +1,6 @@
-"""What eval= may choose (conf/eval/<name>.yaml): one table, name -> a `PoolChoice`, its checks of the eval.* keys
-and how to build its pool (cone_mj.evaluate.pools), read by the config groups (groups.py), the planner (plan.py)
-and the runner (run.py). The worker count is checked here, once per run, before any process starts."""
+"""What eval= may choose (conf/eval/<name>.yaml): one table, name -> a `PoolChoice`, its checks of the eval.*
+keys and how to build its pool (cone_mj.evaluate.pools), read by the config groups (groups.py), the planner
+(plan.py) and the runner (run.py). The worker count is checked here, once a run, before any process starts."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ _OWN_KEYS = {"address": ("ray", None), "device": ("warp", "cpu"), "nworld": ("wa
 
 
 def _capped(workers) -> None:
-    """At most MAX_WORKERS_PER_CORE processes per core of this machine (the local pool's and a local Ray's cap)."""
+    """At most MAX_WORKERS_PER_CORE processes per core here (the cap of the local pool and of a local Ray)."""
     from cone_mj.evaluate.pools.shared import check_worker_count
 
     if workers is not None:
@@ -39,8 +39,10 @@ def _ray(ev: dict) -> None:
     if ev["address"] is None:  # a local Ray starts its actors on this machine
         _capped(ev["workers"])
     elif not _RAY_ADDRESS.fullmatch(str(ev["address"])):
-        raise ConfigError(f"eval.address={ev['address']!r} is not allowed: it must be auto, local, HOST:PORT or "
-                          "ray://HOST:PORT (or null: start a local Ray)")  # fmt: skip
+        raise ConfigError(
+            f"eval.address={ev['address']!r} is not allowed: it must be auto, local, HOST:PORT or "
+            "ray://HOST:PORT (or null: start a local Ray)"
+        )
 
 
 def _warp(ev: dict) -> None:
@@ -73,8 +75,9 @@ def _build_local(plan):
 def _build_ray(plan):
     from cone_mj.evaluate.pools.ray import RayEvaluationPool
 
-    return RayEvaluationPool(plan.factory, n_workers=plan.workers, address=plan.address,
-                             chunks_per_worker=plan.chunks_per_worker)  # fmt: skip
+    return RayEvaluationPool(
+        plan.factory, n_workers=plan.workers, address=plan.address, chunks_per_worker=plan.chunks_per_worker
+    )
 
 
 def _build_warp(plan):
@@ -85,8 +88,8 @@ def _build_warp(plan):
 
 @dataclass(frozen=True)
 class PoolChoice:
-    """A choice of where evaluations run: `check(eval)` checks the eval.* keys its pool reads, `resolve(eval, task)`
-    the Plan fields it needs the task for (warp: the device), `build(plan)` starts the pool."""
+    """A choice of where evaluations run: `check(eval)` checks the eval.* keys its pool reads, `resolve(eval,
+    task)` the Plan fields it needs the task for (warp: the device), `build(plan)` starts the pool."""
 
     name: str
     check: Callable[[dict], None]

@@ -1,6 +1,6 @@
 """The config schema's face to Hydra and the command line: `register` stores the schema (the dataclasses of
-cone_mj.resolve.config_schema, used by conf/config.yaml) in Hydra's ConfigStore, so OmegaConf refuses unknown keys
-and values of the wrong type while Hydra composes; `to_plain` turns what Hydra composed into plain data;
+cone_mj.resolve.config_schema, used by conf/config.yaml) in Hydra's ConfigStore, so OmegaConf refuses unknown
+keys and values of the wrong type while Hydra composes; `to_plain` turns what Hydra composed into plain data;
 `allowed_keys` and `field_type` name the keys and types a refusal lists.
 """
 
@@ -15,8 +15,8 @@ from cone_mj.resolve.task import task_tag
 
 
 def register() -> None:
-    """Register the schema (`config_schema`, used by conf/config.yaml), a `method/<name>` and `task/<name>` default
-    for each registered method and task family without a YAML (an entry point's), and the resolvers; idempotent."""
+    """Register the schema (`config_schema`, used by conf/config.yaml), a `method/<name>` and `task/<name>`
+    default for each method and task family without a YAML (an entry point's), the resolvers; idempotent."""
     from hydra.core.config_store import ConfigStore
 
     from cone_mj.experiment.groups import config_stored, options_text, selectors_text
@@ -27,13 +27,11 @@ def register() -> None:
         store.store(group="method", name=name, node=MethodConfig(name=name))
     from cone_mj.tasks.registry import TASKS, selectors
 
-    for name in config_stored(
-        "task"
-    ):  # an entry point's family: its own selector at its default, the others null
+    # an entry point's family: its own selector at its default, the others null
+    for name in config_stored("task"):
         family = TASKS[name]
-        store.store(group="task", name=name,
-                    node=TaskConfig(name=name, **{k: family.default if k == family.selector else None
-                                                  for k in selectors()}))  # fmt: skip
+        keys = {k: family.default if k == family.selector else None for k in selectors()}
+        store.store(group="task", name=name, node=TaskConfig(name=name, **keys))
     if not OmegaConf.has_resolver("cone_mj_task_tag"):
         OmegaConf.register_new_resolver("cone_mj_task_tag", task_tag)
     if not OmegaConf.has_resolver("cone_mj_options"):  # --help's lists of options (conf/config.yaml)

@@ -2,8 +2,8 @@
 
 Hydra composes against these dataclasses (experiment/schema.py registers them), so OmegaConf refuses unknown
 keys and values of the wrong type; `typed` checks plain data (a run's config.yaml) the same way. `migrate`
-brings an earlier version's config to today's keys: the keys it lacks (`ADDED`) get the schema's default, which
-is the value such a run ran with, so the read side rebuilds any earlier run with today's code.
+brings an earlier version's config to today's keys: the keys it lacks (`ADDED`) get the schema's default,
+which is the value such a run ran with, so the read side rebuilds any earlier run with today's code.
 """
 
 from __future__ import annotations
@@ -115,8 +115,9 @@ class Config:
     resume: str | None = None
 
 
-# keys that an earlier version's config.yaml may lack (group -> keys; None: the top level). Each gets the schema's
-# default, the value such a run ran with: a default changed later must be written here as the old value instead.
+# keys that an earlier version's config.yaml may lack (group -> keys; None: the top level). Each gets the
+# schema's default, the value such a run ran with: a default changed later must be written here as the old
+# value instead.
 ADDED = {
     "method": ("population_size", "params"),
     "task": ("team_type", "task_id", "options"),
@@ -140,8 +141,8 @@ def default(node: type, key: str):
 
 
 def migrate(data: dict) -> dict:
-    """A config written by an earlier version, in today's keys (eval.backend is now eval.pool; the ADDED keys it
-    lacks get the schema's default); a config of this version comes back equal, the input unchanged."""
+    """A config written by an earlier version, in today's keys (eval.backend is now eval.pool; the ADDED keys
+    it lacks get the schema's default); a config of this version comes back equal, the input unchanged."""
     data = dict(data)
     ev = data.get("eval")
     if isinstance(ev, dict) and "backend" in ev and "pool" not in ev:

@@ -1,7 +1,8 @@
-"""A config's method and its parameters, checked before anything is allocated: the method's name, the parameters
-given (protocol.method_params, then method.params, which win), the population size (method.population_size, else
-the method's share of the budget at protocol.population_scale), the memory these sizes need on this machine and
-the controller's genes. The method's Params are built once, here, and the run's Method is made from them."""
+"""A config's method and its parameters, checked before anything is allocated: the method's name, the
+parameters given (protocol.method_params, then method.params, which win), the population size
+(method.population_size, else the method's share of the budget at protocol.population_scale), the memory these
+sizes need on this machine and the controller's genes. The method's Params are built once, here, and the run's
+Method is made from them."""
 
 from __future__ import annotations
 
@@ -21,9 +22,9 @@ SET_ELSEWHERE = {"n_predators": "task", "population_size": "method.population_si
 
 
 def method_params(data: dict, task) -> tuple[dict, object]:
-    """The method's parameters for this task (n_predators, population_size, the given ones) and its Params, built
-    once from them and checked: by the Params, for the memory they need and the controller's genes; ConfigError
-    under the key that set a bad value."""
+    """The method's parameters for this task (n_predators, population_size, the given ones) and its Params,
+    built once from them and checked: by the Params, for the memory they need and the controller's genes;
+    ConfigError under the key that set a bad value."""
     from cone_mj.evo.params import BudgetShare
     from cone_mj.evo.registry import get as get_method
     from cone_mj.evo.registry import make_params, method_names

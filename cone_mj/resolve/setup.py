@@ -2,8 +2,8 @@
 factory, the task, the seed), each value checked by its owner.
 
 The runner's `Plan` is a Setup plus where and how long the run goes (experiment/plan.py, from a config it has
-typed: `resolved`); the read side rebuilds a run's Setup from its config.yaml of any version (`setup`) to replay
-its best team or score the baselines, with the same code, so both build the same evaluator and method.
+typed: `resolved`); the read side rebuilds a run's Setup from its config.yaml of any version (`setup`) to
+replay its best team or score the baselines, with the same code, so both build the same evaluator and method.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from cone_mj.tasks.spec import TaskSpec
 
 @dataclass(frozen=True)
 class Setup:
-    """A run's evaluations as its config sets them: the method and its parameters, the evaluator factory, the task."""
+    """A run's evaluations as its config sets them: the method and its Params, the evaluator, the task."""
 
     config: dict  # the whole config as plain data, in today's keys
     method: str  # registry name
@@ -37,8 +37,8 @@ class Setup:
 
 
 def resolved(data: dict, factory) -> Setup:
-    """The Setup of a config in today's keys (typed: config_schema.typed) and its evaluator factory (`make_factory`,
-    already made): the method and its Params; ConfigError (one line) on a bad value."""
+    """The Setup of a config in today's keys (typed: config_schema.typed) and its evaluator factory
+    (`make_factory`, already made): the method and its Params; ConfigError (one line) on a bad value."""
     task = factory.spec()
     given, params = method_params(data, task)
     return Setup(
@@ -53,6 +53,6 @@ def resolved(data: dict, factory) -> Setup:
 
 
 def setup(config: dict) -> Setup:
-    """The Setup of a run's config.yaml, written by any version (migrated once, here); ConfigError on a bad value."""
+    """The Setup of a run's config.yaml of any version (migrated once, here); ConfigError on a bad value."""
     data = migrate(config)
     return resolved(data, make_factory(data))

@@ -1,7 +1,7 @@
 """What a config sets for its evaluations: the task (its family's selector, the world and task options, the
-physics), the prey and the epochs, as one `EvaluatorFactory`, each value checked by its owner (the task registry,
-the prey's loader, WorldConfig/TaskSpec) and refused under the config key that set it. Also the task's short tag
-that names run directories."""
+physics), the prey and the epochs, as one `EvaluatorFactory`, each value checked by its owner (the task
+registry, the prey's loader, WorldConfig/TaskSpec) and refused under the config key that set it. Also the
+task's short tag that names run directories."""
 
 from __future__ import annotations
 
@@ -39,8 +39,8 @@ def idle_exclusion(data: dict) -> bool:
 
 
 def physics(config: dict) -> tuple[str, str]:
-    """The run's physics and the key that sets it: task.options.physics wins over protocol.physics (wheels in a
-    config written before protocol.physics existed); the planner and the read side both read it here."""
+    """The run's physics and the key that sets it: task.options.physics wins over protocol.physics (wheels in
+    a config written before protocol.physics existed); the planner and the read side both read it here."""
     options = config["task"].get("options") or {}
     if "physics" in options:
         return options["physics"], "task.options.physics"
@@ -58,8 +58,8 @@ def task_options(data: dict) -> tuple[dict, dict]:
 
 
 def task_selector(t: dict, family) -> dict:
-    """The argument selecting the family's task: task.<its selector> (team_type, task_id, an entry point's own; its
-    default in a config without the key); every other family's selector must be null."""
+    """The argument selecting the family's task: task.<its selector> (team_type, task_id, an entry point's
+    own; its default in a config without the key); every other family's selector must be null."""
     from cone_mj.tasks.registry import selectors
 
     for other in selectors():
@@ -71,8 +71,8 @@ def task_selector(t: dict, family) -> dict:
 
 
 def task_tag(task) -> str:
-    """Short task name for run directories (team2, val1, ...): the family's short name and the value of its own
-    selector key in `task` (a config's task node); the name alone without one."""
+    """Short task name for run directories (team2, val1, ...): the family's short name and the value of its
+    own selector key in `task` (a config's task node); the name alone without one."""
     from cone_mj.tasks.registry import TASKS
 
     name = task["name"]
@@ -98,8 +98,8 @@ def checked_prey(prey: dict) -> str:
 
 
 def make_factory(data: dict):
-    """The run's EvaluatorFactory (task, prey, epochs, world options), checked by the task registry, the prey's
-    loader and WorldConfig/TaskSpec; ConfigError under the config key that set a bad value."""
+    """The run's EvaluatorFactory (task, prey, epochs, world options), checked by the task registry, the
+    prey's loader and WorldConfig/TaskSpec; ConfigError under the config key that set a bad value."""
     from cone_mj.evaluate.factory import EvaluatorFactory
     from cone_mj.tasks.registry import TASKS
 

@@ -1,6 +1,6 @@
 """The run directory: the files a run writes (each whole or not at all) and how they are read back, knowing
-nothing but core/, below both the runner (experiment/) and the read side (analysis/); what a run's config means
-(its evaluator and method) is cone_mj.resolve.
+nothing but core/, below both the runner (experiment/) and the read side (analysis/); what a run's config
+means (its evaluator and method) is cone_mj.resolve.
 
 - `files`: names, atomic writes, reserving and cleaning directories; `lockfile`: one process per directory;
   `config`: config.yaml; `provenance`: versions.json (which code made the run); `checkpoint`, `metrics`,

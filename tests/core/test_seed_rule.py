@@ -1,6 +1,6 @@
-"""One rule per kind of seed, in core/checks.py: a run's seed is an integer >= 0 and < 2**63 (it travels as int64)
-at every entry that takes one (the runner's seed=, a Method, a campaign's seeds, make run's --seed), each entry
-keeping its own words; the held-out test's seeds are defined once (core/seeds.py)."""
+"""One rule per kind of seed, in core/checks.py: a run's seed is an integer >= 0 and < 2**63 (it travels as
+int64) at every entry that takes one (the runner's seed=, a Method, a campaign's seeds, make run's --seed),
+each entry keeping its own words; the held-out test's seeds are defined once (core/seeds.py)."""
 
 import ast
 from pathlib import Path

@@ -56,8 +56,8 @@ def test_trials_must_be_a_positive_integer(trials):
 
 @pytest.mark.parametrize("name", ["cne", "ccga", "mesp", "cone", "cone-4"])
 def test_a_budget_share_is_the_scaled_default_size_computed_as_the_params_are_built(name):
-    """make_params builds a method's Params once, no Method and no arrays: population_size=BudgetShare(scale) is
-    the method's share of the budget at that scale (None: at 1), the same Params a Method of that size gets."""
+    """make_params builds a method's Params once, no Method and no arrays: population_size=BudgetShare(scale)
+    is the method's share of the budget at that scale (None: at 1), the Params a Method of that size gets."""
     from cone_mj.evo.params import BudgetShare
     from cone_mj.evo.registry import get, make_params
 

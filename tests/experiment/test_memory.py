@@ -37,10 +37,10 @@ def _method_params(monkeypatch, available, size, n_epochs):
 
 def test_the_estimate_names_the_larger_part_and_passes_what_fits(monkeypatch):
     assert available_bytes() > 0
-    assert _method_params(monkeypatch, 10**9, 146, 10)[1].population_size == 146  # the paper's sizes fit in 1 GB
-    with pytest.raises(ConfigError, match=r"^protocol\.n_epochs=1000 is not allowed: the run would need about"):
+    assert _method_params(monkeypatch, 10**9, 146, 10)[1].population_size == 146  # the paper's fit in 1 GB
+    with pytest.raises(ConfigError, match=r"^protocol\.n_epochs=1000 is not allowed: the run would need"):
         _method_params(monkeypatch, 10**7, 146, 1000)  # 37 MB of epochs, 2 MB of genes
     with pytest.raises(ConfigError, match=r"^method\.population_size=1000000 is not allowed"):
         _method_params(monkeypatch, 10**9, 10**6, 1)
-    with pytest.raises(ConfigError, match=r"^protocol\.population_scale=602 is not allowed"):  # CNE's budget share
+    with pytest.raises(ConfigError, match=r"^protocol\.population_scale=602 is not allowed"):  # CNE's share
         _method_params(monkeypatch, 10**5, None, 1)

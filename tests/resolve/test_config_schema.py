@@ -1,5 +1,5 @@
-"""An earlier version's config is migrated with the schema's own defaults (read from the schema's dataclasses, so
-the two cannot part), once per config; plain data is typed against the schema like a composed config."""
+"""An earlier version's config is migrated with the schema's own defaults (read from the schema's dataclasses,
+so the two cannot part), once per config; plain data is typed against the schema like a composed config."""
 
 import dataclasses
 
