@@ -59,8 +59,10 @@ system-deps:
 bench: setup
 	$(PY) benchmarks/throughput.py
 
+# ruff's checks (line length 110 included) and its formatting, on every Python file of the repository
 lint: setup
-	$(VENV)/bin/ruff check cone_mj tests benchmarks
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -1,6 +1,8 @@
-"""Capture statistics of heuristic predators on both physics: how well the planar model stands in for the wheels.
+"""Capture statistics of heuristic predators on both physics: how well the planar model stands in for the
+wheels.
 
-    python benchmarks/capture_agreement.py [--epochs 100 --push-force 0.6 --wall-friction 0.3 --robot-friction 1.0]
+    python benchmarks/capture_agreement.py [--epochs 100 --push-force 0.6 --wall-friction 0.3 --robot-friction
+    1.0]
 
 For each team type (default 1, 2, 7) the heuristic predators chase the evolved
 prey for --epochs epochs (the same start positions on both physics) and the
@@ -31,8 +33,11 @@ def capture_stats(team_type: int, epochs: int, seed: int, prey: str, **options) 
     task = get_task("pursuit", team_type=team_type, **options)
     ev = Evaluator(task, n_epochs=1, prey=prey)
     team = ev.rollout(HeuristicPredator(), seeds=[seed] * epochs, epochs=np.arange(epochs)).capture
-    return dict(mean=float(team.mean()), sem=float(team.std(ddof=1) / np.sqrt(epochs)),
-                epochs_with_capture=float((team > 0).mean()))
+    return dict(
+        mean=float(team.mean()),
+        sem=float(team.std(ddof=1) / np.sqrt(epochs)),
+        epochs_with_capture=float((team > 0).mean()),
+    )
 
 
 def main(argv=None):
@@ -52,28 +57,44 @@ def main(argv=None):
     common = dict(epochs=args.epochs, seed=args.seed, prey=args.prey)
     wheels = {t: capture_stats(t, physics="wheels", **common, **world) for t in args.team_types}
     for t, s in wheels.items():
-        print(f"wheels                                 team type {t:2d}: {s['mean']:6.2f} +- {s['sem']:.2f} "
-              f"iterations immobilized per epoch ({s['epochs_with_capture']:.0%} of epochs)")
+        print(
+            f"wheels                                 team type {t:2d}: {s['mean']:6.2f} +- {s['sem']:.2f} "
+            f"iterations immobilized per epoch ({s['epochs_with_capture']:.0%} of epochs)"
+        )
     variants = []
     for pf, wf, rf in itertools.product(args.push_force, args.wall_friction, args.robot_friction):
-        planar = {t: capture_stats(t, physics="planar", push_force=pf, wall_friction=wf, robot_friction=rf,
-                                   **common, **world) for t in args.team_types}
-        ratio = {t: planar[t]["mean"] / wheels[t]["mean"] if wheels[t]["mean"] else float("nan")
-                 for t in args.team_types}
+        planar = {
+            t: capture_stats(
+                t, physics="planar", push_force=pf, wall_friction=wf, robot_friction=rf, **common, **world
+            )
+            for t in args.team_types
+        }
+        ratio = {
+            t: planar[t]["mean"] / wheels[t]["mean"] if wheels[t]["mean"] else float("nan")
+            for t in args.team_types
+        }
         worst = max(abs(r - 1) for r in ratio.values())
-        variants.append(dict(push_force=pf, wall_friction=wf, robot_friction=rf, planar=planar, ratio=ratio,
-                             worst=worst))
+        variants.append(
+            dict(push_force=pf, wall_friction=wf, robot_friction=rf, planar=planar, ratio=ratio, worst=worst)
+        )
         for t in args.team_types:
-            print(f"planar push {pf:.2f} N wall {wf:.2f} robot {rf:.2f} team type {t:2d}: {planar[t]['mean']:6.2f} +- "
-                  f"{planar[t]['sem']:.2f} ({planar[t]['epochs_with_capture']:.0%}), ratio {ratio[t]:.3f}")
+            print(
+                f"planar push {pf:.2f} N wall {wf:.2f} robot {rf:.2f} team type {t:2d}: "
+                f"{planar[t]['mean']:6.2f} +- "
+                f"{planar[t]['sem']:.2f} ({planar[t]['epochs_with_capture']:.0%}), ratio {ratio[t]:.3f}"
+            )
         print(f"  worst relative difference {worst:.1%}")
     best = min(variants, key=lambda v: v["worst"])
-    print(f"best: push_force={best['push_force']} wall_friction={best['wall_friction']} "
-          f"robot_friction={best['robot_friction']}: "
-          f"worst {best['worst']:.1%} ({'within' if best['worst'] <= 0.15 else 'outside'} 15 %)")
+    print(
+        f"best: push_force={best['push_force']} wall_friction={best['wall_friction']} "
+        f"robot_friction={best['robot_friction']}: "
+        f"worst {best['worst']:.1%} ({'within' if best['worst'] <= 0.15 else 'outside'} 15 %)"
+    )
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(dict(config=vars(args), wheels=wheels, variants=variants, best=best), indent=2) + "\n")
+    out.write_text(
+        json.dumps(dict(config=vars(args), wheels=wheels, variants=variants, best=best), indent=2) + "\n"
+    )
 
 
 if __name__ == "__main__":

@@ -28,8 +28,14 @@ import numpy as np
 OUT = Path(__file__).parent / "results" / "credit.json"
 METHODS = ("cne", "ccga", "mesp", "cone")
 ROUND_SEED = 37  # the partner draws of round r come from default_rng([ROUND_SEED, r])
-TINY = ["protocol=smoke", "protocol.iterations=20", "protocol.n_epochs=1", "protocol.population_scale=0.1",
-        "protocol.approach_weight=0.3", "protocol.approach_rule=closest_k"]
+TINY = [
+    "protocol=smoke",
+    "protocol.iterations=20",
+    "protocol.n_epochs=1",
+    "protocol.population_scale=0.1",
+    "protocol.approach_weight=0.3",
+    "protocol.approach_rule=closest_k",
+]
 
 
 class Parser(argparse.ArgumentParser):
@@ -64,7 +70,8 @@ def rules_of(method: str) -> tuple[str, ...]:
 
 
 def source_setups(methods, overrides, runs):
-    """(label, generation, Setup, state_dict or None) for each fresh method and each run directory's checkpoint."""
+    """(label, generation, Setup, state_dict or None) for each fresh method and each run directory's
+    checkpoint."""
     from cone_mj import rundir
     from cone_mj.experiment.cli import validate
     from cone_mj.resolve.setup import setup
@@ -88,11 +95,17 @@ def credits(plan, state, rules, rounds, evaluate):
     for r in range(rounds):
         shared = None
         for rule in rules:
-            params = dict(plan.method_params) if rule == "own team" else {**plan.method_params, "credit": rule}
+            params = (
+                dict(plan.method_params) if rule == "own team" else {**plan.method_params, "credit": rule}
+            )
             m = make_method(plan.method, seed=plan.seed, **params)
             if state is not None:
-                m.load_state_dict({**state, "params": {**state["params"], **({} if rule == "own team" else
-                                                                              {"credit": rule})}})
+                m.load_state_dict(
+                    {
+                        **state,
+                        "params": {**state["params"], **({} if rule == "own team" else {"credit": rule})},
+                    }
+                )
             m.state.rng = np.random.default_rng([ROUND_SEED, r])
             req = m.ask()
             if shared is None:
@@ -106,13 +119,20 @@ def credits(plan, state, rules, rounds, evaluate):
 
 def main(argv=None) -> dict:
     ap = Parser(prog="credit.py", description=__doc__.splitlines()[0])
-    ap.add_argument("--methods", nargs="*", default=list(METHODS), choices=METHODS,
-                    help="fresh populations (generation 0); none with --from: only the run directories")
+    ap.add_argument(
+        "--methods",
+        nargs="*",
+        default=list(METHODS),
+        choices=METHODS,
+        help="fresh populations (generation 0); none with --from: only the run directories",
+    )
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--from", dest="runs", nargs="*", default=[], help="run directories with a checkpoint")
     ap.add_argument("--tiny", action="store_true", help="smoke scale (the test)")
     ap.add_argument("--out", type=Path, default=OUT)
-    ap.add_argument("--append", action="store_true", help="keep --out's other rows (same population: replaced)")
+    ap.add_argument(
+        "--append", action="store_true", help="keep --out's other rows (same population: replaced)"
+    )
     ap.add_argument("overrides", nargs="*", help="config overrides for the fresh populations (e.g. seed=1)")
     args = ap.parse_args(argv)
     if args.rounds < 2:
@@ -125,14 +145,33 @@ def main(argv=None) -> dict:
         seconds = time.perf_counter() - t0
         for rule, x in table.items():
             pairs = [spearman(x[:, a], x[:, b]) for a, b in itertools.combinations(range(x.shape[1]), 2)]
-            rows.append({"source": label, "method": plan.method, "generation": generation, "credit": rule,
-                         "genotypes": int(x.shape[0]), "rounds": int(x.shape[1]), "spearman": float(np.mean(pairs)),
-                         "icc": icc1(x), "mean_credit": float(x.mean()), "seconds": seconds})  # fmt: skip
-            print(f"credit.py: {label} g{generation} {rule}: spearman {rows[-1]['spearman']:.3f}, "
-                  f"ICC {rows[-1]['icc']:.3f} ({seconds:.0f} s)", file=sys.stderr, flush=True)
+            rows.append(
+                {
+                    "source": label,
+                    "method": plan.method,
+                    "generation": generation,
+                    "credit": rule,
+                    "genotypes": int(x.shape[0]),
+                    "rounds": int(x.shape[1]),
+                    "spearman": float(np.mean(pairs)),
+                    "icc": icc1(x),
+                    "mean_credit": float(x.mean()),
+                    "seconds": seconds,
+                }
+            )
+            print(
+                f"credit.py: {label} g{generation} {rule}: spearman {rows[-1]['spearman']:.3f}, "
+                f"ICC {rows[-1]['icc']:.3f} ({seconds:.0f} s)",
+                file=sys.stderr,
+                flush=True,
+            )
     if args.append and args.out.is_file():
         mine = {(r["source"], r["generation"], r["credit"]) for r in rows}
-        kept = [r for r in json.loads(args.out.read_text())["rows"] if (r["source"], r["generation"], r["credit"]) not in mine]
+        kept = [
+            r
+            for r in json.loads(args.out.read_text())["rows"]
+            if (r["source"], r["generation"], r["credit"]) not in mine
+        ]
         rows = kept + rows
     result = {"rounds": args.rounds, "overrides": overrides, "round_seed": ROUND_SEED, "rows": rows}
     args.out.parent.mkdir(parents=True, exist_ok=True)
@@ -140,8 +179,10 @@ def main(argv=None) -> dict:
     print("| population | generation | method | credit | genotypes | Spearman (2 rounds) | ICC(1) |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['source']} | {r['generation']} | {r['method']} | {r['credit']} | {r['genotypes']} | "
-              f"{r['spearman']:.2f} | {r['icc']:.2f} |")
+        print(
+            f"| {r['source']} | {r['generation']} | {r['method']} | {r['credit']} | {r['genotypes']} | "
+            f"{r['spearman']:.2f} | {r['icc']:.2f} |"
+        )
     return result
 
 

@@ -35,9 +35,15 @@ def main(argv=None):
     args = p.parse_args(argv)
     rows = []
     for physics in args.physics:
-        factory = EvaluatorFactory.make("pursuit", team_type=args.team_type, n_epochs=args.epochs,
-                                        prey="braitenberg", arena_side=args.arena_side,
-                                        iterations=args.iterations, physics=physics)
+        factory = EvaluatorFactory.make(
+            "pursuit",
+            team_type=args.team_type,
+            n_epochs=args.epochs,
+            prey="braitenberg",
+            arena_side=args.arena_side,
+            iterations=args.iterations,
+            physics=physics,
+        )
         rows += _measure(factory, args, physics)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -62,12 +68,21 @@ def _measure(factory, args, physics: str) -> list[dict]:
             reference = res.fitness
         assert np.array_equal(res.fitness, reference), "results differ between worker counts"
         med = statistics.median(times)
-        rows.append(dict(physics=physics, workers=w, seconds=med, evaluations_per_s=args.teams / med,
-                         sim_iterations_per_s=args.teams * args.epochs * args.iterations / med,
-                         speedup=rows[0]["seconds"] / med if rows else 1.0))
-        print(f"{physics:>7} {w} worker(s): {args.teams / med:7.1f} evaluations/s  "
-              f"({args.teams * args.epochs * args.iterations / med:9.0f} epoch-iterations/s, median of 3)"
-              + (f"  speed-up {rows[-1]['speedup']:.2f}x" if len(rows) > 1 else ""))
+        rows.append(
+            dict(
+                physics=physics,
+                workers=w,
+                seconds=med,
+                evaluations_per_s=args.teams / med,
+                sim_iterations_per_s=args.teams * args.epochs * args.iterations / med,
+                speedup=rows[0]["seconds"] / med if rows else 1.0,
+            )
+        )
+        print(
+            f"{physics:>7} {w} worker(s): {args.teams / med:7.1f} evaluations/s  "
+            f"({args.teams * args.epochs * args.iterations / med:9.0f} epoch-iterations/s, median of 3)"
+            + (f"  speed-up {rows[-1]['speedup']:.2f}x" if len(rows) > 1 else "")
+        )
     return rows
 
 

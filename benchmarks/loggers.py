@@ -1,4 +1,5 @@
-"""What logging costs a generation (issue 41; target: at most 2 % of a lab generation for TensorBoard and MLflow).
+"""What logging costs a generation (issue 41; target: at most 2 % of a lab generation for TensorBoard and
+MLflow).
 
     python benchmarks/loggers.py [--from RUN_DIR] [--generations 50] [--loggers csv tensorboard mlflow]
 
@@ -69,7 +70,9 @@ def logger_seconds(name: str, rows: list[dict], config: dict, where: Path) -> tu
 
 def main(argv=None) -> dict:
     ap = Parser(prog="loggers.py", description=__doc__.splitlines()[0])
-    ap.add_argument("--from", dest="source", type=Path, default=SOURCE, help="a run directory (metrics.csv, config.yaml)")
+    ap.add_argument(
+        "--from", dest="source", type=Path, default=SOURCE, help="a run directory (metrics.csv, config.yaml)"
+    )
     ap.add_argument("--generations", type=int, default=50, help="rows replayed (the run's first ones)")
     ap.add_argument("--loggers", nargs="*", default=list(LOGGERS), choices=LOGGERS)
     ap.add_argument("--out", type=Path, default=OUT)
@@ -81,9 +84,13 @@ def main(argv=None) -> dict:
         ap.error(f"{args.source}/metrics.csv has no rows")
     config = yaml.safe_load((args.source / "config.yaml").read_text())
     generation = statistics.median(float(r["seconds"]) for r in metrics.read(args.source / "metrics.csv"))
-    result = {"source": str(args.source.relative_to(ROOT) if args.source.is_relative_to(ROOT) else args.source),
-              "generations": len(rows), "columns": len(rows[0]), "lab_generation_seconds_median": generation,
-              "loggers": {}}  # fmt: skip
+    result = {
+        "source": str(args.source.relative_to(ROOT) if args.source.is_relative_to(ROOT) else args.source),
+        "generations": len(rows),
+        "columns": len(rows[0]),
+        "lab_generation_seconds_median": generation,
+        "loggers": {},
+    }
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.loggers:
             where = Path(tmp) / name
@@ -93,14 +100,20 @@ def main(argv=None) -> dict:
             else:
                 seconds, opened = logger_seconds(name, rows, config, where)
             median = statistics.median(seconds)
-            result["loggers"][name] = {"median_ms": median * 1e3, "max_ms": max(seconds) * 1e3,
-                                       "share_of_generation": median / generation, "start_seconds": opened}  # fmt: skip
+            result["loggers"][name] = {
+                "median_ms": median * 1e3,
+                "max_ms": max(seconds) * 1e3,
+                "share_of_generation": median / generation,
+                "start_seconds": opened,
+            }
     print(f"lab generation (median of {args.source.name}/metrics.csv seconds): {generation:.2f} s")
     print("| logger | median ms / generation | max ms | share of a lab generation | start s |")
     print("|---|---|---|---|---|")
     for name, r in result["loggers"].items():
-        print(f"| {name} | {r['median_ms']:.2f} | {r['max_ms']:.2f} | {100 * r['share_of_generation']:.3f} % | "
-              f"{r['start_seconds']:.1f} |")
+        print(
+            f"| {name} | {r['median_ms']:.2f} | {r['max_ms']:.2f} | {100 * r['share_of_generation']:.3f} % | "
+            f"{r['start_seconds']:.1f} |"
+        )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=2) + "\n")
     print(f"wrote {args.out}", file=sys.stderr)

@@ -4,7 +4,8 @@
 
 Random teams are drawn as the protocol draws generation 0 (its init range, genes U[init_low, init_high]);
 each is scored on the runner's 10 held-out lifetimes of seed 0 (`heldout_seeds`), the same lifetimes
-summary.json's `test` uses. Prints and writes JSON (benchmarks/results/random_baseline_<protocol>_<physics>.json).
+summary.json's `test` uses. Prints and writes JSON
+(benchmarks/results/random_baseline_<protocol>_<physics>.json).
 """
 
 from __future__ import annotations
@@ -38,12 +39,16 @@ def main(argv=None) -> dict:
         capture.append(float(np.mean(res.capture_fitness)))
     capture = np.array(capture)
     out = {
-        "overrides": args.overrides, "task": plan.task.name, "teams": args.teams, "lifetimes": len(seeds),
+        "overrides": args.overrides,
+        "task": plan.task.name,
+        "teams": args.teams,
+        "lifetimes": len(seeds),
         "init": [params.init_low, params.init_high],
-        "capture_fitness_mean": float(capture.mean()), "capture_fitness_sd": float(capture.std()),
+        "capture_fitness_mean": float(capture.mean()),
+        "capture_fitness_sd": float(capture.std()),
         "capture_fitness_max": float(capture.max()),
         "teams_with_capture": int(np.count_nonzero(capture > 0)),
-    }  # fmt: skip
+    }
     print(json.dumps(out, indent=2))
     name = f"random_baseline_{plan.config['protocol']['name']}_{plan.task.world.physics}.json"
     path = Path(args.out or Path(__file__).parent / "results" / name)

@@ -1,6 +1,7 @@
 """The regime of every protocol (SPEC §11): how much of a lifetime is search and how much is pursuit.
 
-    python benchmarks/regime.py [--protocols lab paper] [--tasks pursuit:2 validation:3] [--tiny] [overrides ...]
+    python benchmarks/regime.py [--protocols lab paper] [--tasks pursuit:2 validation:3] [--tiny] [overrides
+    ...]
 
 Per protocol and task, in the protocol's own physics, arena, iterations, epochs, prey and fitness settings:
 arena side / sensor range; the share of start positions (the world's own sampler) and of iterations
@@ -65,7 +66,8 @@ def task_overrides(text: str) -> list[str]:
 
 
 def make_plan(protocol: str, task: str, extra: list[str]):
-    """The protocol's Plan for a task, and the arena override a task too big for its arena needed (or None)."""
+    """The protocol's Plan for a task, and the arena override a task too big for its arena needed (or
+    None)."""
     from cone_mj.experiment.cli import compose, validate
     from cone_mj.tasks.registry import get_task
 
@@ -131,10 +133,16 @@ def team_stats(kind: str, plan, seeds: np.ndarray) -> dict:
         capture.append(res.capture)
     capture, distance = np.concatenate(capture), np.concatenate(distance)
     lifetimes = capture.reshape(len(seeds), n_ep).mean(axis=1)  # a lifetime's capture fitness
-    return {"in_range": seen / live, "capture_mean": float(capture.mean()), "capture_sd": float(capture.std()),
-            "epochs_with_capture": int(np.count_nonzero(capture > 0)), "distance_mean": float(distance.mean()),
-            "epochs": len(capture), "lifetime_capture_sd": float(lifetimes.std()),
-            "lifetimes_with_capture": int(np.count_nonzero(lifetimes > 0))}  # fmt: skip
+    return {
+        "in_range": seen / live,
+        "capture_mean": float(capture.mean()),
+        "capture_sd": float(capture.std()),
+        "epochs_with_capture": int(np.count_nonzero(capture > 0)),
+        "distance_mean": float(distance.mean()),
+        "epochs": len(capture),
+        "lifetime_capture_sd": float(lifetimes.std()),
+        "lifetimes_with_capture": int(np.count_nonzero(lifetimes > 0)),
+    }
 
 
 def top_speed(plan) -> float:
@@ -145,8 +153,15 @@ def top_speed(plan) -> float:
 
     cfg = dataclasses.replace(plan.task.world, arena_side=CROSS_SIDE)
     task = dataclasses.replace(plan.task, world=cfg, iterations=CROSS_ITERATIONS, end_on_capture=False)
-    res = run_epochs(World(cfg), task, Straight(), make_prey(plan.factory.prey),
-                     np.arange(CROSS_SIMS, dtype=np.uint64), np.zeros(CROSS_SIMS, dtype=int), trace=True)
+    res = run_epochs(
+        World(cfg),
+        task,
+        Straight(),
+        make_prey(plan.factory.prey),
+        np.arange(CROSS_SIMS, dtype=np.uint64),
+        np.zeros(CROSS_SIMS, dtype=int),
+        trace=True,
+    )
     xy = res.trace["pose"][CROSS_FROM:, :, : task.n_predators, :2]
     return float(np.median(np.hypot(*np.moveaxis(np.diff(xy, axis=0), -1, 0))))
 
@@ -162,16 +177,29 @@ def measure(protocol: str, task: str, args) -> dict:
     speed = top_speed(plan)
     p = plan.config["protocol"]
     return {
-        "protocol": protocol, "task": plan.task.name, "n_predators": w.n_predators, "n_prey": w.n_prey,
-        "k": plan.task.k, "physics": w.physics, "arena_side": w.arena_side, "arena_enlarged_to_fit": bigger is not None,
-        "iterations": plan.task.iterations, "n_epochs": p["n_epochs"], "prey": plan.config["prey"]["name"],
-        "approach_weight": plan.task.approach_weight, "init": list(init_range(plan)), "sensor_range": w.sensor_range,
-        "arena_over_sensor": w.arena_side / w.sensor_range, "start_in_range": start_share(plan, args.starts),
-        "top_speed_m_per_iteration": speed, "iterations_to_cross": w.arena_side / speed,
-        "heuristic": heuristic, "random": rand,
+        "protocol": protocol,
+        "task": plan.task.name,
+        "n_predators": w.n_predators,
+        "n_prey": w.n_prey,
+        "k": plan.task.k,
+        "physics": w.physics,
+        "arena_side": w.arena_side,
+        "arena_enlarged_to_fit": bigger is not None,
+        "iterations": plan.task.iterations,
+        "n_epochs": p["n_epochs"],
+        "prey": plan.config["prey"]["name"],
+        "approach_weight": plan.task.approach_weight,
+        "init": list(init_range(plan)),
+        "sensor_range": w.sensor_range,
+        "arena_over_sensor": w.arena_side / w.sensor_range,
+        "start_in_range": start_share(plan, args.starts),
+        "top_speed_m_per_iteration": speed,
+        "iterations_to_cross": w.arena_side / speed,
+        "heuristic": heuristic,
+        "random": rand,
         "heuristic_distance_over_side": heuristic["distance_mean"] / w.arena_side,
         "seconds": round(time.perf_counter() - started, 1),
-    }  # fmt: skip
+    }
 
 
 def _pct(share: float) -> str:
@@ -181,9 +209,12 @@ def _pct(share: float) -> str:
 
 def table(rows: list[dict]) -> str:
     """The rows as a markdown table."""
-    head = ("| protocol | task | arena | lifetime | physics | arena / sensor | prey starts in range | "
-            "in range: random teams | in range: heuristic | iterations to cross | heuristic distance per epoch / side | "
-            "heuristic capture per epoch (epochs with one) | random capture per epoch (epochs with one) |")  # fmt: skip
+    head = (
+        "| protocol | task | arena | lifetime | physics | arena / sensor | prey starts in range | "
+        "in range: random teams | in range: heuristic | iterations to cross | heuristic distance per epoch / "
+        "side | "
+        "heuristic capture per epoch (epochs with one) | random capture per epoch (epochs with one) |"
+    )
     lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
     for r in rows:
         h, q = r["heuristic"], r["random"]
@@ -192,9 +223,13 @@ def table(rows: list[dict]) -> str:
         lines.append(
             f"| `{r['protocol']}` | {tag} | {arena} | {r['n_epochs']} x {r['iterations']} | {r['physics']} | "
             f"{r['arena_over_sensor']:.1f} | {_pct(r['start_in_range'])} | {_pct(q['in_range'])} | "
-            f"{_pct(h['in_range'])} | {r['iterations_to_cross']:.0f} | {r['heuristic_distance_over_side']:.2f} | "
-            f"{h['capture_mean']:.3g} +- {h['capture_sd']:.3g} ({h['epochs_with_capture']} of {h['epochs']}) | "
-            f"{q['capture_mean']:.3g} +- {q['capture_sd']:.3g} ({q['epochs_with_capture']} of {q['epochs']}) |")
+            f"{_pct(h['in_range'])} | {r['iterations_to_cross']:.0f} | "
+            f"{r['heuristic_distance_over_side']:.2f} | "
+            f"{h['capture_mean']:.3g} +- {h['capture_sd']:.3g} ({h['epochs_with_capture']} of {h['epochs']}) "
+            "| "
+            f"{q['capture_mean']:.3g} +- {q['capture_sd']:.3g} ({q['epochs_with_capture']} of {q['epochs']}) "
+            "|"
+        )
     return "\n".join(lines)
 
 
@@ -212,9 +247,13 @@ def parse(argv) -> argparse.Namespace:
     p.add_argument("--tasks", nargs="+", default=list(TASKS), help="NAME:N, e.g. pursuit:2 validation:3")
     p.add_argument("--lifetimes", type=int, default=20, help="held-out lifetimes per team kind (default 20)")
     p.add_argument("--starts", type=int, default=20_000, help="start-position draws (default 20,000)")
-    p.add_argument("--tiny", action="store_true", help="seconds: 1 lifetime, 300 starts, 40 iterations per epoch")
+    p.add_argument(
+        "--tiny", action="store_true", help="seconds: 1 lifetime, 300 starts, 40 iterations per epoch"
+    )
     p.add_argument("--out", type=Path, default=OUT)
-    p.add_argument("overrides", nargs="*", default=[], help="config overrides for every row, e.g. protocol.n_epochs=4")
+    p.add_argument(
+        "overrides", nargs="*", default=[], help="config overrides for every row, e.g. protocol.n_epochs=4"
+    )
     args = p.parse_args(argv)
     if args.tiny:
         args.lifetimes, args.starts = TINY["lifetimes"], TINY["starts"]
@@ -249,15 +288,24 @@ def main(argv=None) -> dict:
         sys.exit(f"regime.py: error: {e}")
     import mujoco
 
-    out = {"meta": {"lifetimes": args.lifetimes, "starts": args.starts, "start_seed": START_SEED,
-                    "overrides": args.overrides, "run_seed": 0, "mujoco": mujoco.__version__,
-                    "in_range_rule": "surface distance (centre distance - 2 x 0.0275 m) < sensor_range, some "
-                                     "predator to some prey: what the ring of light sensors sees",
-                    "top_speed": f"median step of predators driving straight at full speed, iterations "
-                                 f"{CROSS_FROM}-{CROSS_ITERATIONS - 1}, walls {CROSS_SIDE:g} m apart",
-                    "distance": "sum of a predator's per-iteration steps over an epoch, mean over predators and epochs",
-                    "capture": "the capture score per epoch: iterations x prey immobilized (the paper's fitness)"},
-           "rows": rows}  # fmt: skip
+    out = {
+        "meta": {
+            "lifetimes": args.lifetimes,
+            "starts": args.starts,
+            "start_seed": START_SEED,
+            "overrides": args.overrides,
+            "run_seed": 0,
+            "mujoco": mujoco.__version__,
+            "in_range_rule": "surface distance (centre distance - 2 x 0.0275 m) < sensor_range, some "
+            "predator to some prey: what the ring of light sensors sees",
+            "top_speed": f"median step of predators driving straight at full speed, iterations "
+            f"{CROSS_FROM}-{CROSS_ITERATIONS - 1}, walls {CROSS_SIDE:g} m apart",
+            "distance": "sum of a predator's per-iteration steps over an epoch, mean over predators and "
+            "epochs",
+            "capture": "the capture score per epoch: iterations x prey immobilized (the paper's fitness)",
+        },
+        "rows": rows,
+    }
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(out, indent=1) + "\n")
     print(table(rows))

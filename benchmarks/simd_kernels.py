@@ -4,7 +4,8 @@
 
 numpy picks a kernel per CPU at run time (`np.show_runtime()`: its baseline and the groups it `found`).
 For the build's baseline and each dispatch group it found, a child process (`NPY_DISABLE_CPU_FEATURES`
-holding numpy below that group) hashes the output of the functions cone_mj calls, float64 and float32, on fixed
+holding numpy below that group) hashes the output of the functions cone_mj calls, float64 and float32, on
+fixed
 inputs; a function whose bits differ from the full-dispatch run's is a kernel that moves results between CPUs.
 With the golden run (tests/test_golden.py, planar) it then runs that short run under each setting twice:
 with numpy's tanh, and with tanh written as (1 - e) / (1 + e), e = exp(-2|x|), which uses no tanh kernel. If
@@ -35,8 +36,9 @@ for dt in (np.float64, np.float32):
     a, b, m, n = x.astype(dt), y.astype(dt), v.astype(dt), w.astype(dt)
     fns = {"tanh": lambda: np.tanh(a), "exp": lambda: np.exp(a), "log": lambda: np.log(np.abs(a) + 1),
            "sin": lambda: np.sin(a), "cos": lambda: np.cos(a), "tan": lambda: np.tan(a),
-           "arctan2": lambda: np.arctan2(a, b), "hypot": lambda: np.hypot(a, b), "sqrt": lambda: np.sqrt(np.abs(a)),
-           "power": lambda: np.abs(a) ** 1.5, "divide": lambda: a / (np.abs(b) + 1), "clip": lambda: np.clip(a, -1, 1),
+           "arctan2": lambda: np.arctan2(a, b), "hypot": lambda: np.hypot(a, b),
+           "sqrt": lambda: np.sqrt(np.abs(a)), "power": lambda: np.abs(a) ** 1.5,
+           "divide": lambda: a / (np.abs(b) + 1), "clip": lambda: np.clip(a, -1, 1),
            "maximum": lambda: np.maximum(a, b), "sum": lambda: np.sum(a), "mean": lambda: np.mean(a),
            "std": lambda: np.std(a), "cumsum": lambda: np.cumsum(a), "median": lambda: np.median(a),
            "matmul": lambda: m @ n, "einsum": lambda: np.einsum("ij,jk->ik", m, n),
@@ -68,10 +70,14 @@ with tempfile.TemporaryDirectory() as t:
 
 def _child(code: str, disable: str, *args: str) -> str:
     env = dict(os.environ, NPY_DISABLE_CPU_FEATURES=disable)
-    done = subprocess.run([sys.executable, "-c", code, *args], env=env, capture_output=True, text=True, cwd=ROOT)
+    done = subprocess.run(
+        [sys.executable, "-c", code, *args], env=env, capture_output=True, text=True, cwd=ROOT
+    )
     if done.returncode:
-        sys.exit(f"simd_kernels: the child with NPY_DISABLE_CPU_FEATURES={disable!r} failed: "
-                 f"{done.stderr.strip().splitlines()[-1:]}")  # fmt: skip
+        sys.exit(
+            f"simd_kernels: the child with NPY_DISABLE_CPU_FEATURES={disable!r} failed: "
+            f"{done.stderr.strip().splitlines()[-1:]}"
+        )
     return done.stdout.strip().splitlines()[-1]
 
 
@@ -94,12 +100,19 @@ def main(argv: list[str] | None = None) -> int:
     from numpy._core._multiarray_umath import __cpu_baseline__
 
     cpu, plan = cpu_model(), settings()
-    result: dict = {"cpu": cpu, "numpy": np.__version__, "numpy_baseline": list(__cpu_baseline__),
-                    "settings": {}}  # fmt: skip
+    result: dict = {
+        "cpu": cpu,
+        "numpy": np.__version__,
+        "numpy_baseline": list(__cpu_baseline__),
+        "settings": {},
+    }
     hashes = {name: json.loads(_child(PROBE, dis)) for name, dis in plan.items()}
     full = hashes["full dispatch"]
     for name, dis in plan.items():
-        row = {"NPY_DISABLE_CPU_FEATURES": dis, "kernels_differing": [k for k in full if hashes[name][k] != full[k]]}
+        row = {
+            "NPY_DISABLE_CPU_FEATURES": dis,
+            "kernels_differing": [k for k in full if hashes[name][k] != full[k]],
+        }
         if not args.no_golden:
             for tanh in ("numpy", "portable"):
                 row[f"golden_rows_{tanh}_tanh"] = _child(GOLDEN, dis, tanh, str(ROOT))
@@ -112,11 +125,16 @@ def main(argv: list[str] | None = None) -> int:
     args.out.write_text(json.dumps(result, indent=1) + "\n")
     print(f"{cpu}, numpy {np.__version__}")
     for name, row in result["settings"].items():
-        print(f"  {name:28} kernels differing from full dispatch: {', '.join(row['kernels_differing']) or 'none'}")
+        print(
+            f"  {name:28} kernels differing from full dispatch: "
+            f"{', '.join(row['kernels_differing']) or 'none'}"
+        )
     for k in ("numpy", "portable"):
         if f"golden_run_same_across_settings_with_{k}_tanh" in result:
-            print(f"  golden run identical across the settings with {k} tanh: "
-                  f"{result[f'golden_run_same_across_settings_with_{k}_tanh']}")  # fmt: skip
+            print(
+                f"  golden run identical across the settings with {k} tanh: "
+                f"{result[f'golden_run_same_across_settings_with_{k}_tanh']}"
+            )
     print(f"wrote {args.out}")
     return 0
 

@@ -15,7 +15,8 @@ of the process CPU time are reported (the machine is shared; CPU time is what
 one core spends). Prints per-iteration costs and ratios; writes JSON.
 
     python benchmarks/throughput.py [--team-types 1 2 5 10] [--out benchmarks/results/throughput.json]
-    python benchmarks/throughput.py --vec-env --team-types 2 10 --out benchmarks/results/vec_env.json  # b, c, d only
+    python benchmarks/throughput.py --vec-env --team-types 2 10 --out benchmarks/results/vec_env.json  # b, c,
+    d only
 """
 
 from __future__ import annotations
@@ -93,6 +94,7 @@ def evaluator_step(task, sims: int, iterations: int, before: bool = False):
                 ev.evaluate(genomes, np.arange(sims))
             finally:
                 rollout.BatchSim = real
+
         return go, sims * iterations
     return (lambda: ev.evaluate(genomes, np.arange(sims))), sims * iterations
 
@@ -132,8 +134,11 @@ def vector_env_step(kw, opts, sims: int, iterations: int):
 def vec_env_rows(args, opts) -> list[dict]:
     """(b) the evaluator, (c) the dm_control loop and (d) the vector env, both physics side by side."""
     rows = []
-    print(f"{'team':>4} {'physics':>7} {'b: evaluator':>12} {'c: dm_env':>10} {'d: vec env':>10} {'d steps/s':>10} "
-          f"{'c/d':>5} {'d/b':>5}")
+    print(
+        f"{'team':>4} {'physics':>7} {'b: evaluator':>12} {'c: dm_env':>10} {'d: vec env':>10} "
+        f"{'d steps/s':>10} "
+        f"{'c/d':>5} {'d/b':>5}"
+    )
     for tt in args.team_types:
         variants = {}
         for physics in PHYSICS:
@@ -145,10 +150,22 @@ def vec_env_rows(args, opts) -> list[dict]:
         t = measure(variants, args.repeats)
         for physics in PHYSICS:
             b, c, d = (t[physics, k] for k in ("b", "c", "d"))
-            rows.append(dict(team_type=tt, physics=physics, evaluator_s=b, dm_control_s=c, vector_env_s=d,
-                             vector_env_steps_per_s=1 / d, ratio_c_over_d=c / d, ratio_d_over_b=d / b))
-            print(f"{tt:>4} {physics:>7} {b * 1e6:>10.1f}us {c * 1e6:>8.1f}us {d * 1e6:>8.1f}us {1 / d:>10.0f} "
-                  f"{c / d:>5.2f} {d / b:>5.2f}")
+            rows.append(
+                dict(
+                    team_type=tt,
+                    physics=physics,
+                    evaluator_s=b,
+                    dm_control_s=c,
+                    vector_env_s=d,
+                    vector_env_steps_per_s=1 / d,
+                    ratio_c_over_d=c / d,
+                    ratio_d_over_b=d / b,
+                )
+            )
+            print(
+                f"{tt:>4} {physics:>7} {b * 1e6:>10.1f}us {c * 1e6:>8.1f}us {d * 1e6:>8.1f}us {1 / d:>10.0f} "
+                f"{c / d:>5.2f} {d / b:>5.2f}"
+            )
     return rows
 
 
@@ -173,15 +190,22 @@ def main(argv=None):
     p.add_argument("--arena-side", type=float, default=10.0)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--out", default="benchmarks/results/throughput.json")
-    p.add_argument("--vec-env", action="store_true", help="only (b), (c) and (d): the vector env's comparison")
+    p.add_argument(
+        "--vec-env", action="store_true", help="only (b), (c) and (d): the vector env's comparison"
+    )
     args = p.parse_args(argv)
     opts = dict(arena_side=args.arena_side, iterations=args.iterations)
     if args.vec_env:
-        return write(args, vec_env_rows(args, opts), get_task("pursuit", team_type=args.team_types[0], **opts))
+        return write(
+            args, vec_env_rows(args, opts), get_task("pursuit", team_type=args.team_types[0], **opts)
+        )
     rows = []
-    head = (f"{'team':>4} {'physics':>7} {'a: mj_step':>11} {'a: batch':>10} {'a+sense':>9} {'b: evaluator':>12} "
-            f"{'c: dm_env':>10} {'d: vec env':>10} {'b/a':>5} {'b/a_bt':>6} {'b/a+s':>6} {'c/b':>5} {'c/d':>5} {'d/b':>5} "
-            f"{'before/b':>8} {'b/b_wheels':>10}")
+    head = (
+        f"{'team':>4} {'physics':>7} {'a: mj_step':>11} {'a: batch':>10} {'a+sense':>9} {'b: evaluator':>12} "
+        f"{'c: dm_env':>10} {'d: vec env':>10} {'b/a':>5} {'b/a_bt':>6} {'b/a+s':>6} {'c/b':>5} {'c/d':>5} "
+        f"{'d/b':>5} "
+        f"{'before/b':>8} {'b/b_wheels':>10}"
+    )
     print(head)
     for tt in args.team_types:
         variants, tasks = {}, {}
@@ -193,38 +217,68 @@ def main(argv=None):
             variants[physics, "a_sense"] = bare_batch_step(world, args.sims, args.iterations, sense=True)
             variants[physics, "b"] = evaluator_step(task, args.sims, args.iterations)
             variants[physics, "c"] = env_step({"team_type": tt, "physics": physics}, opts, args.iterations)
-            variants[physics, "d"] = vector_env_step({"team_type": tt, "physics": physics}, opts, args.sims,
-                                                     args.iterations)
+            variants[physics, "d"] = vector_env_step(
+                {"team_type": tt, "physics": physics}, opts, args.sims, args.iterations
+            )
         variants["before", "b"] = evaluator_step(tasks["wheels"], args.sims, args.iterations, before=True)
         t = measure(variants, args.repeats)
         before = t["before", "b"]
         for physics in PHYSICS:
             a, ab, asn, b, c, d = (t[physics, k] for k in ("a", "a_batch", "a_sense", "b", "c", "d"))
             robots = tasks[physics].world.n_robots
-            row = dict(team_type=tt, physics=physics, robots=robots, bare_mj_step_s=a, bare_batch_step_s=ab,
-                       bare_batch_step_and_sense_s=asn, evaluator_s=b, dm_control_s=c, vector_env_s=d,
-                       evaluator_before_s=before, ratio_c_over_d=c / d, ratio_d_over_b=d / b,
-                       ratio_b_over_a=b / a, ratio_b_over_a_batch=b / ab, ratio_b_over_a_sense=b / asn,
-                       ratio_c_over_b=c / b,
-                       speedup_over_before=before / b, ratio_to_wheels=b / t["wheels", "b"],
-                       robot_iterations_per_s=robots / b, real_time_factor=tasks[physics].world.iteration_time / b)
+            row = dict(
+                team_type=tt,
+                physics=physics,
+                robots=robots,
+                bare_mj_step_s=a,
+                bare_batch_step_s=ab,
+                bare_batch_step_and_sense_s=asn,
+                evaluator_s=b,
+                dm_control_s=c,
+                vector_env_s=d,
+                evaluator_before_s=before,
+                ratio_c_over_d=c / d,
+                ratio_d_over_b=d / b,
+                ratio_b_over_a=b / a,
+                ratio_b_over_a_batch=b / ab,
+                ratio_b_over_a_sense=b / asn,
+                ratio_c_over_b=c / b,
+                speedup_over_before=before / b,
+                ratio_to_wheels=b / t["wheels", "b"],
+                robot_iterations_per_s=robots / b,
+                real_time_factor=tasks[physics].world.iteration_time / b,
+            )
             rows.append(row)
-            print(f"{tt:>4} {physics:>7} {a * 1e6:>9.1f}us {ab * 1e6:>8.1f}us {asn * 1e6:>7.1f}us {b * 1e6:>10.1f}us "
-                  f"{c * 1e6:>8.1f}us {d * 1e6:>8.1f}us {b / a:>5.2f} {b / ab:>6.2f} {b / asn:>6.2f} {c / b:>5.2f} "
-                  f"{c / d:>5.2f} {d / b:>5.2f} {before / b:>8.2f} "
-                  f"{b / t['wheels', 'b']:>10.2f}")
-        print(f"{tt:>4} {'before':>7} {'':>11} {'':>10} {'':>9} {before * 1e6:>10.1f}us   "
-              "(wheels, sensors in every substep)")
+            print(
+                f"{tt:>4} {physics:>7} {a * 1e6:>9.1f}us {ab * 1e6:>8.1f}us {asn * 1e6:>7.1f}us "
+                f"{b * 1e6:>10.1f}us "
+                f"{c * 1e6:>8.1f}us {d * 1e6:>8.1f}us {b / a:>5.2f} {b / ab:>6.2f} {b / asn:>6.2f} "
+                f"{c / b:>5.2f} "
+                f"{c / d:>5.2f} {d / b:>5.2f} {before / b:>8.2f} "
+                f"{b / t['wheels', 'b']:>10.2f}"
+            )
+        print(
+            f"{tt:>4} {'before':>7} {'':>11} {'':>10} {'':>9} {before * 1e6:>10.1f}us   "
+            "(wheels, sensors in every substep)"
+        )
     write(args, rows, tasks["wheels"])
 
 
 def write(args, rows: list[dict], task) -> None:
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    meta = dict(mujoco=mujoco.__version__, python=platform.python_version(), machine=platform.machine(),
-                timer="process CPU time, median of interleaved repeats", repeats=args.repeats,
-                n_substeps=task.world.n_substeps, timestep=task.world.timestep,
-                sims=args.sims, iterations=args.iterations, arena_side=args.arena_side)
+    meta = dict(
+        mujoco=mujoco.__version__,
+        python=platform.python_version(),
+        machine=platform.machine(),
+        timer="process CPU time, median of interleaved repeats",
+        repeats=args.repeats,
+        n_substeps=task.world.n_substeps,
+        timestep=task.world.timestep,
+        sims=args.sims,
+        iterations=args.iterations,
+        arena_side=args.arena_side,
+    )
     out.write_text(json.dumps(dict(meta=meta, rows=rows), indent=2) + "\n")
     print(f"wrote {out}")
 

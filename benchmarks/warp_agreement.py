@@ -1,4 +1,5 @@
-"""eval=warp against the CPU evaluator (SPEC §11): trajectories, sensing, capture statistics, fitness ranks, repeats.
+"""eval=warp against the CPU evaluator (SPEC §11): trajectories, sensing, capture statistics, fitness ranks,
+repeats.
 
     python benchmarks/warp_agreement.py [--device cpu] [--epochs 100] [--teams 64]
 
@@ -42,20 +43,35 @@ def device_loop(args, device: str) -> list:
     rows = []
     for physics in args.physics:
         t = loop_agree.loop_trajectory_error(physics, n_worlds=args.trajectory_worlds, device=device)
-        print(f"{physics:6s} device loop trajectories: max position error {t['max_error_m_device_vs_c']:.2e} m "
-              f"against C MuJoCo, {t['max_error_m_device_vs_host_loop']:.2e} m against the host loop over "
-              f"{t['iterations']} iterations ({t['worlds']} worlds, {t['touches']} touches; target 1e-4 m)", flush=True)
-        c = loop_agree.loop_capture_statistics(physics, epochs=args.epochs, iterations=args.iterations, device=device)
-        print(f"{physics:6s} device loop, trained team over {c['epochs']} epochs: capture score local "
-              f"{c['local_mean']:.2f}, host loop {c['host_loop_mean']:.2f}, device loop {c['device_loop_mean']:.2f}: "
-              f"{c['device_loop_vs_local_relative_difference']:+.1%} against local, "
-              f"{c['device_loop_vs_host_loop_relative_difference']:+.1%} against the host loop (target 15 %); epochs "
-              f"with a capture {c['local_epochs_with_capture']:.2f} / {c['device_loop_epochs_with_capture']:.2f}",
-              flush=True)
-        r = loop_agree.loop_rank_agreement(physics, teams=args.teams, iterations=args.iterations, device=device)
-        print(f"{physics:6s} device loop, {r['teams']} random teams: Spearman {r['spearman_device_vs_local']:.3f} "
-              f"against local, {r['spearman_device_vs_host_loop']:.3f} against the host loop (target >= 0.9)",
-              flush=True)
+        print(
+            f"{physics:6s} device loop trajectories: max position error {t['max_error_m_device_vs_c']:.2e} m "
+            f"against C MuJoCo, {t['max_error_m_device_vs_host_loop']:.2e} m against the host loop over "
+            f"{t['iterations']} iterations ({t['worlds']} worlds, {t['touches']} touches; target 1e-4 m)",
+            flush=True,
+        )
+        c = loop_agree.loop_capture_statistics(
+            physics, epochs=args.epochs, iterations=args.iterations, device=device
+        )
+        print(
+            f"{physics:6s} device loop, trained team over {c['epochs']} epochs: capture score local "
+            f"{c['local_mean']:.2f}, host loop {c['host_loop_mean']:.2f}, device loop "
+            f"{c['device_loop_mean']:.2f}: "
+            f"{c['device_loop_vs_local_relative_difference']:+.1%} against local, "
+            f"{c['device_loop_vs_host_loop_relative_difference']:+.1%} against the host loop (target 15 %); "
+            "epochs "
+            f"with a capture {c['local_epochs_with_capture']:.2f} / "
+            f"{c['device_loop_epochs_with_capture']:.2f}",
+            flush=True,
+        )
+        r = loop_agree.loop_rank_agreement(
+            physics, teams=args.teams, iterations=args.iterations, device=device
+        )
+        print(
+            f"{physics:6s} device loop, {r['teams']} random teams: Spearman "
+            f"{r['spearman_device_vs_local']:.3f} "
+            f"against local, {r['spearman_device_vs_host_loop']:.3f} against the host loop (target >= 0.9)",
+            flush=True,
+        )
         rows.append({"physics": physics, "trajectories": t, "captures": c, "ranks": r})
     return rows
 
@@ -66,7 +82,9 @@ def main(argv=None):
     p.add_argument("--physics", nargs="+", default=list(PHYSICS), choices=PHYSICS)
     p.add_argument("--team-types", type=int, nargs="+", default=[1, 2, 7])
     p.add_argument("--epochs", type=int, default=100, help="capture statistics: epochs per team type")
-    p.add_argument("--iterations", type=int, default=300, help="capture statistics and ranks: iterations per epoch")
+    p.add_argument(
+        "--iterations", type=int, default=300, help="capture statistics and ranks: iterations per epoch"
+    )
     p.add_argument("--teams", type=int, default=64, help="fitness ranks: random teams")
     p.add_argument("--trajectory-worlds", type=int, default=16)
     p.add_argument("--no-loop", action="store_true", help="skip the device loop's checks")
@@ -77,46 +95,81 @@ def main(argv=None):
 
     device = resolve_device(args.device)
     started = time.perf_counter()
-    out = {"config": vars(args), "device": device, "machine": platform.machine(), "versions": versions(),
-           "trajectories": [], "sensing": [], "scripted": [], "captures": [], "ranks": [], "repeats": []}
+    out = {
+        "config": vars(args),
+        "device": device,
+        "machine": platform.machine(),
+        "versions": versions(),
+        "trajectories": [],
+        "sensing": [],
+        "scripted": [],
+        "captures": [],
+        "ranks": [],
+        "repeats": [],
+    }
     out["loop"] = [] if args.no_loop else device_loop(args, device)
     for physics in [] if args.loop_only else args.physics:
-        for settle in ((True, False) if physics == "wheels" else (True,)):
+        for settle in (True, False) if physics == "wheels" else (True,):
             r = agree.trajectory_error(physics, n_worlds=args.trajectory_worlds, settle=settle, device=device)
             out["trajectories"].append(r)
-            print(f"{physics:6s} trajectories{' (settled)' if r['settled'] else '          '}: max position error "
-                  f"{r['max_error_m']:.2e} m, heading {r['max_heading_error_rad']:.2e} rad over {r['iterations']} "
-                  f"iterations ({r['worlds']} worlds; target 1e-4 m), IR decision flips {r['ir_decision_flips']}",
-                  flush=True)
+            print(
+                f"{physics:6s} trajectories{' (settled)' if r['settled'] else '          '}: max position "
+                "error "
+                f"{r['max_error_m']:.2e} m, heading {r['max_heading_error_rad']:.2e} rad over "
+                f"{r['iterations']} "
+                f"iterations ({r['worlds']} worlds; target 1e-4 m), IR decision flips "
+                f"{r['ir_decision_flips']}",
+                flush=True,
+            )
         s = agree.sensing_agreement(physics, device=device)
         out["sensing"].append(s)
-        print(f"{physics:6s} sensing at C states: IR max difference {s['ir_max_diff']:.1e} ({s['ir_hits']} hits of "
-              f"{s['readings']}), IR decision flips {s['ir_decision_flips']} (+{s['ir_threshold_cases']} at the range), "
-              f"contact flips {s['contact_decision_flips']} of {s['contacts']} contacts "
-              f"(+{s['contact_threshold_cases']} at 0), distance max difference {s['contact_distance_max_diff_m']:.1e} m",
-              flush=True)
+        print(
+            f"{physics:6s} sensing at C states: IR max difference {s['ir_max_diff']:.1e} ({s['ir_hits']} "
+            "hits of "
+            f"{s['readings']}), IR decision flips {s['ir_decision_flips']} (+{s['ir_threshold_cases']} at "
+            "the range), "
+            f"contact flips {s['contact_decision_flips']} of {s['contacts']} contacts "
+            f"(+{s['contact_threshold_cases']} at 0), distance max difference "
+            f"{s['contact_distance_max_diff_m']:.1e} m",
+            flush=True,
+        )
     for physics in [] if args.loop_only else args.physics:
         r = agree.scripted_captures(physics, device=device)
         out["scripted"].append(r)
-        print(f"{physics:6s} scripted scenes: {r['touches']} contacts, {r['captures']} captures over "
-              f"{r['iterations']} iterations; contact flips {r['touch_flips']}, capture flips {r['capture_flips']} "
-              f"(+{r['threshold_cases']} at eps)", flush=True)
+        print(
+            f"{physics:6s} scripted scenes: {r['touches']} contacts, {r['captures']} captures over "
+            f"{r['iterations']} iterations; contact flips {r['touch_flips']}, capture flips "
+            f"{r['capture_flips']} "
+            f"(+{r['threshold_cases']} at eps)",
+            flush=True,
+        )
     for physics in [] if args.loop_only else args.physics:
         for team_type in args.team_types:
-            c = agree.capture_statistics(team_type, physics, epochs=args.epochs, iterations=args.iterations,
-                                         device=device)
+            c = agree.capture_statistics(
+                team_type, physics, epochs=args.epochs, iterations=args.iterations, device=device
+            )
             out["captures"].append(c)
-            print(f"{physics:6s} team type {team_type}: iterations immobilized per epoch CPU {c['cpu_mean']:.2f} "
-                  f"(+- {c['cpu_sem']:.2f}), Warp {c['warp_mean']:.2f}: {c['relative_difference']:+.1%} "
-                  f"(target within 15 %); epochs identical {c['epochs_identical']}/{c['epochs']}", flush=True)
+            print(
+                f"{physics:6s} team type {team_type}: iterations immobilized per epoch CPU "
+                f"{c['cpu_mean']:.2f} "
+                f"(+- {c['cpu_sem']:.2f}), Warp {c['warp_mean']:.2f}: {c['relative_difference']:+.1%} "
+                f"(target within 15 %); epochs identical {c['epochs_identical']}/{c['epochs']}",
+                flush=True,
+            )
     for physics in [] if args.loop_only else args.physics:
         r = agree.rank_agreement(physics, teams=args.teams, iterations=args.iterations, device=device)
         out["ranks"].append(r)
-        print(f"{physics:6s} {r['teams']} random teams: Spearman fitness {r['spearman_fitness']:.3f}, capture "
-              f"fitness {r['spearman_capture_fitness']:.3f} (target >= 0.9)", flush=True)
+        print(
+            f"{physics:6s} {r['teams']} random teams: Spearman fitness {r['spearman_fitness']:.3f}, capture "
+            f"fitness {r['spearman_capture_fitness']:.3f} (target >= 0.9)",
+            flush=True,
+        )
         d = agree.repeatability(physics, device=device)
         out["repeats"].append(d)
-        print(f"{physics:6s} same seed twice on {device}: {'identical' if d['identical'] else 'DIFFERENT'}", flush=True)
+        print(
+            f"{physics:6s} same seed twice on {device}: {'identical' if d['identical'] else 'DIFFERENT'}",
+            flush=True,
+        )
     out["seconds"] = time.perf_counter() - started
     path = Path(args.out)
     path.parent.mkdir(parents=True, exist_ok=True)

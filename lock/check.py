@@ -51,8 +51,10 @@ def python_problem() -> str | None:
         return None
     have = ".".join(map(str, v))
     allowed = ", ".join(".".join(map(str, s)) for s in SUPPORTED)
-    return (f"Python {have} ({sys.executable}) is not one the lock covers ({allowed}): "
-            f"run `make clean` then `make PYTHON=python3.11 setup`")
+    return (
+        f"Python {have} ({sys.executable}) is not one the lock covers ({allowed}): "
+        f"run `make clean` then `make PYTHON=python3.11 setup`"
+    )
 
 
 def drift(path: Path) -> list[str]:
@@ -86,8 +88,10 @@ def main(argv: list[str] | None = None) -> int:
     bad = drift(lock)
     if bad:
         shown = ", ".join(bad[:4]) + (f" and {len(bad) - 4} more" if len(bad) > 4 else "")
-        print(f"lock: the venv differs from {lock}: {shown}; run `make clean setup` to reinstall from the lock",
-              file=sys.stderr)
+        print(
+            f"lock: the venv differs from {lock}: {shown}; run `make clean setup` to reinstall from the lock",
+            file=sys.stderr,
+        )
         return 1
     return 0
 

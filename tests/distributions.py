@@ -4,7 +4,9 @@
 from pathlib import Path
 
 
-def write_distribution(root: Path, dist: str, group: str, entry_points: dict[str, str], files: dict[str, str]) -> None:
+def write_distribution(
+    root: Path, dist: str, group: str, entry_points: dict[str, str], files: dict[str, str]
+) -> None:
     """`files` (path -> text) under root and <dist>-0.1.dist-info declaring `entry_points` in `group`."""
     for path, body in files.items():
         (root / path).parent.mkdir(parents=True, exist_ok=True)

@@ -1,4 +1,5 @@
-"""Test helper: a method's state_dict() through .npz (allow_pickle=False) + JSON, as a checkpoint stores it."""
+"""Test helper: a method's state_dict() through .npz (allow_pickle=False) + JSON, as a checkpoint stores
+it."""
 
 import io
 import json

@@ -23,8 +23,18 @@ LAYERS = {
     "rundir": {"core"},
     "resolve": {"core", "world", "control", "tasks", "evaluate", "evo"},
     "analysis": {"core", "world", "control", "tasks", "evaluate", "evo", "rundir", "resolve"},
-    "experiment": {"core", "world", "control", "tasks", "evaluate", "env", "evo", "rundir", "resolve",
-                   "analysis"},
+    "experiment": {
+        "core",
+        "world",
+        "control",
+        "tasks",
+        "evaluate",
+        "env",
+        "evo",
+        "rundir",
+        "resolve",
+        "analysis",
+    },
 }
 # the campaign tools, above the runner and the read side
 LAYERS["campaign"] = {"experiment", *LAYERS["experiment"]}
@@ -112,7 +122,8 @@ def circles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 
 def test_the_layers_are_a_strict_order():
-    """No package may import one that may import it back, and what a layer below may import, this one may too."""
+    """No package may import one that may import it back, and what a layer below may import, this one may
+    too."""
     for package, allowed in LAYERS.items():
         assert package not in allowed
         for below in allowed:
@@ -132,7 +143,12 @@ def test_a_package_imports_only_the_layers_below_it(package):
     for path in package_files(package):
         for name in imports_of(path):
             parts = name.split(".")
-            if parts[0] == "cone_mj" and len(parts) > 1 and (PKG / parts[1]).is_dir() and parts[1] not in allowed:
+            if (
+                parts[0] == "cone_mj"
+                and len(parts) > 1
+                and (PKG / parts[1]).is_dir()
+                and parts[1] not in allowed
+            ):
                 bad.append(f"{path.relative_to(PKG.parent)} imports {name}")
     assert bad == []
 
@@ -150,17 +166,26 @@ def test_the_circle_finder_sees_a_circle_through_a_function_level_import():
 
 
 def test_no_module_is_over_the_line_limit():
-    long = {str(p.relative_to(PKG.parent)): n for p in PKG.rglob("*.py")
-            if (n := len(p.read_text().splitlines())) > MAX_LINES}  # fmt: skip
+    long = {
+        str(p.relative_to(PKG.parent)): n
+        for p in PKG.rglob("*.py")
+        if (n := len(p.read_text().splitlines())) > MAX_LINES
+    }
     assert long == {}
 
 
 def test_evo_never_imports_mujoco_or_dm_control():
-    bad = [f"{p.name}: {n}" for p in package_files("evo") for n in imports_of(p)
-           if n.split(".")[0] in ("mujoco", "dm_control", "dm_env")]
+    bad = [
+        f"{p.name}: {n}"
+        for p in package_files("evo")
+        for n in imports_of(p)
+        if n.split(".")[0] in ("mujoco", "dm_control", "dm_env")
+    ]
     assert bad == []
-    code = ("import sys, cone_mj.evo, cone_mj.evo.registry as r; r.methods(); "
-            "print(sorted(m for m in ('mujoco', 'dm_control') if m in sys.modules))")
+    code = (
+        "import sys, cone_mj.evo, cone_mj.evo.registry as r; r.methods(); "
+        "print(sorted(m for m in ('mujoco', 'dm_control') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
 
@@ -250,15 +275,26 @@ def test_the_cli_reads_no_frames_and_swaps_no_process_globals():
 
 
 def test_error_messages_are_cut_to_one_line_in_one_home():
-    """core/checks.py's one_line/error_line/last_line, not inline `str(e).splitlines()[0]` (an IndexError on an
+    """core/checks.py's one_line/error_line/last_line, not inline `str(e).splitlines()[0]` (an IndexError on
+    an
     empty message) or a module's own copy."""
     pattern = re.compile(r"str\(\w+\)(\.strip\(\))?\.splitlines\(\)")
-    copies = [f"{p.relative_to(PKG.parent)}:{i}" for p in PKG.rglob("*.py") if p.name != "checks.py"
-              for i, line in enumerate(p.read_text().splitlines(), 1) if pattern.search(line)]  # fmt: skip
+    copies = [
+        f"{p.relative_to(PKG.parent)}:{i}"
+        for p in PKG.rglob("*.py")
+        if p.name != "checks.py"
+        for i, line in enumerate(p.read_text().splitlines(), 1)
+        if pattern.search(line)
+    ]
     assert copies == []
-    defs = [f"{p.relative_to(PKG.parent)}: {n.name}" for p in PKG.rglob("*.py") if p.name != "checks.py"
-            for n in ast.walk(ast.parse(p.read_text())) if isinstance(n, ast.FunctionDef)
-            and n.name.strip("_") in ("one_line", "first_line", "last_line", "error_line")]  # fmt: skip
+    defs = [
+        f"{p.relative_to(PKG.parent)}: {n.name}"
+        for p in PKG.rglob("*.py")
+        if p.name != "checks.py"
+        for n in ast.walk(ast.parse(p.read_text()))
+        if isinstance(n, ast.FunctionDef)
+        and n.name.strip("_") in ("one_line", "first_line", "last_line", "error_line")
+    ]
     assert defs == []
 
 
@@ -266,7 +302,10 @@ def test_one_line_of_an_empty_or_multiline_message():
     from cone_mj.core.checks import error_line, last_line, one_line
 
     assert (one_line(ValueError("")), last_line(ValueError("  \n")), error_line(KeyError())) == (
-        "ValueError", "ValueError", "KeyError")
+        "ValueError",
+        "ValueError",
+        "KeyError",
+    )
     assert one_line(ValueError("\n  first\nsecond\n")) == "first"
     assert last_line(RuntimeError("Traceback\n  File x\nValueError: bad\n")) == "ValueError: bad"
     assert error_line(RuntimeError("boom\n  at x\nValueError: bad")) == "boom; ValueError: bad"

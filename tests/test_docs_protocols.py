@@ -17,7 +17,11 @@ PROTOCOLS = sorted(p.stem for p in (ROOT / "conf" / "protocol").glob("*.yaml"))
 def protocol(name: str) -> dict:
     """A protocol YAML with the schema's and EvoParams' defaults filled in."""
     raw = yaml.safe_load((ROOT / "conf" / "protocol" / f"{name}.yaml").read_text())
-    params = {"init_low": EvoParams.init_low, "shared_starts": EvoParams.shared_starts, **raw.get("method_params", {})}
+    params = {
+        "init_low": EvoParams.init_low,
+        "shared_starts": EvoParams.shared_starts,
+        **raw.get("method_params", {}),
+    }
     return {"approach_rule": ProtocolConfig.approach_rule, **raw, "method_params": params}
 
 
@@ -26,7 +30,7 @@ def table_rows(text: str, header: str) -> dict[str, list[str]]:
     lines = text.splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith(header))
     rows = {}
-    for line in lines[start + 2:]:
+    for line in lines[start + 2 :]:
         if not line.startswith("|"):
             break
         cells = [c.strip() for c in line.strip("|").split("|")]

@@ -1,8 +1,10 @@
-"""Every ```python block of README.md and docs/*.md runs, and so does every example under examples/ (issue 36):
+"""Every ```python block of README.md and docs/*.md runs, and so does every example under examples/ (issue
+36):
 documented code that cannot drift. Each block runs in a fresh namespace in a temporary working directory, at
 smoke scale: the sizes it names (`generations=`, `n_epochs=`, `iterations=`, `num_envs=`) are cut to SMOKE's
 (the text of the docs keeps the real ones). A block whose first line is `# not run: <why>` is skipped; keep
-such marks for code that cannot run on a CPU in seconds. A block that reads a sweep directory gets a smoke sweep
+such marks for code that cannot run on a CPU in seconds. A block that reads a sweep directory gets a smoke
+sweep
 there (SWEEPS). Each example runs as `python examples/NAME.py --smoke` (its smallest scale, seconds) in a
 temporary directory, skipped when a module its REQUIRES names is not installed."""
 
@@ -27,7 +29,13 @@ SKIP = re.compile(r"#\s*not run:\s*(\S.*)")
 MAX_SKIPPED = 2  # `# not run:` marks stay rare
 # sweep directories the read-side blocks name -> the smoke sweep made there (its jobs: 0_cne_..., 1_cone_...)
 SWEEPS = {"runs/multirun/20261214-210522": ["method=cne,cone"]}
-SWEEP_SMOKE = ["protocol=smoke", "workers=0", "render=false", "protocol.generations=2", "protocol.iterations=20"]
+SWEEP_SMOKE = [
+    "protocol=smoke",
+    "workers=0",
+    "render=false",
+    "protocol.generations=2",
+    "protocol.iterations=20",
+]
 
 
 def blocks() -> list[tuple[str, str]]:
@@ -61,18 +69,26 @@ def test_there_are_blocks_and_few_are_skipped():
 
 def test_smoke_scale_cuts_the_sizes_only():
     code = 'train(m, pool, generations=500); make("p", n_epochs=10, iterations=1_000, num_envs=256, seed=10)'
-    assert smoke_scale(code) == 'train(m, pool, generations=1); make("p", n_epochs=1, iterations=20, num_envs=4, seed=10)'
+    assert (
+        smoke_scale(code)
+        == 'train(m, pool, generations=1); make("p", n_epochs=1, iterations=20, num_envs=4, seed=10)'
+    )
     assert smoke_scale("iterations=5") == "iterations=5"
 
 
 @pytest.fixture(scope="module")
 def sweeps(tmp_path_factory) -> Path:
-    """A working directory holding the smoke sweeps SWEEPS names (made once, copied per block that reads them)."""
+    """A working directory holding the smoke sweeps SWEEPS names (made once, copied per block that reads
+    them)."""
     where = tmp_path_factory.mktemp("docs_sweeps")
     for path, overrides in SWEEPS.items():
-        done = subprocess.run([sys.executable, "-m", "cone_mj", "-m", *overrides, *SWEEP_SMOKE,
-                               f"hydra.sweep.dir={path}"], cwd=where, capture_output=True, text=True,
-                              timeout=600)  # fmt: skip
+        done = subprocess.run(
+            [sys.executable, "-m", "cone_mj", "-m", *overrides, *SWEEP_SMOKE, f"hydra.sweep.dir={path}"],
+            cwd=where,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
         assert done.returncode == 0, done.stderr
     return where
 
@@ -89,9 +105,13 @@ def test_the_block_runs(where, code, tmp_path, monkeypatch, request):
         source = request.getfixturevalue("sweeps")
         for path in named:
             shutil.copytree(source / path, tmp_path / path, symlinks=True)
-    assert not re.findall(r"""["'](runs/multirun/[^"'/]+)""", code) or named, f"{where}: add its sweep to SWEEPS"
+    assert not re.findall(r"""["'](runs/multirun/[^"'/]+)""", code) or named, (
+        f"{where}: add its sweep to SWEEPS"
+    )
     monkeypatch.chdir(tmp_path)
-    module = types.ModuleType(f"docs_block_{abs(hash(where))}")  # a real module: dataclasses look their own up
+    module = types.ModuleType(
+        f"docs_block_{abs(hash(where))}"
+    )  # a real module: dataclasses look their own up
     monkeypatch.setitem(sys.modules, module.__name__, module)
     exec(compile(smoke_scale(code), where, "exec"), module.__dict__)  # the docs' own code
 
@@ -107,7 +127,9 @@ def requires(example: Path) -> tuple[str, ...]:
 def test_every_example_has_a_smoke_flag():
     assert EXAMPLES
     for example in EXAMPLES:
-        assert "--smoke" in example.read_text(), f"{example.name}: give it --smoke (its smallest scale, seconds)"
+        assert "--smoke" in example.read_text(), (
+            f"{example.name}: give it --smoke (its smallest scale, seconds)"
+        )
 
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=[e.name for e in EXAMPLES])
@@ -116,17 +138,28 @@ def test_the_example_runs_at_its_smallest_scale_and_writes_under_runs(example, t
     if missing:
         pytest.skip(f"{example.name} needs {', '.join(missing)} (not installed)")
     env = {**os.environ, "PYTHONUNBUFFERED": "1", "MPLBACKEND": "Agg"}
-    done = subprocess.run([sys.executable, str(example), "--smoke"], cwd=tmp_path, env=env, capture_output=True,
-                          text=True, timeout=300)  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, str(example), "--smoke"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     written = [p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()]
     assert written and all(p.parts[0] == "runs" for p in written), written  # examples write under runs/
 
 
 def test_examples_default_to_runs_not_the_committed_docs():
-    """No example's default output is under docs/ (examples/ppo_validation1.py rewrote docs/img/ by default)."""
+    """No example's default output is under docs/ (examples/ppo_validation1.py rewrote docs/img/ by
+    default)."""
     for example in EXAMPLES:
         for node in ast.walk(ast.parse(example.read_text())):
-            if isinstance(node, ast.keyword) and node.arg == "default" and isinstance(node.value, ast.Constant):
+            if (
+                isinstance(node, ast.keyword)
+                and node.arg == "default"
+                and isinstance(node.value, ast.Constant)
+            ):
                 value = node.value.value
                 assert not (isinstance(value, str) and value.startswith("docs/")), f"{example.name}: {value}"

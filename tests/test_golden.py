@@ -16,8 +16,16 @@ import pytest
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
 # CONE on team type 2, seed 0, smoke scale, with lab's approach term so that every position counts
-BASE = ["method=cone", "seed=0", "protocol=smoke", "protocol.generations=2", "protocol.approach_weight=0.3",
-        "protocol.approach_rule=closest_k", "workers=0", "render=false"]  # fmt: skip
+BASE = [
+    "method=cone",
+    "seed=0",
+    "protocol=smoke",
+    "protocol.generations=2",
+    "protocol.approach_weight=0.3",
+    "protocol.approach_rule=closest_k",
+    "workers=0",
+    "render=false",
+]
 RUNS = {"wheels": [*BASE, "protocol.physics=wheels"], "planar": [*BASE, "protocol.physics=planar"]}
 SUMMARY_KEYS = ("best_fitness", "best_generation", "test", "evaluations")
 
@@ -41,14 +49,21 @@ def _rows(run_dir: Path) -> list[dict[str, str]]:
 
 def _record(run_dir: Path) -> dict:
     summary = json.loads((run_dir / "summary.json").read_text())
-    return {"rows": _rows(run_dir), "summary": {k: summary.get(k) for k in SUMMARY_KEYS},
-            "versions": json.loads((run_dir / "versions.json").read_text())}  # fmt: skip
+    return {
+        "rows": _rows(run_dir),
+        "summary": {k: summary.get(k) for k in SUMMARY_KEYS},
+        "versions": json.loads((run_dir / "versions.json").read_text()),
+    }
 
 
 def version_drift(golden: dict, now: dict) -> str:
     keys = ("mujoco", "dm_control", "numpy", "python", "cone_mj")
-    diff = [f"{k} {golden.get(k)} (golden) vs {now.get(k)} (now)" for k in keys if golden.get(k) != now.get(k)]
-    return "; ".join(diff) if diff else "the same versions as the golden file (so the code changed the numbers)"
+    diff = [
+        f"{k} {golden.get(k)} (golden) vs {now.get(k)} (now)" for k in keys if golden.get(k) != now.get(k)
+    ]
+    return (
+        "; ".join(diff) if diff else "the same versions as the golden file (so the code changed the numbers)"
+    )
 
 
 @pytest.mark.parametrize("name", sorted(RUNS))
@@ -59,9 +74,11 @@ def test_golden_run_is_bit_identical(name, tmp_path, monkeypatch):
     why = version_drift(golden["versions"], now["versions"])
     for i, (want, got) in enumerate(zip(golden["rows"], now["rows"], strict=False)):
         diff = [k for k in want if want[k] != got.get(k)]
-        assert not diff, (f"golden run {name}: generation {i} differs at {diff[:5]} "
-                          f"(e.g. {diff[0]} {got.get(diff[0])} vs golden {want[diff[0]]}); {why}; "
-                          f"if the change is intended, re-bless with `make bless` (docs/reproducibility.md)")  # fmt: skip
+        assert not diff, (
+            f"golden run {name}: generation {i} differs at {diff[:5]} "
+            f"(e.g. {diff[0]} {got.get(diff[0])} vs golden {want[diff[0]]}); {why}; "
+            f"if the change is intended, re-bless with `make bless` (docs/reproducibility.md)"
+        )
     assert len(now["rows"]) == len(golden["rows"]), f"golden run {name}: {len(now['rows'])} rows; {why}"
     assert now["summary"] == golden["summary"], f"golden run {name}: summary differs; {why}"
 
@@ -82,8 +99,10 @@ def bless() -> None:
             rec["command"] = "cone-mj " + " ".join(RUNS[name])
             (GOLDEN / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n")
             v = rec["versions"]
-            print(f"blessed {GOLDEN / name}.json: mujoco {v['mujoco']}, dm_control {v['dm_control']}, "
-                  f"numpy {v['numpy']}, python {v['python']}")
+            print(
+                f"blessed {GOLDEN / name}.json: mujoco {v['mujoco']}, dm_control {v['dm_control']}, "
+                f"numpy {v['numpy']}, python {v['python']}"
+            )
 
 
 if __name__ == "__main__":

@@ -53,7 +53,9 @@ def test_a_killed_worker_stops_the_run_with_a_clear_error():
     factory = DyingFactory(**{f: getattr(base, f) for f in base.__dataclass_fields__})
     method = make_method("cone", seed=1, n_predators=1, population_size=24)
     started = time.perf_counter()
-    with pytest.raises(RuntimeError, match=r"worker \d died .*while evaluating teams \d+-\d+ of generation 0"):
+    with pytest.raises(
+        RuntimeError, match=r"worker \d died .*while evaluating teams \d+-\d+ of generation 0"
+    ):
         with EvaluationPool(factory, n_workers=2, chunks_per_worker=2) as pool:
             train(method, pool, generations=3)
     assert time.perf_counter() - started < 60

@@ -1,4 +1,5 @@
-"""The lock: make setup installed exactly lock/requirements.txt; the lock keeps lock/pins.in; the checker's lines."""
+"""The lock: make setup installed exactly lock/requirements.txt; the lock keeps lock/pins.in; the checker's
+lines."""
 
 import subprocess
 import sys
@@ -39,22 +40,33 @@ def test_the_lock_keeps_every_pin_and_every_declared_dependency():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     for spec in project["dependencies"] + project["optional-dependencies"]["dev"]:
         req = Requirement(spec)
-        assert req.specifier.contains(pins[check.normalize(req.name)]), f"{spec}: lock has {pins.get(req.name)}"
+        assert req.specifier.contains(pins[check.normalize(req.name)]), (
+            f"{spec}: lock has {pins.get(req.name)}"
+        )
 
 
 def test_a_venv_that_differs_from_the_lock_is_one_line(tmp_path):
     from importlib import metadata
 
     lock = tmp_path / "requirements.txt"
-    lock.write_text(f"numpy=={metadata.version('numpy')}\n    # via x\nmujoco==0.0.1\n"
-                    "no-such-package-xyz==1.0 ; python_version >= '3.0'\nwinonly==1.0 ; sys_platform == 'win32'\n")
-    assert check.drift(lock) == ["mujoco " + metadata.version("mujoco") + " (lock 0.0.1)",
-                                 "no-such-package-xyz missing (lock 1.0)"]
-    res = subprocess.run([sys.executable, str(ROOT / "lock" / "check.py"), str(lock)], capture_output=True, text=True)
+    lock.write_text(
+        f"numpy=={metadata.version('numpy')}\n    # via x\nmujoco==0.0.1\n"
+        "no-such-package-xyz==1.0 ; python_version >= '3.0'\nwinonly==1.0 ; sys_platform == 'win32'\n"
+    )
+    assert check.drift(lock) == [
+        "mujoco " + metadata.version("mujoco") + " (lock 0.0.1)",
+        "no-such-package-xyz missing (lock 1.0)",
+    ]
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "lock" / "check.py"), str(lock)], capture_output=True, text=True
+    )
     assert res.returncode == 1 and res.stdout == "" and res.stderr.count("\n") == 1
     assert "mujoco" in res.stderr and "(lock 0.0.1)" in res.stderr and "make clean setup" in res.stderr
-    res = subprocess.run([sys.executable, str(ROOT / "lock" / "check.py"), str(tmp_path / "none.txt")],
-                         capture_output=True, text=True)  # fmt: skip
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "lock" / "check.py"), str(tmp_path / "none.txt")],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 2 and "does not exist" in res.stderr and "make lock" in res.stderr
 
 

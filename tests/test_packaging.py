@@ -12,20 +12,45 @@ def test_wheel_contains_assets_and_conf(tmp_path):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
-                    str(root), "-w", str(tmp_path)], check=True, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            str(root),
+            "-w",
+            str(tmp_path),
+        ],
+        check=True,
+        capture_output=True,
+    )
     wheel = next(tmp_path.glob("cone_mj-*.whl"))
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "cone_mj/assets/mjcf/khepera.xml" in names
     assert "cone_mj/assets/mjcf/arena.xml" in names
     assert any(n.startswith("cone_mj/conf/") for n in names)
     target = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target),
-                    str(wheel)], check=True, capture_output=True)
-    probe = ("import cone_mj.core.paths as p; from cone_mj.world.builder import build; "
-             "from cone_mj.world.config import WorldConfig; build(WorldConfig()); print(p.mjcf('arena.xml'))")
-    out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, check=True, capture_output=True, text=True,
-                         env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"})
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target), str(wheel)],
+        check=True,
+        capture_output=True,
+    )
+    probe = (
+        "import cone_mj.core.paths as p; from cone_mj.world.builder import build; "
+        "from cone_mj.world.config import WorldConfig; build(WorldConfig()); print(p.mjcf('arena.xml'))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe],
+        cwd=tmp_path,
+        check=True,
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"},
+    )
     assert out.stdout.strip().startswith(str(target))
 
 
@@ -59,8 +84,11 @@ def test_every_imported_package_is_declared():
             elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
                 modules.add(node.module.split(".")[0])
     owners = packages_distributions()
-    missing = sorted(m for m in modules - set(sys.stdlib_module_names) - {"cone_mj"}
-                     if not {_name(d) for d in owners.get(m, [m])} & declared)
+    missing = sorted(
+        m
+        for m in modules - set(sys.stdlib_module_names) - {"cone_mj"}
+        if not {_name(d) for d in owners.get(m, [m])} & declared
+    )
     assert not missing, f"imported but not declared in pyproject.toml: {missing}"
 
 

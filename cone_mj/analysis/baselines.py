@@ -1,4 +1,5 @@
-"""Baselines beside every method (SPEC §11): the heuristic team and random teams on a run's held-out lifetimes.
+"""Baselines beside every method (SPEC §11): the heuristic team and random teams on a run's held-out
+lifetimes.
 
 The heuristic team is every predator the hand-written chaser (`HeuristicPredator`); a random team is fresh
 random genotypes drawn from the run's initial gene range. Both are scored exactly as summary.json's `test`
@@ -31,7 +32,8 @@ def init_range(setup) -> tuple[float, float]:
 
 
 def random_teams(setup, n: int) -> np.ndarray:
-    """n random teams (n, n_predators, controller_genes), U[init_low, init_high], from the run seed's own stream."""
+    """n random teams (n, n_predators, controller_genes), U[init_low, init_high], from the run seed's own
+    stream."""
     from cone_mj.core.layout import CONTROLLER_GENES
     from cone_mj.core.seeds import random_teams_rng
 
@@ -62,24 +64,42 @@ def rollout(kind: str, setup, seeds, *, trace: bool = False):
 
 
 def score(kind: str, setup, lifetimes: int | None = None) -> dict:
-    """The baseline's held-out test, in summary.json's `test` format (fitness, capture fitness per lifetime)."""
+    """The baseline's held-out test, in summary.json's `test` format (fitness, capture fitness per
+    lifetime)."""
     seeds = heldout(setup, lifetimes)
     res, n_ep = rollout(kind, setup, seeds)
     capture = res.capture.reshape(len(seeds), n_ep).mean(axis=1)
     fitness = res.fitness.reshape(len(seeds), n_ep, -1).mean(axis=(1, 2))
-    return {"lifetimes": len(seeds), "fitness": float(fitness.mean()), "capture_fitness": float(capture.mean()),
-            "capture_fitness_sd": float(capture.std()), "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
-            "capture_per_lifetime": [float(v) for v in capture]}  # fmt: skip
+    return {
+        "lifetimes": len(seeds),
+        "fitness": float(fitness.mean()),
+        "capture_fitness": float(capture.mean()),
+        "capture_fitness_sd": float(capture.std()),
+        "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
+        "capture_per_lifetime": [float(v) for v in capture],
+    }
 
 
 # the run-table columns a baseline row shares with its runs (everything that fixes its held-out lifetimes)
-SHARED = ("task", "team_type", "task_id", "task_tag", "protocol", "physics", "prey", "seed", "idle_exclusion",
-           "approach_weight", "approach_rule")  # fmt: skip
+SHARED = (
+    "task",
+    "team_type",
+    "task_id",
+    "task_tag",
+    "protocol",
+    "physics",
+    "prey",
+    "seed",
+    "idle_exclusion",
+    "approach_weight",
+    "approach_rule",
+)
 
 
 def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFrame:
     """One row per baseline per data set (task, context, seed) of the complete runs, in the runs frame's
-    columns: method = heuristic | random, test_* as a run's held-out test. `setup_of(path)` rebuilds a run's Setup.
+    columns: method = heuristic | random, test_* as a run's held-out test. `setup_of(path)` rebuilds a run's
+    Setup.
     """
     done = runs[runs["complete"].astype(bool)]
     keys = [k for k in dict.fromkeys([*SHARED, *context]) if k in done.columns]
@@ -90,17 +110,28 @@ def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFr
         for kind in BASELINES:
             test = score(kind, setup)
             row = {k: first[k] for k in keys}
-            row.update(run=f"{kind}_{first['task_tag']}_seed{first['seed']}", sweep="", method=kind, complete=True,
-                       path="", generations_done=np.nan, best_fitness=np.nan, wall_seconds=np.nan,
-                       **{f"test_{k}": v for k, v in test.items() if k != "capture_per_lifetime"})  # fmt: skip
+            row.update(
+                run=f"{kind}_{first['task_tag']}_seed{first['seed']}",
+                sweep="",
+                method=kind,
+                complete=True,
+                path="",
+                generations_done=np.nan,
+                best_fitness=np.nan,
+                wall_seconds=np.nan,
+                **{f"test_{k}": v for k, v in test.items() if k != "capture_per_lifetime"},
+            )
             rows.append(row)
     return pd.DataFrame(rows)
 
 
-def baseline_tests(runs: pd.DataFrame, family: list[str], value: str, within: list[str],
-                   alpha: float = 0.05) -> pd.DataFrame:  # fmt: skip
-    """Each method of `family` against each baseline present, per data set of `within`: stats.pair_test's tests
-    at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise tests keep theirs)."""
+def baseline_tests(
+    runs: pd.DataFrame, family: list[str], value: str, within: list[str], alpha: float = 0.05
+) -> pd.DataFrame:
+    """Each method of `family` against each baseline present, per data set of `within`: stats.pair_test's
+    tests
+    at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise tests keep
+    theirs)."""
     from cone_mj.analysis import stats
 
     rows = []
@@ -111,6 +142,13 @@ def baseline_tests(runs: pd.DataFrame, family: list[str], value: str, within: li
         for m, b in pairs:
             xa = block.loc[block["method"] == m, value].to_numpy(float)
             xb = block.loc[block["method"] == b, value].to_numpy(float)
-            rows.append({**dict(zip(within, key, strict=True)), "a": m, "b": b, "comparisons": len(pairs),
-                         **stats.pair_test(xa, xb, alpha / len(pairs))})  # fmt: skip
+            rows.append(
+                {
+                    **dict(zip(within, key, strict=True)),
+                    "a": m,
+                    "b": b,
+                    "comparisons": len(pairs),
+                    **stats.pair_test(xa, xb, alpha / len(pairs)),
+                }
+            )
     return pd.DataFrame(rows, columns=[*within, *stats.PAIR_COLUMNS])

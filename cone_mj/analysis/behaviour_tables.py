@@ -27,11 +27,16 @@ def _labelled(frame: pd.DataFrame, labels: dict[str, dict] | None) -> tuple[pd.D
 
 def roles_by_method(run_dirs, labels: dict[str, dict] | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Per run and predator the role fractions over capture iterations, and their mean per method and task
-    (or data set, with labels; each predator's dominant role counted too: how many predators specialize in each)."""
+    (or data set, with labels; each predator's dominant role counted too: how many predators specialize in
+    each)."""
     dirs = list(run_dirs)
     rows = pd.concat([role_composition(d).assign(path=str(d)) for d in bar(dirs, "roles")], ignore_index=True)
-    wide = rows.pivot_table(index=["method", "task", "run", "path", "predator"], columns="role", values="fraction",
-                            aggfunc="first").reset_index()  # fmt: skip
+    wide = rows.pivot_table(
+        index=["method", "task", "run", "path", "predator"],
+        columns="role",
+        values="fraction",
+        aggfunc="first",
+    ).reset_index()
     wide.columns.name = None
     wide, keys = _labelled(wide, labels)
     roles = [r for r in ROLES if r in wide]

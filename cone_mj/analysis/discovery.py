@@ -31,7 +31,9 @@ def find_runs(path_or_glob: str | Path) -> list[Path]:
             if (d / HYDRA_DIR).is_dir() or (d / METRICS).is_file():
                 found.append(d.absolute())
     if not found:
-        raise LoadError(f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)")
+        raise LoadError(
+            f"{text}: no cone_mj run directories in it (folders with config.yaml and metrics.csv)"
+        )
     by_real = {}  # a run reached twice (a link and its target) counts once, under the first path found
     for d in sorted(found, key=natural):
         by_real.setdefault(d.resolve(), d)

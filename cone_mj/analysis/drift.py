@@ -1,4 +1,5 @@
-"""Version drift between the runs of one report: which runs used other mujoco, dm_control, numpy or cone_mj, or
+"""Version drift between the runs of one report: which runs used other mujoco, dm_control, numpy or cone_mj,
+or
 ran where numpy dispatches other SIMD kernels.
 
 Physics and numerics depend on these versions (docs/reproducibility.md), so a comparison across them is
@@ -9,7 +10,13 @@ from __future__ import annotations
 
 import pandas as pd
 
-PACKAGES = ("mujoco", "dm_control", "numpy", "cone_mj", "numpy_simd")  # numpy_simd: numpy's kernels for the CPU
+PACKAGES = (
+    "mujoco",
+    "dm_control",
+    "numpy",
+    "cone_mj",
+    "numpy_simd",
+)  # numpy_simd: numpy's kernels for the CPU
 
 
 def version_drift(runs: pd.DataFrame) -> list[tuple[str, dict[str, list[str]]]]:
@@ -24,7 +31,9 @@ def version_drift(runs: pd.DataFrame) -> list[tuple[str, dict[str, list[str]]]]:
             continue
         values = runs[col].map(lambda v: "unrecorded" if pd.isna(v) else str(v))
         if values.nunique() > 1:
-            out.append((name, {v: runs.loc[values == v, "run"].astype(str).tolist() for v in dict.fromkeys(values)}))
+            out.append(
+                (name, {v: runs.loc[values == v, "run"].astype(str).tolist() for v in dict.fromkeys(values)})
+            )
     return out
 
 
@@ -38,11 +47,15 @@ def drift_lines(runs: pd.DataFrame) -> list[str]:
     found = version_drift(runs)
     if not found:
         return []
-    lines = ["**Version drift.** These runs did not all use the same versions; numbers made under different "
-             "mujoco or numpy versions, or numpy SIMD kernels (`numpy_simd`, chosen by CPU), can differ for that "
-             "reason alone (docs/reproducibility.md):\n"]  # fmt: skip
+    lines = [
+        "**Version drift.** These runs did not all use the same versions; numbers made under different "
+        "mujoco or numpy versions, or numpy SIMD kernels (`numpy_simd`, chosen by CPU), can differ for that "
+        "reason alone (docs/reproducibility.md):\n"
+    ]
     for name, groups in found:
-        parts = "; ".join(f"{v}: {len(rs)} run{'s' * (len(rs) != 1)} ({_names(rs)})" for v, rs in groups.items())
+        parts = "; ".join(
+            f"{v}: {len(rs)} run{'s' * (len(rs) != 1)} ({_names(rs)})" for v, rs in groups.items()
+        )
         lines.append(f"- {name}: {parts}\n")
     return lines + ["\n"]
 
@@ -52,5 +65,6 @@ def drift_summary(runs: pd.DataFrame) -> str | None:
     found = version_drift(runs)
     if not found:
         return None
-    return "version drift: " + "; ".join(f"{name} " + " vs ".join(f"{v} ({len(rs)} runs)" for v, rs in g.items())
-                                         for name, g in found)  # fmt: skip
+    return "version drift: " + "; ".join(
+        f"{name} " + " vs ".join(f"{v} ({len(rs)} runs)" for v, rs in g.items()) for name, g in found
+    )

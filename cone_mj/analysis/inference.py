@@ -1,5 +1,6 @@
 """The tests that decide (SPEC §12, docs/experiments.md "Statistics"): Shapiro-Wilk, Welch's and the paired t,
-Mann-Whitney U by one rule, TOST equivalence, and rliable's IQM and P(A > B) with stratified bootstrap intervals."""
+Mann-Whitney U by one rule, TOST equivalence, and rliable's IQM and P(A > B) with stratified bootstrap
+intervals."""
 
 from __future__ import annotations
 
@@ -10,7 +11,9 @@ import numpy as np
 from scipy import stats
 
 RESAMPLES = 10_000  # bootstrap resamples (percentile intervals, rliable's default method)
-PERMUTATIONS = 100_000  # Mann-Whitney U with ties: every permutation when there are at most this many, else these
+PERMUTATIONS = (
+    100_000  # Mann-Whitney U with ties: every permutation when there are at most this many, else these
+)
 SEED = 0  # the bootstrap's and the permutations' stream: a report repeats to the last digit
 CONFIDENCE = 0.95
 
@@ -64,8 +67,10 @@ def paired_t(a, b) -> tuple[float, float]:
 
 
 def mann_whitney(a, b) -> tuple[float, float, str]:
-    """U of a, two-sided p and the rule used: `exact` without ties, `permutation` with ties (every permutation of
-    the pooled values when there are at most PERMUTATIONS, else that many drawn from SEED); p = 1 when all tie."""
+    """U of a, two-sided p and the rule used: `exact` without ties, `permutation` with ties (every permutation
+    of
+    the pooled values when there are at most PERMUTATIONS, else that many drawn from SEED); p = 1 when all
+    tie."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     if len(a) < 1 or len(b) < 1:
         return math.nan, math.nan, ""
@@ -117,8 +122,15 @@ def _interval(data, statistic) -> tuple[float, float]:
         return v, v
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a degenerate resample (all one value) is fine for percentiles
-        res = stats.bootstrap(data, statistic, n_resamples=RESAMPLES, vectorized=True, method="percentile",
-                              confidence_level=CONFIDENCE, rng=np.random.default_rng(SEED))  # fmt: skip
+        res = stats.bootstrap(
+            data,
+            statistic,
+            n_resamples=RESAMPLES,
+            vectorized=True,
+            method="percentile",
+            confidence_level=CONFIDENCE,
+            rng=np.random.default_rng(SEED),
+        )
     return float(res.confidence_interval.low), float(res.confidence_interval.high)
 
 
@@ -133,7 +145,7 @@ def iqm_interval(*strata) -> tuple[float, float, float]:
 def improvement(a, b, axis=-1):
     """P(A > B): the chance that a run of a scores above a run of b, ties counting half (U / (n_a n_b))."""
     a, b = np.expand_dims(a, -1), np.expand_dims(b, -2)
-    return ((a > b).mean(axis=(-2, -1)) + 0.5 * (a == b).mean(axis=(-2, -1)))
+    return (a > b).mean(axis=(-2, -1)) + 0.5 * (a == b).mean(axis=(-2, -1))
 
 
 def improvement_interval(a, b) -> tuple[float, float, float]:

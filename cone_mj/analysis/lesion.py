@@ -13,14 +13,18 @@ LESIONED = ("flanker", "knocker")  # the Role-Switcher behaviours the paper remo
 
 
 class LesionedTeam:
-    """A batched policy: `team`'s commands, but `substitute`'s for each predator in an iteration whose detected
-    role is lesioned (and for `hold` iterations after). Both policies run every iteration, so the team's recurrent
+    """A batched policy: `team`'s commands, but `substitute`'s for each predator in an iteration whose
+    detected
+    role is lesioned (and for `hold` iterations after). Both policies run every iteration, so the team's
+    recurrent
     state and the substitute's memory stay current; `log` keeps (roles, switched) per iteration."""
 
     def __init__(self, team, substitute, labeller, lesioned=LESIONED, hold: int = 0):
         unknown = [r for r in lesioned if r not in labeller.labels]
         if unknown:
-            raise ValueError(f"lesioned roles {unknown} are not allowed: choose from {', '.join(labeller.labels)}")
+            raise ValueError(
+                f"lesioned roles {unknown} are not allowed: choose from {', '.join(labeller.labels)}"
+            )
         self.team, self.substitute, self.labeller, self.hold = team, substitute, labeller, int(hold)
         self.lesioned = np.array([labeller.labels.index(r) for r in lesioned])
         self.left = None  # iterations each predator stays switched
@@ -45,7 +49,8 @@ class LesionedTeam:
 
 
 def lesioned_controller(hold: int = 0, lesioned=LESIONED):
-    """A replay controller factory (cone_mj.analysis.video.replay): the team's net lesioned, the heuristic standing
+    """A replay controller factory (cone_mj.analysis.video.replay): the team's net lesioned, the heuristic
+    standing
     in; the policies it made are kept in its `made` list (their logs)."""
     from cone_mj.control import HeuristicPredator
 
@@ -59,8 +64,10 @@ def lesioned_controller(hold: int = 0, lesioned=LESIONED):
 
 
 def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations: int | None = None) -> dict:
-    """A run's best team on its held-out lifetimes, unlesioned and lesioned: capture fitness (iterations with the
-    prey immobilized, the paper's fitness) of each, the percentage, and the share of predator-iterations switched."""
+    """A run's best team on its held-out lifetimes, unlesioned and lesioned: capture fitness (iterations with
+    the
+    prey immobilized, the paper's fitness) of each, the percentage, and the share of predator-iterations
+    switched."""
     from cone_mj.analysis.video import load_best_team, replay
     from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 
@@ -72,13 +79,21 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
     _, lesioned = replay(best, seeds, epochs, iterations, make)
     switched = np.stack([s for _, s in make.made[-1].log])
     unl, les = float(plain.capture.mean()), float(lesioned.capture.mean())
-    return {"method": best.setup.method, "task": best.setup.task.name, "run": best.run_dir.name,
-            "unlesioned": unl, "lesioned": les, "percent": 100 * les / unl if unl > 0 else float("nan"),
-            "switched": float(switched.mean()), "lifetimes": len(seeds)}
+    return {
+        "method": best.setup.method,
+        "task": best.setup.task.name,
+        "run": best.run_dir.name,
+        "unlesioned": unl,
+        "lesioned": les,
+        "percent": 100 * les / unl if unl > 0 else float("nan"),
+        "switched": float(switched.mean()),
+        "lifetimes": len(seeds),
+    }
 
 
 def lesion_table(run_dirs, lifetimes: int | None = None, hold: int = 0, iterations: int | None = None):
-    """Table 4: a pandas frame (method, run, unlesioned, lesioned, percent, task, switched, lifetimes), a row per run;
+    """Table 4: a pandas frame (method, run, unlesioned, lesioned, percent, task, switched, lifetimes), a row
+    per run;
     percent is NaN when the unlesioned team never captures."""
     import pandas as pd
 

@@ -28,7 +28,8 @@ def settings(config: dict) -> dict[str, object]:
 
 
 def varying(names: list[str], per_run: list[dict[str, object]]) -> list[str]:
-    """The `protocol.<key>`s whose value differs between two runs of the same protocol name, in first-seen order."""
+    """The `protocol.<key>`s whose value differs between two runs of the same protocol name, in first-seen
+    order."""
     seen: dict[tuple[str, str], str] = {}
     keys: list[str] = []
     for name, values in zip(names, per_run, strict=True):

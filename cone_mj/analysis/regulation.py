@@ -11,13 +11,21 @@ REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gd
 
 
 def floor_columns(g: pd.DataFrame) -> dict:
-    """The distance floor (gdm_floor: the smallest distance of any sub-population pair, recorded since issue 37)
+    """The distance floor (gdm_floor: the smallest distance of any sub-population pair, recorded since issue
+    37)
     at the first and last generation, and the generations whose GST lay above it (the GDM could let a pair
     through); NaN for runs recorded before it."""
     if "gdm_floor" not in g or g["gdm_floor"].isna().all():
-        return {"floor_first": float("nan"), "floor_last": float("nan"), "generations_gst_above_floor": float("nan")}
-    return {"floor_first": g["gdm_floor"].iloc[0], "floor_last": g["gdm_floor"].iloc[-1],
-            "generations_gst_above_floor": int((g["gst"] > g["gdm_floor"]).sum())}
+        return {
+            "floor_first": float("nan"),
+            "floor_last": float("nan"),
+            "generations_gst_above_floor": float("nan"),
+        }
+    return {
+        "floor_first": g["gdm_floor"].iloc[0],
+        "floor_last": g["gdm_floor"].iloc[-1],
+        "generations_gst_above_floor": int((g["gst"] > g["gdm_floor"]).sum()),
+    }
 
 
 def regulation_table(runs: Runs, keys: tuple[str, ...] = ()) -> pd.DataFrame:
@@ -32,17 +40,25 @@ def regulation_table(runs: Runs, keys: tuple[str, ...] = ()) -> pd.DataFrame:
     for path, g in gens[gens["gst"].notna()].groupby("path", sort=False):  # only CONE has a GST
         g = g.sort_values("generation")
         info = runs.runs.loc[runs.runs["path"] == path].iloc[0]
-        rows.append({
-            "run": info["run"], "path": path, "method": info["method"], **{k: info.get(k) for k in keys},
-            "seed": info["seed"],
-            "generations": len(g),
-            "gst_first": g["gst"].iloc[0], "gst_last": g["gst"].iloc[-1],
-            "sst_first": g["sst"].iloc[0], "sst_last": g["sst"].iloc[-1],
-            "generations_with_pairs": int((g["n_candidate_pairs"] > 0).sum()),
-            "generations_recombining": int((g["n_between_recombinations"] > 0).sum()),
-            "recombinations": int(g["n_between_recombinations"].sum()),
-            "gdm_min": g["gdm_min"].min(), "gdm_min_median": g["gdm_min"].median(),
-            **floor_columns(g),
-            "test_capture_fitness": info.get("test_capture_fitness"),
-        })  # fmt: skip
+        rows.append(
+            {
+                "run": info["run"],
+                "path": path,
+                "method": info["method"],
+                **{k: info.get(k) for k in keys},
+                "seed": info["seed"],
+                "generations": len(g),
+                "gst_first": g["gst"].iloc[0],
+                "gst_last": g["gst"].iloc[-1],
+                "sst_first": g["sst"].iloc[0],
+                "sst_last": g["sst"].iloc[-1],
+                "generations_with_pairs": int((g["n_candidate_pairs"] > 0).sum()),
+                "generations_recombining": int((g["n_between_recombinations"] > 0).sum()),
+                "recombinations": int(g["n_between_recombinations"].sum()),
+                "gdm_min": g["gdm_min"].min(),
+                "gdm_min_median": g["gdm_min"].median(),
+                **floor_columns(g),
+                "test_capture_fitness": info.get("test_capture_fitness"),
+            }
+        )
     return pd.DataFrame(rows)

@@ -40,8 +40,11 @@ from cone_mj.core.progress import bar
 
 PROG = "cone-mj-report"
 FRAMES = ("runs", "generations", "populations")
+
+
 def _figures(runs: Runs, figdir: Path, context: list[str], scored: Runs | None = None) -> list[str]:
-    """Every figure of the report; markdown lines embedding them (`scored`: the runs with the baselines' rows)."""
+    """Every figure of the report; markdown lines embedding them (`scored`: the runs with the baselines'
+    rows)."""
     lines = ["## Figures\n"]
     done = (scored or runs).complete.copy()
     gens, pops = runs.generations.copy(), runs.populations.copy()
@@ -50,18 +53,26 @@ def _figures(runs: Runs, figdir: Path, context: list[str], scored: Runs | None =
     order = [m for m in FIG14 + FIG15 if m in set(runs.runs["method"])]
     order += [m for m in dict.fromkeys(runs.runs["method"]) if m not in order]
     order += [b for b in BASELINES if b not in order]
-    series = sorted(set(gens["series"]) | set(done["series"]),
-                    key=lambda s: (order.index(name_of(s)), s))  # fmt: skip
+    series = sorted(set(gens["series"]) | set(done["series"]), key=lambda s: (order.index(name_of(s)), s))
     jobs = []
     for task in dict.fromkeys(runs.runs["task_tag"]):
         g, p = gens[gens["task_tag"] == task], pops[pops["task_tag"] == task]
         if not g.empty:
-            jobs.append((f"learning curves, {task}", f"curves_{task}.png",
-                         lambda path, g=g, task=task: figures.learning_curves(g, path, series, task, by="series")))
+            jobs.append(
+                (
+                    f"learning curves, {task}",
+                    f"curves_{task}.png",
+                    lambda path, g=g, task=task: figures.learning_curves(g, path, series, task, by="series"),
+                )
+            )
         if not p.empty:
-            jobs.append((f"S and behaviour labels of the populations' fittest controllers, {task}",
-                         f"composition_{task}.png",
-                         lambda path, p=p, task=task: figures.composition(p, path, series, task, by="series")))  # fmt: skip
+            jobs.append(
+                (
+                    f"S and behaviour labels of the populations' fittest controllers, {task}",
+                    f"composition_{task}.png",
+                    lambda path, p=p, task=task: figures.composition(p, path, series, task, by="series"),
+                )
+            )
     methods = list(dict.fromkeys(done["method"]))
     present = [b for b in BASELINES if b in methods]
     for name, family in families([m for m in methods if m not in BASELINES]):
@@ -71,15 +82,35 @@ def _figures(runs: Runs, figdir: Path, context: list[str], scored: Runs | None =
             continue
         fam_series = [s for s in series if name_of(s) in shown]
         table_ = tests_of(data, shown, [], "test_capture_fitness", group="series", within=["task_tag"])[0]
-        pairs = tests_of(data[data["method"].isin(family)], family, [], "test_capture_fitness", group="series",
-                       within=["task_tag"])[1]  # fmt: skip
+        pairs = tests_of(
+            data[data["method"].isin(family)],
+            family,
+            [],
+            "test_capture_fitness",
+            group="series",
+            within=["task_tag"],
+        )[1]
         paper = "Fig. 14" if name == "fig14" else "Fig. 15"
-        title = (f"{paper}-style: held-out capture fitness of each run's fittest team\n"
-                 "mean and sd over runs; * = significantly above every other (t-test, Bonferroni)")  # fmt: skip
-        jobs.append((f"{paper}-style bars ({', '.join(family)})", f"{name}.png",
-                     lambda path, t=table_, pr=pairs, s=fam_series, title=title:
-                     figures.bars(t, pr, s, path, "iterations immobilized per epoch", title, by="series",
-                                  baselines=BASELINES)))  # fmt: skip
+        title = (
+            f"{paper}-style: held-out capture fitness of each run's fittest team\n"
+            "mean and sd over runs; * = significantly above every other (t-test, Bonferroni)"
+        )
+        jobs.append(
+            (
+                f"{paper}-style bars ({', '.join(family)})",
+                f"{name}.png",
+                lambda path, t=table_, pr=pairs, s=fam_series, title=title: figures.bars(
+                    t,
+                    pr,
+                    s,
+                    path,
+                    "iterations immobilized per epoch",
+                    title,
+                    by="series",
+                    baselines=BASELINES,
+                ),
+            )
+        )
     for caption, filename, make in bar(jobs, "figures"):
         make(figdir / filename)
         lines += [f"\n**{caption}**\n\n![{caption}](figures/{filename})\n"]
@@ -119,7 +150,8 @@ def _relative(path, here: Path):
 
 
 def _with_baselines(runs: Runs, context: list[str], out: Path) -> Runs:
-    """The runs frame with the heuristic and random teams' rows (baselines.csv), for the tables and Fig. 14."""
+    """The runs frame with the heuristic and random teams' rows (baselines.csv), for the tables and Fig.
+    14."""
     rows = baseline_rows(runs.runs, context, setup_of)
     _csv(rows, out / "baselines.csv")
     if rows.empty:
@@ -129,8 +161,14 @@ def _with_baselines(runs: Runs, context: list[str], out: Path) -> Runs:
     return dataclasses.replace(runs, runs=frame)
 
 
-def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines: bool = True,
-          left: list[tuple[str, str]] | None = None) -> None:  # fmt: skip
+def build(
+    runs: Runs,
+    out: Path,
+    source: str,
+    behaviour: bool = True,
+    baselines: bool = True,
+    left: list[tuple[str, str]] | None = None,
+) -> None:
     """Write report.md, the tidy CSVs (parquet too when pyarrow is installed) and figures/ into `out`; `left`:
     runs already left out (path, why), to which runs missing a file and repeated runs are added."""
     figdir = out / "figures"
@@ -138,7 +176,9 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     left = list(left or [])
     left += screen.missing_files(runs)
     runs = screen.without(runs, [p for p, _ in left])
-    left += screen.unreadable_teams(runs)  # a damaged or foreign best_team.npz: the run is left out, not the report
+    left += screen.unreadable_teams(
+        runs
+    )  # a damaged or foreign best_team.npz: the run is left out, not the report
     runs = screen.without(runs, [p for p, _ in left])
     if runs.runs.empty:  # nothing left to report: the (first) reason is the one line
         raise LoadError(f"{source}: none of its runs can be reported; {left[0][0]}: {left[0][1]}")
@@ -158,15 +198,28 @@ def build(runs: Runs, out: Path, source: str, behaviour: bool = True, baselines:
     for filename, frame in {**stats_csvs, **idle_csvs, **regulation_csvs, **behaviour_csvs}.items():
         _csv(frame, out / filename)
     done, total = int(runs.runs["complete"].sum()), len(runs.runs)
-    head = [f"# cone_mj report: {source}\n\n",
-            f"Made {_dt.datetime.now(_dt.UTC).strftime('%Y-%m-%d %H:%M UTC')} by `{PROG}`. {total} runs, {done} "
-            f"complete. Methods: {', '.join(dict.fromkeys(runs.runs['method']))}. Tasks: "
-            f"{', '.join(map(str, dict.fromkeys(runs.runs['task_tag'])))}. Protocols: "
-            f"{', '.join(map(str, dict.fromkeys(runs.runs['protocol'])))}. Swept: {', '.join(runs.swept) or 'nothing'}"
-            f"{'; data sets split by ' + ', '.join(context) if context else ''}.\n\n"
-            "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
-            "every table below is also a CSV here.\n\n"]  # fmt: skip
-    body = head + screen.left_out_lines(left) + drift_lines(runs.runs) + runs_section(scored) + ["\n"] + stats_lines + ["\n"] + idle_lines + ["\n"]
+    head = [
+        f"# cone_mj report: {source}\n\n",
+        f"Made {_dt.datetime.now(_dt.UTC).strftime('%Y-%m-%d %H:%M UTC')} by `{PROG}`. {total} runs, {done} "
+        f"complete. Methods: {', '.join(dict.fromkeys(runs.runs['method']))}. Tasks: "
+        f"{', '.join(map(str, dict.fromkeys(runs.runs['task_tag'])))}. Protocols: "
+        f"{', '.join(map(str, dict.fromkeys(runs.runs['protocol'])))}. Swept: "
+        f"{', '.join(runs.swept) or 'nothing'}"
+        f"{'; data sets split by ' + ', '.join(context) if context else ''}.\n\n"
+        "Tidy data: `runs.csv`, `generations.csv`, `populations.csv` (columns: docs/experiments.md); "
+        "every table below is also a CSV here.\n\n",
+    ]
+    body = (
+        head
+        + screen.left_out_lines(left)
+        + drift_lines(runs.runs)
+        + runs_section(scored)
+        + ["\n"]
+        + stats_lines
+        + ["\n"]
+        + idle_lines
+        + ["\n"]
+    )
     body += regulation_lines + ["\n"]
     body += behaviour_lines + ["\n"]
     body += _figures(runs, figdir, context, scored)
@@ -182,7 +235,8 @@ class ReportError(ValueError):
 
 
 def _target(out: Path) -> Path:
-    """Check that `out` may be written (its parent is a directory; it is not a file or a foreign directory)."""
+    """Check that `out` may be written (its parent is a directory; it is not a file or a foreign
+    directory)."""
     out = out.absolute()
     if out.exists() and not out.is_dir():
         raise ReportError(f"--out {out}: it exists and is not a directory")
@@ -195,8 +249,9 @@ def _target(out: Path) -> Path:
     return out
 
 
-def write_report(source: str | Path, out: str | Path | None = None, behaviour: bool = True,
-                 baselines: bool = True) -> Path:  # fmt: skip
+def write_report(
+    source: str | Path, out: str | Path | None = None, behaviour: bool = True, baselines: bool = True
+) -> Path:
     """Load the runs under `source` and write the report to `out` (default SOURCE/report) atomically."""
     find_runs(source)  # a source with no runs is the first thing to tell
     default = Path(source) / "report" if Path(source).is_dir() else Path("report")
@@ -227,17 +282,34 @@ def write_report(source: str | Path, out: str | Path | None = None, behaviour: b
 
 def main(argv: list[str] | None = None) -> int:
     """The command line; exit 0 with the report's path, 2 with one line on bad input."""
-    parser = argparse.ArgumentParser(prog=PROG, description="Turn cone_mj runs (a sweep directory, a run "
-                                     "directory or a glob) into report.md, figures and tidy CSVs.")  # fmt: skip
-    parser.add_argument("source", metavar="SWEEP_DIR", help="a directory of runs (searched recursively) or a glob")
-    parser.add_argument("--out", default=None, help="where to write the report (default SWEEP_DIR/report; ./report for a glob)")
-    parser.add_argument("--no-baselines", action="store_true",
-                        help="skip the heuristic and random teams (they are evaluated on every run's held-out lifetimes)")
-    parser.add_argument("--no-behaviour", action="store_true",
-                        help="skip the role and lesion tables (they replay every complete run's best team)")
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Turn cone_mj runs (a sweep directory, a run "
+        "directory or a glob) into report.md, figures and tidy CSVs.",
+    )
+    parser.add_argument(
+        "source", metavar="SWEEP_DIR", help="a directory of runs (searched recursively) or a glob"
+    )
+    parser.add_argument(
+        "--out",
+        default=None,
+        help="where to write the report (default SWEEP_DIR/report; ./report for a glob)",
+    )
+    parser.add_argument(
+        "--no-baselines",
+        action="store_true",
+        help="skip the heuristic and random teams (they are evaluated on every run's held-out lifetimes)",
+    )
+    parser.add_argument(
+        "--no-behaviour",
+        action="store_true",
+        help="skip the role and lesion tables (they replay every complete run's best team)",
+    )
     args = parser.parse_args(argv)
     try:
-        out = write_report(args.source, args.out, behaviour=not args.no_behaviour, baselines=not args.no_baselines)
+        out = write_report(
+            args.source, args.out, behaviour=not args.no_behaviour, baselines=not args.no_baselines
+        )
     except (LoadError, ReportError) as e:
         messages.error(str(e), PROG)
         return 2

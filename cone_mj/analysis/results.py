@@ -28,10 +28,27 @@ from cone_mj.core.checks import one_line
 from cone_mj.rundir.files import CONFIG, METRICS, OVERRIDES, SUMMARY
 
 ID_COLUMNS = ("run", "sweep", *RESULT_COLUMNS, "complete", "path")
-REQUIRED_METRICS = ("generation", "best_fitness", "mean_fitness", "max_capture_fitness", "mean_capture_fitness")
+REQUIRED_METRICS = (
+    "generation",
+    "best_fitness",
+    "mean_fitness",
+    "max_capture_fitness",
+    "mean_capture_fitness",
+)
 _POP = re.compile(r"pop(\d+)_(.+)")
-_SKIP_SUMMARY = {"run_dir", "files", "method", "task", "protocol", "prey", "seed", "idle_exclusion", "approach_weight",
-                 "approach_rule", "physics"}
+_SKIP_SUMMARY = {
+    "run_dir",
+    "files",
+    "method",
+    "task",
+    "protocol",
+    "prey",
+    "seed",
+    "idle_exclusion",
+    "approach_weight",
+    "approach_rule",
+    "physics",
+}
 
 
 @dataclass
@@ -68,10 +85,15 @@ def _yaml(path: Path):
 def _config(run_dir: Path) -> dict:
     data = _yaml(run_dir / CONFIG)
     need = {"method": "name", "task": "name", "protocol": "name"}
-    if not isinstance(data, dict) or "seed" not in data or any(
-            not isinstance(data.get(k), dict) or sub not in data[k] for k, sub in need.items()):  # fmt: skip
-        raise LoadError(f"{run_dir / CONFIG} is not a config of this cone_mj version "
-                        "(it needs method.name, task.name, protocol.name and seed)")  # fmt: skip
+    if (
+        not isinstance(data, dict)
+        or "seed" not in data
+        or any(not isinstance(data.get(k), dict) or sub not in data[k] for k, sub in need.items())
+    ):
+        raise LoadError(
+            f"{run_dir / CONFIG} is not a config of this cone_mj version "
+            "(it needs method.name, task.name, protocol.name and seed)"
+        )
     return data
 
 
@@ -86,7 +108,8 @@ def _get(config: dict, dotted: str):
 
 
 def overrides(run_dir: Path) -> dict[str, str]:
-    """The keys given on the command line of a run (Hydra's .hydra/overrides.yaml, without +/~) and their text."""
+    """The keys given on the command line of a run (Hydra's .hydra/overrides.yaml, without +/~) and their
+    text."""
     path = run_dir / OVERRIDES
     items = _yaml(path) if path.is_file() else []
     if not isinstance(items, list):
@@ -96,10 +119,16 @@ def overrides(run_dir: Path) -> dict[str, str]:
 
 
 def identity_columns(run_dir: Path, config: dict, complete: bool) -> dict:
-    """The identity columns of a run (ID_COLUMNS): where it lies and its result keys (analysis/identity.py)."""
+    """The identity columns of a run (ID_COLUMNS): where it lies and its result keys
+    (analysis/identity.py)."""
     parent = run_dir.parent
-    return {"run": run_dir.name, "sweep": parent.name if parent.parent.name == "multirun" else "",
-            **result_columns(config), "complete": complete, "path": str(run_dir)}
+    return {
+        "run": run_dir.name,
+        "sweep": parent.name if parent.parent.name == "multirun" else "",
+        **result_columns(config),
+        "complete": complete,
+        "path": str(run_dir),
+    }
 
 
 def _metrics(run_dir: Path, complete: bool) -> pd.DataFrame:
@@ -111,14 +140,18 @@ def _metrics(run_dir: Path, complete: bool) -> pd.DataFrame:
         text = path.read_text()
         if not complete and text and not text.endswith("\n"):
             text = text[: text.rfind("\n") + 1]
-        frame = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""], dtype_backend="numpy_nullable")
+        frame = pd.read_csv(
+            io.StringIO(text), keep_default_na=False, na_values=[""], dtype_backend="numpy_nullable"
+        )
     except (pd.errors.ParserError, UnicodeDecodeError, OSError) as e:
         raise LoadError(f"{path} is damaged: {one_line(e)}") from None
     except pd.errors.EmptyDataError:
         raise LoadError(f"{path} is damaged: it is empty (not even a header)") from None
     missing = [c for c in REQUIRED_METRICS if c not in frame.columns]
     if missing:
-        raise LoadError(f"{path} is not a metrics file of this cone_mj version: it lacks {', '.join(missing)}")
+        raise LoadError(
+            f"{path} is not a metrics file of this cone_mj version: it lacks {', '.join(missing)}"
+        )
     for c in REQUIRED_METRICS:
         if not pd.api.types.is_numeric_dtype(frame[c]):
             raise LoadError(f"{path} is damaged: column {c} holds values that are not numbers")
@@ -169,9 +202,13 @@ def _from_metrics(metrics: pd.DataFrame, config: dict) -> dict:
     if metrics.empty:
         return {**planned, "generations_done": 0}
     best = metrics["best_fitness"]
-    return {**planned, "generations_done": len(metrics), "best_fitness": float(best.max()),
-            "best_generation": int(metrics["generation"][best.idxmax()]),
-            "max_capture_fitness": float(metrics["max_capture_fitness"].max())}  # fmt: skip
+    return {
+        **planned,
+        "generations_done": len(metrics),
+        "best_fitness": float(best.max()),
+        "best_generation": int(metrics["generation"][best.idxmax()]),
+        "max_capture_fitness": float(metrics["max_capture_fitness"].max()),
+    }
 
 
 def _split(metrics: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -188,7 +225,9 @@ def _split(metrics: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
             col = f"pop{i}_{n}"
             part[n] = metrics[col] if col in metrics.columns else None
         parts.append(part)
-    long = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=["generation", "population"])
+    long = (
+        pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=["generation", "population"])
+    )
     return wide, long.sort_values(["generation", "population"], kind="stable").reset_index(drop=True)
 
 
@@ -242,11 +281,20 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
         configs.append(config)
         keys += [x for x in k if x not in keys]
     if not rows:  # nothing to report: the (first) reason is the one line
-        raise errors[0] if len(errors) == 1 else LoadError(f"{path_or_glob}: none of its {len(errors)} runs could "
-                                                           f"be read; the first: {errors[0]}")  # fmt: skip
-    settings = [protocol_keys.settings(c) for c in configs]  # e.g. protocol.generations, which config.yaml keeps
+        raise (
+            errors[0]
+            if len(errors) == 1
+            else LoadError(
+                f"{path_or_glob}: none of its {len(errors)} runs could be read; the first: {errors[0]}"
+            )
+        )
+    settings = [
+        protocol_keys.settings(c) for c in configs
+    ]  # e.g. protocol.generations, which config.yaml keeps
     keys += [k for k in protocol_keys.varying([r["protocol"] for r in rows], settings) if k not in keys]
-    for row, config in zip(rows, configs, strict=True):  # a key another run was given: this run's config value
+    for row, config in zip(
+        rows, configs, strict=True
+    ):  # a key another run was given: this run's config value
         for k in keys:
             row.setdefault(k, _get(config, k))
     runs = pd.DataFrame(rows)
@@ -259,9 +307,16 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
         frame = _concat(parts)
         for k in extra:  # the runs frame's value, also for a run that was not given the key
             frame[k] = frame["path"].map(runs.set_index("path")[k])
-        frames.append(frame[list(ID_COLUMNS) + extra + [c for c in frame.columns if c not in ID_COLUMNS
-                                                            and c not in extra]])  # fmt: skip
-    runs = runs[list(ID_COLUMNS) + extra + [c for c in runs.columns if c not in ID_COLUMNS and c not in extra]]
+        frames.append(
+            frame[
+                list(ID_COLUMNS)
+                + extra
+                + [c for c in frame.columns if c not in ID_COLUMNS and c not in extra]
+            ]
+        )
+    runs = runs[
+        list(ID_COLUMNS) + extra + [c for c in runs.columns if c not in ID_COLUMNS and c not in extra]
+    ]
     return Runs(runs=runs, generations=frames[0], populations=frames[1], overrides=keys)
 
 

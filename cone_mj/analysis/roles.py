@@ -1,5 +1,6 @@
 """The paper's roles during captures (Sects. 4.1-4.3: pursuer, blocker, flanker, knocker, idle), named per
-predator per iteration from the geometry relative to its nearest prey and the walls (rules: docs/behaviour.md)."""
+predator per iteration from the geometry relative to its nearest prey and the walls (rules:
+docs/behaviour.md)."""
 
 from __future__ import annotations
 
@@ -36,19 +37,27 @@ class RoleLabeller:
     @classmethod
     def for_world(cls, cfg: WorldConfig, **kwargs) -> RoleLabeller:
         """A labeller for a world's arena, speed and sensor range."""
-        return cls(half_side=cfg.arena_side / 2, top_speed=cfg.predator_speed, sensor_range=cfg.sensor_range,
-                   **kwargs)
+        return cls(
+            half_side=cfg.arena_side / 2,
+            top_speed=cfg.predator_speed,
+            sensor_range=cfg.sensor_range,
+            **kwargs,
+        )
 
     def prey_way(self, prey_pose: np.ndarray, prey_vel: np.ndarray) -> np.ndarray:
-        """The direction (rad) each prey is going, (B, m): its velocity, else away from a near wall, else its heading."""
+        """The direction (rad) each prey is going, (B, m): its velocity, else away from a near wall, else its
+        heading."""
         speed = np.hypot(prey_vel[..., 0], prey_vel[..., 1])
         xy = prey_pose[..., :2]
         # inward normals of the walls within wall_near of the prey: a cornered prey's way out
         push = np.where(xy > self.half_side - self.wall_near, -1.0, 0.0) + np.where(
-            xy < -self.half_side + self.wall_near, 1.0, 0.0)
+            xy < -self.half_side + self.wall_near, 1.0, 0.0
+        )
         walled = np.any(push != 0, axis=-1)
         way = np.where(walled, np.arctan2(push[..., 1], push[..., 0]), prey_pose[..., 2])
-        return np.where(speed > self.prey_moving * self.top_speed, np.arctan2(prey_vel[..., 1], prey_vel[..., 0]), way)
+        return np.where(
+            speed > self.prey_moving * self.top_speed, np.arctan2(prey_vel[..., 1], prey_vel[..., 0]), way
+        )
 
     def classify(self, pose: np.ndarray, velocity: np.ndarray, n_predators: int) -> np.ndarray:
         """Role index (B, n_predators) of every predator, relative to its nearest prey (see ROLES)."""
@@ -62,11 +71,15 @@ class RoleLabeller:
         way = np.take_along_axis(self.prey_way(prey, qv), j, axis=1)  # (B, n)
         bearing = np.abs(wrap_angle(np.arctan2(off[..., 1], off[..., 0]) - way))  # 0: in front, pi: behind
         speed = np.hypot(pv[..., 0], pv[..., 1])
-        toward = -(pv[..., 0] * off[..., 0] + pv[..., 1] * off[..., 1]) / np.maximum(d, 1e-9)  # speed to the prey
+        toward = -(pv[..., 0] * off[..., 0] + pv[..., 1] * off[..., 1]) / np.maximum(
+            d, 1e-9
+        )  # speed to the prey
 
         near = d < self.near
         role = np.full(d.shape, OTHER)
-        role[(bearing >= self.front) & ((toward > self.closing * speed) | near)] = PURSUER  # chasing or pressing
+        role[(bearing >= self.front) & ((toward > self.closing * speed) | near)] = (
+            PURSUER  # chasing or pressing
+        )
         role[(bearing >= self.front) & (bearing <= self.rear) & near] = FLANKER
         role[bearing < self.front] = BLOCKER
         role[near & (np.abs(pv[..., 2]) > self.knock_yaw)] = KNOCKER
@@ -80,7 +93,8 @@ class RoleLabeller:
 
 
 def trace_velocity(pose: np.ndarray, dt: float) -> np.ndarray:
-    """Velocities (T, B, R, 3) from traced poses (T, B, R, 3): the motion during each iteration (the last repeated)."""
+    """Velocities (T, B, R, 3) from traced poses (T, B, R, 3): the motion during each iteration (the last
+    repeated)."""
     step = np.diff(pose, axis=0)
     step[..., 2] = wrap_angle(step[..., 2])
     step = np.concatenate([step, step[-1:]], axis=0) if len(step) else np.zeros_like(pose)
@@ -110,14 +124,16 @@ def capture_mask(trace: dict, n_predators: int, near: float = 0.12, lead: int = 
 
 
 def composition(roles: np.ndarray, mask: np.ndarray, n_roles: int = len(ROLES)) -> np.ndarray:
-    """Fraction (n_predators, n_roles) of the masked iterations each predator spent in each role (0 when none)."""
+    """Fraction (n_predators, n_roles) of the masked iterations each predator spent in each role (0 when
+    none)."""
     picked = roles[mask]  # (N, n)
     counts = np.stack([(picked == r).sum(axis=0) for r in range(n_roles)], axis=-1).astype(float)
     return counts / max(len(picked), 1)
 
 
 def team_roles(run_dir, lifetimes: int | None = None, iterations: int | None = None, controller=None) -> dict:
-    """Replay a run's best team on its held-out lifetimes and label them: trace, roles, mask, evaluator, result."""
+    """Replay a run's best team on its held-out lifetimes and label them: trace, roles, mask, evaluator,
+    result."""
     from cone_mj.analysis.video import load_best_team, replay
     from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
 
@@ -127,13 +143,21 @@ def team_roles(run_dir, lifetimes: int | None = None, iterations: int | None = N
     labeller = RoleLabeller.for_world(ev.world.cfg)
     n = ev.n_predators
     roles = label_trace(res.trace, labeller, n, ev.world.cfg.iteration_time)
-    return {"best": best, "evaluator": ev, "result": res, "roles": roles,
-            "mask": capture_mask(res.trace, n, labeller.near)}
+    return {
+        "best": best,
+        "evaluator": ev,
+        "result": res,
+        "roles": roles,
+        "mask": capture_mask(res.trace, n, labeller.near),
+    }
 
 
-def role_composition(run_dir, lifetimes: int | None = None, iterations: int | None = None, during: str = "captures"):
+def role_composition(
+    run_dir, lifetimes: int | None = None, iterations: int | None = None, during: str = "captures"
+):
     """The role composition of a run's best team on its held-out lifetimes: a pandas frame with one row per
-    predator x role (run, method, task, predator, role, fraction, iterations = the iterations counted), over the
+    predator x role (run, method, task, predator, role, fraction, iterations = the iterations counted), over
+    the
     capture iterations (capture_mask) or, with during="all", over every iteration."""
     import pandas as pd
 
@@ -144,8 +168,18 @@ def role_composition(run_dir, lifetimes: int | None = None, iterations: int | No
     mask = out["mask"] if during == "captures" else np.ones_like(out["mask"])
     frac = composition(out["roles"], mask)
     best = out["best"]
-    return pd.DataFrame([
-        {"run": best.run_dir.name, "method": best.setup.method, "task": best.setup.task.name, "predator": i,
-         "role": role, "fraction": float(frac[i, r]), "iterations": int(mask.sum())}
-        for i in range(frac.shape[0]) for r, role in enumerate(ROLES)
-    ])
+    return pd.DataFrame(
+        [
+            {
+                "run": best.run_dir.name,
+                "method": best.setup.method,
+                "task": best.setup.task.name,
+                "predator": i,
+                "role": role,
+                "fraction": float(frac[i, r]),
+                "iterations": int(mask.sum()),
+            }
+            for i in range(frac.shape[0])
+            for r, role in enumerate(ROLES)
+        ]
+    )

@@ -1,5 +1,7 @@
-"""What a report leaves out, and says so: unreadable runs, finished runs missing a file, runs whose best team is
-damaged, and a second run of the same method, task and seed in one data set (which would count twice in every test)."""
+"""What a report leaves out, and says so: unreadable runs, finished runs missing a file, runs whose best team
+is
+damaged, and a second run of the same method, task and seed in one data set (which would count twice in every
+test)."""
 
 from __future__ import annotations
 
@@ -53,8 +55,10 @@ def duplicates(runs: Runs, context: list[str]) -> list[tuple[str, str]]:
 def without(runs: Runs, paths) -> Runs:
     """The runs with those run directories removed from every frame."""
     drop = set(paths)
-    keep = {name: getattr(runs, name)[~getattr(runs, name)["path"].isin(drop)].reset_index(drop=True)
-            for name in ("runs", "generations", "populations")}  # fmt: skip
+    keep = {
+        name: getattr(runs, name)[~getattr(runs, name)["path"].isin(drop)].reset_index(drop=True)
+        for name in ("runs", "generations", "populations")
+    }
     return dataclasses.replace(runs, **keep)
 
 
@@ -62,8 +66,11 @@ def left_out_lines(left: list[tuple[str, str]]) -> list[str]:
     """The report's block naming each run it left out and why (empty when none)."""
     if not left:
         return []
-    return (["**Left out of this report** (every table and figure below is of the other runs):\n"]
-            + [f"- `{p}`: {why}\n" for p, why in left] + ["\n"])  # fmt: skip
+    return (
+        ["**Left out of this report** (every table and figure below is of the other runs):\n"]
+        + [f"- `{p}`: {why}\n" for p, why in left]
+        + ["\n"]
+    )
 
 
 def behaviour_paths(runs: Runs) -> tuple[list[str], list[str]]:

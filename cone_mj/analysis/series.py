@@ -1,4 +1,5 @@
-"""A series name, `method [key=value, ...]`: a method or baseline plus the context keys that split the data sets
+"""A series name, `method [key=value, ...]`: a method or baseline plus the context keys that split the data
+sets
 (a line, a bar or a row of the report per value). One module writes and reads the form."""
 
 from __future__ import annotations
@@ -15,12 +16,14 @@ def series_of(frame: pd.DataFrame, context: list[str]) -> pd.Series:
 
 
 def with_context(methods: pd.Series, context: str | pd.Series) -> pd.Series:
-    """Each method (or baseline) with its context in brackets, e.g. `cone [lab-team2]`: the form split_series reads."""
+    """Each method (or baseline) with its context in brackets, e.g. `cone [lab-team2]`: the form split_series
+    reads."""
     return methods.astype(str) + " [" + context + "]"
 
 
 def split_series(series: str) -> tuple[str, str]:
-    """`cone [protocol=lab, protocol.generations=150]` -> (`cone`, `protocol=lab, protocol.generations=150`): the
+    """`cone [protocol=lab, protocol.generations=150]` -> (`cone`, `protocol=lab, protocol.generations=150`):
+    the
     method or baseline and its context, empty for a plain name."""
     base, _, context = str(series).partition(" [")
     return base, context.removesuffix("]")

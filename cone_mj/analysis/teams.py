@@ -58,7 +58,9 @@ def best_team(run_dir: str | Path) -> BestTeam:
     try:
         team, fitness, generation = read_best_team(run_dir)
     except (OSError, KeyError, ValueError) as e:
-        raise LoadError(f"{path} is damaged or not a best team of this cone_mj version: {one_line(e)}") from None
+        raise LoadError(
+            f"{path} is damaged or not a best team of this cone_mj version: {one_line(e)}"
+        ) from None
     if team.ndim != 2:
         raise LoadError(f"{path}: team of shape {team.shape} is not allowed: expected (n_predators, genes)")
     return BestTeam(path=run_dir, team=team, fitness=fitness, generation=generation, config=config)

@@ -20,7 +20,8 @@ PANEL = 48  # pixels of the text panel below the arena (a multiple of 16)
 
 @dataclasses.dataclass(frozen=True)
 class RunTeam:
-    """A run's best team and its Setup (task, evaluator factory) rebuilt from its config.yaml, ready to replay."""
+    """A run's best team and its Setup (task, evaluator factory) rebuilt from its config.yaml, ready to
+    replay."""
 
     run_dir: Path
     setup: object  # cone_mj.resolve.setup.Setup
@@ -55,13 +56,17 @@ def load_best_team(run_dir: str | Path) -> RunTeam:
         raise ValueError(f"--team={str(run_dir)!r} is not allowed: no such run directory")
     for name in (rundir.CONFIG, rundir.BEST_TEAM):
         if not (run_dir / name).is_file():
-            raise ValueError(f"--team={str(run_dir)!r} is not allowed: it is not a cone_mj run directory (no {name})")
+            raise ValueError(
+                f"--team={str(run_dir)!r} is not allowed: it is not a cone_mj run directory (no {name})"
+            )
     found = best_team(run_dir)
     p, team, path = found.setup, found.team, run_dir / rundir.BEST_TEAM
     expected = (p.task.n_predators, CONTROLLER_GENES)
     if team.shape != expected:
-        raise ValueError(f"{path}: a team of shape {team.shape} is not allowed: expected {expected} "
-                         f"({p.task.n_predators} predators of {p.task.name})")
+        raise ValueError(
+            f"{path}: a team of shape {team.shape} is not allowed: expected {expected} "
+            f"({p.task.n_predators} predators of {p.task.name})"
+        )
     if not np.isfinite(team).all():
         raise ValueError(f"{path}: a team with non-finite genes is not allowed")
     return RunTeam(run_dir, p, team)
@@ -85,7 +90,8 @@ PREDATOR_TRAIL, PREY_TRAIL = (31, 119, 180), (214, 39, 40)  # tab:blue, tab:red
 
 
 class _Overlay:
-    """Draws onto rendered frames: robot trails (numpy) and a text panel below (one matplotlib canvas, reused)."""
+    """Draws onto rendered frames: robot trails (numpy) and a text panel below (one matplotlib canvas,
+    reused)."""
 
     def __init__(self, world, size: int):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -93,7 +99,9 @@ class _Overlay:
 
         self.world, self.size = world, size
         npred = world.cfg.n_predators
-        self.colours = np.array([PREY_TRAIL if r >= npred else PREDATOR_TRAIL for r in range(world.cfg.n_robots)])
+        self.colours = np.array(
+            [PREY_TRAIL if r >= npred else PREDATOR_TRAIL for r in range(world.cfg.n_robots)]
+        )
         self.fig = Figure(figsize=(size / 100, PANEL / 100), dpi=100, facecolor=(0.1, 0.1, 0.1))
         self.canvas = FigureCanvasAgg(self.fig)
         self.text = self.fig.text(0.02, 0.5, "", va="center", ha="left", fontsize=10, family="monospace")
@@ -115,7 +123,8 @@ class _Overlay:
                     frame[c[:, 1] + dr, c[:, 0] + dc] = self.colours[r]
 
     def compose(self, image: np.ndarray, trails: np.ndarray, lines: list[str], captured: bool) -> np.ndarray:
-        """The frame (size + PANEL, size, 3) uint8: the image with trails (T, R, 2 metres), the text panel below."""
+        """The frame (size + PANEL, size, 3) uint8: the image with trails (T, R, 2 metres), the text panel
+        below."""
         frame = image.copy()
         self._trails(frame, trails)
         self.text.set_text("\n".join(lines))
@@ -127,7 +136,7 @@ class _Overlay:
 
 def _prey_geoms(world) -> list[list[int]]:
     """Per prey, the geoms that turn green while it is captured (body and light marker)."""
-    names = world.layout.names[world.cfg.n_predators:]
+    names = world.layout.names[world.cfg.n_predators :]
     return [[world.model.geom(f"{n}/{g}").id for g in ("body", "marker")] for n in names]
 
 
@@ -147,10 +156,14 @@ def frames(ev, res, size: int = 512):
                 now = tr["captured"][t, e]
                 colours = {g: CAPTURED_RGBA for j in np.flatnonzero(now) for g in geoms[j]}
                 image = renderer.frame(tr["qpos"][t, e], colours)
-                lines = [f"epoch {e + 1}/{n_ep}  iteration {t + 1}/{n_iter}  t = {(t + 1) * dt:.1f} s",
-                         "prey immobilized: " + ", ".join(f"{int(h)}" for h in held[t]) + " iterations"
-                         + ("   CAPTURED" if now.any() else "")]
-                trail = tr["pose"][max(0, t - TRAIL): t + 1, e, :, :2]
+                lines = [
+                    f"epoch {e + 1}/{n_ep}  iteration {t + 1}/{n_iter}  t = {(t + 1) * dt:.1f} s",
+                    "prey immobilized: "
+                    + ", ".join(f"{int(h)}" for h in held[t])
+                    + " iterations"
+                    + ("   CAPTURED" if now.any() else ""),
+                ]
+                trail = tr["pose"][max(0, t - TRAIL) : t + 1, e, :, :2]
                 yield e, t, overlay.compose(image, trail, lines, bool(now.any()))
 
 
@@ -158,10 +171,18 @@ def _tmp(path: Path) -> Path:
     return path.with_name(f".{path.stem}.part{path.suffix}")
 
 
-def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = None, seed: int | None = None,
-                   *, iterations: int | None = None, png: str | Path | None = None,
-                   size: int = 512) -> tuple[Path, Path, dict]:
-    """Replay a run's best team to `out` (MP4) and `png` (default: out with .png, the first capture's frame, or the
+def render_capture(
+    run_dir: str | Path,
+    out: str | Path,
+    epochs: int | None = None,
+    seed: int | None = None,
+    *,
+    iterations: int | None = None,
+    png: str | Path | None = None,
+    size: int = 512,
+) -> tuple[Path, Path, dict]:
+    """Replay a run's best team to `out` (MP4) and `png` (default: out with .png, the first capture's frame,
+    or the
     last frame when there is none); returns (mp4, png, summary). Files are written whole or not at all."""
     import imageio_ffmpeg
     import matplotlib.image as mpimg
@@ -184,8 +205,9 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
     fps = 1.0 / ev.world.cfg.iteration_time  # real time
     n_frames, still = 0, None
     try:
-        writer = imageio_ffmpeg.write_frames(str(tmp_mp4), (size, size + PANEL), fps=fps, macro_block_size=16,
-                                             quality=7)
+        writer = imageio_ffmpeg.write_frames(
+            str(tmp_mp4), (size, size + PANEL), fps=fps, macro_block_size=16, quality=7
+        )
         writer.send(None)
         try:
             for e, t, frame in frames(ev, res, size):
@@ -204,10 +226,17 @@ def render_capture(run_dir: str | Path, out: str | Path, epochs: int | None = No
             p.unlink(missing_ok=True)
         raise
     summary = {
-        "run_dir": str(best.run_dir), "task": ev.task.name, "seed": seed, "epochs": epochs,
-        "iterations": ev.task.iterations, "frames": n_frames, "fps": fps,
-        "fitness": float(res.fitness.mean()), "captured_iterations": [float(v) for v in res.capture],
+        "run_dir": str(best.run_dir),
+        "task": ev.task.name,
+        "seed": seed,
+        "epochs": epochs,
+        "iterations": ev.task.iterations,
+        "frames": n_frames,
+        "fps": fps,
+        "fitness": float(res.fitness.mean()),
+        "captured_iterations": [float(v) for v in res.capture],
         "first_capture": None if moment is None else {"epoch": moment[0], "iteration": moment[1]},
-        "video": str(out), "png": str(png),
+        "video": str(out),
+        "png": str(png),
     }
     return out, png, summary

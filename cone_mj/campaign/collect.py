@@ -17,13 +17,12 @@ import sys
 import tempfile
 from pathlib import Path
 
+from cone_mj import rundir
 from cone_mj.analysis.discovery import LoadError, find_runs
 from cone_mj.core import messages
 from cone_mj.core.progress import spoken
 from cone_mj.resolve.task import task_tag
 from cone_mj.rundir.files import OVERRIDES
-
-from cone_mj import rundir
 
 PROG = "cone-mj-collect"
 # what a committed run holds; each is small (best_team.npz: a few KB)

@@ -14,9 +14,8 @@ import sys
 import time
 from pathlib import Path
 
-from cone_mj.core import checks, messages
-
 from cone_mj import rundir
+from cone_mj.core import checks, messages
 
 METHODS = ("cone", "cne")
 PROTOCOL = "quick"
@@ -86,9 +85,10 @@ def film_fittest(sweep: Path, report_dir: Path) -> tuple[str, dict] | None:
     """capture.mp4 and capture.png (rundir.VIDEO, STILL) in the sweep directory: the fittest method's best
     team on the first held-out lifetime in which it captures (None when no run has a best team)."""
     import pandas as pd
+
     from cone_mj.analysis.video import load_best_team, render_capture
-    from cone_mj.experiment.run_figures import RENDER_FRAMES, RENDER_SIZE
     from cone_mj.core.seeds import heldout_seeds
+    from cone_mj.experiment.run_figures import RENDER_FRAMES, RENDER_SIZE
 
     runs = pd.read_csv(report_dir / "runs.csv").sort_values(
         "test_capture_fitness", ascending=False, kind="stable"

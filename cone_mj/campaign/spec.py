@@ -9,13 +9,13 @@ import sys
 from pathlib import Path
 
 import yaml
-from cone_mj.core.checks import is_run_seed, one_line
-from cone_mj.resolve.config_schema import migrate
-from cone_mj.rundir.files import HYDRA_DIR
 
 from cone_mj import rundir
 from cone_mj.analysis.identity import job_key
 from cone_mj.campaign import parking
+from cone_mj.core.checks import is_run_seed, one_line
+from cone_mj.resolve.config_schema import migrate
+from cone_mj.rundir.files import HYDRA_DIR
 
 KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.campaign.judge
 VERDICT_KEYS = {"question", "focus", "against", "family", "margin"}
@@ -122,10 +122,9 @@ def _check_verdict(path: Path, name: str, v) -> None:
 
 def expand(spec: dict[str, dict]) -> list[CampaignJob]:
     """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
+    from cone_mj.campaign.collect import name_of
     from cone_mj.experiment.cli import UsageError, compose
     from cone_mj.experiment.schema import to_plain
-
-    from cone_mj.campaign.collect import name_of
 
     jobs = []
     for exp, e in spec.items():

@@ -15,12 +15,12 @@ from pathlib import Path
 
 import pandas as pd
 import yaml
-from cone_mj.analysis.results import ID_COLUMNS
-from cone_mj.rundir.files import OVERRIDES, RECONSTRUCTED
-from cone_mj.tasks.registry import selectors
 
 from cone_mj import rundir
 from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
+from cone_mj.analysis.results import ID_COLUMNS
+from cone_mj.rundir.files import OVERRIDES, RECONSTRUCTED
+from cone_mj.tasks.registry import selectors
 
 # summary.json's nested blocks, flattened as <group>_<key> in runs.csv
 _GROUPS = ("test", "versions", "render")

@@ -17,12 +17,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
+from cone_mj import rundir
 from cone_mj.core import messages
 from cone_mj.core.checks import one_line
 from cone_mj.rundir.files import TRANSFER, atomic_write
 from cone_mj.world.config import PHYSICS
-
-from cone_mj import rundir
 
 PROG = "python -m cone_mj.campaign.transfer"
 
@@ -35,8 +35,8 @@ def in_physics(factory, physics: str):
 
 def transfer(run_dir: str | Path, lifetimes: int = 10) -> dict:
     """Capture fitness and fitness of the run's best team in each physics, trained one first."""
-    from cone_mj.experiment.plan import plan as make_plan
     from cone_mj.core.seeds import heldout_seeds
+    from cone_mj.experiment.plan import plan as make_plan
 
     run_dir = Path(run_dir)
     config, best = run_dir / rundir.CONFIG, run_dir / rundir.BEST_TEAM

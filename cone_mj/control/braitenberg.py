@@ -23,13 +23,21 @@ def sensor_weights(angles_deg=IR_ANGLES_DEG) -> tuple[np.ndarray, np.ndarray, np
     a = np.asarray(angles_deg, dtype=np.float64)
     left_side, right_side = (a >= 0) & (a <= 90), (a <= 0) & (a >= -90)
     if not left_side.any() or not right_side.any():
-        raise ValueError(f"prey='braitenberg' is not allowed with IR sensors at {tuple(angles_deg)} deg: it steers "
-                         "with sensors on both sides of the heading (0-90 and -90-0 deg, core/sensor_layout.py)")
+        raise ValueError(
+            f"prey='braitenberg' is not allowed with IR sensors at {tuple(angles_deg)} deg: it steers "
+            "with sensors on both sides of the heading (0-90 and -90-0 deg, core/sensor_layout.py)"
+        )
     gain = np.interp(np.abs(a), _GAIN_DEG, _GAIN)
-    front = (int(np.flatnonzero(left_side)[np.argmin(a[left_side])]),
-             int(np.flatnonzero(right_side)[np.argmax(a[right_side])]))
-    return (np.where(left_side, gain, 0.0), np.where(right_side, gain, 0.0),
-            np.where(np.abs(a) > 90, 1.0, 0.0), front)
+    front = (
+        int(np.flatnonzero(left_side)[np.argmin(a[left_side])]),
+        int(np.flatnonzero(right_side)[np.argmax(a[right_side])]),
+    )
+    return (
+        np.where(left_side, gain, 0.0),
+        np.where(right_side, gain, 0.0),
+        np.where(np.abs(a) > 90, 1.0, 0.0),
+        front,
+    )
 
 
 class BraitenbergPrey:

@@ -9,7 +9,9 @@ from cone_mj.world import noise
 from cone_mj.world.sensors import prey_geometry, wrap_angle
 
 _IR_ANGLES = np.radians(np.array(IR_ANGLES_DEG))
-_FRONT = np.flatnonzero(np.abs(np.array(IR_ANGLES_DEG)) <= 45.0)  # the IR sensors within +-45 deg (shipped: 1-4)
+_FRONT = np.flatnonzero(
+    np.abs(np.array(IR_ANGLES_DEG)) <= 45.0
+)  # the IR sensors within +-45 deg (shipped: 1-4)
 
 
 class HeuristicPredator:
@@ -20,8 +22,7 @@ class HeuristicPredator:
     simulation's own noise seed.
     """
 
-    def __init__(self, sensor_range: float = SENSOR_RANGE, wall_threshold: float = 0.3,
-                 arrive: float = 0.05):
+    def __init__(self, sensor_range: float = SENSOR_RANGE, wall_threshold: float = 0.3, arrive: float = 0.05):
         self.sensor_range, self.wall_threshold, self.arrive = sensor_range, wall_threshold, arrive
         self._seeds = None
         self.last = self.has_last = self.wander = None

@@ -36,7 +36,8 @@ def _sigmoid_(x: np.ndarray) -> np.ndarray:
 
 
 class PredatorNet:
-    """Recurrent predator nets, one per (simulation, predator), from genomes (B, n, controller_genes) (default 144).
+    """Recurrent predator nets, one per (simulation, predator), from genomes (B, n, controller_genes) (default
+    144).
 
     Neuron k of a genome is genes [24k, 24k+24): N_INPUTS = 22 input weights then 2 output
     weights. Hidden state is zero at the start of each epoch.
@@ -45,7 +46,9 @@ class PredatorNet:
     def __init__(self, genomes: np.ndarray):
         g = np.asarray(genomes, dtype=np.float64)
         if g.ndim != 3 or g.shape[-1] != GENOME_GENES:
-            raise ValueError(f"predator genomes of shape {g.shape} are not allowed: expected (B, n, {GENOME_GENES})")
+            raise ValueError(
+                f"predator genomes of shape {g.shape} are not allowed: expected (B, n, {GENOME_GENES})"
+            )
         neurons = g.reshape(g.shape[0], g.shape[1], N_HIDDEN, NEURON_GENES)
         self.w_in = np.ascontiguousarray(neurons[..., :N_INPUTS])  # (B, n, N_HIDDEN, N_INPUTS)
         self.w_out = np.ascontiguousarray(np.swapaxes(neurons[..., N_INPUTS:], -1, -2))  # (B, n, 2, N_HIDDEN)
@@ -80,11 +83,14 @@ class PreyNet:
         self.w_out = np.asarray(w_out, dtype=np.float64)
         for name, arr in (("w_hidden", self.w_hidden), ("w_out", self.w_out)):
             if arr.shape[-2:] != PREY_SHAPES[name] or arr.ndim not in (2, 3):
-                raise ValueError(f"prey weights {name} of shape {arr.shape} are not allowed: expected {PREY_SHAPES[name]}")
+                raise ValueError(
+                    f"prey weights {name} of shape {arr.shape} are not allowed: expected {PREY_SHAPES[name]}"
+                )
 
     @classmethod
     def from_genomes(cls, genomes: np.ndarray) -> PreyNet:
-        """Nets from genomes (..., PREY_GENES): neuron k is genes [10k, 10k+10), N_IR input then 2 output weights."""
+        """Nets from genomes (..., PREY_GENES): neuron k is genes [10k, 10k+10), N_IR input then 2 output
+        weights."""
         g = np.asarray(genomes, dtype=np.float64)
         if g.shape[-1] != PREY_GENES:
             raise ValueError(f"prey genome of {g.shape[-1]} genes is not allowed: expected {PREY_GENES}")

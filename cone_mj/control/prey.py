@@ -50,15 +50,19 @@ def load_prey_weights(path: str | Path) -> PreyNet:
         raise ValueError(f"{name} lacks {missing}: expected arrays {list(PREY_SHAPES)}")
     read = np.shape(arrays["w_hidden"])[-1:]
     if read and read[0] != N_IR:  # weights evolved for another sensor layout
-        raise ValueError(f"{name}: its weights read {read[0]} IR sensors, the robot has {N_IR} "
-                         "(core/sensor_layout.py): evolve a prey for this layout "
-                         "(python -m cone_mj.experiment.prey_evolution) or use prey=braitenberg")
+        raise ValueError(
+            f"{name}: its weights read {read[0]} IR sensors, the robot has {N_IR} "
+            "(core/sensor_layout.py): evolve a prey for this layout "
+            "(python -m cone_mj.experiment.prey_evolution) or use prey=braitenberg"
+        )
     try:
         net = PreyNet(arrays["w_hidden"], arrays["w_out"])
     except (TypeError, ValueError) as e:
         raise ValueError(f"{name}: {e}") from None
     if net.w_hidden.ndim != 2:
-        raise ValueError(f"{name} holds a batch of nets: expected one of shapes {tuple(PREY_SHAPES.values())}")
+        raise ValueError(
+            f"{name} holds a batch of nets: expected one of shapes {tuple(PREY_SHAPES.values())}"
+        )
     for key in PREY_SHAPES:
         bad = int(np.count_nonzero(~np.isfinite(getattr(net, key))))
         if bad:
@@ -90,7 +94,9 @@ def make_prey(prey=None):
             return PREY_POLICIES[str(prey)]()
         if str(prey).endswith(".npz"):
             return load_prey_weights(prey)
-        raise ValueError(f"prey={str(prey)!r} is not allowed: choose one of {', '.join(PREY_POLICIES)} or an .npz file")
+        raise ValueError(
+            f"prey={str(prey)!r} is not allowed: choose one of {', '.join(PREY_POLICIES)} or an .npz file"
+        )
     if not hasattr(prey, "act") or not hasattr(prey, "reset"):
         raise ValueError(f"prey={prey!r} is not allowed: a prey policy needs reset(seeds) and act(obs, t)")
     return prey

@@ -1,2 +1,3 @@
-"""The bottom floor: value checks, the sensor and genome layouts, data paths and progress bars; imports nothing
+"""The bottom floor: value checks, the sensor and genome layouts, data paths and progress bars; imports
+nothing
 else of cone_mj."""

@@ -1,4 +1,5 @@
-"""One-line value checks shared by every owner of a setting (WorldConfig, TaskSpec, method Params, the runner).
+"""One-line value checks shared by every owner of a setting (WorldConfig, TaskSpec, method Params, the
+runner).
 
 Each check raises `CheckError`, a ValueError whose message is one line
 `name=value is not allowed: <reason>` and which keeps `name`, `value` and
@@ -27,7 +28,8 @@ def last_line(error: BaseException) -> str:
 
 
 def error_line(error: BaseException) -> str:
-    """An exception message on one line: its first line, and its last (a traceback's exception) unless already named."""
+    """An exception message on one line: its first line, and its last (a traceback's exception) unless already
+    named."""
     lines = [line.strip() for line in str(error).splitlines() if line.strip()]
     if not lines:
         return type(error).__name__
@@ -45,7 +47,7 @@ class CheckError(ValueError):
     def renamed(self, name: str) -> CheckError:
         """The same error under another name (e.g. the config key the user typed), wording kept."""
         text = str(self)
-        message = name + text[len(self.name):] if text.startswith(f"{self.name}=") else text
+        message = name + text[len(self.name) :] if text.startswith(f"{self.name}=") else text
         return CheckError(name, self.value, self.reason, message)
 
 
@@ -57,8 +59,11 @@ def _is_real(value) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(float(value))
 
 
-def integer(name: str, value, low: int | None = None, high: int | None = None, *, null: str | None = None) -> int | None:
-    """`value` as an int in [low, high] (either bound may be None); None allowed only when `null` says what it means."""
+def integer(
+    name: str, value, low: int | None = None, high: int | None = None, *, null: str | None = None
+) -> int | None:
+    """`value` as an int in [low, high] (either bound may be None); None allowed only when `null` says what it
+    means."""
     if value is None and null is not None:
         return None
     if not _is_int(value) or (low is not None and value < low) or (high is not None and value > high):
@@ -76,8 +81,16 @@ def integer(name: str, value, low: int | None = None, high: int | None = None, *
     return int(value)
 
 
-def real(name: str, value, low: float = -math.inf, high: float = math.inf, *, open_low: bool = False,
-         open_high: bool = False, what: str = "") -> float:
+def real(
+    name: str,
+    value,
+    low: float = -math.inf,
+    high: float = math.inf,
+    *,
+    open_low: bool = False,
+    open_high: bool = False,
+    what: str = "",
+) -> float:
     """`value` as a finite float in the interval (open or closed at either end); `what` adds why."""
     ok = _is_real(value)
     ok = ok and (low < value if open_low else low <= value) and (value < high if open_high else value <= high)
@@ -87,7 +100,10 @@ def real(name: str, value, low: float = -math.inf, high: float = math.inf, *, op
         elif high == math.inf:
             reason = f"it must be a number {'>' if open_low else '>='} {low:g}"
         else:
-            reason = f"it must be a number in {'(' if open_low else '['}{low:g}, {high:g}{')' if open_high else ']'}"
+            reason = (
+                f"it must be a number in {'(' if open_low else '['}{low:g}, "
+                f"{high:g}{')' if open_high else ']'}"
+            )
         raise CheckError(name, value, reason + (f" ({what})" if what else ""))
     return float(value)
 
@@ -100,7 +116,8 @@ def positive(name: str, value, *, what: str = "") -> float:
 
 
 def boolean(name: str, value, *, null: str | None = None) -> bool | None:
-    """`value` when it is True or False (not a string such as "false"); None only when `null` says what it means."""
+    """`value` when it is True or False (not a string such as "false"); None only when `null` says what it
+    means."""
     if value is None and null is not None:
         return None
     if not isinstance(value, bool):

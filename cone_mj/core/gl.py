@@ -16,12 +16,17 @@ import threading
 
 from cone_mj.core.checks import one_line
 
-GL_HINT = ("set MUJOCO_GL=egl (software Mesa works on CPU-only machines) or MUJOCO_GL=osmesa, with its library "
-           "installed, before the first render")
+GL_HINT = (
+    "set MUJOCO_GL=egl (software Mesa works on CPU-only machines) or MUJOCO_GL=osmesa, with its library "
+    "installed, before the first render"
+)
 DISABLED = ("disable", "disabled", "off", "false", "0")  # MUJOCO_GL values that turn rendering off
 # the modules that read MUJOCO_GL when imported and load that backend's libraries then
 BACKEND_MODULES = ("mujoco.rendering.classic.gl_context", "dm_control._render")
-LIBRARIES = {"egl": "EGL", "osmesa": "OSMesa"}  # the library each Linux backend needs (found as PyOpenGL finds it)
+LIBRARIES = {
+    "egl": "EGL",
+    "osmesa": "OSMesa",
+}  # the library each Linux backend needs (found as PyOpenGL finds it)
 
 # the backend the first render chose ("" for MuJoCo's own default; None before), and whether it is loaded
 _state: dict = {"chosen": None, "loaded": False}
@@ -34,7 +39,8 @@ def chosen() -> str | None:
 
 
 def default_backend() -> str | None:
-    """EGL where its library is installed, else OSMesa where installed, else None (MuJoCo's default: glfw/cgl)."""
+    """EGL where its library is installed, else OSMesa where installed, else None (MuJoCo's default:
+    glfw/cgl)."""
     if not sys.platform.startswith("linux"):
         return None
     return next((name for name, lib in LIBRARIES.items() if ctypes.util.find_library(lib)), None)
@@ -46,11 +52,14 @@ def check_backend(name: str) -> None:
         raise RuntimeError(f"rendering failed: MUJOCO_GL={name} turns rendering off: {GL_HINT}")
     lib = LIBRARIES.get(name.lower())
     if lib and sys.platform.startswith("linux") and not ctypes.util.find_library(lib):
-        raise RuntimeError(f"rendering failed: MUJOCO_GL={name} needs lib{lib}, which is not installed: {GL_HINT}")
+        raise RuntimeError(
+            f"rendering failed: MUJOCO_GL={name} needs lib{lib}, which is not installed: {GL_HINT}"
+        )
 
 
 def ensure_backend() -> str:
-    """Choose the backend once (the user's MUJOCO_GL, else default_backend()) and load it into mujoco and dm_control."""
+    """Choose the backend once (the user's MUJOCO_GL, else default_backend()) and load it into mujoco and
+    dm_control."""
     if not _state["loaded"]:
         with _lock:
             if not _state["loaded"]:
@@ -71,7 +80,9 @@ def _load(name: str) -> None:
     except Exception as e:
         _state["chosen"] = None
         reason = one_line(e)
-        raise RuntimeError(f"rendering failed: MUJOCO_GL={name!r} could not be loaded ({reason}): {GL_HINT}") from None
+        raise RuntimeError(
+            f"rendering failed: MUJOCO_GL={name!r} could not be loaded ({reason}): {GL_HINT}"
+        ) from None
     mujoco = sys.modules.get("mujoco")
     gl_context = sys.modules.get(BACKEND_MODULES[0])
     if mujoco is not None and gl_context is not None and hasattr(gl_context, "GLContext"):
@@ -82,12 +93,18 @@ def _load(name: str) -> None:
 def is_gl_error(error: BaseException) -> bool:
     """True for MuJoCo's and dm_control's 'no OpenGL context' failures."""
     text = str(error)
-    return "OpenGL platform library has not been loaded" in text or "valid OpenGL context" in text or (
-        type(error).__name__ == "GLFWError") or "No OpenGL rendering backend" in text
+    return (
+        "OpenGL platform library has not been loaded" in text
+        or "valid OpenGL context" in text
+        or (type(error).__name__ == "GLFWError")
+        or "No OpenGL rendering backend" in text
+    )
 
 
 def render_error(error: BaseException) -> RuntimeError:
     """A one-line RuntimeError for a rendering failure that a MUJOCO_GL setting fixes."""
     backend = chosen() or os.environ.get("MUJOCO_GL") or "unset"
-    return RuntimeError(f"rendering failed: mujoco found no OpenGL context (MUJOCO_GL={backend}; unset on a "
-                        f"machine without EGL or OSMesa means glfw, which needs a display): {GL_HINT}")
+    return RuntimeError(
+        f"rendering failed: mujoco found no OpenGL context (MUJOCO_GL={backend}; unset on a "
+        f"machine without EGL or OSMesa means glfw, which needs a display): {GL_HINT}"
+    )

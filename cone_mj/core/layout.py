@@ -25,8 +25,9 @@ PREY_NEURON_GENES = N_IR + N_OUTPUTS  # 10
 PREY_GENES = PREY_HIDDEN * PREY_NEURON_GENES  # 50
 
 
-def neurons_to_controller(neurons: np.ndarray, hidden_units: int = N_HIDDEN,
-                          neuron_genes: int = NEURON_GENES) -> np.ndarray:
+def neurons_to_controller(
+    neurons: np.ndarray, hidden_units: int = N_HIDDEN, neuron_genes: int = NEURON_GENES
+) -> np.ndarray:
     """(..., u, L) neuron genotypes -> (..., u L) controller genomes (default u, L = 6, 24 -> 144)."""
     neurons = np.asarray(neurons)
     if neurons.shape[-2:] != (hidden_units, neuron_genes):
@@ -34,8 +35,9 @@ def neurons_to_controller(neurons: np.ndarray, hidden_units: int = N_HIDDEN,
     return neurons.reshape(neurons.shape[:-2] + (hidden_units * neuron_genes,))
 
 
-def controller_to_neurons(genome: np.ndarray, hidden_units: int = N_HIDDEN,
-                          neuron_genes: int = NEURON_GENES) -> np.ndarray:
+def controller_to_neurons(
+    genome: np.ndarray, hidden_units: int = N_HIDDEN, neuron_genes: int = NEURON_GENES
+) -> np.ndarray:
     """(..., u L) controller genomes -> (..., u, L) neuron genotypes (neuron k at genes [kL, kL + L))."""
     genome = np.asarray(genome)
     if genome.shape[-1] != hidden_units * neuron_genes:

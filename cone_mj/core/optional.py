@@ -5,8 +5,13 @@ from __future__ import annotations
 import contextlib
 
 # top-level module -> (distribution, the cone_mj extra that installs it)
-PROVIDERS = {"gymnasium": ("gymnasium", "gym"), "pettingzoo": ("pettingzoo", "pettingzoo"),
-             "stable_baselines3": ("stable-baselines3", "rl"), "torch": ("torch", "rl"), "ray": ("ray", "ray")}  # fmt: skip
+PROVIDERS = {
+    "gymnasium": ("gymnasium", "gym"),
+    "pettingzoo": ("pettingzoo", "pettingzoo"),
+    "stable_baselines3": ("stable-baselines3", "rl"),
+    "torch": ("torch", "rl"),
+    "ray": ("ray", "ray"),
+}
 
 
 class MissingDependency(ImportError):
@@ -15,7 +20,8 @@ class MissingDependency(ImportError):
 
 @contextlib.contextmanager
 def needs(who: str):
-    """Wrap a module's optional imports: a missing PROVIDERS module becomes one MissingDependency line for `who`."""
+    """Wrap a module's optional imports: a missing PROVIDERS module becomes one MissingDependency line for
+    `who`."""
     try:
         yield
     except ModuleNotFoundError as e:
@@ -23,5 +29,6 @@ def needs(who: str):
         if top not in PROVIDERS:
             raise
         dist, extra = PROVIDERS[top]
-        raise MissingDependency(f"{who} needs {dist}, which is not installed: pip install -e '.[{extra}]' "
-                                f"(or pip install {dist})") from None  # fmt: skip
+        raise MissingDependency(
+            f"{who} needs {dist}, which is not installed: pip install -e '.[{extra}]' (or pip install {dist})"
+        ) from None

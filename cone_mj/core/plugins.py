@@ -11,7 +11,8 @@ from cone_mj.core.checks import one_line
 
 
 def entry_points(group: str, log: logging.Logger) -> Iterator[tuple[str, object]]:
-    """(where, the loaded object) for each entry point of `group`; `where` names it for the caller's messages."""
+    """(where, the loaded object) for each entry point of `group`; `where` names it for the caller's
+    messages."""
     for ep in importlib.metadata.entry_points(group=group):
         dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "an unknown distribution"
         where = f"entry point {ep.name} = {ep.value} of {dist} ({group})"

@@ -11,7 +11,9 @@ import sys
 import time
 from collections.abc import Iterable
 
-LOG_SECONDS = 10.0  # off a terminal: a line per generation, but at most one this often (the first and last always)
+LOG_SECONDS = (
+    10.0  # off a terminal: a line per generation, but at most one this often (the first and last always)
+)
 
 _GENERATIONS = "gen {n}/{total} [{bar:24}] | {desc} | "
 
@@ -39,7 +41,8 @@ def spoken(seconds: float) -> str:
 
 
 def bar(items: Iterable, desc: str) -> Iterable:
-    """`items` wrapped in a tqdm bar on stderr that goes away when done (hidden when stderr is not a terminal)."""
+    """`items` wrapped in a tqdm bar on stderr that goes away when done (hidden when stderr is not a
+    terminal)."""
     from tqdm import tqdm
 
     return tqdm(items, desc=desc, leave=False, disable=None)
@@ -48,23 +51,40 @@ def bar(items: Iterable, desc: str) -> Iterable:
 class Progress:
     """The runner's one-line bar (generation, best fitness, evaluations/s, ETA): `update(...)` after each
     generation, `close()` at the end; `enabled=None` shows it on a terminal only, and then, when the bar is
-    hidden, writes `cone-mj: gen 3/50 | best ... | ETA 4m05s` lines to `log` (if given: the run's log, stdout),
+    hidden, writes `cone-mj: gen 3/50 | best ... | ETA 4m05s` lines to `log` (if given: the run's log,
+    stdout),
     one per generation and at most one every `log_seconds`; `enabled=False`: neither."""
 
-    def __init__(self, total: int, done: int = 0, stream=None, enabled: bool | None = None, log=None,
-                 log_seconds: float = LOG_SECONDS, clock=time.monotonic):  # fmt: skip
+    def __init__(
+        self,
+        total: int,
+        done: int = 0,
+        stream=None,
+        enabled: bool | None = None,
+        log=None,
+        log_seconds: float = LOG_SECONDS,
+        clock=time.monotonic,
+    ):
         from tqdm import tqdm
 
         self.total = total
-        self._bar = tqdm(total=total, initial=done, file=sys.stderr if stream is None else stream,
-                         disable=None if enabled is None else not enabled, ascii="-#", mininterval=0,
-                         bar_format=_GENERATIONS + "ETA {remaining}", desc="best - | - eval/s")  # fmt: skip
+        self._bar = tqdm(
+            total=total,
+            initial=done,
+            file=sys.stderr if stream is None else stream,
+            disable=None if enabled is None else not enabled,
+            ascii="-#",
+            mininterval=0,
+            bar_format=_GENERATIONS + "ETA {remaining}",
+            desc="best - | - eval/s",
+        )
         self._log = log if enabled is None and self._bar.disable else None
         self._clock, self._log_seconds = clock, log_seconds
         self._start, self._initial, self._logged = clock(), done, None
 
-    def update(self, done: int, best: float | None, evals_per_second: float | None,
-               run_best: float | None = None) -> None:
+    def update(
+        self, done: int, best: float | None, evals_per_second: float | None, run_best: float | None = None
+    ) -> None:
         """After generation `done - 1`: its best fitness, the run's best so far, evaluations/s."""
         if self._log is not None:
             self._line(done, best, evals_per_second, run_best)
@@ -77,7 +97,8 @@ class Progress:
         self._bar.update(done - self._bar.n)
 
     def _line(self, done: int, best, evals_per_second, run_best) -> None:
-        """A log line after this generation, unless the last was under log_seconds ago (the first and last always)."""
+        """A log line after this generation, unless the last was under log_seconds ago (the first and last
+        always)."""
         now = self._clock()
         last = done >= self.total
         if not last and self._logged is not None and now - self._logged < self._log_seconds:
@@ -88,8 +109,11 @@ class Progress:
             when = f"took {duration(elapsed)}"
         else:
             when = f"ETA {duration(elapsed / went * (self.total - done)) if went > 0 else '?'}"
-        print(f"cone-mj: gen {done}/{self.total} | {_status(best, evals_per_second, run_best)} | {when}",
-              file=self._log, flush=True)  # fmt: skip
+        print(
+            f"cone-mj: gen {done}/{self.total} | {_status(best, evals_per_second, run_best)} | {when}",
+            file=self._log,
+            flush=True,
+        )
 
     def close(self) -> None:
         self._bar.close()

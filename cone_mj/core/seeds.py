@@ -1,4 +1,5 @@
-"""Every random stream of cone_mj, derived from a seed with SeedSequence: the one list of spawn keys and salts.
+"""Every random stream of cone_mj, derived from a seed with SeedSequence: the one list of spawn keys and
+salts.
 
 Under a run seed, the method's Generator, the evaluations, the validation lifetimes, the held-out test and the
 baselines' random teams have spawn keys of their own, so results do not depend on batching or on how many
@@ -59,7 +60,9 @@ def epoch_streams(seed: int, epoch: int) -> tuple[np.random.Generator, np.uint64
     """Start-position generator and controller noise seed of one epoch."""
     ss = epoch_seed_sequence(seed, epoch)
     placement = np.random.Generator(np.random.PCG64(ss))
-    noise = np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key + (NOISE_KEY,)).generate_state(1, np.uint64)
+    noise = np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key + (NOISE_KEY,)).generate_state(
+        1, np.uint64
+    )
     return placement, noise[0]
 
 

@@ -1,5 +1,6 @@
 """The environment faces of the world: dm_control (`suite`), Gymnasium (`gym`) and PettingZoo (`pettingzoo`),
-built on the same world, sensor and capture code as the fast evaluator (gym and pettingzoo are imported on demand)."""
+built on the same world, sensor and capture code as the fast evaluator (gym and pettingzoo are imported on
+demand)."""
 
 from cone_mj.env.suite import Physics, PursuitEnvironment, PursuitTask, as_observation, check_action, load
 

@@ -40,10 +40,14 @@ def check_fits(spec: TaskSpec, model: mujoco.MjModel, n: int, available: int | N
     available = available_bytes() if available is None else available
     each = bytes_per_env(spec, model)
     if n * each > available:
-        raise checks.CheckError("num_envs", n, "too large for this machine",
-                                f"num_envs={n} is not allowed: the environments would need about "
-                                f"{size_text(n * each)} of memory ({size_text(each)} each) and "
-                                f"{size_text(available)} is available")
+        raise checks.CheckError(
+            "num_envs",
+            n,
+            "too large for this machine",
+            f"num_envs={n} is not allowed: the environments would need about "
+            f"{size_text(n * each)} of memory ({size_text(each)} each) and "
+            f"{size_text(available)} is available",
+        )
 
 
 class EpisodeBatch:
@@ -70,7 +74,8 @@ class EpisodeBatch:
         self.obs = None  # the world Observation of the current states
 
     def reseed(self, ids, seeds: list) -> None:
-        """Streams ids restart at epoch 0 of the given seeds (non-negative integers below 2**64) at their next start."""
+        """Streams ids restart at epoch 0 of the given seeds (non-negative integers below 2**64) at their next
+        start."""
         self.seeds[ids] = np.array([checks.seed("seed", s) for s in seeds], dtype=np.uint64)
         self.episode[ids] = -1
 
@@ -89,15 +94,17 @@ class EpisodeBatch:
 
     def advance(self, predator_cmd: np.ndarray, ids: np.ndarray | None = None):
         """One iteration of streams ids (None: all) under predator_cmd (n, n_predators, 2), from the states
-        observe() last saw; returns reward (n,) (the mean over predators, as the dm_control face's), terminated
+        observe() last saw; returns reward (n,) (the mean over predators, as the dm_control face's),
+        terminated
         and truncated (n,); the other streams stay as they are and get 0, False, False."""
         s, world = self.spec, self.world
         t = int(self.t[0]) if (self.t == self.t[0]).all() else self.t
         start = iteration.begin(world, self.sim, predator_cmd, self.prey.act(self.obs, t))
         self.sim.step(s.world.n_substeps, ids)
         info = iteration.finish(world, self.sim, start, s.rule, s.k, s.capture_eps, ids)
-        reward = self.scorer.update(t, info.captured, info.moved,
-                                    info.proximity if s.approach_weight > 0 else None).mean(axis=1)
+        reward = self.scorer.update(
+            t, info.captured, info.moved, info.proximity if s.approach_weight > 0 else None
+        ).mean(axis=1)
         stepped = np.ones(self.n, bool) if ids is None else np.isin(np.arange(self.n), ids)
         self.t[stepped] += 1
         self.captured[stepped] = info.captured[stepped]

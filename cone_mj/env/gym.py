@@ -34,8 +34,15 @@ class PursuitGymEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, task: str = "pursuit", *, render_mode: str | None = None, render_size: int = 480,
-                 camera: str = "top", **kwargs):
+    def __init__(
+        self,
+        task: str = "pursuit",
+        *,
+        render_mode: str | None = None,
+        render_size: int = 480,
+        camera: str = "top",
+        **kwargs,
+    ):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode={render_mode!r} is not allowed: use None or 'rgb_array'")
         self.env = load(task, **kwargs)
@@ -57,7 +64,9 @@ class PursuitGymEnv(gymnasium.Env):
         if self._ended == "before":
             raise ResetNeeded("Cannot call env.step() before calling env.reset()")
         if self._ended:
-            raise ResetNeeded(f"Cannot call env.step() after the episode ended ({self._ended}): call env.reset() first")
+            raise ResetNeeded(
+                f"Cannot call env.step() after the episode ended ({self._ended}): call env.reset() first"
+            )
         ts = self.env.step(action)
         last = ts.last()
         terminated = bool(last and ts.discount == 0.0)
@@ -82,8 +91,12 @@ def register() -> None:
     """Register the tasks with gymnasium (once)."""
     for env_id, task in ENV_IDS.items():
         if env_id not in gymnasium.registry:
-            gymnasium.register(env_id, entry_point="cone_mj.env.gym:PursuitGymEnv",
-                               vector_entry_point="cone_mj.env.vector:PursuitVectorEnv", kwargs={"task": task})
+            gymnasium.register(
+                env_id,
+                entry_point="cone_mj.env.gym:PursuitGymEnv",
+                vector_entry_point="cone_mj.env.vector:PursuitVectorEnv",
+                kwargs={"task": task},
+            )
 
 
 register()

@@ -16,12 +16,14 @@ from cone_mj.tasks.spec import TaskSpec
 from cone_mj.world.config import ROBOT_RADIUS
 from cone_mj.world.world import Observation
 
-# the `state` observation is clipped to its spec: positions within the arena, speeds within this x the top speed
+# the `state` observation is clipped to its spec: positions within the arena, speeds within this x the top
+# speed
 SPEED_BOUND = 10.0
 
 
 def state_bound(spec: TaskSpec) -> np.ndarray:
-    """The upper bound (6,) of a robot's `state` row (x, y, heading, vx, vy, yaw rate); the lower is its negative."""
+    """The upper bound (6,) of a robot's `state` row (x, y, heading, vx, vy, yaw rate); the lower is its
+    negative."""
     side, top = spec.world.arena_side / 2, SPEED_BOUND * spec.world.prey_speed
     return np.array([side, side, np.pi, top, top, top / ROBOT_RADIUS])
 
@@ -33,7 +35,9 @@ def observation_specs(spec: TaskSpec) -> collections.OrderedDict:
     return collections.OrderedDict(
         ir=specs.BoundedArray((n, N_IR), np.float64, 0.0, 1.0, name="ir"),
         light=specs.BoundedArray((n, N_LIGHT), np.float64, 0.0, 1.0, name="light"),
-        state=specs.BoundedArray((r, 6), np.float64, np.tile(-high, (r, 1)), np.tile(high, (r, 1)), name="state"),
+        state=specs.BoundedArray(
+            (r, 6), np.float64, np.tile(-high, (r, 1)), np.tile(high, (r, 1)), name="state"
+        ),
         captured=specs.BoundedArray((m,), np.float64, 0.0, 1.0, name="captured"),
     )
 
@@ -41,5 +45,9 @@ def observation_specs(spec: TaskSpec) -> collections.OrderedDict:
 def observation_arrays(o: Observation, captured: np.ndarray, high: np.ndarray) -> collections.OrderedDict:
     """The observation of a batch (B, ...) of world observations; captured (B, n_prey) as floats."""
     state = np.clip(np.concatenate([o.pose, o.velocity], axis=-1), -high, high)
-    return collections.OrderedDict(ir=o.predator_ir.copy(), light=o.light.copy(), state=state,
-                                   captured=np.array(captured, dtype=np.float64))  # a copy: the caller keeps it
+    return collections.OrderedDict(
+        ir=o.predator_ir.copy(),
+        light=o.light.copy(),
+        state=state,
+        captured=np.array(captured, dtype=np.float64),
+    )  # a copy: the caller keeps it

@@ -2,7 +2,8 @@
 
 Agent `predator_i` observes its own IR and light rings, by default as one Box (16,) (IR then light, the
 layout SuperSuit's wrappers and most MARL libraries take; `env.layout` names the slices), or as the Dict
-{ir, light} with observation="dict"; it commands its two wheels and every agent gets the team's reward. `state()` is the dm_control
+{ir, light} with observation="dict"; it commands its two wheels and every agent gets the team's reward.
+`state()` is the dm_control
 `state` observation (every robot's pose and velocity) for centralised critics.
 Seeding and episodes are those of the Gymnasium face (cone_mj.env.gym). `step` before `reset` or
 after every agent is done raises ResetNeeded, an AssertionError as PettingZoo's own order checks raise.
@@ -31,7 +32,8 @@ OBSERVATIONS = ("box", "dict")
 
 
 class ResetNeeded(gymnasium.error.ResetNeeded, AssertionError):
-    """A call that needs reset() first: gymnasium's ResetNeeded and the AssertionError of PettingZoo's order checks."""
+    """A call that needs reset() first: gymnasium's ResetNeeded and the AssertionError of PettingZoo's order
+    checks."""
 
 
 class PursuitParallelEnv(ParallelEnv):
@@ -39,24 +41,36 @@ class PursuitParallelEnv(ParallelEnv):
 
     metadata = {"render_modes": [], "name": "cone_mj_pursuit_v0"}
 
-    def __init__(self, task: str = "pursuit", *, observation: str = "box", render_mode: str | None = None, **kwargs):
+    def __init__(
+        self, task: str = "pursuit", *, observation: str = "box", render_mode: str | None = None, **kwargs
+    ):
         if observation not in OBSERVATIONS:
-            raise ValueError(f"observation={observation!r} is not allowed: use 'box' (one array per agent, IR then light) "
-                             "or 'dict' ({ir, light})")
+            raise ValueError(
+                f"observation={observation!r} is not allowed: use 'box' (one array per agent, IR then light) "
+                "or 'dict' ({ir, light})"
+            )
         if render_mode is not None:
-            raise ValueError(f"render_mode={render_mode!r} is not allowed: the PettingZoo face does not render "
-                             "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)")
+            raise ValueError(
+                f"render_mode={render_mode!r} is not allowed: the PettingZoo face does not render "
+                "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)"
+            )
         self.env = load(task, **kwargs)
         self.render_mode, self._dict = None, observation == "dict"
         n = self.env.action_spec().shape[0]
         self.possible_agents = [f"predator_{i}" for i in range(n)]
         self.agents: list[str] = []
         obs_spec = self.env.observation_spec()
-        rows = {k: box(obs_spec[k].replace(shape=obs_spec[k].shape[1:], minimum=0.0, maximum=1.0)) for k in AGENT_KEYS}
+        rows = {
+            k: box(obs_spec[k].replace(shape=obs_spec[k].shape[1:], minimum=0.0, maximum=1.0))
+            for k in AGENT_KEYS
+        }
         ends = np.cumsum([rows[k].shape[0] for k in AGENT_KEYS])
-        self.layout = {k: slice(int(e - rows[k].shape[0]), int(e)) for k, e in zip(AGENT_KEYS, ends, strict=True)}
-        self._obs_space = (spaces.Dict(rows) if self._dict
-                           else spaces.Box(0.0, 1.0, (int(ends[-1]),), np.float64))  # fmt: skip
+        self.layout = {
+            k: slice(int(e - rows[k].shape[0]), int(e)) for k, e in zip(AGENT_KEYS, ends, strict=True)
+        }
+        self._obs_space = (
+            spaces.Dict(rows) if self._dict else spaces.Box(0.0, 1.0, (int(ends[-1]),), np.float64)
+        )
         self._act_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
         self.state_space = box(obs_spec["state"])
         self._last = None
@@ -85,7 +99,9 @@ class PursuitParallelEnv(ParallelEnv):
         if self._last is None:
             raise ResetNeeded("reset() needs to be called before step.")
         if not self.agents:
-            raise ResetNeeded("step() called after all agents are terminated or truncated: call reset() first")
+            raise ResetNeeded(
+                "step() called after all agents are terminated or truncated: call reset() first"
+            )
         cmd = self._wheels(actions)
         ts = self.env.step(cmd)
         last = ts.last()
@@ -94,23 +110,45 @@ class PursuitParallelEnv(ParallelEnv):
         obs = self._split(ts.observation)
         if last:
             self.agents = []
-        return (obs, {a: float(ts.reward) for a in agents}, {a: terminated for a in agents},
-                {a: bool(last and not terminated) for a in agents}, {a: {} for a in agents})
+        return (
+            obs,
+            {a: float(ts.reward) for a in agents},
+            {a: terminated for a in agents},
+            {a: bool(last and not terminated) for a in agents},
+            {a: {} for a in agents},
+        )
 
     def _wheels(self, actions) -> np.ndarray:
-        """The (n_predators, 2) wheel commands of a dict with one action per live agent; one line otherwise."""
+        """The (n_predators, 2) wheel commands of a dict with one action per live agent; one line
+        otherwise."""
         if not isinstance(actions, Mapping):
-            raise ValueError(f"{CALL}: actions of type {type(actions).__name__} are not allowed: expected a dict "
-                             f"from each live agent ({self.agents[0]}, ...) to its (2,) wheel commands")
+            raise ValueError(
+                f"{CALL}: actions of type {type(actions).__name__} are not allowed: expected a dict "
+                f"from each live agent ({self.agents[0]}, ...) to its (2,) wheel commands"
+            )
         extra = [a for a in actions if a not in self.agents]
         if extra:
-            raise ValueError(f"{CALL}: an action for {', '.join(map(str, extra))} is not allowed: "
-                             f"the live agents are {', '.join(self.agents)}")
+            raise ValueError(
+                f"{CALL}: an action for {', '.join(map(str, extra))} is not allowed: "
+                f"the live agents are {', '.join(self.agents)}"
+            )
         missing = [a for a in self.agents if a not in actions]
         if missing:
-            raise ValueError(f"{CALL}: actions for {', '.join(missing)} are missing: every live predator acts each step")
-        return np.stack([as_wheels(actions[a], (2,), call=CALL, name=f"action of {a}",
-                                   what="its (left, right) wheel commands in [-1, 1]") for a in self.possible_agents])
+            raise ValueError(
+                f"{CALL}: actions for {', '.join(missing)} are missing: every live predator acts each step"
+            )
+        return np.stack(
+            [
+                as_wheels(
+                    actions[a],
+                    (2,),
+                    call=CALL,
+                    name=f"action of {a}",
+                    what="its (left, right) wheel commands in [-1, 1]",
+                )
+                for a in self.possible_agents
+            ]
+        )
 
     def state(self) -> np.ndarray:
         if self._last is None:

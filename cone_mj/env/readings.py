@@ -25,12 +25,15 @@ class Readings:
         self._sensed: np.ndarray | None = None  # qpos and sensordata right after the last sensing pass
 
     def mark(self, data) -> None:
-        """Record that data's sensordata was just sensed at its qpos (by the step's or the placement's own pass)."""
+        """Record that data's sensordata was just sensed at its qpos (by the step's or the placement's own
+        pass)."""
         self._sensed = np.concatenate([data.qpos, data.sensordata])
 
     def current(self, data) -> bool:
         """True when data's qpos and sensordata are still those of the last sensing pass."""
-        return self._sensed is not None and np.array_equal(self._sensed, np.concatenate([data.qpos, data.sensordata]))
+        return self._sensed is not None and np.array_equal(
+            self._sensed, np.concatenate([data.qpos, data.sensordata])
+        )
 
     def refresh(self, physics) -> None:
         """Sense physics' current qpos (a dm_control Physics) into its sensordata, unless already current."""

@@ -44,8 +44,11 @@ class SB3VecEnv(VecEnv):
         infos = [{} for _ in range(self.num_envs)]
         if dones.any():
             for i in np.flatnonzero(dones):
-                infos[i] = {"terminal_observation": {k: v[i].copy() for k, v in obs.items()},
-                            "TimeLimit.truncated": bool(truncated[i]), "is_success": bool(terminated[i])}
+                infos[i] = {
+                    "terminal_observation": {k: v[i].copy() for k, v in obs.items()},
+                    "TimeLimit.truncated": bool(truncated[i]),
+                    "is_success": bool(terminated[i]),
+                }
             fresh, _ = self.envs.reset(options={"reset_mask": dones})
             for k in obs:
                 obs[k][dones] = fresh[k][dones]
@@ -55,14 +58,18 @@ class SB3VecEnv(VecEnv):
         self.envs.close()
 
     def get_attr(self, attr_name: str, indices=None) -> list:
-        return [getattr(self, attr_name) if attr_name == "render_mode" else getattr(self.envs, attr_name)
-                for _ in self._get_indices(indices)]
+        return [
+            getattr(self, attr_name) if attr_name == "render_mode" else getattr(self.envs, attr_name)
+            for _ in self._get_indices(indices)
+        ]
 
     def set_attr(self, attr_name: str, value, indices=None) -> None:
         setattr(self.envs, attr_name, value)
 
     def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list:
-        return [getattr(self.envs, method_name)(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+        return [
+            getattr(self.envs, method_name)(*method_args, **method_kwargs) for _ in self._get_indices(indices)
+        ]
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]

@@ -84,7 +84,8 @@ class PursuitTask(control.Task):
         self._state_high = state_bound(spec)
 
     def observe(self, physics: Physics) -> Observation:
-        """The world's observation of `physics`' current qpos and qvel, however they were set (computed once a state)."""
+        """The world's observation of `physics`' current qpos and qvel, however they were set (computed once a
+        state)."""
         d = physics.data
         key = np.concatenate([d.qpos, d.qvel, d.sensordata])
         if self._seen is None or not np.array_equal(self._seen[0], key):
@@ -93,7 +94,8 @@ class PursuitTask(control.Task):
         return self._seen[1]
 
     def touching(self, physics: Physics) -> np.ndarray:
-        """Predator-prey shell contacts (n_predators, n_prey) at `physics`' current qpos, as capture reads them."""
+        """Predator-prey shell contacts (n_predators, n_prey) at `physics`' current qpos, as capture reads
+        them."""
         self._readings.refresh(physics)
         return self.world.touching(physics.sim())[0]
 
@@ -103,7 +105,8 @@ class PursuitTask(control.Task):
 
     @property
     def random(self):
-        """dm_control's task RNG; setting one (as shimmy's reset(seed=) does) reseeds the episode stream from it."""
+        """dm_control's task RNG; setting one (as shimmy's reset(seed=) does) reseeds the episode stream from
+        it."""
         return getattr(self, "_random_state", None)
 
     @random.setter
@@ -113,7 +116,9 @@ class PursuitTask(control.Task):
         elif isinstance(value, np.random.Generator):
             seed = int(value.integers(0, 2**63))
         else:
-            raise ValueError(f"random={value!r} is not allowed: use a numpy RandomState or Generator (or reseed(seed))")
+            raise ValueError(
+                f"random={value!r} is not allowed: use a numpy RandomState or Generator (or reseed(seed))"
+            )
         self._random_state = value
         self.reseed(seed)
 
@@ -145,8 +150,9 @@ class PursuitTask(control.Task):
         s = self.spec
         self._info = iteration.finish(self.world, sim, self._start, s.rule, s.k, s.capture_eps)
         self._readings.mark(physics.data)  # finish sensed the state the step reached
-        self._reward = float(self._scorer.update(self.t, self._info.captured, self._info.moved,
-                                                  self._info.proximity).mean())
+        self._reward = float(
+            self._scorer.update(self.t, self._info.captured, self._info.moved, self._info.proximity).mean()
+        )
         self.t += 1
 
     def action_spec(self, physics):
@@ -156,10 +162,13 @@ class PursuitTask(control.Task):
         return observation_specs(self.spec)
 
     def get_observation(self, physics):
-        """The sensors and state of `physics` as it is now; `captured` is the last iteration's capture decision."""
+        """The sensors and state of `physics` as it is now; `captured` is the last iteration's capture
+        decision."""
         o = self.observe(physics)
         caught = np.zeros((1, self.spec.n_prey)) if self._info is None else self._info.captured.astype(float)
-        return collections.OrderedDict((k, v[0]) for k, v in observation_arrays(o, caught, self._state_high).items())
+        return collections.OrderedDict(
+            (k, v[0]) for k, v in observation_arrays(o, caught, self._state_high).items()
+        )
 
     def get_reward(self, physics) -> float:
         return self._reward
@@ -182,7 +191,8 @@ class PursuitEnvironment(control.Environment):
 
 
 def check_action(action, n_predators: int) -> np.ndarray:
-    """Wheel commands (n_predators, 2) as float64; another dtype, shape or a non-finite value is refused (one line).
+    """Wheel commands (n_predators, 2) as float64; another dtype, shape or a non-finite value is refused (one
+    line).
 
     Values outside [-1, 1] are clipped (as MuJoCo clamps a limited actuator), not refused.
     """
@@ -197,7 +207,9 @@ def as_observation(obs: dict, n_predators: int) -> Observation:
     ir = np.zeros(state.shape[:2] + (N_IR,))
     ir[:, :n_predators] = obs["ir"]
     light = np.asarray(obs["light"]) if batched else np.asarray(obs["light"])[None]
-    return Observation(ir=ir, light=light, pose=state[..., :3], velocity=state[..., 3:], n_predators=n_predators)
+    return Observation(
+        ir=ir, light=light, pose=state[..., :3], velocity=state[..., 3:], n_predators=n_predators
+    )
 
 
 def load(task: str, *, seed: int | None = None, prey=None, **overrides) -> control.Environment:
@@ -212,5 +224,6 @@ def load(task: str, *, seed: int | None = None, prey=None, **overrides) -> contr
     world = World(spec.world)
     physics = Physics.from_model(mj_core.MjModel(world.model))
     env_task = PursuitTask(spec, world, make_prey(prey), seed)
-    return PursuitEnvironment(physics, env_task, time_limit=float("inf"),
-                              n_sub_steps=spec.world.n_substeps, legacy_step=False)
+    return PursuitEnvironment(
+        physics, env_task, time_limit=float("inf"), n_sub_steps=spec.world.n_substeps, legacy_step=False
+    )

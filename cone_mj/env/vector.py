@@ -45,14 +45,28 @@ class PursuitVectorEnv(VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, task: str = "pursuit", num_envs: int = 1, *, seed: int | None = None, prey=None,
-                 nthread: int = 1, render_mode: str | None = None, autoreset_mode=AutoresetMode.NEXT_STEP, **overrides):
+    def __init__(
+        self,
+        task: str = "pursuit",
+        num_envs: int = 1,
+        *,
+        seed: int | None = None,
+        prey=None,
+        nthread: int = 1,
+        render_mode: str | None = None,
+        autoreset_mode=AutoresetMode.NEXT_STEP,
+        **overrides,
+    ):
         if render_mode is not None:
-            raise ValueError(f"render_mode={render_mode!r} is not allowed: the vector env does not render "
-                             "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)")
+            raise ValueError(
+                f"render_mode={render_mode!r} is not allowed: the vector env does not render "
+                "(use PursuitGymEnv(..., render_mode='rgb_array') for frames)"
+            )
         if AutoresetMode(autoreset_mode) != AutoresetMode.NEXT_STEP:
-            raise ValueError(f"autoreset_mode={autoreset_mode!r} is not allowed: only gymnasium's default "
-                             f"{AutoresetMode.NEXT_STEP} is implemented")
+            raise ValueError(
+                f"autoreset_mode={autoreset_mode!r} is not allowed: only gymnasium's default "
+                f"{AutoresetMode.NEXT_STEP} is implemented"
+            )
         self.task = get_task(task, **overrides)  # the family's selector and the task's options
         self.batch = EpisodeBatch(self.task, num_envs, prey=prey, nthread=nthread)
         self.num_envs = n = self.batch.n
@@ -60,7 +74,9 @@ class PursuitVectorEnv(VectorEnv):
         self.batch.reseed(np.arange(n), [base + i for i in range(n)])
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.task.n_predators, 2), np.float64)
         self.action_space = batch_space(self.single_action_space, n)
-        self.single_observation_space = spaces.Dict({k: box(s) for k, s in observation_specs(self.task).items()})
+        self.single_observation_space = spaces.Dict(
+            {k: box(s) for k, s in observation_specs(self.task).items()}
+        )
         self.observation_space = batch_space(self.single_observation_space, n)
         self.metadata = {**self.metadata, "render_fps": round(1 / self.task.world.iteration_time)}
         self.render_mode = None
@@ -69,7 +85,9 @@ class PursuitVectorEnv(VectorEnv):
 
     def _check_open(self, call: str) -> None:
         if self.closed:
-            raise ClosedEnvironmentError(f"Cannot call envs.{call}() after envs.close(): make a new vector env")
+            raise ClosedEnvironmentError(
+                f"Cannot call envs.{call}() after envs.close(): make a new vector env"
+            )
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
         self._check_open("reset")
@@ -78,16 +96,24 @@ class PursuitVectorEnv(VectorEnv):
         if options and "reset_mask" in options:
             mask = np.asarray(options["reset_mask"])
             if mask.shape != (n,) or mask.dtype != bool or not mask.any():
-                raise ValueError(f"reset(options={{'reset_mask': ...}}) of shape {mask.shape} and dtype {mask.dtype} "
-                                 f"is not allowed: expected a ({n},) bool array with a True")
+                raise ValueError(
+                    f"reset(options={{'reset_mask': ...}}) of shape {mask.shape} and dtype {mask.dtype} "
+                    f"is not allowed: expected a ({n},) bool array with a True"
+                )
         if isinstance(seed, numbers.Integral) and not isinstance(seed, bool):
             super().reset(seed=int(seed))
             seed = [int(seed) + i for i in range(n)]
         if seed is not None:
             if isinstance(seed, (str, bytes)) or not hasattr(seed, "__len__") or len(seed) != n:
-                got = f"[{len(seed)} seeds]" if hasattr(seed, "__len__") and not isinstance(seed, str) else repr(seed)
-                raise ValueError(f"reset(seed={got}) is not allowed: expected an integer or {n} seeds (int or None), "
-                                 "one per environment")
+                got = (
+                    f"[{len(seed)} seeds]"
+                    if hasattr(seed, "__len__") and not isinstance(seed, str)
+                    else repr(seed)
+                )
+                raise ValueError(
+                    f"reset(seed={got}) is not allowed: expected an integer or {n} seeds (int or None), "
+                    "one per environment"
+                )
             given = np.array([s is not None for s in seed]) & mask
             self.batch.reseed(np.flatnonzero(given), [s for s, g in zip(seed, given, strict=True) if g])
         ids = np.flatnonzero(mask)
@@ -101,13 +127,20 @@ class PursuitVectorEnv(VectorEnv):
         self._check_open("step")
         if not self._started:
             raise ResetNeeded("Cannot call envs.step() before calling envs.reset()")
-        cmd = as_wheels(actions, self.action_space.shape, call=CALL, name="actions",
-                        what=f"one ({self.task.n_predators}, 2) wheel command array per environment")
+        cmd = as_wheels(
+            actions,
+            self.action_space.shape,
+            call=CALL,
+            name="actions",
+            what=f"one ({self.task.n_predators}, 2) wheel command array per environment",
+        )
         ending = self._autoreset
         n = self.num_envs
         rewards, terminated, truncated = np.zeros(n), np.zeros(n, bool), np.zeros(n, bool)
         if not ending.all():
-            rewards, terminated, truncated = self.batch.advance(cmd, None if not ending.any() else np.flatnonzero(~ending))
+            rewards, terminated, truncated = self.batch.advance(
+                cmd, None if not ending.any() else np.flatnonzero(~ending)
+            )
         infos = {}
         if ending.any():
             self.batch.start(np.flatnonzero(ending))

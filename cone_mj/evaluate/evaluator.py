@@ -22,8 +22,16 @@ from cone_mj.world.world import World
 class Evaluator:
     """Evaluates batches of predator teams on a task; one evaluation = one lifetime of n_epochs."""
 
-    def __init__(self, task: TaskSpec, *, n_epochs: int = 10, prey=None, nthread: int = 1,
-                 max_sims: int = 2048, labeller=None):
+    def __init__(
+        self,
+        task: TaskSpec,
+        *,
+        n_epochs: int = 10,
+        prey=None,
+        nthread: int = 1,
+        max_sims: int = 2048,
+        labeller=None,
+    ):
         checks.integer("n_epochs", n_epochs, 1)
         self.task, self.n_epochs = task, n_epochs
         self.world = World(task.world)
@@ -37,16 +45,28 @@ class Evaluator:
 
     def rollout(self, predators, seeds, epochs, *, trace: bool = False) -> EpochResults:
         """Epoch epochs[b] of evaluation seed seeds[b] for each b, with any batched predator policy."""
-        return run_epochs(self.world, self.task, predators, self.prey, np.asarray(seeds, np.uint64),
-                          np.asarray(epochs), trace=trace, nthread=self.nthread, labeller=self.labeller)
+        return run_epochs(
+            self.world,
+            self.task,
+            predators,
+            self.prey,
+            np.asarray(seeds, np.uint64),
+            np.asarray(epochs),
+            trace=trace,
+            nthread=self.nthread,
+            labeller=self.labeller,
+        )
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
-        """Fitness and behaviour summaries of teams (n_teams, n_predators, CONTROLLER_GENES), one seed each."""
+        """Fitness and behaviour summaries of teams (n_teams, n_predators, CONTROLLER_GENES), one seed
+        each."""
         teams = np.asarray(teams, dtype=np.float64)
         seeds = np.asarray(seeds, dtype=np.uint64).ravel()
         if teams.ndim != 3 or teams.shape[1] != self.n_predators:
-            raise ValueError(f"teams of shape {teams.shape} are not allowed: "
-                             f"expected (n_teams, {self.n_predators}, {CONTROLLER_GENES})")
+            raise ValueError(
+                f"teams of shape {teams.shape} are not allowed: "
+                f"expected (n_teams, {self.n_predators}, {CONTROLLER_GENES})"
+            )
         if len(seeds) != len(teams):
             raise ValueError(f"{len(seeds)} seeds for {len(teams)} teams: give one seed per team")
         n_teams, n_ep = len(teams), self.n_epochs
@@ -59,13 +79,16 @@ class Evaluator:
         return self._summarise(parts, n_teams)
 
     def _chunks(self, n_sims: int) -> list[slice]:
-        """The batches one evaluate call rolls out: max_sims epochs each (results do not depend on the cut)."""
+        """The batches one evaluate call rolls out: max_sims epochs each (results do not depend on the
+        cut)."""
         return [slice(lo, lo + self.max_sims) for lo in range(0, n_sims, self.max_sims)]
 
     def _summarise(self, parts: list[EpochResults], n_teams: int) -> EvalResult:
         n_ep, npred = self.n_epochs, self.n_predators
-        cat = {f: np.concatenate([getattr(p, f) for p in parts]) for f in
-               ("fitness", "switches", "possible", "label_counts", "capture")}
+        cat = {
+            f: np.concatenate([getattr(p, f) for p in parts])
+            for f in ("fitness", "switches", "possible", "label_counts", "capture")
+        }
         fit = cat["fitness"].reshape(n_teams, n_ep, npred)
         extra = {"labels": tuple(self.labeller.labels)} if self.labeller else {}
         return EvalResult(

@@ -17,7 +17,8 @@ class EvaluatorFactory:
     """
 
     task: str = "pursuit"
-    selector: tuple = ()  # the (selector, value) that picks the family's task (team_type, task_id, ...); () = default
+    # the (selector, value) that picks the family's task (team_type, task_id, ...); () = default
+    selector: tuple = ()
     overrides: tuple = ()  # sorted (key, value) pairs of task/world options
     n_epochs: int = 10
     prey: str | None = None
@@ -25,12 +26,21 @@ class EvaluatorFactory:
     max_sims: int = 2048
 
     @classmethod
-    def make(cls, task: str = "pursuit", *, n_epochs=10, prey=None, kind="team", max_sims=2048,
-             **options) -> EvaluatorFactory:
-        """`options`: the family's selector (team_type=2, task_id=3, ...) and the task's world/task options."""
+    def make(
+        cls, task: str = "pursuit", *, n_epochs=10, prey=None, kind="team", max_sims=2048, **options
+    ) -> EvaluatorFactory:
+        """`options`: the family's selector (team_type=2, task_id=3, ...) and the task's world/task
+        options."""
         selector, overrides = split_selectors(options)
-        factory = cls(task, tuple(sorted(selector.items())), tuple(sorted(overrides.items())), n_epochs, prey, kind,
-                      max_sims)  # fmt: skip
+        factory = cls(
+            task,
+            tuple(sorted(selector.items())),
+            tuple(sorted(overrides.items())),
+            n_epochs,
+            prey,
+            kind,
+            max_sims,
+        )
         factory.spec()  # validate now, in the parent, with a clear error
         if kind not in ("team", "prey"):
             raise ValueError(f"evaluator kind={kind!r} is not allowed: choose team or prey")

@@ -33,7 +33,9 @@ class PreyEvaluator:
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
         teams = np.asarray(teams, dtype=np.float64)
         if teams.ndim != 3 or teams.shape[1:] != (1, PREY_GENES):
-            raise ValueError(f"prey genomes of shape {teams.shape} are not allowed: expected (n, 1, {PREY_GENES})")
+            raise ValueError(
+                f"prey genomes of shape {teams.shape} are not allowed: expected (n, 1, {PREY_GENES})"
+            )
         seeds = np.asarray(seeds, dtype=np.uint64).ravel()
         n, n_ep, T = len(teams), self.n_epochs, self.task.iterations
         team_idx, epoch_idx = np.repeat(np.arange(n), n_ep), np.tile(np.arange(n_ep), n)
@@ -41,14 +43,27 @@ class PreyEvaluator:
         for lo in range(0, len(team_idx), self.max_sims):
             sl = slice(lo, lo + self.max_sims)
             prey = PreyNet.from_genomes(teams[team_idx[sl], 0])
-            res = run_epochs(self.world, self.task, HeuristicPredator(), prey, seeds[team_idx[sl]],
-                             epoch_idx[sl], nthread=self.nthread)
+            res = run_epochs(
+                self.world,
+                self.task,
+                HeuristicPredator(),
+                prey,
+                seeds[team_idx[sl]],
+                epoch_idx[sl],
+                nthread=self.nthread,
+            )
             free.append(T - res.capture)
             iters += res.iterations
         per_epoch = np.concatenate(free).reshape(n, n_ep)
         zeros = np.zeros((n, 1), dtype=np.int64)
         counts = np.zeros((n, 1, len(LABELS)), dtype=np.int64)
         counts[..., 1] = n_ep * T  # the prey's behaviour is not labelled: one label, S = 0
-        return EvalResult(fitness=per_epoch.mean(axis=1, keepdims=True), team_fitness=per_epoch.mean(axis=1),
-                          epoch_fitness=per_epoch, switches=zeros, possible=zeros + n_ep * (T - 1),
-                          label_counts=counts, iterations=iters)
+        return EvalResult(
+            fitness=per_epoch.mean(axis=1, keepdims=True),
+            team_fitness=per_epoch.mean(axis=1),
+            epoch_fitness=per_epoch,
+            switches=zeros,
+            possible=zeros + n_ep * (T - 1),
+            label_counts=counts,
+            iterations=iters,
+        )

@@ -14,7 +14,15 @@ import numpy as np
 
 from cone_mj.tasks.behaviour import LABELS
 
-_PER_TEAM = ("fitness", "team_fitness", "epoch_fitness", "switches", "possible", "label_counts", "capture_fitness")
+_PER_TEAM = (
+    "fitness",
+    "team_fitness",
+    "epoch_fitness",
+    "switches",
+    "possible",
+    "label_counts",
+    "capture_fitness",
+)
 
 
 @dataclasses.dataclass

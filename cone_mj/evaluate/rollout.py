@@ -35,8 +35,19 @@ class EpochResults:
     trace: dict | None = None  # field -> (T, B, ...) when requested
 
 
-def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray, epochs: np.ndarray,
-               *, trace: bool = False, nthread: int = 1, labeller=None, make_sim=None) -> EpochResults:
+def run_epochs(
+    world: World,
+    task: TaskSpec,
+    predators,
+    prey,
+    seeds: np.ndarray,
+    epochs: np.ndarray,
+    *,
+    trace: bool = False,
+    nthread: int = 1,
+    labeller=None,
+    make_sim=None,
+) -> EpochResults:
     """Simulate epoch `epochs[b]` of evaluation seed `seeds[b]` for every b, in one batch.
 
     make_sim(n_sims): the batch to run on (default a mujoco.batch BatchSim; eval=warp passes its WarpSim).
@@ -68,15 +79,26 @@ def run_epochs(world: World, task: TaskSpec, predators, prey, seeds: np.ndarray,
         scorer.update(t, info.captured, info.moved, info.proximity if task.approach_weight > 0 else None)
         steps += int(live.sum())
         if rec is not None:
-            for f, v in (("ir", obs.ir), ("light", obs.light), ("pose", obs.pose),
-                         ("command", np.concatenate([pred_cmd, prey_cmd], axis=1)),
-                         ("touching", info.touching), ("captured", info.captured), ("qpos", sim.qpos)):
+            for f, v in (
+                ("ir", obs.ir),
+                ("light", obs.light),
+                ("pose", obs.pose),
+                ("command", np.concatenate([pred_cmd, prey_cmd], axis=1)),
+                ("touching", info.touching),
+                ("captured", info.captured),
+                ("qpos", sim.qpos),
+            ):
                 rec[f].append(np.array(v, copy=True))
         obs = world.observe(sim)
         if scorer.done.all():
             break
     return EpochResults(
-        fitness=scorer.per_predator, capture=scorer.capture.copy(), capture_time=scorer.capture_time.copy(),
-        switches=counter.switches, possible=counter.possible, label_counts=counter.counts,
-        iterations=steps, trace=None if rec is None else {f: np.stack(v) for f, v in rec.items()},
+        fitness=scorer.per_predator,
+        capture=scorer.capture.copy(),
+        capture_time=scorer.capture_time.copy(),
+        switches=counter.switches,
+        possible=counter.possible,
+        label_counts=counter.counts,
+        iterations=steps,
+        trace=None if rec is None else {f: np.stack(v) for f, v in rec.items()},
     )

@@ -1,4 +1,5 @@
-"""SPEC §11's agreement checks of eval=warp against C MuJoCo, on any Warp device (tests and benchmarks/warp_agreement.py).
+"""SPEC §11's agreement checks of eval=warp against C MuJoCo, on any Warp device (tests and
+benchmarks/warp_agreement.py).
 
 float32 physics cannot be bit-identical to the CPU, so each check measures a
 difference: trajectories under fixed commands in open space, the sensing
@@ -37,9 +38,17 @@ def _copy_state(src, dst) -> None:
     dst.sense()
 
 
-def trajectory_error(physics: str, *, n_worlds: int = 4, iterations: int = 50, settle: bool = True,
-                     device: str = "cpu", seed: int = 1) -> dict:
-    """Max distance (m) between C MuJoCo's and Warp's robot positions under fixed random commands in a 10 m arena.
+def trajectory_error(
+    physics: str,
+    *,
+    n_worlds: int = 4,
+    iterations: int = 50,
+    settle: bool = True,
+    device: str = "cpu",
+    seed: int = 1,
+) -> dict:
+    """Max distance (m) between C MuJoCo's and Warp's robot positions under fixed random commands in a 10 m
+    arena.
 
     Each robot holds one wheel command pair in [-1, 1] (circles, apart from walls
     and each other). settle (wheels): start from the state C MuJoCo reaches
@@ -73,14 +82,30 @@ def trajectory_error(physics: str, *, n_worlds: int = 4, iterations: int = 50, s
         ir_flips += int(((ir_c > 0) != (world.observe(g).ir > 0)).sum())
         touches += int(infos[0].touching.sum() + infos[1].touching.sum())
     err = np.array(err)
-    return {"physics": physics, "settled": bool(settle and physics == "wheels"), "worlds": n_worlds,
-            "iterations": iterations, "max_error_m": float(err.max()), "error_m_by_iteration": err.tolist(),
-            "max_heading_error_rad": float(max(heading)), "ir_decision_flips": ir_flips, "touches": touches}
+    return {
+        "physics": physics,
+        "settled": bool(settle and physics == "wheels"),
+        "worlds": n_worlds,
+        "iterations": iterations,
+        "max_error_m": float(err.max()),
+        "error_m_by_iteration": err.tolist(),
+        "max_heading_error_rad": float(max(heading)),
+        "ir_decision_flips": ir_flips,
+        "touches": touches,
+    }
 
 
-def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, arena_side: float = 0.7,
-                      device: str = "cpu", seed: int = 2) -> dict:
-    """The sensing pass on Warp at C MuJoCo's own states (a heuristic chase in a small arena: walls and contacts).
+def sensing_agreement(
+    physics: str,
+    *,
+    n_worlds: int = 4,
+    iterations: int = 40,
+    arena_side: float = 0.7,
+    device: str = "cpu",
+    seed: int = 2,
+) -> dict:
+    """The sensing pass on Warp at C MuJoCo's own states (a heuristic chase in a small arena: walls and
+    contacts).
 
     Every iteration C MuJoCo's qpos is copied into Warp and both sense; IR
     readings, seen / not seen, and predator-prey contact decisions are
@@ -99,9 +124,17 @@ def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, 
     pred.reset(noise)
     prey.reset(prey_noise_seeds(noise))
     lay, rng_m = world.layout, world.cfg.sensor_range
-    out = {"readings": 0, "ir_hits": 0, "contacts": 0, "ir_max_diff": 0.0, "ir_decision_flips": 0,
-           "ir_threshold_cases": 0, "contact_distance_max_diff_m": 0.0, "contact_decision_flips": 0,
-           "contact_threshold_cases": 0}
+    out = {
+        "readings": 0,
+        "ir_hits": 0,
+        "contacts": 0,
+        "ir_max_diff": 0.0,
+        "ir_decision_flips": 0,
+        "ir_threshold_cases": 0,
+        "contact_distance_max_diff_m": 0.0,
+        "contact_decision_flips": 0,
+        "contact_threshold_cases": 0,
+    }
     for t in range(iterations):
         obs = world.observe(c)
         start = iteration.begin(world, c, pred.act(obs, t), prey.act(obs, t))
@@ -120,8 +153,9 @@ def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, 
         near = np.abs(sc) < NEAR_CONTACT
         both = (sc < CONTACT_CUTOFF) & (sg < CONTACT_CUTOFF)
         if both.any():
-            out["contact_distance_max_diff_m"] = max(out["contact_distance_max_diff_m"],
-                                                     float(np.abs(sc - sg)[both].max()))
+            out["contact_distance_max_diff_m"] = max(
+                out["contact_distance_max_diff_m"], float(np.abs(sc - sg)[both].max())
+            )
         out["contacts"] += int((sc < 0).sum())
         out["contact_decision_flips"] += int(((sc < 0) != (sg < 0))[~near].sum())
         out["contact_threshold_cases"] += int(near.sum())
@@ -131,13 +165,22 @@ def sensing_agreement(physics: str, *, n_worlds: int = 4, iterations: int = 40, 
 R = 0.0275  # robot radius (m)
 # Scripted scenes (2 predators, 1 prey, 1 m arena): poses (x, y, heading) and wheel commands per robot
 SCENES = {
-    "pinned to a wall by two": ([(0.5 - 3 * R - 0.005, 0.03, 0.0), (0.5 - 3 * R - 0.005, -0.03, 0.0),
-                                 (0.5 - R - 0.001, 0.0, 0.0)], [[1, 1], [1, 1], [0, 0]]),
-    "pushed by one in the open": ([(-0.2, 0.0, 0.0), (-0.3, 0.4, 0.0), (-0.2 + 2 * R + 0.002, 0.0, 0.0)],
-                                  [[1, 1], [0, 0], [0, 0]]),
-    "squeezed from both sides": ([(-2 * R - 0.003, 0.0, 0.0), (2 * R + 0.003, 0.0, np.pi), (0.0, 0.0, np.pi / 2)],
-                                 [[1, 1], [1, 1], [0, 0]]),
-    "free, far from both": ([(-0.3, -0.3, 0.0), (0.3, -0.3, 0.0), (0.3, 0.3, 0.0)], [[0.5, 0.5], [0, 0], [0, 0]]),
+    "pinned to a wall by two": (
+        [(0.5 - 3 * R - 0.005, 0.03, 0.0), (0.5 - 3 * R - 0.005, -0.03, 0.0), (0.5 - R - 0.001, 0.0, 0.0)],
+        [[1, 1], [1, 1], [0, 0]],
+    ),
+    "pushed by one in the open": (
+        [(-0.2, 0.0, 0.0), (-0.3, 0.4, 0.0), (-0.2 + 2 * R + 0.002, 0.0, 0.0)],
+        [[1, 1], [0, 0], [0, 0]],
+    ),
+    "squeezed from both sides": (
+        [(-2 * R - 0.003, 0.0, 0.0), (2 * R + 0.003, 0.0, np.pi), (0.0, 0.0, np.pi / 2)],
+        [[1, 1], [1, 1], [0, 0]],
+    ),
+    "free, far from both": (
+        [(-0.3, -0.3, 0.0), (0.3, -0.3, 0.0), (0.3, 0.3, 0.0)],
+        [[0.5, 0.5], [0, 0], [0, 0]],
+    ),
 }
 
 
@@ -154,8 +197,17 @@ def scripted_captures(physics: str, *, iterations: int = 20, device: str = "cpu"
     n = len(SCENES)
     c = BatchSim(world.model, n)
     g = WarpSim(world.model, n, n_robots=world.cfg.n_robots, device=device)
-    out = {"physics": physics, "scenes": list(SCENES), "iterations": iterations, "touches": 0, "captures": 0,
-           "touch_flips": 0, "capture_flips": 0, "threshold_cases": 0, "captured_iterations": {}}
+    out = {
+        "physics": physics,
+        "scenes": list(SCENES),
+        "iterations": iterations,
+        "touches": 0,
+        "captures": 0,
+        "touch_flips": 0,
+        "capture_flips": 0,
+        "threshold_cases": 0,
+        "captured_iterations": {},
+    }
     for sim in (c, g):
         world.place(sim, poses)
     caught = np.zeros((2, n), dtype=int)
@@ -173,32 +225,56 @@ def scripted_captures(physics: str, *, iterations: int = 20, device: str = "cpu"
         out["capture_flips"] += int((a.captured != b.captured)[~edge].sum())
         out["threshold_cases"] += int(edge.sum())
         caught += np.stack([a.captured[:, 0], b.captured[:, 0]])
-    out["captured_iterations"] = {name: [int(caught[0, i]), int(caught[1, i])] for i, name in enumerate(SCENES)}
+    out["captured_iterations"] = {
+        name: [int(caught[0, i]), int(caught[1, i])] for i, name in enumerate(SCENES)
+    }
     return out
 
 
-def capture_statistics(team_type: int, physics: str, *, epochs: int = 100, iterations: int = 300,
-                       arena_side: float = 1.0, seed: int = 0, device: str = "cpu", nworld: int | None = None) -> dict:
-    """Heuristic predators' iterations immobilized per epoch (the paper's capture score) on the CPU and on Warp.
+def capture_statistics(
+    team_type: int,
+    physics: str,
+    *,
+    epochs: int = 100,
+    iterations: int = 300,
+    arena_side: float = 1.0,
+    seed: int = 0,
+    device: str = "cpu",
+    nworld: int | None = None,
+) -> dict:
+    """Heuristic predators' iterations immobilized per epoch (the paper's capture score) on the CPU and on
+    Warp.
 
     The same epochs (starts, controller noise) on both, as benchmarks/capture_agreement.py runs them.
     """
-    task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=arena_side, iterations=iterations)
+    task = get_task(
+        "pursuit", team_type=team_type, physics=physics, arena_side=arena_side, iterations=iterations
+    )
     seeds, eps = [seed] * epochs, np.arange(epochs)
     cpu = Evaluator(task, n_epochs=1).rollout(HeuristicPredator(), seeds, eps).capture
     warp = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld or epochs)
     gpu = warp.rollout(HeuristicPredator(), seeds, eps).capture
     mean_c, mean_g = float(cpu.mean()), float(gpu.mean())
-    return {"team_type": team_type, "physics": physics, "epochs": epochs, "iterations": iterations,
-            "cpu_mean": mean_c, "warp_mean": mean_g,
-            "relative_difference": (mean_g - mean_c) / mean_c if mean_c else float("nan"),
-            "cpu_sem": float(cpu.std(ddof=1) / np.sqrt(epochs)) if epochs > 1 else float("nan"),
-            "cpu_epochs_with_capture": float((cpu > 0).mean()), "warp_epochs_with_capture": float((gpu > 0).mean()),
-            "epochs_identical": int((cpu == gpu).sum()), "cpu": cpu.tolist(), "warp": gpu.tolist()}
+    return {
+        "team_type": team_type,
+        "physics": physics,
+        "epochs": epochs,
+        "iterations": iterations,
+        "cpu_mean": mean_c,
+        "warp_mean": mean_g,
+        "relative_difference": (mean_g - mean_c) / mean_c if mean_c else float("nan"),
+        "cpu_sem": float(cpu.std(ddof=1) / np.sqrt(epochs)) if epochs > 1 else float("nan"),
+        "cpu_epochs_with_capture": float((cpu > 0).mean()),
+        "warp_epochs_with_capture": float((gpu > 0).mean()),
+        "epochs_identical": int((cpu == gpu).sum()),
+        "cpu": cpu.tolist(),
+        "warp": gpu.tolist(),
+    }
 
 
 def spearman(a, b) -> float:
     """Spearman's rank correlation (ties take their mean rank)."""
+
     def ranks(x):
         x = np.asarray(x, dtype=float)
         order = np.argsort(x, kind="stable")
@@ -208,45 +284,87 @@ def spearman(a, b) -> float:
             tie = x == v
             r[tie] = r[tie].mean()
         return r
+
     ra, rb = ranks(a), ranks(b)
     ra, rb = ra - ra.mean(), rb - rb.mean()
     denom = np.sqrt((ra * ra).sum() * (rb * rb).sum())
     return float((ra * rb).sum() / denom) if denom else float("nan")
 
 
-def rank_agreement(physics: str, *, teams: int = 64, team_type: int = 2, n_epochs: int = 2, iterations: int = 300,
-                   arena_side: float = 0.8, seed: int = 0, device: str = "cpu", nworld: int | None = None) -> dict:
+def rank_agreement(
+    physics: str,
+    *,
+    teams: int = 64,
+    team_type: int = 2,
+    n_epochs: int = 2,
+    iterations: int = 300,
+    arena_side: float = 0.8,
+    seed: int = 0,
+    device: str = "cpu",
+    nworld: int | None = None,
+) -> dict:
     """Spearman correlation of random teams' fitness on the CPU and on Warp, lab's task (approach term 0.3).
 
     Genes U[-1, 1] (lab's initial genes), one evaluation seed per team; the
     approach term makes every team's fitness differ, so the ranks mean something.
     """
-    task = get_task("pursuit", team_type=team_type, physics=physics, arena_side=arena_side, iterations=iterations,
-                    approach_weight=0.3, approach_rule="closest_k")
+    task = get_task(
+        "pursuit",
+        team_type=team_type,
+        physics=physics,
+        arena_side=arena_side,
+        iterations=iterations,
+        approach_weight=0.3,
+        approach_rule="closest_k",
+    )
     rng = np.random.default_rng(seed)
     genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
     seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
     cpu = Evaluator(task, n_epochs=n_epochs).evaluate(genomes, seeds)
     warp = WarpEvaluator(task, n_epochs=n_epochs, device=device, nworld=nworld).evaluate(genomes, seeds)
-    return {"physics": physics, "teams": teams, "team_type": team_type, "n_epochs": n_epochs,
-            "iterations": iterations, "arena_side": arena_side,
-            "spearman_fitness": spearman(cpu.team_fitness, warp.team_fitness),
-            "spearman_capture_fitness": spearman(cpu.capture_fitness, warp.capture_fitness),
-            "max_fitness_difference": float(np.abs(cpu.team_fitness - warp.team_fitness).max()),
-            "cpu_fitness": cpu.team_fitness.tolist(), "warp_fitness": warp.team_fitness.tolist()}
+    return {
+        "physics": physics,
+        "teams": teams,
+        "team_type": team_type,
+        "n_epochs": n_epochs,
+        "iterations": iterations,
+        "arena_side": arena_side,
+        "spearman_fitness": spearman(cpu.team_fitness, warp.team_fitness),
+        "spearman_capture_fitness": spearman(cpu.capture_fitness, warp.capture_fitness),
+        "max_fitness_difference": float(np.abs(cpu.team_fitness - warp.team_fitness).max()),
+        "cpu_fitness": cpu.team_fitness.tolist(),
+        "warp_fitness": warp.team_fitness.tolist(),
+    }
 
 
-def repeatability(physics: str, *, teams: int = 4, iterations: int = 40, device: str = "cpu", seed: int = 3) -> dict:
+def repeatability(
+    physics: str, *, teams: int = 4, iterations: int = 40, device: str = "cpu", seed: int = 3
+) -> dict:
     """The same teams and seeds evaluated twice on one device (a fresh evaluator, then the same one again)."""
-    task = get_task("pursuit", team_type=2, physics=physics, arena_side=0.8, iterations=iterations,
-                    approach_weight=0.3, approach_rule="closest_k")
+    task = get_task(
+        "pursuit",
+        team_type=2,
+        physics=physics,
+        arena_side=0.8,
+        iterations=iterations,
+        approach_weight=0.3,
+        approach_rule="closest_k",
+    )
     rng = np.random.default_rng(seed)
     genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
     seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
     first = WarpEvaluator(task, n_epochs=1, device=device)
-    runs = [first.evaluate(genomes, seeds), first.evaluate(genomes, seeds),
-            WarpEvaluator(task, n_epochs=1, device=device).evaluate(genomes, seeds)]
+    runs = [
+        first.evaluate(genomes, seeds),
+        first.evaluate(genomes, seeds),
+        WarpEvaluator(task, n_epochs=1, device=device).evaluate(genomes, seeds),
+    ]
     fields = ("fitness", "capture_fitness", "switches", "label_counts")
     same = all(np.array_equal(getattr(runs[0], f), getattr(r, f)) for r in runs[1:] for f in fields)
-    return {"physics": physics, "teams": teams, "iterations": iterations, "identical": same,
-            "fitness": [r.team_fitness.tolist() for r in runs]}
+    return {
+        "physics": physics,
+        "teams": teams,
+        "iterations": iterations,
+        "identical": same,
+        "fitness": [r.team_fitness.tolist() for r in runs],
+    }

@@ -1,4 +1,5 @@
-"""eval=warp's checks before anything runs: MuJoCo Warp importable, the device there, nworld within its memory.
+"""eval=warp's checks before anything runs: MuJoCo Warp importable, the device there, nworld within its
+memory.
 
 Each check raises CheckError (one line naming the eval.* key). Warp is
 imported only through `warp_import`, by the warp modules, never by `import cone_mj`.
@@ -26,12 +27,17 @@ def resolve_device(device) -> str:
     wp, _ = import_warp()
     count = wp.get_cuda_device_count()
     if count == 0:
-        raise CheckError("eval.device", device, "Warp sees no CUDA GPU on this machine (no driver or no device); "
-                         "use eval.device=cpu")
+        raise CheckError(
+            "eval.device",
+            device,
+            "Warp sees no CUDA GPU on this machine (no driver or no device); use eval.device=cpu",
+        )
     index = int(device.partition(":")[2] or 0)
     if index >= count:
         have = ", ".join(f"cuda:{i}" for i in range(count))
-        raise CheckError("eval.device", device, f"this machine has {count} CUDA device{'s' * (count > 1)} ({have})")
+        raise CheckError(
+            "eval.device", device, f"this machine has {count} CUDA device{'s' * (count > 1)} ({have})"
+        )
     return f"cuda:{index}"
 
 
@@ -50,7 +56,8 @@ def free_bytes(device: str) -> int:
 
 
 def check_nworld(model, nworld: int, n_robots: int, device: str) -> int:
-    """Estimated bytes of nworld worlds on device; CheckError when they would not fit in MEMORY_SHARE of its free memory."""
+    """Estimated bytes of nworld worlds on device; CheckError when they would not fit in MEMORY_SHARE of its
+    free memory."""
     from cone_mj.evaluate.warp_sim import data_bytes
 
     need = data_bytes(model, nworld, n_robots, device)
@@ -58,6 +65,10 @@ def check_nworld(model, nworld: int, n_robots: int, device: str) -> int:
     if need > MEMORY_SHARE * free:
         per_world = need / nworld
         most = int(MEMORY_SHARE * free / per_world)
-        raise CheckError("eval.nworld", nworld, f"{nworld} worlds need about {need / 1e9:.1f} GB on {device}, which "
-                         f"has {free / 1e9:.1f} GB free: at most about {most} worlds of this task fit")
+        raise CheckError(
+            "eval.nworld",
+            nworld,
+            f"{nworld} worlds need about {need / 1e9:.1f} GB on {device}, which "
+            f"has {free / 1e9:.1f} GB free: at most about {most} worlds of this task fit",
+        )
     return need

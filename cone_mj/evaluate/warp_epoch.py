@@ -34,8 +34,12 @@ APPROACH = {"kth": K.KTH, "closest_k": K.CLOSEST_K}
 def supports(predators, prey, labeller, trace: bool = False) -> bool:
     """Whether the device loop has kernels for these policies (else eval=warp runs the host loop)."""
     shared_net = isinstance(prey, PreyNet) and prey.w_hidden.ndim == 2
-    return (not trace and type(predators) is PredatorNet and (shared_net or type(prey) is BraitenbergPrey)
-            and type(make_labeller(labeller)) is MotorLabeller)
+    return (
+        not trace
+        and type(predators) is PredatorNet
+        and (shared_net or type(prey) is BraitenbergPrey)
+        and type(make_labeller(labeller)) is MotorLabeller
+    )
 
 
 def pack_genomes(predators: PredatorNet) -> np.ndarray:
@@ -58,7 +62,8 @@ class Buffers:
 
 
 class DeviceLoop:
-    """Runs batches of epochs of one world, task, prey and labeller on WarpSims, the iteration on the device."""
+    """Runs batches of epochs of one world, task, prey and labeller on WarpSims, the iteration on the
+    device."""
 
     def __init__(self, world, task, prey, labeller=None, device: str = "cpu", epoch_graph: bool = True):
         self.world, self.task, self.prey = world, task, prey
@@ -71,40 +76,68 @@ class DeviceLoop:
         brait = prey if isinstance(prey, BraitenbergPrey) else BraitenbergPrey()
         net = prey if isinstance(prey, PreyNet) else PreyNet(np.zeros((5, N_IR)), np.zeros((2, 5)))
         with wp.ScopedDevice(self.device):  # constants of the evaluator: uploaded once, not per batch
-            c = {"qpos_adr": lay.qpos_adr, "ir_adr": lay.ir_adr, "ctrl_idx": lay.ctrl_idx,
-                 "contact_adr": lay.contact_adr.reshape(npred, nprey)}
+            c = {
+                "qpos_adr": lay.qpos_adr,
+                "ir_adr": lay.ir_adr,
+                "ctrl_idx": lay.ctrl_idx,
+                "contact_adr": lay.contact_adr.reshape(npred, nprey),
+            }
             self._const = {k: wp.array(np.ascontiguousarray(v, dtype=np.int32)) for k, v in c.items()}
-            f32 = {"top": top, "light_angles": sensors.LIGHT_ANGLES, "prey_w_hidden": net.w_hidden,
-                   "prey_w_out": net.w_out, "brait": np.stack([brait._left, brait._right, brait._rear])}
-            self._const.update({k: wp.array(np.ascontiguousarray(v, dtype=np.float32)) for k, v in f32.items()})
+            f32 = {
+                "top": top,
+                "light_angles": sensors.LIGHT_ANGLES,
+                "prey_w_hidden": net.w_hidden,
+                "prey_w_out": net.w_out,
+                "brait": np.stack([brait._left, brait._right, brait._rear]),
+            }
+            self._const.update(
+                {k: wp.array(np.ascontiguousarray(v, dtype=np.float32)) for k, v in f32.items()}
+            )
         self._brait = brait
         self._free = int(cfg.physics == "wheels")
         self._buffers: dict[int, Buffers] = {}
 
     # -- set-up ----------------------------------------------------------------
     def buffers(self, n: int) -> Buffers:
-        """The device arrays of a batch of n worlds (allocated once per size, zeroed per batch on the device)."""
+        """The device arrays of a batch of n worlds (allocated once per size, zeroed per batch on the
+        device)."""
         if n not in self._buffers:
             npred, R, L = self.task.n_predators, self.world.cfg.n_robots, len(self.labeller.labels)
-            shapes = {"genomes": ((n, npred, N_HIDDEN, NEURON_GENES), wp.float32),
-                      "hidden": ((n, npred, N_HIDDEN), wp.float32), "prey_seeds": ((n,), wp.uint64),
-                      "clock": ((1,), wp.int32), "going": ((1,), wp.int32), "done": ((n,), wp.int32),
-                      "prev": ((n, npred), wp.int32), "counts": ((n, npred, L), wp.int32),
-                      "switches": ((n, npred), wp.int32), "possible": ((n, npred), wp.int32),
-                      "ir": ((n, R, N_IR), wp.float32), "light": ((n, npred, N_LIGHT), wp.float32),
-                      "command": ((n, R, 2), wp.float32), "start_xy": ((n, R, 2), wp.float32),
-                      "proximity": ((n, npred), wp.float32), "capture": ((n,), wp.float64),
-                      "approach": ((n,), wp.float64), "idle_count": ((n, npred), wp.int32),
-                      "capture_time": ((n,), wp.int32), "steps": ((n,), wp.int32),
-                      "out": ((n, npred * (3 + L) + 4), wp.float64)}
-            self._buffers[n] = Buffers({k: wp.zeros(s, dtype=t, device=self.device) for k, (s, t) in shapes.items()})
+            shapes = {
+                "genomes": ((n, npred, N_HIDDEN, NEURON_GENES), wp.float32),
+                "hidden": ((n, npred, N_HIDDEN), wp.float32),
+                "prey_seeds": ((n,), wp.uint64),
+                "clock": ((1,), wp.int32),
+                "going": ((1,), wp.int32),
+                "done": ((n,), wp.int32),
+                "prev": ((n, npred), wp.int32),
+                "counts": ((n, npred, L), wp.int32),
+                "switches": ((n, npred), wp.int32),
+                "possible": ((n, npred), wp.int32),
+                "ir": ((n, R, N_IR), wp.float32),
+                "light": ((n, npred, N_LIGHT), wp.float32),
+                "command": ((n, R, 2), wp.float32),
+                "start_xy": ((n, R, 2), wp.float32),
+                "proximity": ((n, npred), wp.float32),
+                "capture": ((n,), wp.float64),
+                "approach": ((n,), wp.float64),
+                "idle_count": ((n, npred), wp.int32),
+                "capture_time": ((n,), wp.int32),
+                "steps": ((n,), wp.int32),
+                "out": ((n, npred * (3 + L) + 4), wp.float64),
+            }
+            self._buffers[n] = Buffers(
+                {k: wp.zeros(s, dtype=t, device=self.device) for k, (s, t) in shapes.items()}
+            )
         return self._buffers[n]
 
     def _upload(self, dst, src: np.ndarray) -> None:
         dst.assign(src)
         self.copies["up"] += 1
 
-    def start(self, sim, bufs: Buffers, genomes: np.ndarray, starts: np.ndarray, prey_seeds: np.ndarray) -> None:
+    def start(
+        self, sim, bufs: Buffers, genomes: np.ndarray, starts: np.ndarray, prey_seeds: np.ndarray
+    ) -> None:
         """Reset every world on the device, upload genotypes, starts and seeds, sense the start."""
         qpos = np.tile(self.world.model.qpos0, (sim.nsim, 1))
         self.world._pose.write(qpos, starts)
@@ -115,8 +148,18 @@ class DeviceLoop:
             self._upload(bufs.prey_seeds, prey_seeds)
             sim._d.qvel.zero_()
             sim._d.ctrl.zero_()
-            for name in ("hidden", "clock", "done", "counts", "switches", "possible", "capture", "approach",
-                         "idle_count", "steps"):
+            for name in (
+                "hidden",
+                "clock",
+                "done",
+                "counts",
+                "switches",
+                "possible",
+                "capture",
+                "approach",
+                "idle_count",
+                "steps",
+            ):
                 bufs.arrays[name].zero_()
             bufs.prev.fill_(-1)
             bufs.capture_time.fill_(-1)
@@ -127,22 +170,84 @@ class DeviceLoop:
     # -- the iteration -----------------------------------------------------------
     def act(self, qpos, sensordata, ctrl, bufs: Buffers) -> None:
         c, cfg, lab, b = self._const, self.world.cfg, self.labeller, self._brait
-        wp.launch(K.act, dim=(qpos.shape[0], cfg.n_robots), device=self.device, inputs=[
-            qpos, sensordata, ctrl, c["qpos_adr"], c["ir_adr"], c["ctrl_idx"], c["top"], self._free,
-            cfg.n_predators, cfg.n_prey, cfg.sensor_range, cfg.light_aperture / 2, c["light_angles"], bufs.genomes,
-            bufs.hidden, K.PREY_NET if isinstance(self.prey, PreyNet) else K.PREY_BRAITENBERG, c["prey_w_hidden"],
-            c["prey_w_out"], c["brait"], b._front[0], b._front[1], b.jitter, bufs.prey_seeds, bufs.clock,
-            lab.idle, lab.arc, bufs.done, bufs.prev, bufs.counts, bufs.switches, bufs.possible, bufs.ir,
-            bufs.light, bufs.command, bufs.start_xy])
+        wp.launch(
+            K.act,
+            dim=(qpos.shape[0], cfg.n_robots),
+            device=self.device,
+            inputs=[
+                qpos,
+                sensordata,
+                ctrl,
+                c["qpos_adr"],
+                c["ir_adr"],
+                c["ctrl_idx"],
+                c["top"],
+                self._free,
+                cfg.n_predators,
+                cfg.n_prey,
+                cfg.sensor_range,
+                cfg.light_aperture / 2,
+                c["light_angles"],
+                bufs.genomes,
+                bufs.hidden,
+                K.PREY_NET if isinstance(self.prey, PreyNet) else K.PREY_BRAITENBERG,
+                c["prey_w_hidden"],
+                c["prey_w_out"],
+                c["brait"],
+                b._front[0],
+                b._front[1],
+                b.jitter,
+                bufs.prey_seeds,
+                bufs.clock,
+                lab.idle,
+                lab.arc,
+                bufs.done,
+                bufs.prev,
+                bufs.counts,
+                bufs.switches,
+                bufs.possible,
+                bufs.ir,
+                bufs.light,
+                bufs.command,
+                bufs.start_xy,
+            ],
+        )
 
     def score(self, qpos, sensordata, bufs: Buffers) -> None:
         c, cfg, task = self._const, self.world.cfg, self.task
-        wp.launch(K.score, dim=qpos.shape[0], device=self.device, inputs=[
-            qpos, sensordata, c["qpos_adr"], c["contact_adr"], self._free, cfg.n_predators, cfg.n_prey,
-            bufs.start_xy, bufs.clock, task.iterations, RULES[task.rule], task.k, task.capture_eps,
-            int(task.end_on_capture), int(task.idle_exclusion), task.idle_eps, task.approach_weight,
-            APPROACH[task.approach_rule], cfg.sensor_range, bufs.proximity, bufs.done, bufs.capture, bufs.approach,
-            bufs.idle_count, bufs.capture_time, bufs.steps])
+        wp.launch(
+            K.score,
+            dim=qpos.shape[0],
+            device=self.device,
+            inputs=[
+                qpos,
+                sensordata,
+                c["qpos_adr"],
+                c["contact_adr"],
+                self._free,
+                cfg.n_predators,
+                cfg.n_prey,
+                bufs.start_xy,
+                bufs.clock,
+                task.iterations,
+                RULES[task.rule],
+                task.k,
+                task.capture_eps,
+                int(task.end_on_capture),
+                int(task.idle_exclusion),
+                task.idle_eps,
+                task.approach_weight,
+                APPROACH[task.approach_rule],
+                cfg.sensor_range,
+                bufs.proximity,
+                bufs.done,
+                bufs.capture,
+                bufs.approach,
+                bufs.idle_count,
+                bufs.capture_time,
+                bufs.steps,
+            ],
+        )
 
     def advance(self, bufs: Buffers) -> None:
         wp.launch(K.advance, dim=1, device=self.device, inputs=[bufs.clock, self.task.iterations, bufs.going])
@@ -185,7 +290,8 @@ class DeviceLoop:
 
     # -- a batch ---------------------------------------------------------------
     def run(self, sim, predators: PredatorNet, seeds: np.ndarray, epochs: np.ndarray) -> EpochResults:
-        """Epoch epochs[b] of seed seeds[b] for each b (run_epochs' streams), on the device from start to scores."""
+        """Epoch epochs[b] of seed seeds[b] for each b (run_epochs' streams), on the device from start to
+        scores."""
         streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
         starts = np.stack([self.world.sample_starts(rng) for rng, _ in streams])
         noise = np.array([n for _, n in streams], dtype=np.uint64)
@@ -197,15 +303,38 @@ class DeviceLoop:
     def results(self, sim, bufs: Buffers) -> EpochResults:
         """One download: every world's row of results, split into EpochResults (overflow checked first)."""
         npred, L = self.task.n_predators, len(self.labeller.labels)
-        wp.launch(K.gather, dim=sim.nsim, device=self.device, inputs=[
-            npred, L, int(self.task.idle_exclusion), bufs.capture, bufs.approach, bufs.idle_count,
-            bufs.capture_time, bufs.switches, bufs.possible, bufs.counts, bufs.steps, sim._d.overflow, bufs.out])
+        wp.launch(
+            K.gather,
+            dim=sim.nsim,
+            device=self.device,
+            inputs=[
+                npred,
+                L,
+                int(self.task.idle_exclusion),
+                bufs.capture,
+                bufs.approach,
+                bufs.idle_count,
+                bufs.capture_time,
+                bufs.switches,
+                bufs.possible,
+                bufs.counts,
+                bufs.steps,
+                sim._d.overflow,
+                bufs.out,
+            ],
+        )
         out = bufs.out.numpy().copy()
         self.copies["down"] += 1
         sim.check_overflow(out[:, -1].astype(np.int64))
         cols = np.cumsum([0, npred, 1, 1, npred, npred, npred * L, 1])
         part = [out[:, a:b] for a, b in zip(cols[:-1], cols[1:], strict=True)]
         as_int = lambda a: np.rint(a).astype(np.int64)  # noqa: E731
-        return EpochResults(fitness=part[0], capture=part[1][:, 0], capture_time=as_int(part[2][:, 0]),
-                            switches=as_int(part[3]), possible=as_int(part[4]),
-                            label_counts=as_int(part[5]).reshape(-1, npred, L), iterations=int(part[6].sum()))
+        return EpochResults(
+            fitness=part[0],
+            capture=part[1][:, 0],
+            capture_time=as_int(part[2][:, 0]),
+            switches=as_int(part[3]),
+            possible=as_int(part[4]),
+            label_counts=as_int(part[5]).reshape(-1, npred, L),
+            iterations=int(part[6].sum()),
+        )

@@ -1,4 +1,5 @@
-"""The evaluator on MuJoCo Warp (eval=warp): the same world, controllers and scoring as Evaluator, float32 physics.
+"""The evaluator on MuJoCo Warp (eval=warp): the same world, controllers and scoring as Evaluator, float32
+physics.
 
 Each chunk (nworld = the chunk) runs on a WarpSim. loop="device" (the
 default) keeps the whole iteration on the device (warp_epoch.DeviceLoop:
@@ -29,15 +30,27 @@ LOOPS = ("device", "host")
 class WarpEvaluator(Evaluator):
     """Evaluator whose epochs run nworld at a time on a Warp device (cpu, cuda, cuda:N)."""
 
-    def __init__(self, task: TaskSpec, *, n_epochs: int = 10, prey=None, device: str = "cpu",
-                 nworld: int | None = None, deterministic: bool = True, labeller=None, loop: str = "device"):
+    def __init__(
+        self,
+        task: TaskSpec,
+        *,
+        n_epochs: int = 10,
+        prey=None,
+        device: str = "cpu",
+        nworld: int | None = None,
+        deterministic: bool = True,
+        labeller=None,
+        loop: str = "device",
+    ):
         if loop not in LOOPS:
             raise ValueError(f"loop={loop!r} is not allowed: choose one of {', '.join(LOOPS)}")
         nworld = default_nworld(device) if nworld is None else int(nworld)
         super().__init__(task, n_epochs=n_epochs, prey=prey, max_sims=nworld, labeller=labeller)
         self.device, self.deterministic, self.loop = device, deterministic, loop
         self._sims: OrderedDict[int, WarpSim] = OrderedDict()
-        self._device_loop = DeviceLoop(self.world, task, self.prey, labeller, device) if loop == "device" else None
+        self._device_loop = (
+            DeviceLoop(self.world, task, self.prey, labeller, device) if loop == "device" else None
+        )
 
     @classmethod
     def from_factory(cls, factory, **options) -> WarpEvaluator:
@@ -47,7 +60,8 @@ class WarpEvaluator(Evaluator):
         return cls(factory.spec(), n_epochs=factory.n_epochs, prey=factory.prey, **options)
 
     def _chunks(self, n_sims: int) -> list[slice]:
-        """As few batches as nworld allows, all of one size (each size is a separate allocation on the device)."""
+        """As few batches as nworld allows, all of one size (each size is a separate allocation on the
+        device)."""
         n_chunks = max(1, -(-n_sims // self.max_sims))
         edges = np.linspace(0, n_sims, n_chunks + 1).astype(int)
         return [slice(lo, hi) for lo, hi in zip(edges[:-1], edges[1:], strict=True)]
@@ -58,8 +72,13 @@ class WarpEvaluator(Evaluator):
         if sim is None:
             while len(self._sims) >= KEEP_SIMS:
                 self._sims.popitem(last=False)
-            sim = WarpSim(self.world.model, n, n_robots=self.world.cfg.n_robots, device=self.device,
-                          deterministic=self.deterministic)
+            sim = WarpSim(
+                self.world.model,
+                n,
+                n_robots=self.world.cfg.n_robots,
+                device=self.device,
+                deterministic=self.deterministic,
+            )
         self._sims[n] = sim
         return sim
 
@@ -68,22 +87,37 @@ class WarpEvaluator(Evaluator):
         self._sims.clear()
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray):
-        """Evaluator.evaluate, after one line for a batch the device cannot take (checked before any upload)."""
+        """Evaluator.evaluate, after one line for a batch the device cannot take (checked before any
+        upload)."""
         teams = np.asarray(teams, dtype=np.float64)
         if teams.ndim != 3 or teams.shape[1:] != (self.n_predators, CONTROLLER_GENES):
-            raise ValueError(f"teams of shape {teams.shape} are not allowed on eval=warp: expected "
-                             f"(n_teams, {self.n_predators}, {CONTROLLER_GENES})")
+            raise ValueError(
+                f"teams of shape {teams.shape} are not allowed on eval=warp: expected "
+                f"(n_teams, {self.n_predators}, {CONTROLLER_GENES})"
+            )
         bad = int(np.count_nonzero(~np.isfinite(teams)))
         if bad:
-            raise ValueError(f"teams hold {bad} non-finite genes (NaN or inf): eval=warp uploads finite genotypes only")
+            raise ValueError(
+                f"teams hold {bad} non-finite genes (NaN or inf): eval=warp uploads finite genotypes only"
+            )
         return super().evaluate(teams, seeds)
 
     def rollout(self, predators, seeds, epochs, *, trace: bool = False) -> EpochResults:
-        """Epoch epochs[b] of evaluation seed seeds[b] for each b, on one WarpSim (the device loop where it can)."""
+        """Epoch epochs[b] of evaluation seed seeds[b] for each b, on one WarpSim (the device loop where it
+        can)."""
         sim = self.sim(len(seeds))
         if self._device_loop is not None and supports(predators, self.prey, self.labeller, trace):
             return self._device_loop.run(sim, predators, np.asarray(seeds, np.uint64), np.asarray(epochs))
-        result = run_epochs(self.world, self.task, predators, self.prey, np.asarray(seeds, np.uint64),
-                            np.asarray(epochs), trace=trace, labeller=self.labeller, make_sim=lambda n: sim)
+        result = run_epochs(
+            self.world,
+            self.task,
+            predators,
+            self.prey,
+            np.asarray(seeds, np.uint64),
+            np.asarray(epochs),
+            trace=trace,
+            labeller=self.labeller,
+            make_sim=lambda n: sim,
+        )
         sim.check_overflow()
         return result

@@ -10,11 +10,14 @@ import tempfile
 from cone_mj.core.checks import CheckError
 
 INSTALL = "pip install -e '.[gpu]'"
-NO_DRIVER = "Could not find or load the NVIDIA CUDA driver"  # Warp's native warning on a machine without a GPU
+NO_DRIVER = (
+    "Could not find or load the NVIDIA CUDA driver"  # Warp's native warning on a machine without a GPU
+)
 
 
 def import_warp():
-    """(warp, mujoco_warp), with Warp's start-up banner and module-load lines off; CheckError if not installed."""
+    """(warp, mujoco_warp), with Warp's start-up banner and module-load lines off; CheckError if not
+    installed."""
     try:
         import warp as wp
     except ImportError as e:
@@ -29,7 +32,8 @@ def import_warp():
 
 
 def _init_quietly(wp) -> None:
-    """wp.init() without its native "no CUDA driver" line (resolve_device says it, in one line, when it matters)."""
+    """wp.init() without its native "no CUDA driver" line (resolve_device says it, in one line, when it
+    matters)."""
     if wp._src.context.runtime is not None:
         return
     sys.stderr.flush()
@@ -42,6 +46,8 @@ def _init_quietly(wp) -> None:
             os.dup2(saved, 2)
             os.close(saved)
             caught.seek(0)
-            rest = [line for line in caught.read().decode(errors="replace").splitlines() if NO_DRIVER not in line]
+            rest = [
+                line for line in caught.read().decode(errors="replace").splitlines() if NO_DRIVER not in line
+            ]
     if rest:
         print("\n".join(rest), file=sys.stderr)

@@ -22,7 +22,8 @@ from cone_mj.world import iteration
 from cone_mj.world.sim import BatchSim
 from cone_mj.world.world import World
 
-# A CONE team of lab (planar, team type 2, 0.8 m, 300 iterations, approach 0.3) after 150 generations: it captures
+# A CONE team of lab (planar, team type 2, 0.8 m, 300 iterations, approach 0.3) after 150 generations: it
+# captures
 TRAINED_TEAM = "docs/results/regime/runs/h3-lab150/cone_team2_seed0/best_team.npz"
 
 
@@ -33,9 +34,11 @@ def _host_iteration(world, task, sim, nets, prey, t) -> None:
     iteration.finish(world, sim, start, task.rule, task.k, task.capture_eps)
 
 
-def loop_trajectory_error(physics: str, *, n_worlds: int = 8, iterations: int = 50, device: str = "cpu",
-                          seed: int = 1) -> dict:
-    """Max distance (m) between robot positions of the device loop, C MuJoCo and the host loop on Warp, driven by
+def loop_trajectory_error(
+    physics: str, *, n_worlds: int = 8, iterations: int = 50, device: str = "cpu", seed: int = 1
+) -> dict:
+    """Max distance (m) between robot positions of the device loop, C MuJoCo and the host loop on Warp, driven
+    by
     the same random nets and prey in a 10 m arena (open space), from the same state.
 
     Wheels start from C MuJoCo's state after SETTLE_ITERATIONS at rest (the placement is an exact contact
@@ -80,8 +83,14 @@ def loop_trajectory_error(physics: str, *, n_worlds: int = 8, iterations: int = 
         for key, (a, b) in zip(err, ((2, 0), (2, 1), (1, 0)), strict=True):
             err[key].append(float(np.hypot(*(xy[a] - xy[b]).transpose(2, 0, 1)).max()))
         touches += int(world.touching(c).sum())
-    return {"physics": physics, "worlds": n, "iterations": iterations, "touches": touches,
-            **{f"max_error_m_{k}": max(v) for k, v in err.items()}, "error_m_by_iteration": err}
+    return {
+        "physics": physics,
+        "worlds": n,
+        "iterations": iterations,
+        "touches": touches,
+        **{f"max_error_m_{k}": max(v) for k, v in err.items()},
+        "error_m_by_iteration": err,
+    }
 
 
 ENGINES = ("local", "host_loop", "device_loop")
@@ -89,25 +98,45 @@ ENGINES = ("local", "host_loop", "device_loop")
 
 def _engines(task, n_epochs: int, device: str, nworld: int | None, engines=ENGINES) -> dict:
     """eval=local, eval=warp's host loop (before issue 40) and its device loop, those named."""
-    make = {"local": lambda: Evaluator(task, n_epochs=n_epochs),
-            "host_loop": lambda: WarpEvaluator(task, n_epochs=n_epochs, device=device, nworld=nworld, loop="host"),
-            "device_loop": lambda: WarpEvaluator(task, n_epochs=n_epochs, device=device, nworld=nworld)}
+    make = {
+        "local": lambda: Evaluator(task, n_epochs=n_epochs),
+        "host_loop": lambda: WarpEvaluator(
+            task, n_epochs=n_epochs, device=device, nworld=nworld, loop="host"
+        ),
+        "device_loop": lambda: WarpEvaluator(task, n_epochs=n_epochs, device=device, nworld=nworld),
+    }
     return {k: make[k]() for k in engines}
 
 
 def trained_team() -> np.ndarray:
-    """The trained team's genomes (3, 144), from the checkout's docs/results (FileNotFoundError outside one)."""
+    """The trained team's genomes (3, 144), from the checkout's docs/results (FileNotFoundError outside
+    one)."""
     with np.load(Path(__file__).resolve().parents[2] / TRAINED_TEAM) as f:
         return f["team"]
 
 
-def loop_capture_statistics(physics: str, *, epochs: int = 100, iterations: int = 300, seed: int = 0,
-                            device: str = "cpu",
-                            nworld: int | None = None, engines=ENGINES) -> dict:
-    """The trained team's capture score per epoch (iterations with the prey immobilized) on eval=local, the host
+def loop_capture_statistics(
+    physics: str,
+    *,
+    epochs: int = 100,
+    iterations: int = 300,
+    seed: int = 0,
+    device: str = "cpu",
+    nworld: int | None = None,
+    engines=ENGINES,
+) -> dict:
+    """The trained team's capture score per epoch (iterations with the prey immobilized) on eval=local, the
+    host
     loop and the device loop: the same epochs (starts, noise) on all three, lab's task."""
-    task = get_task("pursuit", team_type=2, physics=physics, arena_side=0.8, iterations=iterations,
-                    approach_weight=0.3, approach_rule="closest_k")
+    task = get_task(
+        "pursuit",
+        team_type=2,
+        physics=physics,
+        arena_side=0.8,
+        iterations=iterations,
+        approach_weight=0.3,
+        approach_rule="closest_k",
+    )
     team = np.repeat(trained_team()[None], epochs, axis=0)
     seeds, eps = np.full(epochs, seed, dtype=np.uint64), np.arange(epochs)
     out = {"physics": physics, "epochs": epochs, "iterations": iterations, "team": TRAINED_TEAM}
@@ -119,22 +148,48 @@ def loop_capture_statistics(physics: str, *, epochs: int = 100, iterations: int 
     for a, b in (("host_loop", "local"), ("device_loop", "local"), ("device_loop", "host_loop")):
         if a in engines and b in engines:
             base = out[f"{b}_mean"]
-            out[f"{a}_vs_{b}_relative_difference"] = (out[f"{a}_mean"] - base) / base if base else float("nan")
+            out[f"{a}_vs_{b}_relative_difference"] = (
+                (out[f"{a}_mean"] - base) / base if base else float("nan")
+            )
     return out
 
 
-def loop_rank_agreement(physics: str, *, teams: int = 64, n_epochs: int = 2, iterations: int = 300, seed: int = 0,
-                        device: str = "cpu", nworld: int | None = None) -> dict:
-    """Spearman of random teams' fitness (U[-1, 1], lab's task) between the device loop, eval=local and the host loop."""
-    task = get_task("pursuit", team_type=2, physics=physics, arena_side=0.8, iterations=iterations,
-                    approach_weight=0.3, approach_rule="closest_k")
+def loop_rank_agreement(
+    physics: str,
+    *,
+    teams: int = 64,
+    n_epochs: int = 2,
+    iterations: int = 300,
+    seed: int = 0,
+    device: str = "cpu",
+    nworld: int | None = None,
+) -> dict:
+    """Spearman of random teams' fitness (U[-1, 1], lab's task) between the device loop, eval=local and the
+    host loop."""
+    task = get_task(
+        "pursuit",
+        team_type=2,
+        physics=physics,
+        arena_side=0.8,
+        iterations=iterations,
+        approach_weight=0.3,
+        approach_rule="closest_k",
+    )
     rng = np.random.default_rng(seed)
     genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
     seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
-    fit = {k: ev.evaluate(genomes, seeds).team_fitness for k, ev in _engines(task, n_epochs, device, nworld).items()}
-    return {"physics": physics, "teams": teams, "n_epochs": n_epochs, "iterations": iterations,
-            "spearman_device_vs_local": spearman(fit["device_loop"], fit["local"]),
-            "spearman_device_vs_host_loop": spearman(fit["device_loop"], fit["host_loop"]),
-            "spearman_host_loop_vs_local": spearman(fit["host_loop"], fit["local"]),
-            "max_fitness_difference_device_vs_local": float(np.abs(fit["device_loop"] - fit["local"]).max()),
-            **{f"{k}_fitness": v.tolist() for k, v in fit.items()}}
+    fit = {
+        k: ev.evaluate(genomes, seeds).team_fitness
+        for k, ev in _engines(task, n_epochs, device, nworld).items()
+    }
+    return {
+        "physics": physics,
+        "teams": teams,
+        "n_epochs": n_epochs,
+        "iterations": iterations,
+        "spearman_device_vs_local": spearman(fit["device_loop"], fit["local"]),
+        "spearman_device_vs_host_loop": spearman(fit["device_loop"], fit["host_loop"]),
+        "spearman_host_loop_vs_local": spearman(fit["host_loop"], fit["local"]),
+        "max_fitness_difference_device_vs_local": float(np.abs(fit["device_loop"] - fit["local"]).max()),
+        **{f"{k}_fitness": v.tolist() for k, v in fit.items()},
+    }

@@ -1,7 +1,9 @@
-"""Counting and timing what the host does around Warp: kernel launches, graph launches and host<->device copies.
+"""Counting and timing what the host does around Warp: kernel launches, graph launches and host<->device
+copies.
 
 `with HostMeter() as m:` patches warp.launch, launch_tiled, capture_launch, copy (counted as a host copy
-only between two devices) and wp.array's assign and numpy for its duration (every caller, MuJoCo Warp's included), so a benchmark or a test reads how many of each
+only between two devices) and wp.array's assign and numpy for its duration (every caller, MuJoCo Warp's
+included), so a benchmark or a test reads how many of each
 a rollout made and how long the host spent inside them; everything else is the host's own Python.
 """
 
@@ -12,9 +14,19 @@ import time
 from cone_mj.evaluate.warp_import import import_warp
 
 wp, mjw = import_warp()
-PHYSICS = ("step", "forward", "fwd_kinematics", "collision", "sensor_pos", "reset_data")  # MuJoCo Warp's passes
+PHYSICS = (
+    "step",
+    "forward",
+    "fwd_kinematics",
+    "collision",
+    "sensor_pos",
+    "reset_data",
+)  # MuJoCo Warp's passes
 LAUNCHES = ("launch", "launch_tiled", "capture_launch")
-COPIES = ("assign", "numpy")  # wp.array methods that move data between host and device (numpy: device to host)
+COPIES = (
+    "assign",
+    "numpy",
+)  # wp.array methods that move data between host and device (numpy: device to host)
 
 
 class HostMeter:
@@ -42,6 +54,7 @@ class HostMeter:
             finally:
                 self.seconds[kind] += time.perf_counter() - t
                 self._depth -= 1
+
         return wrapped
 
     def __enter__(self) -> HostMeter:

@@ -22,10 +22,18 @@ from cone_mj.world.builder import SENSORS_OFF
 wp, mjw = import_warp()
 
 # Overflows that make a world's physics wrong (not the solver's iteration limit, which C MuJoCo also hits).
-FATAL_OVERFLOW = (mjw.OverflowType.NEFC | mjw.OverflowType.NJMAX_NNZ | mjw.OverflowType.BROADPHASE
-                  | mjw.OverflowType.NARROWPHASE | mjw.OverflowType.CCD)
-_COLLISION_SENSORS = (mujoco.mjtSensor.mjSENS_GEOMDIST, mujoco.mjtSensor.mjSENS_GEOMNORMAL,
-                      mujoco.mjtSensor.mjSENS_GEOMFROMTO)
+FATAL_OVERFLOW = (
+    mjw.OverflowType.NEFC
+    | mjw.OverflowType.NJMAX_NNZ
+    | mjw.OverflowType.BROADPHASE
+    | mjw.OverflowType.NARROWPHASE
+    | mjw.OverflowType.CCD
+)
+_COLLISION_SENSORS = (
+    mujoco.mjtSensor.mjSENS_GEOMDIST,
+    mujoco.mjtSensor.mjSENS_GEOMNORMAL,
+    mujoco.mjtSensor.mjSENS_GEOMFROMTO,
+)
 _NEIGHBOURS = 6  # robots one robot can touch at once (hexagonal packing of equal disks)
 
 
@@ -42,8 +50,10 @@ def contact_budget(model: mujoco.MjModel, n_robots: int) -> tuple[int, int]:
     robot = model.geom_bodyid != 0
     on_floor = np.zeros(model.ngeom, dtype=bool)
     for f in floor:
-        on_floor |= robot & (((model.geom_contype & model.geom_conaffinity[f]) != 0)
-                             | ((model.geom_conaffinity & model.geom_contype[f]) != 0))
+        on_floor |= robot & (
+            ((model.geom_contype & model.geom_conaffinity[f]) != 0)
+            | ((model.geom_conaffinity & model.geom_contype[f]) != 0)
+        )
     shell_rows = 3  # shells: condim 3
     shell_contacts = n_robots * _NEIGHBOURS // 2 + 2 * n_robots
     # Warp's distance sensors read contacts of the collision pass: up to 2 per sensed pair (capsule-capsule)
@@ -84,18 +94,30 @@ class WarpSim:
     has ended, so results do not depend on it.
     """
 
-    def __init__(self, model: mujoco.MjModel, nworld: int, *, n_robots: int, device: str = "cpu",
-                 deterministic: bool = True, graphs: bool | None = None):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        nworld: int,
+        *,
+        n_robots: int,
+        device: str = "cpu",
+        deterministic: bool = True,
+        graphs: bool | None = None,
+    ):
         self.model, self.nsim, self.device = model, int(nworld), wp.get_device(device)
         self._graphs = self.device.is_cuda if graphs is None else bool(graphs)
         with wp.ScopedDevice(self.device):
             self._m = mjw.put_model(model)
             self._m.opt.warn_overflow = 0  # no kernel prints: check_overflow reads the flags after a rollout
-            # C MuJoCo's solver tolerance, not Warp's float32 floor of 1e-6: at 1e-6 a robot turning tightly on
+            # C MuJoCo's solver tolerance, not Warp's float32 floor of 1e-6: at 1e-6 a robot turning tightly
+            # on
             # wheels drifts 2.6e-6 m an iteration from C MuJoCo; at 1e-8 Newton takes the same 1-4 iterations
             self._m.opt.tolerance.fill_(float(model.opt.tolerance))
-            # stable contact order, canonical constraint rows, invariant atomics: the same seed gives the same run
-            self._m.opt.deterministic = int(mjw.DeterminismType.ALL if deterministic else mjw.DeterminismType.NONE)
+            # stable contact order, canonical constraint rows, invariant atomics: the same seed gives the same
+            # run
+            self._m.opt.deterministic = int(
+                mjw.DeterminismType.ALL if deterministic else mjw.DeterminismType.NONE
+            )
             self._d = mjw.make_data(model, nworld=self.nsim, **_sizes(model, n_robots))
         self._step_flags = int(self._m.opt.disableflags)
         self._sense_flags = self._step_flags & ~SENSORS_OFF
@@ -103,7 +125,9 @@ class WarpSim:
         self.qvel = np.zeros((self.nsim, model.nv))
         self.ctrl = np.zeros((self.nsim, model.nu))
         self.sensordata = np.zeros((self.nsim, model.nsensordata))
-        self._host_state = True  # qpos/qvel were written on the host (placement): upload before the next launch
+        self._host_state = (
+            True  # qpos/qvel were written on the host (placement): upload before the next launch
+        )
         self._captured: dict = {}
         # wall and process CPU time in device passes (launches to their end) and host copies, for benchmarks
         self.seconds = {"device": 0.0, "copies": 0.0, "device_cpu": 0.0, "copies_cpu": 0.0}
@@ -132,22 +156,27 @@ class WarpSim:
     def check_overflow(self, flags: np.ndarray | None = None) -> None:
         """RuntimeError when any world ran out of contacts or constraint rows (its physics would be wrong).
 
-        flags: the overflow flags already downloaded (the device loop's results row), else read from the device.
+        flags: the overflow flags already downloaded (the device loop's results row), else read from the
+        device.
         """
         bad = (self._d.overflow.numpy() if flags is None else flags) & int(FATAL_OVERFLOW)
         if bad.any():
             worlds = np.flatnonzero(bad)
             names = mjw.OverflowType(int(np.bitwise_or.reduce(bad[worlds]))).name
-            raise RuntimeError(f"MuJoCo Warp overflow ({names}) in {len(worlds)} of {self.nsim} worlds: "
-                               "raise WarpSim's contact budget (warp_sim.contact_budget)")
+            raise RuntimeError(
+                f"MuJoCo Warp overflow ({names}) in {len(worlds)} of {self.nsim} worlds: "
+                "raise WarpSim's contact budget (warp_sim.contact_budget)"
+            )
 
     def solver_limit_worlds(self) -> int:
-        """Worlds whose solver hit its iteration limit since their reset (allowed, as in C MuJoCo; for benchmarks)."""
+        """Worlds whose solver hit its iteration limit since their reset (allowed, as in C MuJoCo; for
+        benchmarks)."""
         return int(((self._d.overflow.numpy() & int(mjw.OverflowType.ITERATIONS)) != 0).sum())
 
     # -- BatchSim's interface ------------------------------------------------
     def reset(self, ids: np.ndarray | None = None) -> None:
-        """Worlds ids (None: every one) back to the model defaults (state only, no forward), mirrored on the host."""
+        """Worlds ids (None: every one) back to the model defaults (state only, no forward), mirrored on the
+        host."""
         self._upload_state()
         with wp.ScopedDevice(self.device):
             mask = None
@@ -175,13 +204,15 @@ class WarpSim:
         self._run(("step", int(nstep)), lambda: [mjw.step(self._m, self._d) for _ in range(nstep)])
 
     def sense(self, ids: np.ndarray | None = None) -> None:
-        """The sensing pass at the current state (kinematics, then the position-stage sensors), then one copy down."""
+        """The sensing pass at the current state (kinematics, then the position-stage sensors), then one copy
+        down."""
         self._upload_state()
         self._run(("sense",), self._sense)
         self._download()
 
     def _sense(self) -> None:
-        """Kinematics, the collision pass, the position-stage sensors (no inertia, constraints or transmission).
+        """Kinematics, the collision pass, the position-stage sensors (no inertia, constraints or
+        transmission).
 
         Unlike C MuJoCo, whose distance sensors call mj_geomDistance, Warp's
         read the collision pass's sensor contacts, so it runs here with

@@ -20,7 +20,8 @@ from cone_mj.evo.trainer import TrainResult, run, train
 
 
 def __getattr__(name: str):
-    """METHOD_NAMES and ALGORITHMS (name -> class, no variants), read from the registry when first asked for, so
+    """METHOD_NAMES and ALGORITHMS (name -> class, no variants), read from the registry when first asked for,
+    so
     importing the package loads no other package's entry points."""
     if name == "METHOD_NAMES":
         return method_names()
@@ -30,8 +31,30 @@ def __getattr__(name: str):
 
 
 __all__ = [
-    "ALGORITHMS", "CCGA", "CCGAParams", "CNE", "CNEParams", "CONE", "CONEParams", "CONEState", "EvalRequest",
-    "EvoParams", "MESP", "MESPParams", "METHOD_NAMES", "Method", "State", "TrainResult", "VARIANTS",
-    "default_population_size", "evaluation_seeds", "make_method", "method_names", "methods", "run",
-    "specialization", "switch_summary", "train",
-]  # fmt: skip
+    "ALGORITHMS",
+    "CCGA",
+    "CCGAParams",
+    "CNE",
+    "CNEParams",
+    "CONE",
+    "CONEParams",
+    "CONEState",
+    "EvalRequest",
+    "EvoParams",
+    "MESP",
+    "MESPParams",
+    "METHOD_NAMES",
+    "Method",
+    "State",
+    "TrainResult",
+    "VARIANTS",
+    "default_population_size",
+    "evaluation_seeds",
+    "make_method",
+    "method_names",
+    "methods",
+    "run",
+    "specialization",
+    "switch_summary",
+    "train",
+]

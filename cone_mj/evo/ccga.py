@@ -33,7 +33,6 @@ class CCGAParams(EvoParams):
     elite_evaluation_overwrites: bool = True  # the re-evaluation replaces the elite genotype's fitness
     credit: str = "focal"  # focal (the paper's text) | participations (ESP's rule); cone_mj.evo.credit
 
-
     def __post_init__(self):
         super().__post_init__()
         for name in ("elite_evaluation", "elite_evaluation_overwrites"):
@@ -48,8 +47,9 @@ class CCGAParams(EvoParams):
         most = self.n_predators * self.n_elite
         checks.integer("elite_evaluations", self.elite_evaluations, 0)
         if self.elite_evaluations > most:
-            raise checks.CheckError("elite_evaluations", self.elite_evaluations,
-                                    f"at most n_predators x elite = {most}")
+            raise checks.CheckError(
+                "elite_evaluations", self.elite_evaluations, f"at most n_predators x elite = {most}"
+            )
 
     @property
     def evaluations_per_generation(self) -> int:
@@ -93,7 +93,9 @@ class CCGA(Method):
 
     def _receive(self, phase, result):
         t = np.arange(len(self._idx))
-        if phase == 0 and self.params.credit == "participations":  # genotype (i, r) in every team it plays i in
+        if (
+            phase == 0 and self.params.credit == "participations"
+        ):  # genotype (i, r) in every team it plays i in
             idx = np.concatenate(self._participants)  # (trials x T, n)
             pops = np.arange(self.params.n_predators)
             self._assign_participations(pops[None, :] * self.params.population_size + idx, pops[None, :])
@@ -118,8 +120,10 @@ class CCGA(Method):
 
     def _breed(self, summary):
         st, p = self.state, self.params
-        st.genomes = np.stack([
-            self._next_group(g, f, breed_within(st.rng, g, f, p.n_elite, self.n_children))
-            for g, f in zip(st.genomes, st.fitness, strict=True)
-        ])  # fmt: skip
+        st.genomes = np.stack(
+            [
+                self._next_group(g, f, breed_within(st.rng, g, f, p.n_elite, self.n_children))
+                for g, f in zip(st.genomes, st.fitness, strict=True)
+            ]
+        )
         return {}

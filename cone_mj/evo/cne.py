@@ -24,7 +24,8 @@ class CNEParams(EvoParams):
     """CNE settings: the shared ones (population_size default 600, Table 3's total)."""
 
     refused: ClassVar[dict[str, str]] = {
-        "credit": "CNE has no partners: each genotype is scored by its own homogeneous team, so there is one credit",
+        "credit": "CNE has no partners: each genotype is scored by its own homogeneous team, so there is one "
+        "credit",
     }
 
     def population_for(self, scale: float = 1.0) -> int:

@@ -158,7 +158,9 @@ class CONE(MESP):
         gst, sst = st.gst, st.sst
         pop_pairs, matches, distances, floor = [], [], [], None
         if n >= 2:  # every sub-population pair's distance, once: the floor, and the candidates' edges below
-            every = candidate_distances(elite_portions(st.genomes, st.fitness, p.n_elite), all_pairs(n), p.gdm)
+            every = candidate_distances(
+                elite_portions(st.genomes, st.fitness, p.n_elite), all_pairs(n), p.gdm
+            )
             floor = min(d for d, *_ in every)
         if n >= 2 and p.between_recombination:
             S = summary["pop_S"]
@@ -167,7 +169,9 @@ class CONE(MESP):
             else:
                 pop_pairs = all_pairs(n)
             wanted = set(pop_pairs)
-            edges = [e for e in every if (e[1], e[3]) in wanted]  # gdm_match sorts them: the order is immaterial
+            edges = [
+                e for e in every if (e[1], e[3]) in wanted
+            ]  # gdm_match sorts them: the order is immaterial
             distances = [d for d, *_ in edges]
             matches = gdm_match(edges, gst if p.use_gdm else None)
         new = np.empty_like(st.genomes)

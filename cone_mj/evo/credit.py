@@ -26,7 +26,10 @@ def participation_credit(keys: np.ndarray, predators: np.ndarray, result, size: 
     flat, t, pred = keys.ravel(), t.ravel(), pred.ravel()
     count = np.bincount(flat, minlength=size).astype(float)
     with np.errstate(invalid="ignore", divide="ignore"):
-        fitness = np.bincount(flat, weights=np.asarray(result.fitness, dtype=float)[t, pred], minlength=size) / count
+        fitness = (
+            np.bincount(flat, weights=np.asarray(result.fitness, dtype=float)[t, pred], minlength=size)
+            / count
+        )
     labels = np.asarray(result.label_counts)[t, pred]  # (P, labels)
     label_counts = np.zeros((size, labels.shape[-1]), dtype=labels.dtype)
     np.add.at(label_counts, flat, labels)
@@ -34,12 +37,17 @@ def participation_credit(keys: np.ndarray, predators: np.ndarray, result, size: 
     def total(x):
         return np.bincount(flat, weights=np.asarray(x)[t, pred], minlength=size).astype(np.int64)
 
-    return {"fitness": fitness, "switches": total(result.switches), "possible": total(result.possible),
-            "label_counts": label_counts}
+    return {
+        "fitness": fitness,
+        "switches": total(result.switches),
+        "possible": total(result.possible),
+        "label_counts": label_counts,
+    }
 
 
 def assign_participations(state, credit: dict[str, np.ndarray]) -> None:
-    """A method state's fitness and behaviour summaries from `participation_credit` (label: the most counted)."""
+    """A method state's fitness and behaviour summaries from `participation_credit` (label: the most
+    counted)."""
     shape = state.fitness.shape
     state.fitness = credit["fitness"].reshape(shape)
     state.switches = credit["switches"].reshape(shape)

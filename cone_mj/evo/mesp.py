@@ -27,7 +27,8 @@ from cone_mj.evo.params import EvoParams
 
 @dataclasses.dataclass(frozen=True)
 class MESPParams(EvoParams):
-    """MESP settings: population_size is per population (Table 3: 100), split into hidden_units sub-populations."""
+    """MESP settings: population_size is per population (Table 3: 100), split into hidden_units
+    sub-populations."""
 
     neuron_subpopulations: ClassVar[bool] = True
     credit: str = "focal"  # focal (the paper's text) | participations (ESP's rule); cone_mj.evo.credit
@@ -37,7 +38,8 @@ class MESPParams(EvoParams):
         checks.choice("credit", self.credit, CREDIT)
 
     def population_for(self, scale: float = 1.0) -> int:
-        """Genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8; Table 3's
+        """Genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8; Table
+        3's
         100 per population would give MESP half of CONE's evaluations)."""
         return self._per_trials(self.budget(scale) / self.n_predators)
 
@@ -76,10 +78,14 @@ class MESP(Method):
     def _receive(self, phase, result):
         p = self.params
         n, u, m = p.n_predators, p.hidden_units, p.group_size
-        if p.credit == "participations":  # genotype (i, j, r) in every team whose neuron j of predator i it is
+        if (
+            p.credit == "participations"
+        ):  # genotype (i, j, r) in every team whose neuron j of predator i it is
             idx = np.concatenate(self._participants)  # (trials x T, n, u)
             keys = (np.arange(n)[:, None] * u + np.arange(u)[None, :]) * m + idx
-            return self._assign_participations(keys.reshape(len(idx), n * u), np.repeat(np.arange(n), u)[None])
+            return self._assign_participations(
+                keys.reshape(len(idx), n * u), np.repeat(np.arange(n), u)[None]
+            )
         t = np.arange(len(self._idx))
         pop, sub = t // (u * m), (t // m) % u
         self._assign((pop, sub, t % m), result, t, pop)
@@ -112,7 +118,7 @@ class MESP(Method):
 
     def _breed(self, summary):
         st, n, u = self.state, self.params.n_predators, self.params.hidden_units
-        st.genomes = np.stack([
-            np.stack([self._breed_subpopulation(i, j) for j in range(u)]) for i in range(n)
-        ])  # fmt: skip
+        st.genomes = np.stack(
+            [np.stack([self._breed_subpopulation(i, j) for j in range(u)]) for i in range(n)]
+        )
         return {}

@@ -39,8 +39,12 @@ class Method:
     def __init__(self, params: EvoParams | None = None, *, seed: int = 0, **overrides):
         refused = sorted(set(overrides) & set(self.Params.refused))
         if refused:
-            raise checks.CheckError(refused[0], overrides[refused[0]], self.Params.refused[refused[0]],
-                                    f"{refused[0]} is not allowed for {self.name}: {self.Params.refused[refused[0]]}")
+            raise checks.CheckError(
+                refused[0],
+                overrides[refused[0]],
+                self.Params.refused[refused[0]],
+                f"{refused[0]} is not allowed for {self.name}: {self.Params.refused[refused[0]]}",
+            )
         if params is None:
             params = self.Params(**overrides)
         elif overrides:
@@ -127,8 +131,10 @@ class Method:
 
     # -- the candidate team, scored the same way for every method ----------------------------
     def validation_request(self) -> EvalRequest | None:
-        """After every phase: the team this method considers fittest, once per validation lifetime (fixed seeds,
-        apart from the evolution's), or None when validation_lifetimes is 0 (the run keeps the generation's own score)."""
+        """After every phase: the team this method considers fittest, once per validation lifetime (fixed
+        seeds,
+        apart from the evolution's), or None when validation_lifetimes is 0 (the run keeps the generation's
+        own score)."""
         if not self._evaluated:
             raise RuntimeError("evaluate every batch of this generation (ask() until None) before validating")
         if not self.params.validation_lifetimes:
@@ -139,7 +145,8 @@ class Method:
         return EvalRequest("validation", self.state.generation, teams, seeds)
 
     def tell_validation(self, result) -> None:
-        """The candidate's validation result: its mean team fitness is the score the run's best team is chosen by."""
+        """The candidate's validation result: its mean team fitness is the score the run's best team is chosen
+        by."""
         if self._summary is None:
             raise RuntimeError("tell_validation() without a validation_request()")
         self._validation = float(np.mean(result.team_fitness))
@@ -148,11 +155,13 @@ class Method:
         self._validation_evaluations = len(np.asarray(result.team_fitness))
 
     def step(self, evaluate) -> dict:
-        """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; returns its record."""
+        """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; returns its
+        record."""
         return self.run_generation(lambda req: evaluate(req.teams, req.seeds))
 
     def run_generation(self, answer) -> dict:
-        """The generation loop: each `ask()` (and the validation) answered by `answer(request)`, then advance()."""
+        """The generation loop: each `ask()` (and the validation) answered by `answer(request)`, then
+        advance()."""
         while (req := self.ask()) is not None:
             self.tell(answer(req))
         if (req := self.validation_request()) is not None:
@@ -194,7 +203,9 @@ class Method:
             "total_evaluations": st.total_evaluations,
             "iterations": self._iterations,
             "eval_seconds": self._eval_seconds,
-            "evals_per_second": self._evaluations / self._eval_seconds if self._eval_seconds > 0 else float("nan"),
+            "evals_per_second": self._evaluations / self._eval_seconds
+            if self._eval_seconds > 0
+            else float("nan"),
         }
         record.update(extra)
         st.generation += 1
@@ -208,20 +219,33 @@ class Method:
         genomes = rng.uniform(p.init_low, p.init_high, size=shape)
         team = np.zeros((p.n_predators, p.controller_genes))
         return self._make_state(
-            generation=0, rng=rng, genomes=genomes, fitness=np.full(shape[:-1], np.nan),
-            switches=np.zeros(shape[:-1], np.int64), possible=np.zeros(shape[:-1], np.int64),
-            label=np.zeros(shape[:-1], np.int64), labels=(), total_evaluations=0,
-            best_team=team, best_fitness=None, run_best_team=team.copy(), run_best_fitness=None,
-            run_best_generation=-1, fitness_history=np.zeros((0, self.n_populations)),
+            generation=0,
+            rng=rng,
+            genomes=genomes,
+            fitness=np.full(shape[:-1], np.nan),
+            switches=np.zeros(shape[:-1], np.int64),
+            possible=np.zeros(shape[:-1], np.int64),
+            label=np.zeros(shape[:-1], np.int64),
+            labels=(),
+            total_evaluations=0,
+            best_team=team,
+            best_fitness=None,
+            run_best_team=team.copy(),
+            run_best_fitness=None,
+            run_best_generation=-1,
+            fitness_history=np.zeros((0, self.n_populations)),
             s_history=np.zeros((0, self.n_populations)),
-        )  # fmt: skip
+        )
 
     def _make_state(self, **fields) -> State:
         return State(**fields)
 
     def _reset_generation(self) -> None:
         self._phase, self._pending, self._evaluated = 0, None, False
-        self._participants, self._phase0_result = [], None  # phase 0's team indices (one per trial), its result
+        self._participants, self._phase0_result = (
+            [],
+            None,
+        )  # phase 0's team indices (one per trial), its result
         self._summary = self._validation = self._validation_capture = None
         self._validation_evaluations = 0
         self._evaluations = self._iterations = 0
@@ -238,9 +262,11 @@ class Method:
 
     def _assign_participations(self, keys: np.ndarray, predators: np.ndarray) -> None:
         """credit=participations: each genotype takes the mean over every phase-0 team it took part in (keys
-        (T, k) flat genotype indices over every trial; predators: the predator each plays); cone_mj.evo.credit."""
-        assign_participations(self.state, participation_credit(keys, predators, self._phase0_result,
-                                                               self.state.fitness.size))
+        (T, k) flat genotype indices over every trial; predators: the predator each plays);
+        cone_mj.evo.credit."""
+        assign_participations(
+            self.state, participation_credit(keys, predators, self._phase0_result, self.state.fitness.size)
+        )
 
     def _genotype_spec(self, index: tuple) -> tuple[float, int]:
         """(S, label index) of the evaluation that set the fitness of the genotype at `index`."""
@@ -255,9 +281,15 @@ class Method:
         """A (sub-)population's next generation: the kept elite (if keep_elite) then mutated children."""
         p = self.params
         children = burst_mutate(
-            self.state.rng, children, p.mutation_p, p.mutation_scale, p.mutation_bound, p.mutation_beyond,
-            p.gene_low, p.gene_high,
-        )  # fmt: skip
+            self.state.rng,
+            children,
+            p.mutation_p,
+            p.mutation_scale,
+            p.mutation_bound,
+            p.mutation_beyond,
+            p.gene_low,
+            p.gene_high,
+        )
         if not p.keep_elite:
             return children
         return np.concatenate([genomes[rank(fitness)[: p.n_elite]], children])
@@ -273,8 +305,12 @@ class Method:
         """The state as numpy arrays and JSON-able scalars (Generator state as JSON text)."""
         if self._phase != 0 or self._pending is not None:
             raise RuntimeError("state_dict() is only available between generations (after advance())")
-        return {"method": self.name, "seed": self.seed, "params": dataclasses.asdict(self.params),
-                **state_fields(self.state)}
+        return {
+            "method": self.name,
+            "seed": self.seed,
+            "params": dataclasses.asdict(self.params),
+            **state_fields(self.state),
+        }
 
     def load_state_dict(self, d: dict[str, Any]) -> None:
         """Restore a `state_dict()` of the same method with the same parameters."""

@@ -14,7 +14,12 @@ from cone_mj.evo.specialization import check_bst
 
 TOTAL_GENOTYPES = 600  # Table 3: "Total number of genotypes 600"
 # states saved before these fields had these values (each applies to the methods whose Params have it)
-_FIELD_DEFAULTS = {"hidden_units": N_HIDDEN, "neuron_genes": NEURON_GENES, "credit": "focal", "gdm": "pairwise"}
+_FIELD_DEFAULTS = {
+    "hidden_units": N_HIDDEN,
+    "neuron_genes": NEURON_GENES,
+    "credit": "focal",
+    "gdm": "pairwise",
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,7 +52,8 @@ class EvoParams:
     shared_starts: bool = False
     hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
     neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
-    # evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1; ESP uses ~10);
+    # evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1; ESP uses
+    # ~10);
     # counted in the budget: the default population sizes shrink by this factor
     trials: int = 1
     # beyond the paper (which leaves it open): every generation the method's fittest team is scored as a team
@@ -67,7 +73,8 @@ class EvoParams:
             unit = "neuron" if self.neuron_subpopulations else "controller (hidden_units x neuron_genes)"
             raise ValueError(
                 f"hidden_units={self.hidden_units}, neuron_genes={self.neuron_genes} is not allowed for "
-                f"{self.method or type(self).__name__}: a {unit} genotype needs >= 2 genes for one-point crossover"
+                f"{self.method or type(self).__name__}: a {unit} genotype needs >= 2 genes for one-point "
+                "crossover"
             )
         checks.real("elite_fraction", self.elite_fraction, 0.0, 1.0, open_low=True)
         checks.integer("trials", self.trials, 1, 1000)
@@ -88,7 +95,8 @@ class EvoParams:
             )
         if not self.gene_low <= self.init_low <= self.init_high <= self.gene_high:
             raise ValueError(
-                f"init range [{self.init_low!r}, {self.init_high!r}] is not allowed: it must be ordered and lie "
+                f"init range [{self.init_low!r}, {self.init_high!r}] is not allowed: it must be ordered and "
+                "lie "
                 f"inside the gene range [{self.gene_low!r}, {self.gene_high!r}]"
             )
         check_bst(self.bst)
@@ -103,13 +111,17 @@ class EvoParams:
         u, f = self.hidden_units, self.elite_fraction
         groups = max(TOTAL_GENOTYPES // self.n_predators, u) // u
         if f * groups < 1:  # not even the paper's sub-population keeps an elite
-            raise checks.CheckError("elite_fraction", f,
-                                    f"it keeps no genotype of a sub-population of {groups}; it must be >= 1/{groups}")
+            raise checks.CheckError(
+                "elite_fraction",
+                f,
+                f"it keeps no genotype of a sub-population of {groups}; it must be >= 1/{groups}",
+            )
         groups = int(round(groups * scale))
         return u * max(groups, math.ceil(1.0 / f - 1e-9))
 
     def budget(self, scale: float = 1.0) -> int:
-        """Evaluations per generation of every method: CONE's, its populations' genotypes plus its elite teams."""
+        """Evaluations per generation of every method: CONE's, its populations' genotypes plus its elite
+        teams."""
         size = self.reference_population(scale)
         return self.n_predators * size + n_elite(size // self.hidden_units, self.elite_fraction)
 
@@ -119,7 +131,8 @@ class EvoParams:
         return self._per_trials(self.reference_population(scale))
 
     def _per_trials(self, size: int) -> int:
-        """`size` genotypes shared by `trials` evaluations each, in whole sub-populations, at least the elite."""
+        """`size` genotypes shared by `trials` evaluations each, in whole sub-populations, at least the
+        elite."""
         unit = self.subpopulations
         groups = int(round(size / (self.trials * unit)))
         return unit * max(groups, math.ceil(1.0 / self.elite_fraction - 1e-9))

@@ -1,5 +1,7 @@
-"""The method registry, the only list of method names: every `Method` subclass with a `name` in cone_mj.evo, then
-those of the installed packages' `cone_mj.methods` entry points, each with its `variants` (CONE-1..4: CONE with
+"""The method registry, the only list of method names: every `Method` subclass with a `name` in cone_mj.evo,
+then
+those of the installed packages' `cone_mj.methods` entry points, each with its `variants` (CONE-1..4: CONE
+with
 fixed parameters). A new method is its module (and an entry point, outside cone_mj); docs/extending.md."""
 
 from __future__ import annotations
@@ -33,7 +35,11 @@ class MethodEntry:
     def summary(self) -> str:
         """First line of the class docstring (and what the variant switches off)."""
         doc = (self.cls.__doc__ or self.name).strip().splitlines()[0]
-        return doc if not self.fixed else f"{self.cls.name} with {', '.join(f'{k}={v}' for k, v in self.fixed.items())}"
+        return (
+            doc
+            if not self.fixed
+            else f"{self.cls.name} with {', '.join(f'{k}={v}' for k, v in self.fixed.items())}"
+        )
 
 
 def _subclasses(cls):
@@ -47,7 +53,8 @@ _log = logging.getLogger(__name__)
 
 
 def _builtin() -> list[type[Method]]:
-    """The named Method subclasses of cone_mj.evo (every module of the package is imported once to find them)."""
+    """The named Method subclasses of cone_mj.evo (every module of the package is imported once to find
+    them)."""
     package = importlib.import_module("cone_mj.evo")
     for info in pkgutil.iter_modules(package.__path__):
         importlib.import_module(f"cone_mj.evo.{info.name}")
@@ -60,15 +67,20 @@ def _outside() -> list[tuple[str, list[type[Method]]]]:
     found = []
     for where, obj in plugins.entry_points(ENTRY_POINTS, _log):
         if inspect.ismodule(obj):
-            classes = [c for c in vars(obj).values() if inspect.isclass(c) and issubclass(c, Method) and c.name
-                       and c.__module__ == obj.__name__]
+            classes = [
+                c
+                for c in vars(obj).values()
+                if inspect.isclass(c) and issubclass(c, Method) and c.name and c.__module__ == obj.__name__
+            ]
         elif inspect.isclass(obj) and issubclass(obj, Method) and obj.name:
             classes = [obj]
         else:
             classes = []
         if not classes:
-            _log.warning("%s is skipped: it names neither a Method subclass with a name nor a module defining one",
-                         where)
+            _log.warning(
+                "%s is skipped: it names neither a Method subclass with a name nor a module defining one",
+                where,
+            )
             continue
         found.append((where, classes))
     return found
@@ -80,12 +92,15 @@ def _entries(cls: type[Method]) -> list[MethodEntry]:
 
 @cache
 def methods() -> dict[str, MethodEntry]:
-    """name -> MethodEntry: the built-in methods in the paper's order, then the entry points' in (order, name)."""
+    """name -> MethodEntry: the built-in methods in the paper's order, then the entry points' in (order,
+    name)."""
     out: dict[str, MethodEntry] = {}
     for cls in sorted(_builtin(), key=lambda c: (c.order, c.name)):
         for entry in _entries(cls):
             if entry.name in out:
-                raise RuntimeError(f"method name {entry.name!r} is registered twice ({out[entry.name].cls} and {cls})")
+                raise RuntimeError(
+                    f"method name {entry.name!r} is registered twice ({out[entry.name].cls} and {cls})"
+                )
             out[entry.name] = entry
     outside = [(where, cls) for where, classes in _outside() for cls in classes]
     for where, cls in sorted(outside, key=lambda wc: (wc[1].order, wc[1].name)):
@@ -97,8 +112,13 @@ def methods() -> dict[str, MethodEntry]:
         clash = [e.name for e in entries if e.name in out and out[e.name].cls is not cls]
         if clash:
             owner = out[clash[0]].cls
-            _log.warning("%s is skipped: method name %r is taken by %s.%s", where, clash[0], owner.__module__,
-                         owner.__qualname__)
+            _log.warning(
+                "%s is skipped: method name %r is taken by %s.%s",
+                where,
+                clash[0],
+                owner.__module__,
+                owner.__qualname__,
+            )
             continue
         out.update((e.name, e) for e in entries)
     return out
@@ -113,7 +133,9 @@ def get(name: str) -> MethodEntry:
     key = str(name).lower()
     if key not in methods():
         allowed = ", ".join(methods())
-        raise checks.CheckError("method", name, f"choose one of {allowed}", f"unknown method {name!r}; allowed: {allowed}")
+        raise checks.CheckError(
+            "method", name, f"choose one of {allowed}", f"unknown method {name!r}; allowed: {allowed}"
+        )
     return methods()[key]
 
 

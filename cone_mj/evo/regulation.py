@@ -49,7 +49,8 @@ def subpopulation_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def centroid_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The other reading of the paper's average weight difference: the mean absolute gene difference between
     the two sub-populations' mean (elite) genotypes; 0 for two copies of one sub-population and near 0 for
-    sub-populations drawn from one distribution, growing as they diverge. Shapes as `subpopulation_distance`."""
+    sub-populations drawn from one distribution, growing as they diverge. Shapes as
+    `subpopulation_distance`."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     return np.abs(a.mean(axis=-2) - b.mean(axis=-2)).mean(axis=-1)
 
@@ -57,7 +58,9 @@ def centroid_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 GDM = {"pairwise": subpopulation_distance, "centroid": centroid_distance}  # CONEParams.gdm -> distance
 
 
-def candidate_distances(elites: np.ndarray, pop_pairs, gdm: str = "pairwise") -> list[tuple[float, int, int, int, int]]:
+def candidate_distances(
+    elites: np.ndarray, pop_pairs, gdm: str = "pairwise"
+) -> list[tuple[float, int, int, int, int]]:
     """(distance, i, a, j, b) of every sub-population pair (i, a) x (j, b) of the candidate population pairs,
     by the genotype distance `gdm` (a key of GDM)."""
     distance, edges = GDM[gdm], []

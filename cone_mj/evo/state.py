@@ -56,16 +56,20 @@ class PooledResult:
 
 def pool_trials(result, trials: int) -> PooledResult:
     """Fold a batch of `trials` x T teams (trial-major) into T: what each genotype earned over its trials."""
+
     def fold(x, how):
         x = np.asarray(x)
         return how(x.reshape((trials, len(x) // trials) + x.shape[1:]), axis=0)
 
     return PooledResult(
-        fitness=fold(result.fitness, np.mean), team_fitness=fold(result.team_fitness, np.mean),
-        switches=fold(result.switches, np.sum), possible=fold(result.possible, np.sum),
-        label_counts=fold(result.label_counts, np.sum), labels=tuple(result.labels),
+        fitness=fold(result.fitness, np.mean),
+        team_fitness=fold(result.team_fitness, np.mean),
+        switches=fold(result.switches, np.sum),
+        possible=fold(result.possible, np.sum),
+        label_counts=fold(result.label_counts, np.sum),
+        labels=tuple(result.labels),
         iterations=int(result.iterations),
-    )  # fmt: skip
+    )
 
 
 def state_fields(state: State) -> dict:

@@ -51,7 +51,8 @@ def train(
     n = getattr(evaluator, "n_predators", method.params.n_predators)
     if n != method.params.n_predators:
         raise ValueError(
-            f"evaluator has n_predators={n} but the method was built for n_predators={method.params.n_predators}"
+            f"evaluator has n_predators={n} but the method was built for "
+            f"n_predators={method.params.n_predators}"
         )
     history = []
     for _ in range(generations):

@@ -76,7 +76,8 @@ class Command:
         return next((w for w in inside if w.startswith("-")), None)
 
     def flags_first(self) -> list[str]:
-        """The same words, the flags first (each with the words after it that are not overrides: its value)."""
+        """The same words, the flags first (each with the words after it that are not overrides: its
+        value)."""
         flags, overrides, of_flag = [], [], False
         for w in self.words:
             of_flag = w.startswith("-") or (of_flag and w not in self.overrides)

@@ -50,7 +50,8 @@ def selectors_text(indent: int = 2) -> str:
 
 
 def ordered(group: str, options) -> list[str]:
-    """Options as listed: the registered ones in registry order, then the others (e.g. --config-dir's) sorted."""
+    """Options as listed: the registered ones in registry order, then the others (e.g. --config-dir's)
+    sorted."""
     known = group_options(group)
     options = list(options)
     return [o for o in known if o in options] + sorted(o for o in options if o not in known)

@@ -21,7 +21,8 @@ from cone_mj.rundir.files import MULTIRUN
 
 
 def plan_job(config) -> Plan:
-    """Plan one job; any failure is a ConfigError (one line), never an exception Hydra would only warn about."""
+    """Plan one job; any failure is a ConfigError (one line), never an exception Hydra would only warn
+    about."""
     try:
         return plan(config)
     except ConfigError:
@@ -32,7 +33,8 @@ def plan_job(config) -> Plan:
 
 @dataclass
 class Ticket:
-    """What the callback hands a job: its Plan (None: plan it now), the sweep directory it reserved and the parents
+    """What the callback hands a job: its Plan (None: plan it now), the sweep directory it reserved and the
+    parents
     it created, all removed again when no run starts in them."""
 
     plan: Plan | None = None
@@ -42,14 +44,20 @@ class Ticket:
     def clean(self, run_dir: Path) -> None:
         rundir.remove_if_empty_run(run_dir)
         sweep = self.sweep
-        if sweep is not None and sweep.is_dir() and {q.name for q in sweep.iterdir()} <= {MULTIRUN, rundir.LOCK}:
+        if (
+            sweep is not None
+            and sweep.is_dir()
+            and {q.name for q in sweep.iterdir()} <= {MULTIRUN, rundir.LOCK}
+        ):
             shutil.rmtree(sweep)
         rundir.remove_empty(list(self.created))
 
 
 class Job:
-    """The task function (a callable, so the callback can hand it the job's Ticket); returns the run's best fitness
-    (for sweepers). In a sweep, a job whose directory holds a run continues it (the callback admits only a fresh
+    """The task function (a callable, so the callback can hand it the job's Ticket); returns the run's best
+    fitness
+    (for sweepers). In a sweep, a job whose directory holds a run continues it (the callback admits only a
+    fresh
     sweep directory or the same sweep again) or, when complete, is skipped."""
 
     def __init__(self) -> None:
@@ -71,8 +79,10 @@ class Job:
         try:
             p = ticket.plan if ticket.plan is not None else plan_job(cfg)
             if rundir.holds_run(run_dir) and not sweep:
-                raise ConfigError(f"run directory {run_dir} already holds a run; continue it with "
-                                  f"{stopping.resume_command(run_dir)}")  # fmt: skip
+                raise ConfigError(
+                    f"run directory {run_dir} already holds a run; continue it with "
+                    f"{stopping.resume_command(run_dir)}"
+                )
             done = sweeps.job_done(run_dir, p.render) if resume else None
             if done is not None:
                 print(f"{PROG}: job {hc.job.num}: complete, skipped ({run_dir})", flush=True)
@@ -92,7 +102,9 @@ class Job:
             if not resume:
                 ticket.clean(run_dir)
             raise SystemExit(report(str(e), 1)) from None
-        except ValueError as e:  # a damaged or foreign run in a continued sweep's job directory: kept as it is
+        except (
+            ValueError
+        ) as e:  # a damaged or foreign run in a continued sweep's job directory: kept as it is
             raise SystemExit(report(str(e))) from None
         except KeyboardInterrupt as e:
             raise stopping.Stopped(_stopped(e, run_dir, hc, ticket)) from None
@@ -101,7 +113,8 @@ class Job:
 
 
 def _stopped(e: KeyboardInterrupt, run_dir: Path, hc, ticket: Ticket) -> int:
-    """Print how an interrupted job continues (its sweep, or its run) and return the exit code; a run that wrote
+    """Print how an interrupted job continues (its sweep, or its run) and return the exit code; a run that
+    wrote
     nothing yet leaves no directory."""
     if str(hc.mode) == "RunMode.MULTIRUN":
         line = stopping.continue_line(e, hc.sweep.dir)

@@ -23,8 +23,9 @@ from cone_mj.tasks import get_task
 MAX_ITERATIONS = 10_000
 
 
-def play(team_type: int = 2, seed: int = 0, prey: str = "braitenberg", runs: str | Path = "runs",
-         **overrides) -> tuple[Path, float]:
+def play(
+    team_type: int = 2, seed: int = 0, prey: str = "braitenberg", runs: str | Path = "runs", **overrides
+) -> tuple[Path, float]:
     """One epoch of team type `team_type` with heuristic predators; returns (run dir, team fitness)."""
     task = get_task("pursuit", team_type=team_type, **overrides)  # validates before anything is written
     seed = checks.seed("seed", seed)
@@ -50,15 +51,28 @@ def _write(out: Path, task, ev, res, team_type: int, seed: int, prey: str, fitne
 
     title = f"team type {team_type}, heuristic predators vs {prey} prey, seed {seed}: fitness {fitness:g}"
     save_top_view(ev.world, tr["qpos"][-1], out / "top.png", trails=tr["pose"][..., :2], title=title)
-    summary = {"task": task.name, "seed": seed, "prey": prey, "team_fitness": fitness,
-               "iterations": task.iterations, "arena_side": task.world.arena_side,
-               "captured_iterations": int(res.capture[0])}
+    summary = {
+        "task": task.name,
+        "seed": seed,
+        "prey": prey,
+        "team_fitness": fitness,
+        "iterations": task.iterations,
+        "arena_side": task.world.arena_side,
+        "captured_iterations": int(res.capture[0]),
+    }
     (out / rundir.SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
 
 
-def play_team(run_dir: str | Path, video: str | Path | None = None, epochs: int | None = None,
-              seed: int | None = None, iterations: int | None = None, runs: str | Path = "runs") -> tuple[Path, dict]:
-    """Replay a run's best team to an MP4 and PNG (default runs/<time>_play_<run>/capture.mp4); (mp4, summary)."""
+def play_team(
+    run_dir: str | Path,
+    video: str | Path | None = None,
+    epochs: int | None = None,
+    seed: int | None = None,
+    iterations: int | None = None,
+    runs: str | Path = "runs",
+) -> tuple[Path, dict]:
+    """Replay a run's best team to an MP4 and PNG (default runs/<time>_play_<run>/capture.mp4); (mp4,
+    summary)."""
     from cone_mj.analysis.video import load_best_team, render_capture
 
     load_best_team(run_dir)  # a bad run directory or team: one line before anything is written
@@ -87,37 +101,61 @@ def play_team(run_dir: str | Path, video: str | Path | None = None, epochs: int 
 
 def main(argv=None) -> int:
     """Command line of `python -m cone_mj.play` (exit code 2 with one line on a bad option value)."""
-    parser = argparse.ArgumentParser(prog="python -m cone_mj.play", description=(
-        "Play one epoch of heuristic predators against a prey, print the team fitness and write "
-        "runs/<time>_play_.../ with trajectory.npz, top.png and summary.json; with --team RUN_DIR, replay that "
-        "run's best team in its own settings to an MP4 with the capture marked, and a PNG of the first capture."))
+    parser = argparse.ArgumentParser(
+        prog="python -m cone_mj.play",
+        description=(
+            "Play one epoch of heuristic predators against a prey, print the team fitness and write "
+            "runs/<time>_play_.../ with trajectory.npz, top.png and summary.json; with --team RUN_DIR, "
+            "replay that "
+            "run's best team in its own settings to an MP4 with the capture marked, and a PNG of the first "
+            "capture."
+        ),
+    )
     parser.add_argument("--team", metavar="RUN_DIR", help="replay the best team of this run directory")
-    parser.add_argument("--video", metavar="OUT.mp4", help="with --team: the MP4 to write (its PNG beside it); "
-                        "default runs/<time>_play_<run>/capture.mp4")
-    parser.add_argument("--epochs", type=int, help="with --team: epochs to replay, default the run's epochs per lifetime")
+    parser.add_argument(
+        "--video",
+        metavar="OUT.mp4",
+        help="with --team: the MP4 to write (its PNG beside it); default runs/<time>_play_<run>/capture.mp4",
+    )
+    parser.add_argument(
+        "--epochs", type=int, help="with --team: epochs to replay, default the run's epochs per lifetime"
+    )
     parser.add_argument("--team-type", type=int, help="team type 1-10 (paper Table 1), default 2")
-    parser.add_argument("--seed", type=int, help="epoch seed, default 0 (with --team: the run's first held-out lifetime)")
+    parser.add_argument(
+        "--seed", type=int, help="epoch seed, default 0 (with --team: the run's first held-out lifetime)"
+    )
     parser.add_argument("--prey", help="braitenberg (default), evolved, or an .npz file")
     parser.add_argument("--arena-side", type=float, help="arena side in m, default 1.0 (the paper: 10)")
-    parser.add_argument("--iterations", type=int, help="iterations in the epoch, default 1000 (with --team: the run's)")
+    parser.add_argument(
+        "--iterations", type=int, help="iterations in the epoch, default 1000 (with --team: the run's)"
+    )
     parser.add_argument("--runs", default="runs", help="parent folder of run directories, default runs/")
     args = parser.parse_args(argv)
     try:
         if args.team is not None:
             for flag in ("team_type", "prey", "arena_side"):
                 if getattr(args, flag) is not None:
-                    raise ValueError(f"--{flag.replace('_', '-')} is not allowed with --team: the run's config.yaml sets it")
-            mp4, summary = play_team(args.team, args.video, args.epochs, args.seed, args.iterations, args.runs)
+                    raise ValueError(
+                        f"--{flag.replace('_', '-')} is not allowed with --team: the run's config.yaml sets "
+                        "it"
+                    )
+            mp4, summary = play_team(
+                args.team, args.video, args.epochs, args.seed, args.iterations, args.runs
+            )
         else:
             for flag in ("video", "epochs"):
                 if getattr(args, flag) is not None:
                     raise ValueError(f"--{flag} is not allowed without --team RUN_DIR")
             if args.iterations is not None:
                 checks.integer("--iterations", args.iterations, 1, MAX_ITERATIONS)
-            out, fitness = play(team_type=2 if args.team_type is None else args.team_type,
-                                seed=0 if args.seed is None else args.seed, prey=args.prey or "braitenberg",
-                                runs=args.runs, arena_side=1.0 if args.arena_side is None else args.arena_side,
-                                iterations=1000 if args.iterations is None else args.iterations)
+            out, fitness = play(
+                team_type=2 if args.team_type is None else args.team_type,
+                seed=0 if args.seed is None else args.seed,
+                prey=args.prey or "braitenberg",
+                runs=args.runs,
+                arena_side=1.0 if args.arena_side is None else args.arena_side,
+                iterations=1000 if args.iterations is None else args.iterations,
+            )
     except ValueError as e:
         print(f"cone_mj.play: error: {e}", file=sys.stderr)
         return 2

@@ -1,4 +1,5 @@
-"""`resume=`: the path as any shell gives it, the overrides allowed beside it, the version check, and the run itself
+"""`resume=`: the path as any shell gives it, the overrides allowed beside it, the version check, and the run
+itself
 (its stop prints the one command that continues it, pasteable as printed)."""
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ ALLOW_VERSIONS = "allow_version_change"
 
 
 def path_of(value: str) -> Path:
-    """The directory `resume=<value>` names: the value as the shell gave it (spaces, quotes, non-ASCII), or, when no
+    """The directory `resume=<value>` names: the value as the shell gave it (spaces, quotes, non-ASCII), or,
+    when no
     such path exists and it is quoted as in Hydra's grammar ('...' or "..."), the quoted path."""
     if not value.strip():
         raise UsageError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")
@@ -34,7 +36,8 @@ def path_of(value: str) -> Path:
 
 
 def split(path: Path, others: list[str]) -> tuple[list[str], bool]:
-    """The overrides given beside resume= (only those that change no result) and whether other versions are allowed."""
+    """The overrides given beside resume= (only those that change no result) and whether other versions are
+    allowed."""
     allow = [o for o in others if o.partition("=")[0] == ALLOW_VERSIONS]
     others = [o for o in others if o not in allow]
     allowed = False
@@ -54,11 +57,13 @@ def split(path: Path, others: list[str]) -> tuple[list[str], bool]:
 
 
 def check_versions(path: Path, allowed: bool) -> None:
-    """Refuse (one line) to continue a run under another mujoco or numpy than it started with, unless allowed."""
+    """Refuse (one line) to continue a run under another mujoco or numpy than it started with, unless
+    allowed."""
     changed = rundir.version_changes(path, versions.NUMERIC)
     if changed and not allowed:
         raise UsageError(
-            f"{path} was started under other versions ({', '.join(changed)}): its remaining generations would "
+            f"{path} was started under other versions ({', '.join(changed)}): its remaining generations "
+            "would "
             f"differ from an uninterrupted run; install the run's versions (make setup installs the lock) or "
             f"give {ALLOW_VERSIONS}=true to continue anyway"
         )

@@ -37,7 +37,8 @@ class RunBusy(RunError):
 
 
 def make_pool(plan: Plan):
-    """Where the plan's evaluations run: its entry of the pool table (local processes, Ray actors, a Warp device)."""
+    """Where the plan's evaluations run: its entry of the pool table (local processes, Ray actors, a Warp
+    device)."""
     return POOLS[plan.pool].build(plan)
 
 
@@ -49,7 +50,9 @@ def _check_fresh(run_dir: Path) -> None:
         )
 
 
-def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out=None, progress: bool | None = None):
+def run_experiment(
+    plan: Plan, run_dir: str | Path, *, resume: bool = False, out=None, progress: bool | None = None
+):
     """Run (or, with resume=True, continue) the planned run in `run_dir`; return the summary dict.
 
     `out` receives the start line (default stdout); `progress` forces the progress bar on or off
@@ -69,10 +72,14 @@ def run_experiment(plan: Plan, run_dir: str | Path, *, resume: bool = False, out
     except OSError as e:  # a full disk, a read-only folder: every file keeps its last complete state
         where = e.filename or run_dir
         if not resume and rundir.only_hydra_files(run_dir):  # no run file was written: nothing to continue
-            raise RunError(f"cannot write {where}: {e.strerror or e}; nothing of the run was kept: fix that and "
-                           "start it again") from None  # fmt: skip
-        raise RunError(f"cannot write {where}: {e.strerror or e}; the run stopped at its last complete generation "
-                       f"(continue it with {stopping.resume_command(run_dir)} once that is fixed)") from None
+            raise RunError(
+                f"cannot write {where}: {e.strerror or e}; nothing of the run was kept: fix that and "
+                "start it again"
+            ) from None
+        raise RunError(
+            f"cannot write {where}: {e.strerror or e}; the run stopped at its last complete generation "
+            f"(continue it with {stopping.resume_command(run_dir)} once that is fixed)"
+        ) from None
 
 
 def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
@@ -80,27 +87,51 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     started = time.perf_counter()
     ck_dir = run_dir / rundir.CHECKPOINT
     method = plan.make_method()
-    runner: dict = {"generation": 0, "metrics_rows": 0, "columns": None, "last_row": "", "elapsed": 0.0,
-                    "segments": 0}  # fmt: skip
+    runner: dict = {
+        "generation": 0,
+        "metrics_rows": 0,
+        "columns": None,
+        "last_row": "",
+        "elapsed": 0.0,
+        "segments": 0,
+    }
     if resume:
         changed = rundir.version_changes(run_dir)
         if changed:
-            print(f"cone-mj: warning: {run_dir} was started with other versions ({', '.join(changed)}): the resumed "
-                  "generations may differ from those of an uninterrupted run", file=sys.stderr, flush=True)
+            print(
+                f"cone-mj: warning: {run_dir} was started with other versions ({', '.join(changed)}): the "
+                "resumed "
+                "generations may differ from those of an uninterrupted run",
+                file=sys.stderr,
+                flush=True,
+            )
         saved = rundir.read_config(run_dir)
         before = (saved.get("eval") or {}).get("pool", "local")
-        if (before == "warp") != (plan.pool == "warp"):  # local and ray run the same C MuJoCo; warp is float32
-            print(f"cone-mj: warning: {run_dir} ran on eval={before}, it continues on eval={plan.pool}: another "
-                  "physics engine (C MuJoCo or float32 MuJoCo Warp), so the resumed generations agree with an "
-                  "uninterrupted run statistically, not bit for bit", file=sys.stderr, flush=True)
+        if (before == "warp") != (
+            plan.pool == "warp"
+        ):  # local and ray run the same C MuJoCo; warp is float32
+            print(
+                f"cone-mj: warning: {run_dir} ran on eval={before}, it continues on eval={plan.pool}: "
+                "another "
+                "physics engine (C MuJoCo or float32 MuJoCo Warp), so the resumed generations agree with an "
+                "uninterrupted run statistically, not bit for bit",
+                file=sys.stderr,
+                flush=True,
+            )
         diff = checkpoint.first_difference({k: saved.get(k) for k in plan.fingerprint}, plan.fingerprint)
         if diff:
-            raise checkpoint.CheckpointError(f"run directory {run_dir}: config.yaml differs from the run's plan at {diff}")
+            raise checkpoint.CheckpointError(
+                f"run directory {run_dir}: config.yaml differs from the run's plan at {diff}"
+            )
         loaded = checkpoint.load(ck_dir)
         if loaded is not None:
             state, runner = loaded
             theirs = runner.get("fingerprint")
-            diff = checkpoint.first_difference(theirs, plan.fingerprint) if isinstance(theirs, dict) else "<missing>"
+            diff = (
+                checkpoint.first_difference(theirs, plan.fingerprint)
+                if isinstance(theirs, dict)
+                else "<missing>"
+            )
             if diff:
                 raise checkpoint.CheckpointError(
                     f"checkpoint {ck_dir} belongs to another run (its config differs at {diff})"
@@ -110,7 +141,9 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
             except (ValueError, KeyError, TypeError) as e:
                 raise checkpoint.CheckpointError(f"checkpoint {ck_dir} does not fit this run: {e}") from None
             if method.state.generation != runner.get("generation"):
-                raise checkpoint.CheckpointError(f"checkpoint {ck_dir} is damaged: generation counters disagree")
+                raise checkpoint.CheckpointError(
+                    f"checkpoint {ck_dir} is damaged: generation counters disagree"
+                )
         elif (run_dir / rundir.METRICS).exists() and len(metrics.read(run_dir / rundir.METRICS)) > 0:
             raise checkpoint.CheckpointError(
                 f"run directory {run_dir} is damaged: metrics.csv has generations but there is no checkpoint"
@@ -122,16 +155,18 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     metrics_file = None
     if runner["columns"] is not None:
         try:
-            metrics_file = metrics.MetricsFile.reopen(run_dir / rundir.METRICS, runner["columns"],
-                                                      runner["metrics_rows"], runner["last_row"])  # fmt: skip
+            metrics_file = metrics.MetricsFile.reopen(
+                run_dir / rundir.METRICS, runner["columns"], runner["metrics_rows"], runner["last_row"]
+            )
         except ValueError as e:
             raise checkpoint.CheckpointError(str(e)) from None
     prior_elapsed = float(runner.get("elapsed", 0.0))
     segments = int(runner.get("segments", 0)) + 1
     if plan.generations - done <= 0:
         print(f"cone-mj: {run_dir} already finished all {plan.generations} generations", file=out)
-        return loggers.start(plan.config, run_dir, True).finish(finish(plan, run_dir, method, prior_elapsed,
-                                                                       segments - 1))  # fmt: skip
+        return loggers.start(plan.config, run_dir, True).finish(
+            finish(plan, run_dir, method, prior_elapsed, segments - 1)
+        )
 
     try:  # before anything is written: a backend that cannot start leaves no run behind
         pool = make_pool(plan)
@@ -141,38 +176,80 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
-        if not resume or (done == 0 and not (run_dir / rundir.VERSIONS).exists()):  # stopped before it wrote them
+        if not resume or (
+            done == 0 and not (run_dir / rundir.VERSIONS).exists()
+        ):  # stopped before it wrote them
             rundir.write_versions(run_dir, POOLS[plan.pool].packages)
         logs = loggers.start(plan.config, run_dir, resume)  # after config.yaml: mirrors of the run's files
-        _train(plan, run_dir, method, pool, resume, runner, metrics_file, started, prior_elapsed, segments, out,
-               progress, logs)
+        _train(
+            plan,
+            run_dir,
+            method,
+            pool,
+            resume,
+            runner,
+            metrics_file,
+            started,
+            prior_elapsed,
+            segments,
+            out,
+            progress,
+            logs,
+        )
     except BaseException:
         logs.close(False)
         raise
     finally:
         pool.close()
-    return logs.finish(finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments))
+    return logs.finish(
+        finish(plan, run_dir, method, prior_elapsed + (time.perf_counter() - started), segments)
+    )
 
 
-def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, metrics_file, started: float,
-           prior_elapsed: float, segments: int, out, progress, logs) -> None:
+def _train(
+    plan: Plan,
+    run_dir: Path,
+    method,
+    pool,
+    resume: bool,
+    runner: dict,
+    metrics_file,
+    started: float,
+    prior_elapsed: float,
+    segments: int,
+    out,
+    progress,
+    logs,
+) -> None:
     """The generations left, each committed (checkpoint, metrics row, best team) as it ends."""
     ck_dir = run_dir / rundir.CHECKPOINT
     done, p = method.state.generation, method.params
     task_name = plan.task.name
     what = "resuming" if resume else "running"
+    prey = plan.config["prey"]["name"] if plan.config["prey"]["file"] is None else plan.config["prey"]["file"]
+    w = plan.task.approach_weight
+    approach = f"approach weight {w:g} ({plan.task.approach_rule}), " if w else ""
     print(
         f"cone-mj: {what} {plan.method} on {task_name} (protocol {plan.config['protocol']['name']}, "
-        f"{plan.config['prey']['name'] if plan.config['prey']['file'] is None else plan.config['prey']['file']} prey), "
+        f"{prey} prey), "
         f"{'idle exclusion on, ' if plan.task.idle_exclusion else ''}"
-        f"{f'approach weight {w:g} ({plan.task.approach_rule}), ' if (w := plan.task.approach_weight) else ''}"
-        f"{plan.task.world.physics} physics, seed {plan.seed}, population {p.population_size} x {p.n_predators}, "
-        f"{p.evaluations_per_generation} evaluations per generation, generations {done}-{plan.generations - 1}, "
-        f"eval={plan.pool}, " + (f"device={plan.device}" if plan.pool == "warp" else
-                                 f"workers={'auto' if plan.workers is None else plan.workers}"),
-        file=out, flush=True,
-    )  # fmt: skip
-    bar = Progress(plan.generations, done, enabled=progress, log=out)  # off a terminal: a line per generation in out
+        f"{approach}"
+        f"{plan.task.world.physics} physics, seed {plan.seed}, population {p.population_size} x "
+        f"{p.n_predators}, "
+        f"{p.evaluations_per_generation} evaluations per generation, generations "
+        f"{done}-{plan.generations - 1}, "
+        f"eval={plan.pool}, "
+        + (
+            f"device={plan.device}"
+            if plan.pool == "warp"
+            else f"workers={'auto' if plan.workers is None else plan.workers}"
+        ),
+        file=out,
+        flush=True,
+    )
+    bar = Progress(
+        plan.generations, done, enabled=progress, log=out
+    )  # off a terminal: a line per generation in out
     state = {"columns": runner["columns"], "metrics": metrics_file}
 
     def on_generation(record: dict, m) -> None:
@@ -183,11 +260,19 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
             state["columns"] = list(flat)
         line = metrics.format_row(flat, state["columns"])
         rows = (state["metrics"].rows if state["metrics"] is not None else 0) + 1
-        checkpoint.save(ck_dir, m.state_dict(), {
-            "generation": m.state.generation, "metrics_rows": rows, "columns": state["columns"],
-            "last_row": line, "elapsed": record["elapsed"], "segments": segments,
-            "fingerprint": plan.fingerprint,
-        })  # fmt: skip
+        checkpoint.save(
+            ck_dir,
+            m.state_dict(),
+            {
+                "generation": m.state.generation,
+                "metrics_rows": rows,
+                "columns": state["columns"],
+                "last_row": line,
+                "elapsed": record["elapsed"],
+                "segments": segments,
+                "fingerprint": plan.fingerprint,
+            },
+        )
         if state["metrics"] is None:
             state["metrics"] = metrics.MetricsFile.create(run_dir / rundir.METRICS, state["columns"])
         state["metrics"].append(line)
@@ -201,7 +286,10 @@ def _train(plan: Plan, run_dir: Path, method, pool, resume: bool, runner: dict, 
     try:
         train(method, pool, plan.generations - done, callback=on_generation)
     except RuntimeError as e:  # a worker died or raised: the last complete generation is kept
-        raise RunError(f"{error_line(e)}; the run stopped with {method.state.generation} of {plan.generations} generations done "
-                       f"(continue it with {stopping.resume_command(run_dir)})") from e
+        raise RunError(
+            f"{error_line(e)}; the run stopped with {method.state.generation} of {plan.generations} "
+            "generations done "
+            f"(continue it with {stopping.resume_command(run_dir)})"
+        ) from e
     finally:
         bar.close()

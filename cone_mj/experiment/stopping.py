@@ -10,13 +10,15 @@ from cone_mj.experiment.errors import PROG
 
 
 class Terminated(KeyboardInterrupt):
-    """SIGTERM (`kill`, a scheduler's stop) taken as Ctrl-C: the run stops as it would and says how to resume."""
+    """SIGTERM (`kill`, a scheduler's stop) taken as Ctrl-C: the run stops as it would and says how to
+    resume."""
 
     code = 128 + signal.SIGTERM
 
 
 class Stopped(SystemExit):
-    """A job stopped by SIGINT or SIGTERM, its line printed: what it wrote is kept (a sweep continues from it)."""
+    """A job stopped by SIGINT or SIGTERM, its line printed: what it wrote is kept (a sweep continues from
+    it)."""
 
 
 def on_sigterm(signum, frame):
@@ -32,12 +34,14 @@ def code(e: BaseException) -> int:
 
 
 def resume_command(path) -> str:
-    """`cone-mj resume=<path>`, quoted for a POSIX shell when the path needs it (spaces, quotes, non-ASCII)."""
+    """`cone-mj resume=<path>`, quoted for a POSIX shell when the path needs it (spaces, quotes,
+    non-ASCII)."""
     return f"{PROG} {shlex.quote(f'resume={path}')}"
 
 
 def continue_line(e: BaseException, path) -> str:
-    """The line an interrupted run or sweep ends with: what stopped it and the one command that continues it."""
+    """The line an interrupted run or sweep ends with: what stopped it and the one command that continues
+    it."""
     return f"{PROG}: {word(e)}; continue with: {resume_command(path)}"
 
 

@@ -19,7 +19,8 @@ from cone_mj.rundir import best_team, metrics
 
 
 def heldout_test(plan: Plan, method) -> dict | None:
-    """The run's best team on TEST_LIFETIMES held-out lifetimes (in this process): fitness and capture fitness."""
+    """The run's best team on TEST_LIFETIMES held-out lifetimes (in this process): fitness and capture
+    fitness."""
     st = method.state
     if st.run_best_fitness is None:
         return None
@@ -65,7 +66,8 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         # the run's best team: the generation's candidate with the best score on the validation lifetimes
         "best_fitness": None if st.run_best_fitness is None else float(st.run_best_fitness),
         "best_generation": int(st.run_best_generation),
-        "best_chosen_by": f"validation on {p.validation_lifetimes} lifetimes" if p.validation_lifetimes
+        "best_chosen_by": f"validation on {p.validation_lifetimes} lifetimes"
+        if p.validation_lifetimes
         else "the generation's own score",
         "first_best_fitness": best[0] if best else None,
         "last_best_fitness": best[-1] if best else None,
@@ -81,7 +83,14 @@ def finish(plan: Plan, run_dir: Path, method, elapsed: float, segments: int) -> 
         "segments": int(segments),
         "run_dir": str(run_dir),
         "versions": versions.recorded(POOLS[plan.pool].packages),
-        "files": [rundir.CONFIG, rundir.VERSIONS, rundir.METRICS, rundir.BEST_TEAM, rundir.SUMMARY, rundir.CHECKPOINT + "/"],
+        "files": [
+            rundir.CONFIG,
+            rundir.VERSIONS,
+            rundir.METRICS,
+            rundir.BEST_TEAM,
+            rundir.SUMMARY,
+            rundir.CHECKPOINT + "/",
+        ],
         "render": None,  # render=false, or not drawn yet
     }
     _write_summary(run_dir, summary)
@@ -109,14 +118,16 @@ def format_summary(summary: dict) -> str:
     if summary["best_fitness"] is not None:
         lines.append(
             f"best fitness {summary['best_fitness']:.4g} (generation {summary['best_generation']}); "
-            f"generation best: first {summary['first_best_fitness']:.4g}, last {summary['last_best_fitness']:.4g}"
+            f"generation best: first {summary['first_best_fitness']:.4g}, last "
+            f"{summary['last_best_fitness']:.4g}"
         )
     test = summary.get("test")
     if test is not None:
         lines.append(
             f"best team on {test['lifetimes']} held-out lifetimes: fitness {test['fitness']:.4g}, "
             f"capture fitness (iterations immobilized, the paper's) {test['capture_fitness']:.4g} "
-            f"+- {test['capture_fitness_sd']:.3g}, captures in {test['lifetimes_with_capture']}/{test['lifetimes']}"
+            f"+- {test['capture_fitness_sd']:.3g}, captures in "
+            f"{test['lifetimes_with_capture']}/{test['lifetimes']}"
         )
     line = run_figures.figures_line(summary, TEST_LIFETIMES)
     if line:

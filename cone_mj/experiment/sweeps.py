@@ -1,5 +1,7 @@
-"""A sweep's jobs as the basic sweeper runs them, and continuing a sweep in its directory: the same sweep run again
-into its hydra.sweep.dir skips its complete jobs and resumes its partial one; `cone-mj resume=<sweep dir>` is that
+"""A sweep's jobs as the basic sweeper runs them, and continuing a sweep in its directory: the same sweep run
+again
+into its hydra.sweep.dir skips its complete jobs and resumes its partial one; `cone-mj resume=<sweep dir>` is
+that
 command (multirun.yaml holds the sweep's overrides)."""
 
 from __future__ import annotations
@@ -12,7 +14,12 @@ from pathlib import Path
 from cone_mj import rundir
 from cone_mj.rundir.files import MULTIRUN
 
-FREE_KEYS = ("workers", "eval", "render", "logger")  # change no result: a continued sweep may give them other values
+FREE_KEYS = (
+    "workers",
+    "eval",
+    "render",
+    "logger",
+)  # change no result: a continued sweep may give them other values
 
 
 def _key(override: str) -> str:
@@ -20,7 +27,8 @@ def _key(override: str) -> str:
 
 
 def job_overrides(config) -> list[str]:
-    """The sweep as the sweeper sees it: hydra.sweeper.params (e.g. an experiment preset's axes), each replaced
+    """The sweep as the sweeper sees it: hydra.sweeper.params (e.g. an experiment preset's axes), each
+    replaced
     by the command line's override of the same key, then the command line's others."""
     given = [str(o) for o in config.hydra.overrides.task]
     keys = {_key(o) for o in given}
@@ -47,7 +55,8 @@ def sweep_jobs(overrides: list[str]) -> list[list[str]] | None:
 
 
 def job_key(overrides) -> tuple[str, ...]:
-    """A job's overrides in one canonical form (key=value, sorted): the same job however a sweeper spelled it."""
+    """A job's overrides in one canonical form (key=value, sorted): the same job however a sweeper spelled
+    it."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
     parsed = OverridesParser.create().parse_overrides([str(o) for o in overrides])
@@ -55,7 +64,8 @@ def job_key(overrides) -> tuple[str, ...]:
 
 
 def _result_jobs(config) -> tuple[list[tuple[str, ...]], str]:
-    """A sweep's jobs in order, without the overrides that change no result, and its job directories' pattern."""
+    """A sweep's jobs in order, without the overrides that change no result, and its job directories'
+    pattern."""
     from omegaconf import OmegaConf
 
     overrides = job_overrides(config)
@@ -65,7 +75,8 @@ def _result_jobs(config) -> tuple[list[tuple[str, ...]], str]:
 
 
 def saved(sweep_dir: str | Path):
-    """The config a sweep was started with (its multirun.yaml); ValueError (one line) when it is missing or damaged."""
+    """The config a sweep was started with (its multirun.yaml); ValueError (one line) when it is missing or
+    damaged."""
     from omegaconf import OmegaConf
 
     path = Path(sweep_dir) / MULTIRUN
@@ -73,13 +84,16 @@ def saved(sweep_dir: str | Path):
         config = OmegaConf.load(path)
         config.hydra.overrides.task, config.hydra.overrides.hydra  # noqa: B018 (both must be there)
     except Exception as e:
-        raise ValueError(f"{path} is not a sweep's record ({type(e).__name__}): continue its jobs one by one "
-                         "with resume=<job dir>") from None  # fmt: skip
+        raise ValueError(
+            f"{path} is not a sweep's record ({type(e).__name__}): continue its jobs one by one "
+            "with resume=<job dir>"
+        ) from None
     return config
 
 
 def same_sweep(sweep_dir: str | Path, config) -> bool:
-    """True when `sweep_dir` holds a sweep of the same jobs in the same order (so the same job directories)."""
+    """True when `sweep_dir` holds a sweep of the same jobs in the same order (so the same job
+    directories)."""
     if not is_sweep_dir(sweep_dir):
         return False
     try:
@@ -94,25 +108,33 @@ def is_sweep_dir(path: str | Path) -> bool:
 
 
 def hydra_quote(value) -> str:
-    """`value` as one quoted string of Hydra's override grammar (any path: spaces, quotes, non-ASCII, `${`)."""
+    """`value` as one quoted string of Hydra's override grammar (any path: spaces, quotes, non-ASCII,
+    `${`)."""
     text = re.sub(r"(\\*)'", lambda m: m.group(1) * 2 + "\\'", str(value))
     text = re.sub(r"(\\+)$", lambda m: m.group(1) * 2, text)
     return "'" + text.replace("${", "\\${") + "'"
 
 
 def continue_argv(sweep_dir: str | Path, others: list[str]) -> list[str]:
-    """The command line (without the program) that continues the sweep in `sweep_dir`: its own overrides, those of
+    """The command line (without the program) that continues the sweep in `sweep_dir`: its own overrides,
+    those of
     `others` (workers=, eval=, render=, logger=) replacing theirs, into the same directory."""
     config = saved(sweep_dir)
     bad = [o for o in others if _key(o).split(".")[0] not in FREE_KEYS]
     if bad:
-        raise ValueError(f"{bad[0]} is not allowed with resume= of a sweep: its jobs keep their config; only "
-                         "workers=, eval=, render= and logger= may be given")  # fmt: skip
+        raise ValueError(
+            f"{bad[0]} is not allowed with resume= of a sweep: its jobs keep their config; only "
+            "workers=, eval=, render= and logger= may be given"
+        )
     replaced = {_key(o).split(".")[0] for o in others}
     hydra = [str(o) for o in config.hydra.overrides.hydra if _key(o) not in ("hydra.sweep.dir", "hydra.mode")]
     task = [str(o) for o in config.hydra.overrides.task if _key(o).split(".")[0] not in replaced]
-    dirs = [arg for s in config.hydra.runtime.get("config_sources") or [] if s.get("provider") == "command-line"
-            for arg in ("--config-dir", str(s.path))]  # fmt: skip
+    dirs = [
+        arg
+        for s in config.hydra.runtime.get("config_sources") or []
+        if s.get("provider") == "command-line"
+        for arg in ("--config-dir", str(s.path))
+    ]
     return ["-m", *dirs, *hydra, *task, *others, f"hydra.sweep.dir={hydra_quote(sweep_dir)}"]
 
 

@@ -14,7 +14,8 @@ from cone_mj.rundir.files import BEST_TEAM, atomic_write
 
 
 def write_best_team(run_dir: Path, setup, method) -> None:
-    """Write the method's run-best team so far (fitness NaN while there is none) with the run's method, task and
+    """Write the method's run-best team so far (fitness NaN while there is none) with the run's method, task
+    and
     seed (`setup`: its Setup or Plan), whole or not at all."""
     st, p = method.state, method.params
     buf = io.BytesIO()
@@ -23,9 +24,12 @@ def write_best_team(run_dir: Path, setup, method) -> None:
         team=np.asarray(st.run_best_team, dtype=float),
         fitness=np.float64(np.nan if st.run_best_fitness is None else st.run_best_fitness),
         generation=np.int64(st.run_best_generation),
-        method=np.array(setup.method), task=np.array(setup.task.name), seed=np.int64(setup.seed),
-        hidden_units=np.int64(p.hidden_units), neuron_genes=np.int64(p.neuron_genes),
-    )  # fmt: skip
+        method=np.array(setup.method),
+        task=np.array(setup.task.name),
+        seed=np.int64(setup.seed),
+        hidden_units=np.int64(p.hidden_units),
+        neuron_genes=np.int64(p.neuron_genes),
+    )
     atomic_write(Path(run_dir) / BEST_TEAM, buf.getvalue())
 
 
@@ -35,7 +39,8 @@ _HEADERS = {(1, 0): np.lib.format.read_array_header_1_0, (2, 0): np.lib.format.r
 
 
 def _check_members(path: Path) -> None:
-    """ValueError unless the archive holds every field as a .npy array of plain numbers: no pickled objects (which
+    """ValueError unless the archive holds every field as a .npy array of plain numbers: no pickled objects
+    (which
     cone_mj never writes and never loads) and nothing numpy would fall back to unpickling."""
     with zipfile.ZipFile(path) as zf:
         names = set(zf.namelist())
@@ -50,11 +55,14 @@ def _check_members(path: Path) -> None:
                 except ValueError:
                     raise ValueError(f"its {key} entry is not a .npy array") from None
             if dtype is not None and dtype.hasobject:
-                raise ValueError(f"its {key} entry holds Python objects (pickled data), which a best team never does")
+                raise ValueError(
+                    f"its {key} entry holds Python objects (pickled data), which a best team never does"
+                )
 
 
 def read_best_team(run_dir: Path) -> tuple[np.ndarray, float, int]:
-    """(team, fitness, generation) of a run's best_team.npz; OSError when it cannot be read, ValueError (one line
+    """(team, fitness, generation) of a run's best_team.npz; OSError when it cannot be read, ValueError (one
+    line
     saying what is wrong, without the file's name) when it is not a best team: empty, not an .npz archive, cut
     short, lacking a field, or holding anything but numbers there. Nothing in it is ever unpickled."""
     path = Path(run_dir) / BEST_TEAM

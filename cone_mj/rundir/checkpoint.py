@@ -89,8 +89,12 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
     try:
         atomic_write(folder / NEXT_NPZ, data)
         atomic_write(folder / STATE_JSON, body)
-    except BaseException:  # a full disk, an interrupt: the previous checkpoint stands, without the partial arrays
-        if not _committed(folder, body):  # raised after the commit (in its directory fsync): the arrays it names stay
+    except (
+        BaseException
+    ):  # a full disk, an interrupt: the previous checkpoint stands, without the partial arrays
+        if not _committed(
+            folder, body
+        ):  # raised after the commit (in its directory fsync): the arrays it names stay
             (folder / NEXT_NPZ).unlink(missing_ok=True)
         raise
     os.replace(folder / NEXT_NPZ, folder / STATE_NPZ)
@@ -98,7 +102,8 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
 
 
 def _committed(folder: Path, body: bytes) -> bool:
-    """True when `state.json` already is `body` (the commit happened); when it cannot be told, True (keep the arrays)."""
+    """True when `state.json` already is `body` (the commit happened); when it cannot be told, True (keep the
+    arrays)."""
     try:
         return (folder / STATE_JSON).read_bytes() == body
     except FileNotFoundError:
@@ -128,14 +133,17 @@ def load(folder: str | Path) -> tuple[dict, dict] | None:
         raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is not a cone_mj checkpoint (foreign file)")
     if doc.get("version") not in READS:
         raise CheckpointError(
-            f"checkpoint {where} has format version {doc.get('version')!r}; this cone_mj reads versions {READS}"
+            f"checkpoint {where} has format version {doc.get('version')!r}; this cone_mj reads versions "
+            f"{READS}"
         )
     for key in ("arrays_sha256", "arrays", "state", "runner") + (("sha256",) if doc["version"] >= 2 else ()):
         if key not in doc:
             raise CheckpointError(f"checkpoint {where}/{STATE_JSON} is damaged: it has no {key!r}")
     if doc["version"] >= 2 and doc["sha256"] != _doc_sha256(doc):
-        raise CheckpointError(f"checkpoint {where}/{STATE_JSON} was edited or damaged: its content does not match "
-                              "its sha256 (a resumed run would diverge); restore the file or start a new run")
+        raise CheckpointError(
+            f"checkpoint {where}/{STATE_JSON} was edited or damaged: its content does not match "
+            "its sha256 (a resumed run would diverge); restore the file or start a new run"
+        )
     data = None
     for name in (STATE_NPZ, NEXT_NPZ):
         path = folder / name
@@ -148,7 +156,8 @@ def load(folder: str | Path) -> tuple[dict, dict] | None:
                 break
     if data is None:
         raise CheckpointError(
-            f"checkpoint {where} is damaged: {STATE_NPZ} does not match {STATE_JSON} (sha256 differs or file missing)"
+            f"checkpoint {where} is damaged: {STATE_NPZ} does not match {STATE_JSON} (sha256 differs or file "
+            "missing)"
         )
     try:
         with np.load(io.BytesIO(data), allow_pickle=False) as f:
@@ -156,7 +165,9 @@ def load(folder: str | Path) -> tuple[dict, dict] | None:
     except Exception as e:  # a zip that passed the hash but does not load
         raise CheckpointError(f"checkpoint {where}/{STATE_NPZ} is damaged: {e}") from None
     if sorted(arrays) != sorted(doc["arrays"]):
-        raise CheckpointError(f"checkpoint {where} is damaged: its arrays are {sorted(arrays)}, expected {doc['arrays']}")
+        raise CheckpointError(
+            f"checkpoint {where} is damaged: its arrays are {sorted(arrays)}, expected {doc['arrays']}"
+        )
     state = {**doc["state"], **arrays}
     return state, doc["runner"]
 

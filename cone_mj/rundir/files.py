@@ -1,4 +1,5 @@
-"""A run directory as such: the names of its files, writing them whole or not at all, reserving a fresh one and
+"""A run directory as such: the names of its files, writing them whole or not at all, reserving a fresh one
+and
 removing one Hydra made for a run that never started (its lock: `rundir.lock`)."""
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ METRICS = "metrics.csv"  # one row per generation
 BEST_TEAM = "best_team.npz"  # the run's best team (no pickle)
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint"  # folder: state.npz + state.json
-VERSIONS = "versions.json"  # the versions a run was started with (python, cone_mj and its git commit, mujoco, ...)
+VERSIONS = (
+    "versions.json"  # the versions a run was started with (python, cone_mj and its git commit, mujoco, ...)
+)
 CURVES = "curves.png"  # at the end (render=true): fitness and capture fitness per generation
 VIDEO = "capture.mp4"  # at the end (render=true): the best team on one held-out lifetime, top view
 STILL = "capture.png"  # at the end (render=true): that video's frame of the first capture (or its last frame)
@@ -37,11 +40,14 @@ def stamp() -> str:
     return _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
 
 
-_RESERVED: list[tuple[Path, list[Path]]] = []  # this process's reserved directories and the parents made for them
+_RESERVED: list[
+    tuple[Path, list[Path]]
+] = []  # this process's reserved directories and the parents made for them
 
 
 def reserve(base: str | Path) -> Path:
-    """Create and return a fresh directory `base` (or `base-1`, `base-2`, ...); an existing one is never reused."""
+    """Create and return a fresh directory `base` (or `base-1`, `base-2`, ...); an existing one is never
+    reused."""
     base = Path(base)
     parents = missing_parents(base)
     base.parent.mkdir(parents=True, exist_ok=True)
@@ -56,7 +62,8 @@ def reserve(base: str | Path) -> Path:
 
 
 def register(path: Path, parents: list[Path]) -> None:
-    """Count a directory this process made (and the parents made for it) as reserved: removed again if unused."""
+    """Count a directory this process made (and the parents made for it) as reserved: removed again if
+    unused."""
     _RESERVED.append((Path(path), parents))
 
 
@@ -66,13 +73,15 @@ def forget_reservations() -> None:
 
 
 def _unused(path: Path) -> bool:
-    """True when `path` holds no run: only Hydra's files (multirun.yaml, .hydra/) and job directories without one."""
+    """True when `path` holds no run: only Hydra's files (multirun.yaml, .hydra/) and job directories without
+    one."""
     kept = (*HYDRA_FILES, LOCK, MULTIRUN)
     return path.is_dir() and all(p.name in kept or only_hydra_files(p) for p in path.iterdir())
 
 
 def release_unused() -> list[Path]:
-    """Remove the directories this process reserved that no run has used (a sweeper or launcher failed after the
+    """Remove the directories this process reserved that no run has used (a sweeper or launcher failed after
+    the
     sweep directory was reserved), with the parents made for them; return those removed."""
     removed = []
     while _RESERVED:
@@ -90,7 +99,8 @@ def missing_parents(path: str | Path) -> list[Path]:
 
 
 def remove_empty(dirs: list[Path]) -> None:
-    """Remove those of `dirs` (innermost first) that are empty, so a run that never started leaves no trace."""
+    """Remove those of `dirs` (innermost first) that are empty, so a run that never started leaves no
+    trace."""
     for d in dirs:
         if d.is_dir() and not any(d.iterdir()):
             d.rmdir()
@@ -118,8 +128,10 @@ def holds_run(path: str | Path) -> bool:
 
 
 def atomic_write(target: str | Path, data: bytes, *, exclusive: bool = False) -> None:
-    """Write `data` to `target` whole or not at all: a temporary file in the same directory, flushed and fsynced,
-    then renamed over the target (os.replace), so a full disk or a kill leaves the previous file (or none), never
+    """Write `data` to `target` whole or not at all: a temporary file in the same directory, flushed and
+    fsynced,
+    then renamed over the target (os.replace), so a full disk or a kill leaves the previous file (or none),
+    never
     part of one. Every file the runner writes into a run directory goes through here; `exclusive` refuses
     (FileExistsError) to replace an existing target."""
     target = Path(target)

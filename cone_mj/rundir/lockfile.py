@@ -1,6 +1,9 @@
-"""A run directory's lock (flock on its `.lock`): one process runs a directory; the kernel frees it when that process
-dies. A process holds a directory's lock once however often it takes it (the callback claims a new run directory
-before Hydra writes into it; the runner takes it again), so only the holder ever writes or removes anything there."""
+"""A run directory's lock (flock on its `.lock`): one process runs a directory; the kernel frees it when that
+process
+dies. A process holds a directory's lock once however often it takes it (the callback claims a new run
+directory
+before Hydra writes into it; the runner takes it again), so only the holder ever writes or removes anything
+there."""
 
 from __future__ import annotations
 
@@ -11,7 +14,9 @@ from pathlib import Path
 
 from cone_mj.rundir.files import LOCK
 
-_HELD: dict[str, list[int]] = {}  # realpath of a run directory -> [fd of its lock, times taken by this process]
+_HELD: dict[
+    str, list[int]
+] = {}  # realpath of a run directory -> [fd of its lock, times taken by this process]
 
 
 class Busy(RuntimeError):
@@ -19,7 +24,8 @@ class Busy(RuntimeError):
 
 
 def acquire(run_dir: str | Path) -> None:
-    """Take the run directory's lock for this process (again, when it holds it already); Busy at once when another
+    """Take the run directory's lock for this process (again, when it holds it already); Busy at once when
+    another
     process holds it."""
     key = os.path.realpath(run_dir)
     if key in _HELD:
@@ -31,8 +37,10 @@ def acquire(run_dir: str | Path) -> None:
     except BlockingIOError:
         holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
         os.close(fd)
-        raise Busy(f"run directory {run_dir} is in use by another cone-mj process (pid {holder}): "
-                   "wait for it to end; two processes must never run one directory") from None  # fmt: skip
+        raise Busy(
+            f"run directory {run_dir} is in use by another cone-mj process (pid {holder}): "
+            "wait for it to end; two processes must never run one directory"
+        ) from None
     except BaseException:
         os.close(fd)
         raise

@@ -58,7 +58,9 @@ def format_row(flat: dict, columns: list[str]) -> str:
     missing = [c for c in columns if c not in flat]
     extra = [c for c in flat if c not in columns]
     if missing or extra:
-        raise ValueError(f"generation record does not fit the metrics columns: missing {missing}, extra {extra}")
+        raise ValueError(
+            f"generation record does not fit the metrics columns: missing {missing}, extra {extra}"
+        )
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow([_cell(flat[c]) for c in columns])
     return buf.getvalue()
@@ -104,7 +106,9 @@ class MetricsFile:
         if not lines:  # missing or emptied: only a first generation can be told again from the checkpoint
             if rows > 1:
                 what = "empty" if path.exists() else "missing"
-                raise ValueError(f"{path} is {what} but the checkpoint has {rows} generations (foreign or damaged)")
+                raise ValueError(
+                    f"{path} is {what} but the checkpoint has {rows} generations (foreign or damaged)"
+                )
             made = cls.create(path, columns) if not path.exists() else cls._rewrite(path, columns)
         else:
             if lines[0] != header(columns):
@@ -112,10 +116,13 @@ class MetricsFile:
             have = len(lines) - 1
             if have == rows:
                 if rows and lines[-1] != last_row:
-                    raise ValueError(f"{path} ends in another row than the checkpoint's generation "
-                                     "(foreign or damaged)")  # fmt: skip
+                    raise ValueError(
+                        f"{path} ends in another row than the checkpoint's generation (foreign or damaged)"
+                    )
             elif have != rows - 1:
-                raise ValueError(f"{path} has {have} generations but the checkpoint has {rows} (foreign or damaged)")
+                raise ValueError(
+                    f"{path} has {have} generations but the checkpoint has {rows} (foreign or damaged)"
+                )
             if keep < len(text):
                 os.truncate(path, len(text[:keep].encode()))
             made = cls(path, columns, have)

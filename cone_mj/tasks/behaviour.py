@@ -22,7 +22,8 @@ _FRONT_LIGHT = np.flatnonzero(np.abs(np.array(LIGHT_ANGLES_DEG)) <= 45.0)  # wit
 
 
 def drive(cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Forward speed v = (left + right) / 2 and turn rate w = (left - right) / 2 of wheel commands (..., 2)."""
+    """Forward speed v = (left + right) / 2 and turn rate w = (left - right) / 2 of wheel commands (...,
+    2)."""
     cmd = np.asarray(cmd, dtype=np.float64)
     return (cmd[..., 0] + cmd[..., 1]) / 2, (cmd[..., 0] - cmd[..., 1]) / 2
 
@@ -46,10 +47,24 @@ class MotorLabeller:
     labels = LABELS
 
     def __init__(self, idle: float = 0.1, arc: float = 0.25):
-        self.idle = checks.real("idle", idle, 0.0, 1.0, open_low=True, open_high=True,
-                                what="fraction of top speed below which both wheels count as stopped")
-        self.arc = checks.real("arc", arc, 0.0, 1.0, open_low=True, open_high=True,
-                               what="turn rate / forward speed above which forward motion is an arc")
+        self.idle = checks.real(
+            "idle",
+            idle,
+            0.0,
+            1.0,
+            open_low=True,
+            open_high=True,
+            what="fraction of top speed below which both wheels count as stopped",
+        )
+        self.arc = checks.real(
+            "arc",
+            arc,
+            0.0,
+            1.0,
+            open_low=True,
+            open_high=True,
+            what="turn rate / forward speed above which forward motion is an arc",
+        )
 
     def classify(self, cmd: np.ndarray, light: np.ndarray | None = None) -> np.ndarray:
         """Labels of commands (B, n, 2); `light` is accepted for the pluggable signature and not used."""
@@ -75,10 +90,23 @@ class SensoryLabeller:
     labels = SENSORY_LABELS
 
     def __init__(self, idle: float = 0.1, turn: float = 1.0):
-        self.idle = checks.real("idle", idle, 0.0, 1.0, open_low=True, open_high=True,
-                                what="fraction of top speed below which both wheels count as stopped")
-        self.turn = checks.real("turn", turn, 0.0, 2.0, open_low=True,
-                                what="|left - right| above which a predator sensing the prey orbits")
+        self.idle = checks.real(
+            "idle",
+            idle,
+            0.0,
+            1.0,
+            open_low=True,
+            open_high=True,
+            what="fraction of top speed below which both wheels count as stopped",
+        )
+        self.turn = checks.real(
+            "turn",
+            turn,
+            0.0,
+            2.0,
+            open_low=True,
+            what="|left - right| above which a predator sensing the prey orbits",
+        )
 
     def classify(self, cmd: np.ndarray, light: np.ndarray) -> np.ndarray:
         """Labels of commands (B, n, 2) given the light readings (B, n, N_LIGHT) the predator decided on."""
@@ -106,7 +134,9 @@ def make_labeller(labeller=None):
             raise ValueError(f"labeller={labeller!r} is not allowed: choose one of {', '.join(LABELLERS)}")
         return LABELLERS[labeller]()
     if not hasattr(labeller, "labels") or not hasattr(labeller, "classify"):
-        raise ValueError(f"labeller={labeller!r} is not allowed: a labeller needs labels and classify(cmd, light)")
+        raise ValueError(
+            f"labeller={labeller!r} is not allowed: a labeller needs labels and classify(cmd, light)"
+        )
     return labeller
 
 

@@ -27,7 +27,9 @@ class Scorer:
         self.done = np.zeros(n_sims, dtype=bool)
         self.capture_time = np.full(n_sims, -1)
 
-    def update(self, t, captured: np.ndarray, moved: np.ndarray, proximity: np.ndarray | None = None) -> np.ndarray:
+    def update(
+        self, t, captured: np.ndarray, moved: np.ndarray, proximity: np.ndarray | None = None
+    ) -> np.ndarray:
         """Score iteration t; returns the per-predator reward (B, n_pred) of this iteration.
 
         t: the iteration (0-based), or one per epoch (B,) when the epochs are not in step (the vector env).
@@ -43,8 +45,12 @@ class Scorer:
         self.capture += gain
         if task.approach_weight > 0:
             if proximity is None:
-                raise ValueError("the task has approach_weight > 0: pass the predators' proximity to update()")
-            near = np.where(live, task.approach_weight * approach_term(proximity, task.k, task.approach_rule), 0.0)
+                raise ValueError(
+                    "the task has approach_weight > 0: pass the predators' proximity to update()"
+                )
+            near = np.where(
+                live, task.approach_weight * approach_term(proximity, task.k, task.approach_rule), 0.0
+            )
             self.approach += near
             gain = gain + near
         reward = np.repeat(gain[:, None], task.n_predators, axis=1)
@@ -59,7 +65,8 @@ class Scorer:
 
     def endings(self, t) -> tuple[np.ndarray, np.ndarray]:
         """(terminated, truncated) (B,) after t iterations (scalar or per epoch): an epoch that is done ended
-        terminally when a capture ended it before the last iteration (validation tasks 1-2), else at the time limit."""
+        terminally when a capture ended it before the last iteration (validation tasks 1-2), else at the time
+        limit."""
         terminal = self.done & (self.capture_time >= 0) & (np.asarray(t) < self.task.iterations)
         return terminal, self.done & ~terminal
 

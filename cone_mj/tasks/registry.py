@@ -1,6 +1,7 @@
 """The task registry, the only list of task names and their ranges: `pursuit` (team types 1-10, Table 1),
 `validation` (tasks 1-3, Sect. 3.3), then the families of the installed packages' `cone_mj.tasks` entry points
-(docs/extending.md). Each family names its selector (team_type, task_id or its own): nothing else lists them."""
+(docs/extending.md). Each family names its selector (team_type, task_id or its own): nothing else lists
+them."""
 
 from __future__ import annotations
 
@@ -27,13 +28,18 @@ OVERRIDES = tuple(sorted(_WORLD_KEYS | _TASK_KEYS))
 
 
 def split_overrides(overrides: dict) -> tuple[dict, dict]:
-    """A task's options as (WorldConfig's, TaskSpec's); one line naming the closest option for an unknown one."""
+    """A task's options as (WorldConfig's, TaskSpec's); one line naming the closest option for an unknown
+    one."""
     unknown = sorted(set(overrides) - set(OVERRIDES))
     if unknown:
         close = difflib.get_close_matches(unknown[0], OVERRIDES, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise checks.CheckError(unknown[0], overrides[unknown[0]], f"allowed are {', '.join(OVERRIDES)}",
-                                f"unknown task option {unknown[0]!r}{hint}: allowed are {', '.join(OVERRIDES)}")
+        raise checks.CheckError(
+            unknown[0],
+            overrides[unknown[0]],
+            f"allowed are {', '.join(OVERRIDES)}",
+            f"unknown task option {unknown[0]!r}{hint}: allowed are {', '.join(OVERRIDES)}",
+        )
     world = {k: v for k, v in overrides.items() if k in _WORLD_KEYS}
     task = {k: v for k, v in overrides.items() if k in _TASK_KEYS}
     return world, task
@@ -59,7 +65,8 @@ def validation(task_id: int, **overrides) -> TaskSpec:
 
 @dataclasses.dataclass(frozen=True)
 class TaskFamily:
-    """A task name: the argument that selects one of its tasks, the values it takes, its default and constructor."""
+    """A task name: the argument that selects one of its tasks, the values it takes, its default and
+    constructor."""
 
     name: str
     selector: str  # team_type | task_id | a family's own
@@ -77,7 +84,8 @@ class TaskFamily:
         return f"{min(self.choices)}-{max(self.choices)}"
 
     def check(self, value, key: str | None = None) -> int:
-        """`value` when it selects a task of this family; one line naming `key` (default the selector) otherwise."""
+        """`value` when it selects a task of this family; one line naming `key` (default the selector)
+        otherwise."""
         key = key or self.selector
         if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value not in self.choices:
             few = len(self.choices) <= 3
@@ -90,7 +98,9 @@ _BUILTIN = (
     TaskFamily("pursuit", "team_type", tuple(TEAM_TYPES), 2, pursuit, short="team"),
     TaskFamily("validation", "task_id", tuple(VALIDATION), 1, validation, short="val"),
 )
-ENTRY_POINTS = "cone_mj.tasks"  # the entry-point group of task families from other packages (docs/extending.md)
+ENTRY_POINTS = (
+    "cone_mj.tasks"  # the entry-point group of task families from other packages (docs/extending.md)
+)
 _log = logging.getLogger(__name__)
 
 
@@ -98,8 +108,13 @@ def _outside() -> Iterator[tuple[str, TaskFamily]]:
     """(entry point, family) for each TaskFamily a `cone_mj.tasks` entry point names (a TaskFamily or a module
     defining some); a broken one is one logged line naming it and its distribution, and is skipped."""
     for where, obj in plugins.entry_points(ENTRY_POINTS, _log):
-        found = [v for v in vars(obj).values() if isinstance(v, TaskFamily)] if inspect.ismodule(obj) else \
-            [obj] if isinstance(obj, TaskFamily) else []  # fmt: skip
+        found = (
+            [v for v in vars(obj).values() if isinstance(v, TaskFamily)]
+            if inspect.ismodule(obj)
+            else [obj]
+            if isinstance(obj, TaskFamily)
+            else []
+        )
         if not found:
             _log.warning("%s is skipped: it names neither a TaskFamily nor a module defining one", where)
         yield from ((where, f) for f in found)
@@ -111,13 +126,22 @@ def tasks() -> dict[str, TaskFamily]:
     out = {f.name: f for f in _BUILTIN}
     for where, family in sorted(_outside(), key=lambda wf: wf[1].name):
         if family.name != family.name.lower() or not family.selector.isidentifier():
-            _log.warning("%s is skipped: task %r needs a lower-case name and a selector that is a Python name "
-                         "(got %r)", where, family.name, family.selector)
+            _log.warning(
+                "%s is skipped: task %r needs a lower-case name and a selector that is a Python name "
+                "(got %r)",
+                where,
+                family.name,
+                family.selector,
+            )
         elif family.name in out and out[family.name] is not family:
             _log.warning("%s is skipped: task name %r is taken", where, family.name)
         elif family.default not in family.choices:
-            _log.warning("%s is skipped: task %r's default %r is not one of its choices", where, family.name,
-                         family.default)
+            _log.warning(
+                "%s is skipped: task %r's default %r is not one of its choices",
+                where,
+                family.name,
+                family.default,
+            )
         else:
             out[family.name] = family
     return out
@@ -159,8 +183,10 @@ def __getattr__(name: str):  # TASK_NAMES, ALL_TASKS and SELECTORS, with the ent
 def split_selectors(kwargs: dict) -> tuple[dict, dict]:
     """Keyword arguments as ({selector: value} of those given, the rest: the task's options)."""
     names = selectors()
-    return ({k: v for k, v in kwargs.items() if k in names and v is not None},
-            {k: v for k, v in kwargs.items() if k not in names})
+    return (
+        {k: v for k, v in kwargs.items() if k in names and v is not None},
+        {k: v for k, v in kwargs.items() if k not in names},
+    )
 
 
 def get_task(name: str, **kwargs) -> TaskSpec:
@@ -168,11 +194,17 @@ def get_task(name: str, **kwargs) -> TaskSpec:
     get_task("pursuit", team_type=2), get_task("validation", task_id=3); the rest are the task's options."""
     if name not in TASKS:
         names = ", ".join(TASKS)
-        raise checks.CheckError("task", name, f"choose one of {names}", f"unknown task {name!r}: choose one of {names}")
+        raise checks.CheckError(
+            "task", name, f"choose one of {names}", f"unknown task {name!r}: choose one of {names}"
+        )
     family = TASKS[name]
     given, overrides = split_selectors(kwargs)
     for other, value in given.items():
         if other != family.selector:
-            raise checks.CheckError(other, value, f"use {family.selector}",
-                                    f"{other}={value!r} is not allowed for task {name!r}: use {family.selector}")
+            raise checks.CheckError(
+                other,
+                value,
+                f"use {family.selector}",
+                f"{other}={value!r} is not allowed for task {name!r}: use {family.selector}",
+            )
     return family.make(given.get(family.selector, family.default), **overrides)

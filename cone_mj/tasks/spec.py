@@ -9,7 +9,9 @@ from cone_mj.world.capture import check_rule
 from cone_mj.world.config import WorldConfig
 
 APPROACH_RULES = ("kth", "closest_k")  # cone_mj.tasks.fitness.approach_term
-MAX_ITERATIONS = 100_000  # iterations per epoch: 100 x the paper's 1,000 (2.8 h simulated); beyond, an epoch never ends
+MAX_ITERATIONS = (
+    100_000  # iterations per epoch: 100 x the paper's 1,000 (2.8 h simulated); beyond, an epoch never ends
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -24,8 +26,12 @@ class TaskSpec:
     end_on_capture: bool = False  # validation tasks 1-2: the epoch ends at capture
     idle_exclusion: bool = False  # paper Sect. 4.7: -1 per predator per stationary iteration
     eps_fraction: float = 0.1  # immobile / idle: moved < this x top speed x iteration time
-    approach_weight: float = 0.0  # beyond the paper: + this x the k-th closest predator's closeness to the prey per iteration
-    approach_rule: str = "kth"  # kth: the k-th closest predator's closeness; closest_k: the mean of the k closest
+    approach_weight: float = (
+        0.0  # beyond the paper: + this x the k-th closest predator's closeness to the prey per iteration
+    )
+    approach_rule: str = (
+        "kth"  # kth: the k-th closest predator's closeness; closest_k: the mean of the k closest
+    )
 
     def __post_init__(self):
         check_rule(self.rule, self.k)

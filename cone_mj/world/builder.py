@@ -43,9 +43,12 @@ def _mjcf_number(x: float) -> str:
     return repr(round(x, SITE_DECIMALS) + 0.0)
 
 
-# the IR include files are also on disk beside khepera.xml, so the robot files load alone (e.g. in MuJoCo's viewer)
-GENERATED = ("<!-- generated from cone_mj/core/sensor_layout.py by cone_mj.world.builder.ir_includes(); "
-             "edit the angles there (tests/world/test_sensor_layout.py keeps this file equal) -->")
+# the IR include files are also on disk beside khepera.xml, so the robot files load alone (e.g. in MuJoCo's
+# viewer)
+GENERATED = (
+    "<!-- generated from cone_mj/core/sensor_layout.py by cone_mj.world.builder.ir_includes(); "
+    "edit the angles there (tests/world/test_sensor_layout.py keeps this file equal) -->"
+)
 
 
 def ir_includes() -> dict[str, bytes]:
@@ -58,8 +61,10 @@ def ir_includes() -> dict[str, bytes]:
         zaxis = " ".join(map(_mjcf_number, (c, s, 0.0)))
         sites.append(f'<site name="ir_{k}" class="ir" pos="{pos}" zaxis="{zaxis}"/>')
         sensors.append(f'<rangefinder name="ir_{k}" site="ir_{k}"/>')
-    return {name: "\n".join([GENERATED, "<mujoco>", *lines, "</mujoco>", ""]).encode()
-            for name, lines in (("khepera_ir_sites.xml", sites), ("khepera_ir_sensors.xml", sensors))}
+    return {
+        name: "\n".join([GENERATED, "<mujoco>", *lines, "</mujoco>", ""]).encode()
+        for name, lines in (("khepera_ir_sites.xml", sites), ("khepera_ir_sensors.xml", sensors))
+    }
 
 
 def _robot_spec(cfg: WorldConfig, prey: bool) -> mujoco.MjSpec:
@@ -131,8 +136,10 @@ def build_spec(cfg: WorldConfig) -> mujoco.MjSpec:
             spec.add_sensor(
                 name=f"contact/predator_{i}/prey_{j}",
                 type=mujoco.mjtSensor.mjSENS_GEOMDIST,
-                objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=f"predator_{i}/shell",
-                reftype=mujoco.mjtObj.mjOBJ_GEOM, refname=f"prey_{j}/shell",
+                objtype=mujoco.mjtObj.mjOBJ_GEOM,
+                objname=f"predator_{i}/shell",
+                reftype=mujoco.mjtObj.mjOBJ_GEOM,
+                refname=f"prey_{j}/shell",
                 cutoff=CONTACT_CUTOFF,
             )
     return spec
@@ -143,8 +150,10 @@ def _layout(model: mujoco.MjModel, cfg: WorldConfig) -> Layout:
     jnt = [root_joint(model, cfg.physics, n) for n in names]
     ctrl = [[model.actuator(f"{n}/{side}_motor").id for side in ("left", "right")] for n in names]
     ir = [[model.sensor_adr[model.sensor(f"{n}/ir_{k}").id] for k in range(N_IR)] for n in names]
-    contact = [[model.sensor_adr[model.sensor(f"contact/predator_{i}/prey_{j}").id]
-                for j in range(cfg.n_prey)] for i in range(cfg.n_predators)]
+    contact = [
+        [model.sensor_adr[model.sensor(f"contact/predator_{i}/prey_{j}").id] for j in range(cfg.n_prey)]
+        for i in range(cfg.n_predators)
+    ]
     return Layout(
         names=names,
         qpos_adr=np.array([model.jnt_qposadr[j] for j in jnt]),

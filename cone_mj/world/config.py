@@ -48,14 +48,27 @@ class WorldConfig:
         checks.integer("n_predators", self.n_predators, 1, 16)
         checks.integer("n_prey", self.n_prey, 1, 4)
         checks.integer("n_substeps", self.n_substeps, 1, 1000)
-        for name in ("arena_side", "predator_speed", "prey_speed_ratio", "iteration_time",
-                     "wheel_kv", "wheel_torque", "sensor_range", "light_aperture", "push_force"):
+        for name in (
+            "arena_side",
+            "predator_speed",
+            "prey_speed_ratio",
+            "iteration_time",
+            "wheel_kv",
+            "wheel_torque",
+            "sensor_range",
+            "light_aperture",
+            "push_force",
+        ):
             checks.positive(name, getattr(self, name))
         min_side = self.min_arena_side
         if self.arena_side < min_side:
-            raise checks.CheckError("arena_side", self.arena_side, f"it must be at least {min_side:.2f} m",
-                                    f"arena_side={self.arena_side!r} is not allowed for {self.n_robots} robots: "
-                                    f"it must be at least {min_side:.2f} m")
+            raise checks.CheckError(
+                "arena_side",
+                self.arena_side,
+                f"it must be at least {min_side:.2f} m",
+                f"arena_side={self.arena_side!r} is not allowed for {self.n_robots} robots: "
+                f"it must be at least {min_side:.2f} m",
+            )
         if self.arena_side > MAX_ARENA_SIDE:
             raise checks.CheckError("arena_side", self.arena_side, f"it must be at most {MAX_ARENA_SIDE:g} m")
         if self.light_aperture > 2 * math.pi:
@@ -67,7 +80,11 @@ class WorldConfig:
     def friction(self, kind: str) -> float:
         """Sliding friction in effect for "wall" (robot-wall) or "robot" (robot-robot) contacts."""
         value = getattr(self, f"{kind}_friction")
-        return (WALL_FRICTION if kind == "wall" else ROBOT_FRICTION)[self.physics] if value is None else float(value)
+        return (
+            (WALL_FRICTION if kind == "wall" else ROBOT_FRICTION)[self.physics]
+            if value is None
+            else float(value)
+        )
 
     @property
     def n_robots(self) -> int:
@@ -101,4 +118,3 @@ class WorldConfig:
 
     def robot_names(self) -> list[str]:
         return [f"predator_{i}" for i in range(self.n_predators)] + [f"prey_{j}" for j in range(self.n_prey)]
-

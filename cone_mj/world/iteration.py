@@ -42,8 +42,9 @@ def begin(world, sim, predator_cmd: np.ndarray, prey_cmd: np.ndarray) -> np.ndar
     return start
 
 
-def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float,
-           ids: np.ndarray | None = None) -> IterationInfo:
+def finish(
+    world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float, ids: np.ndarray | None = None
+) -> IterationInfo:
     """Sense once, then contacts, displacement and the capture decision after the physics step.
 
     ids: the simulations stepped this iteration (None: all); only they are sensed.
@@ -55,5 +56,11 @@ def finish(world, sim, start_xy: np.ndarray, rule: str, k: int, eps: float,
     touching = world.touching(sim)
     n = world.cfg.n_predators
     caught = capture.captured(rule, k, touching, moved[:, n:], eps)
-    return IterationInfo(touching=touching, captured=caught, moved=moved, end_xy=end, n_predators=n,
-                         sensor_range=world.cfg.sensor_range)
+    return IterationInfo(
+        touching=touching,
+        captured=caught,
+        moved=moved,
+        end_xy=end,
+        n_predators=n,
+        sensor_range=world.cfg.sensor_range,
+    )

@@ -1,4 +1,5 @@
-"""Where each physics keeps a robot's pose in qpos/qvel: a free joint (wheels) or x, y, yaw joints (planar)."""
+"""Where each physics keeps a robot's pose in qpos/qvel: a free joint (wheels) or x, y, yaw joints
+(planar)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Offscreen rendering (EGL by default, chosen at the first render) of world states, with trails over the top view."""
+"""Offscreen rendering (EGL by default, chosen at the first render) of world states, with trails over the top
+view."""
 
 from __future__ import annotations
 
@@ -61,8 +62,14 @@ def to_pixels(world: World, xy: np.ndarray, size: int) -> np.ndarray:
     return np.stack([col, row], axis=-1)
 
 
-def save_top_view(world: World, qpos: np.ndarray, path: str | Path, trails: np.ndarray | None = None,
-                  title: str | None = None, size: int = 768) -> Path:
+def save_top_view(
+    world: World,
+    qpos: np.ndarray,
+    path: str | Path,
+    trails: np.ndarray | None = None,
+    title: str | None = None,
+    size: int = 768,
+) -> Path:
     """A top-down PNG of the final state, with each robot's path (T, R, 2) drawn over it."""
     import matplotlib
 

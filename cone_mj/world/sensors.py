@@ -66,8 +66,9 @@ def prey_proximity(pred_xy: np.ndarray, prey_xy: np.ndarray, sensor_range: float
     return closeness(dist, sensor_range).max(axis=2)
 
 
-def light_readings(pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: float,
-                   aperture: float) -> np.ndarray:
+def light_readings(
+    pred_pose: np.ndarray, prey_xy: np.ndarray, sensor_range: float, aperture: float
+) -> np.ndarray:
     """Light sensors (B, n_pred, N_LIGHT): 1 - d/r for a prey within range inside the sensor's aperture.
 
     pred_pose: (B, n_pred, 3) x, y, heading; prey_xy: (B, n_prey, 2). The maximum

@@ -32,7 +32,7 @@ class Observation:
 
     @property
     def prey_ir(self) -> np.ndarray:
-        return self.ir[:, self.n_predators:]
+        return self.ir[:, self.n_predators :]
 
     @property
     def predator_pose(self) -> np.ndarray:
@@ -40,7 +40,7 @@ class Observation:
 
     @property
     def prey_pose(self) -> np.ndarray:
-        return self.pose[:, self.n_predators:]
+        return self.pose[:, self.n_predators :]
 
 
 class World:
@@ -110,8 +110,9 @@ class World:
         vel = self._pose.velocity(sim.qvel)
         ir = sensors.ir_readings(sim.sensordata[:, self.layout.ir_adr], self.cfg.sensor_range)
         npred = self.cfg.n_predators
-        light = sensors.light_readings(pose[:, :npred], pose[:, npred:, :2], self.cfg.sensor_range,
-                                       self.cfg.light_aperture)
+        light = sensors.light_readings(
+            pose[:, :npred], pose[:, npred:, :2], self.cfg.sensor_range, self.cfg.light_aperture
+        )
         return Observation(ir=ir, light=light, pose=pose, velocity=vel, n_predators=npred)
 
     def touching(self, sim) -> np.ndarray:
@@ -139,4 +140,3 @@ def _as_slice(index: np.ndarray) -> slice | None:
     if len(flat) and np.array_equal(flat, np.arange(flat[0], flat[0] + len(flat))):
         return slice(int(flat[0]), int(flat[0]) + len(flat))
     return None
-

@@ -1,4 +1,5 @@
-"""The lesion switch: the heuristic drives a predator exactly while (and, with hold, shortly after) its flanker or
+"""The lesion switch: the heuristic drives a predator exactly while (and, with hold, shortly after) its
+flanker or
 knocker behaviour is detected; lesion_table's frame on a smoke run."""
 
 import numpy as np
@@ -50,8 +51,15 @@ class Scripted:
         return np.vectorize(ROLES.index)(self.schedule[self.t - 1])
 
 
-SCHEDULE = np.array([[["idle", "knocker"]], [["flanker", "pursuer"]], [["pursuer", "pursuer"]],
-                     [["blocker", "knocker"]], [["other", "idle"]]])  # (T=5, B=1, n=2)
+SCHEDULE = np.array(
+    [
+        [["idle", "knocker"]],
+        [["flanker", "pursuer"]],
+        [["pursuer", "pursuer"]],
+        [["blocker", "knocker"]],
+        [["other", "idle"]],
+    ]
+)  # (T=5, B=1, n=2)
 
 
 @pytest.mark.parametrize("hold", [0, 2])
@@ -63,11 +71,17 @@ def test_the_substitute_takes_over_exactly_while_the_behaviour_is_detected(hold)
     detected = np.isin(SCHEDULE, ["flanker", "knocker"])
     expect = detected.copy()
     for t in np.argwhere(detected):  # switched for `hold` iterations after each detection
-        expect[t[0]: t[0] + hold + 1, t[1], t[2]] = True
+        expect[t[0] : t[0] + hold + 1, t[1], t[2]] = True
     assert (np.stack([s for _, s in policy.log]) == expect).all()
     assert (out[expect] == [-1.0, 1.0]).all() and (out[~expect] == [0.5, 0.5]).all()
     if hold == 0:
-        assert expect[:, 0].tolist() == [[False, True], [True, False], [False, False], [False, True], [False, False]]
+        assert expect[:, 0].tolist() == [
+            [False, True],
+            [True, False],
+            [False, False],
+            [False, True],
+            [False, False],
+        ]
 
 
 def test_in_the_world_the_heuristic_drives_exactly_the_predator_iterations_labelled_knocker():
@@ -75,7 +89,9 @@ def test_in_the_world_the_heuristic_drives_exactly_the_predator_iterations_label
     from cone_mj.evaluate.evaluator import Evaluator
     from cone_mj.tasks import get_task
 
-    ev = Evaluator(get_task("pursuit", team_type=2, arena_side=1.0, iterations=40), n_epochs=1, prey="braitenberg")
+    ev = Evaluator(
+        get_task("pursuit", team_type=2, arena_side=1.0, iterations=40), n_epochs=1, prey="braitenberg"
+    )
     arcs = Constant([0.2, 1.0])  # arcing hard: a knocker wherever the prey counts as near
     heuristic = Recorder(HeuristicPredator())
     wide = RoleLabeller(half_side=0.5, sensor_range=2.0, near=2.0, knock_yaw=1.0)

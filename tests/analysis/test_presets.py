@@ -18,7 +18,9 @@ PRESETS = ("fig14", "fig15", "validation", "idle")
 
 
 def _params(name: str) -> dict:
-    return yaml.safe_load((conf_dir() / "experiment" / f"{name}.yaml").read_text())["hydra"]["sweeper"]["params"]
+    return yaml.safe_load((conf_dir() / "experiment" / f"{name}.yaml").read_text())["hydra"]["sweeper"][
+        "params"
+    ]
 
 
 def test_every_preset_is_listed_here():
@@ -36,10 +38,15 @@ def test_a_preset_states_its_size_and_every_method_and_task_plans(name):
     assert math.prod(len(v) for v in axes.values()) == stated
     base = to_plain(compose([f"+experiment={name}"]))
     task_key = next(k for k in axes if k.startswith("task."))
-    probes = [(m, axes[task_key][0]) for m in axes["method"]] + [(axes["method"][0], t) for t in axes[task_key]]
+    probes = [(m, axes[task_key][0]) for m in axes["method"]] + [
+        (axes["method"][0], t) for t in axes[task_key]
+    ]
     for method, task in probes:  # plan (without running) every method and every task of the preset
-        config = {**base, "method": {**base["method"], "name": method},
-                  "task": {**base["task"], task_key.split(".")[1]: int(task)}}
+        config = {
+            **base,
+            "method": {**base["method"], "name": method},
+            "task": {**base["task"], task_key.split(".")[1]: int(task)},
+        }
         assert plan(config).method == method
     if name == "validation":
         assert base["task"]["name"] == "validation"
@@ -47,19 +54,35 @@ def test_a_preset_states_its_size_and_every_method_and_task_plans(name):
 
 @pytest.mark.parametrize("name", PRESETS)
 def test_a_preset_plans_at_lab_scale_with_the_run_line_its_header_gives(name):
-    """Each preset's `# Run:` line (lab, plus the arena every team type fits in where it sweeps team types)."""
+    """Each preset's `# Run:` line (lab, plus the arena every team type fits in where it sweeps team
+    types)."""
     text = (conf_dir() / "experiment" / f"{name}.yaml").read_text()
     line = re.search(r"# Run: cone-mj -m (.+?)   \(", text).group(1).split()
     base = to_plain(compose(line))
     task_key = next(k for k in _params(name) if k.startswith("task."))
-    largest = max(int(v) for v in sweep_jobs([f"{task_key}={_params(name)[task_key]}"]) for v in [v[0].partition("=")[2]])
+    largest = max(
+        int(v)
+        for v in sweep_jobs([f"{task_key}={_params(name)[task_key]}"])
+        for v in [v[0].partition("=")[2]]
+    )
     config = {**base, "task": {**base["task"], task_key.split(".")[1]: largest}}
     assert plan(config).config["protocol"]["name"] == "lab"
 
 
 def test_a_smoke_sweep_through_a_preset_runs(tmp_path):
-    sweep = sweep_in(tmp_path, ["+experiment=fig15", "method=cone,cone-1", "task.team_type=1", "seed=0",
-                                "protocol=smoke", "protocol.generations=1", "workers=0", "protocol.iterations=20"])
+    sweep = sweep_in(
+        tmp_path,
+        [
+            "+experiment=fig15",
+            "method=cone,cone-1",
+            "task.team_type=1",
+            "seed=0",
+            "protocol=smoke",
+            "protocol.generations=1",
+            "workers=0",
+            "protocol.iterations=20",
+        ],
+    )
     runs = load_runs(sweep)
     assert sorted(runs.runs["method"]) == ["cone", "cone-1"]  # the command line narrows the preset's axes
     assert set(runs.runs["experiment"]) == {"fig15"} and set(runs.runs["team_type"]) == {1}

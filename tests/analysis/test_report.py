@@ -1,4 +1,5 @@
-"""cone-mj-report on a smoke sweep: report.md's tables match the runs; incomplete runs; idle section; bad input."""
+"""cone-mj-report on a smoke sweep: report.md's tables match the runs; incomplete runs; idle section; bad
+input."""
 
 import json
 import shutil
@@ -14,7 +15,7 @@ from tests.analysis.conftest import METHODS
 
 def _table(text: str, heading: str) -> pd.DataFrame:
     """The first markdown table after `heading`, as strings."""
-    lines = text[text.index(heading):].splitlines()
+    lines = text[text.index(heading) :].splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("| "))
     rows = []
     for line in lines[start:]:
@@ -35,7 +36,10 @@ def test_the_report_tables_match_the_runs(made, sweep):
     text = (made / "report.md").read_text()
     runs = _table(text, "## Runs")
     assert sorted(runs["method"]) == sorted([*METHODS, "heuristic", "random"])
-    base, runs = runs[runs["method"].isin(["heuristic", "random"])], runs[~runs["method"].isin(["heuristic", "random"])]
+    base, runs = (
+        runs[runs["method"].isin(["heuristic", "random"])],
+        runs[~runs["method"].isin(["heuristic", "random"])],
+    )
     assert list(base["run"]) == ["heuristic_team2_seed0", "random_team2_seed0"]
     for row in runs.itertuples():
         summary = json.loads((sweep / row.run / "summary.json").read_text())
@@ -139,7 +143,9 @@ def test_python_dash_m_cone_mj_report_is_the_same_command(tmp_path):
     import subprocess
     import sys
 
-    done = subprocess.run([sys.executable, "-m", "cone_mj.report", str(tmp_path)], capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-m", "cone_mj.report", str(tmp_path)], capture_output=True, text=True
+    )
     assert done.returncode == 2 and done.stderr.startswith(f"cone-mj-report: error: {tmp_path}")
 
 

@@ -77,13 +77,23 @@ def test_best_team_rebuilds_the_plan_and_evaluates(sweep):
     assert np.asarray(result.capture_fitness).shape == (2,)
 
 
-@pytest.mark.parametrize("damage, message", [
-    (lambda d: (d / "metrics.csv").write_text("generation,best_fitness\n0,1\n"), "lacks mean_fitness"),
-    (lambda d: (d / "metrics.csv").write_text('generation,best_fitness,mean_fitness,max_capture_fitness,'
-                                             'mean_capture_fitness\n0,x,"1\n'), "damaged"),
-    (lambda d: (d / "config.yaml").write_text("method: [\n"), "config.yaml is damaged"),
-    (lambda d: (d / "config.yaml").write_text("algorithm: cone\n"), "not a config of this cone_mj version"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda d: (d / "metrics.csv").write_text("generation,best_fitness\n0,1\n"), "lacks mean_fitness"),
+        (
+            lambda d: (d / "metrics.csv").write_text(
+                'generation,best_fitness,mean_fitness,max_capture_fitness,mean_capture_fitness\n0,x,"1\n'
+            ),
+            "damaged",
+        ),
+        (lambda d: (d / "config.yaml").write_text("method: [\n"), "config.yaml is damaged"),
+        (
+            lambda d: (d / "config.yaml").write_text("algorithm: cone\n"),
+            "not a config of this cone_mj version",
+        ),
+    ],
+)
 def test_a_damaged_or_foreign_run_is_one_line_naming_the_file(sweep, tmp_path, damage, message):
     one = sorted(p for p in sweep.iterdir() if p.is_dir())[0]
     shutil.copytree(one, tmp_path / one.name)

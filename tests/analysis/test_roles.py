@@ -24,30 +24,37 @@ def scene(predators, prey=((0.0, 0.0, 0.0, 0.4, 0.0, 0.0),)):
 
 
 def test_the_five_roles_around_a_prey_running_east():
-    assert scene([
-        (-0.15, 0.00, 0.0, 0.40, 0.00, 0.0),  # behind it, chasing
-        (0.15, 0.00, np.pi, -0.30, 0.00, 0.0),  # in front of it, coming at it
-        (-0.03, 0.07, 0.0, 0.40, 0.00, 0.0),  # close at its left rear side, running along
-        (0.00, -0.07, 0.3, 0.30, 0.10, 6.0),  # close at its side, turning hard: circling into it
-        (0.00, 0.20, 1.0, 0.00, 0.00, 0.0),  # standing still
-    ]) == ["pursuer", "blocker", "flanker", "knocker", "idle"]
+    assert scene(
+        [
+            (-0.15, 0.00, 0.0, 0.40, 0.00, 0.0),  # behind it, chasing
+            (0.15, 0.00, np.pi, -0.30, 0.00, 0.0),  # in front of it, coming at it
+            (-0.03, 0.07, 0.0, 0.40, 0.00, 0.0),  # close at its left rear side, running along
+            (0.00, -0.07, 0.3, 0.30, 0.10, 6.0),  # close at its side, turning hard: circling into it
+            (0.00, 0.20, 1.0, 0.00, 0.00, 0.0),  # standing still
+        ]
+    ) == ["pursuer", "blocker", "flanker", "knocker", "idle"]
 
 
 def test_still_predators_holding_the_prey_keep_the_role_of_their_place():
     held = ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0),)  # a captured prey facing east
-    assert scene([
-        (-0.06, 0.00, 0.0, 0.0, 0.0, 0.0),  # pressing it from behind
-        (0.00, 0.06, 0.0, 0.0, 0.0, 0.0),  # pressing its side
-        (0.06, 0.00, np.pi, 0.0, 0.0, 0.0),  # pressing its front
-    ], prey=held) == ["pursuer", "flanker", "blocker"]
+    assert scene(
+        [
+            (-0.06, 0.00, 0.0, 0.0, 0.0, 0.0),  # pressing it from behind
+            (0.00, 0.06, 0.0, 0.0, 0.0, 0.0),  # pressing its side
+            (0.06, 0.00, np.pi, 0.0, 0.0, 0.0),  # pressing its front
+        ],
+        prey=held,
+    ) == ["pursuer", "flanker", "blocker"]
 
 
 def test_far_or_leaving_predators_take_no_part():
-    assert scene([
-        (-0.40, 0.30, 0.0, 0.40, 0.00, 0.0),  # beyond the sensor range
-        (-0.15, 0.00, np.pi, -0.40, 0.00, 0.0),  # behind it, moving away
-        (0.40, 0.40, 0.0, 0.01, 0.00, 0.0),  # far and still: idle all the same
-    ]) == ["other", "other", "idle"]
+    assert scene(
+        [
+            (-0.40, 0.30, 0.0, 0.40, 0.00, 0.0),  # beyond the sensor range
+            (-0.15, 0.00, np.pi, -0.40, 0.00, 0.0),  # behind it, moving away
+            (0.40, 0.40, 0.0, 0.01, 0.00, 0.0),  # far and still: idle all the same
+        ]
+    ) == ["other", "other", "idle"]
 
 
 def test_a_pinned_prey_is_blocked_from_the_open_side_and_a_moving_prey_by_its_way():
@@ -65,7 +72,9 @@ def test_a_pinned_prey_is_blocked_from_the_open_side_and_a_moving_prey_by_its_wa
 def test_each_predator_is_named_against_its_nearest_prey():
     two = ((0.0, 0.0, 0.0, 0.4, 0.0, 0.0), (0.3, 0.3, np.pi / 2, 0.0, 0.4, 0.0))
     assert scene([(-0.15, 0.0, 0.0, 0.4, 0.0, 0.0), (0.3, 0.45, -np.pi / 2, 0.0, -0.3, 0.0)], prey=two) == [
-        "pursuer", "blocker"]
+        "pursuer",
+        "blocker",
+    ]
 
 
 def test_trace_velocity_and_label_trace_recover_a_scripted_chase():
@@ -115,4 +124,6 @@ def test_role_composition_of_a_run_is_a_frame_per_predator_and_role(smoke_run):
     sums = frame.groupby("predator")["fraction"].sum()
     assert np.allclose(sums, 1.0) or (frame["iterations"] == 0).all()
     every = role_composition(smoke_run, lifetimes=2, iterations=30, during="all")
-    assert (every["iterations"] == 2 * 30).all() and np.allclose(every.groupby("predator")["fraction"].sum(), 1.0)
+    assert (every["iterations"] == 2 * 30).all() and np.allclose(
+        every.groupby("predator")["fraction"].sum(), 1.0
+    )

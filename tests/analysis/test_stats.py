@@ -11,8 +11,17 @@ from cone_mj.analysis.stats import cohens_d, compare, describe, ks_normal, pair_
 def synthetic(shifts: dict, n=20, seed=0) -> pd.DataFrame:
     """n runs per method, values normal(10 + shift, 1), every run complete, one team type."""
     rng = np.random.default_rng(seed)
-    rows = [{"method": m, "task_tag": "team2", "seed": s, "complete": True, "test_capture_fitness": 10 + d + rng.normal()}
-            for m, d in shifts.items() for s in range(n)]
+    rows = [
+        {
+            "method": m,
+            "task_tag": "team2",
+            "seed": s,
+            "complete": True,
+            "test_capture_fitness": 10 + d + rng.normal(),
+        }
+        for m, d in shifts.items()
+        for s in range(n)
+    ]
     return pd.DataFrame(rows)
 
 
@@ -26,8 +35,11 @@ def test_identical_samples_are_not_different():
 
 
 def test_shifted_samples_differ_at_the_bonferroni_threshold():
-    table = compare(synthetic({"ccga": 0.0, "mesp": 0.1, "cone": 3.0}), "test_capture_fitness",
-                    order=["ccga", "mesp", "cone"])
+    table = compare(
+        synthetic({"ccga": 0.0, "mesp": 0.1, "cone": 3.0}),
+        "test_capture_fitness",
+        order=["ccga", "mesp", "cone"],
+    )
     assert len(table) == 3 and (table["comparisons"] == 3).all()
     assert table["threshold"].iloc[0] == pytest.approx(0.05 / 3)
     sig = {(r.a, r.b): r.t_significant for r in table.itertuples()}
@@ -52,8 +64,14 @@ def test_describe_mean_sd_and_ks():
     assert table.loc["cone", "mean"] == pytest.approx(cone.mean())
     assert table.loc["cone", "sd"] == pytest.approx(cone.std(ddof=1))
     assert table["normal"].all()  # normal samples pass KS
-    skewed = pd.DataFrame({"method": "x", "task_tag": "t", "complete": True,
-                           "test_capture_fitness": np.r_[np.zeros(40), np.full(10, 50.0)]})
+    skewed = pd.DataFrame(
+        {
+            "method": "x",
+            "task_tag": "t",
+            "complete": True,
+            "test_capture_fitness": np.r_[np.zeros(40), np.full(10, 50.0)],
+        }
+    )
     assert not describe(skewed, "test_capture_fitness", ["task_tag", "method"])["normal"].item()
 
 
@@ -66,36 +84,80 @@ def test_incomplete_runs_are_left_out_and_cohens_d_is_standardised():
 
 def test_data_sets_come_in_natural_order():
     data = pd.concat([synthetic({"cone": 0.0}, n=3).assign(task_tag=t) for t in ("team10", "team2", "team1")])
-    assert list(describe(data, "test_capture_fitness", ["task_tag", "method"])["task_tag"]) == ["team1", "team2", "team10"]
+    assert list(describe(data, "test_capture_fitness", ["task_tag", "method"])["task_tag"]) == [
+        "team1",
+        "team2",
+        "team10",
+    ]
 
 
-# -- the tests that decide (cone_mj.analysis.inference) -------------------------------------------------------------
-UNEQUAL_A = [17.2, 20.9, 22.6, 18.1, 21.7, 21.4, 23.5, 24.2, 14.7, 21.8]  # Wikipedia, "Welch's t-test", example 2
-UNEQUAL_B = [21.5, 22.8, 21.0, 23.0, 21.6, 23.6, 22.5, 20.7, 23.4, 21.8, 20.7, 21.7, 21.5, 22.5, 23.6, 21.5, 22.5,
-             23.5, 21.5, 21.8]  # fmt: skip
+# -- the tests that decide (cone_mj.analysis.inference)
+# -------------------------------------------------------------
+UNEQUAL_A = [
+    17.2,
+    20.9,
+    22.6,
+    18.1,
+    21.7,
+    21.4,
+    23.5,
+    24.2,
+    14.7,
+    21.8,
+]  # Wikipedia, "Welch's t-test", example 2
+UNEQUAL_B = [
+    21.5,
+    22.8,
+    21.0,
+    23.0,
+    21.6,
+    23.6,
+    22.5,
+    20.7,
+    23.4,
+    21.8,
+    20.7,
+    21.7,
+    21.5,
+    22.5,
+    23.6,
+    21.5,
+    22.5,
+    23.5,
+    21.5,
+    21.8,
+]
 
 
 def test_welch_on_the_textbook_example_and_student_stays_the_papers_column():
-    """Unequal variances and sizes: Welch t = -1.57 (df 9.9), p = 0.149; Student's pooled t = -2.10, p = 0.045."""
+    """Unequal variances and sizes: Welch t = -1.57 (df 9.9), p = 0.149; Student's pooled t = -2.10, p =
+    0.045."""
     t, p = inference.welch(UNEQUAL_A, UNEQUAL_B)
     assert (round(t, 2), round(p, 3)) == (-1.57, 0.149)
     assert tuple(round(v, 3) for v in inference.student(UNEQUAL_A, UNEQUAL_B)) == (-2.1, 0.045)
     res = pair_test(UNEQUAL_A, UNEQUAL_B, 0.05)
     assert res["test"] == "welch" and res["p"] == pytest.approx(p) and not res["significant"]
-    assert res["t_p"] == pytest.approx(0.0449, abs=1e-4) and res["t_significant"]  # the paper's test would call it
+    assert (
+        res["t_p"] == pytest.approx(0.0449, abs=1e-4) and res["t_significant"]
+    )  # the paper's test would call it
 
 
 def test_the_exact_u_smallest_p_for_5_vs_5_is_0_0079_with_or_without_ties():
-    """One rule: exact without ties, a permutation test with ties; a complete separation reads 2 / 252 either way
+    """One rule: exact without ties, a permutation test with ties; a complete separation reads 2 / 252 either
+    way
     (the normal approximation gave 0.011 with ties)."""
     u, p, rule = inference.mann_whitney([1.0, 2, 3, 4, 5], [6.0, 7, 8, 9, 10])
     assert (u, round(p, 4), rule) == (0.0, 0.0079, "exact") and p == pytest.approx(2 / 252)
-    u, p, rule = inference.mann_whitney([0.0, 1.2, 0, 0, 0.15], [43.2, 62.3, 59.9, 30.75, 32.65])  # H2 CONE vs CNE
+    u, p, rule = inference.mann_whitney(
+        [0.0, 1.2, 0, 0, 0.15], [43.2, 62.3, 59.9, 30.75, 32.65]
+    )  # H2 CONE vs CNE
     assert (u, rule) == (0.0, "permutation") and p == pytest.approx(2 / 252)
     assert inference.mann_whitney(np.zeros(5), np.zeros(5))[1:] == (1.0, "permutation")
 
 
-def test_the_stratified_bootstrap_interval_covers_a_normal_samples_mean_about_95_percent_of_the_time(monkeypatch):
+def test_the_stratified_bootstrap_interval_covers_a_normal_samples_mean_about_95_percent_of_the_time(
+    monkeypatch,
+):
     monkeypatch.setattr(inference, "RESAMPLES", 2000)
     rng = np.random.default_rng(7)
     covered = []
@@ -108,7 +170,9 @@ def test_the_stratified_bootstrap_interval_covers_a_normal_samples_mean_about_95
 
 def test_iqm_and_the_probability_of_improvement():
     assert inference.iqm_interval([0.0, 1, 2, 3, 100])[0] == pytest.approx(2.0)  # the middle half: 1, 2, 3
-    assert inference.improvement_interval([1.0, 2, 3], [0.0, 2, 4])[0] == pytest.approx(4.5 / 9)  # ties count half
+    assert inference.improvement_interval([1.0, 2, 3], [0.0, 2, 4])[0] == pytest.approx(
+        4.5 / 9
+    )  # ties count half
     assert inference.improvement_interval([5.0, 6, 7], [1.0, 2, 3]) == (1.0, 1.0, 1.0)
     p, low, high = inference.improvement_interval([1.0, 3, 5, 7], [2.0, 4, 6, 8])
     assert p == pytest.approx(6 / 16) and low < p < high
@@ -129,6 +193,9 @@ def test_shapiro_wilk_rejects_a_zero_heavy_sample_the_papers_ks_passes():
     cone = [0.0, 1.2, 0.0, 0.0, 0.15]
     assert inference.shapiro(cone)[1] == pytest.approx(0.00167, abs=1e-5)
     assert ks_normal(np.array(cone))[1] > 0.3
-    table = describe(pd.DataFrame({"method": "cone", "complete": True, "test_capture_fitness": cone}),
-                     "test_capture_fitness", ["method"])  # fmt: skip
+    table = describe(
+        pd.DataFrame({"method": "cone", "complete": True, "test_capture_fitness": cone}),
+        "test_capture_fitness",
+        ["method"],
+    )
     assert not table["normal"].item() and table["ks_p"].item() > 0.3

@@ -1,6 +1,9 @@
-"""A damaged or foreign best_team.npz (issues 20 and 36): cone-mj-report leaves that run out with one warning line
-naming the file and what is wrong with it, and writes the report for the rest; `play --team` says it in one line.
-Never numpy's BadZipFile traceback or its "contains pickled (object) data ... allow_pickle" (an invitation to load
+"""A damaged or foreign best_team.npz (issues 20 and 36): cone-mj-report leaves that run out with one warning
+line
+naming the file and what is wrong with it, and writes the report for the rest; `play --team` says it in one
+line.
+Never numpy's BadZipFile traceback or its "contains pickled (object) data ... allow_pickle" (an invitation to
+load
 the file unsafely): nothing in a best_team.npz is ever unpickled."""
 
 import re
@@ -64,7 +67,9 @@ def _copy(sweep, where):
     copy = where / "copy"
     shutil.copytree(sweep, copy, symlinks=True)
     shutil.rmtree(copy / "report", ignore_errors=True)
-    return copy, {p.name.split("_")[1]: p for p in copy.iterdir() if p.is_dir() and (p / "config.yaml").is_file()}
+    return copy, {
+        p.name.split("_")[1]: p for p in copy.iterdir() if p.is_dir() and (p / "config.yaml").is_file()
+    }
 
 
 def _clean(err):
@@ -94,7 +99,10 @@ def test_the_report_leaves_each_damaged_team_s_run_out_and_reports_the_rest(swee
     assert code == 0, err
     for method, how in damaged.items():
         (line,) = [x for x in err.splitlines() if f"left out {runs[method]}:" in x]
-        assert f"{runs[method] / 'best_team.npz'} is damaged or not a best team" in line and DAMAGE[how][1] in line
+        assert (
+            f"{runs[method] / 'best_team.npz'} is damaged or not a best team" in line
+            and DAMAGE[how][1] in line
+        )
     text = (tmp_path / "rep" / "report.md").read_text()
     assert "**Left out of this report**" in text and "## Roles of the fittest teams" in text
     reported = (tmp_path / "rep" / "runs.csv").read_text()

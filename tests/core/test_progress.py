@@ -1,5 +1,7 @@
-"""Progress off a terminal (issue 36): no bar, but a plain line per generation in the run's log (at most one every
-LOG_SECONDS, the first and last always) with the generation, best fitness and ETA; on a terminal the bar only."""
+"""Progress off a terminal (issue 36): no bar, but a plain line per generation in the run's log (at most one
+every
+LOG_SECONDS, the first and last always) with the generation, best fitness and ETA; on a terminal the bar
+only."""
 
 import io
 import subprocess
@@ -38,7 +40,9 @@ def test_off_a_terminal_a_line_per_generation_with_best_and_eta():
     _run(pipe, log, clock, 10, LOG_SECONDS)
     lines = log.getvalue().splitlines()
     assert pipe.getvalue() == ""  # no bar, no carriage returns
-    assert lines[0] == f"cone-mj: gen 1/10 | best 12.5 (run 14) | 33.0 eval/s | ETA {duration(9 * LOG_SECONDS)}"
+    assert (
+        lines[0] == f"cone-mj: gen 1/10 | best 12.5 (run 14) | 33.0 eval/s | ETA {duration(9 * LOG_SECONDS)}"
+    )
     assert [line.split(" | ")[0] for line in lines] == [f"cone-mj: gen {n}/10" for n in range(1, 11)]
     assert lines[-1].endswith(f" | took {duration(10 * LOG_SECONDS)}")
 
@@ -60,10 +64,25 @@ def test_on_a_terminal_the_bar_only_and_disabled_means_nothing():
 
 
 def test_a_run_into_a_pipe_logs_its_generations(tmp_path):
-    """`cone-mj ... | cat` (or Slurm, nohup): the run's stdout holds a line for its first and last generation."""
-    done = subprocess.run([sys.executable, "-m", "cone_mj", "protocol=smoke", "workers=0", "render=false",
-                           "protocol.generations=2", "protocol.iterations=20", "hydra.run.dir=run"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=300)  # fmt: skip
+    """`cone-mj ... | cat` (or Slurm, nohup): the run's stdout holds a line for its first and last
+    generation."""
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cone_mj",
+            "protocol=smoke",
+            "workers=0",
+            "render=false",
+            "protocol.generations=2",
+            "protocol.iterations=20",
+            "hydra.run.dir=run",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr
     lines = [line for line in done.stdout.splitlines() if line.startswith("cone-mj: gen ")]
     assert lines[0].startswith("cone-mj: gen 1/2 | best ") and " | ETA " in lines[0], done.stdout

@@ -19,7 +19,10 @@ def test_observation_is_a_function_of_the_physics():
     with env.physics.reset_context():  # put the prey right in front of predator 0
         pose = env.task.world.poses(env.physics.sim())[0]
         x, y, heading = pose[0]
-        env.physics.data.qpos[prey_adr:prey_adr + 2] = [x + 0.08 * np.cos(heading), y + 0.08 * np.sin(heading)]
+        env.physics.data.qpos[prey_adr : prey_adr + 2] = [
+            x + 0.08 * np.cos(heading),
+            y + 0.08 * np.sin(heading),
+        ]
     after = env.task.get_observation(env.physics)
     assert not np.array_equal(before["state"], after["state"])
     assert after["light"][0].max() > 0.5 > before["light"][0].max()
@@ -49,13 +52,16 @@ def test_reseed_restarts_the_episode_stream():
     assert not np.array_equal(env.reset().observation["state"], first)
 
 
-@pytest.mark.parametrize("action,expect", [
-    (np.zeros((2, 3)), r"action of shape \(2, 3\) is not allowed: expected \(3, 2\)"),
-    (np.zeros(6), r"action of shape \(6,\) is not allowed: expected \(3, 2\)"),
-    (np.zeros((4, 2)), r"action of shape \(4, 2\) is not allowed: expected \(3, 2\)"),
-    (np.full((3, 2), np.nan), r"must be finite"),
-    ("left", r"action 'left' is not allowed"),
-])
+@pytest.mark.parametrize(
+    "action,expect",
+    [
+        (np.zeros((2, 3)), r"action of shape \(2, 3\) is not allowed: expected \(3, 2\)"),
+        (np.zeros(6), r"action of shape \(6,\) is not allowed: expected \(3, 2\)"),
+        (np.zeros((4, 2)), r"action of shape \(4, 2\) is not allowed: expected \(3, 2\)"),
+        (np.full((3, 2), np.nan), r"must be finite"),
+        ("left", r"action 'left' is not allowed"),
+    ],
+)
 def test_action_of_another_shape_is_refused(action, expect):
     env = cone_mj.load("pursuit", team_type=2, seed=0, **OPTS)
     env.reset()
@@ -73,12 +79,15 @@ def test_action_out_of_range_is_clipped():
     assert np.array_equal(ta.observation["state"], tb.observation["state"])
 
 
-@pytest.mark.parametrize("kwargs,expect", [
-    (dict(idle_exclusion="false"), r"idle_exclusion='false' is not allowed: it must be True or False"),
-    (dict(team_type=2.0), r"team_type=2.0 is not allowed"),
-    (dict(team_type=True), r"team_type=True is not allowed"),
-    (dict(arena_side=1e9), r"arena_side=1000000000.0 is not allowed: it must be at most 100 m"),
-])
+@pytest.mark.parametrize(
+    "kwargs,expect",
+    [
+        (dict(idle_exclusion="false"), r"idle_exclusion='false' is not allowed: it must be True or False"),
+        (dict(team_type=2.0), r"team_type=2.0 is not allowed"),
+        (dict(team_type=True), r"team_type=True is not allowed"),
+        (dict(arena_side=1e9), r"arena_side=1000000000.0 is not allowed: it must be at most 100 m"),
+    ],
+)
 def test_task_options_of_the_wrong_type_or_range_are_refused(kwargs, expect):
     kwargs = {"team_type": 2, **kwargs}
     with pytest.raises(ValueError, match=expect) as e:

@@ -46,8 +46,10 @@ def test_gym_step_before_reset_is_reset_needed():
     env.step(GOOD)  # usable after reset
 
 
-@pytest.mark.parametrize("task,kw,side,how", [("pursuit", {"team_type": 2}, 1.0, "truncated"),
-                                              ("validation", {"task_id": 1}, 0.6, "terminated")])
+@pytest.mark.parametrize(
+    "task,kw,side,how",
+    [("pursuit", {"team_type": 2}, 1.0, "truncated"), ("validation", {"task_id": 1}, 0.6, "terminated")],
+)
 def test_gym_step_after_the_episode_ended_is_reset_needed(task, kw, side, how):
     """A heuristic predator catches the prey of validation task 1 (a collision ends it) in a small arena."""
     env = PursuitGymEnv(task, seed=0, **kw, **dict(OPTS, arena_side=side, iterations=200))
@@ -70,16 +72,24 @@ def test_gym_step_after_the_episode_ended_is_reset_needed(task, kw, side, how):
 
 # -- actions: complex, object, text, shape -----------------------------------------------------------------
 BAD_ACTIONS = {
-    "complex": (np.full((3, 2), 0.5 + 0.5j), r"action of dtype complex128 is not allowed: expected real numbers "
-                                             r"of shape \(3, 2\).*imaginary part"),
+    "complex": (
+        np.full((3, 2), 0.5 + 0.5j),
+        r"action of dtype complex128 is not allowed: expected real numbers "
+        r"of shape \(3, 2\).*imaginary part",
+    ),
     "complex list": ([[0.5j, 0], [0, 0], [0, 0]], r"action of dtype complex128 is not allowed"),
-    "object": (np.zeros((3, 2), dtype=object), r"action of dtype object is not allowed: expected real numbers"),
+    "object": (
+        np.zeros((3, 2), dtype=object),
+        r"action of dtype object is not allowed: expected real numbers",
+    ),
     "text": (np.full((3, 2), "1.0"), r"action of dtype <U3 is not allowed: expected real numbers.*text"),
     "shape": (np.zeros((2, 3)), r"action of shape \(2, 3\) is not allowed: expected \(3, 2\)"),
 }
 if np.dtype(np.longdouble).itemsize > 8:  # x86-64 Linux: 80-bit, does not cast to float64 safely
-    BAD_ACTIONS["long double"] = (np.zeros((3, 2), np.longdouble),
-                                  f"action of dtype {np.dtype(np.longdouble)} is not allowed")
+    BAD_ACTIONS["long double"] = (
+        np.zeros((3, 2), np.longdouble),
+        f"action of dtype {np.dtype(np.longdouble)} is not allowed",
+    )
 
 
 @pytest.mark.parametrize("case", BAD_ACTIONS)
@@ -118,7 +128,8 @@ def test_ints_bools_and_float32_are_real_numbers():
         env.step(a)
 
 
-# -- PettingZoo: step before reset, after every agent is done, wrong keys, bad actions ------------------------
+# -- PettingZoo: step before reset, after every agent is done, wrong keys, bad actions
+# ------------------------
 def test_pettingzoo_step_before_reset_is_one_line():
     env = pz_env()
     with pytest.raises(AssertionError) as e:  # PettingZoo's own order check raises AssertionError
@@ -143,12 +154,21 @@ def test_pettingzoo_step_after_every_agent_is_done_is_one_line():
     assert env.agents == env.possible_agents
 
 
-@pytest.mark.parametrize("extra,expect", [
-    ("predator_3", "env.step(actions): an action for predator_3 is not allowed: "
-                   "the live agents are predator_0, predator_1, predator_2"),
-    ("prey_0", "env.step(actions): an action for prey_0 is not allowed: "
-               "the live agents are predator_0, predator_1, predator_2"),
-])
+@pytest.mark.parametrize(
+    "extra,expect",
+    [
+        (
+            "predator_3",
+            "env.step(actions): an action for predator_3 is not allowed: "
+            "the live agents are predator_0, predator_1, predator_2",
+        ),
+        (
+            "prey_0",
+            "env.step(actions): an action for prey_0 is not allowed: "
+            "the live agents are predator_0, predator_1, predator_2",
+        ),
+    ],
+)
 def test_pettingzoo_action_for_an_unknown_agent_is_refused(extra, expect):
     env = pz_env()
     obs, _ = env.reset(seed=0)
@@ -159,13 +179,20 @@ def test_pettingzoo_action_for_an_unknown_agent_is_refused(extra, expect):
     env.step(actions)  # usable
 
 
-@pytest.mark.parametrize("case,action,expect", [
-    ("complex", np.array([0.5 + 1j, 0.0]), r"action of predator_1 of dtype complex128 is not allowed: "
-                                           r"expected real numbers of shape \(2,\)"),
-    ("object", np.zeros(2, dtype=object), r"action of predator_1 of dtype object is not allowed"),
-    ("text", np.array(["1", "0"]), r"action of predator_1 of dtype <U1 is not allowed"),
-    ("shape", np.zeros(3), r"action of predator_1 of shape \(3,\) is not allowed: expected \(2,\)"),
-])
+@pytest.mark.parametrize(
+    "case,action,expect",
+    [
+        (
+            "complex",
+            np.array([0.5 + 1j, 0.0]),
+            r"action of predator_1 of dtype complex128 is not allowed: "
+            r"expected real numbers of shape \(2,\)",
+        ),
+        ("object", np.zeros(2, dtype=object), r"action of predator_1 of dtype object is not allowed"),
+        ("text", np.array(["1", "0"]), r"action of predator_1 of dtype <U1 is not allowed"),
+        ("shape", np.zeros(3), r"action of predator_1 of shape \(3,\) is not allowed: expected \(2,\)"),
+    ],
+)
 def test_pettingzoo_bad_action_names_the_agent(case, action, expect):
     env = pz_env()
     env.reset(seed=0)
@@ -183,5 +210,7 @@ def test_pettingzoo_actions_must_be_a_dict():
     env.reset(seed=0)
     with pytest.raises(ValueError) as e:
         env.step(np.zeros((3, 2)))
-    assert one_line(e) == ("env.step(actions): actions of type ndarray are not allowed: "
-                           "expected a dict from each live agent (predator_0, ...) to its (2,) wheel commands")
+    assert one_line(e) == (
+        "env.step(actions): actions of type ndarray are not allowed: "
+        "expected a dict from each live agent (predator_0, ...) to its (2,) wheel commands"
+    )

@@ -51,12 +51,16 @@ print(json.dumps(dict(imported=imported, before=before, after=after, shape=frame
 
 def _run(case: str, mujoco_gl: str | None) -> dict:
     """The GL libraries mapped before and after the first render of SCRIPT, its frame shape and MUJOCO_GL."""
-    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY",
-                                                            "WAYLAND_DISPLAY")}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY", "WAYLAND_DISPLAY")
+    }
     if mujoco_gl is not None:
         env["MUJOCO_GL"] = mujoco_gl
-    out = subprocess.run([sys.executable, "-c", SCRIPT, case], env=env, capture_output=True, text=True,
-                         timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-c", SCRIPT, case], env=env, capture_output=True, text=True, timeout=300
+    )
     assert out.returncode == 0, out.stderr
     got = json.loads(out.stdout.strip().splitlines()[-1])
     gl = {k: [n for n in got[k] if n.startswith(GL_LIBS)] for k in ("imported", "before", "after")}
@@ -113,12 +117,19 @@ def test_the_default_is_egl_then_osmesa_then_mujocos_own(monkeypatch):
 
     monkeypatch.setattr(sys, "platform", "linux")
     for installed, expect in ((("EGL", "OSMesa"), "egl"), (("OSMesa",), "osmesa"), ((), None)):
-        monkeypatch.setattr(gl.ctypes.util, "find_library", lambda name, have=installed: name if name in have else None)
+        monkeypatch.setattr(
+            gl.ctypes.util, "find_library", lambda name, have=installed: name if name in have else None
+        )
         assert gl.default_backend() == expect
 
 
-@pytest.mark.parametrize("name,expect", [("off", "MUJOCO_GL=off turns rendering off"),
-                                         ("osmesa", "MUJOCO_GL=osmesa needs libOSMesa, which is not installed")])
+@pytest.mark.parametrize(
+    "name,expect",
+    [
+        ("off", "MUJOCO_GL=off turns rendering off"),
+        ("osmesa", "MUJOCO_GL=osmesa needs libOSMesa, which is not installed"),
+    ],
+)
 def test_a_backend_that_cannot_render_is_refused_in_one_line(monkeypatch, name, expect):
     from cone_mj.core import gl
 

@@ -16,9 +16,11 @@ CASES = [  # (the missing module, what the user imports, the extra the line name
 
 @pytest.mark.parametrize(("missing", "statement", "extra"), CASES)
 def test_a_missing_optional_dependency_is_one_line_naming_the_install(missing, statement, extra):
-    code = (f"import sys; sys.modules[{missing!r}] = None\n"  # `import missing` now fails as if not installed
-            "from cone_mj.core.optional import MissingDependency\n"
-            f"try:\n    {statement}\nexcept MissingDependency as e:\n    print(e)\nelse:\n    print('no error')")  # fmt: skip
+    code = (
+        f"import sys; sys.modules[{missing!r}] = None\n"  # `import missing` now fails as if not installed
+        "from cone_mj.core.optional import MissingDependency\n"
+        f"try:\n    {statement}\nexcept MissingDependency as e:\n    print(e)\nelse:\n    print('no error')"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]
     line = out.stdout.strip()

@@ -26,12 +26,15 @@ def test_agents_are_the_predators_and_share_the_team_reward():
     assert len(set(rewards.values())) == 1
     with pytest.raises(ValueError, match="actions for predator_2 are missing"):
         env.step({"predator_0": np.ones(2), "predator_1": np.ones(2)})
-    with pytest.raises(ValueError, match=r"action of predator_1 of shape \(3,\) is not allowed: expected \(2,\)"):
+    with pytest.raises(
+        ValueError, match=r"action of predator_1 of shape \(3,\) is not allowed: expected \(2,\)"
+    ):
         env.step({"predator_0": np.ones(2), "predator_1": np.ones(3), "predator_2": np.ones(2)})
 
 
 def test_the_box_is_the_dict_view_in_layout_order():
-    """observation='dict' keeps the structured {ir, light} view; the Box default is the same numbers in a row."""
+    """observation='dict' keeps the structured {ir, light} view; the Box default is the same numbers in a
+    row."""
     flat = PursuitParallelEnv("pursuit", team_type=2, seed=0, **OPTS)
     structured = PursuitParallelEnv("pursuit", team_type=2, seed=0, observation="dict", **OPTS)
     assert flat.layout == {"ir": slice(0, 8), "light": slice(8, 16)}
@@ -48,10 +51,16 @@ def test_the_box_is_the_dict_view_in_layout_order():
     assert any(box["predator_0"].any() for box, _ in pairs)  # something was sensed
 
 
-@pytest.mark.parametrize("kw,expect", [
-    ({"observation": "flat"}, "observation='flat' is not allowed: use 'box' (one array per agent, IR then light) or 'dict'"),
-    ({"render_mode": "human"}, "render_mode='human' is not allowed: the PettingZoo face does not render"),
-])
+@pytest.mark.parametrize(
+    "kw,expect",
+    [
+        (
+            {"observation": "flat"},
+            "observation='flat' is not allowed: use 'box' (one array per agent, IR then light) or 'dict'",
+        ),
+        ({"render_mode": "human"}, "render_mode='human' is not allowed: the PettingZoo face does not render"),
+    ],
+)
 def test_bad_options_are_one_line(kw, expect):
     with pytest.raises(ValueError) as e:
         PursuitParallelEnv("pursuit", team_type=2, **kw)

@@ -1,4 +1,5 @@
-"""Rendering: any frame size, a first render that works whatever was imported first, one line when it cannot."""
+"""Rendering: any frame size, a first render that works whatever was imported first, one line when it
+cannot."""
 
 import os
 import subprocess
@@ -32,7 +33,11 @@ def _render(first: str, *late: str, **extra) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")}
     cmd = [sys.executable, "-c", SCRIPT, first, *late]
     out = subprocess.run(cmd, env={**env, **extra}, capture_output=True, text=True, timeout=120)
-    return dict(line.split(" ", 1) for line in out.stdout.splitlines() if line.startswith(("WARNING", "FRAME", "ERROR")))
+    return dict(
+        line.split(" ", 1)
+        for line in out.stdout.splitlines()
+        if line.startswith(("WARNING", "FRAME", "ERROR"))
+    )
 
 
 def test_frames_larger_than_the_model_buffer():
@@ -43,7 +48,8 @@ def test_frames_larger_than_the_model_buffer():
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="EGL is the Linux default")
 def test_mujoco_imported_first_without_mujoco_gl_still_renders():
-    """Before, the backend was fixed at mujoco's import (glfw, needing a display); now the first render picks EGL."""
+    """Before, the backend was fixed at mujoco's import (glfw, needing a display); now the first render picks
+    EGL."""
     lines = _render("mujoco first")
     assert lines["WARNING"] == "None"
     assert lines.get("FRAME") == "(32, 32, 3)", lines
@@ -58,8 +64,10 @@ def test_a_backend_that_cannot_render_is_told_in_one_line():
 
 @pytest.mark.parametrize(
     "value,late,expect",
-    [("disable", False, "MUJOCO_GL=disable turns rendering off"),
-     ("nonsense", True, "MUJOCO_GL='nonsense' could not be loaded")],
+    [
+        ("disable", False, "MUJOCO_GL=disable turns rendering off"),
+        ("nonsense", True, "MUJOCO_GL='nonsense' could not be loaded"),
+    ],
 )
 def test_a_mujoco_gl_that_cannot_render_is_refused_in_one_line(value, late, expect):
     lines = _render("cone_mj first", value) if late else _render("cone_mj first", MUJOCO_GL=value)

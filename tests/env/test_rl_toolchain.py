@@ -1,5 +1,7 @@
-"""The faces under the RL libraries users pair them with: gymnasium's RecordEpisodeStatistics over make_vec and
-CleanRL's logging idiom, SuperSuit's wrappers and vector conversion, and gymnasium.make after pip install alone."""
+"""The faces under the RL libraries users pair them with: gymnasium's RecordEpisodeStatistics over make_vec
+and
+CleanRL's logging idiom, SuperSuit's wrappers and vector conversion, and gymnasium.make after pip install
+alone."""
 
 import subprocess
 import sys
@@ -22,13 +24,18 @@ PURSUIT = dict(team_type=2, arena_side=1.0, iterations=5, prey="braitenberg")
 
 
 def cleanrl_episodes(envs, steps=STEPS):
-    """CleanRL's loop (ppo.py, gymnasium 1.x): log infos["episode"]["r"][i] and ["l"][i] where infos["_episode"];
+    """CleanRL's loop (ppo.py, gymnasium 1.x): log infos["episode"]["r"][i] and ["l"][i] where
+    infos["_episode"];
     returns what it logged and the (env, return, length) of every episode counted by hand (NEXT_STEP: the step
     after an end is the reset step, reward 0, not counted)."""
     rng = np.random.default_rng(5)
     envs.reset(seed=7)
     logged, counted = [], []
-    ret, length, resetting = np.zeros(envs.num_envs), np.zeros(envs.num_envs, int), np.zeros(envs.num_envs, bool)
+    ret, length, resetting = (
+        np.zeros(envs.num_envs),
+        np.zeros(envs.num_envs, int),
+        np.zeros(envs.num_envs, bool),
+    )
     for _ in range(steps):
         actions = rng.uniform(-1.2, 1.2, envs.action_space.shape)
         _, rewards, terminations, truncations, infos = envs.step(actions)
@@ -44,10 +51,12 @@ def cleanrl_episodes(envs, steps=STEPS):
 
 @pytest.mark.parametrize("mode", ["vector_entry_point", "sync"])
 def test_record_episode_statistics_over_make_vec_and_cleanrl_logging(mode):
-    """Both gymnasium.make_vec modes (our batch, SyncVectorEnv over PursuitGymEnv) under RecordEpisodeStatistics:
+    """Both gymnasium.make_vec modes (our batch, SyncVectorEnv over PursuitGymEnv) under
+    RecordEpisodeStatistics:
     CleanRL's idiom logs every episode with the return and length counted by hand."""
-    envs = RecordEpisodeStatistics(gymnasium.make_vec("cone_mj/Validation-v0", num_envs=N, vectorization_mode=mode,
-                                                      **VALIDATION))
+    envs = RecordEpisodeStatistics(
+        gymnasium.make_vec("cone_mj/Validation-v0", num_envs=N, vectorization_mode=mode, **VALIDATION)
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         logged, counted = cleanrl_episodes(envs)
@@ -56,7 +65,8 @@ def test_record_episode_statistics_over_make_vec_and_cleanrl_logging(mode):
 
 
 def test_the_bare_vector_env_leaves_episode_to_the_wrapper():
-    """Unwrapped, CleanRL's idiom finds no "episode" key; the epoch an environment reset into is episode_index."""
+    """Unwrapped, CleanRL's idiom finds no "episode" key; the epoch an environment reset into is
+    episode_index."""
     envs = cone_mj.make_vec("validation", N, **VALIDATION)
     logged, counted = cleanrl_episodes(envs, 45)
     assert logged == [] and counted
@@ -73,7 +83,8 @@ def test_record_episode_statistics_over_gymnasium_make():
     assert info["episode"]["l"] == 5
 
 
-# -- SuperSuit ------------------------------------------------------------------------------------------------
+# -- SuperSuit
+# ------------------------------------------------------------------------------------------------
 def _parallel(**kw):
     from cone_mj.env.pettingzoo import PursuitParallelEnv
 
@@ -85,8 +96,10 @@ def _rows(obs: dict) -> np.ndarray:
 
 
 def test_supersuit_wrappers_and_vector_conversion():
-    """flatten_v0, dtype_v0 and frame_stack_v1 on the default Box observations, then pettingzoo_env_to_vec_env_v1
-    and concat_vec_envs_v1, across episodes: each agent's newest frame is the plain env's observation as float32,
+    """flatten_v0, dtype_v0 and frame_stack_v1 on the default Box observations, then
+    pettingzoo_env_to_vec_env_v1
+    and concat_vec_envs_v1, across episodes: each agent's newest frame is the plain env's observation as
+    float32,
     the older frames the steps before (zeros at reset)."""
     ss = pytest.importorskip("supersuit")
     with warnings.catch_warnings():
@@ -104,12 +117,20 @@ def test_supersuit_wrappers_and_vector_conversion():
             actions = rng.uniform(-1, 1, (3, 2))
             obs, rewards, terminated, truncated, _ = vec.step(actions)
             new, ref_rewards, _, ref_truncated, _ = ref.step(dict(zip(ref.agents, actions, strict=True)))
-            assert np.array_equal(rewards, list(ref_rewards.values())) and truncated.all() == all(ref_truncated.values())
+            assert np.array_equal(rewards, list(ref_rewards.values())) and truncated.all() == all(
+                ref_truncated.values()
+            )
             frames.append(_rows(new))
-            if truncated.all():  # SuperSuit's vector env resets at once (the next epoch): its stack starts again
+            if (
+                truncated.all()
+            ):  # SuperSuit's vector env resets at once (the next epoch): its stack starts again
                 frames = blank + [_rows(ref.reset()[0])]
-        envs = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(
-            ss.frame_stack_v1(ss.dtype_v0(_parallel(), np.float32), 3)), 2, num_cpus=0, base_class="gymnasium")
+        envs = ss.concat_vec_envs_v1(
+            ss.pettingzoo_env_to_vec_env_v1(ss.frame_stack_v1(ss.dtype_v0(_parallel(), np.float32), 3)),
+            2,
+            num_cpus=0,
+            base_class="gymnasium",
+        )
         obs, _ = envs.reset(seed=0)
         for _ in range(7):
             obs, *_ = envs.step(rng.uniform(-1, 1, (6, 2)))
@@ -117,7 +138,8 @@ def test_supersuit_wrappers_and_vector_conversion():
 
 
 def test_supersuit_black_death_within_an_episode():
-    """black_death_v3 takes the Box observations. (SuperSuit 3.11 ends its episode only when every agent is both
+    """black_death_v3 takes the Box observations. (SuperSuit 3.11 ends its episode only when every agent is
+    both
     terminated and truncated, so past our episode's end its next step reaches the env with no live agent:
     ResetNeeded. Our agents all end together, so black death has nothing to do here.)"""
     ss = pytest.importorskip("supersuit")
@@ -141,7 +163,9 @@ def test_parallel_to_aec_and_back_warn_nothing():
         aec.reset(seed=0)
         assert aec_to_parallel(aec).render_mode is None
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", "Observation numpy array is all zeros")  # an IR ring that sees nothing
+        warnings.filterwarnings(
+            "ignore", "Observation numpy array is all zeros"
+        )  # an IR ring that sees nothing
         api_test(parallel_to_aec(_parallel()), num_cycles=10)
 
 
@@ -149,12 +173,15 @@ def test_parallel_to_aec_and_back_warn_nothing():
 def test_gymnasium_make_with_only_import_gymnasium():
     """A fresh interpreter: `import gymnasium` registers the ids (the installed .pth line), and nothing of
     cone_mj or gymnasium is imported at start."""
-    probe = ("import sys\n"
-             "assert 'gymnasium' not in sys.modules and 'cone_mj' not in sys.modules\n"
-             "import gymnasium\n"
-             "env = gymnasium.make('cone_mj/Pursuit-v0', team_type=2, iterations=5, prey='braitenberg')\n"
-             "envs = gymnasium.make_vec('cone_mj/Validation-v0', num_envs=2, task_id=1, iterations=5)\n"
-             "print(env.reset(seed=0)[0]['ir'].shape, type(envs.unwrapped).__name__, envs.reset(seed=0)[0]['ir'].shape)\n")
+    probe = (
+        "import sys\n"
+        "assert 'gymnasium' not in sys.modules and 'cone_mj' not in sys.modules\n"
+        "import gymnasium\n"
+        "env = gymnasium.make('cone_mj/Pursuit-v0', team_type=2, iterations=5, prey='braitenberg')\n"
+        "envs = gymnasium.make_vec('cone_mj/Validation-v0', num_envs=2, task_id=1, iterations=5)\n"
+        "print(env.reset(seed=0)[0]['ir'].shape, type(envs.unwrapped).__name__, "
+        "envs.reset(seed=0)[0]['ir'].shape)\n"
+    )
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd="/")
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.split() == ["(3,", "8)", "PursuitVectorEnv", "(2,", "1,", "8)"]
@@ -171,9 +198,12 @@ def test_the_installed_registration_is_this_checkouts():
     again = "run .venv/bin/python -m pip install --no-deps -e ."
     assert spec is not None, f"cone_mj_registration is not installed: {again}"
     for name in ("cone_mj_registration.py", "cone_mj_registration.pth"):
-        assert Path(spec.origin).with_name(name).read_text() == (SITE / name).read_text(), f"{name} is stale: {again}"
-    assert (SITE / "cone_mj_registration.pth").read_text() == ("import cone_mj_registration; "
-                                                              "cone_mj_registration.install()\n")
+        assert Path(spec.origin).with_name(name).read_text() == (SITE / name).read_text(), (
+            f"{name} is stale: {again}"
+        )
+    assert (SITE / "cone_mj_registration.pth").read_text() == (
+        "import cone_mj_registration; cone_mj_registration.install()\n"
+    )
 
 
 def test_the_installed_ids_are_cone_mj_env_gyms(monkeypatch):
@@ -199,25 +229,54 @@ def test_the_installed_ids_are_cone_mj_env_gyms(monkeypatch):
 
 
 def test_a_wheel_install_registers_on_import_gymnasium(tmp_path):
-    """The built wheel alone (installed into a directory whose .pth lines run, as site-packages'): gymnasium.make
+    """The built wheel alone (installed into a directory whose .pth lines run, as site-packages'):
+    gymnasium.make
     finds the ids with only `import gymnasium`, and makes the wheel's cone_mj."""
     import sysconfig
 
     root = Path(__file__).resolve().parents[2]
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation", str(root),
-                    "-w", str(tmp_path)], check=True, capture_output=True)  # fmt: skip
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            str(root),
+            "-w",
+            str(tmp_path),
+        ],
+        check=True,
+        capture_output=True,
+    )
     target = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target),
-                    str(next(tmp_path.glob("cone_mj-*.whl")))], check=True, capture_output=True)  # fmt: skip
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--no-deps",
+            "--target",
+            str(target),
+            str(next(tmp_path.glob("cone_mj-*.whl"))),
+        ],
+        check=True,
+        capture_output=True,
+    )
     assert (target / "cone_mj_registration.pth").is_file() and (target / "cone_mj_registration.py").is_file()
-    probe = ("import sys, site\n"
-             f"sys.path.append({sysconfig.get_paths()['purelib']!r})  # the dependencies, none of its .pth lines\n"
-             f"site.addsitedir({str(target)!r})\n"
-             "import gymnasium\n"
-             "env = gymnasium.make('cone_mj/Pursuit-v0', team_type=2, iterations=5, prey='braitenberg')\n"
-             "env.reset(seed=0)\n"
-             "print(sys.modules[type(env.unwrapped).__module__].__file__)\n")
+    probe = (
+        "import sys, site\n"
+        f"sys.path.append({sysconfig.get_paths()['purelib']!r})  # the dependencies, none of its .pth lines\n"
+        f"site.addsitedir({str(target)!r})\n"
+        "import gymnasium\n"
+        "env = gymnasium.make('cone_mj/Pursuit-v0', team_type=2, iterations=5, prey='braitenberg')\n"
+        "env.reset(seed=0)\n"
+        "print(sys.modules[type(env.unwrapped).__module__].__file__)\n"
+    )
     out = subprocess.run([sys.executable, "-S", "-c", probe], capture_output=True, text=True, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip() == str(target / "cone_mj" / "env" / "gym.py")
-

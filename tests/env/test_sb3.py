@@ -49,11 +49,33 @@ def test_an_ended_episode_is_reset_in_the_same_step_as_sb3_expects():
 
 def test_ppo_learns_a_few_hundred_steps_through_the_example(tmp_path):
     spec = importlib.util.spec_from_file_location(
-        "ppo_validation1", Path(__file__).resolve().parents[2] / "examples" / "ppo_validation1.py")
+        "ppo_validation1", Path(__file__).resolve().parents[2] / "examples" / "ppo_validation1.py"
+    )
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
-    result = example.main(["--steps", "256", "--envs", "4", "--n-steps", "32", "--batch-size", "64",
-                           "--n-epochs", "1", "--iterations", "20", "--arena-side", "0.6", "--eval-every", "128",
-                           "--eval-episodes", "4", "--out", str(tmp_path / "ppo.png")])
+    result = example.main(
+        [
+            "--steps",
+            "256",
+            "--envs",
+            "4",
+            "--n-steps",
+            "32",
+            "--batch-size",
+            "64",
+            "--n-epochs",
+            "1",
+            "--iterations",
+            "20",
+            "--arena-side",
+            "0.6",
+            "--eval-every",
+            "128",
+            "--eval-episodes",
+            "4",
+            "--out",
+            str(tmp_path / "ppo.png"),
+        ]
+    )
     assert result["total_steps"] >= 256
     assert all(0.0 <= c <= 1.0 for c in result["curve"]["held_out"]) and (tmp_path / "ppo.png").is_file()

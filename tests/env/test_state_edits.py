@@ -1,4 +1,5 @@
-"""A state set by hand, through any of dm_control's paths, is observed as MuJoCo's sensor stage would read it."""
+"""A state set by hand, through any of dm_control's paths, is observed as MuJoCo's sensor stage would read
+it."""
 
 import copy
 
@@ -20,8 +21,14 @@ TOL = 1e-9
 # predator_1's ir_0 faces predator_0 at ROBOT_GAP (and predator_0's ir_5, -90 deg, faces predator_1),
 # the prey overlaps predator_2's front by OVERLAP (a touch) and shines into its front light sensor
 Y0 = 0.5 - R - WALL_GAP
-SCENE = np.array([[0.1, Y0, 0.0], [0.1, Y0 - 2 * R - ROBOT_GAP, 0.0], [-0.25, -0.2, 0.0],
-                  [-0.25 + 2 * R - OVERLAP, -0.2, np.pi]])
+SCENE = np.array(
+    [
+        [0.1, Y0, 0.0],
+        [0.1, Y0 - 2 * R - ROBOT_GAP, 0.0],
+        [-0.25, -0.2, 0.0],
+        [-0.25 + 2 * R - OVERLAP, -0.2, np.pi],
+    ]
+)
 
 
 def _reset_context(physics, qpos):
@@ -43,8 +50,12 @@ def _bare_write(physics, qpos):
     physics.data.qpos[:] = qpos  # nothing called afterwards
 
 
-PATHS = {"reset_context": _reset_context, "physics.forward": _physics_forward, "mj_forward": _mj_forward,
-         "bare qpos write": _bare_write}
+PATHS = {
+    "reset_context": _reset_context,
+    "physics.forward": _physics_forward,
+    "mj_forward": _mj_forward,
+    "bare qpos write": _bare_write,
+}
 
 
 def _env(physics):
@@ -73,9 +84,13 @@ def reference(env) -> dict:
     mujoco.mj_forward(model, data)
     world, n = env.task.world, env.task.spec.n_predators
     o = world.observe(DataSim(model, data))
-    return dict(ir=ir_readings(data.sensordata[world.layout.ir_adr], SENSOR_RANGE)[:n], light=o.light[0],
-                state=np.concatenate([o.pose[0], o.velocity[0]], axis=-1), sensordata=data.sensordata.copy(),
-                touching=data.sensordata[world.layout.contact_adr] < 0)
+    return dict(
+        ir=ir_readings(data.sensordata[world.layout.ir_adr], SENSOR_RANGE)[:n],
+        light=o.light[0],
+        state=np.concatenate([o.pose[0], o.velocity[0]], axis=-1),
+        sensordata=data.sensordata.copy(),
+        touching=data.sensordata[world.layout.contact_adr] < 0,
+    )
 
 
 def errors(env) -> dict:

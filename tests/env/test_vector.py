@@ -40,7 +40,9 @@ def _run(envs, actions):
 @pytest.mark.parametrize("case", CASES)
 def test_environment_i_is_the_gym_env_with_seed_s_plus_i(case, physics):
     task, kw = CASES[case]
-    kw = dict(kw, physics=physics, prey="evolved")  # the default; see test_braitenberg_prey_is_batch_dependent
+    kw = dict(
+        kw, physics=physics, prey="evolved"
+    )  # the default; see test_braitenberg_prey_is_batch_dependent
     vec = cone_mj.make_vec(task, N, **kw)
     ref = SyncVectorEnv([lambda: PursuitGymEnv(task, **kw) for _ in range(N)])  # env i: reset(seed=SEED + i)
     assert vec.metadata["autoreset_mode"] == ref.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
@@ -69,7 +71,9 @@ def test_braitenberg_prey_is_batch_dependent():
         ref = SyncVectorEnv([lambda: PursuitGymEnv("validation", **kw) for _ in range(n)])
         actions = _actions(1, 60 if n == 1 else 1)[:, :n]
         got, want = _run(vec, actions), _run(ref, actions)
-        diff = max(np.abs(g[0]["state"] - w[0]["state"]).max() for g, w in zip(got[1:], want[1:], strict=True))
+        diff = max(
+            np.abs(g[0]["state"] - w[0]["state"]).max() for g, w in zip(got[1:], want[1:], strict=True)
+        )
         assert diff == 0.0 if n == 1 else diff < 1e-12
 
 
@@ -82,7 +86,11 @@ def test_streams_out_of_step_and_a_reset_mask():
     _, info = vec.reset(seed=[None, 5, None])
     assert info["episode_index"].tolist() == [1, 0, 1]
     obs, info = vec.reset(options={"reset_mask": np.array([False, True, False])})
-    assert info["episode_index"].tolist() == [1, 1, 1] and info["_episode_index"].tolist() == [False, True, False]
+    assert info["episode_index"].tolist() == [1, 1, 1] and info["_episode_index"].tolist() == [
+        False,
+        True,
+        False,
+    ]
     single = PursuitGymEnv("pursuit", **kw)
     single.reset(seed=5)
     assert np.array_equal(obs["state"][1], single.reset()[0]["state"])
@@ -101,7 +109,9 @@ def test_gymnasium_make_vec_uses_the_vector_entry_point():
 
 # -- misuse ---------------------------------------------------------------------------------------------
 def _vec():
-    return cone_mj.make_vec("pursuit", N, team_type=2, seed=0, arena_side=1.0, iterations=5, prey="braitenberg")
+    return cone_mj.make_vec(
+        "pursuit", N, team_type=2, seed=0, arena_side=1.0, iterations=5, prey="braitenberg"
+    )
 
 
 def test_step_before_reset_is_reset_needed():
@@ -111,20 +121,38 @@ def test_step_before_reset_is_reset_needed():
     assert str(e.value) == "Cannot call envs.step() before calling envs.reset()"
 
 
-@pytest.mark.parametrize("actions,expect", [
-    (np.zeros((3, 2)), "envs.step(actions): actions of shape (3, 2) are not allowed: expected (4, 3, 2), "
-                       "one (3, 2) wheel command array per environment"),
-    (np.zeros((5, 3, 2)), "envs.step(actions): actions of shape (5, 3, 2) are not allowed: expected (4, 3, 2), "
-                          "one (3, 2) wheel command array per environment"),
-    (np.zeros((N, 3, 2), complex), "envs.step(actions): actions of dtype complex128 are not allowed: expected "
-                                   "real numbers of shape (4, 3, 2) (bool, integer or float up to 64 bits; "
-                                   "a complex value would lose its imaginary part)"),
-    (np.zeros((N, 3, 2), object), "envs.step(actions): actions of dtype object are not allowed: expected "
-                                  "real numbers of shape (4, 3, 2) (bool, integer or float up to 64 bits; "
-                                  "an object array is not cast element by element)"),
-    (np.full((N, 3, 2), np.inf), "envs.step(actions): actions hold 24 non-finite values (NaN or inf), the first "
-                                 "at index (0, 0, 0): every wheel command must be finite"),
-])
+@pytest.mark.parametrize(
+    "actions,expect",
+    [
+        (
+            np.zeros((3, 2)),
+            "envs.step(actions): actions of shape (3, 2) are not allowed: expected (4, 3, 2), "
+            "one (3, 2) wheel command array per environment",
+        ),
+        (
+            np.zeros((5, 3, 2)),
+            "envs.step(actions): actions of shape (5, 3, 2) are not allowed: expected (4, 3, 2), "
+            "one (3, 2) wheel command array per environment",
+        ),
+        (
+            np.zeros((N, 3, 2), complex),
+            "envs.step(actions): actions of dtype complex128 are not allowed: expected "
+            "real numbers of shape (4, 3, 2) (bool, integer or float up to 64 bits; "
+            "a complex value would lose its imaginary part)",
+        ),
+        (
+            np.zeros((N, 3, 2), object),
+            "envs.step(actions): actions of dtype object are not allowed: expected "
+            "real numbers of shape (4, 3, 2) (bool, integer or float up to 64 bits; "
+            "an object array is not cast element by element)",
+        ),
+        (
+            np.full((N, 3, 2), np.inf),
+            "envs.step(actions): actions hold 24 non-finite values (NaN or inf), the first "
+            "at index (0, 0, 0): every wheel command must be finite",
+        ),
+    ],
+)
 def test_bad_actions_are_one_line_and_change_nothing(actions, expect):
     vec, ref = _vec(), _vec()
     vec.reset(seed=0), ref.reset(seed=0)
@@ -137,11 +165,22 @@ def test_bad_actions_are_one_line_and_change_nothing(actions, expect):
     assert np.array_equal(vec.step(good)[0]["state"], ref.step(good)[0]["state"])
 
 
-@pytest.mark.parametrize("seed,expect", [
-    (1.5, "reset(seed=1.5) is not allowed: expected an integer or 4 seeds (int or None), one per environment"),
-    ([1, 2], "reset(seed=[2 seeds]) is not allowed: expected an integer or 4 seeds (int or None), one per environment"),
-    ([0, 1, 2, -3], "seed=-3 is not allowed: it must be a non-negative integer below 2**64"),
-])
+@pytest.mark.parametrize(
+    "seed,expect",
+    [
+        (
+            1.5,
+            "reset(seed=1.5) is not allowed: expected an integer or 4 seeds (int or None), one per "
+            "environment",
+        ),
+        (
+            [1, 2],
+            "reset(seed=[2 seeds]) is not allowed: expected an integer or 4 seeds (int or None), one per "
+            "environment",
+        ),
+        ([0, 1, 2, -3], "seed=-3 is not allowed: it must be a non-negative integer below 2**64"),
+    ],
+)
 def test_bad_seeds_are_one_line(seed, expect):
     vec = _vec()
     with pytest.raises(ValueError) as e:
@@ -152,7 +191,9 @@ def test_bad_seeds_are_one_line(seed, expect):
 
 
 def test_other_autoreset_modes_and_render_are_refused():
-    with pytest.raises(ValueError, match="autoreset_mode=<AutoresetMode.SAME_STEP: 'SameStep'> is not allowed"):
+    with pytest.raises(
+        ValueError, match="autoreset_mode=<AutoresetMode.SAME_STEP: 'SameStep'> is not allowed"
+    ):
         cone_mj.make_vec("pursuit", 2, autoreset_mode=AutoresetMode.SAME_STEP)
     with pytest.raises(ValueError, match="render_mode='rgb_array' is not allowed"):
         cone_mj.make_vec("pursuit", 2, render_mode="rgb_array")
@@ -191,12 +232,16 @@ def test_too_many_environments_are_one_line_with_a_memory_estimate(monkeypatch):
 
     with pytest.raises(ValueError) as e:
         cone_mj.make_vec("pursuit", 10**12)  # far beyond any machine: no bad_alloc
-    assert str(e.value).startswith("num_envs=1000000000000 is not allowed: the environments would need about ")
+    assert str(e.value).startswith(
+        "num_envs=1000000000000 is not allowed: the environments would need about "
+    )
     monkeypatch.setattr(batch, "available_bytes", lambda: 10**9)
     with pytest.raises(ValueError) as e:
         cone_mj.make_vec("pursuit", 10**7)
-    assert str(e.value) == ("num_envs=10000000 is not allowed: the environments would need about 78.7 GB of memory "
-                            "(7.87 kB each) and 1 GB is available")
+    assert str(e.value) == (
+        "num_envs=10000000 is not allowed: the environments would need about 78.7 GB of memory "
+        "(7.87 kB each) and 1 GB is available"
+    )
     assert cone_mj.make_vec("pursuit", 1000).num_envs == 1000  # 7.9 MB fit
 
 
@@ -206,15 +251,20 @@ def test_the_memory_estimate_bounds_the_measured_peak():
     import subprocess
     import sys
 
-    probe = ("import sys, numpy as np, cone_mj\n"
-             "def hwm():\n"
-             "    return next(int(l.split()[1]) * 1024 for l in open('/proc/self/status') if l.startswith('VmHWM'))\n"
-             "from cone_mj.env.batch import bytes_per_env\n"
-             "v = cone_mj.make_vec('pursuit', 1, team_type=10, physics=sys.argv[1]); v.reset(seed=0)\n"
-             "v.step(np.zeros(v.action_space.shape)); base = hwm(); n = 3000\n"
-             "v = cone_mj.make_vec('pursuit', n, team_type=10, physics=sys.argv[1], seed=0); v.reset(seed=0)\n"
-             "for _ in range(3): v.step(np.zeros(v.action_space.shape))\n"
-             "print((hwm() - base) / (n * bytes_per_env(v.task, v.batch.world.model)))\n")
+    probe = (
+        "import sys, numpy as np, cone_mj\n"
+        "def hwm():\n"
+        "    return next(int(l.split()[1]) * 1024 for l in open('/proc/self/status') if "
+        "l.startswith('VmHWM'))\n"
+        "from cone_mj.env.batch import bytes_per_env\n"
+        "v = cone_mj.make_vec('pursuit', 1, team_type=10, physics=sys.argv[1]); v.reset(seed=0)\n"
+        "v.step(np.zeros(v.action_space.shape)); base = hwm(); n = 3000\n"
+        "v = cone_mj.make_vec('pursuit', n, team_type=10, physics=sys.argv[1], seed=0); v.reset(seed=0)\n"
+        "for _ in range(3): v.step(np.zeros(v.action_space.shape))\n"
+        "print((hwm() - base) / (n * bytes_per_env(v.task, v.batch.world.model)))\n"
+    )
     for physics in PHYSICS:
-        out = subprocess.run([sys.executable, "-c", probe, physics], capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [sys.executable, "-c", probe, physics], capture_output=True, text=True, check=True
+        )
         assert 0.5 < float(out.stdout) <= 1.0, physics

@@ -1,4 +1,5 @@
-"""RayEvaluationPool on a local Ray: an actor killed mid-batch costs one line and its teams are evaluated again on the
+"""RayEvaluationPool on a local Ray: an actor killed mid-batch costs one line and its teams are evaluated
+again on the
 actors left (the same results); the last actor killed fails the batch in one line naming its node."""
 
 import threading
@@ -48,8 +49,11 @@ def test_an_actor_killed_mid_batch_is_replaced_by_the_others(capsys):
         pool.close()
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("cone-mj: warning: Ray actor 1 on node ")
-    assert err[0].endswith("was lost (its node or process died) while evaluating teams 4-7 of generation 4 (genotypes): they are "
-                           "evaluated again on the 1 actor left (the same results)")  # fmt: skip
+    assert err[0].endswith(
+        "was lost (its node or process died) while evaluating teams 4-7 of generation 4 (genotypes): they "
+        "are "
+        "evaluated again on the 1 actor left (the same results)"
+    )
     for result in (got, again):
         assert np.array_equal(result.team_fitness, expected.team_fitness)
         assert np.array_equal(result.capture_fitness, expected.capture_fitness)
@@ -68,7 +72,10 @@ def test_the_last_actor_killed_fails_the_batch_naming_its_node():
     finally:
         pool.close()
     assert "\n" not in str(e.value)
-    assert str(e.value) == (f"Ray evaluation actor failed while evaluating teams 0-7 of generation 2 (genotypes): Ray "
-                            f"actor 0 on node {node} was lost (its node or process died) while evaluating teams 0-7 of generation 2 "
-                            "(genotypes), and no actor is left")  # fmt: skip
+    assert str(e.value) == (
+        f"Ray evaluation actor failed while evaluating teams 0-7 of generation 2 (genotypes): Ray "
+        f"actor 0 on node {node} was lost (its node or process died) while evaluating teams 0-7 of "
+        "generation 2 "
+        "(genotypes), and no actor is left"
+    )
     assert not ray.is_initialized()

@@ -2,7 +2,8 @@
 benchmarks/warp_agreement.py (100 epochs, 64 teams).
 
 Marker gpu: skipped unless CONE_MJ_WARP_TESTS=1 (tests/conftest.py). MuJoCo Warp compiles its kernels on
-first use (minutes on a cold cache, WARP_CACHE_PATH), and its CPU device is slow (about 1 ms a world-iteration).
+first use (minutes on a cold cache, WARP_CACHE_PATH), and its CPU device is slow (about 1 ms a
+world-iteration).
 """
 
 import importlib.util
@@ -12,13 +13,16 @@ import pytest
 
 from cone_mj.world.config import PHYSICS
 
-pytestmark = [pytest.mark.gpu,
-              pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed")]
+pytestmark = [
+    pytest.mark.gpu,
+    pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed"),
+]
 
 
 @pytest.fixture
 def agree():
-    """cone_mj.evaluate.warp_agreement, imported when a test runs (importing Warp takes seconds; skips take none)."""
+    """cone_mj.evaluate.warp_agreement, imported when a test runs (importing Warp takes seconds; skips take
+    none)."""
     from cone_mj.evaluate import warp_agreement
 
     return warp_agreement
@@ -28,13 +32,17 @@ def agree():
 def test_fixed_commands_follow_c_mujoco_within_1e4_m(physics, agree):
     r = agree.trajectory_error(physics, n_worlds=4, iterations=50)
     assert r["max_error_m"] < 1e-4, r["error_m_by_iteration"]
-    assert r["ir_decision_flips"] == 0 and r["touches"] == 0  # open space: nothing touched, the same walls seen
+    assert (
+        r["ir_decision_flips"] == 0 and r["touches"] == 0
+    )  # open space: nothing touched, the same walls seen
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_the_sensing_pass_decides_as_c_mujoco_at_the_same_states(physics, agree):
     r = agree.sensing_agreement(physics, n_worlds=4, iterations=40)
-    assert r["ir_hits"] > 500 and r["contacts"] > 20, r  # the chase sees walls and robots, and touches the prey
+    assert r["ir_hits"] > 500 and r["contacts"] > 20, (
+        r
+    )  # the chase sees walls and robots, and touches the prey
     assert r["ir_max_diff"] < 1e-4
     assert r["ir_decision_flips"] == 0 and r["contact_decision_flips"] == 0, r
     assert r["contact_distance_max_diff_m"] < 1e-6
@@ -49,7 +57,8 @@ def test_scripted_captures_are_decided_as_on_the_cpu(physics, agree):
 
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_heuristic_predators_capture_on_warp_as_on_the_cpu(physics, agree):
-    # A handful of epochs resolves only gross errors: an epoch scores 0 or about 200 iterations immobilized, and
+    # A handful of epochs resolves only gross errors: an epoch scores 0 or about 200 iterations immobilized,
+    # and
     # at 4 epochs two paired standard errors are 14-175 % of the mean (benchmarks/results/warp_agreement_
     # cpu_device.json). SPEC §11's 15 % is the benchmark's, at 100 epochs of each of team types 1, 2 and 7.
     stats = [agree.capture_statistics(t, physics, epochs=4, iterations=300) for t in (2, 7)]
@@ -74,8 +83,9 @@ def test_the_warp_pool_evaluates_like_an_evaluation_pool():
     from cone_mj.evaluate.factory import EvaluatorFactory
     from cone_mj.evaluate.pools.warp import WarpEvaluationPool
 
-    factory = EvaluatorFactory.make("pursuit", team_type=2, n_epochs=2, iterations=20, arena_side=0.8,
-                                    physics="planar")
+    factory = EvaluatorFactory.make(
+        "pursuit", team_type=2, n_epochs=2, iterations=20, arena_side=0.8, physics="planar"
+    )
     teams = np.random.default_rng(0).uniform(-1, 1, size=(5, 3, 144))
     with WarpEvaluationPool(factory, device="cpu", nworld=4) as pool:
         res = pool.evaluate(teams, np.arange(5, dtype=np.uint64), context="generation 0")
@@ -83,17 +93,28 @@ def test_the_warp_pool_evaluates_like_an_evaluation_pool():
         assert pool.last_stats["evaluations"] == 5
     assert res.fitness.shape == (5, 3) and res.iterations == 5 * 2 * 20
     cpu = factory().evaluate(teams, np.arange(5, dtype=np.uint64))
-    assert np.array_equal(res.label_counts.sum(axis=-1), cpu.label_counts.sum(axis=-1))  # chunks of 3, 3, 4 worlds
+    assert np.array_equal(
+        res.label_counts.sum(axis=-1), cpu.label_counts.sum(axis=-1)
+    )  # chunks of 3, 3, 4 worlds
 
 
 def test_a_run_with_eval_warp(tmp_path, monkeypatch, capsys):
     from ..experiment.helpers import cli
 
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, "protocol=smoke", "protocol.generations=1", "protocol.iterations=10", "eval=warp",
-                         "render=false", f"hydra.run.dir={tmp_path / 'run'}")
+    code, out, err = cli(
+        capsys,
+        "protocol=smoke",
+        "protocol.generations=1",
+        "protocol.iterations=10",
+        "eval=warp",
+        "render=false",
+        f"hydra.run.dir={tmp_path / 'run'}",
+    )
     assert code == 0, err
     assert "eval=warp, device=cpu" in out
     assert (tmp_path / "run" / "summary.json").exists()
-    code, out, err = cli(capsys, f"resume={tmp_path / 'run'}", "eval=local")  # another engine: told in one line
+    code, out, err = cli(
+        capsys, f"resume={tmp_path / 'run'}", "eval=local"
+    )  # another engine: told in one line
     assert code == 0 and "ran on eval=warp, it continues on eval=local: another physics engine" in err

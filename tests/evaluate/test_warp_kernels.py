@@ -1,4 +1,5 @@
-"""The device loop's kernels (cone_mj/evaluate/warp_kernels) against the host code eval=local runs, on the same
+"""The device loop's kernels (cone_mj/evaluate/warp_kernels) against the host code eval=local runs, on the
+same
 inputs: random states and the edge cases. float32 kernels, float64 host: equal within 1e-5, decisions equal
 away from their thresholds. Marker gpu: Warp's CPU device (CONE_MJ_WARP_TESTS=1)."""
 
@@ -18,8 +19,10 @@ from cone_mj.world import capture, sensors
 from cone_mj.world.config import PHYSICS
 from cone_mj.world.world import World
 
-pytestmark = [pytest.mark.gpu,
-              pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed")]
+pytestmark = [
+    pytest.mark.gpu,
+    pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed"),
+]
 B = 64  # worlds of random states per test
 
 
@@ -37,11 +40,14 @@ def loop_for(task, prey):
 
 
 def random_state(world, rng, n=B, spread=0.35, tilt=0.05):
-    """qpos and sensordata of n worlds: robots within `spread` m of each other, IR distances hit, missed and at the
+    """qpos and sensordata of n worlds: robots within `spread` m of each other, IR distances hit, missed and
+    at the
     range's edge, shell distances either side of 0."""
     qpos = np.tile(world.model.qpos0, (n, 1))
     R = world.cfg.n_robots
-    poses = np.concatenate([rng.uniform(-spread, spread, (n, R, 2)), rng.uniform(-12, 12, (n, R, 1))], axis=-1)
+    poses = np.concatenate(
+        [rng.uniform(-spread, spread, (n, R, 2)), rng.uniform(-12, 12, (n, R, 1))], axis=-1
+    )
     world._pose.write(qpos, poses)
     if world.cfg.physics == "wheels":  # tilted robots: the heading comes from the whole quaternion
         q = world._pose._quat
@@ -73,21 +79,35 @@ def device_act(wp, loop, qpos, sd, genomes, hidden, t=3, done=None):
     ctrl = wp.zeros((len(qpos), loop.world.model.nu), dtype=wp.float32)
     loop.act(wp.array(qpos), wp.array(sd), ctrl, bufs)
     return {k: bufs.arrays[k].numpy().copy() for k in ("ir", "light", "command", "hidden", "counts")} | {
-        "ctrl": ctrl.numpy()}
+        "ctrl": ctrl.numpy()
+    }
 
 
 def host_act(world, qpos, sd, genomes, hidden, prey, t=3):
-    """The same iteration on the host: World.observe, PredatorNet.act, the prey's act, World.command, the labels."""
-    sim = types.SimpleNamespace(qpos=qpos.astype(np.float64), qvel=np.zeros((len(qpos), world.model.nv)),
-                                sensordata=sd.astype(np.float64), ctrl=np.zeros((len(qpos), world.model.nu)))
+    """The same iteration on the host: World.observe, PredatorNet.act, the prey's act, World.command, the
+    labels."""
+    sim = types.SimpleNamespace(
+        qpos=qpos.astype(np.float64),
+        qvel=np.zeros((len(qpos), world.model.nv)),
+        sensordata=sd.astype(np.float64),
+        ctrl=np.zeros((len(qpos), world.model.nu)),
+    )
     obs = world.observe(sim)
     net = PredatorNet(genomes)
     net.hidden = hidden.copy()
     prey.reset(np.arange(len(qpos), dtype=np.uint64) * np.uint64(7919) + np.uint64(11))
     pred_cmd, prey_cmd = net.act(obs, t), prey.act(obs, t)
     world.command(sim, np.concatenate([pred_cmd, prey_cmd], axis=1))
-    return {"ir": obs.ir, "light": obs.light, "pred": pred_cmd, "prey": prey_cmd, "hidden": net.hidden,
-            "ctrl": sim.ctrl, "labels": MotorLabeller().classify(pred_cmd), "obs": obs}
+    return {
+        "ir": obs.ir,
+        "light": obs.light,
+        "pred": pred_cmd,
+        "prey": prey_cmd,
+        "hidden": net.hidden,
+        "ctrl": sim.ctrl,
+        "labels": MotorLabeller().classify(pred_cmd),
+        "obs": obs,
+    }
 
 
 def light_thresholds(obs, aperture):
@@ -102,14 +122,20 @@ def light_thresholds(obs, aperture):
 def test_readings_controllers_prey_commands_and_labels_match_the_host(wp, physics, prey_kind):
     task = get_task("pursuit", team_type=7, physics=physics, arena_side=1.0)  # 3 predators, 2 prey
     rng = np.random.default_rng(5)
-    prey = (PreyNet(rng.uniform(-3, 3, (5, 8)), rng.uniform(-3, 3, (2, 5))) if prey_kind == "net"
-            else BraitenbergPrey())
+    prey = (
+        PreyNet(rng.uniform(-3, 3, (5, 8)), rng.uniform(-3, 3, (2, 5)))
+        if prey_kind == "net"
+        else BraitenbergPrey()
+    )
     loop = loop_for(task, prey)
     world = loop.world
     qpos, sd = random_state(world, rng)
     genomes = rng.uniform(-2, 2, (B, task.n_predators, 144))
     hidden = rng.uniform(0, 1, (B, task.n_predators, 6))
-    dev, host = device_act(wp, loop, qpos, sd, genomes, hidden), host_act(world, qpos, sd, genomes, hidden, prey)
+    dev, host = (
+        device_act(wp, loop, qpos, sd, genomes, hidden),
+        host_act(world, qpos, sd, genomes, hidden, prey),
+    )
     np.testing.assert_allclose(dev["ir"], host["ir"], atol=1e-6)
     assert (host["ir"] > 0).sum() > 500 and (host["light"] > 0).sum() > 100  # sensors see things
     edge = light_thresholds(host["obs"], world.cfg.light_aperture)
@@ -138,9 +164,22 @@ def test_labels_at_their_thresholds_match_the_host(wp):
     task = get_task("pursuit", team_type=2, physics="planar", arena_side=1.0)
     loop = loop_for(task, BraitenbergPrey())
     e = 1e-3  # either side of each rule's threshold (idle 0.1, arc 0.25 x v, spin |w| = |v|, reverse v = 0)
-    pairs = [(0.1 - e, 0.1 - e), (0.1 + e, 0.0), (-0.1 + e, 0.1 - e), (0.5, 0.3),
-             (0.625 + e, 0.375 - e), (0.625 - e, 0.375 + e), (0.5, 0.0 + e), (0.5, -e), (-0.5, -0.5), (-0.5, 0.4),
-             (0.3, -0.3), (0.0, 0.0), (0.9, 0.9), (-0.2, 0.3)]
+    pairs = [
+        (0.1 - e, 0.1 - e),
+        (0.1 + e, 0.0),
+        (-0.1 + e, 0.1 - e),
+        (0.5, 0.3),
+        (0.625 + e, 0.375 - e),
+        (0.625 - e, 0.375 + e),
+        (0.5, 0.0 + e),
+        (0.5, -e),
+        (-0.5, -0.5),
+        (-0.5, 0.4),
+        (0.3, -0.3),
+        (0.0, 0.0),
+        (0.9, 0.9),
+        (-0.2, 0.3),
+    ]
     cmd = np.array(pairs)[:, None, :].repeat(3, axis=1)
     world = loop.world
     qpos = np.tile(world.model.qpos0, (len(cmd), 1)).astype(np.float32)
@@ -149,7 +188,10 @@ def test_labels_at_their_thresholds_match_the_host(wp):
     dev = device_act(wp, loop, qpos, sd, commands_genomes(cmd), np.zeros((len(cmd), 3, 6)))
     np.testing.assert_allclose(dev["command"][:, :3], cmd, atol=1e-6)
     want = MotorLabeller().classify(cmd)
-    assert np.array_equal(dev["counts"].argmax(axis=-1), want), (dev["counts"].argmax(axis=-1)[:, 0], want[:, 0])
+    assert np.array_equal(dev["counts"].argmax(axis=-1), want), (
+        dev["counts"].argmax(axis=-1)[:, 0],
+        want[:, 0],
+    )
     assert set(want[:, 0]) == {0, 1, 2, 3, 4}
 
 
@@ -165,8 +207,11 @@ def test_float32_controllers_stay_within_1e5_of_float64_over_300_iterations(wp):
     worst = 0.0
     for t in range(300):
         qpos, sd = random_state(loop.world, rng)
-        sim = types.SimpleNamespace(qpos=qpos.astype(np.float64), qvel=np.zeros((B, loop.world.model.nv)),
-                                    sensordata=sd.astype(np.float64))
+        sim = types.SimpleNamespace(
+            qpos=qpos.astype(np.float64),
+            qvel=np.zeros((B, loop.world.model.nv)),
+            sensordata=sd.astype(np.float64),
+        )
         host = net.act(loop.world.observe(sim), t)
         if t == 0:
             bufs.genomes.assign(genomes.reshape(B, 3, 6, 24).astype(np.float32))
@@ -190,9 +235,11 @@ def score_case(wp, task, rng, t, n=B):
     angle = rng.uniform(-np.pi, np.pi, step.shape)
     start = end - step * np.concatenate([np.cos(angle), np.sin(angle)], axis=-1)
     sd[1, world.layout.contact_adr] = -0.001
-    prey0 = end[0, npred]  # world 0: predator 0 at the sensor range's edge from the prey (its closeness 0 or 1e-7)
+    prey0 = end[
+        0, npred
+    ]  # world 0: predator 0 at the sensor range's edge from the prey (its closeness 0 or 1e-7)
     far = prey0 + [2 * 0.0275 + world.cfg.sensor_range, 0.0]
-    qpos[0, world.layout.qpos_adr[0]:world.layout.qpos_adr[0] + 2] = far
+    qpos[0, world.layout.qpos_adr[0] : world.layout.qpos_adr[0] + 2] = far
     end[0, 0] = far
     done = (rng.uniform(size=n) < 0.2).astype(np.int32)
     bufs = loop.buffers(n)
@@ -211,15 +258,21 @@ def score_case(wp, task, rng, t, n=B):
     caught = capture.captured(task.rule, task.k, touching, moved[:, npred:], task.capture_eps)
     prox = sensors.prey_proximity(end64[:, :npred], end64[:, npred:], world.cfg.sensor_range)
     scorer.update(t, caught, moved, prox if task.approach_weight > 0 else None)
-    dev = {k: bufs.arrays[k].numpy() for k in ("capture", "approach", "idle_count", "done", "capture_time", "steps")}
-    near = (np.abs(moved - task.capture_eps) < 1e-6).any(axis=1) | (np.abs(moved - task.idle_eps) < 1e-6).any(axis=1)
+    dev = {
+        k: bufs.arrays[k].numpy()
+        for k in ("capture", "approach", "idle_count", "done", "capture_time", "steps")
+    }
+    near = (np.abs(moved - task.capture_eps) < 1e-6).any(axis=1) | (np.abs(moved - task.idle_eps) < 1e-6).any(
+        axis=1
+    )
     return dev, scorer, caught, done, near
 
 
 SCORE_TASKS = {
     "pursuit immobilized, approach kth": dict(name="pursuit", team_type=7, approach_weight=0.3),
-    "pursuit, approach closest_k, idle": dict(name="pursuit", team_type=4, approach_weight=0.5,
-                                              approach_rule="closest_k", idle_exclusion=True),
+    "pursuit, approach closest_k, idle": dict(
+        name="pursuit", team_type=4, approach_weight=0.5, approach_rule="closest_k", idle_exclusion=True
+    ),
     "validation 1 collision, end on capture": dict(name="validation", task_id=1),
     "validation 2 contact_k, end on capture": dict(name="validation", task_id=2, idle_exclusion=True),
     "validation 3 immobilized by 3": dict(name="validation", task_id=3, approach_weight=0.2),

@@ -9,8 +9,10 @@ import pytest
 
 from cone_mj.world.config import PHYSICS
 
-pytestmark = [pytest.mark.gpu,
-              pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed")]
+pytestmark = [
+    pytest.mark.gpu,
+    pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason="MuJoCo Warp not installed"),
+]
 
 
 @pytest.fixture
@@ -35,8 +37,10 @@ def test_random_teams_rank_on_the_device_loop_as_on_eval_local_and_the_host_loop
 
 
 def test_a_trained_team_captures_on_the_device_loop_as_on_eval_local(agree):
-    # 16 epochs resolve only gross errors (an epoch scores 0 or about 100-250): a broken capture rule or fitness
-    # scores 0 everywhere. SPEC §11's 15 % is the benchmark's (benchmarks/warp_agreement.py --loop, 100 epochs).
+    # 16 epochs resolve only gross errors (an epoch scores 0 or about 100-250): a broken capture rule or
+    # fitness
+    # scores 0 everywhere. SPEC §11's 15 % is the benchmark's (benchmarks/warp_agreement.py --loop, 100
+    # epochs).
     try:
         r = agree.loop_capture_statistics("planar", epochs=16, engines=("local", "device_loop"))
     except FileNotFoundError:
@@ -68,7 +72,9 @@ def test_a_batch_makes_3_uploads_and_1_download_whatever_its_iterations():
         with HostMeter() as meter:
             res = ev.rollout(nets, seeds, epochs)
         assert {k: loop.copies[k] - before[k] for k in before} == {"up": 3, "down": 1}
-        assert (meter.counts["assign"], meter.counts["numpy"], meter.counts["copy"]) == (3, 1, 0), meter.counts
+        assert (meter.counts["assign"], meter.counts["numpy"], meter.counts["copy"]) == (3, 1, 0), (
+            meter.counts
+        )
         assert res.iterations == 4 * iterations
         launches[iterations] = meter.launches
     per_iteration = (launches[12] - launches[3]) / 9  # the same launches every iteration, none of them copies
@@ -83,11 +89,14 @@ def test_the_same_batch_twice_on_one_device_gives_the_same_results():
         assert np.array_equal(getattr(a, f), getattr(b, f)), f
 
 
-@pytest.mark.parametrize("bad, says", [
-    (lambda t: np.where(np.arange(t.size).reshape(t.shape) == 7, np.nan, t), "1 non-finite genes"),
-    (lambda t: t[..., :100], "teams of shape (2, 3, 100) are not allowed on eval=warp"),
-    (lambda t: t[:, :2], "teams of shape (2, 2, 144) are not allowed on eval=warp"),
-])
+@pytest.mark.parametrize(
+    "bad, says",
+    [
+        (lambda t: np.where(np.arange(t.size).reshape(t.shape) == 7, np.nan, t), "1 non-finite genes"),
+        (lambda t: t[..., :100], "teams of shape (2, 3, 100) are not allowed on eval=warp"),
+        (lambda t: t[:, :2], "teams of shape (2, 2, 144) are not allowed on eval=warp"),
+    ],
+)
 def test_a_bad_genotype_batch_is_one_line_before_any_upload(bad, says):
     ev = _evaluator()
     teams = bad(np.random.default_rng(2).uniform(-1, 1, (2, 3, 144)))

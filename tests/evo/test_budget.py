@@ -1,4 +1,5 @@
-"""Every method spends the same evaluations per generation (Sect. 3.8), within 2 %, and `trials` evaluates each
+"""Every method spends the same evaluations per generation (Sect. 3.8), within 2 %, and `trials` evaluates
+each
 genotype that many times with fresh partners, counted in the budget."""
 
 import numpy as np
@@ -45,12 +46,17 @@ def test_trials_evaluate_each_genotype_with_fresh_partners_and_average(name):
 def test_trials_shrink_the_default_populations_to_keep_the_budget():
     for name in method_names():
         base = make_method(name, n_predators=3).params.evaluations_per_generation
-        assert abs(make_method(name, n_predators=3, trials=3).params.evaluations_per_generation - base) <= 0.05 * base
+        assert (
+            abs(make_method(name, n_predators=3, trials=3).params.evaluations_per_generation - base)
+            <= 0.05 * base
+        )
 
 
 @pytest.mark.parametrize("trials", [0, -1, 1.5, True, "2"])
 def test_trials_must_be_a_positive_integer(trials):
-    with pytest.raises(ValueError, match=f"trials={trials!r} is not allowed: it must be an integer in 1-1000"):
+    with pytest.raises(
+        ValueError, match=f"trials={trials!r} is not allowed: it must be an integer in 1-1000"
+    ):
         make_method("cone", n_predators=2, trials=trials)
 
 

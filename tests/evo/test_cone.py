@@ -41,7 +41,9 @@ def test_subpopulation_distance_is_the_average_weight_difference():
     a = np.array([np.zeros(24), np.full(24, 2.0)])  # elite of 2
     b = np.array([np.ones(24)])
     assert subpopulation_distance(a, b) == pytest.approx(1.0)  # |0 - 1| and |2 - 1|
-    assert subpopulation_distance(np.zeros((1, 24)), np.r_[np.full(12, 4.0), np.zeros(12)][None]) == pytest.approx(2.0)
+    assert subpopulation_distance(
+        np.zeros((1, 24)), np.r_[np.full(12, 4.0), np.zeros(12)][None]
+    ) == pytest.approx(2.0)
     assert subpopulation_distance(np.full((3, 24), -10.0), np.full((2, 24), 10.0)) == pytest.approx(20.0)
 
 
@@ -75,8 +77,9 @@ def test_gdm_greedy_matching_by_ascending_distance():
 
 def test_gdm_uses_each_subpopulation_once():
     """Greedy over all candidate pairs: (2,0) is closest to both (0,0) and (1,0) but pairs once."""
-    matched = gdm_match(candidate_distances(_elites([[0.0, 3.0], [0.1, 7.0], [0.04, 5.0]]),
-                                            [(0, 1), (0, 2), (1, 2)]))
+    matched = gdm_match(
+        candidate_distances(_elites([[0.0, 3.0], [0.1, 7.0], [0.04, 5.0]]), [(0, 1), (0, 2), (1, 2)])
+    )
     assert matched[0][:4] == (0, 0, 2, 0)
     ends = [(i, a) for i, a, _, _, _ in matched] + [(j, b) for _, _, j, b, _ in matched]
     assert len(ends) == len(set(ends))

@@ -1,4 +1,5 @@
-"""Credit (focal | participations) and CONE's genotype distance (pairwise | centroid), against direct computation."""
+"""Credit (focal | participations) and CONE's genotype distance (pairwise | centroid), against direct
+computation."""
 
 from __future__ import annotations
 
@@ -50,7 +51,9 @@ def _direct_neuron_means(m, teams, fitness):
 
 @pytest.mark.parametrize("name", ["mesp", "cone"])
 def test_participations_credit_a_neuron_with_the_mean_of_every_team_it_played_in(name):
-    m, rec = _evaluated(name, credit="participations", **({"elite_evaluation": False} if name == "cone" else {}))
+    m, rec = _evaluated(
+        name, credit="participations", **({"elite_evaluation": False} if name == "cone" else {})
+    )
     phase, teams, fitness = rec.calls[0]
     assert phase == "genotypes"
     want = _direct_neuron_means(m, teams, fitness)

@@ -14,7 +14,8 @@ from tests.evo.helpers import ScriptedEvaluator, run_generation
 from tests.state_roundtrip import save_load
 
 N, P = 3, 60  # 3 predators, 60 genotypes per population: sub-populations of 10, elite 2 (CCGA elite 15)
-EXPECTED_EVALS = {  # the paper's procedure for the built-in methods (every registered method: test_registries.py)
+# the paper's procedure for the built-in methods (every registered method: test_registries.py)
+EXPECTED_EVALS = {
     "cne": P,  # one homogeneous team per genotype
     "ccga": N * P + 2,  # every genotype + as many elite re-evaluations as CONE (Sect. 3.7)
     "mesp": N * 6 * 10,  # every neuron genotype
@@ -184,8 +185,6 @@ def test_shared_starts_give_every_evaluation_of_a_generation_one_seed(name):
         make_method(name, seed=4, n_predators=2, population_size=48, shared_starts=1)
 
 
-
-
 @pytest.mark.parametrize("name", sorted(ALGORITHMS))
 def test_state_dict_resumes_exactly(name):
     task = SyntheticTeamEvaluator(n_predators=2)
@@ -235,7 +234,8 @@ def test_history_fields(task):
 
 
 def test_default_population_sizes_follow_table_3_and_the_equal_budget():
-    """CONE/CCGA: Table 3's 600 // n in whole sub-populations; MESP and CNE: what spends CONE's evaluations."""
+    """CONE/CCGA: Table 3's 600 // n in whole sub-populations; MESP and CNE: what spends CONE's
+    evaluations."""
     assert [default_population_size("cone", n) for n in range(2, 7)] == [300, 198, 150, 120, 96]
     assert [default_population_size("ccga", n) for n in range(2, 7)] == [300, 198, 150, 120, 96]
     assert [default_population_size("mesp", n) for n in range(2, 7)] == [306, 198, 150, 120, 96]

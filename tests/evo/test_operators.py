@@ -63,7 +63,8 @@ def test_mutation_frequency_close_to_p():
 
 
 def test_mutation_bounds_redraw_and_clip():
-    """Noise stays in [-bound, bound] (redraw: never at the edge; clip: piles up at it); genes stay in range."""
+    """Noise stays in [-bound, bound] (redraw: never at the edge; clip: piles up at it); genes stay in
+    range."""
     g = np.zeros((2000, 144))
     redraw = burst_mutate(np.random.default_rng(5), g, p=0.5, scale=0.3, bound=1.0, beyond="redraw")
     clip = burst_mutate(np.random.default_rng(5), g, p=0.5, scale=0.3, bound=1.0, beyond="clip")
@@ -79,7 +80,8 @@ def test_cauchy_noise_is_heavy_tailed():
     """Redrawn Cauchy(0.3) noise: median |x| near the truncated Cauchy's (about 0.24), unlike a Gaussian."""
     x = cauchy_noise(np.random.default_rng(2), 200_000, 0.3, 1.0)
     assert np.abs(x).max() <= 1.0
-    # truncated Cauchy: P(|x| < q | |x| < 1) = atan(q / 0.3) / atan(1 / 0.3) = 0.5 -> q = 0.3 tan(0.5 atan(10/3))
+    # truncated Cauchy: P(|x| < q | |x| < 1) = atan(q / 0.3) / atan(1 / 0.3) = 0.5 -> q = 0.3 tan(0.5
+    # atan(10/3))
     q = 0.3 * np.tan(0.5 * np.arctan(1 / 0.3))
     assert np.median(np.abs(x)) == pytest.approx(q, rel=0.02)
 

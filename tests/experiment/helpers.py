@@ -15,7 +15,8 @@ from cone_mj.experiment.cli import main
 from cone_mj.rundir.metrics import WALL_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
-# the cheapest real runs: CONE, team type 2, smoke protocol (24 genotypes per population, 50-iteration epochs),
+# the cheapest real runs: CONE, team type 2, smoke protocol (24 genotypes per population, 50-iteration
+# epochs),
 # without the figures of the run's end (test_render_outputs.py tests those)
 SMOKE = ["protocol=smoke", "workers=0", "render=false"]
 
@@ -38,8 +39,15 @@ def cli(capsys, *args: str) -> tuple[int, str, str]:
 def cli_process(cwd, *args: str, **kwargs) -> subprocess.Popen:
     """`python -m cone_mj args` as a child process (for SIGKILL)."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    return subprocess.Popen([sys.executable, "-m", "cone_mj", *args], cwd=cwd, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs)  # fmt: skip
+    return subprocess.Popen(
+        [sys.executable, "-m", "cone_mj", *args],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **kwargs,
+    )
 
 
 def run_dirs(root: Path) -> list[Path]:

@@ -38,7 +38,12 @@ def test_every_group_option_composes_and_validates(group, option):
 
 def test_defaults_are_cone_team_type_2_quick():
     cfg, plan = validate([])
-    assert (plan.method, cfg.task.name, cfg.task.team_type, cfg.protocol.name) == ("cone", "pursuit", 2, "quick")
+    assert (plan.method, cfg.task.name, cfg.task.team_type, cfg.protocol.name) == (
+        "cone",
+        "pursuit",
+        2,
+        "quick",
+    )
     assert plan.factory.spec().name == "pursuit/team_type_2"
 
 
@@ -56,12 +61,17 @@ def test_every_validation_task_validates(task_id):
 
 def test_protocols_scale_populations_and_the_paper_uses_table_3():
     _, paper = validate(["protocol=paper"])
-    assert paper.method_params["population_size"] == 198  # CONE, 3 predators: 600 // 3 in whole sub-populations
+    assert (
+        paper.method_params["population_size"] == 198
+    )  # CONE, 3 predators: 600 // 3 in whole sub-populations
     _, smoke = validate(["protocol=smoke"])
-    assert smoke.method_params["population_size"] == 24  # the smallest with a non-empty elite per sub-population
+    assert (
+        smoke.method_params["population_size"] == 24
+    )  # the smallest with a non-empty elite per sub-population
     _, explicit = validate(["protocol=smoke", "method.population_size=36"])
     assert explicit.method_params["population_size"] == 36
-    # equal budgets (Sect. 3.8): CNE spends CONE's 3 x 24 + 1 elite team; MESP CONE's 2 x 300 + 12 over 2 populations
+    # equal budgets (Sect. 3.8): CNE spends CONE's 3 x 24 + 1 elite team; MESP CONE's 2 x 300 + 12 over 2
+    # populations
     assert population_size("cne", 3, 0.05) == 73 and population_size("mesp", 2, 1.0) == 306
 
 
@@ -89,8 +99,9 @@ def test_method_params_and_task_options_reach_the_method_and_the_world():
 
 
 def test_protocol_method_params_reach_the_method_and_method_params_win():
-    _, plan = validate(["protocol=smoke", "+protocol.method_params.shared_starts=true",
-                        "+protocol.method_params.bst=0.3"])
+    _, plan = validate(
+        ["protocol=smoke", "+protocol.method_params.shared_starts=true", "+protocol.method_params.bst=0.3"]
+    )
     params = plan.make_method().params
     assert params.shared_starts is True and params.bst == 0.3
     _, plan = validate(["protocol=smoke", "+protocol.method_params.bst=0.3", "+method.params.bst=0.4"])
@@ -127,45 +138,91 @@ BAD = [
     (["seed=-1"], "seed=-1 is not allowed: it must be an integer >= 0"),
     (["workers=-1"], "workers=-1 is not allowed"),
     (["workers=0", "workers=abc"], "workers=abc is not allowed: it must be an integer"),  # the value that won
-    (["protocol.generations=3", "protocol.generations=x"], "protocol.generations=x is not allowed: it must be an integer"),
-    (["protocol.iterations=100000000000"], "protocol.iterations=100000000000 is not allowed: it must be an integer in "
-                                           "1-100000"),
+    (
+        ["protocol.generations=3", "protocol.generations=x"],
+        "protocol.generations=x is not allowed: it must be an integer",
+    ),
+    (
+        ["protocol.iterations=100000000000"],
+        "protocol.iterations=100000000000 is not allowed: it must be an integer in 1-100000",
+    ),
     (["protocol.n_epochs=10001"], "protocol.n_epochs=10001 is not allowed: it must be an integer in 1-10000"),
-    (["protocol.generations=1000001"], "protocol.generations=1000001 is not allowed: it must be an integer in 1-1000000"),
+    (
+        ["protocol.generations=1000001"],
+        "protocol.generations=1000001 is not allowed: it must be an integer in 1-1000000",
+    ),
     (["protocol.arena_side=101"], "protocol.arena_side=101.0 is not allowed: it must be at most 100 m"),
     (["idle_exclusion=maybe"], "idle_exclusion=maybe is not allowed: it must be true or false"),
     (["protocol.idle_exclusion=null"], "protocol.idle_exclusion=null is not allowed: it must not be null"),
     (["protocol.generations=0"], "protocol.generations=0 is not allowed: it must be an integer in 1-1000000"),
-    (["protocol.population_scale=2"], "protocol.population_scale=2.0 is not allowed: it must be a number in (0, 1]"),
+    (
+        ["protocol.population_scale=2"],
+        "protocol.population_scale=2.0 is not allowed: it must be a number in (0, 1]",
+    ),
     (["+method.params.zzz=1"], "method.params.zzz is not a parameter of cone"),
     (["method.params.bst=0.4"], "add a new entry with +method.params.bst=0.4"),
     (["method=cone-1", "+method.params.use_gdm=true"], "cone-1 fixes use_gdm"),
     (["+task.options.speed=2"], "unknown task option 'speed'"),
-    (["+task.options.approach_weight=0.1"], "task.options.approach_weight is not allowed: set protocol.approach_weight="),
-    (["protocol.approach_weight=2"], "protocol.approach_weight=2.0 is not allowed: it must be a number in [0, 1]"),
-    (["protocol.approach_rule=mean"], "protocol.approach_rule='mean' is not allowed: choose one of kth, closest_k"),
-    (["+task.options.approach_rule=kth"], "task.options.approach_rule is not allowed: set protocol.approach_rule="),
-    (["protocol.arena_side=0.5"], "protocol.arena_side=0.5 is not allowed for 4 robots: it must be at least 0.66 m"),
+    (
+        ["+task.options.approach_weight=0.1"],
+        "task.options.approach_weight is not allowed: set protocol.approach_weight=",
+    ),
+    (
+        ["protocol.approach_weight=2"],
+        "protocol.approach_weight=2.0 is not allowed: it must be a number in [0, 1]",
+    ),
+    (
+        ["protocol.approach_rule=mean"],
+        "protocol.approach_rule='mean' is not allowed: choose one of kth, closest_k",
+    ),
+    (
+        ["+task.options.approach_rule=kth"],
+        "task.options.approach_rule is not allowed: set protocol.approach_rule=",
+    ),
+    (
+        ["protocol.arena_side=0.5"],
+        "protocol.arena_side=0.5 is not allowed for 4 robots: it must be at least 0.66 m",
+    ),
     (["+protocol.method_params.zzz=1"], "protocol.method_params.zzz is not a parameter of cone"),
     (["eval.address=auto"], "eval.address='auto' is not allowed with eval=local"),
-    (["eval=ray", "eval.address="], "eval.address='' is not allowed: it must be auto, local, HOST:PORT or ray://"),
+    (
+        ["eval=ray", "eval.address="],
+        "eval.address='' is not allowed: it must be auto, local, HOST:PORT or ray://",
+    ),
     (["eval=ray", "eval.address=http://head"], "eval.address='http://head' is not allowed"),
     (["task.team_type=1,2"], "sweep it with -m"),
     (["seed=[1"], "cannot read the overrides"),
     (["-m", "seed=0,1", "task.team_type=1,12"], "task.team_type=12 is not allowed"),
     (["resume=runs/nowhere"], "no such run directory"),
     (["resume="], "resume='' is not allowed: give the run directory to continue"),
-    (["seed=9223372036854775808"], "seed=9223372036854775808 is not allowed: it must be an integer >= 0 and < 2**63"),
-    (["+method.params.elite_fraction=0"], "method.params.elite_fraction=0 is not allowed: it must be a number in (0, 1]"),
+    (
+        ["seed=9223372036854775808"],
+        "seed=9223372036854775808 is not allowed: it must be an integer >= 0 and < 2**63",
+    ),
+    (
+        ["+method.params.elite_fraction=0"],
+        "method.params.elite_fraction=0 is not allowed: it must be a number in (0, 1]",
+    ),
     (["+method.params.elite_fraction=nan"], "method.params.elite_fraction=nan is not allowed"),
-    (["+method.params.elite_fraction=1e-7"], "method.params.elite_fraction=1e-07 is not allowed: it keeps no genotype"),
-    (["protocol=lab", "+method.params.elite_fraction=1e-7"], "method.params.elite_fraction=1e-07 is not allowed: it keeps no"),
-    (["+method.params.hidden_units=3"], "method.params.hidden_units=3 is not allowed: the predator network is 144"),
+    (
+        ["+method.params.elite_fraction=1e-7"],
+        "method.params.elite_fraction=1e-07 is not allowed: it keeps no genotype",
+    ),
+    (
+        ["protocol=lab", "+method.params.elite_fraction=1e-7"],
+        "method.params.elite_fraction=1e-07 is not allowed: it keeps no",
+    ),
+    (
+        ["+method.params.hidden_units=3"],
+        "method.params.hidden_units=3 is not allowed: the predator network is 144",
+    ),
 ]
 
 
 @pytest.mark.parametrize("args,message", BAD, ids=[" ".join(a) for a, _ in BAD])
-def test_a_bad_override_gives_one_line_exit_2_and_no_run_directory(tmp_path, monkeypatch, capsys, args, message):
+def test_a_bad_override_gives_one_line_exit_2_and_no_run_directory(
+    tmp_path, monkeypatch, capsys, args, message
+):
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, *args)
     assert code == 2
@@ -178,8 +235,19 @@ def test_a_bad_override_gives_one_line_exit_2_and_no_run_directory(tmp_path, mon
 def test_help_lists_every_override(capsys):
     code, out, _ = cli(capsys, "--help")
     assert code == 0
-    for name in ("method=", "task=", "task.team_type=", "task.task_id=", "protocol=", "prey=", "eval=", "seed=",
-                 "workers=", "idle_exclusion=", "resume="):
+    for name in (
+        "method=",
+        "task=",
+        "task.team_type=",
+        "task.task_id=",
+        "protocol=",
+        "prey=",
+        "eval=",
+        "seed=",
+        "workers=",
+        "idle_exclusion=",
+        "resume=",
+    ):
         assert name in out, name
     for option in ("cone-1", "cone-4", "validation", "smoke", "paper", "braitenberg", "evolved", "ray"):
         assert option in out
@@ -205,8 +273,10 @@ def test_the_largest_seed_runs_and_resumes(tmp_path, monkeypatch, capsys):
 
 
 def test_compose_from_several_threads_at_once_succeeds_in_each():
-    """Hydra's GlobalHydra is one per process: two campaign queues in one process (threads) composed at once and one
-    failed with 'GlobalHydra is already initialized' (CI, stop 33). compose holds a lock, so each thread gets its config."""
+    """Hydra's GlobalHydra is one per process: two campaign queues in one process (threads) composed at once
+    and one
+    failed with 'GlobalHydra is already initialized' (CI, stop 33). compose holds a lock, so each thread gets
+    its config."""
     import threading
 
     from cone_mj.experiment.cli import compose

@@ -7,14 +7,31 @@ from .helpers import cli
 
 LAB = "defaults:\n  - lab\n  - _self_\nname: mine\n"
 CASES = {
-    "malformed": ("protocol/mine.yaml", "generations: [1, 2\n", "protocol=mine",
-                  "protocol/mine.yaml: not valid YAML: expected ',' or ']'"),
-    "unknown key": ("protocol/mine.yaml", LAB + "foo: 1\n", "protocol=mine", "unknown key protocol.foo: the keys of"),
-    "wrong type": ("protocol/mine.yaml", LAB + "generations: abc\n", "protocol=mine",
-                   "protocol.generations='abc' is not allowed: it must be an integer"),
-    "shadows": ("method/cone.yaml", "population_size: 10\n", "method=cone",
-                "method/cone.yaml is not allowed: it has the name of the shipped option method=cone"),
-}  # fmt: skip
+    "malformed": (
+        "protocol/mine.yaml",
+        "generations: [1, 2\n",
+        "protocol=mine",
+        "protocol/mine.yaml: not valid YAML: expected ',' or ']'",
+    ),
+    "unknown key": (
+        "protocol/mine.yaml",
+        LAB + "foo: 1\n",
+        "protocol=mine",
+        "unknown key protocol.foo: the keys of",
+    ),
+    "wrong type": (
+        "protocol/mine.yaml",
+        LAB + "generations: abc\n",
+        "protocol=mine",
+        "protocol.generations='abc' is not allowed: it must be an integer",
+    ),
+    "shadows": (
+        "method/cone.yaml",
+        "population_size: 10\n",
+        "method=cone",
+        "method/cone.yaml is not allowed: it has the name of the shipped option method=cone",
+    ),
+}
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
@@ -24,7 +41,9 @@ def test_a_bad_config_dir_file_is_one_line_and_writes_nothing(case, tmp_path, mo
     path.parent.mkdir(parents=True)
     path.write_text(text)
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, "--config-dir", str(tmp_path / "myconf"), choice, "workers=0", "render=false")
+    code, out, err = cli(
+        capsys, "--config-dir", str(tmp_path / "myconf"), choice, "workers=0", "render=false"
+    )
     assert code == 2, err
     assert err.count("\n") == 1 and wanted in err, err
     assert not (tmp_path / "runs").exists()
@@ -39,7 +58,9 @@ def test_cfg_job_checks_the_values_before_printing(tmp_path, monkeypatch, capsys
     assert code == 0 and "seed: 3" in out, err
     mine = tmp_path / "myconf" / "protocol"
     mine.mkdir(parents=True)
-    (mine / "tiny.yaml").write_text("name: tiny\ngenerations: 1\nn_epochs: 1\niterations: 20\narena_side: 1.0\n")
+    (mine / "tiny.yaml").write_text(
+        "name: tiny\ngenerations: 1\nn_epochs: 1\niterations: 20\narena_side: 1.0\n"
+    )
     code, out, err = cli(capsys, "--config-dir", str(tmp_path / "myconf"), "protocol=tiny", "--cfg", "job")
     assert code == 0 and "name: tiny" in out, err
     code, out, err = cli(capsys, "--config-dir", str(tmp_path / "nowhere"), "protocol=tiny", "--cfg", "job")

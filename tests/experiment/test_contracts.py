@@ -36,7 +36,9 @@ def finished_run(_finished_template, tmp_path, monkeypatch):
 
 
 def test_a_second_process_on_a_run_directory_stops_at_once(finished_run, capsys):
-    holder = subprocess.Popen([sys.executable, "-c", HOLD_LOCK, str(finished_run)], stdout=subprocess.PIPE, text=True)
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLD_LOCK, str(finished_run)], stdout=subprocess.PIPE, text=True
+    )
     try:
         assert holder.stdout.readline().strip() == "locked"
         before = (finished_run / "metrics.csv").read_bytes()
@@ -74,8 +76,16 @@ def test_a_joblib_sweep_with_worker_processes_completes(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
     from .helpers import cli_process
 
-    proc = cli_process(tmp_path, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "protocol=smoke",
-                       "protocol.generations=1", "seed=0,1", "workers=1")
+    proc = cli_process(
+        tmp_path,
+        "-m",
+        "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=2",
+        "protocol=smoke",
+        "protocol.generations=1",
+        "seed=0,1",
+        "workers=1",
+    )
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
     assert "cannot find context" not in err and out.count("run directory:") == 2
@@ -107,7 +117,8 @@ def test_a_hand_edited_checkpoint_is_refused(finished_run, capsys, edit):
 
 
 class _FullDisk:
-    """open() that fails with ENOSPC on the n-th binary write (of a file whose name holds `only`, if given) after
+    """open() that fails with ENOSPC on the n-th binary write (of a file whose name holds `only`, if given)
+    after
     writing half, like a disk filling up."""
 
     def __init__(self, n: int, only: str = ""):
@@ -121,6 +132,7 @@ class _FullDisk:
         if "w" in mode and "b" in mode and self.only in str(path):
             self.calls += 1
             if self.calls == self.n:
+
                 def write(data, _write=f.write):
                     _write(data[: len(data) // 2])
                     raise OSError(errno.ENOSPC, "No space left on device", str(path))
@@ -138,7 +150,9 @@ def test_a_full_disk_keeps_the_previous_checkpoint_and_leaves_no_partial_file(tm
     before = sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir())
     for n in (1, 2):  # the arrays, then state.json
         full = _FullDisk(n)
-        monkeypatch.setattr(files, "open", full, raising=False)  # every file of a run is written by files.atomic_write
+        monkeypatch.setattr(
+            files, "open", full, raising=False
+        )  # every file of a run is written by files.atomic_write
         with pytest.raises(OSError, match="No space left"):
             checkpoint.save(tmp_path, {"genomes": np.arange(4.0) + 1, "generation": 2}, {"generation": 2})
         assert sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir()) == before
@@ -151,9 +165,16 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
     from cone_mj.rundir import files
 
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(files, "open", _FullDisk(2, only="state.next.npz"), raising=False)  # generation 1's arrays
+    monkeypatch.setattr(
+        files, "open", _FullDisk(2, only="state.next.npz"), raising=False
+    )  # generation 1's arrays
     code, _, err = cli(capsys, *SMOKE, "protocol.generations=2", "hydra.run.dir=run")
-    assert code == 1 and err.count("\n") == 1 and "No space left on device" in err and f"resume={tmp_path / 'run'}" in err, err
+    assert (
+        code == 1
+        and err.count("\n") == 1
+        and "No space left on device" in err
+        and f"resume={tmp_path / 'run'}" in err
+    ), err
     assert not (tmp_path / "run" / "checkpoint" / "state.next.npz").exists()
     monkeypatch.undo()
     monkeypatch.chdir(tmp_path)
@@ -163,7 +184,9 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
     assert len(rows) == 1 + 2 and [r.split(",")[0] for r in rows[1:]] == ["0", "1"]
 
 
-def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_unless_allowed(finished_run, capsys):
+def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_unless_allowed(
+    finished_run, capsys
+):
     import json
     import platform
 
@@ -180,8 +203,9 @@ def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_
 
     import cone_mj
 
-    head = subprocess.run(["git", "-C", str(Path(cone_mj.__file__).parent), "rev-parse", "HEAD"],
-                          capture_output=True, text=True)  # fmt: skip
+    head = subprocess.run(
+        ["git", "-C", str(Path(cone_mj.__file__).parent), "rev-parse", "HEAD"], capture_output=True, text=True
+    )
     if head.returncode == 0:  # a git checkout (CI clones one): the commit that made the run, maybe "-dirty"
         assert recorded["cone_mj_commit"].removesuffix("-dirty") == head.stdout.strip()
     else:
@@ -208,7 +232,8 @@ def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_
 
 
 def test_a_run_records_its_cpu_and_numpy_kernels_and_a_resume_on_other_kernels_warns(finished_run, capsys):
-    """numpy picks SIMD kernels by CPU and some reach results (docs/reproducibility.md): versions.json names the
+    """numpy picks SIMD kernels by CPU and some reach results (docs/reproducibility.md): versions.json names
+    the
     CPU and numpy's dispatch groups, a resume where numpy dispatches others warns (not refused: the same
     versions), and the report flags runs made on other kernels."""
     import json
@@ -220,7 +245,9 @@ def test_a_run_records_its_cpu_and_numpy_kernels_and_a_resume_on_other_kernels_w
     assert recorded["numpy_simd"] == " ".join(f for f in __cpu_dispatch__ if __cpu_features__.get(f))
     assert recorded["cpu"] and isinstance(recorded["cpu"], str)
     other = "X86_V3" if recorded["numpy_simd"] == "X86_V3 X86_V4 AVX512_ICL" else "X86_V3 X86_V4 AVX512_ICL"
-    path.write_text(json.dumps({**recorded, "numpy_simd": other, "cpu": "Other CPU"}))  # other than this host's
+    path.write_text(
+        json.dumps({**recorded, "numpy_simd": other, "cpu": "Other CPU"})
+    )  # other than this host's
     code, _, err = cli(capsys, f"resume={finished_run}")
     assert code == 0 and err.count("\n") == 1 and f"numpy_simd {other} ->" in err, err
     assert "cpu Other CPU ->" in err and "may differ" in err
@@ -232,7 +259,9 @@ def test_the_report_flags_runs_made_on_other_numpy_kernels():
 
     from cone_mj.analysis.drift import drift_lines
 
-    runs = pd.DataFrame({"run": ["a", "b", "c"], "versions_numpy_simd": ["X86_V3", "X86_V3", "X86_V3 X86_V4"]})
+    runs = pd.DataFrame(
+        {"run": ["a", "b", "c"], "versions_numpy_simd": ["X86_V3", "X86_V3", "X86_V3 X86_V4"]}
+    )
     text = "".join(drift_lines(runs))
     assert "- numpy_simd: X86_V3: 2 runs (`a`, `b`); X86_V3 X86_V4: 1 run (`c`)" in text, text
     assert drift_lines(runs.iloc[:2]) == []

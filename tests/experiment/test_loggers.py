@@ -56,7 +56,9 @@ def test_tensorboard_holds_every_metric_at_every_generation(tmp_path):
     assert len(rows) == 3
     for column in rows[0]:
         assert [s for s, _ in got[column]] == [0, 1, 2], column
-        assert [v for _, v in got[column]] == [np.float32(r[column]) for r in rows], column  # simple_value: float32
+        assert [v for _, v in got[column]] == [np.float32(r[column]) for r in rows], (
+            column
+        )  # simple_value: float32
     assert got["test/fitness"] == [(3, np.float32(summary["test"]["fitness"]))]
 
 
@@ -64,8 +66,9 @@ def test_mlflow_run_has_params_metric_history_and_artifacts(tmp_path, store):
     from mlflow.tracking import MlflowClient
 
     run = tmp_path / "run"
-    summary = run_experiment(validate([*RUN, "logger=mlflow", f"logger.tracking_uri={store}",
-                                       "logger.experiment=one"])[1], run)  # fmt: skip
+    summary = run_experiment(
+        validate([*RUN, "logger=mlflow", f"logger.tracking_uri={store}", "logger.experiment=one"])[1], run
+    )
     df = mlflow_runs(store, "one")
     assert len(df) == 1 and df["status"][0] == "FINISHED" and df["tags.mlflow.runName"][0] == "run"
     assert df["params.method.name"][0] == "cone" and df["params.seed"][0] == "5"
@@ -73,19 +76,25 @@ def test_mlflow_run_has_params_metric_history_and_artifacts(tmp_path, store):
     client, run_id = MlflowClient(store), df["run_id"][0]
     rows = numeric_rows(run)
     for column in rows[0]:
-        assert [(m.step, m.value) for m in client.get_metric_history(run_id, column)] == \
-            [(g, r[column]) for g, r in enumerate(rows)], column  # fmt: skip
+        assert [(m.step, m.value) for m in client.get_metric_history(run_id, column)] == [
+            (g, r[column]) for g, r in enumerate(rows)
+        ], column
     assert df["metrics.test/capture_fitness"][0] == summary["test"]["capture_fitness"]
     assert [a.path for a in client.list_artifacts(run_id)] == ["best_team.npz"]  # render=false: no figures
-    assert df["artifact_uri"][0].startswith((Path(store.removeprefix("sqlite:///")).parent / "artifacts").as_uri())
+    assert df["artifact_uri"][0].startswith(
+        (Path(store.removeprefix("sqlite:///")).parent / "artifacts").as_uri()
+    )
 
 
 def test_resume_continues_the_same_logged_run_without_a_step_twice(tmp_path, store, monkeypatch):
-    """Stopped after generation 1's row was committed but before any logger had it: resume= logs 1 and 2 once."""
+    """Stopped after generation 1's row was committed but before any logger had it: resume= logs 1 and 2
+    once."""
     from mlflow.tracking import MlflowClient
 
-    run, args = tmp_path / "run", [*RUN, "logger=[tensorboard,mlflow]", f"logger.tracking_uri={store}",
-                                   "logger.experiment=resumed"]  # fmt: skip
+    run, args = (
+        tmp_path / "run",
+        [*RUN, "logger=[tensorboard,mlflow]", f"logger.tracking_uri={store}", "logger.experiment=resumed"],
+    )
     real = hub.Loggers.generation
 
     def stop_at_1(self, flat):
@@ -134,12 +143,16 @@ def test_unreachable_tracking_server_is_one_line_at_start_and_the_others_go_on(t
         port = s.getsockname()[1]
     run = tmp_path / "run"
     capsys.readouterr()
-    summary = run_experiment(validate([*RUN, "logger=[mlflow,tensorboard]",
-                                       f"logger.tracking_uri=http://127.0.0.1:{port}"])[1], run)  # fmt: skip
+    summary = run_experiment(
+        validate([*RUN, "logger=[mlflow,tensorboard]", f"logger.tracking_uri=http://127.0.0.1:{port}"])[1],
+        run,
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert summary["complete"]
-    assert err == [f"cone-mj: warning: logger=mlflow did not start: no tracking server answers at "
-                   f"logger.tracking_uri=http://127.0.0.1:{port}: Connection refused; the run goes on without it"]
+    assert err == [
+        f"cone-mj: warning: logger=mlflow did not start: no tracking server answers at "
+        f"logger.tracking_uri=http://127.0.0.1:{port}: Connection refused; the run goes on without it"
+    ]
     assert [s for s, _ in scalars_of(run)["best_fitness"]] == [0, 1, 2]
 
 
@@ -148,7 +161,8 @@ def test_a_missing_package_is_one_line_with_the_install_command(tmp_path, capsys
     capsys.readouterr()
     run_experiment(validate([*RUN, "protocol.generations=1", "logger=wandb"])[1], tmp_path / "run")
     assert capsys.readouterr().err.strip().splitlines() == [
-        "cone-mj: warning: logger=wandb needs wandb: pip install 'cone_mj[wandb]'; the run goes on without it"]
+        "cone-mj: warning: logger=wandb needs wandb: pip install 'cone_mj[wandb]'; the run goes on without it"
+    ]
 
 
 class FakeWandb(types.ModuleType):
@@ -216,8 +230,15 @@ def test_wandb_is_offline_and_resume_continues_its_run_id(tmp_path, monkeypatch)
 
 def test_a_sweep_is_one_mlflow_experiment_with_a_run_per_job(tmp_path, capsys, store, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code, _, err = cli(capsys, "-m", *RUN, "seed=1,2", "logger=mlflow", f"logger.tracking_uri={store}",
-                       "hydra.sweep.dir=runs/multirun/s")  # fmt: skip
+    code, _, err = cli(
+        capsys,
+        "-m",
+        *RUN,
+        "seed=1,2",
+        "logger=mlflow",
+        f"logger.tracking_uri={store}",
+        "hydra.sweep.dir=runs/multirun/s",
+    )
     assert code == 0, err
     df = mlflow_runs(store, "runs/multirun/s")
     assert sorted(df["params.seed"]) == ["1", "2"] and set(df["status"]) == {"FINISHED"}
@@ -232,7 +253,9 @@ def test_the_default_store_is_runs_mlflow_beside_the_runs(tmp_path):
 
 @pytest.mark.parametrize("override", ["logger=foo", "logger=[tensorboard,foo]"])
 def test_an_unknown_logger_is_one_line_listing_them(override):
-    with pytest.raises(UsageError, match=r"^logger=foo is not allowed: choose one of csv, tensorboard, mlflow, wandb$"):
+    with pytest.raises(
+        UsageError, match=r"^logger=foo is not allowed: choose one of csv, tensorboard, mlflow, wandb$"
+    ):
         validate([override])
 
 
@@ -243,8 +266,10 @@ def test_logger_csv_is_the_run_directory_alone(tmp_path):
 
 
 def test_wandb_offline_for_real(tmp_path, monkeypatch):
-    """The installed wandb, offline: the run's files under <run>/wandb/ with the id of loggers.json, and resume=
-    opens the same id again (W&B's offline files have no Python reader: the stand-in above checks the steps)."""
+    """The installed wandb, offline: the run's files under <run>/wandb/ with the id of loggers.json, and
+    resume=
+    opens the same id again (W&B's offline files have no Python reader: the stand-in above checks the
+    steps)."""
     pytest.importorskip("wandb")
     import json
 
@@ -255,7 +280,8 @@ def test_wandb_offline_for_real(tmp_path, monkeypatch):
     state = json.loads((run / "loggers.json").read_text())["wandb"]
     assert summary["complete"] and state["step"] == 2 and state["finished"] is True
     runs = sorted((run / "wandb").glob("offline-run-*"))
-    # one directory per segment, named to the second; W&B appends -1, -2 when two segments start in the same second
+    # one directory per segment, named to the second; W&B appends -1, -2 when two segments start in the same
+    # second
     named = re.compile(rf"offline-run-\d{{8}}_\d{{6}}-{re.escape(state['id'])}(-\d+)?")
     assert runs and all(named.fullmatch(r.name) for r in runs), [r.name for r in runs]
     assert all((r / f"run-{state['id']}.wandb").is_file() for r in runs)
@@ -272,4 +298,6 @@ def test_a_logger_given_with_resume_gets_the_rows_so_far(tmp_path, capsys):
     assert [s for s, _ in got["test/fitness"]] == [3]
     code, _, err = cli(capsys, f"resume={run}", "logger=tensorboard")  # again: nothing logged twice
     assert code == 0, err
-    assert scalars_of(run)["best_fitness"] == got["best_fitness"] and len(scalars_of(run)["test/fitness"]) == 1
+    assert (
+        scalars_of(run)["best_fitness"] == got["best_fitness"] and len(scalars_of(run)["test/fitness"]) == 1
+    )

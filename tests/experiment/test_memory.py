@@ -13,13 +13,26 @@ from cone_mj.resolve.method_params import method_params
 from .helpers import cli
 
 
-@pytest.mark.parametrize(("override", "key", "why"), [
-    ("method.population_size=100000000", "method.population_size", "the run would need about"),
-    ("protocol.n_epochs=1000000000", "protocol.n_epochs", "it must be an integer in 1-10000"),  # the bound first
-    # within the bound, the estimate names the larger part: the epochs
-    ("method.population_size=5000000 protocol.n_epochs=10000", "protocol.n_epochs", "the run would need about"),
-])  # fmt: skip
-def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, why, tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize(
+    ("override", "key", "why"),
+    [
+        ("method.population_size=100000000", "method.population_size", "the run would need about"),
+        (
+            "protocol.n_epochs=1000000000",
+            "protocol.n_epochs",
+            "it must be an integer in 1-10000",
+        ),  # the bound first
+        # within the bound, the estimate names the larger part: the epochs
+        (
+            "method.population_size=5000000 protocol.n_epochs=10000",
+            "protocol.n_epochs",
+            "the run would need about",
+        ),
+    ],
+)
+def test_a_size_beyond_memory_is_one_line_and_writes_nothing(
+    override, key, why, tmp_path, monkeypatch, capsys
+):
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, *override.split(), "workers=0", "render=false")
     assert code == 2 and err.count("\n") == 1, err
@@ -30,8 +43,10 @@ def test_a_size_beyond_memory_is_one_line_and_writes_nothing(override, key, why,
 def _method_params(monkeypatch, available, size, n_epochs):
     """CNE's Params for 3 predators, checked against `available` bytes of memory."""
     monkeypatch.setattr(memory, "available_bytes", lambda: available)
-    data = {"method": {"name": "cne", "population_size": size, "params": {}},
-            "protocol": {"method_params": {}, "population_scale": 1.0, "n_epochs": n_epochs}}
+    data = {
+        "method": {"name": "cne", "population_size": size, "params": {}},
+        "protocol": {"method_params": {}, "population_scale": 1.0, "n_epochs": n_epochs},
+    }
     return method_params(data, SimpleNamespace(n_predators=3))
 
 

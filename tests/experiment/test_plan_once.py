@@ -1,4 +1,5 @@
-"""A job is planned once, by the callback before Hydra writes its directory, and runs that Plan; a refused job is
+"""A job is planned once, by the callback before Hydra writes its directory, and runs that Plan; a refused job
+is
 one line, exit code 2 and no run directory with the basic and the joblib launcher (optuna's:
 test_hydra_plugins.py); a task family with its own selector runs."""
 
@@ -48,8 +49,9 @@ def test_each_job_of_a_sweep_is_planned_once_before_the_first_runs(tmp_path, mon
 def test_a_joblib_sweep_runs_the_plans_made_before_it(tmp_path, monkeypatch, capsys):
     pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
     monkeypatch.chdir(tmp_path)
-    code, out, err = cli(capsys, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", *ONE_GENERATION,
-                         "seed=0,1")
+    code, out, err = cli(
+        capsys, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", *ONE_GENERATION, "seed=0,1"
+    )
     assert code == 0, err
     assert len(list((tmp_path / "runs" / "multirun").glob("*/*/summary.json"))) == 2
 
@@ -59,18 +61,24 @@ def test_a_refused_sweep_job_is_one_line_and_leaves_nothing(tmp_path, monkeypatc
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, "-m", *launcher, *ONE_GENERATION, "seed=0,1", "+method.params.bst=0,7")
     assert code == 2
-    assert err.startswith("cone-mj: error: method cone: method.params.bst=7 is not allowed: it must be a number in")
+    assert err.startswith(
+        "cone-mj: error: method cone: method.params.bst=7 is not allowed: it must be a number in"
+    )
     assert err.count("\n") == 1, err
     assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").rglob("*"))
 
 
 def test_a_task_family_sharing_a_builtin_selector_runs_with_its_default(tmp_path, monkeypatch, capsys):
-    """A family added after the schema was built that selects by team_type (a key the schema has) reaches the planner
-    and runs with its default; its task/<name> default is the one the schema stores in Hydra's ConfigStore. (A family
+    """A family added after the schema was built that selects by team_type (a key the schema has) reaches the
+    planner
+    and runs with its default; its task/<name> default is the one the schema stores in Hydra's ConfigStore. (A
+    family
     with a selector of its own comes by entry point, before the schema: tests/tasks/test_outside_task.py.)"""
     toy = TaskFamily("toy", "team_type", (1, 2), 1, lambda team_type, **o: pursuit(2, **o))
     monkeypatch.setattr(registry, "TASKS", {**registry.TASKS, "toy": toy})
-    monkeypatch.setitem(ConfigStore.instance().repo, "task", dict(ConfigStore.instance().repo.get("task", {})))
+    monkeypatch.setitem(
+        ConfigStore.instance().repo, "task", dict(ConfigStore.instance().repo.get("task", {}))
+    )
     monkeypatch.chdir(tmp_path)
     code, out, err = cli(capsys, "task=toy", *ONE_GENERATION)
     assert code == 0, err

@@ -31,10 +31,12 @@ def test_bad_seed_or_prey_file_exits_2_with_one_line_and_writes_nothing(tmp_path
 
     files = bad_prey_files(tmp_path)
     runs = tmp_path / "runs"
-    for args, expect in ((["--seed", "-1"], "seed=-1 is not allowed"),
-                         (["--seed", str(2**64)], "below 2**64"),
-                         (["--prey", str(files["truncated"])], "is damaged or truncated"),
-                         (["--prey", str(files["nan"])], "non-finite weights")):
+    for args, expect in (
+        (["--seed", "-1"], "seed=-1 is not allowed"),
+        (["--seed", str(2**64)], "below 2**64"),
+        (["--prey", str(files["truncated"])], "is damaged or truncated"),
+        (["--prey", str(files["nan"])], "non-finite weights"),
+    ):
         assert main([*args, "--runs", str(runs), "--iterations", "5"]) == 2, args
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and expect in err, err
@@ -52,7 +54,6 @@ def test_a_failure_while_writing_leaves_no_run_directory(tmp_path, monkeypatch, 
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "set MUJOCO_GL=egl" in err
     assert not any(tmp_path.iterdir())
-
 
 
 def test_huge_iterations_exit_2_with_one_line_and_write_nothing(tmp_path, capsys):

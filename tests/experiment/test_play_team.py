@@ -23,7 +23,9 @@ def smoke_run(tmp_path_factory):
     return make_smoke_run(tmp_path_factory.mktemp("smoke"))
 
 
-def test_the_video_command_writes_a_playable_mp4_with_a_frame_per_iteration_and_a_png(smoke_run, tmp_path, capsys):
+def test_the_video_command_writes_a_playable_mp4_with_a_frame_per_iteration_and_a_png(
+    smoke_run, tmp_path, capsys
+):
     import imageio.v3 as iio
     import matplotlib.image as mpimg
 
@@ -55,7 +57,9 @@ def test_a_captured_prey_turns_green_and_the_counter_runs(smoke_run):
     ev, res = replay(load_best_team(smoke_run), [3], epochs=1, iterations=4)
     res.trace["captured"][2:] = True  # a capture from iteration 2 on, to see the marking
     shots = [f for _, _, f in frames(ev, res, size=256)]
-    green = [int(((f[:256, :, 1] > 150) & (f[:256, :, 0] < 100) & (f[:256, :, 2] < 100)).sum()) for f in shots]
+    green = [
+        int(((f[:256, :, 1] > 150) & (f[:256, :, 0] < 100) & (f[:256, :, 2] < 100)).sum()) for f in shots
+    ]
     assert green[0] == green[1] == 0 and min(green[2:]) > 20, green
 
 

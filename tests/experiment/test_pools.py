@@ -1,4 +1,5 @@
-"""The evaluation pools are one table (experiment/pool_choice.py): the eval group lists it, the planner checks each
+"""The evaluation pools are one table (experiment/pool_choice.py): the eval group lists it, the planner checks
+each
 pool's keys and the worker count from it, the runner builds from it."""
 
 import pytest
@@ -22,7 +23,9 @@ def test_the_worker_cap_is_checked_when_planning(pool):
 
 
 def test_a_key_of_another_pool_is_refused():
-    with pytest.raises(UsageError, match=r"^eval.device='cuda' is not allowed with eval=local: it is for eval=warp$"):
+    with pytest.raises(
+        UsageError, match=r"^eval.device='cuda' is not allowed with eval=local: it is for eval=warp$"
+    ):
         validate(["eval.device=cuda"])
 
 

@@ -7,9 +7,26 @@ from cone_mj.experiment.prey_evolution import main
 
 
 def test_tiny_prey_evolution_writes_weights_and_figures(tmp_path):
-    args = ["--generations", "2", "--population", "20", "--epochs", "1", "--iterations", "30",
-            "--select-last", "2", "--select-seeds", "2", "--test-seeds", "2", "--workers", "0",
-            "--out", str(tmp_path)]
+    args = [
+        "--generations",
+        "2",
+        "--population",
+        "20",
+        "--epochs",
+        "1",
+        "--iterations",
+        "30",
+        "--select-last",
+        "2",
+        "--select-seeds",
+        "2",
+        "--test-seeds",
+        "2",
+        "--workers",
+        "0",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(args) == 0
     net = load_prey_weights(tmp_path / "evolved_prey.npz")
     assert net.w_hidden.shape == (5, 8)

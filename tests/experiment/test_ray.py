@@ -8,13 +8,16 @@ from .helpers import same_results
 
 def test_eval_ray_equals_eval_local(tmp_path):
     import ray
+
     smoke = ["protocol=smoke", "protocol.generations=2", "seed=11", "workers=2"]
     local, remote = tmp_path / "local", tmp_path / "ray"
     local.mkdir()
     remote.mkdir()
     run_experiment(validate(smoke)[1], local)
     try:
-        summary = run_experiment(validate([*smoke, "eval=ray"])[1], remote)  # ray.init(num_cpus=2) ... shutdown
+        summary = run_experiment(
+            validate([*smoke, "eval=ray"])[1], remote
+        )  # ray.init(num_cpus=2) ... shutdown
     finally:
         if ray.is_initialized():
             ray.shutdown()
@@ -39,19 +42,36 @@ def test_unreachable_address_ends_in_one_line_at_once(tmp_path):
     import time
 
     started = time.monotonic()
-    done = subprocess.run([sys.executable, "-m", "cone_mj", "protocol=smoke", "eval=ray", f"eval.address=127.0.0.1:{_free_port()}",
-                           "workers=1", "hydra.run.dir=run"], cwd=tmp_path, capture_output=True, text=True, timeout=60)  # fmt: skip
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cone_mj",
+            "protocol=smoke",
+            "eval=ray",
+            f"eval.address=127.0.0.1:{_free_port()}",
+            "workers=1",
+            "hydra.run.dir=run",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert time.monotonic() - started < 30
     assert done.returncode == 1
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1, done.stderr
-    assert lines[0].startswith("cone-mj: error: eval=ray: the evaluation backend did not start: no Ray cluster answers "
-                               "at eval.address=127.0.0.1:")  # fmt: skip
+    assert lines[0].startswith(
+        "cone-mj: error: eval=ray: the evaluation backend did not start: no Ray cluster answers "
+        "at eval.address=127.0.0.1:"
+    )
     assert not (tmp_path / "run").exists()
 
 
 def test_reach_bounds_every_way_an_address_fails():
-    """Refused, silent (accepted but no reply) and not-gRPC addresses each give one line within the timeout."""
+    """Refused, silent (accepted but no reply) and not-gRPC addresses each give one line within the
+    timeout."""
     import socket
     import threading
     import time

@@ -1,7 +1,9 @@
-"""The registries are the one list of each concept's names: conf/, the schema, the CLI's errors and --help agree.
+"""The registries are the one list of each concept's names: conf/, the schema, the CLI's errors and --help
+agree.
 
 Every check of a method is a property asked of each registered method (built-in or an entry point's), so a new
-method needs no edit here (tests/evo/test_outside_method.py runs this file for a method from outside cone_mj)."""
+method needs no edit here (tests/evo/test_outside_method.py runs this file for a method from outside
+cone_mj)."""
 
 import dataclasses
 import json
@@ -21,7 +23,16 @@ from tests.state_roundtrip import save_load
 
 from .helpers import cli
 
-BUILTIN = ("cne", "ccga", "mesp", "cone", "cone-1", "cone-2", "cone-3", "cone-4")  # the paper's order, listed first
+BUILTIN = (
+    "cne",
+    "ccga",
+    "mesp",
+    "cone",
+    "cone-1",
+    "cone-2",
+    "cone-3",
+    "cone-4",
+)  # the paper's order, listed first
 METHODS = list(methods())
 OPTIONS = [(g, o) for g in GROUPS for o in group_options(g)]
 PREDATORS = sorted({n for n, _ in TEAM_TYPES.values()})  # 2-6 predators (Table 1)
@@ -35,12 +46,16 @@ def _key(group: str) -> str:
 def test_each_conf_file_is_a_registered_name_and_names_itself(group):
     files = {p.stem: yaml.safe_load(p.read_text()) for p in (conf_dir() / group).glob("*.yaml")}
     assert set(files) <= set(group_options(group))
-    if group == "method":  # a method from an entry point needs no file (its default is in Hydra's ConfigStore)
+    if (
+        group == "method"
+    ):  # a method from an entry point needs no file (its default is in Hydra's ConfigStore)
         assert set(BUILTIN) <= set(files)
     else:
         assert sorted(files) == sorted(group_options(group))
     for option, data in files.items():
-        assert data[_key(group)] == option, f"conf/{group}/{option}.yaml says {_key(group)}: {data[_key(group)]}"
+        assert data[_key(group)] == option, (
+            f"conf/{group}/{option}.yaml says {_key(group)}: {data[_key(group)]}"
+        )
 
 
 @pytest.mark.parametrize("group,option", OPTIONS, ids=[f"{g}={o}" for g, o in OPTIONS])
@@ -56,7 +71,9 @@ def test_the_built_in_methods_come_first_in_the_papers_order():
 def test_a_method_name_is_written_once(name):
     entry = methods()[name]
     assert entry.cls.name == name or name in entry.cls.variants
-    assert entry.Params is EvoParams or entry.Params.method == entry.cls.name  # the Params take the class's name
+    assert (
+        entry.Params is EvoParams or entry.Params.method == entry.cls.name
+    )  # the Params take the class's name
     assert entry.summary and "\n" not in entry.summary
 
 
@@ -81,8 +98,13 @@ def test_each_params_class_owns_its_population_size_and_spends_the_budget(name, 
     params = make_method(name, n_predators=n).params
     assert params.population_size == size == entry.Params(n_predators=n, **entry.fixed).population_for()
     budget = EvoParams(n_predators=n).budget()
-    assert abs(params.evaluations_per_generation - budget) <= 0.02 * budget, (params.evaluations_per_generation, budget)
-    entry.Params(n_predators=n, **entry.fixed).population_for(0.05)  # the smoke protocol's scale keeps an elite
+    assert abs(params.evaluations_per_generation - budget) <= 0.02 * budget, (
+        params.evaluations_per_generation,
+        budget,
+    )
+    entry.Params(n_predators=n, **entry.fixed).population_for(
+        0.05
+    )  # the smoke protocol's scale keeps an elite
 
 
 @pytest.mark.parametrize("name", METHODS)
@@ -102,13 +124,13 @@ def test_a_method_runs_generations_in_one_batch_per_phase(name):
         record, phases = run_generation(method, evaluator)
         assert len(evaluator.calls) - before == len(phases) >= 1  # one evaluate() call per phase
         assert record["generation"] == generation
-        assert record["evaluations"] == sum(evaluator.calls[before:]) == method.params.evaluations_per_generation
+        assert (
+            record["evaluations"] == sum(evaluator.calls[before:]) == method.params.evaluations_per_generation
+        )
         assert record["total_evaluations"] == (generation + 1) * record["evaluations"]
         assert np.isfinite(record["best_fitness"])
         json.dumps(record)  # metrics.csv and the checkpoint take it as it is
     assert method.state.best_team.shape == (3, method.params.controller_genes)
-
-
 
 
 def _run(method, generations=2):
@@ -145,7 +167,10 @@ def test_a_bad_option_is_told_with_the_registry_names(capsys, tmp_path, monkeypa
     monkeypatch.chdir(tmp_path)
     code, _, err = cli(capsys, f"{group}=nope")
     assert code == 2
-    assert err == f"cone-mj: error: {group}=nope is not allowed: choose one of {', '.join(group_options(group))}\n"
+    assert (
+        err
+        == f"cone-mj: error: {group}=nope is not allowed: choose one of {', '.join(group_options(group))}\n"
+    )
 
 
 def test_help_lists_every_registered_name(capsys):
@@ -156,11 +181,20 @@ def test_help_lists_every_registered_name(capsys):
         assert " | ".join(group_options(group)) in line, (group, line)
     for family in TASKS.values():  # every task family's selector, with its values and default
         line = next(line for line in out.splitlines() if line.strip().startswith(f"task.{family.selector}=N"))
-        assert f"task={family.name}: " in line and family.range_text in line and f"(default {family.default})" in line
+        assert (
+            f"task={family.name}: " in line
+            and family.range_text in line
+            and f"(default {family.default})" in line
+        )
 
 
 def test_version_prints_cone_mj_and_what_results_depend_on(capsys):
     import cone_mj
 
     code, out, _ = cli(capsys, "--version")
-    assert code == 0 and out.startswith(f"cone-mj {cone_mj.__version__} (mujoco ") and "numpy" in out and "python" in out
+    assert (
+        code == 0
+        and out.startswith(f"cone-mj {cone_mj.__version__} (mujoco ")
+        and "numpy" in out
+        and "python" in out
+    )

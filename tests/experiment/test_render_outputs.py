@@ -1,4 +1,5 @@
-"""The figures at the end of a run: curves.png, capture.mp4 and capture.png (render=true, the default), none of
+"""The figures at the end of a run: curves.png, capture.mp4 and capture.png (render=true, the default), none
+of
 them with render=false, and a drawing that fails costs one warning line, never the run."""
 
 from __future__ import annotations
@@ -83,7 +84,9 @@ def test_a_rendering_failure_leaves_a_complete_run_and_one_warning(tmp_path, mon
     monkeypatch.setattr(video, "render_capture", broken)
     code, out, err, run, summary = _run(tmp_path, monkeypatch, capsys)
     assert code == 0, err
-    assert err.count("\n") == 1 and err.startswith("cone-mj: warning: capture video not rendered: no OpenGL here")
+    assert err.count("\n") == 1 and err.startswith(
+        "cone-mj: warning: capture video not rendered: no OpenGL here"
+    )
     assert "the run is complete (render=false skips it)" in err
     assert summary["complete"] and summary["best_fitness"] is not None
     assert summary["test"]["lifetimes"] == 10 and len(summary["test"]["capture_per_lifetime"]) == 10
@@ -112,22 +115,51 @@ def test_a_gl_failure_is_told_in_one_line(tmp_path, monkeypatch, capsys):
     lines = err.splitlines()
     assert len(lines) == 2, err
     assert lines[0].startswith("cone-mj: warning: curves.png not drawn: disk full;")
-    assert lines[1].startswith("cone-mj: warning: capture video not rendered: rendering failed: mujoco found no "
-                               "OpenGL context") and "MUJOCO_GL=egl" in lines[1]
+    assert (
+        lines[1].startswith(
+            "cone-mj: warning: capture video not rendered: rendering failed: mujoco found no OpenGL context"
+        )
+        and "MUJOCO_GL=egl" in lines[1]
+    )
     assert not any((run / name).exists() for name in FIGURES)
     assert "figures:" not in out and np.isfinite(summary["best_fitness"])
 
 
 def test_the_final_lines_name_the_first_capture():
-    summary = {"method": "cne", "task": "pursuit/team_type_2", "protocol": "quick", "prey": "evolved", "seed": 0,
-               "generations_done": 35, "generations": 35, "evaluations": 10, "wall_seconds": 300.0,
-               "best_fitness": None, "run_dir": "runs/x",
-               "test": {"lifetimes": 10, "fitness": 1.0, "capture_fitness": 8.0, "capture_fitness_sd": 1.0,
-                        "lifetimes_with_capture": 4, "capture_per_lifetime": [0, 0, 20] + [0] * 7},
-               "render": {"curves": "curves.png", "video": "capture.mp4", "png": "capture.png", "lifetime": 2,
-                          "seed": 7, "captures": True, "first_capture": {"epoch": 1, "iteration": 86}}}
+    summary = {
+        "method": "cne",
+        "task": "pursuit/team_type_2",
+        "protocol": "quick",
+        "prey": "evolved",
+        "seed": 0,
+        "generations_done": 35,
+        "generations": 35,
+        "evaluations": 10,
+        "wall_seconds": 300.0,
+        "best_fitness": None,
+        "run_dir": "runs/x",
+        "test": {
+            "lifetimes": 10,
+            "fitness": 1.0,
+            "capture_fitness": 8.0,
+            "capture_fitness_sd": 1.0,
+            "lifetimes_with_capture": 4,
+            "capture_per_lifetime": [0, 0, 20] + [0] * 7,
+        },
+        "render": {
+            "curves": "curves.png",
+            "video": "capture.mp4",
+            "png": "capture.png",
+            "lifetime": 2,
+            "seed": 7,
+            "captures": True,
+            "first_capture": {"epoch": 1, "iteration": 86},
+        },
+    }
     line = format_summary(summary).splitlines()[-2]
-    assert line == ("figures: curves.png, capture.mp4 (held-out lifetime 3 of 10, first capture at epoch 2 "
-                    "iteration 87), capture.png in runs/x")
+    assert line == (
+        "figures: curves.png, capture.mp4 (held-out lifetime 3 of 10, first capture at epoch 2 "
+        "iteration 87), capture.png in runs/x"
+    )
     summary["render"] = None
     assert "figures" not in format_summary(summary)

@@ -1,4 +1,5 @@
-"""`resume=` takes any path a shell gives (spaces, quotes, non-ASCII, `$`), and the "continue with:" line a stopped
+"""`resume=` takes any path a shell gives (spaces, quotes, non-ASCII, `$`), and the "continue with:" line a
+stopped
 run or sweep prints is pasteable as printed: each is run here through bash (issue 36 case 4)."""
 
 from __future__ import annotations
@@ -29,7 +30,9 @@ def reference(tmp_path_factory):
     return _reference(tmp_path_factory.mktemp("reference"), ARGS)[0]
 
 
-def test_the_printed_line_of_a_run_in_an_odd_directory_runs_through_a_shell(reference, tmp_path, monkeypatch, capsys):
+def test_the_printed_line_of_a_run_in_an_odd_directory_runs_through_a_shell(
+    reference, tmp_path, monkeypatch, capsys
+):
     monkeypatch.chdir(tmp_path)
     run_dir = tmp_path / " ".join(NAMES)
     with monkeypatch.context() as mp:
@@ -44,8 +47,9 @@ def test_the_printed_line_of_a_run_in_an_odd_directory_runs_through_a_shell(refe
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_resume_takes_the_path_as_a_shell_gives_it_or_quoted_as_hydra_quotes(reference, tmp_path, monkeypatch,
-                                                                              capsys, name):  # fmt: skip
+def test_resume_takes_the_path_as_a_shell_gives_it_or_quoted_as_hydra_quotes(
+    reference, tmp_path, monkeypatch, capsys, name
+):
     monkeypatch.chdir(tmp_path)
     run_dir = tmp_path / name / "run"
     run_dir.parent.mkdir()
@@ -63,7 +67,7 @@ def test_resume_takes_the_path_as_a_shell_gives_it_or_quoted_as_hydra_quotes(ref
 
 def test_the_printed_line_of_a_sweep_in_an_odd_directory_runs_through_a_shell(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    sweep = tmp_path / "sweep, it's \"odd\" ü"
+    sweep = tmp_path / 'sweep, it\'s "odd" ü'
     args = ["-m", *[a for a in ARGS if not a.startswith("seed=")], "seed=4,5"]
     with monkeypatch.context() as mp:
         Points(mp, 60, False, signal.SIGTERM)  # in the second job

@@ -24,15 +24,33 @@ def test_a_smoke_run_writes_every_file(tmp_path, monkeypatch, capsys):
     assert run.name.endswith("_cone_team2_smoke_seed5")
     assert f"run directory: {run}" in out and "best fitness" in out
     assert err == ""  # no progress bar off a terminal
-    for name in ("config.yaml", "metrics.csv", "best_team.npz", "summary.json", "checkpoint/state.npz",
-                 "checkpoint/state.json", ".hydra/config.yaml"):
+    for name in (
+        "config.yaml",
+        "metrics.csv",
+        "best_team.npz",
+        "summary.json",
+        "checkpoint/state.npz",
+        "checkpoint/state.json",
+        ".hydra/config.yaml",
+    ):
         assert (run / name).is_file(), name
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["method"]["name"] == "cone" and config["seed"] == 5 and config["eval"]["workers"] == 0
     rows = metrics_without_wall_time(run)
     assert [r["generation"] for r in rows] == ["0", "1"]
-    assert {"best_fitness", "mean_fitness", "pop0_S", "pop2_label", "gst", "sst", "n_between_recombinations",
-            "evaluations", "run_best_fitness", "max_capture_fitness", "mean_capture_fitness"} <= set(rows[0])
+    assert {
+        "best_fitness",
+        "mean_fitness",
+        "pop0_S",
+        "pop2_label",
+        "gst",
+        "sst",
+        "n_between_recombinations",
+        "evaluations",
+        "run_best_fitness",
+        "max_capture_fitness",
+        "mean_capture_fitness",
+    } <= set(rows[0])
     with np.load(run / "best_team.npz", allow_pickle=False) as f:
         assert f["team"].shape == (3, 144) and str(f["method"]) == "cone"
     summary = json.loads((run / "summary.json").read_text())
@@ -187,7 +205,9 @@ def test_the_progress_bar_shows_on_a_terminal_only():
         bar = Progress(10, 0, stream=stream)
         bar.update(4, 12.5, 33.0)
         bar.close()
-    assert "gen 4/10" in tty.text and "best 12.5" in tty.text and "33.0 eval/s" in tty.text and "ETA" in tty.text
+    assert (
+        "gen 4/10" in tty.text and "best 12.5" in tty.text and "33.0 eval/s" in tty.text and "ETA" in tty.text
+    )
     assert pipe.text == ""
 
 
@@ -204,18 +224,24 @@ def test_the_approach_term_shapes_fitness_but_capture_fitness_stays_the_papers(t
 
 
 @pytest.mark.parametrize("sweep", [[], ["-m", "seed=0,1"]], ids=["run", "multirun"])
-def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(sweep, tmp_path, monkeypatch, capsys):
+def test_a_backend_that_cannot_start_gives_one_line_exit_1_and_no_run_directory(
+    sweep, tmp_path, monkeypatch, capsys
+):
     from cone_mj.experiment import run
 
     def unreachable(plan):
-        raise ConnectionError("Could not find any running Ray instance.\nPlease specify the one to connect to.")
+        raise ConnectionError(
+            "Could not find any running Ray instance.\nPlease specify the one to connect to."
+        )
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(run, "make_pool", unreachable)
     code, out, err = cli(capsys, *sweep, *SMOKE)
     assert code == 1
-    assert err == ("cone-mj: error: eval=local: the evaluation backend did not start: Could not find any running "
-                   "Ray instance.; Please specify the one to connect to.\n")
+    assert err == (
+        "cone-mj: error: eval=local: the evaluation backend did not start: Could not find any running "
+        "Ray instance.; Please specify the one to connect to.\n"
+    )
     assert list(tmp_path.iterdir()) == []  # not even an empty runs/
 
 
@@ -237,7 +263,9 @@ def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, m
         def evaluate(self, *args, **kwargs):
             self.calls += 1
             if self.calls == 4:
-                raise RuntimeError("evaluation worker 1 died (exit code -9) while evaluating teams 0-9\nMemoryError")
+                raise RuntimeError(
+                    "evaluation worker 1 died (exit code -9) while evaluating teams 0-9\nMemoryError"
+                )
             return self.pool.evaluate(*args, **kwargs)
 
     monkeypatch.chdir(tmp_path)
@@ -245,8 +273,10 @@ def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, m
     code, out, err = cli(capsys, *SMOKE, "protocol.generations=3")
     (path,) = run_dirs(tmp_path)
     assert code == 1 and err.count("\n") == 1, err
-    assert err.startswith("cone-mj: error: evaluation worker 1 died (exit code -9) while evaluating teams 0-9; "
-                          "MemoryError; the run stopped with 1 of 3 generations done")
+    assert err.startswith(
+        "cone-mj: error: evaluation worker 1 died (exit code -9) while evaluating teams 0-9; "
+        "MemoryError; the run stopped with 1 of 3 generations done"
+    )
     assert f"resume={path}" in err
     assert len(metrics_without_wall_time(path)) == 1
     monkeypatch.setattr(run, "make_pool", real)
@@ -258,9 +288,17 @@ def test_a_worker_failing_mid_run_gives_one_line_and_the_run_resumes(tmp_path, m
 def test_a_worker_traceback_is_cut_to_its_summary_line():
     from cone_mj.core.checks import error_line as _one_line
 
-    tb = 'Traceback (most recent call last):\n  File "w.py", line 3, in run\n    raise ValueError("bad")\nValueError: bad'
-    pool_style = RuntimeError(f"evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad\n{tb}")
-    assert _one_line(pool_style) == "evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad"
+    tb = (
+        'Traceback (most recent call last):\n  File "w.py", line 3, in run\n    raise '
+        'ValueError("bad")\nValueError: bad'
+    )
+    pool_style = RuntimeError(
+        f"evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad\n{tb}"
+    )
+    assert (
+        _one_line(pool_style)
+        == "evaluation worker 0 raised while evaluating teams 0-9 of generation 1: ValueError: bad"
+    )
     assert _one_line(RuntimeError("")) == "RuntimeError"
 
 
@@ -284,7 +322,9 @@ def test_every_methods_best_team_is_chosen_by_its_validation_score(tmp_path, mon
         team = np.load(run / "best_team.npz", allow_pickle=False)["team"]
         seeds = validation_seeds(p.seed, lifetimes)
         result = p.factory().evaluate(np.repeat(team[None], len(seeds), axis=0), seeds)
-        assert summary["best_fitness"] == pytest.approx(float(np.mean(result.team_fitness)), abs=1e-12), run.name
+        assert summary["best_fitness"] == pytest.approx(float(np.mean(result.team_fitness)), abs=1e-12), (
+            run.name
+        )
         assert f"{summary['evaluations_per_generation']} evaluations per generation" in out
         budgets.append(summary["evaluations_per_generation"])
     assert max(budgets) <= 1.02 * min(budgets), budgets

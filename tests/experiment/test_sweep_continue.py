@@ -1,6 +1,8 @@
 """A sweep interrupted in any job, or between two, continues with the one command its last line names
-(`cone-mj resume=<sweep dir>`): complete jobs are skipped, the partial one resumed, the rest run, and every job
-ends equal to an uninterrupted sweep's (issue 36 case 3). Running the same sweep into its directory again is the
+(`cone-mj resume=<sweep dir>`): complete jobs are skipped, the partial one resumed, the rest run, and every
+job
+ends equal to an uninterrupted sweep's (issue 36 case 3). Running the same sweep into its directory again is
+the
 same; another sweep there is refused in one line. A continued sweep runs in a child process (Hydra reads one
 command line per process), so its output is captured at the file descriptors (capfd)."""
 
@@ -45,14 +47,20 @@ def _between_jobs(monkeypatch, job: int, sig: int):
     monkeypatch.setattr(callbacks.ValidateJobs, "on_job_start", on_job_start)
 
 
-# (where, signal): inside job 0's first generation, in job 1's checkpoint commit, at job 2's end, as job 1 starts
-CASES = [(20, signal.SIGINT), (N_POINTS + 14, signal.SIGTERM), (2 * N_POINTS + 42, signal.SIGINT),
-         ("between", signal.SIGTERM)]  # fmt: skip
+# (where, signal): inside job 0's first generation, in job 1's checkpoint commit, at job 2's end, as job 1
+# starts
+CASES = [
+    (20, signal.SIGINT),
+    (N_POINTS + 14, signal.SIGTERM),
+    (2 * N_POINTS + 42, signal.SIGINT),
+    ("between", signal.SIGTERM),
+]
 
 
 @pytest.mark.parametrize("at, sig", CASES, ids=["job0", "job1-commit", "job2-end", "between-jobs"])
-def test_an_interrupted_sweep_continues_with_the_command_it_prints(reference, tmp_path, monkeypatch, capfd, at,
-                                                                    sig):  # fmt: skip
+def test_an_interrupted_sweep_continues_with_the_command_it_prints(
+    reference, tmp_path, monkeypatch, capfd, at, sig
+):
     monkeypatch.chdir(tmp_path)
     sweep = tmp_path / "sweep"
     with monkeypatch.context() as mp:
@@ -76,8 +84,9 @@ def test_an_interrupted_sweep_continues_with_the_command_it_prints(reference, tm
         assert (sweep / job / "summary.json").read_bytes() == summary
 
 
-def test_the_same_sweep_again_into_its_directory_continues_it_and_another_is_refused(reference, tmp_path,
-                                                                                     monkeypatch, capfd):  # fmt: skip
+def test_the_same_sweep_again_into_its_directory_continues_it_and_another_is_refused(
+    reference, tmp_path, monkeypatch, capfd
+):
     monkeypatch.chdir(tmp_path)
     sweep = tmp_path / "sweep"
     with monkeypatch.context() as mp:

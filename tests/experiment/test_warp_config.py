@@ -31,19 +31,27 @@ def test_importing_cone_mj_and_running_eval_local_does_not_import_warp(tmp_path)
         loaded = sorted(m for m in sys.modules if m.split(".")[0] in ("warp", "mujoco_warp"))
         print("LOADED", loaded)
     """)
-    out = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=300
+    )
     assert out.returncode == 0, out.stderr
     assert "LOADED []" in out.stdout, out.stdout
 
 
-@pytest.mark.parametrize("overrides,expect", [
-    (["eval.device=cuda"], "eval.device='cuda' is not allowed with eval=local: it is for eval=warp"),
-    (["eval.nworld=64"], "eval.nworld=64 is not allowed with eval=local: it is for eval=warp"),
-    (["eval=warp", "eval.device=gpu"], "eval.device='gpu' is not allowed: choose cpu, cuda or cuda:N"),
-    (["eval=warp", "eval.nworld=0"], "eval.nworld=0 is not allowed: it must be an integer >= 1 or null"),
-    (["eval=warp", "workers=2"], "eval.workers=2 is not allowed: it must be an integer in 0-0 or null"),
-    (["eval=warp", "eval.address=auto"], "eval.address='auto' is not allowed with eval=warp: it is for eval=ray"),
-])
+@pytest.mark.parametrize(
+    "overrides,expect",
+    [
+        (["eval.device=cuda"], "eval.device='cuda' is not allowed with eval=local: it is for eval=warp"),
+        (["eval.nworld=64"], "eval.nworld=64 is not allowed with eval=local: it is for eval=warp"),
+        (["eval=warp", "eval.device=gpu"], "eval.device='gpu' is not allowed: choose cpu, cuda or cuda:N"),
+        (["eval=warp", "eval.nworld=0"], "eval.nworld=0 is not allowed: it must be an integer >= 1 or null"),
+        (["eval=warp", "workers=2"], "eval.workers=2 is not allowed: it must be an integer in 0-0 or null"),
+        (
+            ["eval=warp", "eval.address=auto"],
+            "eval.address='auto' is not allowed with eval=warp: it is for eval=ray",
+        ),
+    ],
+)
 def test_bad_eval_warp_values_are_one_line(overrides, expect):
     with pytest.raises(UsageError) as e:
         validate([*SMOKE, *overrides])
@@ -63,8 +71,10 @@ def test_cuda_without_a_gpu_is_one_line_and_writes_nothing(capsys, tmp_path, mon
     monkeypatch.setattr(wp, "get_cuda_device_count", lambda: 0)
     code, out, err = cli(capsys, *SMOKE, "eval=warp", "eval.device=cuda")
     assert code == 2 and not out
-    assert err == ("cone-mj: error: eval.device='cuda' is not allowed: Warp sees no CUDA GPU on this machine "
-                   "(no driver or no device); use eval.device=cpu\n")
+    assert err == (
+        "cone-mj: error: eval.device='cuda' is not allowed: Warp sees no CUDA GPU on this machine "
+        "(no driver or no device); use eval.device=cpu\n"
+    )
     assert run_dirs(tmp_path) == []
 
 
@@ -82,7 +92,9 @@ def test_nworld_beyond_the_device_memory_is_one_line(capsys, tmp_path, monkeypat
     monkeypatch.chdir(tmp_path)
     code, _, err = cli(capsys, *SMOKE, "eval=warp", "eval.nworld=1000000000")
     assert code == 2 and err.count("\n") == 1
-    assert err.startswith("cone-mj: error: eval.nworld=1000000000 is not allowed: 1000000000 worlds need about ")
+    assert err.startswith(
+        "cone-mj: error: eval.nworld=1000000000 is not allowed: 1000000000 worlds need about "
+    )
     assert "GB on cpu, which has" in err and "at most about" in err
     assert run_dirs(tmp_path) == []
 

@@ -1,5 +1,7 @@
-"""Every file the runner writes into a run directory is written whole or not at all (files.atomic_write): a disk
-that fills up halfway through a write leaves the previous file intact (or none: never a 0-byte config.yaml) and
+"""Every file the runner writes into a run directory is written whole or not at all (files.atomic_write): a
+disk
+that fills up halfway through a write leaves the previous file intact (or none: never a 0-byte config.yaml)
+and
 no temporary file."""
 
 import errno
@@ -12,13 +14,15 @@ from cone_mj.rundir import best_team, config, files, metrics, provenance
 
 
 class _FullDisk:
-    """open() whose binary writes fail with ENOSPC after writing half of their data, like a disk filling up."""
+    """open() whose binary writes fail with ENOSPC after writing half of their data, like a disk filling
+    up."""
 
     def __call__(self, path, mode="r", *args, **kwargs):
         import builtins
 
         f = builtins.open(path, mode, *args, **kwargs)
         if "w" in mode and "b" in mode:
+
             def write(data, _write=f.write):
                 _write(data[: len(data) // 2])
                 raise OSError(errno.ENOSPC, "No space left on device", str(path))
@@ -31,7 +35,9 @@ def _files(folder):
     return {p.name: p.read_bytes() for p in folder.iterdir()}
 
 
-def test_a_write_that_fails_halfway_keeps_the_previous_file_and_leaves_no_temporary_file(tmp_path, monkeypatch):
+def test_a_write_that_fails_halfway_keeps_the_previous_file_and_leaves_no_temporary_file(
+    tmp_path, monkeypatch
+):
     target = tmp_path / files.SUMMARY
     files.atomic_write(target, b'{"old": true}\n')
     monkeypatch.setattr(files, "open", _FullDisk(), raising=False)
@@ -55,10 +61,12 @@ def test_no_file_of_a_new_run_is_left_empty_or_partial_on_a_full_disk(tmp_path, 
             name = "pursuit"
 
     monkeypatch.setattr(files, "open", _FullDisk(), raising=False)
-    writers = [lambda: config.write_config(tmp_path, {"seed": 0, "method": {"name": "cne"}}),
-               lambda: provenance.write_versions(tmp_path),
-               lambda: metrics.MetricsFile.create(tmp_path / files.METRICS, ["generation", "best_fitness"]),
-               lambda: best_team.write_best_team(tmp_path, Setup, Method)]  # fmt: skip
+    writers = [
+        lambda: config.write_config(tmp_path, {"seed": 0, "method": {"name": "cne"}}),
+        lambda: provenance.write_versions(tmp_path),
+        lambda: metrics.MetricsFile.create(tmp_path / files.METRICS, ["generation", "best_fitness"]),
+        lambda: best_team.write_best_team(tmp_path, Setup, Method),
+    ]
     for write in writers:
         with pytest.raises(OSError, match="No space left"):
             write()

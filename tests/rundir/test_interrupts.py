@@ -26,7 +26,8 @@ RESULT_KEYS = ("best_fitness", "best_generation", "test", "evaluations", "genera
 
 
 class Points:
-    """Counts the calls of os.fsync, os.replace and the trainer's evaluations; sends `sig` to this process at call
+    """Counts the calls of os.fsync, os.replace and the trainer's evaluations; sends `sig` to this process at
+    call
     `at` (before it when `after` is false, else right after it), once."""
 
     def __init__(self, monkeypatch, at: int | None = None, after: bool = False, sig: int = signal.SIGINT):
@@ -35,8 +36,11 @@ class Points:
             return
         real = {"fsync": os.fsync, "replace": os.replace, "evaluate": trainer._evaluate}
         for name, fn in real.items():
-            monkeypatch.setattr(trainer if name == "evaluate" else os, "_evaluate" if name == "evaluate" else name,
-                                self._wrap(name, fn))  # fmt: skip
+            monkeypatch.setattr(
+                trainer if name == "evaluate" else os,
+                "_evaluate" if name == "evaluate" else name,
+                self._wrap(name, fn),
+            )
 
     def _wrap(self, name, fn):
         def wrapped(*args, **kwargs):
@@ -53,7 +57,9 @@ class Points:
 
     def _fire(self):
         self.fired = True
-        signal.raise_signal(self.sig)  # the Python handler runs inside this call: KeyboardInterrupt / Terminated
+        signal.raise_signal(
+            self.sig
+        )  # the Python handler runs inside this call: KeyboardInterrupt / Terminated
 
     def disarm(self):
         self.at = None
@@ -80,7 +86,8 @@ def _same(a, b):
 
 
 def _reference(root, args):
-    """An uninterrupted run of `args` in root/run (its output silenced), and the points of it the hooks see."""
+    """An uninterrupted run of `args` in root/run (its output silenced), and the points of it the hooks
+    see."""
     import contextlib
     import io
 
@@ -98,11 +105,14 @@ def reference(tmp_path_factory):
 
 
 def _continued(start: list[str], err: str, sig: int, run_dir) -> list[str]:
-    """The command an interrupted run's last line names (or, when it wrote nothing, the one that started it)."""
+    """The command an interrupted run's last line names (or, when it wrote nothing, the one that started
+    it)."""
     last = err.strip().splitlines()[-1]
     word = "terminated (SIGTERM)" if sig == signal.SIGTERM else "interrupted"
     if "continue with: " not in last:  # stopped before it wrote anything: nothing is left, start it again
-        assert last == f"cone-mj: {word} before the run wrote anything; nothing was kept (run the command again)"
+        assert (
+            last == f"cone-mj: {word} before the run wrote anything; nothing was kept (run the command again)"
+        )
         assert not run_dir.exists()
         return start
     assert last.startswith(f"cone-mj: {word}; continue with: "), last
@@ -112,7 +122,8 @@ def _continued(start: list[str], err: str, sig: int, run_dir) -> list[str]:
 
 
 def _interrupt_then_continue(run_dir, first: tuple, capsys, monkeypatch, then=()) -> int:
-    """Run ARGS into run_dir, interrupted at `first` ((call, after, signal)), then the command its last line names,
+    """Run ARGS into run_dir, interrupted at `first` ((call, after, signal)), then the command its last line
+    names,
     interrupted at each of `then` (counted from that command's start) in turn, then once more to its end; the
     number of interrupts."""
     start = [*ARGS, f"hydra.run.dir={run_dir}"]
@@ -140,17 +151,22 @@ CHAINS, PER_CHAIN = 10, 6  # 60 interrupts
 
 
 def _chain(c: int) -> tuple[tuple[int, bool, int], list[tuple[int, bool, int]]]:
-    """Chain c: the fresh run interrupted at one of CHAINS points spread over all of its 2 x N_POINTS, then each
+    """Chain c: the fresh run interrupted at one of CHAINS points spread over all of its 2 x N_POINTS, then
+    each
     printed command at another point, SIGINT and SIGTERM in turn."""
     p = round(c * (2 * N_POINTS - 1) / (CHAINS - 1))
     signals = (signal.SIGINT, signal.SIGTERM)
-    then = [((q := (11 * c + 17 * k) % 40) // 2, bool(q % 2), signals[(c + k + 1) % 2]) for k in range(PER_CHAIN - 1)]
+    then = [
+        ((q := (11 * c + 17 * k) % 40) // 2, bool(q % 2), signals[(c + k + 1) % 2])
+        for k in range(PER_CHAIN - 1)
+    ]
     return (p // 2, bool(p % 2), signals[c % 2]), then
 
 
 @pytest.mark.parametrize("c", range(CHAINS))
 def test_interrupts_at_any_point_each_continued_by_its_command_end_equal_to_an_uninterrupted_run(
-        reference, tmp_path, monkeypatch, capsys, c):  # fmt: skip
+    reference, tmp_path, monkeypatch, capsys, c
+):
     want, calls = reference
     assert len(calls) == N_POINTS, [name for name, _ in calls]
     monkeypatch.chdir(tmp_path)
@@ -160,19 +176,26 @@ def test_interrupts_at_any_point_each_continued_by_its_command_end_equal_to_an_u
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_an_interrupt_in_the_commits_directory_fsync_keeps_the_new_checkpoint(reference, tmp_path, monkeypatch,
-                                                                               capsys, sig):  # fmt: skip
+def test_an_interrupt_in_the_commits_directory_fsync_keeps_the_new_checkpoint(
+    reference, tmp_path, monkeypatch, capsys, sig
+):
     """The window of issue 36 case 1: state.json is committed, its directory fsync is interrupted."""
     want, calls = reference
-    commits = [i + 1 for i, (name, what) in enumerate(calls) if name == "replace" and what.endswith("/state.json")]
-    assert len(commits) == 2 and all(calls[i][0] == "fsync" and calls[i][1].endswith("/checkpoint") for i in commits)
+    commits = [
+        i + 1 for i, (name, what) in enumerate(calls) if name == "replace" and what.endswith("/state.json")
+    ]
+    assert len(commits) == 2 and all(
+        calls[i][0] == "fsync" and calls[i][1].endswith("/checkpoint") for i in commits
+    )
     monkeypatch.chdir(tmp_path)
     for k, at in enumerate(commits):
         assert _interrupt_then_continue(tmp_path / f"run{k}", (at, False, sig), capsys, monkeypatch) == 1
         _same(_result(tmp_path / f"run{k}"), want)
 
 
-def test_a_checkpoint_is_the_old_or_the_new_one_whatever_call_of_its_save_is_interrupted(tmp_path, monkeypatch):
+def test_a_checkpoint_is_the_old_or_the_new_one_whatever_call_of_its_save_is_interrupted(
+    tmp_path, monkeypatch
+):
     old = {"genomes": np.arange(4.0), "generation": 1}
     new = {"genomes": np.arange(4.0) + 1, "generation": 2}
     n_calls = None
@@ -196,13 +219,19 @@ def test_a_checkpoint_is_the_old_or_the_new_one_whatever_call_of_its_save_is_int
 
 @pytest.mark.parametrize("delay, sig", [(0.3, signal.SIGINT), (1.0, signal.SIGTERM)])
 def test_a_signal_at_some_moment_of_a_real_process_then_its_command_equals_an_uninterrupted_run(
-        tmp_path, delay, sig):  # fmt: skip
+    tmp_path, delay, sig
+):
     """The same through a real process and a shell: the signal comes from outside, `delay` s into the run."""
     args = [*ARGS, "protocol.generations=6"]
     want, _ = _reference(tmp_path / "reference", args)
     run_dir = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "cone_mj", *args, f"hydra.run.dir={run_dir}"], cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cone_mj", *args, f"hydra.run.dir={run_dir}"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     while "running" not in (line := proc.stdout.readline()):
         assert line, proc.communicate()
     time.sleep(delay)
@@ -214,7 +243,13 @@ def test_a_signal_at_some_moment_of_a_real_process_then_its_command_equals_an_un
         last = err.strip().splitlines()[-1]
         assert proc.returncode == 128 + sig and "continue with: " in last, err
         env = {**os.environ, "PATH": f"{os.path.dirname(sys.executable)}:{os.environ['PATH']}"}
-        done = subprocess.run(["bash", "-c", last.partition("continue with: ")[2]], cwd=tmp_path, env=env,
-                              capture_output=True, text=True, timeout=120)  # fmt: skip
+        done = subprocess.run(
+            ["bash", "-c", last.partition("continue with: ")[2]],
+            cwd=tmp_path,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
         assert done.returncode == 0, done.stderr
     _same(_result(run_dir), want)

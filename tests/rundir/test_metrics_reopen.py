@@ -11,8 +11,11 @@ from tests.experiment.helpers import SMOKE, cli
 COLS = ["generation", "best_fitness"]
 
 
-@pytest.mark.parametrize("text", ["", "generation,best", header(COLS) + "0,1.0\n1,2.", header(["other"]) + "0\n"],
-                         ids=["empty", "half-header", "half-line-too-few", "foreign"])  # fmt: skip
+@pytest.mark.parametrize(
+    "text",
+    ["", "generation,best", header(COLS) + "0,1.0\n1,2.", header(["other"]) + "0\n"],
+    ids=["empty", "half-header", "half-line-too-few", "foreign"],
+)
 def test_a_metrics_file_that_does_not_fit_the_checkpoint_is_refused_untouched(tmp_path, text):
     path = tmp_path / "metrics.csv"
     path.write_text(text)
@@ -35,4 +38,6 @@ def test_resume_of_a_run_with_an_emptied_metrics_file_writes_nothing(tmp_path, m
     before = {p: p.read_bytes() for p in (tmp_path / "run").rglob("*") if p.is_file() and p.name != ".lock"}
     code, _, err = cli(capsys, "resume=run")
     assert code == 2 and err.count("\n") == 1 and "metrics.csv is empty but the checkpoint has 2" in err, err
-    assert {p: p.read_bytes() for p in (tmp_path / "run").rglob("*") if p.is_file() and p.name != ".lock"} == before
+    assert {
+        p: p.read_bytes() for p in (tmp_path / "run").rglob("*") if p.is_file() and p.name != ".lock"
+    } == before

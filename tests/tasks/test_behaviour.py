@@ -55,7 +55,8 @@ def test_the_evaluator_takes_a_labeller_by_name():
 
     task = get_task("pursuit", team_type=1, iterations=5, arena_side=1.0)
     res = Evaluator(task, n_epochs=1, prey="braitenberg", labeller="sensory").evaluate(
-        np.zeros((1, task.n_predators, CONTROLLER_GENES)), np.array([0], np.uint64))
+        np.zeros((1, task.n_predators, CONTROLLER_GENES)), np.array([0], np.uint64)
+    )
     assert res.labels == SENSORY_LABELS and res.label_counts.sum() == 5 * task.n_predators
 
 
@@ -103,15 +104,18 @@ def test_sensory_rules():
         assert got == label, (cmd, sensor, SENSORY_LABELS[got], SENSORY_LABELS[label])
 
 
-@pytest.mark.parametrize("make, name, value, allowed", [
-    (MotorLabeller, "idle", 0.0, "(0, 1)"),
-    (MotorLabeller, "idle", 1.0, "(0, 1)"),
-    (MotorLabeller, "arc", 1.5, "(0, 1)"),
-    (MotorLabeller, "arc", float("nan"), "(0, 1)"),
-    (MotorLabeller, "arc", "0.3", "(0, 1)"),
-    (SensoryLabeller, "turn", 2.5, "(0, 2]"),
-    (SensoryLabeller, "idle", -0.1, "(0, 1)"),
-])
+@pytest.mark.parametrize(
+    "make, name, value, allowed",
+    [
+        (MotorLabeller, "idle", 0.0, "(0, 1)"),
+        (MotorLabeller, "idle", 1.0, "(0, 1)"),
+        (MotorLabeller, "arc", 1.5, "(0, 1)"),
+        (MotorLabeller, "arc", float("nan"), "(0, 1)"),
+        (MotorLabeller, "arc", "0.3", "(0, 1)"),
+        (SensoryLabeller, "turn", 2.5, "(0, 2]"),
+        (SensoryLabeller, "idle", -0.1, "(0, 1)"),
+    ],
+)
 def test_threshold_outside_its_range_is_one_line_naming_value_and_range(make, name, value, allowed):
     with pytest.raises(CheckError) as err:
         make(**{name: value})

@@ -8,8 +8,18 @@ from cone_mj.tasks.fitness import approach_term
 
 
 def test_team_types_match_table_1():
-    assert [TEAM_TYPES[t] for t in range(1, 11)] == [(2, 1), (3, 1), (4, 1), (5, 1), (6, 1),
-                                                      (2, 2), (3, 2), (4, 2), (5, 2), (6, 2)]
+    assert [TEAM_TYPES[t] for t in range(1, 11)] == [
+        (2, 1),
+        (3, 1),
+        (4, 1),
+        (5, 1),
+        (6, 1),
+        (2, 2),
+        (3, 2),
+        (4, 2),
+        (5, 2),
+        (6, 2),
+    ]
     assert len(ALL_TASKS) == 13
 
 
@@ -84,13 +94,16 @@ def test_approach_term_ignores_predators_beyond_the_k_closest():
     task = get_task("pursuit", team_type=2, iterations=5, approach_weight=0.1)
     sc = Scorer(task, 1)
     moving, free = np.ones((1, 4)), np.array([[False]])
-    gains = [sc.update(t, free, moving, np.array([[0.9, 0.6, x]]))[0, 0] for t, x in enumerate((0.5, 0.2, 0.0))]
+    gains = [
+        sc.update(t, free, moving, np.array([[0.9, 0.6, x]]))[0, 0] for t, x in enumerate((0.5, 0.2, 0.0))
+    ]
     assert np.allclose(gains, 0.06)
     assert sc.update(3, free, moving, np.array([[0.9, 0.3, 0.0]]))[0, 0] == pytest.approx(0.03)
 
 
 def test_approach_term_per_prey_is_averaged_over_prey():
-    """(B, n_pred, n_prey) closeness: the k-th largest of each prey's column, mean over prey; k capped at n_pred."""
+    """(B, n_pred, n_prey) closeness: the k-th largest of each prey's column, mean over prey; k capped at
+    n_pred."""
     prox = np.array([[[0.9, 0.1], [0.6, 0.8], [0.2, 0.4]]])  # 3 predators x 2 prey
     assert approach_term(prox, 2) == pytest.approx([(0.6 + 0.4) / 2])
     assert approach_term(prox, 1) == pytest.approx([(0.9 + 0.8) / 2])
@@ -103,12 +116,20 @@ def test_evaluator_capture_fitness_ignores_the_approach_term():
 
     teams = np.random.default_rng(0).uniform(-1, 1, (6, 2, 144))
     seeds = np.arange(6, dtype=np.uint64)
-    results = [Evaluator(get_task("pursuit", team_type=1, arena_side=0.7, iterations=60, approach_weight=w),
-                         n_epochs=1, prey="braitenberg").evaluate(teams, seeds) for w in (0.0, 0.1)]
+    results = [
+        Evaluator(
+            get_task("pursuit", team_type=1, arena_side=0.7, iterations=60, approach_weight=w),
+            n_epochs=1,
+            prey="braitenberg",
+        ).evaluate(teams, seeds)
+        for w in (0.0, 0.1)
+    ]
     plain, shaped = results
     assert np.array_equal(plain.capture_fitness, shaped.capture_fitness)
     assert np.array_equal(plain.capture_fitness, plain.team_fitness)
-    assert np.all(shaped.team_fitness >= plain.team_fitness) and np.any(shaped.team_fitness > plain.team_fitness)
+    assert np.all(shaped.team_fitness >= plain.team_fitness) and np.any(
+        shaped.team_fitness > plain.team_fitness
+    )
 
 
 def test_closest_k_rule_pays_each_of_the_k_closest_and_no_other():
@@ -125,5 +146,7 @@ def test_closest_k_rule_pays_each_of_the_k_closest_and_no_other():
     sc = Scorer(task, 1)
     gain = sc.update(0, np.array([[False]]), np.ones((1, 4)), prox)[0, 0]
     assert gain == pytest.approx(0.05)
-    with pytest.raises(ValueError, match=r"approach_rule='mean' is not allowed: choose one of kth, closest_k"):
+    with pytest.raises(
+        ValueError, match=r"approach_rule='mean' is not allowed: choose one of kth, closest_k"
+    ):
         get_task("pursuit", team_type=2, approach_rule="mean")

@@ -48,8 +48,9 @@ def test_single_pusher_captures_by_collision_not_by_immobilized(physics):
 def test_a_prey_pushed_by_one_predator_slides(physics):
     """One predator driving into a still prey in the open pushes it along (it is not held)."""
     task = get_task("validation", task_id=3, arena_side=SIDE, physics=physics)
-    world, sim, _ = scene([(-0.3, 0.0, 0.0), (-0.3 + 2 * R + 0.002, 0.0, 0.0)], 1, 1, arena_side=SIDE,
-                          physics=physics)
+    world, sim, _ = scene(
+        [(-0.3, 0.0, 0.0), (-0.3 + 2 * R + 0.002, 0.0, 0.0)], 1, 1, arena_side=SIDE, physics=physics
+    )
     cmd = np.array([[[1.0, 1.0], [0.0, 0.0]]])
     moved = []
     for _ in range(10):

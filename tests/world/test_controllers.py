@@ -21,8 +21,13 @@ def test_predator_net_hidden_state_is_recurrent_and_reset():
 
     g = np.random.default_rng(0).uniform(-5, 5, (2, 3, 144))
     net = PredatorNet(g)
-    obs = Observation(ir=np.random.rand(2, 4, 8), light=np.random.rand(2, 3, 8), pose=np.zeros((2, 4, 3)),
-                      velocity=np.zeros((2, 4, 3)), n_predators=3)
+    obs = Observation(
+        ir=np.random.rand(2, 4, 8),
+        light=np.random.rand(2, 3, 8),
+        pose=np.zeros((2, 4, 3)),
+        velocity=np.zeros((2, 4, 3)),
+        n_predators=3,
+    )
     a, b = net.act(obs, 0), net.act(obs, 1)
     assert a.shape == (2, 3, 2) and np.all(np.abs(a) <= 1)
     assert not np.allclose(a, b)  # previous hidden activations feed back
@@ -33,8 +38,13 @@ def test_predator_net_hidden_state_is_recurrent_and_reset():
 def test_prey_net_and_braitenberg_commands_in_range():
     from cone_mj.world.world import Observation
 
-    obs = Observation(ir=np.random.rand(5, 3, 8), light=np.zeros((5, 1, 8)), pose=np.zeros((5, 3, 3)),
-                      velocity=np.zeros((5, 3, 3)), n_predators=1)
+    obs = Observation(
+        ir=np.random.rand(5, 3, 8),
+        light=np.zeros((5, 1, 8)),
+        pose=np.zeros((5, 3, 3)),
+        velocity=np.zeros((5, 3, 3)),
+        n_predators=1,
+    )
     net = PreyNet(np.ones((5, 8)), np.ones((2, 5)))
     assert net.act(obs, 0).shape == (5, 2, 2)
     brait = BraitenbergPrey()

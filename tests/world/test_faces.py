@@ -32,11 +32,14 @@ def _env_trajectory(env, controller, episodes):
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-@pytest.mark.parametrize("task,kw,policy", [
-    ("pursuit", {"team_type": 2}, "heuristic"),
-    ("pursuit", {"team_type": 7}, "net"),
-    ("validation", {"task_id": 1}, "heuristic"),
-])
+@pytest.mark.parametrize(
+    "task,kw,policy",
+    [
+        ("pursuit", {"team_type": 2}, "heuristic"),
+        ("pursuit", {"team_type": 7}, "net"),
+        ("validation", {"task_id": 1}, "heuristic"),
+    ],
+)
 def test_env_and_evaluator_give_identical_trajectories(task, kw, policy, physics):
     """Same controllers, same seed: the env's and the evaluator's qpos are bit-identical, every step."""
     seed, episodes = 11, 2

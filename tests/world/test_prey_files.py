@@ -18,13 +18,20 @@ def bad_prey_files(folder):
     (files.setdefault("truncated", folder / "truncated.npz")).write_bytes(whole.read_bytes()[:300])
     (files.setdefault("text", folder / "text.npz")).write_text("w_hidden = [[0.1, 0.2]]\n")
     (files.setdefault("empty", folder / "empty.npz")).write_bytes(b"")
-    np.savez(files.setdefault("strings", folder / "strings.npz"), w_hidden=np.full((5, 8), "a"), w_out=good[1])
+    np.savez(
+        files.setdefault("strings", folder / "strings.npz"), w_hidden=np.full((5, 8), "a"), w_out=good[1]
+    )
     return files
 
 
-EXPECT = {"nan": r"w_hidden holds 1 non-finite weights \(NaN or inf\)", "inf": r"w_out holds 10 non-finite",
-          "truncated": r"is damaged or truncated \(BadZipFile", "text": r"is not an \.npz .*not a zip archive",
-          "empty": r"\(an empty file\)", "strings": r"could not convert|not allowed"}
+EXPECT = {
+    "nan": r"w_hidden holds 1 non-finite weights \(NaN or inf\)",
+    "inf": r"w_out holds 10 non-finite",
+    "truncated": r"is damaged or truncated \(BadZipFile",
+    "text": r"is not an \.npz .*not a zip archive",
+    "empty": r"\(an empty file\)",
+    "strings": r"could not convert|not allowed",
+}
 
 
 @pytest.mark.parametrize("kind", list(EXPECT))

@@ -1,4 +1,5 @@
-"""core/sensor_layout.py owns the sensors: the MJCF IR sites, the counts and the nets' sizes follow its angles,
+"""core/sensor_layout.py owns the sensors: the MJCF IR sites, the counts and the nets' sizes follow its
+angles,
 and a layout the shipped evolved prey cannot read is refused in one line."""
 
 import json
@@ -20,10 +21,14 @@ from cone_mj.world.config import PHYSICS, ROBOT_RADIUS, WorldConfig
 # The IR sites as assets/mjcf/khepera_body.xml wrote them by hand before the builder generated them:
 # the generated ones compile to exactly these floats, so the model (and every run) is unchanged.
 HAND_WRITTEN_SITES = [
-    ("0 0.0275 0.02", "0 1 0"), ("0.019445 0.019445 0.02", "0.707107 0.707107 0"),
-    ("0.027082 0.004775 0.02", "0.984808 0.173648 0"), ("0.027082 -0.004775 0.02", "0.984808 -0.173648 0"),
-    ("0.019445 -0.019445 0.02", "0.707107 -0.707107 0"), ("0 -0.0275 0.02", "0 -1 0"),
-    ("-0.026563 -0.007118 0.02", "-0.965926 -0.258819 0"), ("-0.026563 0.007118 0.02", "-0.965926 0.258819 0"),
+    ("0 0.0275 0.02", "0 1 0"),
+    ("0.019445 0.019445 0.02", "0.707107 0.707107 0"),
+    ("0.027082 0.004775 0.02", "0.984808 0.173648 0"),
+    ("0.027082 -0.004775 0.02", "0.984808 -0.173648 0"),
+    ("0.019445 -0.019445 0.02", "0.707107 -0.707107 0"),
+    ("0 -0.0275 0.02", "0 -1 0"),
+    ("-0.026563 -0.007118 0.02", "-0.965926 -0.258819 0"),
+    ("-0.026563 0.007118 0.02", "-0.965926 0.258819 0"),
 ]
 
 
@@ -41,16 +46,20 @@ def test_the_ir_sites_are_the_angles_and_compile_as_the_hand_written_ones(physic
         for k, deg in enumerate(IR_ANGLES_DEG):
             site = model.site(f"{robot}/ir_{k}")
             a = np.radians(deg)
-            np.testing.assert_allclose(site.pos, [ROBOT_RADIUS * np.cos(a), ROBOT_RADIUS * np.sin(a), IR_HEIGHT],
-                                       atol=1e-6)
+            np.testing.assert_allclose(
+                site.pos, [ROBOT_RADIUS * np.cos(a), ROBOT_RADIUS * np.sin(a), IR_HEIGHT], atol=1e-6
+            )
             zaxis = np.zeros(3)
             mujoco.mju_rotVecQuat(zaxis, np.array([0.0, 0.0, 1.0]), site.quat)
             np.testing.assert_allclose(zaxis, [np.cos(a), np.sin(a), 0.0], atol=1e-6)  # facing out
             assert model.sensor(f"{robot}/ir_{k}").objid[0] == site.id
     # the hand-written sites, compiled in a model of their own, give the very same floats
-    sites = "".join(f'<site name="s{k}" pos="{p}" zaxis="{z}"/>' for k, (p, z) in enumerate(HAND_WRITTEN_SITES))
-    ref = mujoco.MjModel.from_xml_string(f"<mujoco><worldbody><body>{sites}<geom size='0.01'/>"
-                                         "</body></worldbody></mujoco>")
+    sites = "".join(
+        f'<site name="s{k}" pos="{p}" zaxis="{z}"/>' for k, (p, z) in enumerate(HAND_WRITTEN_SITES)
+    )
+    ref = mujoco.MjModel.from_xml_string(
+        f"<mujoco><worldbody><body>{sites}<geom size='0.01'/></body></worldbody></mujoco>"
+    )
     ids = [model.site(f"prey_0/ir_{k}").id for k in range(layout.N_IR)]
     assert model.site_pos[ids].tobytes() == ref.site_pos.tobytes()
     assert model.site_quat[ids].tobytes() == ref.site_quat.tobytes()
@@ -70,7 +79,8 @@ NINE_SENSORS = textwrap.dedent("""
 
     out = {"genes": [N_IR, CONTROLLER_GENES, PREY_GENES]}
     model, lay = build(WorldConfig())
-    out["ir_sites"] = [lay.ir_adr.shape[1], sum(model.site(i).name.startswith("prey_0/ir_") for i in range(model.nsite))]
+    prey_ir = sum(model.site(i).name.startswith("prey_0/ir_") for i in range(model.nsite))
+    out["ir_sites"] = [lay.ir_adr.shape[1], prey_ir]
     task = get_task("pursuit", team_type=1, iterations=30, arena_side=1.0)
     teams = np.random.default_rng(0).uniform(-1, 1, (1, task.n_predators, CONTROLLER_GENES))
     res = Evaluator(task, n_epochs=1, prey="braitenberg").evaluate(teams, np.array([0], np.uint64))
@@ -89,8 +99,13 @@ NINE_SENSORS = textwrap.dedent("""
 
 
 def test_a_ninth_ir_sensor_builds_and_runs_and_the_evolved_prey_refuses_it_in_one_line():
-    run = subprocess.run([sys.executable, "-c", NINE_SENSORS], capture_output=True, text=True, timeout=300,
-                         cwd=Path(__file__).resolve().parents[2])
+    run = subprocess.run(
+        [sys.executable, "-c", NINE_SENSORS],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=Path(__file__).resolve().parents[2],
+    )
     assert run.returncode == 0, run.stderr[-3000:]
     out = json.loads(run.stdout.strip().splitlines()[-1])
     assert out["genes"] == [9, 150, 55]  # 22 + 1 inputs per neuron, 9 + 2 prey genes per neuron
@@ -106,7 +121,16 @@ def test_a_ninth_ir_sensor_builds_and_runs_and_the_evolved_prey_refuses_it_in_on
 
 def test_the_braitenberg_weights_derive_from_the_angles():
     left, right, rear, front = sensor_weights()
-    assert left.tolist() == [0.6, 1.2, 1.6, 0, 0, 0, 0, 0] and right.tolist() == [0, 0, 0, 1.6, 1.2, 0.6, 0, 0]
+    assert left.tolist() == [0.6, 1.2, 1.6, 0, 0, 0, 0, 0] and right.tolist() == [
+        0,
+        0,
+        0,
+        1.6,
+        1.2,
+        0.6,
+        0,
+        0,
+    ]
     assert rear.tolist() == [0, 0, 0, 0, 0, 0, 1, 1] and front == (2, 3)
     with pytest.raises(ValueError, match=r"prey='braitenberg' is not allowed .* both sides") as e:
         sensor_weights((90.0, 45.0, 180.0))
@@ -114,7 +138,8 @@ def test_the_braitenberg_weights_derive_from_the_angles():
 
 
 def test_the_ir_include_files_on_disk_are_the_generated_ones():
-    """assets/mjcf/khepera_ir_*.xml let the robot files load alone; they must say what the builder generates."""
+    """assets/mjcf/khepera_ir_*.xml let the robot files load alone; they must say what the builder
+    generates."""
     from cone_mj.core import paths
     from cone_mj.world.builder import ir_includes
 

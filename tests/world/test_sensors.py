@@ -29,8 +29,9 @@ def test_ir_reading_of_a_wall_in_front(gap, physics):
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_ir_sees_other_robots(physics):
     """A prey 0.1 m to the left of a predator lights the predator's left IR sensor."""
-    world, sim, _ = scene([(0.0, 0.0, 0.0), (0.0, 0.1 + 2 * ROBOT_RADIUS, 0.0)], 1, 1, arena_side=SIDE,
-                          physics=physics)
+    world, sim, _ = scene(
+        [(0.0, 0.0, 0.0), (0.0, 0.1 + 2 * ROBOT_RADIUS, 0.0)], 1, 1, arena_side=SIDE, physics=physics
+    )
     ir = world.observe(sim).ir[0, 0]
     assert ir[0] == pytest.approx(1 - 0.1 / SENSOR_RANGE, abs=0.01)
     assert ir[5] == 0.0
@@ -45,7 +46,9 @@ def test_light_sensor_covering_the_bearing_lights_alone(k, gap, physics):
     bearing = np.radians(LIGHT_ANGLES_DEG[k]) + 0.1
     centre = gap + 2 * ROBOT_RADIUS
     prey = centre * np.array([np.cos(heading + bearing), np.sin(heading + bearing)])
-    world, sim, _ = scene([(0.0, 0.0, heading), (prey[0], prey[1], 0.0)], 1, 1, arena_side=SIDE, physics=physics)
+    world, sim, _ = scene(
+        [(0.0, 0.0, heading), (prey[0], prey[1], 0.0)], 1, 1, arena_side=SIDE, physics=physics
+    )
     light = world.observe(sim).light[0, 0]
     assert light[k] == pytest.approx(1 - gap / SENSOR_RANGE, abs=1e-6)
     assert np.count_nonzero(light) == 1

@@ -101,9 +101,14 @@ def test_model_names_are_unique(name, kw):
 
     env = cone_mj.load(name, seed=0, **kw, **OPTS)
     model = env.physics.model.ptr
-    for obj, count in ((mujoco.mjtObj.mjOBJ_BODY, model.nbody), (mujoco.mjtObj.mjOBJ_GEOM, model.ngeom),
-                       (mujoco.mjtObj.mjOBJ_JOINT, model.njnt), (mujoco.mjtObj.mjOBJ_SITE, model.nsite),
-                       (mujoco.mjtObj.mjOBJ_ACTUATOR, model.nu), (mujoco.mjtObj.mjOBJ_SENSOR, model.nsensor)):
+    for obj, count in (
+        (mujoco.mjtObj.mjOBJ_BODY, model.nbody),
+        (mujoco.mjtObj.mjOBJ_GEOM, model.ngeom),
+        (mujoco.mjtObj.mjOBJ_JOINT, model.njnt),
+        (mujoco.mjtObj.mjOBJ_SITE, model.nsite),
+        (mujoco.mjtObj.mjOBJ_ACTUATOR, model.nu),
+        (mujoco.mjtObj.mjOBJ_SENSOR, model.nsensor),
+    ):
         names = [mujoco.mj_id2name(model, obj, i) for i in range(count)]
         named = [n for n in names if n]
         assert len(named) == len(set(named)), obj

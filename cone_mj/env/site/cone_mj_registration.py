@@ -17,8 +17,12 @@ def register(gymnasium=None) -> None:
         import gymnasium
     for env_id, task in ENV_IDS.items():
         if env_id not in gymnasium.registry:
-            gymnasium.register(env_id, entry_point="cone_mj.env.gym:PursuitGymEnv",
-                               vector_entry_point="cone_mj.env.vector:PursuitVectorEnv", kwargs={"task": task})
+            gymnasium.register(
+                env_id,
+                entry_point="cone_mj.env.gym:PursuitGymEnv",
+                vector_entry_point="cone_mj.env.vector:PursuitVectorEnv",
+                kwargs={"task": task},
+            )
 
 
 class GymnasiumFinder:
@@ -28,7 +32,11 @@ class GymnasiumFinder:
         if fullname != "gymnasium":
             return None
         for finder in sys.meta_path:
-            spec = None if finder is self else getattr(finder, "find_spec", lambda *a: None)(fullname, path, target)
+            spec = (
+                None
+                if finder is self
+                else getattr(finder, "find_spec", lambda *a: None)(fullname, path, target)
+            )
             if spec is not None:
                 break
         if spec is None or spec.loader is None or not hasattr(spec.loader, "exec_module"):

@@ -1,1 +1,2 @@
-"""Where evaluations run: a local process pool (`local`) or Ray actors (`ray`); both give identical results."""
+"""Where evaluations run: a local process pool (`local`) or Ray actors (`ray`); both give identical
+results."""

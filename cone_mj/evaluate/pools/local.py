@@ -38,6 +38,7 @@ from cone_mj.evaluate.result import EvalResult, concatenate
 MIN_SILENCE_TIMEOUT = 4 * HEARTBEAT_SECONDS  # below this, a late heartbeat would pass for silence
 SILENCE_TIMEOUT = 60.0  # seconds a busy worker may stay silent before the batch fails (docs/contracts.md)
 
+
 @contextmanager
 def _single_threaded_env():
     """BLAS thread variables = 1 while workers start (spawned children inherit them)."""
@@ -102,7 +103,9 @@ class EvaluationPool(Closing):
             raise ValueError(f"n_workers={n_workers!r} is not allowed: it must be >= 0 (0 = in this process)")
         check_worker_count(self.n_workers)
         if not silence_timeout >= MIN_SILENCE_TIMEOUT:
-            raise ValueError(f"silence_timeout={silence_timeout!r} is not allowed: at least {MIN_SILENCE_TIMEOUT:g} s")
+            raise ValueError(
+                f"silence_timeout={silence_timeout!r} is not allowed: at least {MIN_SILENCE_TIMEOUT:g} s"
+            )
         self.silence_timeout = float(silence_timeout)
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
@@ -115,7 +118,9 @@ class EvaluationPool(Closing):
             self.n_predators, self.n_epochs = int(self._local.n_predators), int(self._local.n_epochs)
             return
         if start_method not in STDLIB_START_METHODS:
-            raise ValueError(f"start_method={start_method!r} is not allowed: use one of {', '.join(STDLIB_START_METHODS)}")
+            raise ValueError(
+                f"start_method={start_method!r} is not allowed: use one of {', '.join(STDLIB_START_METHODS)}"
+            )
         ctx = mp.get_context(start_method)
         with _single_threaded_env(), _stdlib_start_method():
             for _ in range(self.n_workers):
@@ -145,7 +150,10 @@ class EvaluationPool(Closing):
                 tb = msg[1].strip()
                 detail = f"{tb.splitlines()[-1]}\n{tb}"
             elif ready:
-                detail = f"it exited with code {proc.exitcode} before it was ready (its own error is on stderr above)"
+                detail = (
+                    f"it exited with code {proc.exitcode} before it was ready (its own error is on "
+                    "stderr above)"
+                )
             else:
                 detail = f"no answer within {timeout} s"
             self.close()
@@ -202,8 +210,14 @@ class EvaluationPool(Closing):
                     del busy[w]
             for w in busy:  # unread messages mean the worker is alive (e.g. this process was stopped, not it)
                 if now - heard[w] >= self.silence_timeout and not self._workers[w][1].poll():
-                    self._fail(w, busy[w], bounds, context,
-                               f"sent nothing for {self.silence_timeout:g} s (stopped or hung; see docs/contracts.md)")
+                    self._fail(
+                        w,
+                        busy[w],
+                        bounds,
+                        context,
+                        f"sent nothing for {self.silence_timeout:g} s (stopped or hung; see "
+                        "docs/contracts.md)",
+                    )
         if len(teams) == 0:
             return results[0]
         return concatenate([results[c] for c in range(n_chunks)])
@@ -232,7 +246,10 @@ class EvaluationPool(Closing):
 
     def _fail(self, w, c, bounds, context, what, reason: str = "", detail: str = ""):
         self.close(force=True)
-        message = f"evaluation worker {w} {what} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} of {context}"
+        message = (
+            f"evaluation worker {w} {what} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} of "
+            f"{context}"
+        )
         raise RuntimeError(message + (f": {reason}" if reason else "") + (f"\n{detail}" if detail else ""))
 
     def close(self, force: bool = False) -> None:

@@ -48,8 +48,10 @@ def _host_port(address: str) -> tuple[str, int] | None:
 
 
 def reach(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
-    """Raise a one-line RuntimeError unless a Ray cluster (its GCS, or a Ray client server) answers at `address`
-    within `timeout` seconds. `local` needs nothing; `auto` is first resolved as ray.init resolves it (RAY_ADDRESS,
+    """Raise a one-line RuntimeError unless a Ray cluster (its GCS, or a Ray client server) answers at
+    `address`
+    within `timeout` seconds. `local` needs nothing; `auto` is first resolved as ray.init resolves it
+    (RAY_ADDRESS,
     then the last `ray start` on this machine)."""
     if address == "local":
         return
@@ -79,13 +81,17 @@ def reach(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
             s.sendall(_H2_PREFACE)
             head = s.recv(9)
     except TimeoutError:
-        raise RuntimeError(f"no Ray cluster answers at eval.address={named}: no reply within {timeout:g} s") from None
+        raise RuntimeError(
+            f"no Ray cluster answers at eval.address={named}: no reply within {timeout:g} s"
+        ) from None
     except OSError as e:
         raise RuntimeError(f"no Ray cluster answers at eval.address={named}: {e.strerror or e}") from None
     if len(head) < 4 or head[3] != 4:  # not an HTTP/2 SETTINGS frame: not gRPC
-        raise RuntimeError(f"eval.address={named} answers but is not a Ray cluster (it does not speak gRPC): give "
-                           "the head's GCS port (6379 unless `ray start --port` set another) or "
-                           "ray://HOST:10001 for the Ray client")  # fmt: skip
+        raise RuntimeError(
+            f"eval.address={named} answers but is not a Ray cluster (it does not speak gRPC): give "
+            "the head's GCS port (6379 unless `ray start --port` set another) or "
+            "ray://HOST:10001 for the Ray client"
+        )
 
 
 class _Actor:
@@ -112,18 +118,32 @@ class RayEvaluationPool(Closing):
 
     accepts_context = True
 
-    def __init__(self, factory, n_workers: int | None = None, *, address: str | None = None,
-                 chunks_per_worker: int = 2, startup_timeout: float = 300.0, timeout: float | None = None,
-                 connect_timeout: float = CONNECT_TIMEOUT):  # fmt: skip
+    def __init__(
+        self,
+        factory,
+        n_workers: int | None = None,
+        *,
+        address: str | None = None,
+        chunks_per_worker: int = 2,
+        startup_timeout: float = 300.0,
+        timeout: float | None = None,
+        connect_timeout: float = CONNECT_TIMEOUT,
+    ):
         try:
             import ray
         except ImportError:
-            raise RuntimeError("eval=ray needs Ray: pip install 'cone_mj[ray]' (or pip install 'ray>=2.9')") from None
+            raise RuntimeError(
+                "eval=ray needs Ray: pip install 'cone_mj[ray]' (or pip install 'ray>=2.9')"
+            ) from None
         if n_workers is not None and (isinstance(n_workers, bool) or int(n_workers) < 1):
-            raise ValueError(f"n_workers={n_workers!r} is not allowed for Ray: it must be >= 1 (or None: one per CPU)")
+            raise ValueError(
+                f"n_workers={n_workers!r} is not allowed for Ray: it must be >= 1 (or None: one per CPU)"
+            )
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
-        if address is None and n_workers is not None:  # a local Ray: as many processes as the local pool may start
+        if (
+            address is None and n_workers is not None
+        ):  # a local Ray: as many processes as the local pool may start
             check_worker_count(int(n_workers))
         self._ray, self.timeout, self.chunks_per_worker = ray, timeout, int(chunks_per_worker)
         self.last_stats: dict = {}
@@ -136,19 +156,29 @@ class RayEvaluationPool(Closing):
             quiet = {"include_dashboard": False, "log_to_driver": False, "logging_level": "ERROR"}
             if address is None:
                 cpus = default_workers() if n_workers is None else int(n_workers)
-                # "local": a new Ray of our own, even if another is running on this machine (ray.init() alone would
+                # "local": a new Ray of our own, even if another is running on this machine (ray.init() alone
+                # would
                 # join the latest one `ray start` left, and refuse num_cpus there)
                 ray.init(address="local", num_cpus=cpus, runtime_env=env, **quiet)
             else:
                 reach(address, connect_timeout)  # ray.init would retry an unreachable address for minutes
-                ray.init(address=address, runtime_env=env, **{k: v for k, v in quiet.items() if k != "include_dashboard"})
+                ray.init(
+                    address=address,
+                    runtime_env=env,
+                    **{k: v for k, v in quiet.items() if k != "include_dashboard"},
+                )
             self._started_ray = True
         else:  # Ray started by the caller: give the actors the variables themselves
             actor_env = env
         cpus = max(int(ray.cluster_resources().get("CPU", 1)), 1)
-        if n_workers is not None and int(n_workers) > cpus:  # an actor takes a CPU: the rest would wait forever
+        if (
+            n_workers is not None and int(n_workers) > cpus
+        ):  # an actor takes a CPU: the rest would wait forever
             self.close()
-            raise ValueError(f"workers={n_workers!r} is not allowed on this Ray cluster: it has {cpus} CPUs (one actor each)")
+            raise ValueError(
+                f"workers={n_workers!r} is not allowed on this Ray cluster: it has {cpus} CPUs (one actor "
+                "each)"
+            )
         self.n_workers = cpus if n_workers is None else int(n_workers)
         actor_cls = ray.remote(num_cpus=1)(_Actor)
         options = {} if actor_env is None else {"runtime_env": actor_env}
@@ -158,10 +188,14 @@ class RayEvaluationPool(Closing):
             self.nodes = ray.get([a.node.remote() for a in self._actors], timeout=startup_timeout)
         except Exception as e:
             self.close()
-            raise RuntimeError(f"Ray evaluation actors failed to build their evaluators: {last_line(e)}") from e
+            raise RuntimeError(
+                f"Ray evaluation actors failed to build their evaluators: {last_line(e)}"
+            ) from e
         if len(shapes) != 1:
             self.close()
-            raise RuntimeError(f"Ray actors built evaluators of different shapes (n_predators, n_epochs): {shapes}")
+            raise RuntimeError(
+                f"Ray actors built evaluators of different shapes (n_predators, n_epochs): {shapes}"
+            )
         self.n_predators, self.n_epochs = shapes.pop()
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray, context: str | None = None) -> EvalResult:
@@ -184,7 +218,9 @@ class RayEvaluationPool(Closing):
                 part = slice(bounds[c], bounds[c + 1])
                 running[self._actors[a].evaluate.remote(teams[part], seeds[part])] = (a, c)
             left = None if deadline is None else max(deadline - time.monotonic(), 0.0)
-            ready, _ = ray.wait(list(running), num_returns=1, timeout=HEAD_CHECK if left is None else min(left, HEAD_CHECK))
+            ready, _ = ray.wait(
+                list(running), num_returns=1, timeout=HEAD_CHECK if left is None else min(left, HEAD_CHECK)
+            )
             if not ready:
                 a, c = next(iter(running.values()))
                 self._check_head(c, bounds, context)
@@ -205,24 +241,30 @@ class RayEvaluationPool(Closing):
         return result
 
     def _node_lost(self, a: int, c: int, bounds, context, error) -> bool:
-        """An actor that died (its node lost, or its process killed): True, after one line, when others are left
+        """An actor that died (its node lost, or its process killed): True, after one line, when others are
+        left
         to evaluate its chunk again; False (the batch fails, naming the node) when it was the last."""
         if not isinstance(error, self._ray.exceptions.RayActorError):
             return False
         self._check_head(c, bounds, context)
         self._lost.add(a)
         left = len(self._actors) - len(self._lost)
-        where = f"Ray actor {a} on node {self.nodes[a]} was lost (its node or process died) while evaluating teams "
+        where = (
+            f"Ray actor {a} on node {self.nodes[a]} was lost (its node or process died) while evaluating "
+            "teams "
+        )
         where += f"{bounds[c]}-{bounds[c + 1] - 1} "
         where += f"of {context or 'the batch'}"
         if left == 0:
             self._fail(c, bounds, context, "failed", f"{where}, and no actor is left", error)
-        messages.warning(f"{where}: they are evaluated again on the {left} actor{'s' * (left > 1)} left "
-                         "(the same results)")
+        messages.warning(
+            f"{where}: they are evaluated again on the {left} actor{'s' * (left > 1)} left (the same results)"
+        )
         return True
 
     def _check_head(self, c: int, bounds, context) -> None:
-        """Stop the batch in one line when the cluster's head (its GCS) no longer answers: Ray itself would end
+        """Stop the batch in one line when the cluster's head (its GCS) no longer answers: Ray itself would
+        end
         this process a minute later (gcs_rpc_server_reconnect_timeout_s) with a line of its own."""
         try:
             gcs = self._ray.get_runtime_context().gcs_address
@@ -231,12 +273,20 @@ class RayEvaluationPool(Closing):
         try:
             reach(gcs, HEAD_CHECK)
         except RuntimeError:
-            self._fail(c, bounds, context, "failed", f"the Ray cluster's head went away (its GCS at {gcs} does not "
-                       "answer)")  # fmt: skip
+            self._fail(
+                c,
+                bounds,
+                context,
+                "failed",
+                f"the Ray cluster's head went away (its GCS at {gcs} does not answer)",
+            )
 
     def _fail(self, c, bounds, context, what, reason: str = "", cause=None):
         self.close()
-        message = f"Ray evaluation actor {what} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} of {context or 'the batch'}"
+        message = (
+            f"Ray evaluation actor {what} while evaluating teams {bounds[c]}-{bounds[c + 1] - 1} of "
+            f"{context or 'the batch'}"
+        )
         raise RuntimeError(message + (f": {reason}" if reason else "")) from cause
 
     def close(self) -> None:
@@ -253,4 +303,3 @@ class RayEvaluationPool(Closing):
         self._actors = []
         if self._started_ray and ray.is_initialized():
             ray.shutdown()
-

@@ -1,5 +1,6 @@
 """What every evaluation pool shares: how many worker processes a machine allows and with which BLAS threads,
-how a batch is cut into chunks (alike in every pool, so results do not depend on the pool), the stats record of
+how a batch is cut into chunks (alike in every pool, so results do not depend on the pool), the stats record
+of
 a batch, and closing a pool as a context manager."""
 
 from __future__ import annotations
@@ -31,8 +32,10 @@ def check_worker_count(n_workers: int) -> None:
     """Refuse more worker processes than MAX_WORKERS_PER_CORE per core of this machine (one line)."""
     cap = MAX_WORKERS_PER_CORE * default_workers()
     if n_workers > cap:
-        raise ValueError(f"workers={n_workers!r} is not allowed: at most {cap} ({MAX_WORKERS_PER_CORE} per core on "
-                         f"this machine's {default_workers()}); null gives one per core")
+        raise ValueError(
+            f"workers={n_workers!r} is not allowed: at most {cap} ({MAX_WORKERS_PER_CORE} per core on "
+            f"this machine's {default_workers()}); null gives one per core"
+        )
 
 
 def chunk_bounds(n_teams: int, n_workers: int, chunks_per_worker: int) -> np.ndarray:
@@ -43,8 +46,11 @@ def chunk_bounds(n_teams: int, n_workers: int, chunks_per_worker: int) -> np.nda
 
 def batch_stats(n_teams: int, seconds: float) -> dict:
     """The `last_stats` record of one evaluated batch."""
-    return {"evaluations": n_teams, "seconds": seconds,
-            "evals_per_second": n_teams / seconds if seconds > 0 else float("nan")}
+    return {
+        "evaluations": n_teams,
+        "seconds": seconds,
+        "evals_per_second": n_teams / seconds if seconds > 0 else float("nan"),
+    }
 
 
 class Closing:

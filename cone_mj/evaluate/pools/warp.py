@@ -23,14 +23,22 @@ class WarpEvaluationPool(Closing):
 
     accepts_context = True
 
-    def __init__(self, factory, *, device: str = "cpu", nworld: int | None = None, deterministic: bool = True,
-                 loop: str = "device"):
+    def __init__(
+        self,
+        factory,
+        *,
+        device: str = "cpu",
+        nworld: int | None = None,
+        deterministic: bool = True,
+        loop: str = "device",
+    ):
         from cone_mj.evaluate.warp_device import resolve_device
         from cone_mj.evaluate.warp_evaluator import WarpEvaluator
 
         self.device = resolve_device(device)
-        self._evaluator = WarpEvaluator.from_factory(factory, device=self.device, nworld=nworld,
-                                                     deterministic=deterministic, loop=loop)
+        self._evaluator = WarpEvaluator.from_factory(
+            factory, device=self.device, nworld=nworld, deterministic=deterministic, loop=loop
+        )
         self.n_predators, self.n_epochs = int(self._evaluator.n_predators), int(self._evaluator.n_epochs)
         self.nworld = self._evaluator.max_sims
         self.last_stats: dict = {}
@@ -44,7 +52,9 @@ class WarpEvaluationPool(Closing):
         try:
             result = self._evaluator.evaluate(np.asarray(teams), np.asarray(seeds, dtype=np.uint64))
         except RuntimeError as e:
-            raise RuntimeError(f"eval=warp on {self.device} failed while evaluating {context or 'the batch'}: {e}") from e
+            raise RuntimeError(
+                f"eval=warp on {self.device} failed while evaluating {context or 'the batch'}: {e}"
+            ) from e
         self.last_stats = batch_stats(len(teams), time.perf_counter() - started)
         return result
 

@@ -52,7 +52,8 @@ class _Heartbeat:
 
 
 def worker_loop(conn, factory, parent_pid: int | None = None) -> None:
-    """Worker loop: build the evaluator once, then evaluate chunks until told to stop or the parent is gone."""
+    """Worker loop: build the evaluator once, then evaluate chunks until told to stop or the parent is
+    gone."""
     if parent_pid is not None:
         _die_with_parent(parent_pid)
     heart = _Heartbeat(conn)

@@ -65,7 +65,9 @@ def pose(qpos: wp.array2d(dtype=wp.float32), b: int, adr: int, free: int) -> wp.
 
 
 @wp.func
-def light_value(p: wp.vec3, prey_x: float, prey_y: float, angle: float, half_aperture: float, rng: float) -> float:
+def light_value(
+    p: wp.vec3, prey_x: float, prey_y: float, angle: float, half_aperture: float, rng: float
+) -> float:
     """sensors.light_readings of one prey at one sensor: closeness inside the aperture, else 0."""
     dx = prey_x - p[0]
     dy = prey_y - p[1]
@@ -82,8 +84,14 @@ def sigmoid(x: float) -> float:
 
 
 @wp.func
-def predator_net(genomes: wp.array4d(dtype=wp.float32), hidden: wp.array3d(dtype=wp.float32),
-                 ir: wp.array3d(dtype=wp.float32), light: wp.array3d(dtype=wp.float32), b: int, i: int) -> wp.vec2:
+def predator_net(
+    genomes: wp.array4d(dtype=wp.float32),
+    hidden: wp.array3d(dtype=wp.float32),
+    ir: wp.array3d(dtype=wp.float32),
+    light: wp.array3d(dtype=wp.float32),
+    b: int,
+    i: int,
+) -> wp.vec2:
     """nets.PredatorNet.act of predator i: the new hidden state (written back) and the 2 wheel outputs."""
     h = vec_hidden()
     for k in range(NHID):
@@ -105,8 +113,13 @@ def predator_net(genomes: wp.array4d(dtype=wp.float32), hidden: wp.array3d(dtype
 
 
 @wp.func
-def prey_net(w_hidden: wp.array2d(dtype=wp.float32), w_out: wp.array2d(dtype=wp.float32),
-             ir: wp.array3d(dtype=wp.float32), b: int, r: int) -> wp.vec2:
+def prey_net(
+    w_hidden: wp.array2d(dtype=wp.float32),
+    w_out: wp.array2d(dtype=wp.float32),
+    ir: wp.array3d(dtype=wp.float32),
+    b: int,
+    r: int,
+) -> wp.vec2:
     """nets.PreyNet.act (one net shared by every prey): 8 IR -> 5 sigmoid -> 2 sigmoid, times 2 minus 1."""
     h = vec_prey()
     for k in range(PHID):
@@ -143,9 +156,20 @@ def uniform(seed: wp.uint64, c0: int, c1: int, c2: int) -> float:
 
 
 @wp.func
-def braitenberg(weights: wp.array2d(dtype=wp.float32), front0: int, front1: int, jitter: float,
-                ir: wp.array3d(dtype=wp.float32), seed: wp.uint64, b: int, r: int, j: int, t: int) -> wp.vec2:
-    """braitenberg.BraitenbergPrey.act of prey j (robot r): steer away, flee forward, turn out of a head-on jam."""
+def braitenberg(
+    weights: wp.array2d(dtype=wp.float32),
+    front0: int,
+    front1: int,
+    jitter: float,
+    ir: wp.array3d(dtype=wp.float32),
+    seed: wp.uint64,
+    b: int,
+    r: int,
+    j: int,
+    t: int,
+) -> wp.vec2:
+    """braitenberg.BraitenbergPrey.act of prey j (robot r): steer away, flee forward, turn out of a head-on
+    jam."""
     left = float(0.0)
     right = float(0.0)
     rear = float(0.0)
@@ -168,7 +192,8 @@ def braitenberg(weights: wp.array2d(dtype=wp.float32), front0: int, front1: int,
 
 @wp.func
 def motor_label(c: wp.vec2, idle: float, arc: float) -> int:
-    """behaviour.MotorLabeller.classify of one predator's wheel commands (later rules override earlier ones)."""
+    """behaviour.MotorLabeller.classify of one predator's wheel commands (later rules override earlier
+    ones)."""
     v = (c[0] + c[1]) / 2.0
     w = (c[0] - c[1]) / 2.0
     turn = wp.abs(w)

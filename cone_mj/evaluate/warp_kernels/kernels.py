@@ -1,4 +1,5 @@
-"""The device loop's kernels: act (readings, nets, prey, labels, wheel commands), score (captures, fitness, idle),
+"""The device loop's kernels: act (readings, nets, prey, labels, wheel commands), score (captures, fitness,
+idle),
 advance (the iteration counter) and gather (one row of results per world, downloaded once per batch).
 
 Every kernel reads and writes device arrays only, so an iteration launches
@@ -30,19 +31,54 @@ COLLISION, CONTACT_K, IMMOBILIZED = 0, 1, 2  # world.capture.RULES
 PREY_NET, PREY_BRAITENBERG = 0, 1
 KTH, CLOSEST_K = 0, 1  # tasks.spec.APPROACH_RULES
 f32a, i32a = wp.array(dtype=wp.float32), wp.array(dtype=wp.int32)
-f32a2, f32a3, i32a2, i32a3 = (wp.array2d(dtype=wp.float32), wp.array3d(dtype=wp.float32),
-                              wp.array2d(dtype=wp.int32), wp.array3d(dtype=wp.int32))
+f32a2, f32a3, i32a2, i32a3 = (
+    wp.array2d(dtype=wp.float32),
+    wp.array3d(dtype=wp.float32),
+    wp.array2d(dtype=wp.int32),
+    wp.array3d(dtype=wp.int32),
+)
 
 
 @wp.kernel
-def act(qpos: f32a2, sensordata: f32a2, ctrl: f32a2, qpos_adr: i32a, ir_adr: i32a2, ctrl_idx: i32a2, top: f32a,
-        free: int, npred: int, nprey: int, rng: float, half_aperture: float, light_angles: f32a,
-        genomes: wp.array4d(dtype=wp.float32), hidden: f32a3, prey_kind: int, prey_w_hidden: f32a2,
-        prey_w_out: f32a2, brait: f32a2, front0: int, front1: int, jitter: float,
-        prey_seeds: wp.array(dtype=wp.uint64), clock: i32a, idle: float, arc: float, done: i32a,
-        prev: i32a2, counts: i32a3, switches: i32a2, possible: i32a2,
-        ir: f32a3, light: f32a3, command: f32a3, start_xy: f32a3):
-    """One robot of one world: its readings, its controller's commands into ctrl, and (predators) its label."""
+def act(
+    qpos: f32a2,
+    sensordata: f32a2,
+    ctrl: f32a2,
+    qpos_adr: i32a,
+    ir_adr: i32a2,
+    ctrl_idx: i32a2,
+    top: f32a,
+    free: int,
+    npred: int,
+    nprey: int,
+    rng: float,
+    half_aperture: float,
+    light_angles: f32a,
+    genomes: wp.array4d(dtype=wp.float32),
+    hidden: f32a3,
+    prey_kind: int,
+    prey_w_hidden: f32a2,
+    prey_w_out: f32a2,
+    brait: f32a2,
+    front0: int,
+    front1: int,
+    jitter: float,
+    prey_seeds: wp.array(dtype=wp.uint64),
+    clock: i32a,
+    idle: float,
+    arc: float,
+    done: i32a,
+    prev: i32a2,
+    counts: i32a3,
+    switches: i32a2,
+    possible: i32a2,
+    ir: f32a3,
+    light: f32a3,
+    command: f32a3,
+    start_xy: f32a3,
+):
+    """One robot of one world: its readings, its controller's commands into ctrl, and (predators) its
+    label."""
     b, r = wp.tid()
     t = clock[0]
     p = pose(qpos, b, qpos_adr[r], free)
@@ -98,12 +134,36 @@ def approach_term(proximity: f32a2, b: int, n: int, k: int, rule: int) -> float:
 
 
 @wp.kernel
-def score(qpos: f32a2, sensordata: f32a2, qpos_adr: i32a, contact_adr: i32a2, free: int, npred: int, nprey: int,
-          start_xy: f32a3, clock: i32a, iterations: int, rule: int, k: int, eps: float, end_on_capture: int,
-          idle_exclusion: int, idle_eps: float, approach_weight: float, approach_rule: int, rng: float,
-          proximity: f32a2, done: i32a, capture: wp.array(dtype=wp.float64), approach: wp.array(dtype=wp.float64),
-          idle_count: i32a2, capture_time: i32a, steps: i32a):
-    """One world after its step and sensing pass: capture decisions, the capture and approach terms, idle, done."""
+def score(
+    qpos: f32a2,
+    sensordata: f32a2,
+    qpos_adr: i32a,
+    contact_adr: i32a2,
+    free: int,
+    npred: int,
+    nprey: int,
+    start_xy: f32a3,
+    clock: i32a,
+    iterations: int,
+    rule: int,
+    k: int,
+    eps: float,
+    end_on_capture: int,
+    idle_exclusion: int,
+    idle_eps: float,
+    approach_weight: float,
+    approach_rule: int,
+    rng: float,
+    proximity: f32a2,
+    done: i32a,
+    capture: wp.array(dtype=wp.float64),
+    approach: wp.array(dtype=wp.float64),
+    idle_count: i32a2,
+    capture_time: i32a,
+    steps: i32a,
+):
+    """One world after its step and sensing pass: capture decisions, the capture and approach terms, idle,
+    done."""
     b = wp.tid()
     t = clock[0]
     live = done[b] == 0
@@ -147,15 +207,28 @@ def score(qpos: f32a2, sensordata: f32a2, qpos_adr: i32a, contact_adr: i32a2, fr
 
 @wp.kernel
 def advance(clock: i32a, iterations: int, going: i32a):
-    """The next iteration (a device counter, so a captured graph replays unchanged); going: 0 after the last."""
+    """The next iteration (a device counter, so a captured graph replays unchanged); going: 0 after the
+    last."""
     clock[0] = clock[0] + 1
     going[0] = int(clock[0] < iterations)
 
 
 @wp.kernel
-def gather(npred: int, nlabels: int, idle_exclusion: int, capture: wp.array(dtype=wp.float64),
-           approach: wp.array(dtype=wp.float64), idle_count: i32a2, capture_time: i32a, switches: i32a2,
-           possible: i32a2, counts: i32a3, steps: i32a, overflow: i32a, out: wp.array2d(dtype=wp.float64)):
+def gather(
+    npred: int,
+    nlabels: int,
+    idle_exclusion: int,
+    capture: wp.array(dtype=wp.float64),
+    approach: wp.array(dtype=wp.float64),
+    idle_count: i32a2,
+    capture_time: i32a,
+    switches: i32a2,
+    possible: i32a2,
+    counts: i32a3,
+    steps: i32a,
+    overflow: i32a,
+    out: wp.array2d(dtype=wp.float64),
+):
     """One world's results in one row: fitness (n), capture, capture time, switches (n), possible (n),
     label counts (n x labels), steps, overflow flags (ints are exact in float64)."""
     b = wp.tid()

@@ -1,4 +1,5 @@
-"""The loggers of one run: started after config.yaml is written, fed each generation after its metrics row, given
+"""The loggers of one run: started after config.yaml is written, fed each generation after its metrics row,
+given
 the summary at the end; a logger that is missing, unreachable or raises is one warning line and is dropped."""
 
 from __future__ import annotations
@@ -43,7 +44,8 @@ def warn(line: str) -> None:
 
 @dataclass
 class Context:
-    """What a logger is told about its run: the directory, the resolved config, names, and whether it resumes."""
+    """What a logger is told about its run: the directory, the resolved config, names, and whether it
+    resumes."""
 
     run_dir: Path
     config: dict
@@ -54,7 +56,8 @@ class Context:
 
 
 def sweep_of(run_dir: Path) -> str | None:
-    """The sweep directory a job's run directory lies in (it holds multirun.yaml), as a name; None otherwise."""
+    """The sweep directory a job's run directory lies in (it holds multirun.yaml), as a name; None
+    otherwise."""
     parent = run_dir.resolve().parent
     if not (parent / rundir.files.MULTIRUN).is_file():
         return None
@@ -67,7 +70,9 @@ def sweep_of(run_dir: Path) -> str | None:
 class Loggers:
     """The run's mirrors (name -> logger); `seconds[name]` is the time each spent on each generation."""
 
-    def __init__(self, sinks: dict, run_dir: Path | None = None, state: dict | None = None, test_step: int = 0):
+    def __init__(
+        self, sinks: dict, run_dir: Path | None = None, state: dict | None = None, test_step: int = 0
+    ):
         self.sinks, self.run_dir, self.state, self.test_step = sinks, run_dir, state or {}, test_step
         self.seconds: dict[str, list[float]] = {name: [] for name in sinks}
 
@@ -77,8 +82,10 @@ class Loggers:
             fn(*args)
             return True
         except Exception as e:
-            warn(f"logger={name} failed ({what}): {error_line(e)}; it is off for the rest of this run "
-                 "(metrics.csv stays complete)")  # fmt: skip
+            warn(
+                f"logger={name} failed ({what}): {error_line(e)}; it is off for the rest of this run "
+                "(metrics.csv stays complete)"
+            )
             sink = self.sinks.pop(name)
             try:
                 sink.close(False)
@@ -99,16 +106,20 @@ class Loggers:
                 self.state.setdefault(name, {})["step"] = step
 
     def catch_up(self, rows: list[dict]) -> None:
-        """Log the rows of metrics.csv a logger does not hold yet (a resumed run, killed before it logged them)."""
+        """Log the rows of metrics.csv a logger does not hold yet (a resumed run, killed before it logged
+        them)."""
         for name, sink in list(self.sinks.items()):
             last = sink.last_step()
             for row in rows:
                 step = int(row["generation"])
-                if (last is None or step > last) and not self._call(name, "resume", sink.log, step, scalars(row)):
+                if (last is None or step > last) and not self._call(
+                    name, "resume", sink.log, step, scalars(row)
+                ):
                     break
 
     def finish(self, summary: dict) -> dict:
-        """The held-out test (step = generations) and the files, once per logged run; then close; the summary."""
+        """The held-out test (step = generations) and the files, once per logged run; then close; the
+        summary."""
         files = [self.run_dir / f for f in FILES if self.run_dir is not None and (self.run_dir / f).is_file()]
         test = test_scalars(summary)
         for name, sink in list(self.sinks.items()):
@@ -159,7 +170,8 @@ def _open(name: str, settings: dict, ctx: Context, saved: dict):
 
 
 def start(config: dict, run_dir: Path, resume: bool = False) -> Loggers:
-    """The loggers `config['logger']` names, each continuing its logged run of `run_dir` when resuming (the ids
+    """The loggers `config['logger']` names, each continuing its logged run of `run_dir` when resuming (the
+    ids
     of loggers.json) and holding every metrics.csv row so far."""
     settings = config.get("logger") or {}
     names = enabled(settings)

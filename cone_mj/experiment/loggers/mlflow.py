@@ -1,5 +1,6 @@
 """logger=mlflow: one MLflow run per run directory (a sweep: one experiment), in a sqlite store runs/mlflow/
-beside the runs unless logger.tracking_uri names another store or a server; resume= reopens the same run id."""
+beside the runs unless logger.tracking_uri names another store or a server; resume= reopens the same run
+id."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ BATCH = 100  # parameters per log_batch call (MLflow's limit)
 
 
 def default_store(run_dir: Path) -> Path:
-    """runs/mlflow/ of the nearest `runs` folder above the run directory, else mlflow/ beside the run directory."""
+    """runs/mlflow/ of the nearest `runs` folder above the run directory, else mlflow/ beside the run
+    directory."""
     here = Path(run_dir).resolve()
     for parent in here.parents:
         if parent.name == "runs":
@@ -34,13 +36,16 @@ def probe(uri: str, timeout: float = PROBE_TIMEOUT) -> None:
     try:
         socket.create_connection((parsed.hostname, port), timeout=timeout).close()
     except OSError as e:
-        raise ConnectionError(f"no tracking server answers at logger.tracking_uri={uri}: "
-                              f"{getattr(e, 'strerror', None) or e}") from None  # fmt: skip
+        raise ConnectionError(
+            f"no tracking server answers at logger.tracking_uri={uri}: {getattr(e, 'strerror', None) or e}"
+        ) from None
 
 
 class MLflowLogger:
     def __init__(self, settings: dict, ctx, saved: dict):
-        os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "1")  # a server that goes away: seconds, not minutes
+        os.environ.setdefault(
+            "MLFLOW_HTTP_REQUEST_MAX_RETRIES", "1"
+        )  # a server that goes away: seconds, not minutes
         os.environ.setdefault("MLFLOW_HTTP_REQUEST_TIMEOUT", "10")
         from mlflow.entities import Metric, Param
         from mlflow.tracking import MlflowClient
@@ -53,7 +58,9 @@ class MLflowLogger:
             store = default_store(ctx.run_dir)
             store.mkdir(parents=True, exist_ok=True)
             uri = f"sqlite:///{store / 'mlflow.db'}"
-        elif uri.startswith("sqlite:///"):  # artifacts beside the database, never ./mlruns of the working directory
+        elif uri.startswith(
+            "sqlite:///"
+        ):  # artifacts beside the database, never ./mlruns of the working directory
             store = Path(uri.removeprefix("sqlite:///")).parent
         probe(uri)
         self.uri, self.client = uri, MlflowClient(tracking_uri=uri)
@@ -63,8 +70,9 @@ class MLflowLogger:
             return
         name = settings.get("experiment") or ctx.group or "cone_mj"
         self.experiment_id = self._experiment(name, store)
-        run = self.client.create_run(self.experiment_id, run_name=ctx.name,
-                                     tags={"cone_mj.run_dir": str(Path(ctx.run_dir).resolve())})  # fmt: skip
+        run = self.client.create_run(
+            self.experiment_id, run_name=ctx.name, tags={"cone_mj.run_dir": str(Path(ctx.run_dir).resolve())}
+        )
         self.run_id = run.info.run_id
         items = [Param(k, v[:6000]) for k, v in ctx.params.items()]
         for i in range(0, len(items), BATCH):

@@ -1,5 +1,7 @@
-"""logger=tensorboard: event files in <run>/tensorboard/ written with tensorboard's own writer (no TensorFlow):
-the config as hparams and text, every numeric metrics.csv cell as a scalar per generation, the test at the end."""
+"""logger=tensorboard: event files in <run>/tensorboard/ written with tensorboard's own writer (no
+TensorFlow):
+the config as hparams and text, every numeric metrics.csv cell as a scalar per generation, the test at the
+end."""
 
 from __future__ import annotations
 
@@ -44,10 +46,15 @@ class TensorBoardLogger:
         from tensorboard.plugins.text.metadata import create_summary_metadata
 
         table = "| key | value |\n|---|---|\n" + "\n".join(f"| {k} | {v} |" for k, v in params.items())
-        text = TensorProto(dtype=7, string_val=[table.encode()], tensor_shape=TensorShapeProto())  # 7: DT_STRING
-        config = self._summary.Value(tag="config", tensor=text, metadata=create_summary_metadata(display_name="config",
-                                                                                                 description=""))  # fmt: skip
-        self.writer.add_event(self._event(summary=self._summary(value=[config]), step=0, wall_time=time.time()))
+        text = TensorProto(
+            dtype=7, string_val=[table.encode()], tensor_shape=TensorShapeProto()
+        )  # 7: DT_STRING
+        config = self._summary.Value(
+            tag="config", tensor=text, metadata=create_summary_metadata(display_name="config", description="")
+        )
+        self.writer.add_event(
+            self._event(summary=self._summary(value=[config]), step=0, wall_time=time.time())
+        )
         self.writer.add_event(self._event(summary=hparams_pb(params), step=0, wall_time=time.time()))
         self.writer.flush()
 
@@ -63,7 +70,9 @@ class TensorBoardLogger:
         self.writer.flush()
         self._last = step
 
-    def finish(self, test: dict, step: int, files: list) -> None:  # TensorBoard keeps no files: the test alone
+    def finish(
+        self, test: dict, step: int, files: list
+    ) -> None:  # TensorBoard keeps no files: the test alone
         self.log(step, test)
 
     def close(self, complete: bool) -> None:

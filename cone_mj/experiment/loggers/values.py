@@ -1,4 +1,5 @@
-"""What loggers receive: metrics.csv cells as scalars, the resolved config as flat parameters, the test as scalars."""
+"""What loggers receive: metrics.csv cells as scalars, the resolved config as flat parameters, the test as
+scalars."""
 
 from __future__ import annotations
 
@@ -29,7 +30,8 @@ def scalar(value) -> float | None:
 
 
 def scalars(flat: dict) -> dict[str, float]:
-    """Every numeric cell of a flat metrics row (text cells such as pop<i>_label and JSON lists are left out)."""
+    """Every numeric cell of a flat metrics row (text cells such as pop<i>_label and JSON lists are left
+    out)."""
     out = {}
     for key, value in flat.items():
         v = scalar(value)
@@ -53,4 +55,8 @@ def params(config: dict, prefix: str = "") -> dict[str, str]:
 def test_scalars(summary: dict) -> dict[str, float]:
     """summary.json's held-out test (fitness, capture fitness, ...) as `test/<name>` scalars."""
     test = summary.get("test") or {}
-    return {TEST_PREFIX + k: float(v) for k, v in test.items() if scalar(v) is not None and not isinstance(v, list)}
+    return {
+        TEST_PREFIX + k: float(v)
+        for k, v in test.items()
+        if scalar(v) is not None and not isinstance(v, list)
+    }

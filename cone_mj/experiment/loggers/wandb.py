@@ -15,9 +15,16 @@ class WandbLogger:
         self._wandb = wandb
         self.id = saved.get("id") or secrets.token_hex(4)
         self._last = saved.get("step")
-        self.run = wandb.init(project=settings.get("experiment") or "cone_mj", group=ctx.group, name=ctx.name,
-                              id=self.id, resume="allow", mode=settings.get("wandb_mode") or "offline",
-                              dir=str(ctx.run_dir), config=None if saved else ctx.params)  # fmt: skip
+        self.run = wandb.init(
+            project=settings.get("experiment") or "cone_mj",
+            group=ctx.group,
+            name=ctx.name,
+            id=self.id,
+            resume="allow",
+            mode=settings.get("wandb_mode") or "offline",
+            dir=str(ctx.run_dir),
+            config=None if saved else ctx.params,
+        )
 
     def state(self) -> dict:
         return {"id": self.id}
