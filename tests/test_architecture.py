@@ -161,7 +161,7 @@ def test_no_module_imports_itself_through_others():
 def test_the_circle_finder_sees_a_circle_through_a_function_level_import():
     assert circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
     graph = module_graph()
-    assert "cone_mj.rundir.files" in graph["cone_mj.rundir.config"]  # a module-level import
+    assert "cone_mj.rundir.files" in graph["cone_mj.rundir.config_file"]  # a module-level import
     assert "cone_mj.analysis.teams" in graph["cone_mj.analysis.video"]  # one inside a function
 
 

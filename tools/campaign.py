@@ -18,7 +18,7 @@ from pathlib import Path
 
 from cone_mj.campaign import queue
 from cone_mj.campaign.collect import collected_line
-from cone_mj.campaign.spec import WORKTREE_PREFIX, SpecError
+from cone_mj.campaign.spec_file import WORKTREE_PREFIX, SpecError
 from cone_mj.core import messages
 from cone_mj.core.checks import one_line
 

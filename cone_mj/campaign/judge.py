@@ -25,7 +25,7 @@ from cone_mj.analysis import verdicts
 from cone_mj.analysis.baselines import BASELINES, SHARED
 from cone_mj.analysis.sections import table
 from cone_mj.analysis.series import series_of, with_context
-from cone_mj.campaign.spec import FAMILY_KEYS, SpecError, read_spec
+from cone_mj.campaign.spec_file import FAMILY_KEYS, SpecError, read_spec
 from cone_mj.core import messages
 from cone_mj.core.checks import one_line
 

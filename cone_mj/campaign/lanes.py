@@ -18,7 +18,7 @@ from pathlib import Path
 
 from cone_mj import rundir
 from cone_mj.campaign import parking
-from cone_mj.campaign.spec import CampaignJob, states
+from cone_mj.campaign.spec_file import CampaignJob, states
 from cone_mj.core.checks import one_line
 
 PROG = "python -m cone_mj.campaign.queue"

@@ -28,7 +28,7 @@ from pathlib import Path
 
 from cone_mj.campaign import in_flight, parking
 from cone_mj.campaign.lanes import PROG, Queue, Then, lane
-from cone_mj.campaign.spec import CampaignJob, SpecError, code_dirs, expand, read_spec, states
+from cone_mj.campaign.spec_file import CampaignJob, SpecError, code_dirs, expand, read_spec, states
 from cone_mj.core import messages
 
 

@@ -11,7 +11,7 @@ The directory's own API (names, atomic_write, lock, config and versions files) i
 
 from __future__ import annotations
 
-from cone_mj.rundir.config import read_config, write_config
+from cone_mj.rundir.config_file import read_config, write_config
 from cone_mj.rundir.files import (
     BEST_TEAM,
     CHECKPOINT,

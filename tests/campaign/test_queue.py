@@ -12,7 +12,7 @@ import pytest
 from cone_mj import rundir
 from cone_mj.campaign import collect, lanes
 from cone_mj.campaign import queue as cq
-from cone_mj.campaign.spec import expand, read_spec, states
+from cone_mj.campaign.spec_file import expand, read_spec, states
 from cone_mj.experiment.cli import compose
 from cone_mj.experiment.schema import to_plain
 

@@ -29,7 +29,7 @@ def test_the_run_seed_rule_and_the_evaluation_seed_rule():
 @pytest.mark.parametrize("seed", BAD[:2])
 def test_every_entry_refuses_the_same_run_seeds(seed, tmp_path, capsys):
     from cone_mj.campaign import first_run
-    from cone_mj.campaign.spec import SpecError, read_spec
+    from cone_mj.campaign.spec_file import SpecError, read_spec
     from cone_mj.evo.registry import make_method
     from cone_mj.experiment.cli import UsageError, validate
 

@@ -15,7 +15,7 @@ def _full(*args, **kwargs):
 
 
 def test_a_full_disk_at_config_yaml_keeps_nothing_and_says_so(tmp_path, monkeypatch, capsys):
-    import cone_mj.rundir.config as config
+    import cone_mj.rundir.config_file as config
 
     monkeypatch.setattr(config, "atomic_write", _full)
     monkeypatch.chdir(tmp_path)

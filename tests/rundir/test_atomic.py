@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 
-from cone_mj.rundir import best_team, config, files, metrics, provenance
+from cone_mj.rundir import best_team, config_file, files, metrics, provenance
 
 
 class _FullDisk:
@@ -62,7 +62,7 @@ def test_no_file_of_a_new_run_is_left_empty_or_partial_on_a_full_disk(tmp_path, 
 
     monkeypatch.setattr(files, "open", _FullDisk(), raising=False)
     writers = [
-        lambda: config.write_config(tmp_path, {"seed": 0, "method": {"name": "cne"}}),
+        lambda: config_file.write_config(tmp_path, {"seed": 0, "method": {"name": "cne"}}),
         lambda: provenance.write_versions(tmp_path),
         lambda: metrics.MetricsFile.create(tmp_path / files.METRICS, ["generation", "best_fitness"]),
         lambda: best_team.write_best_team(tmp_path, Setup, Method),
@@ -77,4 +77,4 @@ def test_no_file_of_a_new_run_is_left_empty_or_partial_on_a_full_disk(tmp_path, 
     assert sorted(_files(tmp_path)) == sorted([files.BEST_TEAM, files.CONFIG, files.METRICS, files.VERSIONS])
     assert json.loads((tmp_path / files.VERSIONS).read_text())["python"]
     with pytest.raises(FileExistsError):  # a run never replaces its config
-        config.write_config(tmp_path, {"seed": 1})
+        config_file.write_config(tmp_path, {"seed": 1})
