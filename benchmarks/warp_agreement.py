@@ -3,8 +3,9 @@ repeats.
 
     python benchmarks/warp_agreement.py [--device cpu] [--epochs 100] [--teams 64]
 
-Runs every check of cone_mj/evaluate/warp_agreement.py on both physics on
-one Warp device (Warp's CPU device on a machine without a GPU): fixed commands
+Runs every check of cone_mj/evaluate/warp_physics_agreement.py and
+warp_evaluation_agreement.py on both physics on one Warp device (Warp's CPU
+device on a machine without a GPU): fixed commands
 for 50 iterations in open space (max position error against C MuJoCo,
 target 1e-4 m), the sensing pass at C MuJoCo's states (IR and contact
 decisions), scripted capture scenes (pinned, pushed, squeezed, free), the
@@ -25,8 +26,9 @@ import platform
 import time
 from pathlib import Path
 
-from cone_mj.evaluate import warp_agreement as agree
+from cone_mj.evaluate import warp_evaluation_agreement as evaluation_agree
 from cone_mj.evaluate import warp_loop_agreement as loop_agree
+from cone_mj.evaluate import warp_physics_agreement as physics_agree
 from cone_mj.world.config import PHYSICS
 
 
@@ -110,7 +112,9 @@ def main(argv=None):
     out["loop"] = [] if args.no_loop else device_loop(args, device)
     for physics in [] if args.loop_only else args.physics:
         for settle in (True, False) if physics == "wheels" else (True,):
-            r = agree.trajectory_error(physics, n_worlds=args.trajectory_worlds, settle=settle, device=device)
+            r = physics_agree.trajectory_error(
+                physics, n_worlds=args.trajectory_worlds, settle=settle, device=device
+            )
             out["trajectories"].append(r)
             print(
                 f"{physics:6s} trajectories{' (settled)' if r['settled'] else '          '}: max position "
@@ -121,7 +125,7 @@ def main(argv=None):
                 f"{r['ir_decision_flips']}",
                 flush=True,
             )
-        s = agree.sensing_agreement(physics, device=device)
+        s = physics_agree.sensing_agreement(physics, device=device)
         out["sensing"].append(s)
         print(
             f"{physics:6s} sensing at C states: IR max difference {s['ir_max_diff']:.1e} ({s['ir_hits']} "
@@ -134,7 +138,7 @@ def main(argv=None):
             flush=True,
         )
     for physics in [] if args.loop_only else args.physics:
-        r = agree.scripted_captures(physics, device=device)
+        r = physics_agree.scripted_captures(physics, device=device)
         out["scripted"].append(r)
         print(
             f"{physics:6s} scripted scenes: {r['touches']} contacts, {r['captures']} captures over "
@@ -145,7 +149,7 @@ def main(argv=None):
         )
     for physics in [] if args.loop_only else args.physics:
         for team_type in args.team_types:
-            c = agree.capture_statistics(
+            c = evaluation_agree.capture_statistics(
                 team_type, physics, epochs=args.epochs, iterations=args.iterations, device=device
             )
             out["captures"].append(c)
@@ -157,14 +161,16 @@ def main(argv=None):
                 flush=True,
             )
     for physics in [] if args.loop_only else args.physics:
-        r = agree.rank_agreement(physics, teams=args.teams, iterations=args.iterations, device=device)
+        r = evaluation_agree.rank_agreement(
+            physics, teams=args.teams, iterations=args.iterations, device=device
+        )
         out["ranks"].append(r)
         print(
             f"{physics:6s} {r['teams']} random teams: Spearman fitness {r['spearman_fitness']:.3f}, capture "
             f"fitness {r['spearman_capture_fitness']:.3f} (target >= 0.9)",
             flush=True,
         )
-        d = agree.repeatability(physics, device=device)
+        d = evaluation_agree.repeatability(physics, device=device)
         out["repeats"].append(d)
         print(
             f"{physics:6s} same seed twice on {device}: {'identical' if d['identical'] else 'DIFFERENT'}",

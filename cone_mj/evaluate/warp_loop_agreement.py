@@ -13,9 +13,10 @@ from cone_mj.control.prey import make_prey
 from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.evaluate.evaluator import Evaluator
-from cone_mj.evaluate.warp_agreement import SETTLE_ITERATIONS, _copy_state, spearman
 from cone_mj.evaluate.warp_epoch import DeviceLoop, pack_genomes
+from cone_mj.evaluate.warp_evaluation_agreement import spearman
 from cone_mj.evaluate.warp_evaluator import WarpEvaluator
+from cone_mj.evaluate.warp_physics_agreement import SETTLE_ITERATIONS, _copy_state
 from cone_mj.evaluate.warp_sim import WarpSim
 from cone_mj.tasks import get_task
 from cone_mj.world import iteration
@@ -42,7 +43,7 @@ def loop_trajectory_error(
     the same random nets and prey in a 10 m arena (open space), from the same state.
 
     Wheels start from C MuJoCo's state after SETTLE_ITERATIONS at rest (the placement is an exact contact
-    threshold: warp_agreement.trajectory_error), copied into both Warp batches.
+    threshold: warp_physics_agreement.trajectory_error), copied into both Warp batches.
     """
     task = get_task("pursuit", team_type=2, physics=physics, arena_side=10.0, iterations=iterations)
     world, n = World(task.world), n_worlds

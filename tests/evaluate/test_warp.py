@@ -20,17 +20,25 @@ pytestmark = [
 
 
 @pytest.fixture
-def agree():
-    """cone_mj.evaluate.warp_agreement, imported when a test runs (importing Warp takes seconds; skips take
-    none)."""
-    from cone_mj.evaluate import warp_agreement
+def physics_agree():
+    """cone_mj.evaluate.warp_physics_agreement, imported when a test runs (importing Warp takes seconds; skips
+    take none)."""
+    from cone_mj.evaluate import warp_physics_agreement
 
-    return warp_agreement
+    return warp_physics_agreement
+
+
+@pytest.fixture
+def evaluation_agree():
+    """cone_mj.evaluate.warp_evaluation_agreement, imported when a test runs (as physics_agree)."""
+    from cone_mj.evaluate import warp_evaluation_agreement
+
+    return warp_evaluation_agreement
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-def test_fixed_commands_follow_c_mujoco_within_1e4_m(physics, agree):
-    r = agree.trajectory_error(physics, n_worlds=4, iterations=50)
+def test_fixed_commands_follow_c_mujoco_within_1e4_m(physics, physics_agree):
+    r = physics_agree.trajectory_error(physics, n_worlds=4, iterations=50)
     assert r["max_error_m"] < 1e-4, r["error_m_by_iteration"]
     assert (
         r["ir_decision_flips"] == 0 and r["touches"] == 0
@@ -38,8 +46,8 @@ def test_fixed_commands_follow_c_mujoco_within_1e4_m(physics, agree):
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-def test_the_sensing_pass_decides_as_c_mujoco_at_the_same_states(physics, agree):
-    r = agree.sensing_agreement(physics, n_worlds=4, iterations=40)
+def test_the_sensing_pass_decides_as_c_mujoco_at_the_same_states(physics, physics_agree):
+    r = physics_agree.sensing_agreement(physics, n_worlds=4, iterations=40)
     assert r["ir_hits"] > 500 and r["contacts"] > 20, (
         r
     )  # the chase sees walls and robots, and touches the prey
@@ -49,33 +57,33 @@ def test_the_sensing_pass_decides_as_c_mujoco_at_the_same_states(physics, agree)
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-def test_scripted_captures_are_decided_as_on_the_cpu(physics, agree):
-    r = agree.scripted_captures(physics)
+def test_scripted_captures_are_decided_as_on_the_cpu(physics, physics_agree):
+    r = physics_agree.scripted_captures(physics)
     assert r["touches"] > 0 and r["captures"] > 0, r
     assert r["touch_flips"] == 0 and r["capture_flips"] == 0, r
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-def test_heuristic_predators_capture_on_warp_as_on_the_cpu(physics, agree):
+def test_heuristic_predators_capture_on_warp_as_on_the_cpu(physics, evaluation_agree):
     # A handful of epochs resolves only gross errors: an epoch scores 0 or about 200 iterations immobilized,
     # and
     # at 4 epochs two paired standard errors are 14-175 % of the mean (benchmarks/results/warp_agreement_
     # cpu_device.json). SPEC §11's 15 % is the benchmark's, at 100 epochs of each of team types 1, 2 and 7.
-    stats = [agree.capture_statistics(t, physics, epochs=4, iterations=300) for t in (2, 7)]
+    stats = [evaluation_agree.capture_statistics(t, physics, epochs=4, iterations=300) for t in (2, 7)]
     cpu, warp = sum(s["cpu_mean"] for s in stats), sum(s["warp_mean"] for s in stats)
     assert cpu > 0 and warp > 0, stats
     assert abs(warp - cpu) <= 0.5 * cpu, [(s["team_type"], s["cpu"], s["warp"]) for s in stats]
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-def test_random_teams_rank_as_on_the_cpu(physics, agree):
-    r = agree.rank_agreement(physics, teams=12, n_epochs=1, iterations=100)
+def test_random_teams_rank_as_on_the_cpu(physics, evaluation_agree):
+    r = evaluation_agree.rank_agreement(physics, teams=12, n_epochs=1, iterations=100)
     assert r["spearman_fitness"] >= 0.9, r
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
-def test_the_same_seed_on_the_same_device_gives_the_same_result(physics, agree):
-    r = agree.repeatability(physics, teams=3, iterations=30)
+def test_the_same_seed_on_the_same_device_gives_the_same_result(physics, evaluation_agree):
+    r = evaluation_agree.repeatability(physics, teams=3, iterations=30)
     assert r["identical"], r["fitness"]
 
 
