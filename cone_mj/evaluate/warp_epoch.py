@@ -11,16 +11,15 @@ run the host loop (rollout.run_epochs) instead.
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from cone_mj.control import PredatorNet
 from cone_mj.control.braitenberg import BraitenbergPrey
 from cone_mj.control.nets import PreyNet
-from cone_mj.core.layout import N_HIDDEN, N_IR, N_LIGHT, NEURON_GENES
+from cone_mj.core.layout import N_IR
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.evaluate.rollout import EpochResults
+from cone_mj.evaluate.warp_buffers import Buffers, allocate_buffers, read_results, reset_buffers
 from cone_mj.evaluate.warp_import import import_warp
 from cone_mj.evaluate.warp_kernels import kernels as K
 from cone_mj.tasks.behaviour import MotorLabeller, make_labeller
@@ -45,20 +44,6 @@ def supports(predators, prey, labeller, trace: bool = False) -> bool:
 def pack_genomes(predators: PredatorNet) -> np.ndarray:
     """(B, n, N_HIDDEN, NEURON_GENES) float32: each neuron's input weights, then its 2 output weights."""
     return np.concatenate([predators.w_in, np.swapaxes(predators.w_out, -1, -2)], axis=-1).astype(np.float32)
-
-
-@dataclasses.dataclass
-class Buffers:
-    """The device state of one batch size: controller state, accumulators, readings and the results row."""
-
-    arrays: dict
-    graph: object = None
-
-    def __getattr__(self, name):
-        try:
-            return self.arrays[name]
-        except KeyError:
-            raise AttributeError(name) from None
 
 
 class DeviceLoop:
@@ -103,32 +88,7 @@ class DeviceLoop:
         device)."""
         if n not in self._buffers:
             npred, R, L = self.task.n_predators, self.world.cfg.n_robots, len(self.labeller.labels)
-            shapes = {
-                "genomes": ((n, npred, N_HIDDEN, NEURON_GENES), wp.float32),
-                "hidden": ((n, npred, N_HIDDEN), wp.float32),
-                "prey_seeds": ((n,), wp.uint64),
-                "clock": ((1,), wp.int32),
-                "going": ((1,), wp.int32),
-                "done": ((n,), wp.int32),
-                "prev": ((n, npred), wp.int32),
-                "counts": ((n, npred, L), wp.int32),
-                "switches": ((n, npred), wp.int32),
-                "possible": ((n, npred), wp.int32),
-                "ir": ((n, R, N_IR), wp.float32),
-                "light": ((n, npred, N_LIGHT), wp.float32),
-                "command": ((n, R, 2), wp.float32),
-                "start_xy": ((n, R, 2), wp.float32),
-                "proximity": ((n, npred), wp.float32),
-                "capture": ((n,), wp.float64),
-                "approach": ((n,), wp.float64),
-                "idle_count": ((n, npred), wp.int32),
-                "capture_time": ((n,), wp.int32),
-                "steps": ((n,), wp.int32),
-                "out": ((n, npred * (3 + L) + 4), wp.float64),
-            }
-            self._buffers[n] = Buffers(
-                {k: wp.zeros(s, dtype=t, device=self.device) for k, (s, t) in shapes.items()}
-            )
+            self._buffers[n] = allocate_buffers(n, npred, R, L, self.device)
         return self._buffers[n]
 
     def _upload(self, dst, src: np.ndarray) -> None:
@@ -148,22 +108,7 @@ class DeviceLoop:
             self._upload(bufs.prey_seeds, prey_seeds)
             sim._d.qvel.zero_()
             sim._d.ctrl.zero_()
-            for name in (
-                "hidden",
-                "clock",
-                "done",
-                "counts",
-                "switches",
-                "possible",
-                "capture",
-                "approach",
-                "idle_count",
-                "steps",
-            ):
-                bufs.arrays[name].zero_()
-            bufs.prev.fill_(-1)
-            bufs.capture_time.fill_(-1)
-            bufs.going.fill_(1)
+            reset_buffers(bufs)
             sim.device_sense()
         sim._host_state = False  # the device holds the state now; the host mirrors are stale
 
@@ -326,15 +271,4 @@ class DeviceLoop:
         out = bufs.out.numpy().copy()
         self.copies["down"] += 1
         sim.check_overflow(out[:, -1].astype(np.int64))
-        cols = np.cumsum([0, npred, 1, 1, npred, npred, npred * L, 1])
-        part = [out[:, a:b] for a, b in zip(cols[:-1], cols[1:], strict=True)]
-        as_int = lambda a: np.rint(a).astype(np.int64)  # noqa: E731
-        return EpochResults(
-            fitness=part[0],
-            capture=part[1][:, 0],
-            capture_time=as_int(part[2][:, 0]),
-            switches=as_int(part[3]),
-            possible=as_int(part[4]),
-            label_counts=as_int(part[5]).reshape(-1, npred, L),
-            iterations=int(part[6].sum()),
-        )
+        return read_results(out, npred, L)
