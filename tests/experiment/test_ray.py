@@ -78,7 +78,7 @@ def test_reach_bounds_every_way_an_address_fails():
 
     import pytest
 
-    from cone_mj.evaluate.pools.ray import reach
+    from cone_mj.evaluate.pools.ray_address import reach
 
     with pytest.raises(RuntimeError, match=r"^no Ray cluster answers at eval.address=127.0.0.1:\d+: "):
         reach(f"127.0.0.1:{_free_port()}", 2.0)
@@ -110,7 +110,7 @@ def test_reach_accepts_a_running_cluster():
     """A real Ray GCS passes the probe (its gRPC server answers the HTTP/2 preface)."""
     import ray
 
-    from cone_mj.evaluate.pools.ray import reach
+    from cone_mj.evaluate.pools.ray_address import reach
 
     assert not ray.is_initialized()
     ray.init(address="local", num_cpus=1, include_dashboard=False, log_to_driver=False, logging_level="ERROR")
