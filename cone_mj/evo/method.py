@@ -2,13 +2,12 @@
 
 One batch of teams per phase, so the world evaluator always sees large
 batches; the whole state round-trips through `state_dict()` without pickle.
+Where the generation in progress stands (phase, pending batch, counts) is evo/generation.py.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
-import time
 from typing import Any, ClassVar
 
 import numpy as np
@@ -16,6 +15,7 @@ import numpy as np
 from cone_mj.core import checks
 from cone_mj.core.seeds import evaluation_seeds, method_rng, validation_seeds
 from cone_mj.evo.credit import assign_participations, participation_credit
+from cone_mj.evo.generation import Generation
 from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams, check_saved_params
 from cone_mj.evo.specialization import specialization
@@ -82,81 +82,60 @@ class Method:
     # -- ask / tell ----------------------------------------------------------------
     def ask(self) -> EvalRequest | None:
         """The next batch of this generation, or None once every phase is evaluated."""
-        if self._pending is not None:
+        gen = self._generation
+        if gen.pending is not None:
             raise RuntimeError("tell() the result of the previous ask() before asking again")
-        if self._evaluated:
+        if gen.evaluated:
             return None
-        built = self._request(self._phase)
+        built = self._request(gen.phase)
         if built is None:
-            self._evaluated = True
+            gen.evaluated = True
             return None
         phase_name, teams = built
-        if self._phase == 0 and self.params.trials > 1:  # each genotype again, with fresh random partners
+        if gen.phase == 0 and self.params.trials > 1:  # each genotype again, with fresh random partners
             teams = np.concatenate([teams] + [self._request(0)[1] for _ in range(self.params.trials - 1)])
         if self.params.shared_starts:  # one seed for the whole generation, every phase
             seeds = np.repeat(evaluation_seeds(self.seed, self.state.generation, 0, 1), len(teams))
         else:
-            seeds = evaluation_seeds(self.seed, self.state.generation, self._phase, len(teams))
-        self._pending = EvalRequest(phase_name, self.state.generation, np.ascontiguousarray(teams), seeds)
-        self._asked_at = time.perf_counter()
-        return self._pending
+            seeds = evaluation_seeds(self.seed, self.state.generation, gen.phase, len(teams))
+        return gen.asked(EvalRequest(phase_name, self.state.generation, np.ascontiguousarray(teams), seeds))
 
     def tell(self, result) -> None:
         """Take the EvalResult of the batch from the last ask()."""
-        req = self._pending
-        if req is None:
-            raise RuntimeError("tell() without a pending ask()")
-        expected = (len(req.teams), self.params.n_predators)
-        if np.shape(result.fitness) != expected:
-            raise ValueError(f"result fitness has shape {np.shape(result.fitness)}, expected {expected}")
-        self._eval_seconds += time.perf_counter() - self._asked_at
-        self._iterations += int(result.iterations)
-        self._evaluations += len(req.teams)
-        capture = getattr(result, "capture_fitness", None)  # the task's own fitness, without shaping terms
-        capture = result.team_fitness if capture is None else capture
-        if self._phase == 0:
-            self._mean_fitness = float(np.mean(result.team_fitness)) if len(req.teams) else float("nan")
-            self._mean_capture = float(np.mean(capture)) if len(req.teams) else float("nan")
-        if len(req.teams):
-            top = float(np.max(capture))
-            self._max_capture = top if math.isnan(self._max_capture) else max(self._max_capture, top)
+        gen = self._generation
+        gen.count(result, self.params.n_predators)
         self.state.labels = tuple(result.labels)
-        if self._phase == 0:
+        if gen.phase == 0:
             self._phase0_result = result  # every trial's teams apart (credit=participations reads them)
-        if self._phase == 0 and self.params.trials > 1:
+        if gen.phase == 0 and self.params.trials > 1:
             result = pool_trials(result, self.params.trials)
-        self._receive(self._phase, result)
-        self._pending = None
-        self._phase += 1
+        self._receive(gen.phase, result)
+        gen.told()
 
     # -- the candidate team, scored the same way for every method ----------------------------
     def validation_request(self) -> EvalRequest | None:
         """After every phase: the team this method considers fittest, once per validation lifetime (fixed
-        seeds,
-        apart from the evolution's), or None when validation_lifetimes is 0 (the run keeps the generation's
-        own score)."""
-        if not self._evaluated:
+        seeds, apart from the evolution's), or None when validation_lifetimes is 0 (the run keeps the
+        generation's own score)."""
+        gen = self._generation
+        if not gen.evaluated:
             raise RuntimeError("evaluate every batch of this generation (ask() until None) before validating")
         if not self.params.validation_lifetimes:
             return None
-        self._summary = self._summarize()
+        gen.summary = self._summarize()
         seeds = validation_seeds(self.seed, self.params.validation_lifetimes)
-        teams = np.repeat(np.asarray(self._summary["team"], dtype=float)[None], len(seeds), axis=0)
+        teams = np.repeat(np.asarray(gen.summary["team"], dtype=float)[None], len(seeds), axis=0)
         return EvalRequest("validation", self.state.generation, teams, seeds)
 
     def tell_validation(self, result) -> None:
-        """The candidate's validation result: its mean team fitness is the score the run's best team is chosen
-        by."""
-        if self._summary is None:
+        """The candidate's validation result: its mean team fitness is the score the run's best team is
+        chosen by."""
+        if self._generation.summary is None:
             raise RuntimeError("tell_validation() without a validation_request()")
-        self._validation = float(np.mean(result.team_fitness))
-        capture = getattr(result, "capture_fitness", None)
-        self._validation_capture = float(np.mean(result.team_fitness if capture is None else capture))
-        self._validation_evaluations = len(np.asarray(result.team_fitness))
+        self._generation.count_validation(result)
 
     def step(self, evaluate) -> dict:
-        """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; returns its
-        record."""
+        """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; its record."""
         return self.run_generation(lambda req: evaluate(req.teams, req.seeds))
 
     def run_generation(self, answer) -> dict:
@@ -170,25 +149,23 @@ class Method:
 
     def advance(self) -> dict:
         """Breed the next generation from the evaluated one; return this generation's record."""
-        if not self._evaluated:
+        st, gen = self.state, self._generation
+        if not gen.evaluated:
             raise RuntimeError("evaluate every batch of this generation (ask() until None) before advance()")
-        st = self.state
-        summary = self._summary if self._summary is not None else self._summarize()
+        summary = gen.summary if gen.summary is not None else self._summarize()
         st.best_team, st.best_fitness = summary["team"], float(summary["best_fitness"])
-        score = st.best_fitness if self._validation is None else self._validation  # the candidate's score
+        score = st.best_fitness if gen.validation is None else gen.validation  # the candidate's score
         if st.run_best_fitness is None or score > st.run_best_fitness:
             st.run_best_team, st.run_best_fitness = st.best_team.copy(), score
             st.run_best_generation = st.generation
         st.fitness_history = np.vstack([st.fitness_history, summary["pop_fitness"][None]])
         st.s_history = np.vstack([st.s_history, summary["pop_S"][None]])
         extra = self._breed(summary)
-        st.total_evaluations += self._evaluations
+        st.total_evaluations += gen.evaluations
         record = {
             "generation": st.generation,
             "best_fitness": st.best_fitness,
-            "mean_fitness": self._mean_fitness,
-            "max_capture_fitness": self._max_capture,
-            "mean_capture_fitness": self._mean_capture,
+            **gen.fitness_fields(),
             "pop_best_fitness": [float(x) for x in summary["pop_fitness"]],
             "pop_S": [float(x) for x in summary["pop_S"]],
             "pop_label": [self._label_name(i) for i in summary["pop_label"]],
@@ -196,16 +173,7 @@ class Method:
             "gst": None,
             "sst": None,
             "n_between_recombinations": 0,
-            "validation_fitness": self._validation,
-            "validation_capture_fitness": self._validation_capture,
-            "validation_evaluations": self._validation_evaluations,
-            "evaluations": self._evaluations,
-            "total_evaluations": st.total_evaluations,
-            "iterations": self._iterations,
-            "eval_seconds": self._eval_seconds,
-            "evals_per_second": self._evaluations / self._eval_seconds
-            if self._eval_seconds > 0
-            else float("nan"),
+            **gen.count_fields(st.total_evaluations),
         }
         record.update(extra)
         st.generation += 1
@@ -241,16 +209,9 @@ class Method:
         return State(**fields)
 
     def _reset_generation(self) -> None:
-        self._phase, self._pending, self._evaluated = 0, None, False
-        self._participants, self._phase0_result = (
-            [],
-            None,
-        )  # phase 0's team indices (one per trial), its result
-        self._summary = self._validation = self._validation_capture = None
-        self._validation_evaluations = 0
-        self._evaluations = self._iterations = 0
-        self._eval_seconds, self._mean_fitness = 0.0, float("nan")
-        self._mean_capture, self._max_capture = float("nan"), float("nan")
+        self._generation = Generation()
+        self._participants = []  # phase 0's team indices, one per trial (credit=participations reads them)
+        self._phase0_result = None  # phase 0's result, every trial's teams apart
 
     def _assign(self, index: tuple, result, teams, predators) -> None:
         """Genotypes at `index` take fitness and summaries of result[teams, predators]."""
@@ -303,7 +264,7 @@ class Method:
     # -- exact resume without pickle --------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
         """The state as numpy arrays and JSON-able scalars (Generator state as JSON text)."""
-        if self._phase != 0 or self._pending is not None:
+        if self._generation.phase != 0 or self._generation.pending is not None:
             raise RuntimeError("state_dict() is only available between generations (after advance())")
         return {
             "method": self.name,
