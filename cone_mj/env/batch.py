@@ -14,7 +14,7 @@ import numpy as np
 
 from cone_mj.control.prey import make_prey
 from cone_mj.core import checks
-from cone_mj.core.memory import available_bytes, size_text
+from cone_mj.core.memory import check_fits, size_text
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.env.observation import observation_arrays, observation_specs, state_bound
 from cone_mj.tasks.fitness import Scorer
@@ -35,19 +35,10 @@ def bytes_per_env(spec: TaskSpec, model: mujoco.MjModel) -> int:
     return 8 * (state + OBSERVATION_COPIES * observation)
 
 
-def check_fits(spec: TaskSpec, model: mujoco.MjModel, n: int, available: int | None = None) -> None:
+def check_envs_fit(spec: TaskSpec, model: mujoco.MjModel, n: int, available: int | None = None) -> None:
     """One line (a CheckError on num_envs) when n environments need more memory than is available."""
-    available = available_bytes() if available is None else available
     each = bytes_per_env(spec, model)
-    if n * each > available:
-        raise checks.CheckError(
-            "num_envs",
-            n,
-            "too large for this machine",
-            f"num_envs={n} is not allowed: the environments would need about "
-            f"{size_text(n * each)} of memory ({size_text(each)} each) and "
-            f"{size_text(available)} is available",
-        )
+    check_fits("num_envs", n, n * each, "the environments", f"{size_text(each)} each", available)
 
 
 class EpisodeBatch:
@@ -61,7 +52,7 @@ class EpisodeBatch:
     def __init__(self, spec: TaskSpec, n: int, *, prey=None, nthread: int = 1):
         self.spec, self.n = spec, checks.integer("num_envs", n, 1)
         self.world = World(spec.world)
-        check_fits(spec, self.world.model, self.n)
+        check_envs_fit(spec, self.world.model, self.n)
         self.sim = BatchSim(self.world.model, n, nthread=checks.integer("nthread", nthread, 0))
         self.prey = make_prey(prey)
         self.scorer = Scorer(spec, n)

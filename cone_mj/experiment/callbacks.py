@@ -22,9 +22,9 @@ from cone_mj import rundir
 from cone_mj.experiment import job, sweeps
 from cone_mj.experiment.errors import hydra_error
 from cone_mj.experiment.plan import ConfigError
-from cone_mj.experiment.sweeps import job_key, job_overrides, sweep_jobs
+from cone_mj.experiment.sweeps import job_overrides, overrides_key, sweep_jobs
 
-__all__ = ["BEGUN", "Begun", "Refused", "ValidateJobs", "job_key", "job_overrides", "sweep_jobs"]
+__all__ = ["BEGUN", "Begun", "Refused", "ValidateJobs", "overrides_key", "job_overrides", "sweep_jobs"]
 
 
 @dataclass
@@ -133,7 +133,7 @@ class ValidateJobs(Callback):
     its Plan and what was reserved for it (removed again when no run starts)."""
 
     def __init__(self) -> None:
-        self.plans: dict[tuple[str, ...], Any] = {}  # job_key -> Plan
+        self.plans: dict[tuple[str, ...], Any] = {}  # overrides_key -> Plan
         self.sweep: Path | None = None
         self.created: tuple[Path, ...] = ()
 
@@ -144,7 +144,7 @@ class ValidateJobs(Callback):
         where, _, self.created = _fresh_dir(config, "hydra.run.dir")
         subdir = config.hydra.output_subdir
         BEGUN.hydra_dir = where.absolute() / str(subdir) if subdir is not None else None
-        self.plans = {job_key(config.hydra.overrides.task): planned}
+        self.plans = {overrides_key(config.hydra.overrides.task): planned}
 
     def on_multirun_start(self, config: DictConfig, config_name: str | None = None, **kwargs: Any) -> None:
         from hydra import compose
@@ -158,7 +158,7 @@ class ValidateJobs(Callback):
                 raise Refused(hydra_error(e, overrides)) from None
             if cfg.get("resume") is not None:
                 raise Refused("resume= continues one run: do not combine it with -m")
-            plans[job_key(overrides)] = plan(cfg)
+            plans[overrides_key(overrides)] = plan(cfg)
         continued = sweeps.is_sweep_dir(Path(str(config.hydra.sweep.dir)))
         where, self.sweep, self.created = _fresh_dir(config, "hydra.sweep.dir")
         self.plans = plans
@@ -175,5 +175,5 @@ class ValidateJobs(Callback):
     def on_job_start(self, config: DictConfig, *, task_function: Any = None, **kwargs: Any) -> None:
         BEGUN.job = True
         if isinstance(task_function, job.Job):
-            planned = self.plans.pop(job_key(config.hydra.overrides.task), None)
+            planned = self.plans.pop(overrides_key(config.hydra.overrides.task), None)
             task_function.ticket = job.Ticket(planned, self.sweep, self.created)

@@ -23,7 +23,7 @@ from pathlib import Path
 from cone_mj.core import versions
 from cone_mj.core.checks import error_line
 from cone_mj.experiment import callbacks, config_dir, stopping
-from cone_mj.experiment.command import MULTIRUN, SHOWS, Command
+from cone_mj.experiment.command import MULTIRUN_FLAGS, SHOWS, Command
 from cone_mj.experiment.errors import PROG, UsageError, hydra_error
 from cone_mj.experiment.errors import report as _error
 from cone_mj.rundir.files import HYDRA_DIR
@@ -262,7 +262,7 @@ def _before_hydra(command: Command) -> None:
     without -m (Hydra's message spans five lines), --cfg or --info of a sweep (a traceback), a --config-dir
     that is missing or shadows a shipped option (Hydra would take the shipped one), a job's values before
     --cfg prints them (Hydra prints them unchecked), a flag between overrides (Hydra's usage text)."""
-    overrides, multirun, shows = command.overrides, command.flag(MULTIRUN), command.flag(SHOWS)
+    overrides, multirun, shows = command.overrides, command.flag(MULTIRUN_FLAGS), command.flag(SHOWS)
     path = command.value("resume")
     if path is not None and path != "null":
         if multirun:

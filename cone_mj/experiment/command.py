@@ -13,7 +13,7 @@ from functools import cached_property
 
 from cone_mj.experiment.errors import override_value
 
-MULTIRUN = ("-m", "--multirun")
+MULTIRUN_FLAGS = ("-m", "--multirun")
 SHOWS = (
     "--cfg",
     "-c",

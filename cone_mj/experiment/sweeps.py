@@ -54,7 +54,7 @@ def sweep_jobs(overrides: list[str]) -> list[list[str]] | None:
     return [list(job) for job in itertools.product(*axes)]
 
 
-def job_key(overrides) -> tuple[str, ...]:
+def overrides_key(overrides) -> tuple[str, ...]:
     """A job's overrides in one canonical form (key=value, sorted): the same job however a sweeper spelled
     it."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
@@ -70,7 +70,7 @@ def _result_jobs(config) -> tuple[list[tuple[str, ...]], str]:
 
     overrides = job_overrides(config)
     jobs = sweep_jobs(overrides) or [overrides]
-    kept = [tuple(k for k in job_key(j) if _key(k).split(".")[0] not in FREE_KEYS) for j in jobs]
+    kept = [tuple(k for k in overrides_key(j) if _key(k).split(".")[0] not in FREE_KEYS) for j in jobs]
     return kept, str(OmegaConf.to_container(config.hydra.sweep, resolve=False).get("subdir"))
 
 

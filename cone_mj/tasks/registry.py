@@ -24,21 +24,21 @@ VALIDATION = {1: (1, "collision", 1, True), 2: (2, "contact_k", 2, True), 3: (3,
 
 _WORLD_KEYS = {f.name for f in dataclasses.fields(WorldConfig)} - {"n_predators", "n_prey"}
 _TASK_KEYS = {"iterations", "idle_exclusion", "eps_fraction", "approach_weight", "approach_rule"}
-OVERRIDES = tuple(sorted(_WORLD_KEYS | _TASK_KEYS))
+OPTION_KEYS = tuple(sorted(_WORLD_KEYS | _TASK_KEYS))
 
 
 def split_overrides(overrides: dict) -> tuple[dict, dict]:
     """A task's options as (WorldConfig's, TaskSpec's); one line naming the closest option for an unknown
     one."""
-    unknown = sorted(set(overrides) - set(OVERRIDES))
+    unknown = sorted(set(overrides) - set(OPTION_KEYS))
     if unknown:
-        close = difflib.get_close_matches(unknown[0], OVERRIDES, n=1)
+        close = difflib.get_close_matches(unknown[0], OPTION_KEYS, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
         raise checks.CheckError(
             unknown[0],
             overrides[unknown[0]],
-            f"allowed are {', '.join(OVERRIDES)}",
-            f"unknown task option {unknown[0]!r}{hint}: allowed are {', '.join(OVERRIDES)}",
+            f"allowed are {', '.join(OPTION_KEYS)}",
+            f"unknown task option {unknown[0]!r}{hint}: allowed are {', '.join(OPTION_KEYS)}",
         )
     world = {k: v for k, v in overrides.items() if k in _WORLD_KEYS}
     task = {k: v for k, v in overrides.items() if k in _TASK_KEYS}

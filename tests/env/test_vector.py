@@ -228,14 +228,14 @@ def test_reset_and_step_after_close_are_one_line():
 
 
 def test_too_many_environments_are_one_line_with_a_memory_estimate(monkeypatch):
-    import cone_mj.env.batch as batch
+    import cone_mj.core.memory as memory
 
     with pytest.raises(ValueError) as e:
         cone_mj.make_vec("pursuit", 10**12)  # far beyond any machine: no bad_alloc
     assert str(e.value).startswith(
         "num_envs=1000000000000 is not allowed: the environments would need about "
     )
-    monkeypatch.setattr(batch, "available_bytes", lambda: 10**9)
+    monkeypatch.setattr(memory, "available_bytes", lambda: 10**9)
     with pytest.raises(ValueError) as e:
         cone_mj.make_vec("pursuit", 10**7)
     assert str(e.value) == (
