@@ -14,10 +14,12 @@ import numpy as np
 
 from cone_mj import rundir
 from cone_mj.control import HeuristicPredator
-from cone_mj.core import checks
+from cone_mj.core import checks, messages
 from cone_mj.core.gl import is_gl_error, render_error
 from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.tasks import get_task
+
+PROG = "cone_mj.play"  # the name its error lines carry
 
 # an epoch played or filmed here is traced (and framed) whole in memory: at most 10 of the paper's epochs
 MAX_ITERATIONS = 10_000
@@ -157,10 +159,10 @@ def main(argv=None) -> int:
                 iterations=1000 if args.iterations is None else args.iterations,
             )
     except ValueError as e:
-        print(f"cone_mj.play: error: {e}", file=sys.stderr)
+        messages.error(str(e), PROG)
         return 2
     except (RuntimeError, OSError) as e:  # rendering without OpenGL, a full disk, ...
-        print(f"cone_mj.play: error: {checks.one_line(e)}", file=sys.stderr)
+        messages.error(checks.one_line(e), PROG)
         return 1
     if args.team is not None:
         first = summary["first_capture"]

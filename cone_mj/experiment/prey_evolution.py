@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.control.nets import N_IR, PREY_HIDDEN, PREY_NEURON_GENES, PreyNet
+from cone_mj.core import messages
 
 
 def evasion(genome_or_name, factory, seeds: np.ndarray, n_epochs: int) -> float:
@@ -129,7 +130,7 @@ def main(argv=None) -> int:
             neuron_genes=PREY_NEURON_GENES,
         )
     except ValueError as e:
-        print(f"prey_evolution: error: {e}", file=sys.stderr)
+        messages.error(str(e), "prey_evolution")
         return 2
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

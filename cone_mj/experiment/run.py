@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 from cone_mj import rundir
+from cone_mj.core import messages
 from cone_mj.core.checks import error_line
 from cone_mj.core.progress import Progress
 from cone_mj.experiment import loggers, stopping
@@ -98,25 +99,18 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     if resume:
         changed = rundir.version_changes(run_dir)
         if changed:
-            print(
-                f"cone-mj: warning: {run_dir} was started with other versions ({', '.join(changed)}): the "
-                "resumed "
-                "generations may differ from those of an uninterrupted run",
-                file=sys.stderr,
-                flush=True,
+            messages.warning(
+                f"{run_dir} was started with other versions ({', '.join(changed)}): the resumed generations "
+                "may differ from those of an uninterrupted run"
             )
         saved = rundir.read_config(run_dir)
         before = (saved.get("eval") or {}).get("pool", "local")
-        if (before == "warp") != (
-            plan.pool == "warp"
-        ):  # local and ray run the same C MuJoCo; warp is float32
-            print(
-                f"cone-mj: warning: {run_dir} ran on eval={before}, it continues on eval={plan.pool}: "
-                "another "
-                "physics engine (C MuJoCo or float32 MuJoCo Warp), so the resumed generations agree with an "
-                "uninterrupted run statistically, not bit for bit",
-                file=sys.stderr,
-                flush=True,
+        # local and ray run the same C MuJoCo; warp is float32
+        if (before == "warp") != (plan.pool == "warp"):
+            messages.warning(
+                f"{run_dir} ran on eval={before}, it continues on eval={plan.pool}: another physics engine "
+                "(C MuJoCo or float32 MuJoCo Warp), so the resumed generations agree with an uninterrupted "
+                "run statistically, not bit for bit"
             )
         diff = checkpoint.first_difference({k: saved.get(k) for k in plan.fingerprint}, plan.fingerprint)
         if diff:
