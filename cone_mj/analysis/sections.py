@@ -10,7 +10,7 @@ import pandas as pd
 
 from cone_mj.analysis import screen, stats
 from cone_mj.analysis.baselines import BASELINES, baseline_tests
-from cone_mj.analysis.regulation import regulation_table
+from cone_mj.analysis.regulation_table import regulation_table
 from cone_mj.analysis.results import Runs, natural
 
 FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here join this family
