@@ -53,7 +53,7 @@ CPU_DEVICE_NWORLD = [16, 64, 256]  # Warp's CPU device: about 1 ms a world-itera
 def versions() -> dict:
     """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
     from cone_mj.evaluate.warp_device import WARP_PACKAGES
-    from cone_mj.rundir import versions as run_versions
+    from cone_mj.core.versions import recorded as run_versions
 
     return run_versions(extra=WARP_PACKAGES)
 
