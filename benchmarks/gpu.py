@@ -52,8 +52,8 @@ CPU_DEVICE_NWORLD = [16, 64, 256]  # Warp's CPU device: about 1 ms a world-itera
 
 def versions() -> dict:
     """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
-    from cone_mj.evaluate.warp_device import WARP_PACKAGES
     from cone_mj.core.versions import recorded as run_versions
+    from cone_mj.evaluate.warp_device import WARP_PACKAGES
 
     return run_versions(extra=WARP_PACKAGES)
 
@@ -311,8 +311,8 @@ def main(argv=None):
                 r = warp_rate(task, nworld, device, deterministic=not args.no_determinism)
                 r["estimated_bytes"] = need
                 # a GPU's rate is per wall-second; Warp's CPU device is this process's one core, per
-                # CPU-second
-                # (the CPU evaluator's clock: on a shared machine wall time counts the other jobs too)
+                # CPU-second (the CPU evaluator's clock: on a shared machine wall time counts the other jobs
+                # too)
                 rate = r["rate"] if on_gpu else r["rate_per_cpu_second"]
                 r["device_hours_paper_run"] = PAPER_WORLD_ITERATIONS / rate / 3600
                 r["cores_equivalent"] = rate / cpu

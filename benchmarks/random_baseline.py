@@ -2,10 +2,9 @@
 
     python benchmarks/random_baseline.py [--teams 50] [overrides ...]   e.g. protocol=lab task.team_type=2
 
-Random teams are drawn as the protocol draws generation 0 (its init range, genes U[init_low, init_high]);
-each is scored on the runner's 10 held-out lifetimes of seed 0 (`heldout_seeds`), the same lifetimes
-summary.json's `test` uses. Prints and writes JSON
-(benchmarks/results/random_baseline_<protocol>_<physics>.json).
+Random teams are drawn as the protocol draws generation 0 (its init range, genes U[init_low, init_high]); each
+is scored on the runner's 10 held-out lifetimes of seed 0 (`heldout_seeds`), the same lifetimes summary.json's
+`test` uses. Prints and writes JSON (benchmarks/results/random_baseline_<protocol>_<physics>.json).
 """
 
 from __future__ import annotations

@@ -2,14 +2,13 @@
 
     python benchmarks/simd_kernels.py [--out benchmarks/results/simd_kernels.json] [--no-golden]
 
-numpy picks a kernel per CPU at run time (`np.show_runtime()`: its baseline and the groups it `found`).
-For the build's baseline and each dispatch group it found, a child process (`NPY_DISABLE_CPU_FEATURES`
-holding numpy below that group) hashes the output of the functions cone_mj calls, float64 and float32, on
-fixed
+numpy picks a kernel per CPU at run time (`np.show_runtime()`: its baseline and the groups it `found`). For
+the build's baseline and each dispatch group it found, a child process (`NPY_DISABLE_CPU_FEATURES` holding
+numpy below that group) hashes the output of the functions cone_mj calls, float64 and float32, on fixed
 inputs; a function whose bits differ from the full-dispatch run's is a kernel that moves results between CPUs.
-With the golden run (tests/test_golden.py, planar) it then runs that short run under each setting twice:
-with numpy's tanh, and with tanh written as (1 - e) / (1 + e), e = exp(-2|x|), which uses no tanh kernel. If
-the rows agree across settings only in the second case, tanh is the kernel that moves them.
+With the golden run (tests/test_golden.py, planar) it then runs that short run under each setting twice: with
+numpy's tanh, and with tanh written as (1 - e) / (1 + e), e = exp(-2|x|), which uses no tanh kernel. If the
+rows agree across settings only in the second case, tanh is the kernel that moves them.
 """
 
 from __future__ import annotations

@@ -1,18 +1,15 @@
 """Throughput of the world on both physics, in one run: bare physics vs the fast evaluator vs dm_control.
 
-For each team type and physics: (a) bare mujoco.mj_step on the model with
-constant controls, one MjData, (a') the same on mujoco.batch with as many
-simulations as (b), (a'') a' plus the one sensing pass per iteration (the
-physics the evaluator needs), (b) a full fast-evaluator iteration (controllers, sensors
-read once, capture, scoring, behaviour labels) on mujoco.batch, (c) a Python
-loop over the dm_control environment with the same controllers, (d) the vector env
-(cone_mj.make_vec, as many environments as (b) in one mujoco.batch) driven by the same controllers
-through its observations, per environment step. The wheel
-model is also run the way it was before sensors were read once per iteration
-("before": every sensor evaluated in every substep), the baseline of the
-speed-ups. Variants are timed interleaved, `--repeats` rounds, and the medians
-of the process CPU time are reported (the machine is shared; CPU time is what
-one core spends). Prints per-iteration costs and ratios; writes JSON.
+For each team type and physics: (a) bare mujoco.mj_step on the model with constant controls, one MjData, (a')
+the same on mujoco.batch with as many simulations as (b), (a'') a' plus the one sensing pass per iteration
+(the physics the evaluator needs), (b) a full fast-evaluator iteration (controllers, sensors read once,
+capture, scoring, behaviour labels) on mujoco.batch, (c) a Python loop over the dm_control environment with
+the same controllers, (d) the vector env (cone_mj.make_vec, as many environments as (b) in one mujoco.batch)
+driven by the same controllers through its observations, per environment step. The wheel model is also run the
+way it was before sensors were read once per iteration ("before": every sensor evaluated in every substep),
+the baseline of the speed-ups. Variants are timed interleaved, `--repeats` rounds, and the medians of the
+process CPU time are reported (the machine is shared; CPU time is what one core spends). Prints per-iteration
+costs and ratios; writes JSON.
 
     python benchmarks/throughput.py [--team-types 1 2 5 10] [--out benchmarks/results/throughput.json]
     python benchmarks/throughput.py --vec-env --team-types 2 10 --out benchmarks/results/vec_env.json  # b, c,

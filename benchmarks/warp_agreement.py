@@ -34,8 +34,8 @@ from cone_mj.world.config import PHYSICS
 
 def versions() -> dict:
     """The versions the numbers depend on, MuJoCo Warp's and Warp's with them."""
-    from cone_mj.evaluate.warp_device import WARP_PACKAGES
     from cone_mj.core.versions import recorded as run_versions
+    from cone_mj.evaluate.warp_device import WARP_PACKAGES
 
     return run_versions(extra=WARP_PACKAGES)
 

@@ -1,15 +1,13 @@
 """PPO (stable-baselines3) on validation task 1 through the vector env: one predator must collide with the
 prey.
 
-N environments in one mujoco.batch (cone_mj.make_vec) behind SB3's VecEnv API (cone_mj.env.sb3),
-rewards normalised (VecNormalize: the capture step pays the iterations left, up to T - 1). Every
-`--eval-every` steps the deterministic policy meets the same held-out episodes (seeds 10,000 + i, epoch 0);
-the learning curve is their capture rate against the environment steps, beside the training episodes'
-capture rate and the hand-written heuristic predator and random wheels on the held-out episodes.
-Needs the `rl` extra (`pip install -e '.[rl]'`, torch on CPU is enough). It writes under runs/ unless told
-otherwise (`--out`); `--smoke` runs it at its smallest scale (seconds: tests/test_docs_snippets.py). The
-figure
-of docs/interfaces.md:
+N environments in one mujoco.batch (cone_mj.make_vec) behind SB3's VecEnv API (cone_mj.env.sb3), rewards
+normalised (VecNormalize: the capture step pays the iterations left, up to T - 1). Every `--eval-every` steps
+the deterministic policy meets the same held-out episodes (seeds 10,000 + i, epoch 0); the learning curve is
+their capture rate against the environment steps, beside the training episodes' capture rate and the
+hand-written heuristic predator and random wheels on the held-out episodes. Needs the `rl` extra (`pip install
+-e '.[rl]'`, torch on CPU is enough). It writes under runs/ unless told otherwise (`--out`); `--smoke` runs it
+at its smallest scale (seconds: tests/test_docs_snippets.py). The figure of docs/interfaces.md:
 
     python examples/ppo_validation1.py --steps 1200000 --eval-every 60000 --out docs/img/ppo_validation1.png
 """

@@ -1,8 +1,6 @@
 """The `gpu` marker: eval=warp's physics tests (MuJoCo Warp compiles its kernels on first use: minutes on a
-cold
-cache) run only with CONE_MJ_WARP_TESTS=1, e.g. `CONE_MJ_WARP_TESTS=1 pytest -m gpu` (make test-gpu). And
-SIGINT
-as a terminal gives it, whoever started the tests."""
+cold cache) run only with CONE_MJ_WARP_TESTS=1, e.g. `CONE_MJ_WARP_TESTS=1 pytest -m gpu` (make test-gpu). And
+SIGINT as a terminal gives it, whoever started the tests."""
 
 import os
 import signal
@@ -15,9 +13,8 @@ WARP_TESTS = "CONE_MJ_WARP_TESTS"
 def pytest_configure(config):
     # a shell without job control (nohup, `cmd &`, some CI runners) starts its background commands with SIGINT
     # ignored, and the processes they start inherit that: the interrupt tests would send SIGINT to runs that
-    # cannot
-    # hear it. A Python handler is reset to the default at exec, so every run a test starts hears SIGINT
-    # again.
+    # cannot hear it. A Python handler is reset to the default at exec, so every run a test starts hears
+    # SIGINT again.
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         signal.signal(signal.SIGINT, signal.default_int_handler)
     config.addinivalue_line(

@@ -276,8 +276,7 @@ def test_the_cli_reads_no_frames_and_swaps_no_process_globals():
 
 def test_error_messages_are_cut_to_one_line_in_one_home():
     """core/checks.py's one_line/error_line/last_line, not inline `str(e).splitlines()[0]` (an IndexError on
-    an
-    empty message) or a module's own copy."""
+    an empty message) or a module's own copy."""
     pattern = re.compile(r"str\(\w+\)(\.strip\(\))?\.splitlines\(\)")
     copies = [
         f"{p.relative_to(PKG.parent)}:{i}"

@@ -1,12 +1,10 @@
 """Every ```python block of README.md and docs/*.md runs, and so does every example under examples/ (issue
-36):
-documented code that cannot drift. Each block runs in a fresh namespace in a temporary working directory, at
-smoke scale: the sizes it names (`generations=`, `n_epochs=`, `iterations=`, `num_envs=`) are cut to SMOKE's
-(the text of the docs keeps the real ones). A block whose first line is `# not run: <why>` is skipped; keep
-such marks for code that cannot run on a CPU in seconds. A block that reads a sweep directory gets a smoke
-sweep
-there (SWEEPS). Each example runs as `python examples/NAME.py --smoke` (its smallest scale, seconds) in a
-temporary directory, skipped when a module its REQUIRES names is not installed."""
+36): documented code that cannot drift. Each block runs in a fresh namespace in a temporary working directory,
+at smoke scale: the sizes it names (`generations=`, `n_epochs=`, `iterations=`, `num_envs=`) are cut to
+SMOKE's (the text of the docs keeps the real ones). A block whose first line is `# not run: <why>` is skipped;
+keep such marks for code that cannot run on a CPU in seconds. A block that reads a sweep directory gets a
+smoke sweep there (SWEEPS). Each example runs as `python examples/NAME.py --smoke` (its smallest scale,
+seconds) in a temporary directory, skipped when a module its REQUIRES names is not installed."""
 
 from __future__ import annotations
 

@@ -162,8 +162,8 @@ def states(
     jobs: list[CampaignJob], runs: Path, work: Path, parked: Path | None = None
 ) -> list[tuple[CampaignJob, str, Path | None]]:
     """(job, state, run directory): done (committed), collect (finished under work), resume (interrupted: the
-    directory with most generations), unpark (a parked copy under `parked` is further than any under work)
-    or new."""
+    directory with most generations), unpark (a parked copy under `parked` is further than any under work) or
+    new."""
     found, kept = _run_dirs(work), _run_dirs(parked)
     out = []
     for job in jobs:

@@ -1,3 +1,2 @@
 """The bottom floor: value checks, the sensor and genome layouts, data paths and progress bars; imports
-nothing
-else of cone_mj."""
+nothing else of cone_mj."""

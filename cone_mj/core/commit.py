@@ -41,8 +41,8 @@ def _git_dir(start: Path) -> Path | None:
 
 
 def _common_dir(git_dir: Path) -> Path:
-    """Where the shared refs live: a worktree's git directory names it in `commondir`; else the git
-    directory itself."""
+    """Where the shared refs live: a worktree's git directory names it in `commondir`; else the git directory
+    itself."""
     common = _read(git_dir / "commondir")
     return (git_dir / common).resolve() if common else git_dir
 

@@ -52,8 +52,7 @@ class Progress:
     """The runner's one-line bar (generation, best fitness, evaluations/s, ETA): `update(...)` after each
     generation, `close()` at the end; `enabled=None` shows it on a terminal only, and then, when the bar is
     hidden, writes `cone-mj: gen 3/50 | best ... | ETA 4m05s` lines to `log` (if given: the run's log,
-    stdout),
-    one per generation and at most one every `log_seconds`; `enabled=False`: neither."""
+    stdout), one per generation and at most one every `log_seconds`; `enabled=False`: neither."""
 
     def __init__(
         self,

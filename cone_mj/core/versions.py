@@ -1,6 +1,6 @@
 """The one home of version facts: cone_mj's own version (its installed metadata) and the versions a run
-records in versions.json (Python, the packages that can change its numbers, the source commit, the CPU's
-numpy kernels)."""
+records in versions.json (Python, the packages that can change its numbers, the source commit, the CPU's numpy
+kernels)."""
 
 from __future__ import annotations
 

@@ -1,10 +1,9 @@
 """N episode streams of one task stepped together in one mujoco.batch, with the fast evaluator's world code.
 
-Stream i with seed s runs epochs 0, 1, 2, ... of evaluation seed s, exactly as a dm_control environment
-loaded with seed s does episode after episode: placement, prey, sensing, capture and scoring are the
-evaluator's (BatchSim, World, iteration.begin/finish, Scorer). Streams start their episodes
-independently, so their iteration counters need not be in step. No gymnasium here: the Gymnasium face
-is cone_mj.env.vector.
+Stream i with seed s runs epochs 0, 1, 2, ... of evaluation seed s, exactly as a dm_control environment loaded
+with seed s does episode after episode: placement, prey, sensing, capture and scoring are the evaluator's
+(BatchSim, World, iteration.begin/finish, Scorer). Streams start their episodes independently, so their
+iteration counters need not be in step. No gymnasium here: the Gymnasium face is cone_mj.env.vector.
 """
 
 from __future__ import annotations
@@ -86,8 +85,7 @@ class EpisodeBatch:
     def advance(self, predator_cmd: np.ndarray, ids: np.ndarray | None = None):
         """One iteration of streams ids (None: all) under predator_cmd (n, n_predators, 2), from the states
         observe() last saw; returns reward (n,) (the mean over predators, as the dm_control face's),
-        terminated
-        and truncated (n,); the other streams stay as they are and get 0, False, False."""
+        terminated and truncated (n,); the other streams stay as they are and get 0, False, False."""
         s, world = self.spec, self.world
         t = int(self.t[0]) if (self.t == self.t[0]).all() else self.t
         start = iteration.begin(world, self.sim, predator_cmd, self.prey.act(self.obs, t))

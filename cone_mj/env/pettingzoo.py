@@ -1,12 +1,11 @@
 """A PettingZoo parallel face: each predator is an agent (needs `pettingzoo` and `gymnasium`).
 
-Agent `predator_i` observes its own IR and light rings, by default as one Box (16,) (IR then light, the
-layout SuperSuit's wrappers and most MARL libraries take; `env.layout` names the slices), or as the Dict
-{ir, light} with observation="dict"; it commands its two wheels and every agent gets the team's reward.
-`state()` is the dm_control
-`state` observation (every robot's pose and velocity) for centralised critics.
-Seeding and episodes are those of the Gymnasium face (cone_mj.env.gym). `step` before `reset` or
-after every agent is done raises ResetNeeded, an AssertionError as PettingZoo's own order checks raise.
+Agent `predator_i` observes its own IR and light rings, by default as one Box (16,) (IR then light, the layout
+SuperSuit's wrappers and most MARL libraries take; `env.layout` names the slices), or as the Dict {ir, light}
+with observation="dict"; it commands its two wheels and every agent gets the team's reward. `state()` is the
+dm_control `state` observation (every robot's pose and velocity) for centralised critics. Seeding and episodes
+are those of the Gymnasium face (cone_mj.env.gym). `step` before `reset` or after every agent is done raises
+ResetNeeded, an AssertionError as PettingZoo's own order checks raise.
 """
 
 from __future__ import annotations

@@ -1,13 +1,11 @@
 """A cheap pure-numpy team task with the world evaluator's interface (for tests and docs).
 
-Each predator's genes (CONTROLLER_GENES by default, `genes=PREY_GENES` for the prey's layout) map
-linearly to a point in a 2-D "role" space; the team scores
-sum_r 1 / (1 + distance from role target r to its nearest predator), with one
-target per predator, so the best team needs members that cover different
-targets (complementary roles). Each iteration's behaviour
-label is a Gumbel-argmax over gene-driven logits, which gives real A, N and
-label counts. Everything an evaluation draws comes from
-SeedSequence(seeds[i]), team by team, so a result depends only on (team, seed).
+Each predator's genes (CONTROLLER_GENES by default, `genes=PREY_GENES` for the prey's layout) map linearly to
+a point in a 2-D "role" space; the team scores sum_r 1 / (1 + distance from role target r to its nearest
+predator), with one target per predator, so the best team needs members that cover different targets
+(complementary roles). Each iteration's behaviour label is a Gumbel-argmax over gene-driven logits, which
+gives real A, N and label counts. Everything an evaluation draws comes from SeedSequence(seeds[i]), team by
+team, so a result depends only on (team, seed).
 """
 
 from __future__ import annotations

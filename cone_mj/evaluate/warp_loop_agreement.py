@@ -39,8 +39,7 @@ def loop_trajectory_error(
     physics: str, *, n_worlds: int = 8, iterations: int = 50, device: str = "cpu", seed: int = 1
 ) -> dict:
     """Max distance (m) between robot positions of the device loop, C MuJoCo and the host loop on Warp, driven
-    by
-    the same random nets and prey in a 10 m arena (open space), from the same state.
+    by the same random nets and prey in a 10 m arena (open space), from the same state.
 
     Wheels start from C MuJoCo's state after SETTLE_ITERATIONS at rest (the placement is an exact contact
     threshold: warp_physics_agreement.trajectory_error), copied into both Warp batches.
@@ -127,8 +126,7 @@ def loop_capture_statistics(
     engines=ENGINES,
 ) -> dict:
     """The trained team's capture score per epoch (iterations with the prey immobilized) on eval=local, the
-    host
-    loop and the device loop: the same epochs (starts, noise) on all three, lab's task."""
+    host loop and the device loop: the same epochs (starts, noise) on all three, lab's task."""
     task = get_task(
         "pursuit",
         team_type=2,

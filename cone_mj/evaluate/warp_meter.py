@@ -1,10 +1,10 @@
 """Counting and timing what the host does around Warp: kernel launches, graph launches and host<->device
 copies.
 
-`with HostMeter() as m:` patches warp.launch, launch_tiled, capture_launch, copy (counted as a host copy
-only between two devices) and wp.array's assign and numpy for its duration (every caller, MuJoCo Warp's
-included), so a benchmark or a test reads how many of each
-a rollout made and how long the host spent inside them; everything else is the host's own Python.
+`with HostMeter() as m:` patches warp.launch, launch_tiled, capture_launch, copy (counted as a host copy only
+between two devices) and wp.array's assign and numpy for its duration (every caller, MuJoCo Warp's included),
+so a benchmark or a test reads how many of each a rollout made and how long the host spent inside them;
+everything else is the host's own Python.
 """
 
 from __future__ import annotations

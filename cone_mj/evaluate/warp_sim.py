@@ -110,8 +110,8 @@ class WarpSim:
             self._m = mjw.put_model(model)
             self._m.opt.warn_overflow = 0  # no kernel prints: check_overflow reads the flags after a rollout
             # C MuJoCo's solver tolerance, not Warp's float32 floor of 1e-6: at 1e-6 a robot turning tightly
-            # on
-            # wheels drifts 2.6e-6 m an iteration from C MuJoCo; at 1e-8 Newton takes the same 1-4 iterations
+            # on wheels drifts 2.6e-6 m an iteration from C MuJoCo; at 1e-8 Newton takes the same 1-4
+            # iterations
             self._m.opt.tolerance.fill_(float(model.opt.tolerance))
             # stable contact order, canonical constraint rows, invariant atomics: the same seed gives the same
             # run

@@ -21,8 +21,7 @@ from cone_mj.evo.trainer import TrainResult, run, train
 
 def __getattr__(name: str):
     """METHOD_NAMES and ALGORITHMS (name -> class, no variants), read from the registry when first asked for,
-    so
-    importing the package loads no other package's entry points."""
+    so importing the package loads no other package's entry points."""
     if name == "METHOD_NAMES":
         return method_names()
     if name == "ALGORITHMS":

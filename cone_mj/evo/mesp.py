@@ -39,8 +39,7 @@ class MESPParams(EvoParams):
 
     def population_for(self, scale: float = 1.0) -> int:
         """Genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8; Table
-        3's
-        100 per population would give MESP half of CONE's evaluations)."""
+        3's 100 per population would give MESP half of CONE's evaluations)."""
         return self._per_trials(self.budget(scale) / self.n_predators)
 
 

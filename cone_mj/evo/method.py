@@ -128,8 +128,8 @@ class Method:
         return EvalRequest("validation", self.state.generation, teams, seeds)
 
     def tell_validation(self, result) -> None:
-        """The candidate's validation result: its mean team fitness is the score the run's best team is
-        chosen by."""
+        """The candidate's validation result: its mean team fitness is the score the run's best team is chosen
+        by."""
         if self._generation.summary is None:
             raise RuntimeError("tell_validation() without a validation_request()")
         self._generation.count_validation(result)

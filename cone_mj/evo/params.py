@@ -53,8 +53,7 @@ class EvoParams:
     hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
     neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
     # evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1; ESP uses
-    # ~10);
-    # counted in the budget: the default population sizes shrink by this factor
+    # ~10); counted in the budget: the default population sizes shrink by this factor
     trials: int = 1
     # beyond the paper (which leaves it open): every generation the method's fittest team is scored as a team
     # on this many fixed validation lifetimes, and the run's best team is the candidate with the best score,

@@ -1,8 +1,7 @@
 """The method registry, the only list of method names: every `Method` subclass with a `name` in cone_mj.evo,
-then
-those of the installed packages' `cone_mj.methods` entry points, each with its `variants` (CONE-1..4: CONE
-with
-fixed parameters). A new method is its module (and an entry point, outside cone_mj); docs/extending.md."""
+then those of the installed packages' `cone_mj.methods` entry points, each with its `variants` (CONE-1..4:
+CONE with fixed parameters). A new method is its module (and an entry point, outside cone_mj);
+docs/extending.md."""
 
 from __future__ import annotations
 

@@ -34,8 +34,7 @@ def plan_job(config) -> Plan:
 @dataclass
 class Ticket:
     """What the callback hands a job: its Plan (None: plan it now), the sweep directory it reserved and the
-    parents
-    it created, all removed again when no run starts in them."""
+    parents it created, all removed again when no run starts in them."""
 
     plan: Plan | None = None
     sweep: Path | None = None
@@ -55,10 +54,8 @@ class Ticket:
 
 class Job:
     """The task function (a callable, so the callback can hand it the job's Ticket); returns the run's best
-    fitness
-    (for sweepers). In a sweep, a job whose directory holds a run continues it (the callback admits only a
-    fresh
-    sweep directory or the same sweep again) or, when complete, is skipped."""
+    fitness (for sweepers). In a sweep, a job whose directory holds a run continues it (the callback admits
+    only a fresh sweep directory or the same sweep again) or, when complete, is skipped."""
 
     def __init__(self) -> None:
         self.ticket: Ticket | None = None
@@ -114,8 +111,7 @@ class Job:
 
 def _stopped(e: KeyboardInterrupt, run_dir: Path, hc, ticket: Ticket) -> int:
     """Print how an interrupted job continues (its sweep, or its run) and return the exit code; a run that
-    wrote
-    nothing yet leaves no directory."""
+    wrote nothing yet leaves no directory."""
     if str(hc.mode) == "RunMode.MULTIRUN":
         line = stopping.continue_line(e, hc.sweep.dir)
     elif rundir.holds_run(run_dir):

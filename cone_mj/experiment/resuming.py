@@ -1,6 +1,5 @@
 """`resume=`: the path as any shell gives it, the overrides allowed beside it, the version check, and the run
-itself
-(its stop prints the one command that continues it, pasteable as printed)."""
+itself (its stop prints the one command that continues it, pasteable as printed)."""
 
 from __future__ import annotations
 
@@ -21,8 +20,7 @@ ALLOW_VERSIONS = "allow_version_change"
 
 def path_of(value: str) -> Path:
     """The directory `resume=<value>` names: the value as the shell gave it (spaces, quotes, non-ASCII), or,
-    when no
-    such path exists and it is quoted as in Hydra's grammar ('...' or "..."), the quoted path."""
+    when no such path exists and it is quoted as in Hydra's grammar ('...' or "..."), the quoted path."""
     if not value.strip():
         raise UsageError("resume='' is not allowed: give the run directory to continue, resume=runs/<dir>")
     if not Path(value).exists() and len(value) >= 2 and value[0] == value[-1] and value[0] in "'\"":

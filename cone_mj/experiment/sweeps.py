@@ -1,8 +1,6 @@
 """A sweep's jobs as the basic sweeper runs them, and continuing a sweep in its directory: the same sweep run
-again
-into its hydra.sweep.dir skips its complete jobs and resumes its partial one; `cone-mj resume=<sweep dir>` is
-that
-command (multirun.yaml holds the sweep's overrides)."""
+again into its hydra.sweep.dir skips its complete jobs and resumes its partial one; `cone-mj resume=<sweep
+dir>` is that command (multirun.yaml holds the sweep's overrides)."""
 
 from __future__ import annotations
 
@@ -28,8 +26,7 @@ def _key(override: str) -> str:
 
 def job_overrides(config) -> list[str]:
     """The sweep as the sweeper sees it: hydra.sweeper.params (e.g. an experiment preset's axes), each
-    replaced
-    by the command line's override of the same key, then the command line's others."""
+    replaced by the command line's override of the same key, then the command line's others."""
     given = [str(o) for o in config.hydra.overrides.task]
     keys = {_key(o) for o in given}
     params = config.hydra.sweeper.get("params") or {}
@@ -117,8 +114,7 @@ def hydra_quote(value) -> str:
 
 def continue_argv(sweep_dir: str | Path, others: list[str]) -> list[str]:
     """The command line (without the program) that continues the sweep in `sweep_dir`: its own overrides,
-    those of
-    `others` (workers=, eval=, render=, logger=) replacing theirs, into the same directory."""
+    those of `others` (workers=, eval=, render=, logger=) replacing theirs, into the same directory."""
     config = saved(sweep_dir)
     bad = [o for o in others if _key(o).split(".")[0] not in FREE_KEYS]
     if bad:

@@ -15,8 +15,7 @@ from cone_mj.rundir.files import BEST_TEAM, atomic_write
 
 def write_best_team(run_dir: Path, setup, method) -> None:
     """Write the method's run-best team so far (fitness NaN while there is none) with the run's method, task
-    and
-    seed (`setup`: its Setup or Plan), whole or not at all."""
+    and seed (`setup`: its Setup or Plan), whole or not at all."""
     st, p = method.state, method.params
     buf = io.BytesIO()
     np.savez(
@@ -40,8 +39,7 @@ _HEADERS = {(1, 0): np.lib.format.read_array_header_1_0, (2, 0): np.lib.format.r
 
 def _check_members(path: Path) -> None:
     """ValueError unless the archive holds every field as a .npy array of plain numbers: no pickled objects
-    (which
-    cone_mj never writes and never loads) and nothing numpy would fall back to unpickling."""
+    (which cone_mj never writes and never loads) and nothing numpy would fall back to unpickling."""
     with zipfile.ZipFile(path) as zf:
         names = set(zf.namelist())
         lack = [k for k in _FIELDS if f"{k}.npy" not in names]
@@ -62,9 +60,9 @@ def _check_members(path: Path) -> None:
 
 def read_best_team(run_dir: Path) -> tuple[np.ndarray, float, int]:
     """(team, fitness, generation) of a run's best_team.npz; OSError when it cannot be read, ValueError (one
-    line
-    saying what is wrong, without the file's name) when it is not a best team: empty, not an .npz archive, cut
-    short, lacking a field, or holding anything but numbers there. Nothing in it is ever unpickled."""
+    line saying what is wrong, without the file's name) when it is not a best team: empty, not an .npz
+    archive, cut short, lacking a field, or holding anything but numbers there. Nothing in it is ever
+    unpickled."""
     path = Path(run_dir) / BEST_TEAM
     with open(path, "rb") as f:
         head = f.read(4)

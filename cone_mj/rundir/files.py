@@ -1,6 +1,5 @@
 """A run directory as such: the names of its files, writing them whole or not at all, reserving a fresh one
-and
-removing one Hydra made for a run that never started (its lock: `rundir.lock`)."""
+and removing one Hydra made for a run that never started (its lock: `rundir.lock`)."""
 
 from __future__ import annotations
 
@@ -81,8 +80,7 @@ def _unused(path: Path) -> bool:
 
 def release_unused() -> list[Path]:
     """Remove the directories this process reserved that no run has used (a sweeper or launcher failed after
-    the
-    sweep directory was reserved), with the parents made for them; return those removed."""
+    the sweep directory was reserved), with the parents made for them; return those removed."""
     removed = []
     while _RESERVED:
         path, parents = _RESERVED.pop()
@@ -129,11 +127,9 @@ def holds_run(path: str | Path) -> bool:
 
 def atomic_write(target: str | Path, data: bytes, *, exclusive: bool = False) -> None:
     """Write `data` to `target` whole or not at all: a temporary file in the same directory, flushed and
-    fsynced,
-    then renamed over the target (os.replace), so a full disk or a kill leaves the previous file (or none),
-    never
-    part of one. Every file the runner writes into a run directory goes through here; `exclusive` refuses
-    (FileExistsError) to replace an existing target."""
+    fsynced, then renamed over the target (os.replace), so a full disk or a kill leaves the previous file (or
+    none), never part of one. Every file the runner writes into a run directory goes through here; `exclusive`
+    refuses (FileExistsError) to replace an existing target."""
     target = Path(target)
     if exclusive and target.exists():
         raise FileExistsError(errno.EEXIST, "a run never replaces this file", str(target))

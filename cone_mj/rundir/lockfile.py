@@ -1,9 +1,7 @@
 """A run directory's lock (flock on its `.lock`): one process runs a directory; the kernel frees it when that
-process
-dies. A process holds a directory's lock once however often it takes it (the callback claims a new run
-directory
-before Hydra writes into it; the runner takes it again), so only the holder ever writes or removes anything
-there."""
+process dies. A process holds a directory's lock once however often it takes it (the callback claims a new run
+directory before Hydra writes into it; the runner takes it again), so only the holder ever writes or removes
+anything there."""
 
 from __future__ import annotations
 
@@ -25,8 +23,7 @@ class Busy(RuntimeError):
 
 def acquire(run_dir: str | Path) -> None:
     """Take the run directory's lock for this process (again, when it holds it already); Busy at once when
-    another
-    process holds it."""
+    another process holds it."""
     key = os.path.realpath(run_dir)
     if key in _HELD:
         _HELD[key][1] += 1

@@ -1,6 +1,5 @@
 """Progress off a terminal (issue 36): no bar, but a plain line per generation in the run's log (at most one
-every
-LOG_SECONDS, the first and last always) with the generation, best fitness and ETA; on a terminal the bar
+every LOG_SECONDS, the first and last always) with the generation, best fitness and ETA; on a terminal the bar
 only."""
 
 import io

@@ -1,7 +1,6 @@
 """core/seeds.py, the one home of the random streams, gives the numbers their earlier homes gave
-(evo/seeds.py,
-world/world.py, rundir/heldout.py, analysis/baselines.py, prey_evolution.py): pinned here, taken before the
-move."""
+(evo/seeds.py, world/world.py, rundir/heldout.py, analysis/baselines.py, prey_evolution.py): pinned here,
+taken before the move."""
 
 import numpy as np
 

@@ -1,6 +1,5 @@
 """The faces under the RL libraries users pair them with: gymnasium's RecordEpisodeStatistics over make_vec
-and
-CleanRL's logging idiom, SuperSuit's wrappers and vector conversion, and gymnasium.make after pip install
+and CleanRL's logging idiom, SuperSuit's wrappers and vector conversion, and gymnasium.make after pip install
 alone."""
 
 import subprocess
@@ -25,9 +24,8 @@ PURSUIT = dict(team_type=2, arena_side=1.0, iterations=5, prey="braitenberg")
 
 def cleanrl_episodes(envs, steps=STEPS):
     """CleanRL's loop (ppo.py, gymnasium 1.x): log infos["episode"]["r"][i] and ["l"][i] where
-    infos["_episode"];
-    returns what it logged and the (env, return, length) of every episode counted by hand (NEXT_STEP: the step
-    after an end is the reset step, reward 0, not counted)."""
+    infos["_episode"]; returns what it logged and the (env, return, length) of every episode counted by hand
+    (NEXT_STEP: the step after an end is the reset step, reward 0, not counted)."""
     rng = np.random.default_rng(5)
     envs.reset(seed=7)
     logged, counted = [], []
@@ -97,10 +95,8 @@ def _rows(obs: dict) -> np.ndarray:
 
 def test_supersuit_wrappers_and_vector_conversion():
     """flatten_v0, dtype_v0 and frame_stack_v1 on the default Box observations, then
-    pettingzoo_env_to_vec_env_v1
-    and concat_vec_envs_v1, across episodes: each agent's newest frame is the plain env's observation as
-    float32,
-    the older frames the steps before (zeros at reset)."""
+    pettingzoo_env_to_vec_env_v1 and concat_vec_envs_v1, across episodes: each agent's newest frame is the
+    plain env's observation as float32, the older frames the steps before (zeros at reset)."""
     ss = pytest.importorskip("supersuit")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -139,8 +135,7 @@ def test_supersuit_wrappers_and_vector_conversion():
 
 def test_supersuit_black_death_within_an_episode():
     """black_death_v3 takes the Box observations. (SuperSuit 3.11 ends its episode only when every agent is
-    both
-    terminated and truncated, so past our episode's end its next step reaches the env with no live agent:
+    both terminated and truncated, so past our episode's end its next step reaches the env with no live agent:
     ResetNeeded. Our agents all end together, so black death has nothing to do here.)"""
     ss = pytest.importorskip("supersuit")
     env, ref = ss.black_death_v3(_parallel()), _parallel()
@@ -230,8 +225,7 @@ def test_the_installed_ids_are_cone_mj_env_gyms(monkeypatch):
 
 def test_a_wheel_install_registers_on_import_gymnasium(tmp_path):
     """The built wheel alone (installed into a directory whose .pth lines run, as site-packages'):
-    gymnasium.make
-    finds the ids with only `import gymnasium`, and makes the wheel's cone_mj."""
+    gymnasium.make finds the ids with only `import gymnasium`, and makes the wheel's cone_mj."""
     import sysconfig
 
     root = Path(__file__).resolve().parents[2]

@@ -1,6 +1,6 @@
 """RayEvaluationPool on a local Ray: an actor killed mid-batch costs one line and its teams are evaluated
-again on the
-actors left (the same results); the last actor killed fails the batch in one line naming its node."""
+again on the actors left (the same results); the last actor killed fails the batch in one line naming its
+node."""
 
 import threading
 import time

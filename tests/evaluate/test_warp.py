@@ -1,9 +1,8 @@
 """eval=warp on Warp's CPU device agrees with C MuJoCo (SPEC §11), at small sizes: the benchmark is
 benchmarks/warp_agreement.py (100 epochs, 64 teams).
 
-Marker gpu: skipped unless CONE_MJ_WARP_TESTS=1 (tests/conftest.py). MuJoCo Warp compiles its kernels on
-first use (minutes on a cold cache, WARP_CACHE_PATH), and its CPU device is slow (about 1 ms a
-world-iteration).
+Marker gpu: skipped unless CONE_MJ_WARP_TESTS=1 (tests/conftest.py). MuJoCo Warp compiles its kernels on first
+use (minutes on a cold cache, WARP_CACHE_PATH), and its CPU device is slow (about 1 ms a world-iteration).
 """
 
 import importlib.util
@@ -66,8 +65,7 @@ def test_scripted_captures_are_decided_as_on_the_cpu(physics, physics_agree):
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_heuristic_predators_capture_on_warp_as_on_the_cpu(physics, evaluation_agree):
     # A handful of epochs resolves only gross errors: an epoch scores 0 or about 200 iterations immobilized,
-    # and
-    # at 4 epochs two paired standard errors are 14-175 % of the mean (benchmarks/results/warp_agreement_
+    # and at 4 epochs two paired standard errors are 14-175 % of the mean (benchmarks/results/warp_agreement_
     # cpu_device.json). SPEC §11's 15 % is the benchmark's, at 100 epochs of each of team types 1, 2 and 7.
     stats = [evaluation_agree.capture_statistics(t, physics, epochs=4, iterations=300) for t in (2, 7)]
     cpu, warp = sum(s["cpu_mean"] for s in stats), sum(s["warp_mean"] for s in stats)

@@ -1,7 +1,6 @@
 """The device loop's kernels (cone_mj/evaluate/warp_kernels) against the host code eval=local runs, on the
-same
-inputs: random states and the edge cases. float32 kernels, float64 host: equal within 1e-5, decisions equal
-away from their thresholds. Marker gpu: Warp's CPU device (CONE_MJ_WARP_TESTS=1)."""
+same inputs: random states and the edge cases. float32 kernels, float64 host: equal within 1e-5, decisions
+equal away from their thresholds. Marker gpu: Warp's CPU device (CONE_MJ_WARP_TESTS=1)."""
 
 import importlib.util
 import types
@@ -41,8 +40,7 @@ def loop_for(task, prey):
 
 def random_state(world, rng, n=B, spread=0.35, tilt=0.05):
     """qpos and sensordata of n worlds: robots within `spread` m of each other, IR distances hit, missed and
-    at the
-    range's edge, shell distances either side of 0."""
+    at the range's edge, shell distances either side of 0."""
     qpos = np.tile(world.model.qpos0, (n, 1))
     R = world.cfg.n_robots
     poses = np.concatenate(

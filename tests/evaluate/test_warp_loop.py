@@ -38,9 +38,8 @@ def test_random_teams_rank_on_the_device_loop_as_on_eval_local_and_the_host_loop
 
 def test_a_trained_team_captures_on_the_device_loop_as_on_eval_local(agree):
     # 16 epochs resolve only gross errors (an epoch scores 0 or about 100-250): a broken capture rule or
-    # fitness
-    # scores 0 everywhere. SPEC §11's 15 % is the benchmark's (benchmarks/warp_agreement.py --loop, 100
-    # epochs).
+    # fitness scores 0 everywhere. SPEC §11's 15 % is the benchmark's (benchmarks/warp_agreement.py --loop,
+    # 100 epochs).
     try:
         r = agree.loop_capture_statistics("planar", epochs=16, engines=("local", "device_loop"))
     except FileNotFoundError:

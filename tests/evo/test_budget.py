@@ -1,6 +1,5 @@
 """Every method spends the same evaluations per generation (Sect. 3.8), within 2 %, and `trials` evaluates
-each
-genotype that many times with fresh partners, counted in the budget."""
+each genotype that many times with fresh partners, counted in the budget."""
 
 import numpy as np
 import pytest

@@ -1,10 +1,7 @@
 """A method from outside cone_mj: docs/extending.md's example package, written into tmp_path with a dist-info
-that
-declares its `cone_mj.methods` entry point, is a method like the built-ins with 0 edits in cone_mj or its
-tests:
-the registry suite passes for it, `cone-mj method=random-search` runs, --help and the errors list it. Broken
-entry
-points are one line each."""
+that declares its `cone_mj.methods` entry point, is a method like the built-ins with 0 edits in cone_mj or its
+tests: the registry suite passes for it, `cone-mj method=random-search` runs, --help and the errors list it.
+Broken entry points are one line each."""
 
 from __future__ import annotations
 

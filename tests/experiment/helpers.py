@@ -16,8 +16,7 @@ from cone_mj.rundir.metrics import WALL_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
 # the cheapest real runs: CONE, team type 2, smoke protocol (24 genotypes per population, 50-iteration
-# epochs),
-# without the figures of the run's end (test_render_outputs.py tests those)
+# epochs), without the figures of the run's end (test_render_outputs.py tests those)
 SMOKE = ["protocol=smoke", "workers=0", "render=false"]
 
 

@@ -274,9 +274,8 @@ def test_the_largest_seed_runs_and_resumes(tmp_path, monkeypatch, capsys):
 
 def test_compose_from_several_threads_at_once_succeeds_in_each():
     """Hydra's GlobalHydra is one per process: two campaign queues in one process (threads) composed at once
-    and one
-    failed with 'GlobalHydra is already initialized' (CI, stop 33). compose holds a lock, so each thread gets
-    its config."""
+    and one failed with 'GlobalHydra is already initialized' (CI, stop 33). compose holds a lock, so each
+    thread gets its config."""
     import threading
 
     from cone_mj.experiment.cli import compose

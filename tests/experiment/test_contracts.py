@@ -118,8 +118,7 @@ def test_a_hand_edited_checkpoint_is_refused(finished_run, capsys, edit):
 
 class _FullDisk:
     """open() that fails with ENOSPC on the n-th binary write (of a file whose name holds `only`, if given)
-    after
-    writing half, like a disk filling up."""
+    after writing half, like a disk filling up."""
 
     def __init__(self, n: int, only: str = ""):
         self.n, self.calls, self.only = n, 0, only
@@ -233,8 +232,7 @@ def test_a_run_records_its_versions_and_a_resume_under_other_physics_is_refused_
 
 def test_a_run_records_its_cpu_and_numpy_kernels_and_a_resume_on_other_kernels_warns(finished_run, capsys):
     """numpy picks SIMD kernels by CPU and some reach results (docs/reproducibility.md): versions.json names
-    the
-    CPU and numpy's dispatch groups, a resume where numpy dispatches others warns (not refused: the same
+    the CPU and numpy's dispatch groups, a resume where numpy dispatches others warns (not refused: the same
     versions), and the report flags runs made on other kernels."""
     import json
 

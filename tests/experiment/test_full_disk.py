@@ -1,7 +1,6 @@
 """A disk that is full before the first generation (issue 20): 20 KB free left a 0-byte config.yaml whose
-printed
-resume= then failed, 8 KB a Hydra traceback and a truncated .hydra/hydra.yaml. Now: one line, exit 1, and no
-run directory, since nothing of the run could be kept."""
+printed resume= then failed, 8 KB a Hydra traceback and a truncated .hydra/hydra.yaml. Now: one line, exit 1,
+and no run directory, since nothing of the run could be kept."""
 
 import errno
 

@@ -1,6 +1,5 @@
 """Hydra's own mechanisms work: a sweeper plugin (optuna), --config-dir groups, and a bad value still gives
-one
-line and no run directory."""
+one line and no run directory."""
 
 import pytest
 

@@ -267,8 +267,7 @@ def test_logger_csv_is_the_run_directory_alone(tmp_path):
 
 def test_wandb_offline_for_real(tmp_path, monkeypatch):
     """The installed wandb, offline: the run's files under <run>/wandb/ with the id of loggers.json, and
-    resume=
-    opens the same id again (W&B's offline files have no Python reader: the stand-in above checks the
+    resume= opens the same id again (W&B's offline files have no Python reader: the stand-in above checks the
     steps)."""
     pytest.importorskip("wandb")
     import json

@@ -1,6 +1,5 @@
 """A job is planned once, by the callback before Hydra writes its directory, and runs that Plan; a refused job
-is
-one line, exit code 2 and no run directory with the basic and the joblib launcher (optuna's:
+is one line, exit code 2 and no run directory with the basic and the joblib launcher (optuna's:
 test_hydra_plugins.py); a task family with its own selector runs."""
 
 import pytest
@@ -70,10 +69,9 @@ def test_a_refused_sweep_job_is_one_line_and_leaves_nothing(tmp_path, monkeypatc
 
 def test_a_task_family_sharing_a_builtin_selector_runs_with_its_default(tmp_path, monkeypatch, capsys):
     """A family added after the schema was built that selects by team_type (a key the schema has) reaches the
-    planner
-    and runs with its default; its task/<name> default is the one the schema stores in Hydra's ConfigStore. (A
-    family
-    with a selector of its own comes by entry point, before the schema: tests/tasks/test_outside_task.py.)"""
+    planner and runs with its default; its task/<name> default is the one the schema stores in Hydra's
+    ConfigStore. (A family with a selector of its own comes by entry point, before the schema:
+    tests/tasks/test_outside_task.py.)"""
     toy = TaskFamily("toy", "team_type", (1, 2), 1, lambda team_type, **o: pursuit(2, **o))
     monkeypatch.setattr(registry, "TASKS", {**registry.TASKS, "toy": toy})
     monkeypatch.setitem(

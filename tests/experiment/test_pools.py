@@ -1,6 +1,5 @@
 """The evaluation pools are one table (experiment/pool_choice.py): the eval group lists it, the planner checks
-each
-pool's keys and the worker count from it, the runner builds from it."""
+each pool's keys and the worker count from it, the runner builds from it."""
 
 import pytest
 

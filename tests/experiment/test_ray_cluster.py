@@ -1,12 +1,8 @@
 """eval=ray on a two-node Ray cluster on this machine (ray.cluster_utils.Cluster: a head and a worker node,
-one CPU
-each, one actor on each): the run of eval=local bit for bit, and again when the worker node is killed in the
-middle
-of a generation (its actor's teams are evaluated again on the head's actor; one warning line names the node);
-a
-head killed mid-run ends it in one line, and resume= then finishes it as eval=local's run. The tests run in
-order
-(one cluster: 2 nodes, then the head alone, then none)."""
+one CPU each, one actor on each): the run of eval=local bit for bit, and again when the worker node is killed
+in the middle of a generation (its actor's teams are evaluated again on the head's actor; one warning line
+names the node); a head killed mid-run ends it in one line, and resume= then finishes it as eval=local's run.
+The tests run in order (one cluster: 2 nodes, then the head alone, then none)."""
 
 from __future__ import annotations
 
@@ -94,9 +90,8 @@ def test_a_node_killed_mid_generation_changes_nothing(cluster, local, tmp_path, 
 
 def test_a_head_that_goes_away_is_one_line_and_resume_finishes_the_run(cluster, local, tmp_path):
     """The head node (its GCS) is removed in generation 1 under a `cone-mj` process: exit 1 with one line
-    within
-    seconds (not Ray's own a minute later), generation 0 kept, and resume= on eval=local ends as eval=local
-    did."""
+    within seconds (not Ray's own a minute later), generation 0 kept, and resume= on eval=local ends as
+    eval=local did."""
     from .helpers import cli_process
 
     c, _ = cluster  # the worker node went in the test above: the head's one CPU is left

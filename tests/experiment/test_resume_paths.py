@@ -1,6 +1,5 @@
 """`resume=` takes any path a shell gives (spaces, quotes, non-ASCII, `$`), and the "continue with:" line a
-stopped
-run or sweep prints is pasteable as printed: each is run here through bash (issue 36 case 4)."""
+stopped run or sweep prints is pasteable as printed: each is run here through bash (issue 36 case 4)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,5 @@
 """SIGTERM (`kill`, a scheduler's stop) says what Ctrl-C says: the run stops, prints its resume= line and
-exits
-128 + 15 (issue 20: it used to exit 143 with no message)."""
+exits 128 + 15 (issue 20: it used to exit 143 with no message)."""
 
 import os
 import signal

@@ -1,10 +1,8 @@
 """A sweep interrupted in any job, or between two, continues with the one command its last line names
 (`cone-mj resume=<sweep dir>`): complete jobs are skipped, the partial one resumed, the rest run, and every
-job
-ends equal to an uninterrupted sweep's (issue 36 case 3). Running the same sweep into its directory again is
-the
-same; another sweep there is refused in one line. A continued sweep runs in a child process (Hydra reads one
-command line per process), so its output is captured at the file descriptors (capfd)."""
+job ends equal to an uninterrupted sweep's (issue 36 case 3). Running the same sweep into its directory again
+is the same; another sweep there is refused in one line. A continued sweep runs in a child process (Hydra
+reads one command line per process), so its output is captured at the file descriptors (capfd)."""
 
 from __future__ import annotations
 

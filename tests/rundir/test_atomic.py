@@ -1,8 +1,6 @@
 """Every file the runner writes into a run directory is written whole or not at all (files.atomic_write): a
-disk
-that fills up halfway through a write leaves the previous file intact (or none: never a 0-byte config.yaml)
-and
-no temporary file."""
+disk that fills up halfway through a write leaves the previous file intact (or none: never a 0-byte
+config.yaml) and no temporary file."""
 
 import errno
 import json

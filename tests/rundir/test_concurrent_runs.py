@@ -1,6 +1,5 @@
 """Fresh runs racing into one new hydra.run.dir: exactly one runs, the others exit with one line and touch
-nothing
-of it (issue 36 case 2: the loser's cleanup removed the holder's directory)."""
+nothing of it (issue 36 case 2: the loser's cleanup removed the holder's directory)."""
 
 from __future__ import annotations
 

@@ -27,8 +27,7 @@ RESULT_KEYS = ("best_fitness", "best_generation", "test", "evaluations", "genera
 
 class Points:
     """Counts the calls of os.fsync, os.replace and the trainer's evaluations; sends `sig` to this process at
-    call
-    `at` (before it when `after` is false, else right after it), once."""
+    call `at` (before it when `after` is false, else right after it), once."""
 
     def __init__(self, monkeypatch, at: int | None = None, after: bool = False, sig: int = signal.SIGINT):
         self.at, self.after, self.sig, self.calls, self.fired = at, after, sig, [], False
@@ -123,9 +122,8 @@ def _continued(start: list[str], err: str, sig: int, run_dir) -> list[str]:
 
 def _interrupt_then_continue(run_dir, first: tuple, capsys, monkeypatch, then=()) -> int:
     """Run ARGS into run_dir, interrupted at `first` ((call, after, signal)), then the command its last line
-    names,
-    interrupted at each of `then` (counted from that command's start) in turn, then once more to its end; the
-    number of interrupts."""
+    names, interrupted at each of `then` (counted from that command's start) in turn, then once more to its
+    end; the number of interrupts."""
     start = [*ARGS, f"hydra.run.dir={run_dir}"]
     command, fired, finished, todo = start, 0, False, [first, *then]
     while todo:
@@ -152,8 +150,7 @@ CHAINS, PER_CHAIN = 10, 6  # 60 interrupts
 
 def _chain(c: int) -> tuple[tuple[int, bool, int], list[tuple[int, bool, int]]]:
     """Chain c: the fresh run interrupted at one of CHAINS points spread over all of its 2 x N_POINTS, then
-    each
-    printed command at another point, SIGINT and SIGTERM in turn."""
+    each printed command at another point, SIGINT and SIGTERM in turn."""
     p = round(c * (2 * N_POINTS - 1) / (CHAINS - 1))
     signals = (signal.SIGINT, signal.SIGTERM)
     then = [

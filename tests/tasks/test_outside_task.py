@@ -1,9 +1,7 @@
 """A task family from outside cone_mj: docs/extending.md's example package, written into tmp_path with a
-dist-info
-that declares its `cone_mj.tasks` entry point, is a task like the built-ins with 0 edits in cone_mj: the
-registry
-lists it, get_task, EvaluatorFactory and cone_mj.load build it, and it runs from the command line with its own
-selector. Broken entry points are one line each."""
+dist-info that declares its `cone_mj.tasks` entry point, is a task like the built-ins with 0 edits in cone_mj:
+the registry lists it, get_task, EvaluatorFactory and cone_mj.load build it, and it runs from the command line
+with its own selector. Broken entry points are one line each."""
 
 from __future__ import annotations
 

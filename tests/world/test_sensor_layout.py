@@ -1,6 +1,5 @@
 """core/sensor_layout.py owns the sensors: the MJCF IR sites, the counts and the nets' sizes follow its
-angles,
-and a layout the shipped evolved prey cannot read is refused in one line."""
+angles, and a layout the shipped evolved prey cannot read is refused in one line."""
 
 import json
 import subprocess

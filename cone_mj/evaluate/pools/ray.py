@@ -96,8 +96,7 @@ class RayEvaluationPool(Closing):
             if address is None:
                 cpus = default_workers() if n_workers is None else int(n_workers)
                 # "local": a new Ray of our own, even if another is running on this machine (ray.init() alone
-                # would
-                # join the latest one `ray start` left, and refuse num_cpus there)
+                # would join the latest one `ray start` left, and refuse num_cpus there)
                 ray.init(address="local", num_cpus=cpus, runtime_env=env, **quiet)
             else:
                 reach(address, connect_timeout)  # ray.init would retry an unreachable address for minutes
@@ -181,8 +180,7 @@ class RayEvaluationPool(Closing):
 
     def _node_lost(self, a: int, c: int, bounds, context, error) -> bool:
         """An actor that died (its node lost, or its process killed): True, after one line, when others are
-        left
-        to evaluate its chunk again; False (the batch fails, naming the node) when it was the last."""
+        left to evaluate its chunk again; False (the batch fails, naming the node) when it was the last."""
         if not isinstance(error, self._ray.exceptions.RayActorError):
             return False
         self._check_head(c, bounds, context)
@@ -203,8 +201,7 @@ class RayEvaluationPool(Closing):
 
     def _check_head(self, c: int, bounds, context) -> None:
         """Stop the batch in one line when the cluster's head (its GCS) no longer answers: Ray itself would
-        end
-        this process a minute later (gcs_rpc_server_reconnect_timeout_s) with a line of its own."""
+        end this process a minute later (gcs_rpc_server_reconnect_timeout_s) with a line of its own."""
         try:
             gcs = self._ray.get_runtime_context().gcs_address
         except Exception:  # Ray Client: no GCS address to probe

@@ -24,10 +24,8 @@ def _host_port(address: str) -> tuple[str, int] | None:
 
 def reach(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
     """Raise a one-line RuntimeError unless a Ray cluster (its GCS, or a Ray client server) answers at
-    `address`
-    within `timeout` seconds. `local` needs nothing; `auto` is first resolved as ray.init resolves it
-    (RAY_ADDRESS,
-    then the last `ray start` on this machine)."""
+    `address` within `timeout` seconds. `local` needs nothing; `auto` is first resolved as ray.init resolves
+    it (RAY_ADDRESS, then the last `ray start` on this machine)."""
     if address == "local":
         return
     where = address

@@ -1,7 +1,6 @@
 """What every evaluation pool shares: how many worker processes a machine allows and with which BLAS threads,
 how a batch is cut into chunks (alike in every pool, so results do not depend on the pool), the stats record
-of
-a batch, and closing a pool as a context manager."""
+of a batch, and closing a pool as a context manager."""
 
 from __future__ import annotations
 

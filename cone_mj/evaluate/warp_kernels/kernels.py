@@ -1,6 +1,5 @@
 """The device loop's kernels: act (readings, nets, prey, labels, wheel commands), score (captures, fitness,
-idle),
-advance (the iteration counter) and gather (one row of results per world, downloaded once per batch).
+idle), advance (the iteration counter) and gather (one row of results per world, downloaded once per batch).
 
 Every kernel reads and writes device arrays only, so an iteration launches
 them with no host copy, and on CUDA one graph replays it.

@@ -1,6 +1,6 @@
 """The loggers of one run: started after config.yaml is written, fed each generation after its metrics row,
-given
-the summary at the end; a logger that is missing, unreachable or raises is one warning line and is dropped."""
+given the summary at the end; a logger that is missing, unreachable or raises is one warning line and is
+dropped."""
 
 from __future__ import annotations
 
@@ -171,8 +171,7 @@ def _open(name: str, settings: dict, ctx: Context, saved: dict):
 
 def start(config: dict, run_dir: Path, resume: bool = False) -> Loggers:
     """The loggers `config['logger']` names, each continuing its logged run of `run_dir` when resuming (the
-    ids
-    of loggers.json) and holding every metrics.csv row so far."""
+    ids of loggers.json) and holding every metrics.csv row so far."""
     settings = config.get("logger") or {}
     names = enabled(settings)
     if not names:

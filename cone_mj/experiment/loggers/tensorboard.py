@@ -1,7 +1,6 @@
 """logger=tensorboard: event files in <run>/tensorboard/ written with tensorboard's own writer (no
-TensorFlow):
-the config as hparams and text, every numeric metrics.csv cell as a scalar per generation, the test at the
-end."""
+TensorFlow): the config as hparams and text, every numeric metrics.csv cell as a scalar per generation, the
+test at the end."""
 
 from __future__ import annotations
 
