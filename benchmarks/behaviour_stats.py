@@ -91,10 +91,11 @@ def label_sequences(ev: Evaluator, teams: np.ndarray, seed: int, labellers: dict
     out = ev.rollout(PredatorNet(teams[team_idx]), seeds, epoch_idx, trace=True)
     cmd, light = out.trace["command"][:, :, : ev.n_predators], out.trace["light"]
     assert len(cmd) == ev.task.iterations, "pursuit epochs run their full length"
+    # (T, E * n_teams, n_pred)
     labels = {
         name: np.stack([lab.classify(c, li) for c, li in zip(cmd, light, strict=True)])
         for name, lab in labellers.items()
-    }  # (T, E * n_teams, n_pred)
+    }
     shape = (len(cmd), n_ep, n_teams, ev.n_predators)
     return {k: np.moveaxis(v.reshape(shape), 0, 1) for k, v in labels.items()}, out.capture.reshape(
         n_ep, n_teams

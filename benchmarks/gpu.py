@@ -43,9 +43,8 @@ from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.tasks import get_task
 from cone_mj.world.config import PHYSICS
 
-PAPER_WORLD_ITERATIONS = (
-    500 * 602 * 10 * 1000
-)  # generations x evaluations x epochs x iterations (CONE, team type 2)
+# generations x evaluations x epochs x iterations (CONE, team type 2)
+PAPER_WORLD_ITERATIONS = 500 * 602 * 10 * 1000
 GPU_NWORLD = [256, 512, 1024, 2048, 4096, 8192, 16384]
 CPU_DEVICE_NWORLD = [16, 64, 256]  # Warp's CPU device: about 1 ms a world-iteration, so tiny sizes
 
@@ -79,9 +78,8 @@ def warp_rate(task, nworld: int, device: str, deterministic: bool = True) -> dic
 
     ev = WarpEvaluator(task, n_epochs=1, device=device, nworld=nworld, deterministic=deterministic)
     seeds, epochs = np.arange(nworld, dtype=np.uint64), np.zeros(nworld, dtype=int)
-    ev.rollout(
-        nets(task, nworld), seeds, epochs
-    )  # untimed: kernels loaded, graphs captured, buffers allocated
+    # untimed: kernels loaded, graphs captured, buffers allocated
+    ev.rollout(nets(task, nworld), seeds, epochs)
     sim = ev.sim(nworld)
     before = dict(sim.seconds)
     wall, cpu = time.perf_counter(), time.process_time()
@@ -131,9 +129,8 @@ def host_work(task, nworld: int, device: str, loop: str, launch_s: float) -> dic
         wall = time.perf_counter() - wall
     ev.release()
     T = task.iterations
-    python = max(
-        0.0, wall - sum(meter.seconds.values())
-    )  # the loop's own Python: outside physics, launches, copies
+    # the loop's own Python: outside physics, launches, copies
+    python = max(0.0, wall - sum(meter.seconds.values()))
     graph_launches = 1 if on_cuda(device) and loop == "device" else meter.launches / T
     host_s = python / T + graph_launches * launch_s
     return {

@@ -101,6 +101,5 @@ def test_credit_reads_every_rule_from_the_same_evaluations(tmp_path):
     data = load("credit").main(["--tiny", "--methods", "ccga", "--out", str(tmp_path / "c.json")])
     rules = {r["credit"]: r for r in data["rows"]}
     assert set(rules) == {"focal", "participations"}
-    assert (
-        rules["focal"]["seconds"] == rules["participations"]["seconds"]
-    )  # one evaluation per round for both
+    # one evaluation per round for both
+    assert rules["focal"]["seconds"] == rules["participations"]["seconds"]

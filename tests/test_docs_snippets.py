@@ -107,9 +107,8 @@ def test_the_block_runs(where, code, tmp_path, monkeypatch, request):
         f"{where}: add its sweep to SWEEPS"
     )
     monkeypatch.chdir(tmp_path)
-    module = types.ModuleType(
-        f"docs_block_{abs(hash(where))}"
-    )  # a real module: dataclasses look their own up
+    # a real module: dataclasses look their own up
+    module = types.ModuleType(f"docs_block_{abs(hash(where))}")
     monkeypatch.setitem(sys.modules, module.__name__, module)
     exec(compile(smoke_scale(code), where, "exec"), module.__dict__)  # the docs' own code
 

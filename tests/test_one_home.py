@@ -27,14 +27,16 @@ NEVER = ("identity", "Pool")  # renamed to say which: identity_columns/job_key; 
 # module basenames that repeat on purpose: the same kind of thing in sibling packages, or a `python -m` face
 SAME_KIND = {
     "registry.py": {"cone_mj/evo", "cone_mj/tasks"},  # each package's plug-in registry
+    # `python -m cone_mj.play` is the face of experiment/play.py
     "play.py": {
         "cone_mj",
         "cone_mj/experiment",
-    },  # `python -m cone_mj.play` is the face of experiment/play.py
+    },
+    # `python -m cone_mj.report` is the face of analysis/report.py
     "report.py": {
         "cone_mj",
         "cone_mj/analysis",
-    },  # `python -m cone_mj.report` is the face of analysis/report.py
+    },
 }
 
 

@@ -9,9 +9,8 @@ from cone_mj.world import noise
 from cone_mj.world.sensors import prey_geometry, wrap_angle
 
 _IR_ANGLES = np.radians(np.array(IR_ANGLES_DEG))
-_FRONT = np.flatnonzero(
-    np.abs(np.array(IR_ANGLES_DEG)) <= 45.0
-)  # the IR sensors within +-45 deg (shipped: 1-4)
+# the IR sensors within +-45 deg (shipped: 1-4)
+_FRONT = np.flatnonzero(np.abs(np.array(IR_ANGLES_DEG)) <= 45.0)
 
 
 class HeuristicPredator:

@@ -23,10 +23,11 @@ GL_HINT = (
 DISABLED = ("disable", "disabled", "off", "false", "0")  # MUJOCO_GL values that turn rendering off
 # the modules that read MUJOCO_GL when imported and load that backend's libraries then
 BACKEND_MODULES = ("mujoco.rendering.classic.gl_context", "dm_control._render")
+# the library each Linux backend needs (found as PyOpenGL finds it)
 LIBRARIES = {
     "egl": "EGL",
     "osmesa": "OSMesa",
-}  # the library each Linux backend needs (found as PyOpenGL finds it)
+}
 
 # the backend the first render chose ("" for MuJoCo's own default; None before), and whether it is loaded
 _state: dict = {"chosen": None, "loaded": False}

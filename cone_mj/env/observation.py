@@ -45,9 +45,10 @@ def observation_specs(spec: TaskSpec) -> collections.OrderedDict:
 def observation_arrays(o: Observation, captured: np.ndarray, high: np.ndarray) -> collections.OrderedDict:
     """The observation of a batch (B, ...) of world observations; captured (B, n_prey) as floats."""
     state = np.clip(np.concatenate([o.pose, o.velocity], axis=-1), -high, high)
+    # a copy: the caller keeps it
     return collections.OrderedDict(
         ir=o.predator_ir.copy(),
         light=o.light.copy(),
         state=state,
         captured=np.array(captured, dtype=np.float64),
-    )  # a copy: the caller keeps it
+    )

@@ -14,6 +14,7 @@ import time
 from cone_mj.evaluate.warp_import import import_warp
 
 wp, mjw = import_warp()
+# MuJoCo Warp's passes
 PHYSICS = (
     "step",
     "forward",
@@ -21,12 +22,13 @@ PHYSICS = (
     "collision",
     "sensor_pos",
     "reset_data",
-)  # MuJoCo Warp's passes
+)
 LAUNCHES = ("launch", "launch_tiled", "capture_launch")
+# wp.array methods that move data between host and device (numpy: device to host)
 COPIES = (
     "assign",
     "numpy",
-)  # wp.array methods that move data between host and device (numpy: device to host)
+)
 
 
 class HostMeter:

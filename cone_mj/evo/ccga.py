@@ -93,9 +93,8 @@ class CCGA(Method):
 
     def _receive(self, phase, result):
         t = np.arange(len(self._idx))
-        if (
-            phase == 0 and self.params.credit == "participations"
-        ):  # genotype (i, r) in every team it plays i in
+        # genotype (i, r) in every team it plays i in
+        if phase == 0 and self.params.credit == "participations":
             idx = np.concatenate(self._participants)  # (trials x T, n)
             pops = np.arange(self.params.n_predators)
             self._assign_participations(pops[None, :] * self.params.population_size + idx, pops[None, :])

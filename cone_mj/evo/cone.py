@@ -169,9 +169,8 @@ class CONE(MESP):
             else:
                 pop_pairs = all_pairs(n)
             wanted = set(pop_pairs)
-            edges = [
-                e for e in every if (e[1], e[3]) in wanted
-            ]  # gdm_match sorts them: the order is immaterial
+            # gdm_match sorts them: the order is immaterial
+            edges = [e for e in every if (e[1], e[3]) in wanted]
             distances = [d for d, *_ in edges]
             matches = gdm_match(edges, gst if p.use_gdm else None)
         new = np.empty_like(st.genomes)

@@ -77,9 +77,8 @@ class MESP(Method):
     def _receive(self, phase, result):
         p = self.params
         n, u, m = p.n_predators, p.hidden_units, p.group_size
-        if (
-            p.credit == "participations"
-        ):  # genotype (i, j, r) in every team whose neuron j of predator i it is
+        # genotype (i, j, r) in every team whose neuron j of predator i it is
+        if p.credit == "participations":
             idx = np.concatenate(self._participants)  # (trials x T, n, u)
             keys = (np.arange(n)[:, None] * u + np.arange(u)[None, :]) * m + idx
             return self._assign_participations(

@@ -14,6 +14,7 @@ from functools import cached_property
 from cone_mj.experiment.errors import override_value
 
 MULTIRUN_FLAGS = ("-m", "--multirun")
+# Hydra's flags that show one job, run none
 SHOWS = (
     "--cfg",
     "-c",
@@ -21,7 +22,7 @@ SHOWS = (
     "-i",
     "--shell-completion",
     "-sc",
-)  # Hydra's flags that show one job, run none
+)
 CONFIG_DIR = ("--config-dir", "-cd")
 
 

@@ -97,9 +97,8 @@ def _yaml_in(path: str, group: str, option: str) -> bool:
         scheme, rest = "file", path
     try:
         if scheme == "pkg":
-            found = resources.files(
-                rest.replace("/", ".").rstrip(".")
-            )  # a namespace package's joins one part
+            # a namespace package's joins one part
+            found = resources.files(rest.replace("/", ".").rstrip("."))
             return found.joinpath(group).joinpath(f"{option}.yaml").is_file()
         return scheme == "file" and (Path(rest) / group / f"{option}.yaml").is_file()
     except (ImportError, OSError, TypeError):

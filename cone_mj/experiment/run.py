@@ -170,9 +170,8 @@ def _run(plan: Plan, run_dir: Path, resume: bool, out, progress):
     try:
         if not resume:
             rundir.write_config(run_dir, plan.config)
-        if not resume or (
-            done == 0 and not (run_dir / rundir.VERSIONS).exists()
-        ):  # stopped before it wrote them
+        # stopped before it wrote them
+        if not resume or (done == 0 and not (run_dir / rundir.VERSIONS).exists()):
             rundir.write_versions(run_dir, POOLS[plan.pool].packages)
         logs = loggers.start(plan.config, run_dir, resume)  # after config.yaml: mirrors of the run's files
         _train(
@@ -241,9 +240,8 @@ def _train(
         file=out,
         flush=True,
     )
-    bar = Progress(
-        plan.generations, done, enabled=progress, log=out
-    )  # off a terminal: a line per generation in out
+    # off a terminal: a line per generation in out
+    bar = Progress(plan.generations, done, enabled=progress, log=out)
     state = {"columns": runner["columns"], "metrics": metrics_file}
 
     def on_generation(record: dict, m) -> None:

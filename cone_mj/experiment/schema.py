@@ -44,9 +44,8 @@ def to_plain(cfg) -> dict:
     """A DictConfig (or a Config dataclass) as a plain, resolved dict without Hydra's node."""
     if dataclasses.is_dataclass(cfg):
         cfg = OmegaConf.structured(cfg)
-    if isinstance(
-        cfg, DictConfig
-    ):  # resolve everything but Hydra's node (its job fields exist only in a job)
+    # resolve everything but Hydra's node (its job fields exist only in a job)
+    if isinstance(cfg, DictConfig):
         return {
             k: OmegaConf.to_container(v, resolve=True) if isinstance(v, DictConfig) else v
             for k in cfg.keys()

@@ -12,12 +12,13 @@ from pathlib import Path
 from cone_mj import rundir
 from cone_mj.rundir.files import MULTIRUN
 
+# change no result: a continued sweep may give them other values
 FREE_KEYS = (
     "workers",
     "eval",
     "render",
     "logger",
-)  # change no result: a continued sweep may give them other values
+)
 
 
 def _key(override: str) -> str:

@@ -59,9 +59,8 @@ class ProtocolConfig:
         "kth"  # kth: the k-th closest predator's closeness; closest_k: the mean of the k closest
     )
     physics: str = "wheels"  # wheels | planar (docs/world.md); task.options.physics wins
-    method_params: dict[str, Any] = field(
-        default_factory=dict
-    )  # method parameters of this scale; method.params win
+    # method parameters of this scale; method.params win
+    method_params: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass

@@ -89,12 +89,10 @@ def save(folder: str | Path, state: dict, runner: dict) -> None:
     try:
         atomic_write(folder / NEXT_NPZ, data)
         atomic_write(folder / STATE_JSON, body)
-    except (
-        BaseException
-    ):  # a full disk, an interrupt: the previous checkpoint stands, without the partial arrays
-        if not _committed(
-            folder, body
-        ):  # raised after the commit (in its directory fsync): the arrays it names stay
+    # a full disk, an interrupt: the previous checkpoint stands, without the partial arrays
+    except BaseException:
+        # raised after the commit (in its directory fsync): the arrays it names stay
+        if not _committed(folder, body):
             (folder / NEXT_NPZ).unlink(missing_ok=True)
         raise
     os.replace(folder / NEXT_NPZ, folder / STATE_NPZ)

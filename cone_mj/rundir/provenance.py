@@ -26,12 +26,10 @@ def version_changes(run_dir: str | Path, only: tuple[str, ...] | None = None) ->
     if not isinstance(recorded, dict):
         return []
     if isinstance(recorded.get(versions.COMMIT), str):  # runs before 2026-12-24 marked uncommitted changes
-        recorded[versions.COMMIT] = recorded[versions.COMMIT].removesuffix(
-            "-dirty"
-        )  # docs/reproducibility.md
-    now = (
-        versions.recorded()
-    )  # a key the run did not record (cone_mj_commit before 2026-12-15) is not a change
+        # docs/reproducibility.md
+        recorded[versions.COMMIT] = recorded[versions.COMMIT].removesuffix("-dirty")
+    # a key the run did not record (cone_mj_commit before 2026-12-15) is not a change
+    now = versions.recorded()
     return [
         f"{k} {recorded[k]} -> {v}"
         for k, v in now.items()

@@ -9,9 +9,10 @@ from cone_mj.tasks.spec import TaskSpec
 __all__ = ["ALL_TASKS", "TASK_NAMES", "TEAM_TYPES", "Scorer", "TaskSpec", "get_task"]
 
 
+# ALL_TASKS, TASK_NAMES: read when asked, so an entry point may import cone_mj.tasks
 def __getattr__(
     name: str,
-):  # ALL_TASKS, TASK_NAMES: read when asked, so an entry point may import cone_mj.tasks
+):
     if name in ("ALL_TASKS", "TASK_NAMES"):
         return getattr(registry, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -117,9 +117,8 @@ def test_supersuit_wrappers_and_vector_conversion():
                 ref_truncated.values()
             )
             frames.append(_rows(new))
-            if (
-                truncated.all()
-            ):  # SuperSuit's vector env resets at once (the next epoch): its stack starts again
+            # SuperSuit's vector env resets at once (the next epoch): its stack starts again
+            if truncated.all():
                 frames = blank + [_rows(ref.reset()[0])]
         envs = ss.concat_vec_envs_v1(
             ss.pettingzoo_env_to_vec_env_v1(ss.frame_stack_v1(ss.dtype_v0(_parallel(), np.float32), 3)),
@@ -158,9 +157,8 @@ def test_parallel_to_aec_and_back_warn_nothing():
         aec.reset(seed=0)
         assert aec_to_parallel(aec).render_mode is None
     with warnings.catch_warnings():
-        warnings.filterwarnings(
-            "ignore", "Observation numpy array is all zeros"
-        )  # an IR ring that sees nothing
+        # an IR ring that sees nothing
+        warnings.filterwarnings("ignore", "Observation numpy array is all zeros")
         api_test(parallel_to_aec(_parallel()), num_cycles=10)
 
 

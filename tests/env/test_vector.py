@@ -40,9 +40,8 @@ def _run(envs, actions):
 @pytest.mark.parametrize("case", CASES)
 def test_environment_i_is_the_gym_env_with_seed_s_plus_i(case, physics):
     task, kw = CASES[case]
-    kw = dict(
-        kw, physics=physics, prey="evolved"
-    )  # the default; see test_braitenberg_prey_is_batch_dependent
+    # the default; see test_braitenberg_prey_is_batch_dependent
+    kw = dict(kw, physics=physics, prey="evolved")
     vec = cone_mj.make_vec(task, N, **kw)
     ref = SyncVectorEnv([lambda: PursuitGymEnv(task, **kw) for _ in range(N)])  # env i: reset(seed=SEED + i)
     assert vec.metadata["autoreset_mode"] == ref.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP

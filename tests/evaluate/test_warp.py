@@ -39,17 +39,15 @@ def evaluation_agree():
 def test_fixed_commands_follow_c_mujoco_within_1e4_m(physics, physics_agree):
     r = physics_agree.trajectory_error(physics, n_worlds=4, iterations=50)
     assert r["max_error_m"] < 1e-4, r["error_m_by_iteration"]
-    assert (
-        r["ir_decision_flips"] == 0 and r["touches"] == 0
-    )  # open space: nothing touched, the same walls seen
+    # open space: nothing touched, the same walls seen
+    assert r["ir_decision_flips"] == 0 and r["touches"] == 0
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_the_sensing_pass_decides_as_c_mujoco_at_the_same_states(physics, physics_agree):
     r = physics_agree.sensing_agreement(physics, n_worlds=4, iterations=40)
-    assert r["ir_hits"] > 500 and r["contacts"] > 20, (
-        r
-    )  # the chase sees walls and robots, and touches the prey
+    # the chase sees walls and robots, and touches the prey
+    assert r["ir_hits"] > 500 and r["contacts"] > 20, r
     assert r["ir_max_diff"] < 1e-4
     assert r["ir_decision_flips"] == 0 and r["contact_decision_flips"] == 0, r
     assert r["contact_distance_max_diff_m"] < 1e-6
@@ -99,9 +97,8 @@ def test_the_warp_pool_evaluates_like_an_evaluation_pool():
         assert pool.last_stats["evaluations"] == 5
     assert res.fitness.shape == (5, 3) and res.iterations == 5 * 2 * 20
     cpu = factory().evaluate(teams, np.arange(5, dtype=np.uint64))
-    assert np.array_equal(
-        res.label_counts.sum(axis=-1), cpu.label_counts.sum(axis=-1)
-    )  # chunks of 3, 3, 4 worlds
+    # chunks of 3, 3, 4 worlds
+    assert np.array_equal(res.label_counts.sum(axis=-1), cpu.label_counts.sum(axis=-1))
 
 
 def test_a_run_with_eval_warp(tmp_path, monkeypatch, capsys):
@@ -120,7 +117,6 @@ def test_a_run_with_eval_warp(tmp_path, monkeypatch, capsys):
     assert code == 0, err
     assert "eval=warp, device=cpu" in out
     assert (tmp_path / "run" / "summary.json").exists()
-    code, out, err = cli(
-        capsys, f"resume={tmp_path / 'run'}", "eval=local"
-    )  # another engine: told in one line
+    # another engine: told in one line
+    code, out, err = cli(capsys, f"resume={tmp_path / 'run'}", "eval=local")
     assert code == 0 and "ran on eval=warp, it continues on eval=local: another physics engine" in err

@@ -233,9 +233,8 @@ def score_case(wp, task, rng, t, n=B):
     angle = rng.uniform(-np.pi, np.pi, step.shape)
     start = end - step * np.concatenate([np.cos(angle), np.sin(angle)], axis=-1)
     sd[1, world.layout.contact_adr] = -0.001
-    prey0 = end[
-        0, npred
-    ]  # world 0: predator 0 at the sensor range's edge from the prey (its closeness 0 or 1e-7)
+    # world 0: predator 0 at the sensor range's edge from the prey (its closeness 0 or 1e-7)
+    prey0 = end[0, npred]
     far = prey0 + [2 * 0.0275 + world.cfg.sensor_range, 0.0]
     qpos[0, world.layout.qpos_adr[0] : world.layout.qpos_adr[0] + 2] = far
     end[0, 0] = far

@@ -128,9 +128,10 @@ def test_sst_rules():
 
 def test_cone_adapts_after_v_and_w_stagnant_generations():
     """Constant fitness: GST moves every V generations (window restarts), SST every W (S rising)."""
+    # different labels: no recombination between (flat count)
     ev = ScriptedEvaluator(
         2, lambda t, s, c: np.zeros((len(t), 2)), switches=lambda c: [10 + c, 10 + c], labels=[1, 2]
-    )  # different labels: no recombination between (flat count)
+    )
     m = make_method(
         "cone",
         n_predators=2,

@@ -109,9 +109,8 @@ def test_the_command_line_runs_lists_and_names_a_method_from_outside(outside, tm
 def test_a_yaml_on_a_plugins_search_path_is_the_methods_config(tmp_path):
     """docs/extending.md's optional YAML, found through its SearchPathPlugin: Hydra reads it alone (no
     warning)."""
-    files = {
-        p: b for p, b in doc_files().items() if not p.startswith("cone_ot/")
-    }  # the task example is not this one
+    # the task example is not this one
+    files = {p: b for p, b in doc_files().items() if not p.startswith("cone_ot/")}
     write_distribution(tmp_path / "site", "cone-rs", {NAME: "cone_rs"}, files)
     done = run(["-m", "cone_mj", f"method={NAME}", "--cfg", "job"], tmp_path / "site", tmp_path)
     assert done.returncode == 0, done.stderr

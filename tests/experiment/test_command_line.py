@@ -23,12 +23,13 @@ def test_overrides_are_the_words_hydras_parser_reads_as_overrides():
     )
     words += ("job",)
     command = Command(words)
+    # and a bad one
     assert command.overrides == [
         "protocol=tiny",
         "~seed",
         "+method.params.bst=0.4",
         "seed=[1",
-    ]  # and a bad one
+    ]
     assert command.config_dirs() == ["/my conf"] and Command(("--config-dir=/a",)).config_dirs() == ["/a"]
     assert command.flag(("--cfg", "-c")) == "--cfg" and command.flag(("-m", "--multirun")) is None
     assert command.value("seed") == "[1" and command.value("protocol") == "tiny"

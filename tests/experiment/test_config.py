@@ -61,13 +61,11 @@ def test_every_validation_task_validates(task_id):
 
 def test_protocols_scale_populations_and_the_paper_uses_table_3():
     _, paper = validate(["protocol=paper"])
-    assert (
-        paper.method_params["population_size"] == 198
-    )  # CONE, 3 predators: 600 // 3 in whole sub-populations
+    # CONE, 3 predators: 600 // 3 in whole sub-populations
+    assert paper.method_params["population_size"] == 198
     _, smoke = validate(["protocol=smoke"])
-    assert (
-        smoke.method_params["population_size"] == 24
-    )  # the smallest with a non-empty elite per sub-population
+    # the smallest with a non-empty elite per sub-population
+    assert smoke.method_params["population_size"] == 24
     _, explicit = validate(["protocol=smoke", "method.population_size=36"])
     assert explicit.method_params["population_size"] == 36
     # equal budgets (Sect. 3.8): CNE spends CONE's 3 x 24 + 1 elite team; MESP CONE's 2 x 300 + 12 over 2

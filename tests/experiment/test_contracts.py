@@ -149,9 +149,8 @@ def test_a_full_disk_keeps_the_previous_checkpoint_and_leaves_no_partial_file(tm
     before = sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir())
     for n in (1, 2):  # the arrays, then state.json
         full = _FullDisk(n)
-        monkeypatch.setattr(
-            files, "open", full, raising=False
-        )  # every file of a run is written by files.atomic_write
+        # every file of a run is written by files.atomic_write
+        monkeypatch.setattr(files, "open", full, raising=False)
         with pytest.raises(OSError, match="No space left"):
             checkpoint.save(tmp_path, {"genomes": np.arange(4.0) + 1, "generation": 2}, {"generation": 2})
         assert sorted((p.name, p.read_bytes()) for p in tmp_path.iterdir()) == before
@@ -164,9 +163,8 @@ def test_a_run_on_a_full_disk_stops_with_one_line_and_resumes(tmp_path, monkeypa
     from cone_mj.rundir import files
 
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(
-        files, "open", _FullDisk(2, only="state.next.npz"), raising=False
-    )  # generation 1's arrays
+    # generation 1's arrays
+    monkeypatch.setattr(files, "open", _FullDisk(2, only="state.next.npz"), raising=False)
     code, _, err = cli(capsys, *SMOKE, "protocol.generations=2", "hydra.run.dir=run")
     assert (
         code == 1
@@ -243,9 +241,8 @@ def test_a_run_records_its_cpu_and_numpy_kernels_and_a_resume_on_other_kernels_w
     assert recorded["numpy_simd"] == " ".join(f for f in __cpu_dispatch__ if __cpu_features__.get(f))
     assert recorded["cpu"] and isinstance(recorded["cpu"], str)
     other = "X86_V3" if recorded["numpy_simd"] == "X86_V3 X86_V4 AVX512_ICL" else "X86_V3 X86_V4 AVX512_ICL"
-    path.write_text(
-        json.dumps({**recorded, "numpy_simd": other, "cpu": "Other CPU"})
-    )  # other than this host's
+    # other than this host's
+    path.write_text(json.dumps({**recorded, "numpy_simd": other, "cpu": "Other CPU"}))
     code, _, err = cli(capsys, f"resume={finished_run}")
     assert code == 0 and err.count("\n") == 1 and f"numpy_simd {other} ->" in err, err
     assert "cpu Other CPU ->" in err and "may differ" in err

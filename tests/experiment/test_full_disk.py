@@ -8,9 +8,8 @@ from .helpers import cli
 
 
 def _full(*args, **kwargs):
-    raise OSError(
-        errno.ENOSPC, "No space left on device"
-    )  # as a write on a full disk raises, with no filename
+    # as a write on a full disk raises, with no filename
+    raise OSError(errno.ENOSPC, "No space left on device")
 
 
 def test_a_full_disk_at_config_yaml_keeps_nothing_and_says_so(tmp_path, monkeypatch, capsys):

@@ -56,9 +56,8 @@ def test_tensorboard_holds_every_metric_at_every_generation(tmp_path):
     assert len(rows) == 3
     for column in rows[0]:
         assert [s for s, _ in got[column]] == [0, 1, 2], column
-        assert [v for _, v in got[column]] == [np.float32(r[column]) for r in rows], (
-            column
-        )  # simple_value: float32
+        # simple_value: float32
+        assert [v for _, v in got[column]] == [np.float32(r[column]) for r in rows], column
     assert got["test/fitness"] == [(3, np.float32(summary["test"]["fitness"]))]
 
 

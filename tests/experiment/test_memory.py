@@ -17,11 +17,12 @@ from .helpers import cli
     ("override", "key", "why"),
     [
         ("method.population_size=100000000", "method.population_size", "the run would need about"),
+        # the bound first
         (
             "protocol.n_epochs=1000000000",
             "protocol.n_epochs",
             "it must be an integer in 1-10000",
-        ),  # the bound first
+        ),
         # within the bound, the estimate names the larger part: the epochs
         (
             "method.population_size=5000000 protocol.n_epochs=10000",

@@ -15,9 +15,8 @@ def test_eval_ray_equals_eval_local(tmp_path):
     remote.mkdir()
     run_experiment(validate(smoke)[1], local)
     try:
-        summary = run_experiment(
-            validate([*smoke, "eval=ray"])[1], remote
-        )  # ray.init(num_cpus=2) ... shutdown
+        # ray.init(num_cpus=2) ... shutdown
+        summary = run_experiment(validate([*smoke, "eval=ray"])[1], remote)
     finally:
         if ray.is_initialized():
             ray.shutdown()

@@ -23,6 +23,7 @@ from tests.state_roundtrip import save_load
 
 from .helpers import cli
 
+# the paper's order, listed first
 BUILTIN = (
     "cne",
     "ccga",
@@ -32,7 +33,7 @@ BUILTIN = (
     "cone-2",
     "cone-3",
     "cone-4",
-)  # the paper's order, listed first
+)
 METHODS = list(methods())
 OPTIONS = [(g, o) for g in GROUPS for o in group_options(g)]
 PREDATORS = sorted({n for n, _ in TEAM_TYPES.values()})  # 2-6 predators (Table 1)
@@ -46,9 +47,8 @@ def _key(group: str) -> str:
 def test_each_conf_file_is_a_registered_name_and_names_itself(group):
     files = {p.stem: yaml.safe_load(p.read_text()) for p in (conf_dir() / group).glob("*.yaml")}
     assert set(files) <= set(group_options(group))
-    if (
-        group == "method"
-    ):  # a method from an entry point needs no file (its default is in Hydra's ConfigStore)
+    # a method from an entry point needs no file (its default is in Hydra's ConfigStore)
+    if group == "method":
         assert set(BUILTIN) <= set(files)
     else:
         assert sorted(files) == sorted(group_options(group))
@@ -71,9 +71,8 @@ def test_the_built_in_methods_come_first_in_the_papers_order():
 def test_a_method_name_is_written_once(name):
     entry = methods()[name]
     assert entry.cls.name == name or name in entry.cls.variants
-    assert (
-        entry.Params is EvoParams or entry.Params.method == entry.cls.name
-    )  # the Params take the class's name
+    # the Params take the class's name
+    assert entry.Params is EvoParams or entry.Params.method == entry.cls.name
     assert entry.summary and "\n" not in entry.summary
 
 
@@ -102,9 +101,8 @@ def test_each_params_class_owns_its_population_size_and_spends_the_budget(name, 
         params.evaluations_per_generation,
         budget,
     )
-    entry.Params(n_predators=n, **entry.fixed).population_for(
-        0.05
-    )  # the smoke protocol's scale keeps an elite
+    # the smoke protocol's scale keeps an elite
+    entry.Params(n_predators=n, **entry.fixed).population_for(0.05)
 
 
 @pytest.mark.parametrize("name", METHODS)

@@ -52,9 +52,8 @@ def test_n_fresh_runs_racing_into_one_new_directory_exactly_one_runs(tmp_path):
         assert "running" not in out
     seed = 5 + winners[0]
     assert rundir.read_config(target)["seed"] == seed
-    assert (
-        f"seed={seed}" in (target / ".hydra" / "overrides.yaml").read_text()
-    )  # Hydra's files are the winner's
+    # Hydra's files are the winner's
+    assert f"seed={seed}" in (target / ".hydra" / "overrides.yaml").read_text()
     summary = json.loads((target / "summary.json").read_text())
     assert summary["complete"] and summary["seed"] == seed
 
@@ -72,9 +71,8 @@ def test_a_fresh_run_into_a_directory_another_process_holds_touches_nothing(tmp_
         code, out, err = cli(capsys, *SMOKE, f"hydra.run.dir={target}")
         assert code == 1 and err.count("\n") == 1, err
         assert f"in use by another cone-mj process (pid {holder.pid})" in err
-        assert _tree(target) == before and sorted(os.listdir(target)) == [
-            rundir.LOCK
-        ]  # no .hydra/, nothing removed
+        # no .hydra/, nothing removed
+        assert _tree(target) == before and sorted(os.listdir(target)) == [rundir.LOCK]
     finally:
         os.kill(holder.pid, signal.SIGKILL)
         holder.wait()

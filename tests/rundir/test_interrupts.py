@@ -56,9 +56,8 @@ class Points:
 
     def _fire(self):
         self.fired = True
-        signal.raise_signal(
-            self.sig
-        )  # the Python handler runs inside this call: KeyboardInterrupt / Terminated
+        # the Python handler runs inside this call: KeyboardInterrupt / Terminated
+        signal.raise_signal(self.sig)
 
     def disarm(self):
         self.at = None

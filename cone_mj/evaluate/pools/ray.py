@@ -80,9 +80,8 @@ class RayEvaluationPool(Closing):
             )
         if chunks_per_worker < 1:
             raise ValueError(f"chunks_per_worker={chunks_per_worker!r} is not allowed: it must be >= 1")
-        if (
-            address is None and n_workers is not None
-        ):  # a local Ray: as many processes as the local pool may start
+        # a local Ray: as many processes as the local pool may start
+        if address is None and n_workers is not None:
             check_worker_count(int(n_workers))
         self._ray, self.timeout, self.chunks_per_worker = ray, timeout, int(chunks_per_worker)
         self.last_stats: dict = {}
@@ -109,9 +108,8 @@ class RayEvaluationPool(Closing):
         else:  # Ray started by the caller: give the actors the variables themselves
             actor_env = env
         cpus = max(int(ray.cluster_resources().get("CPU", 1)), 1)
-        if (
-            n_workers is not None and int(n_workers) > cpus
-        ):  # an actor takes a CPU: the rest would wait forever
+        # an actor takes a CPU: the rest would wait forever
+        if n_workers is not None and int(n_workers) > cpus:
             self.close()
             raise ValueError(
                 f"workers={n_workers!r} is not allowed on this Ray cluster: it has {cpus} CPUs (one actor "

@@ -43,9 +43,8 @@ def probe(uri: str, timeout: float = PROBE_TIMEOUT) -> None:
 
 class MLflowLogger:
     def __init__(self, settings: dict, ctx, saved: dict):
-        os.environ.setdefault(
-            "MLFLOW_HTTP_REQUEST_MAX_RETRIES", "1"
-        )  # a server that goes away: seconds, not minutes
+        # a server that goes away: seconds, not minutes
+        os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "1")
         os.environ.setdefault("MLFLOW_HTTP_REQUEST_TIMEOUT", "10")
         from mlflow.entities import Metric, Param
         from mlflow.tracking import MlflowClient
@@ -58,9 +57,8 @@ class MLflowLogger:
             store = default_store(ctx.run_dir)
             store.mkdir(parents=True, exist_ok=True)
             uri = f"sqlite:///{store / 'mlflow.db'}"
-        elif uri.startswith(
-            "sqlite:///"
-        ):  # artifacts beside the database, never ./mlruns of the working directory
+        # artifacts beside the database, never ./mlruns of the working directory
+        elif uri.startswith("sqlite:///"):
             store = Path(uri.removeprefix("sqlite:///")).parent
         probe(uri)
         self.uri, self.client = uri, MlflowClient(tracking_uri=uri)

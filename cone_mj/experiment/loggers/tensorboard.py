@@ -45,9 +45,8 @@ class TensorBoardLogger:
         from tensorboard.plugins.text.metadata import create_summary_metadata
 
         table = "| key | value |\n|---|---|\n" + "\n".join(f"| {k} | {v} |" for k, v in params.items())
-        text = TensorProto(
-            dtype=7, string_val=[table.encode()], tensor_shape=TensorShapeProto()
-        )  # 7: DT_STRING
+        # 7: DT_STRING
+        text = TensorProto(dtype=7, string_val=[table.encode()], tensor_shape=TensorShapeProto())
         config = self._summary.Value(
             tag="config", tensor=text, metadata=create_summary_metadata(display_name="config", description="")
         )
