@@ -124,7 +124,7 @@ def expand(spec: dict[str, dict]) -> list[CampaignJob]:
     """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
     from cone_mj.campaign.collect import name_of
     from cone_mj.experiment.cli import UsageError, compose
-    from cone_mj.experiment.schema import to_plain
+    from cone_mj.resolve.config_schema import to_plain
 
     jobs = []
     for exp, e in spec.items():

@@ -64,7 +64,7 @@ def _overrides(row: pd.Series, columns) -> list[str]:
 
 def _config(overrides: list[str]) -> dict:
     from cone_mj.experiment.cli import compose
-    from cone_mj.experiment.schema import to_plain
+    from cone_mj.resolve.config_schema import to_plain
 
     return to_plain(compose(overrides))
 

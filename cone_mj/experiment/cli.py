@@ -173,8 +173,7 @@ def resume(value: str, others: list[str]) -> int:
     from cone_mj import rundir
     from cone_mj.experiment import resuming, sweeps
     from cone_mj.experiment.plan import ConfigError, plan
-    from cone_mj.experiment.schema import to_plain
-    from cone_mj.resolve.config_schema import migrate
+    from cone_mj.resolve.config_schema import migrate, to_plain
 
     path = resuming.path_of(value)
     if sweeps.is_sweep_dir(path):

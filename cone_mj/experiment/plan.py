@@ -18,9 +18,8 @@ from cone_mj.core import checks
 from cone_mj.core.checks import one_line
 from cone_mj.experiment import loggers
 from cone_mj.experiment.pool_choice import checked_pool
-from cone_mj.experiment.schema import to_plain
 from cone_mj.resolve.config_error import ConfigError, check
-from cone_mj.resolve.config_schema import typed
+from cone_mj.resolve.config_schema import to_plain, typed
 from cone_mj.resolve.setup import Setup, resolved
 from cone_mj.resolve.task import make_factory, task_tag
 

@@ -1,14 +1,14 @@
 """The config schema's face to Hydra and the command line: `register` stores the schema (the dataclasses of
 cone_mj.resolve.config_schema, used by conf/config.yaml) in Hydra's ConfigStore, so OmegaConf refuses unknown
-keys and values of the wrong type while Hydra composes; `to_plain` turns what Hydra composed into plain data;
-`allowed_keys` and `field_type` name the keys and types a refusal lists.
+keys and values of the wrong type while Hydra composes; `allowed_keys` and `field_type` name the keys and
+types a refusal lists.
 """
 
 from __future__ import annotations
 
 import dataclasses
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from cone_mj.resolve.config_schema import Config, MethodConfig, TaskConfig
 from cone_mj.resolve.task import task_tag
@@ -38,21 +38,6 @@ def register() -> None:
         OmegaConf.register_new_resolver("cone_mj_options", options_text)
     if not OmegaConf.has_resolver("cone_mj_selectors"):  # --help's task.<selector> lines
         OmegaConf.register_new_resolver("cone_mj_selectors", selectors_text)
-
-
-def to_plain(cfg) -> dict:
-    """A DictConfig (or a Config dataclass) as a plain, resolved dict without Hydra's node."""
-    if dataclasses.is_dataclass(cfg):
-        cfg = OmegaConf.structured(cfg)
-    # resolve everything but Hydra's node (its job fields exist only in a job)
-    if isinstance(cfg, DictConfig):
-        return {
-            k: OmegaConf.to_container(v, resolve=True) if isinstance(v, DictConfig) else v
-            for k in cfg.keys()
-            if k != "hydra"
-            for v in (cfg[k],)
-        }
-    return {k: v for k, v in dict(cfg).items() if k != "hydra"}
 
 
 def allowed_keys(path: str) -> list[str] | None:

@@ -12,7 +12,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
-from omegaconf import II, MISSING, OmegaConf
+from omegaconf import II, MISSING, DictConfig, OmegaConf
 
 
 @dataclass
@@ -154,6 +154,21 @@ def migrate(data: dict) -> dict:
             filled = {k: default(schema, k) for k in keys if k not in node}
             data = {**data, **filled} if group is None else {**data, group: {**node, **filled}}
     return data
+
+
+def to_plain(cfg) -> dict:
+    """A DictConfig (or a Config dataclass) as a plain, resolved dict without Hydra's node."""
+    if dataclasses.is_dataclass(cfg):
+        cfg = OmegaConf.structured(cfg)
+    # resolve everything but Hydra's node (its job fields exist only in a job)
+    if isinstance(cfg, DictConfig):
+        return {
+            k: OmegaConf.to_container(v, resolve=True) if isinstance(v, DictConfig) else v
+            for k in cfg.keys()
+            if k != "hydra"
+            for v in (cfg[k],)
+        }
+    return {k: v for k, v in dict(cfg).items() if k != "hydra"}
 
 
 def typed(data: dict) -> dict:

@@ -4,7 +4,7 @@ runner's resume fingerprint and a campaign's job keys derive from it."""
 from cone_mj.analysis.identity import RESULT_COLUMNS, RESULT_KEYS, job_key, result_columns
 from cone_mj.analysis.results import ID_COLUMNS
 from cone_mj.experiment.cli import compose
-from cone_mj.experiment.schema import to_plain
+from cone_mj.resolve.config_schema import to_plain
 
 
 def test_the_identity_columns_and_the_fingerprint_derive_from_the_result_keys():

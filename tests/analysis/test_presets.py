@@ -11,7 +11,7 @@ from cone_mj.core.paths import conf_dir
 from cone_mj.experiment.callbacks import sweep_jobs
 from cone_mj.experiment.cli import compose
 from cone_mj.experiment.plan import plan
-from cone_mj.experiment.schema import to_plain
+from cone_mj.resolve.config_schema import to_plain
 from tests.analysis.conftest import sweep_in
 
 PRESETS = ("fig14", "fig15", "validation", "idle")

@@ -14,7 +14,7 @@ from cone_mj.campaign import collect, lanes
 from cone_mj.campaign import queue as cq
 from cone_mj.campaign.spec_file import expand, read_spec, states
 from cone_mj.experiment.cli import compose
-from cone_mj.experiment.schema import to_plain
+from cone_mj.resolve.config_schema import to_plain
 
 SPEC = """
 experiments:

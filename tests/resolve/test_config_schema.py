@@ -11,7 +11,7 @@ from cone_mj.resolve.config_schema import ADDED, Config, ProtocolConfig, migrate
 
 
 def test_migrate_fills_an_earlier_configs_keys_with_the_schemas_defaults():
-    from cone_mj.experiment.schema import to_plain
+    from cone_mj.resolve.config_schema import to_plain
 
     protocol = ProtocolConfig(name="quick", generations=1, n_epochs=1, iterations=1, arena_side=1.0)
     today = to_plain(Config(protocol=protocol))
