@@ -10,8 +10,9 @@ import pandas as pd
 
 from cone_mj.analysis import screen, stats
 from cone_mj.analysis.baselines import BASELINES, baseline_tests
+from cone_mj.analysis.discovery import natural
 from cone_mj.analysis.regulation_table import regulation_table
-from cone_mj.analysis.results import Runs, natural
+from cone_mj.analysis.results import Runs
 
 FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here join this family
 FIG15 = ("cone", "cone-1", "cone-2", "cone-3", "cone-4")  # Sect. 4.6

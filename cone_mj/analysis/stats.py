@@ -15,7 +15,7 @@ import pandas as pd
 from scipy import stats
 
 from cone_mj.analysis import inference, pairing
-from cone_mj.analysis.results import natural
+from cone_mj.analysis.discovery import natural
 
 ALPHA = 0.05
 # what "the fittest team of a run" is scored by: held-out capture fitness (the paper's measure) first

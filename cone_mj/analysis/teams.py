@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.analysis.discovery import LoadError
-from cone_mj.analysis.results import _config
+from cone_mj.analysis.run_frames import _config
 from cone_mj.core.checks import one_line
 from cone_mj.resolve.config_error import ConfigError
 from cone_mj.resolve.setup import setup

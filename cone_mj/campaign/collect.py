@@ -37,7 +37,7 @@ def name_of(config: dict) -> str:
 
 def run_name(run_dir: Path) -> str:
     """The committed folder name of a run directory, from its config."""
-    from cone_mj.analysis.results import _config
+    from cone_mj.analysis.run_frames import _config
 
     return name_of(_config(run_dir))
 

@@ -52,7 +52,7 @@ def render(plan, run_dir: Path, summary: dict, heldout: np.ndarray) -> dict:
         "seconds": None,
     }
     try:
-        from cone_mj.analysis.figures import run_curves
+        from cone_mj.analysis.run_curves import run_curves
 
         (run_dir / rundir.CURVES).unlink(
             missing_ok=True

@@ -4,8 +4,8 @@ values."""
 import numpy as np
 import pandas as pd
 
-from cone_mj.analysis import figures
-from cone_mj.analysis.figures import band
+from cone_mj.analysis import bar_figures, generation_figures
+from cone_mj.analysis.generation_figures import band
 
 
 def frame(values_by_generation):
@@ -51,7 +51,7 @@ def bar_table():
 
 def test_bars_group_by_task_and_context_with_one_legend_entry_per_method_outside_the_axes():
     t = bar_table()
-    fig = figures.bars_figure(
+    fig = bar_figures.bars_figure(
         t,
         None,
         list(dict.fromkeys(t["series"])),
@@ -79,12 +79,12 @@ def test_bars_group_by_task_and_context_with_one_legend_entry_per_method_outside
         (-0.45, 0.45, 60.0),
         (0.55, 1.45, 120.0),
     ]  # each across its own group, at its own mean
-    figures.plt.close(fig)
+    bar_figures.plt.close(fig)
 
 
 def test_learning_curves_draw_a_row_per_context_with_plain_method_names(monkeypatch, tmp_path):
     made = []
-    monkeypatch.setattr(figures, "_save", lambda fig, path: made.append(fig) or path)
+    monkeypatch.setattr(generation_figures, "save", lambda fig, path: made.append(fig) or path)
     gens = pd.DataFrame(
         [
             {
@@ -101,18 +101,18 @@ def test_learning_curves_draw_a_row_per_context_with_plain_method_names(monkeypa
             for g in range(3)
         ]
     )
-    figures.learning_curves(
+    generation_figures.learning_curves(
         gens, tmp_path / "c.png", list(dict.fromkeys(gens["series"])), "team2", by="series"
     )
     axes = made[0].axes
-    assert len(axes) == 2 * len(figures.CURVES)
+    assert len(axes) == 2 * len(generation_figures.CURVES)
     assert [axes[0].get_title(loc="left"), axes[3].get_title(loc="left")] == [
         "protocol=lab, arena_side=0.8",
         "protocol=search, arena_side=2.0",
     ]
     for ax in axes:
         assert [line.get_label() for line in ax.lines] == ["cne (2 seeds)", "cone (2 seeds)"]
-    figures.plt.close(made[0])
+    generation_figures.plt.close(made[0])
 
 
 def test_the_report_title_of_a_one_group_figure_is_not_cut_at_the_edges():
@@ -122,10 +122,10 @@ def test_the_report_title_of_a_one_group_figure_is_not_cut_at_the_edges():
         "Fig. 14-style: held-out capture fitness of each run's fittest team\n"
         "mean and sd over runs; * = significantly above every other (t-test, Bonferroni)"
     )
-    fig = figures.bars_figure(
+    fig = bar_figures.bars_figure(
         t, None, list(t["series"]), "capture", title, by="series", baselines=("heuristic", "random")
     )
     fig.canvas.draw()
     box = fig.axes[0].title.get_window_extent()
     assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1
-    figures.plt.close(fig)
+    bar_figures.plt.close(fig)

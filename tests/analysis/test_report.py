@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from cone_mj.analysis import report
+from cone_mj.analysis import bar_figures
 from cone_mj.analysis.report import main
 from tests.analysis.conftest import METHODS
 
@@ -100,7 +100,7 @@ def test_a_second_report_replaces_the_first_and_a_failure_keeps_it(made, sweep, 
     def broken(*args, **kwargs):
         raise RuntimeError("figure failed")
 
-    monkeypatch.setattr(report.figures, "bars", broken)
+    monkeypatch.setattr(bar_figures, "bars", broken)
     with pytest.raises(RuntimeError):
         main([str(sweep), "--out", str(made)])
     assert (made / "report.md").read_text() == before

@@ -99,7 +99,7 @@ def test_a_rendering_failure_leaves_a_complete_run_and_one_warning(tmp_path, mon
 
 
 def test_a_gl_failure_is_told_in_one_line(tmp_path, monkeypatch, capsys):
-    import cone_mj.analysis.figures as figures
+    import cone_mj.analysis.run_curves as curves
     import cone_mj.analysis.video as video
 
     def no_gl(*args, **kwargs):
@@ -109,7 +109,7 @@ def test_a_gl_failure_is_told_in_one_line(tmp_path, monkeypatch, capsys):
         raise OSError("disk full")
 
     monkeypatch.setattr(video, "render_capture", no_gl)
-    monkeypatch.setattr(figures, "run_curves", no_curves)
+    monkeypatch.setattr(curves, "run_curves", no_curves)
     code, out, err, run, summary = _run(tmp_path, monkeypatch, capsys)
     assert code == 0 and summary["complete"], err
     lines = err.splitlines()
