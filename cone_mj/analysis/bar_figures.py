@@ -69,10 +69,9 @@ def bars_figure(
     baselines=(),
 ):
     """Mean per method with sd error bars, a group of bars per task and context (the bracketed part of a
-    series name), '*' over a method significantly above every other one of its group (t-test at the
-    Bonferroni threshold). Series named in `baselines` are grey hatched bars, and the heuristic team's mean
-    is a dashed line across its own group, so a reader sees at once which methods beat the hand-written
-    chaser."""
+    series name), '*' over a method significantly above every other one of its group (t-test at the Bonferroni
+    threshold). Series named in `baselines` are grey hatched bars, and the heuristic team's mean is a dashed
+    line across its own group, so a reader sees at once which methods beat the hand-written chaser."""
     names = list(dict.fromkeys(split_series(m)[0] for m in methods))
     tasks = list(dict.fromkeys(table["task_tag"]))
     contexts = list(dict.fromkeys(split_series(m)[1] for m in methods))
@@ -88,9 +87,8 @@ def bars_figure(
     colors.update(
         {n: BASELINE_STYLE[_baseline_of(n, baselines)][0] for n in names if _baseline_of(n, baselines)}
     )
-    most = max(
-        int(table.groupby(["task_tag", "_context"]).size().max()) if len(table) else 0, 2
-    )  # bars in a group
+    # bars in a group
+    most = max(int(table.groupby(["task_tag", "_context"]).size().max()) if len(table) else 0, 2)
     width = 0.8 / most
     fig, ax = plt.subplots(figsize=(max(8.0, 0.3 * len(groups) * most + 3.5), 4.2))
     top = float(np.nanmax((table["mean"] + table["sd"].fillna(0)).to_numpy())) if len(table) else 1.0

@@ -129,9 +129,8 @@ def baseline_tests(
     runs: pd.DataFrame, family: list[str], value: str, within: list[str], alpha: float = 0.05
 ) -> pd.DataFrame:
     """Each method of `family` against each baseline present, per data set of `within`: stats.pair_test's
-    tests
-    at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise tests keep
-    theirs)."""
+    tests at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise tests
+    keep theirs)."""
     from cone_mj.analysis import stats
 
     rows = []

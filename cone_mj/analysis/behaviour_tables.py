@@ -26,8 +26,8 @@ def _labelled(frame: pd.DataFrame, labels: dict[str, dict] | None) -> tuple[pd.D
 
 
 def roles_by_method(run_dirs, labels: dict[str, dict] | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Per run and predator the role fractions over capture iterations, and their mean per method and task
-    (or data set, with labels; each predator's dominant role counted too: how many predators specialize in
+    """Per run and predator the role fractions over capture iterations, and their mean per method and task (or
+    data set, with labels; each predator's dominant role counted too: how many predators specialize in
     each)."""
     dirs = list(run_dirs)
     rows = pd.concat([role_composition(d).assign(path=str(d)) for d in bar(dirs, "roles")], ignore_index=True)

@@ -1,6 +1,5 @@
 """Version drift between the runs of one report: which runs used other mujoco, dm_control, numpy or cone_mj,
-or
-ran where numpy dispatches other SIMD kernels.
+or ran where numpy dispatches other SIMD kernels.
 
 Physics and numerics depend on these versions (docs/reproducibility.md), so a comparison across them is
 flagged above the report's tables rather than left to the reader to find in runs.csv.
@@ -10,13 +9,14 @@ from __future__ import annotations
 
 import pandas as pd
 
+# numpy_simd: numpy's kernels for the CPU
 PACKAGES = (
     "mujoco",
     "dm_control",
     "numpy",
     "cone_mj",
     "numpy_simd",
-)  # numpy_simd: numpy's kernels for the CPU
+)
 
 
 def version_drift(runs: pd.DataFrame) -> list[tuple[str, dict[str, list[str]]]]:

@@ -31,9 +31,8 @@ def band(frame: pd.DataFrame, value: str, x: str = "generation") -> pd.DataFrame
     for n, xs in out.groupby("n").groups.items():
         if n < 2:
             continue
-        values = np.stack(
-            [frame.loc[frame[x] == v, value].dropna().to_numpy() for v in xs], axis=1
-        )  # (n, len(xs))
+        # (n, len(xs))
+        values = np.stack([frame.loc[frame[x] == v, value].dropna().to_numpy() for v in xs], axis=1)
         means = values[rng.integers(0, n, size=(2000, n))].mean(axis=1)  # (2000, len(xs))
         out.loc[xs, "low"], out.loc[xs, "high"] = np.percentile(means, [2.5, 97.5], axis=0)
     return out
@@ -122,9 +121,8 @@ def composition(
         f"{title}: S per population (left), behaviour labels of the populations' fittest controllers (right)",
         fontsize=10,
     )
-    fig.tight_layout(
-        rect=(0, 0.9 / fig.get_figheight(), 1, 1 - 0.5 / fig.get_figheight())
-    )  # legend below, title above
+    # legend below, title above
+    fig.tight_layout(rect=(0, 0.9 / fig.get_figheight(), 1, 1 - 0.5 / fig.get_figheight()))
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path

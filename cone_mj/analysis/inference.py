@@ -68,8 +68,7 @@ def paired_t(a, b) -> tuple[float, float]:
 
 def mann_whitney(a, b) -> tuple[float, float, str]:
     """U of a, two-sided p and the rule used: `exact` without ties, `permutation` with ties (every permutation
-    of
-    the pooled values when there are at most PERMUTATIONS, else that many drawn from SEED); p = 1 when all
+    of the pooled values when there are at most PERMUTATIONS, else that many drawn from SEED); p = 1 when all
     tie."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     if len(a) < 1 or len(b) < 1:

@@ -14,10 +14,9 @@ LESIONED = ("flanker", "knocker")  # the Role-Switcher behaviours the paper remo
 
 class LesionedTeam:
     """A batched policy: `team`'s commands, but `substitute`'s for each predator in an iteration whose
-    detected
-    role is lesioned (and for `hold` iterations after). Both policies run every iteration, so the team's
-    recurrent
-    state and the substitute's memory stay current; `log` keeps (roles, switched) per iteration."""
+    detected role is lesioned (and for `hold` iterations after). Both policies run every iteration, so the
+    team's recurrent state and the substitute's memory stay current; `log` keeps (roles, switched) per
+    iteration."""
 
     def __init__(self, team, substitute, labeller, lesioned=LESIONED, hold: int = 0):
         unknown = [r for r in lesioned if r not in labeller.labels]
@@ -50,8 +49,7 @@ class LesionedTeam:
 
 def lesioned_controller(hold: int = 0, lesioned=LESIONED):
     """A replay controller factory (cone_mj.analysis.video.replay): the team's net lesioned, the heuristic
-    standing
-    in; the policies it made are kept in its `made` list (their logs)."""
+    standing in; the policies it made are kept in its `made` list (their logs)."""
     from cone_mj.control import HeuristicPredator
 
     def make(net, evaluator):
@@ -65,8 +63,7 @@ def lesioned_controller(hold: int = 0, lesioned=LESIONED):
 
 def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations: int | None = None) -> dict:
     """A run's best team on its held-out lifetimes, unlesioned and lesioned: capture fitness (iterations with
-    the
-    prey immobilized, the paper's fitness) of each, the percentage, and the share of predator-iterations
+    the prey immobilized, the paper's fitness) of each, the percentage, and the share of predator-iterations
     switched."""
     from cone_mj.analysis.video import load_best_team, replay
     from cone_mj.core.seeds import TEST_LIFETIMES, heldout_seeds
@@ -93,8 +90,7 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
 
 def lesion_table(run_dirs, lifetimes: int | None = None, hold: int = 0, iterations: int | None = None):
     """Table 4: a pandas frame (method, run, unlesioned, lesioned, percent, task, switched, lifetimes), a row
-    per run;
-    percent is NaN when the unlesioned team never captures."""
+    per run; percent is NaN when the unlesioned team never captures."""
     import pandas as pd
 
     rows = [lesion_run(Path(d), lifetimes, hold, iterations) for d in run_dirs]

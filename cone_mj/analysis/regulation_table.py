@@ -12,8 +12,7 @@ REGULATION = ("gst", "sst", "n_candidate_pairs", "n_between_recombinations", "gd
 
 def floor_columns(g: pd.DataFrame) -> dict:
     """The distance floor (gdm_floor: the smallest distance of any sub-population pair, recorded since issue
-    37)
-    at the first and last generation, and the generations whose GST lay above it (the GDM could let a pair
+    37) at the first and last generation, and the generations whose GST lay above it (the GDM could let a pair
     through); NaN for runs recorded before it."""
     if "gdm_floor" not in g or g["gdm_floor"].isna().all():
         return {

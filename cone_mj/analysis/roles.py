@@ -71,9 +71,8 @@ class RoleLabeller:
         way = np.take_along_axis(self.prey_way(prey, qv), j, axis=1)  # (B, n)
         bearing = np.abs(wrap_angle(np.arctan2(off[..., 1], off[..., 0]) - way))  # 0: in front, pi: behind
         speed = np.hypot(pv[..., 0], pv[..., 1])
-        toward = -(pv[..., 0] * off[..., 0] + pv[..., 1] * off[..., 1]) / np.maximum(
-            d, 1e-9
-        )  # speed to the prey
+        # speed to the prey
+        toward = -(pv[..., 0] * off[..., 0] + pv[..., 1] * off[..., 1]) / np.maximum(d, 1e-9)
 
         near = d < self.near
         role = np.full(d.shape, OTHER)
@@ -157,8 +156,7 @@ def role_composition(
 ):
     """The role composition of a run's best team on its held-out lifetimes: a pandas frame with one row per
     predator x role (run, method, task, predator, role, fraction, iterations = the iterations counted), over
-    the
-    capture iterations (capture_mask) or, with during="all", over every iteration."""
+    the capture iterations (capture_mask) or, with during="all", over every iteration."""
     import pandas as pd
 
     from cone_mj.core import checks

@@ -1,7 +1,6 @@
 """What a report leaves out, and says so: unreadable runs, finished runs missing a file, runs whose best team
-is
-damaged, and a second run of the same method, task and seed in one data set (which would count twice in every
-test)."""
+is damaged, and a second run of the same method, task and seed in one data set (which would count twice in
+every test)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,5 @@
 """The report's tables as markdown sections: runs, the Sect. 4.5 statistics (with the baselines), idle
-exclusion,
-CONE's regulation, roles and lesion; and the keys that split the runs into data sets."""
+exclusion, CONE's regulation, roles and lesion; and the keys that split the runs into data sets."""
 
 from __future__ import annotations
 

@@ -1,6 +1,5 @@
 """A series name, `method [key=value, ...]`: a method or baseline plus the context keys that split the data
-sets
-(a line, a bar or a row of the report per value). One module writes and reads the form."""
+sets (a line, a bar or a row of the report per value). One module writes and reads the form."""
 
 from __future__ import annotations
 
@@ -23,8 +22,7 @@ def with_context(methods: pd.Series, context: str | pd.Series) -> pd.Series:
 
 def split_series(series: str) -> tuple[str, str]:
     """`cone [protocol=lab, protocol.generations=150]` -> (`cone`, `protocol=lab, protocol.generations=150`):
-    the
-    method or baseline and its context, empty for a plain name."""
+    the method or baseline and its context, empty for a plain name."""
     base, _, context = str(series).partition(" [")
     return base, context.removesuffix("]")
 

@@ -1,10 +1,7 @@
 """The statistics of the paper's Sect. 4.5 with scipy.stats, beside the tests that decide
-(cone_mj.analysis.inference):
-fittest team per run; mean, sd and IQM [95 % CI] over runs; Shapiro-Wilk (and the paper's KS); pairwise
-Welch's t
-(paired t for runs paired by construction) at a Bonferroni threshold, the paper's Student t, Mann-Whitney U,
-Cohen's
-d and P(A > B) [95 % CI]."""
+(cone_mj.analysis.inference): fittest team per run; mean, sd and IQM [95 % CI] over runs; Shapiro-Wilk (and
+the paper's KS); pairwise Welch's t (paired t for runs paired by construction) at a Bonferroni threshold, the
+paper's Student t, Mann-Whitney U, Cohen's d and P(A > B) [95 % CI]."""
 
 from __future__ import annotations
 
@@ -52,6 +49,7 @@ PAIR_COLUMNS = (
     "p_improvement_low",
     "p_improvement_high",
 )
+# normal: Shapiro-Wilk p >= ALPHA; ks_*: the paper's test
 DESCRIBE_COLUMNS = (
     "n",
     "mean",
@@ -64,7 +62,7 @@ DESCRIBE_COLUMNS = (
     "normal",
     "ks_statistic",
     "ks_p",
-)  # normal: Shapiro-Wilk p >= ALPHA; ks_*: the paper's test
+)
 
 
 def fittest(runs: pd.DataFrame, value: str) -> pd.DataFrame:
@@ -182,8 +180,7 @@ def compare(
 ) -> pd.DataFrame:
     """Pairwise tests between the values of `group` inside each data set of `within` (e.g. the methods per
     team type), Bonferroni: the threshold is alpha / the number of pairs compared in that data set; runs
-    paired
-    by construction (pairing.pair) are tested paired."""
+    paired by construction (pairing.pair) are tested paired."""
     rows = []
     data = fittest(runs, value)
     for key, block in _groups(data, within):

@@ -1,15 +1,11 @@
 """A hypothesis' verdict from its runs: is the focus method (CONE) above every rival?
 
 supported: the focus method's mean is above every rival's, each difference significant at the family's
-Bonferroni
-threshold (Welch's t, or the paired t for runs paired by construction); refuted: some rival is significantly
-above
-it; comparable: neither, and each rival it is not significantly above is equivalent to it within the
-campaign's
-margin (two one-sided tests at the same threshold); undecided: none of these. An undecided verdict says how
-many
-seeds per method a decisive run would need (a two-sided t-test at the threshold with 80 % power, for the
-measured Cohen's d of the closest undecided pair).
+Bonferroni threshold (Welch's t, or the paired t for runs paired by construction); refuted: some rival is
+significantly above it; comparable: neither, and each rival it is not significantly above is equivalent to it
+within the campaign's margin (two one-sided tests at the same threshold); undecided: none of these. An
+undecided verdict says how many seeds per method a decisive run would need (a two-sided t-test at the
+threshold with 80 % power, for the measured Cohen's d of the closest undecided pair).
 """
 
 from __future__ import annotations
@@ -43,16 +39,14 @@ class Verdict:
     pairs: pd.DataFrame  # the focus method against each rival (PAIR_COLUMNS)
     family: pd.DataFrame  # every pair of the family the threshold divides by (the paper's table of tests)
     baselines: pd.DataFrame  # each of the experiment's methods against each baseline
-    seeds_needed: (
-        float | None
-    )  # per method, for a decisive run (undecided only); inf: equal means or over MAX_SEEDS
+    # per method, for a decisive run (undecided only); inf: equal means or over MAX_SEEDS
+    seeds_needed: float | None
     sentence: str
 
 
 def seeds_for_power(d: float, threshold: float, power: float = POWER) -> float:
     """Seeds per group for a two-sided two-sample t-test at `threshold` to detect |d| with `power` (inf if d =
-    0 or
-    if more than MAX_SEEDS would be needed)."""
+    0 or if more than MAX_SEEDS would be needed)."""
     d = abs(float(d))
     if math.isnan(d):  # fewer than two runs in a group: no estimate
         return math.nan
@@ -112,10 +106,9 @@ def judge(
     """The verdict on `focus` (a series of runs["series"]) in `runs` (the experiment's runs and baselines).
 
     Without `rivals`, every method of `runs` is a rival and the family is all pairs of its methods (the
-    paper's);
-    with `rivals` (another experiment's runs), each of their methods is one. `family` ({methods, baselines}:
-    the
-    comparisons each question's threshold divides alpha by) overrides those counts; `margin` is the TOST's.
+    paper's); with `rivals` (another experiment's runs), each of their methods is one. `family` ({methods,
+    baselines}: the comparisons each question's threshold divides alpha by) overrides those counts; `margin`
+    is the TOST's.
     """
     own = _rows(runs, value)
     if focus not in own:  # a campaign half done: nothing to judge yet
@@ -144,11 +137,12 @@ def judge(
             for s, v in others.items()
         ]
     )
+    # the rest of the family: the rivals among themselves
     rest = [
         {"a": a, "b": b, "comparisons": size, **_test(own[a], own[b], value, threshold, margin)}
         for a, b in combos
         if focus not in (a, b)
-    ]  # the rest of the family: the rivals among themselves
+    ]
     family_ = pd.concat([pairs, _table(rest)], ignore_index=True) if rest else pairs
     base = {s: v for s, v in own.items() if _is_baseline(s)}
     against = [(m, s) for m in methods for s in base]

@@ -182,8 +182,8 @@ def render_capture(
     size: int = 512,
 ) -> tuple[Path, Path, dict]:
     """Replay a run's best team to `out` (MP4) and `png` (default: out with .png, the first capture's frame,
-    or the
-    last frame when there is none); returns (mp4, png, summary). Files are written whole or not at all."""
+    or the last frame when there is none); returns (mp4, png, summary). Files are written whole or not at
+    all."""
     import imageio_ffmpeg
     import matplotlib.image as mpimg
 

@@ -32,8 +32,8 @@ def render(plan, run_dir: Path, summary: dict, heldout: np.ndarray) -> dict:
     """Draw curves.png from metrics.csv, and film the best team on the first held-out lifetime in which it
     captures (else the first one) to capture.mp4 and capture.png (its first epochs, at most RENDER_FRAMES
     frames; `heldout`: the held-out lifetimes' evaluation seeds); each independently, a failure one warning
-    line on stderr. Returns summary.json's `render` entry
-    (a file that was not drawn is null; lifetime, epoch and iteration count from 0)."""
+    line on stderr. Returns summary.json's `render` entry (a file that was not drawn is null; lifetime, epoch
+    and iteration count from 0)."""
     started = time.perf_counter()
     n_epochs, iterations = plan.factory.n_epochs, plan.task.iterations
     epochs = min(n_epochs, max(1, RENDER_FRAMES // iterations))
@@ -54,9 +54,8 @@ def render(plan, run_dir: Path, summary: dict, heldout: np.ndarray) -> dict:
     try:
         from cone_mj.analysis.run_curves import run_curves
 
-        (run_dir / rundir.CURVES).unlink(
-            missing_ok=True
-        )  # a finished run resumed: none of an earlier finish stays
+        # a finished run resumed: none of an earlier finish stays
+        (run_dir / rundir.CURVES).unlink(missing_ok=True)
         tmp = run_dir / f".{Path(rundir.CURVES).stem}.part.png"
         try:
             run_curves(

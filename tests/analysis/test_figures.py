@@ -75,10 +75,11 @@ def test_bars_group_by_task_and_context_with_one_legend_entry_per_method_outside
     assert not box.overlaps(ax.get_window_extent())  # beside the bars, never over them
     lines = [c for c in ax.collections if c.get_linestyle()[0][1]]  # the dashed heuristic means
     segments = [seg for c in lines for seg in c.get_segments()]
+    # each across its own group, at its own mean
     assert sorted((round(s[0][0], 2), round(s[1][0], 2), s[0][1]) for s in segments) == [
         (-0.45, 0.45, 60.0),
         (0.55, 1.45, 120.0),
-    ]  # each across its own group, at its own mean
+    ]
     bar_figures.plt.close(fig)
 
 

@@ -1,6 +1,5 @@
 """The lesion switch: the heuristic drives a predator exactly while (and, with hold, shortly after) its
-flanker or
-knocker behaviour is detected; lesion_table's frame on a smoke run."""
+flanker or knocker behaviour is detected; lesion_table's frame on a smoke run."""
 
 import numpy as np
 import pytest
@@ -51,6 +50,7 @@ class Scripted:
         return np.vectorize(ROLES.index)(self.schedule[self.t - 1])
 
 
+# (T=5, B=1, n=2)
 SCHEDULE = np.array(
     [
         [["idle", "knocker"]],
@@ -59,7 +59,7 @@ SCHEDULE = np.array(
         [["blocker", "knocker"]],
         [["other", "idle"]],
     ]
-)  # (T=5, B=1, n=2)
+)
 
 
 @pytest.mark.parametrize("hold", [0, 2])

@@ -93,6 +93,7 @@ def test_data_sets_come_in_natural_order():
 
 # -- the tests that decide (cone_mj.analysis.inference)
 # -------------------------------------------------------------
+# Wikipedia, "Welch's t-test", example 2
 UNEQUAL_A = [
     17.2,
     20.9,
@@ -104,7 +105,7 @@ UNEQUAL_A = [
     24.2,
     14.7,
     21.8,
-]  # Wikipedia, "Welch's t-test", example 2
+]
 UNEQUAL_B = [
     21.5,
     22.8,
@@ -137,20 +138,17 @@ def test_welch_on_the_textbook_example_and_student_stays_the_papers_column():
     assert tuple(round(v, 3) for v in inference.student(UNEQUAL_A, UNEQUAL_B)) == (-2.1, 0.045)
     res = pair_test(UNEQUAL_A, UNEQUAL_B, 0.05)
     assert res["test"] == "welch" and res["p"] == pytest.approx(p) and not res["significant"]
-    assert (
-        res["t_p"] == pytest.approx(0.0449, abs=1e-4) and res["t_significant"]
-    )  # the paper's test would call it
+    # the paper's test would call it
+    assert res["t_p"] == pytest.approx(0.0449, abs=1e-4) and res["t_significant"]
 
 
 def test_the_exact_u_smallest_p_for_5_vs_5_is_0_0079_with_or_without_ties():
     """One rule: exact without ties, a permutation test with ties; a complete separation reads 2 / 252 either
-    way
-    (the normal approximation gave 0.011 with ties)."""
+    way (the normal approximation gave 0.011 with ties)."""
     u, p, rule = inference.mann_whitney([1.0, 2, 3, 4, 5], [6.0, 7, 8, 9, 10])
     assert (u, round(p, 4), rule) == (0.0, 0.0079, "exact") and p == pytest.approx(2 / 252)
-    u, p, rule = inference.mann_whitney(
-        [0.0, 1.2, 0, 0, 0.15], [43.2, 62.3, 59.9, 30.75, 32.65]
-    )  # H2 CONE vs CNE
+    # H2 CONE vs CNE
+    u, p, rule = inference.mann_whitney([0.0, 1.2, 0, 0, 0.15], [43.2, 62.3, 59.9, 30.75, 32.65])
     assert (u, rule) == (0.0, "permutation") and p == pytest.approx(2 / 252)
     assert inference.mann_whitney(np.zeros(5), np.zeros(5))[1:] == (1.0, "permutation")
 
@@ -170,9 +168,8 @@ def test_the_stratified_bootstrap_interval_covers_a_normal_samples_mean_about_95
 
 def test_iqm_and_the_probability_of_improvement():
     assert inference.iqm_interval([0.0, 1, 2, 3, 100])[0] == pytest.approx(2.0)  # the middle half: 1, 2, 3
-    assert inference.improvement_interval([1.0, 2, 3], [0.0, 2, 4])[0] == pytest.approx(
-        4.5 / 9
-    )  # ties count half
+    # ties count half
+    assert inference.improvement_interval([1.0, 2, 3], [0.0, 2, 4])[0] == pytest.approx(4.5 / 9)
     assert inference.improvement_interval([5.0, 6, 7], [1.0, 2, 3]) == (1.0, 1.0, 1.0)
     p, low, high = inference.improvement_interval([1.0, 3, 5, 7], [2.0, 4, 6, 8])
     assert p == pytest.approx(6 / 16) and low < p < high

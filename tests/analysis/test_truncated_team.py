@@ -1,10 +1,7 @@
 """A damaged or foreign best_team.npz (issues 20 and 36): cone-mj-report leaves that run out with one warning
-line
-naming the file and what is wrong with it, and writes the report for the rest; `play --team` says it in one
-line.
-Never numpy's BadZipFile traceback or its "contains pickled (object) data ... allow_pickle" (an invitation to
-load
-the file unsafely): nothing in a best_team.npz is ever unpickled."""
+line naming the file and what is wrong with it, and writes the report for the rest; `play --team` says it in
+one line. Never numpy's BadZipFile traceback or its "contains pickled (object) data ... allow_pickle" (an
+invitation to load the file unsafely): nothing in a best_team.npz is ever unpickled."""
 
 import re
 import shutil

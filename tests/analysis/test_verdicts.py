@@ -1,6 +1,5 @@
 """Verdicts: supported, refuted, comparable and undecided from the deciding tests, and the seeds a decisive
-run would
-need; pairs detected from continued runs."""
+run would need; pairs detected from continued runs."""
 
 import math
 
@@ -53,17 +52,14 @@ def test_cone_far_above_every_rival_is_supported():
     assert v.word == "supported" and v.order["series"].iloc[0] == "cone"
     assert list(v.pairs["b"]) == ["cne", "ccga"] and set(v.pairs["threshold"]) == {0.05 / 3}
     assert list(v.baselines["a"]) == ["cone", "cne", "ccga"] and set(v.baselines["b"]) == {"heuristic"}
-    assert v.baselines["significant"].all() and set(v.baselines["comparisons"]) == {
-        3
-    }  # every method x baseline
+    # every method x baseline
+    assert v.baselines["significant"].all() and set(v.baselines["comparisons"]) == {3}
     assert v.sentence.startswith("supported: cone is significantly above cne (Welch p = ")
     assert [(r.a, r.b) for r in v.family.itertuples()] == [("cone", "cne"), ("cone", "ccga"), ("cne", "ccga")]
-    assert v.family["t_significant"].all() and set(v.family["threshold"]) == {
-        0.05 / 3
-    }  # the paper's whole table
-    assert v.order["ks_p"].iloc[0] == pytest.approx(
-        0.99975, abs=1e-4
-    )  # the paper's KS p of cone's five values
+    # the paper's whole table
+    assert v.family["t_significant"].all() and set(v.family["threshold"]) == {0.05 / 3}
+    # the paper's KS p of cone's five values
+    assert v.order["ks_p"].iloc[0] == pytest.approx(0.99975, abs=1e-4)
     assert v.order["iqm"].iloc[0] == 100.0 and v.order["iqm_low"].iloc[0] < 100 < v.order["iqm_high"].iloc[0]
 
 
@@ -89,8 +85,7 @@ def test_overlapping_runs_are_undecided_with_the_seeds_a_decisive_run_needs():
 
 def test_a_difference_too_small_for_any_campaign_is_not_called_equal_means():
     """d = 0.03 (H1's training fitness, CONE vs CCGA) needs more than MAX_SEEDS seeds: the sentence says so,
-    and
-    keeps "equal means" for means that are equal (H1's held-out capture, all 0)."""
+    and keeps "equal means" for means that are equal (H1's held-out capture, all 0)."""
     tiny = verdicts.judge(frame({"cone": [10.0, 12, 8, 10.3], "ccga": [10.0, 12, 8, 10.2]}), "cone")
     assert tiny.word == "undecided" and 0 < abs(float(tiny.pairs["cohens_d"].iloc[0])) < 0.05
     assert "equal means" not in tiny.sentence
@@ -138,8 +133,7 @@ def test_equal_runs_within_the_margin_are_comparable_and_different_ones_are_not(
 
 def _continued_runs(tmp_path, n_seeds=3):
     """lab CONE at 50 generations and the same seeds continued to 150 (metrics.csv's first 50 rows equal, the
-    wall
-    times apart), as H3's CONE continues the lab comparison's."""
+    wall times apart), as H3's CONE continues the lab comparison's."""
     rows = []
     for seed in range(n_seeds):
         gens = pd.DataFrame(
@@ -175,8 +169,7 @@ def _continued_runs(tmp_path, n_seeds=3):
 
 def test_runs_continued_from_others_are_detected_and_tested_paired(tmp_path):
     """H3: CONE at 150 continues lab CONE seeds 0-2, so CONE@150 vs CONE@50 is a paired t over 3 seeds (p =
-    0.078),
-    not the unpaired 0.0015."""
+    0.078), not the unpaired 0.0015."""
     runs = _continued_runs(tmp_path)
     h3, lab = runs[runs["series"] == "cone"], runs[runs["series"] == "cone [lab]"]
     v = verdicts.judge(h3, "cone", rivals=lab)
@@ -186,8 +179,7 @@ def test_runs_continued_from_others_are_detected_and_tested_paired(tmp_path):
     assert "paired t over 3 continued runs, p = 0.078" in v.sentence
     assert pairing.pair(h3, lab, "test_capture_fitness")[2] == "continued"
     (tmp_path / "h3" / "cone_team2_seed1" / "metrics.csv").write_text("generation,best_fitness\n0,99\n1,1\n")
-    assert (
-        pairing.pair(h3, lab, "test_capture_fitness")[2] == "shared starts"
-    )  # same seeds and starts, not continued
+    # same seeds and starts, not continued
+    assert pairing.pair(h3, lab, "test_capture_fitness")[2] == "shared starts"
     other = lab.assign(method="mesp")
     assert pairing.pair(h3, other, "test_capture_fitness") is None  # another method: independent

@@ -1,6 +1,5 @@
 """The figures at the end of a run: curves.png, capture.mp4 and capture.png (render=true, the default), none
-of
-them with render=false, and a drawing that fails costs one warning line, never the run."""
+of them with render=false, and a drawing that fails costs one warning line, never the run."""
 
 from __future__ import annotations
 
