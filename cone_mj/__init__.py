@@ -3,11 +3,17 @@ implementation of CONE, MESP, CCGA and CNE."""
 
 
 def __getattr__(name: str):
-    """`cone_mj.__version__`: the installed package's version (core/versions.py), read when asked."""
+    """`cone_mj.__version__`: the installed package's version (core/versions.py), read when asked;
+    `cone_mj.Problem`: the benchmark as a problem for your own algorithm (experiment/problem.py), imported
+    when asked (it composes configs with Hydra)."""
     if name == "__version__":
         from cone_mj.core import versions
 
         return versions.own()
+    if name == "Problem":
+        from cone_mj.experiment.problem import Problem
+
+        return Problem
     raise AttributeError(f"module 'cone_mj' has no attribute {name!r}")
 
 
