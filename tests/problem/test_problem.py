@@ -5,12 +5,14 @@ overrides are one line each."""
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import cone_mj
-from cone_mj.core.seeds import evaluation_seeds
+from cone_mj.core.seeds import evaluation_seeds, validation_seeds
 from tests.experiment.helpers import SMOKE, cli, run, run_dirs
 
 FAST = {"workers": 0, "protocol.iterations": 20}  # in this process, 20-iteration epochs
@@ -130,3 +132,22 @@ def test_score_of_a_built_in_runs_best_team_is_its_summary_test(tmp_path, monkey
     assert summary["test"]["fitness"] > 0
     assert p.score(team) == summary["test"]
     assert p.budget == summary["evaluations"]  # what the built-in run spent
+
+
+def test_validate_is_the_built_ins_candidate_score(problem):
+    team = teams_of(problem, 1, 7)[0]
+    seeds = validation_seeds(3, problem.plan.params.validation_lifetimes)
+    result = problem.plan.factory().evaluate(np.repeat(team[None], len(seeds), axis=0), seeds)
+    spent = problem.evaluations
+    assert problem.validate(team) == float(np.mean(result.team_fitness))
+    assert problem.evaluations == spent and problem.validation_evaluations == len(seeds)  # not the budget's
+
+
+def test_import_cone_mj_stays_cheap_and_problem_is_public():
+    code = (
+        "import sys, cone_mj; print(sorted(m for m in ('hydra', 'mujoco', 'cone_mj.experiment') "
+        "if m in sys.modules)); from cone_mj.experiment.problem import Problem; "
+        "print(cone_mj.Problem is Problem)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["[]", "True"]
