@@ -136,7 +136,8 @@ ADDED = {
 def default(node: type, key: str):
     """The schema's default of `key` in the dataclass `node` (a fresh one where it is made by a factory)."""
     f = {f.name: f for f in dataclasses.fields(node)}[key]
-    return f.default if f.default_factory is dataclasses.MISSING else f.default_factory()
+    # callable, not `is dataclasses.MISSING`: a copied Field carries a copy of MISSING (seen in a make test)
+    return f.default_factory() if callable(f.default_factory) else f.default
 
 
 def migrate(data: dict) -> dict:

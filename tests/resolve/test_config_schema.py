@@ -57,3 +57,19 @@ def test_typed_data_is_migrated_once_and_checked(monkeypatch):
     assert calls == [1] and data["eval"]["pool"] == "local" and data["eval"]["workers"] is None
     with pytest.raises(ConfigKeyError):
         typed({"protocol": protocol, "nonsense": 1})
+
+
+def test_a_default_is_read_from_a_field_whose_missing_marker_is_a_copy():
+    """A Field copied (deepcopy, pickle by value) carries a copy of dataclasses.MISSING, not the singleton:
+    the default is still its default, never a call of the marker (a TypeError once in a full make test)."""
+    import copy
+
+    from cone_mj.resolve.config_schema import default
+
+    @dataclasses.dataclass
+    class Node:
+        kept: int | None = None
+        made: dict = dataclasses.field(default_factory=dict)
+
+    Node.__dataclass_fields__["kept"].default_factory = copy.deepcopy(dataclasses.MISSING)
+    assert default(Node, "kept") is None and default(Node, "made") == {}
