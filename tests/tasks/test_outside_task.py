@@ -83,13 +83,12 @@ def test_a_broken_task_entry_point_is_one_line_and_the_others_still_register(tmp
         "broken_task_c.py": "from cone_mj.tasks.registry import TASKS\n\nTAKEN = TASKS['pursuit'].__class__("
         "'pursuit', 'team_type', (1,), 1, None)\n",
     }
-    # names of their own: modules stay
+    # names of their own: modules stay in sys.modules, and the methods' test has its broken_*
     eps = {
         "a": "broken_task_a",
         "b": "broken_task_b:VALUE",
         "c": "broken_task_c",
     }
-    # in sys.modules, and the methods' test has its broken_*
     write_distribution(site, "broken-dist", eps, files)
     before = registry.TASK_NAMES
     monkeypatch.syspath_prepend(str(site))
