@@ -35,6 +35,7 @@ ARGS = {
     "regime": ["--tiny", "--protocols", "smoke", "--tasks", "pursuit:2"],
     "credit": ["--tiny", "--methods", "cne", "mesp"],
     "loggers": ["--generations", "2"],
+    "problem": ["--teams", "2", "--rounds", "2"],
     "random_baseline": ["--teams", "2", "protocol=smoke", "protocol.iterations=10", "protocol.n_epochs=1"],
     "gpu": [
         "--physics",
