@@ -46,7 +46,7 @@ def _yaml(path: Path):
         raise LoadError(f"{path} is damaged: {one_line(e)}") from None
 
 
-def _config(run_dir: Path) -> dict:
+def run_config(run_dir: Path) -> dict:
     data = _yaml(run_dir / CONFIG)
     need = {"method": "name", "task": "name", "protocol": "name"}
     if (
@@ -198,7 +198,7 @@ def _split(metrics: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
 def read_run(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str], dict]:
     """A run's row, its generation and population frames (each row led by the identity columns), the keys
     given on its command line and its config."""
-    config = _config(run_dir)
+    config = run_config(run_dir)
     summary = _summary(run_dir)
     metrics = _metrics(run_dir, summary is not None)
     given = overrides(run_dir)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj.analysis.discovery import LoadError
-from cone_mj.analysis.run_frames import _config
+from cone_mj.analysis.run_frames import run_config
 from cone_mj.core.checks import one_line
 from cone_mj.resolve.config_error import ConfigError
 from cone_mj.resolve.setup import setup
@@ -43,7 +43,7 @@ def setup_of(run_dir: str | Path, config: dict | None = None):
     """A run's Setup rebuilt from its config.yaml (LoadError, one line, when it no longer builds)."""
     run_dir = Path(run_dir)
     try:
-        return setup(dict(_config(run_dir) if config is None else config))
+        return setup(dict(run_config(run_dir) if config is None else config))
     except ConfigError as e:
         raise LoadError(f"{run_dir / CONFIG}: {e}") from None
     except (KeyError, TypeError) as e:  # a key or value no version of cone_mj wrote
@@ -53,7 +53,7 @@ def setup_of(run_dir: str | Path, config: dict | None = None):
 def best_team(run_dir: str | Path) -> BestTeam:
     """A run's best team (best_team.npz) and settings (config.yaml), ready to evaluate."""
     run_dir = Path(run_dir)
-    config = _config(run_dir)
+    config = run_config(run_dir)
     path = run_dir / BEST_TEAM
     try:
         team, fitness, generation = read_best_team(run_dir)

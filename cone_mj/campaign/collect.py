@@ -37,9 +37,9 @@ def name_of(config: dict) -> str:
 
 def run_name(run_dir: Path) -> str:
     """The committed folder name of a run directory, from its config."""
-    from cone_mj.analysis.run_frames import _config
+    from cone_mj.analysis.run_frames import run_config
 
-    return name_of(_config(run_dir))
+    return name_of(run_config(run_dir))
 
 
 def missing(run_dir: Path) -> list[str]:
