@@ -47,6 +47,8 @@ def _yaml(path: Path):
 
 
 def run_config(run_dir: Path) -> dict:
+    """A run directory's config.yaml as written; LoadError (one line) when it lacks what names the run
+    (method, task, protocol, seed)."""
     data = _yaml(run_dir / CONFIG)
     need = {"method": "name", "task": "name", "protocol": "name"}
     if (
