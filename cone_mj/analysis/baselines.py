@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from cone_mj.analysis.identity import RESULT_COLUMNS
+
 BASELINES = ("heuristic", "random")
 
 
@@ -80,20 +82,9 @@ def score(kind: str, setup, lifetimes: int | None = None) -> dict:
     }
 
 
-# the run-table columns a baseline row shares with its runs (everything that fixes its held-out lifetimes)
-SHARED = (
-    "task",
-    "team_type",
-    "task_id",
-    "task_tag",
-    "protocol",
-    "physics",
-    "prey",
-    "seed",
-    "idle_exclusion",
-    "approach_weight",
-    "approach_rule",
-)
+# the run-table columns a baseline row shares with its runs (everything that fixes its held-out lifetimes):
+# a run's identity columns but its method
+SHARED = tuple(c for c in RESULT_COLUMNS if c != "method")
 
 
 def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFrame:
