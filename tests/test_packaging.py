@@ -6,39 +6,16 @@ import zipfile
 
 import pytest
 
+from tests.wheel import install_wheel
+
 
 def test_wheel_contains_assets_and_conf(tmp_path):
     pytest.importorskip("hatchling")
-    from pathlib import Path
-
-    root = Path(__file__).resolve().parents[1]
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "wheel",
-            "--quiet",
-            "--no-deps",
-            "--no-build-isolation",
-            str(root),
-            "-w",
-            str(tmp_path),
-        ],
-        check=True,
-        capture_output=True,
-    )
-    wheel = next(tmp_path.glob("cone_mj-*.whl"))
+    wheel, target = install_wheel(tmp_path)
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "cone_mj/assets/mjcf/khepera.xml" in names
     assert "cone_mj/assets/mjcf/arena.xml" in names
     assert any(n.startswith("cone_mj/conf/") for n in names)
-    target = tmp_path / "site"
-    subprocess.run(
-        [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target), str(wheel)],
-        check=True,
-        capture_output=True,
-    )
     probe = (
         "import cone_mj.core.paths as p; from cone_mj.world.builder import build; "
         "from cone_mj.world.config import WorldConfig; build(WorldConfig()); print(p.mjcf('arena.xml'))"

@@ -14,6 +14,7 @@ gymnasium = pytest.importorskip("gymnasium")
 from gymnasium.wrappers.vector import RecordEpisodeStatistics  # noqa: E402
 
 import cone_mj.env.gym  # noqa: E402, F401  (a checkout without pip install: the ids)
+from tests.wheel import install_wheel  # noqa: E402
 
 N, STEPS = 4, 120
 # validation task 1 in a small arena: collisions end episodes at different steps (ends and autoresets fall in
@@ -226,39 +227,7 @@ def test_a_wheel_install_registers_on_import_gymnasium(tmp_path):
     gymnasium.make finds the ids with only `import gymnasium`, and makes the wheel's cone_mj."""
     import sysconfig
 
-    root = Path(__file__).resolve().parents[2]
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "wheel",
-            "--quiet",
-            "--no-deps",
-            "--no-build-isolation",
-            str(root),
-            "-w",
-            str(tmp_path),
-        ],
-        check=True,
-        capture_output=True,
-    )
-    target = tmp_path / "site"
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--no-deps",
-            "--target",
-            str(target),
-            str(next(tmp_path.glob("cone_mj-*.whl"))),
-        ],
-        check=True,
-        capture_output=True,
-    )
+    _, target = install_wheel(tmp_path)
     assert (target / "cone_mj_registration.pth").is_file() and (target / "cone_mj_registration.py").is_file()
     probe = (
         "import sys, site\n"
