@@ -33,6 +33,19 @@ def _still(cmd: np.ndarray, idle: float) -> np.ndarray:
     return np.all(np.abs(cmd) < idle, axis=-1)
 
 
+def _checked_idle(idle: float) -> float:
+    """Both labellers' idle threshold: a fraction of top speed in (0, 1) below which the wheels are still."""
+    return checks.real(
+        "idle",
+        idle,
+        0.0,
+        1.0,
+        open_low=True,
+        open_high=True,
+        what="fraction of top speed below which both wheels count as stopped",
+    )
+
+
 class MotorLabeller:
     """The motor pattern of each predator's wheel commands, (B, n) indices into LABELS.
 
@@ -47,15 +60,7 @@ class MotorLabeller:
     labels = LABELS
 
     def __init__(self, idle: float = 0.1, arc: float = 0.25):
-        self.idle = checks.real(
-            "idle",
-            idle,
-            0.0,
-            1.0,
-            open_low=True,
-            open_high=True,
-            what="fraction of top speed below which both wheels count as stopped",
-        )
+        self.idle = _checked_idle(idle)
         self.arc = checks.real(
             "arc",
             arc,
@@ -90,15 +95,7 @@ class SensoryLabeller:
     labels = SENSORY_LABELS
 
     def __init__(self, idle: float = 0.1, turn: float = 1.0):
-        self.idle = checks.real(
-            "idle",
-            idle,
-            0.0,
-            1.0,
-            open_low=True,
-            open_high=True,
-            what="fraction of top speed below which both wheels count as stopped",
-        )
+        self.idle = _checked_idle(idle)
         self.turn = checks.real(
             "turn",
             turn,
