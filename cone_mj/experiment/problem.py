@@ -9,8 +9,6 @@ built-in method's first batch), counted against `budget`, and the next call is t
 
 from __future__ import annotations
 
-import types
-
 import numpy as np
 
 from cone_mj.core.layout import N_HIDDEN, N_IR, N_LIGHT
@@ -132,13 +130,9 @@ class Problem:
     def score(self, team) -> dict:
         """A team's held-out scoring, summary.json's `test`: fitness, capture fitness and the lifetimes with a
         capture on the run's TEST_LIFETIMES held-out lifetimes (core/seeds.heldout_seeds)."""
-        from cone_mj.experiment.summary import heldout_test
+        from cone_mj.experiment.summary import team_test
 
-        team = self._team(team)
-        candidate = types.SimpleNamespace(
-            state=types.SimpleNamespace(run_best_team=team, run_best_fitness=0.0)
-        )
-        return heldout_test(self.plan, candidate)  # the runner's own held-out test of a run's best team
+        return team_test(self.plan, self._team(team))  # the runner's own held-out test of a run's best team
 
     def checked(self, teams) -> np.ndarray:
         """Teams as float64 (n, n_predators, genes), each gene finite; one line naming the value otherwise."""

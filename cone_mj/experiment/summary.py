@@ -22,11 +22,14 @@ def heldout_test(plan: Plan, method) -> dict | None:
     """The run's best team on TEST_LIFETIMES held-out lifetimes (in this process): fitness and capture
     fitness."""
     st = method.state
-    if st.run_best_fitness is None:
-        return None
+    return None if st.run_best_fitness is None else team_test(plan, st.run_best_team)
+
+
+def team_test(plan: Plan, team) -> dict:
+    """One team (n_predators, genes) on the run's TEST_LIFETIMES held-out lifetimes: summary.json's `test`."""
     evaluator = plan.factory()
     seeds = heldout_seeds(plan.seed)
-    teams = np.repeat(np.asarray(st.run_best_team, dtype=float)[None], len(seeds), axis=0)
+    teams = np.repeat(np.asarray(team, dtype=float)[None], len(seeds), axis=0)
     res = evaluator.evaluate(teams, seeds)
     capture = np.asarray(res.capture_fitness, dtype=float)
     return {
