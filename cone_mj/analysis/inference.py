@@ -1,6 +1,6 @@
-"""The tests that decide (SPEC §12, docs/experiments.md "Statistics"): Shapiro-Wilk, Welch's and the paired t,
-Mann-Whitney U by one rule, TOST equivalence, and rliable's IQM and P(A > B) with stratified bootstrap
-intervals."""
+"""The tests that decide (SPEC §12, docs/experiments.md "Statistics"): Shapiro-Wilk, Welch's and the
+paired t, Mann-Whitney U by one rule, TOST equivalence, and rliable's IQM and P(A > B) with stratified
+bootstrap intervals."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""A task: team composition, capture rule and epoch length (SPEC §3); its fitness is cone_mj.tasks.fitness."""
+"""A task: team composition, capture rule and epoch length (SPEC §3); its fitness is
+cone_mj.tasks.fitness."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
-"""logger=tensorboard / mlflow / wandb mirror a run (SPEC §12): read back with their own readers, continued by
-resume= without a step twice, and a logger that fails is one warning line while the run completes."""
+"""logger=tensorboard / mlflow / wandb mirror a run (SPEC §12): read back with their own readers,
+continued by resume= without a step twice, and a logger that fails is one warning line while the run
+completes."""
 
 from __future__ import annotations
 
