@@ -14,6 +14,27 @@ from cone_mj.evaluate.warp_evaluator import WarpEvaluator
 from cone_mj.tasks import get_task
 
 
+def lab_task(physics: str, iterations: int, *, team_type: int = 2, arena_side: float = 0.8):
+    """Lab's pursuit task with its approach term (0.3, closest_k): every team's fitness differs, so the ranks
+    of random teams mean something."""
+    return get_task(
+        "pursuit",
+        team_type=team_type,
+        physics=physics,
+        arena_side=arena_side,
+        iterations=iterations,
+        approach_weight=0.3,
+        approach_rule="closest_k",
+    )
+
+
+def random_teams(task, teams: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """`teams` teams of U[-1, 1] genes (lab's initial range) and one evaluation seed each, from `seed`."""
+    rng = np.random.default_rng(seed)
+    genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
+    return genomes, rng.integers(0, 2**63, size=teams, dtype=np.uint64)
+
+
 def capture_statistics(
     team_type: int,
     physics: str,
@@ -91,18 +112,8 @@ def rank_agreement(
     Genes U[-1, 1] (lab's initial genes), one evaluation seed per team; the
     approach term makes every team's fitness differ, so the ranks mean something.
     """
-    task = get_task(
-        "pursuit",
-        team_type=team_type,
-        physics=physics,
-        arena_side=arena_side,
-        iterations=iterations,
-        approach_weight=0.3,
-        approach_rule="closest_k",
-    )
-    rng = np.random.default_rng(seed)
-    genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
-    seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
+    task = lab_task(physics, iterations, team_type=team_type, arena_side=arena_side)
+    genomes, seeds = random_teams(task, teams, seed)
     cpu = Evaluator(task, n_epochs=n_epochs).evaluate(genomes, seeds)
     warp = WarpEvaluator(task, n_epochs=n_epochs, device=device, nworld=nworld).evaluate(genomes, seeds)
     return {
@@ -124,18 +135,8 @@ def repeatability(
     physics: str, *, teams: int = 4, iterations: int = 40, device: str = "cpu", seed: int = 3
 ) -> dict:
     """The same teams and seeds evaluated twice on one device (a fresh evaluator, then the same one again)."""
-    task = get_task(
-        "pursuit",
-        team_type=2,
-        physics=physics,
-        arena_side=0.8,
-        iterations=iterations,
-        approach_weight=0.3,
-        approach_rule="closest_k",
-    )
-    rng = np.random.default_rng(seed)
-    genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
-    seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
+    task = lab_task(physics, iterations)
+    genomes, seeds = random_teams(task, teams, seed)
     first = WarpEvaluator(task, n_epochs=1, device=device)
     runs = [
         first.evaluate(genomes, seeds),

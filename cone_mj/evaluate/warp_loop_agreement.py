@@ -14,7 +14,7 @@ from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.evaluate.evaluator import Evaluator
 from cone_mj.evaluate.warp_epoch import DeviceLoop, pack_genomes
-from cone_mj.evaluate.warp_evaluation_agreement import spearman
+from cone_mj.evaluate.warp_evaluation_agreement import lab_task, random_teams, spearman
 from cone_mj.evaluate.warp_evaluator import WarpEvaluator
 from cone_mj.evaluate.warp_physics_agreement import SETTLE_ITERATIONS, _copy_state
 from cone_mj.evaluate.warp_sim import WarpSim
@@ -127,15 +127,7 @@ def loop_capture_statistics(
 ) -> dict:
     """The trained team's capture score per epoch (iterations with the prey immobilized) on eval=local, the
     host loop and the device loop: the same epochs (starts, noise) on all three, lab's task."""
-    task = get_task(
-        "pursuit",
-        team_type=2,
-        physics=physics,
-        arena_side=0.8,
-        iterations=iterations,
-        approach_weight=0.3,
-        approach_rule="closest_k",
-    )
+    task = lab_task(physics, iterations)
     team = np.repeat(trained_team()[None], epochs, axis=0)
     seeds, eps = np.full(epochs, seed, dtype=np.uint64), np.arange(epochs)
     out = {"physics": physics, "epochs": epochs, "iterations": iterations, "team": TRAINED_TEAM}
@@ -165,18 +157,8 @@ def loop_rank_agreement(
 ) -> dict:
     """Spearman of random teams' fitness (U[-1, 1], lab's task) between the device loop, eval=local and the
     host loop."""
-    task = get_task(
-        "pursuit",
-        team_type=2,
-        physics=physics,
-        arena_side=0.8,
-        iterations=iterations,
-        approach_weight=0.3,
-        approach_rule="closest_k",
-    )
-    rng = np.random.default_rng(seed)
-    genomes = rng.uniform(-1, 1, size=(teams, task.n_predators, CONTROLLER_GENES))
-    seeds = rng.integers(0, 2**63, size=teams, dtype=np.uint64)
+    task = lab_task(physics, iterations)
+    genomes, seeds = random_teams(task, teams, seed)
     fit = {
         k: ev.evaluate(genomes, seeds).team_fitness
         for k, ev in _engines(task, n_epochs, device, nworld).items()
