@@ -45,7 +45,7 @@ check-lock:
 lock:
 	@$(PYTHON) lock/check.py --python-only
 	@[ -x $(VENV)/bin/uv ] || { $(PYTHON) -m venv $(VENV) && $(PY) -m pip install --quiet uv==$(UV_VERSION); }
-	$(VENV)/bin/uv pip compile pyproject.toml --extra dev --extra gpu -c lock/pins.in --universal --python-version 3.11 \
+	$(VENV)/bin/uv pip compile pyproject.toml --extra dev --extra gpu --extra rl --extra es -c lock/pins.in --find-links /opt/wheels --universal --python-version 3.11 \
 		--upgrade --quiet -o $(LOCK)
 	@echo "lock: wrote $(LOCK); run make setup, then make test (the golden run says whether results changed)"
 
