@@ -16,14 +16,21 @@ from cone_mj.rundir.files import BEST_TEAM, atomic_write
 def write_best_team(run_dir: Path, setup, method) -> None:
     """Write the method's run-best team so far (fitness NaN while there is none) with the run's method, task
     and seed (`setup`: its Setup or Plan), whole or not at all."""
-    st, p = method.state, method.params
+    st = method.state
+    write_team(run_dir, setup, st.run_best_team, st.run_best_fitness, st.run_best_generation, setup.method)
+
+
+def write_team(run_dir: Path, setup, team, fitness: float | None, generation: int, method: str) -> None:
+    """Write `team` as the run's best (fitness None: NaN) under the name `method` (an outside algorithm's, or
+    the setup's method), with the run's task, seed and genome layout, whole or not at all."""
+    p = setup.params
     buf = io.BytesIO()
     np.savez(
         buf,
-        team=np.asarray(st.run_best_team, dtype=float),
-        fitness=np.float64(np.nan if st.run_best_fitness is None else st.run_best_fitness),
-        generation=np.int64(st.run_best_generation),
-        method=np.array(setup.method),
+        team=np.asarray(team, dtype=float),
+        fitness=np.float64(np.nan if fitness is None else fitness),
+        generation=np.int64(generation),
+        method=np.array(method),
         task=np.array(setup.task.name),
         seed=np.int64(setup.seed),
         hidden_units=np.int64(p.hidden_units),
