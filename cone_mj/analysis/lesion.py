@@ -77,7 +77,7 @@ def lesion_run(run_dir, lifetimes: int | None = None, hold: int = 0, iterations:
     switched = np.stack([s for _, s in make.made[-1].log])
     unl, les = float(plain.capture.mean()), float(lesioned.capture.mean())
     return {
-        "method": best.setup.method,
+        "method": best.method,
         "task": best.setup.task.name,
         "run": best.run_dir.name,
         "unlesioned": unl,

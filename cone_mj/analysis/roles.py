@@ -170,7 +170,7 @@ def role_composition(
         [
             {
                 "run": best.run_dir.name,
-                "method": best.setup.method,
+                "method": best.method,
                 "task": best.setup.task.name,
                 "predator": i,
                 "role": role,

@@ -13,6 +13,7 @@ from cone_mj.analysis.discovery import LoadError
 from cone_mj.analysis.run_frames import run_config
 from cone_mj.core.checks import one_line
 from cone_mj.resolve.config_error import ConfigError
+from cone_mj.resolve.config_schema import reference_config
 from cone_mj.resolve.setup import setup
 from cone_mj.rundir.best_team import read_best_team
 from cone_mj.rundir.files import BEST_TEAM, CONFIG
@@ -28,6 +29,11 @@ class BestTeam:
     generation: int
     config: dict
 
+    @property
+    def method(self) -> str:
+        """The run's method as config.yaml names it (an outside algorithm's own name, not its reference's)."""
+        return self.config["method"]["name"]
+
     @cached_property
     def setup(self):
         """The run's Setup from its config.yaml (`setup.factory()` builds an Evaluator)."""
@@ -40,10 +46,11 @@ class BestTeam:
 
 
 def setup_of(run_dir: str | Path, config: dict | None = None):
-    """A run's Setup rebuilt from its config.yaml (LoadError, one line, when it no longer builds)."""
+    """A run's Setup rebuilt from its config.yaml (an outside algorithm's run: its reference method's);
+    LoadError, one line, when it no longer builds."""
     run_dir = Path(run_dir)
     try:
-        return setup(dict(run_config(run_dir) if config is None else config))
+        return setup(reference_config(dict(run_config(run_dir) if config is None else config)))
     except ConfigError as e:
         raise LoadError(f"{run_dir / CONFIG}: {e}") from None
     except (KeyError, TypeError) as e:  # a key or value no version of cone_mj wrote

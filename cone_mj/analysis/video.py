@@ -26,6 +26,7 @@ class RunTeam:
     run_dir: Path
     setup: object  # cone_mj.resolve.setup.Setup
     team: np.ndarray  # (n_predators, controller_genes), default 144
+    method: str  # config.yaml's method.name (an outside algorithm's own name; its setup is its reference's)
 
     def evaluator(self, n_epochs: int | None = None, iterations: int | None = None):
         """An Evaluator of the run's task and prey (its own epochs and iterations unless given)."""
@@ -69,7 +70,7 @@ def load_best_team(run_dir: str | Path) -> RunTeam:
         )
     if not np.isfinite(team).all():
         raise ValueError(f"{path}: a team with non-finite genes is not allowed")
-    return RunTeam(run_dir, p, team)
+    return RunTeam(run_dir, p, team, found.method)
 
 
 def replay(best: RunTeam, seeds, epochs: int, iterations: int | None = None, controller=None):

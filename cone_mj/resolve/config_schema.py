@@ -114,6 +114,49 @@ class Config:
     resume: str | None = None
 
 
+@dataclass
+class OutsideConfig:
+    """The `outside` block of a run written by an algorithm from outside cone_mj (experiment/outside_run.py):
+    absent from every built-in run's config.yaml and from the command line's schema (Config)."""
+
+    kind: str = MISSING  # problem (teams through cone_mj.Problem) | policy (trained on the gym env)
+    budget: int = MISSING  # in budget_unit: the reference method's team evaluations, or environment steps
+    budget_unit: str = MISSING  # team evaluations | environment steps
+    reference_method: str = MISSING  # the built-in method whose budget, evaluator and settings it ran with
+    reference_params: dict[str, Any] = field(default_factory=dict)  # that method's method.params
+
+
+OUTSIDE = "outside"  # the optional top-level key of OutsideConfig; absent (None): a built-in method's run
+
+
+def outside(data: dict) -> dict | None:
+    """A config's `outside` block checked against OutsideConfig (ConfigError, one line, otherwise), None when
+    the run is a built-in method's."""
+    from omegaconf.errors import OmegaConfBaseException
+
+    from cone_mj.core.checks import one_line
+    from cone_mj.resolve.config_error import ConfigError
+
+    block = data.get(OUTSIDE)
+    if block is None:
+        return None
+    try:
+        merged = OmegaConf.merge(OmegaConf.structured(OutsideConfig), block)
+        return OmegaConf.to_container(merged, resolve=True, throw_on_missing=True)
+    except (OmegaConfBaseException, ValueError) as e:
+        raise ConfigError(f"{OUTSIDE}: {one_line(e)}") from None
+
+
+def reference_config(data: dict) -> dict:
+    """The config a run's evaluator and settings are rebuilt from: an outside run's with its reference method
+    in place of the algorithm (and no `outside` block); a built-in run's as it is."""
+    block = outside(data)
+    if block is None:
+        return data
+    method = {**data["method"], "name": block["reference_method"], "params": block["reference_params"]}
+    return {**{k: v for k, v in data.items() if k != OUTSIDE}, "method": method}
+
+
 # keys that an earlier version's config.yaml may lack (group -> keys; None: the top level). Each gets the
 # schema's default, the value such a run ran with: a default changed later must be written here as the old
 # value instead.
