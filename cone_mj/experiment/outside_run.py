@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from cone_mj import rundir
-from cone_mj.core import versions
+from cone_mj.analysis.identity import RESULT_KEYS
+from cone_mj.core import messages, versions
+from cone_mj.resolve.config_schema import OUTSIDE
 from cone_mj.rundir import checkpoint, metrics
 from cone_mj.rundir.best_team import write_team
 
@@ -140,9 +142,14 @@ class OutsideRun:
     def _resume(self) -> tuple[dict, dict] | None:
         """Check the existing files against this run and reopen metrics.csv at the last checkpoint."""
         path = self.run_dir
-        diff = checkpoint.first_difference(rundir.read_config(path), self.config)
+        saved = rundir.read_config(path)
+        keys = (*RESULT_KEYS, OUTSIDE)  # not eval or workers: where it runs may change, as for a built-in
+        diff = checkpoint.first_difference({k: saved.get(k) for k in keys}, {k: self.config[k] for k in keys})
         if diff:
             raise ValueError(f"run directory {path} holds another run: its config.yaml differs at {diff}")
+        changed = rundir.version_changes(path)
+        if changed:
+            messages.warning(f"{path} was started with other versions ({', '.join(changed)}): it may differ")
         loaded = checkpoint.load(self.ck_dir)
         rows, last = (0, "") if loaded is None else (loaded[1]["metrics_rows"], loaded[1]["last_row"])
         if not (path / rundir.METRICS).exists() and rows == 0:
@@ -270,14 +277,9 @@ def _reopen(path: Path, columns: list[str], rows: int, last_row: str) -> metrics
     lines = text[: text.rfind("\n") + 1].splitlines(keepends=True)
     if len(lines) > rows + 1:
         if rows and lines[rows] != last_row:
-            raise ValueError(
-                f"{path} has another row than the checkpoint's at row {rows} (foreign or damaged)"
-            )
+            raise ValueError(f"{path} differs from the checkpoint at row {rows} (foreign or damaged)")
         rundir.atomic_write(path, "".join(lines[: rows + 1]).encode())
-    try:
-        return metrics.MetricsFile.reopen(path, columns, rows, last_row)
-    except ValueError as e:
-        raise checkpoint.CheckpointError(str(e)) from None
+    return metrics.MetricsFile.reopen(path, columns, rows, last_row)
 
 
 def _checked_test(test) -> dict:

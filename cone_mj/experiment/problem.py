@@ -4,10 +4,14 @@ genes, the built-in methods' evaluator, training starts and budget, and summary.
 A Problem is built from the same composed config as `cone-mj` (experiment/cli.validate), so every override is
 checked and refused in the one line the command line gives. Each `evaluate(teams)` call is one generation:
 its teams are scored on that generation's training starts (core/seeds.evaluation_seeds, phase 0, as a
-built-in method's first batch), counted against `budget`, and the next call is the next generation.
+built-in method's first batch), counted against `budget`, and the next call is the next generation. With
+`run_dir=` and `algorithm=` it writes a run directory in the standard layout as it goes and resumes one
+(experiment/problem_run.py), which `cone-mj-report` reads beside the built-ins' runs.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
@@ -56,9 +60,21 @@ class Problem:
     seed=... key=value ...` composes (overrides as keywords: `team_type=2`, `workers=0`, `task__options=...`
     or `**{"protocol.iterations": 100}`); a bad one is the command line's one line (a ValueError). The
     evaluation pool (eval=, workers=) starts at the first evaluation; `close()` it, or use `with`.
+    `run_dir=PATH, algorithm=NAME, params={...}`: the run directory it writes (or continues), `finish()`ed
+    with the best team's held-out test.
     """
 
-    def __init__(self, task: str = "pursuit", protocol: str = "lab", seed=0, **overrides):
+    def __init__(
+        self,
+        task: str = "pursuit",
+        protocol: str = "lab",
+        seed=0,
+        *,
+        run_dir=None,
+        algorithm: str | None = None,
+        params: dict | None = None,
+        **overrides,
+    ):
         from cone_mj.experiment.cli import validate
 
         self.overrides = [f"task={task}", f"protocol={protocol}", f"seed={seed}"]
@@ -81,6 +97,28 @@ class Problem:
         self.generation = 0  # the generation whose training starts the next evaluate() uses
         self.last_result = None  # the EvalResult of the last evaluate(): per-predator fitness, behaviour
         self._pool = None
+        self.run = self._run(run_dir, algorithm, params)
+        if self.run is not None:  # a resumed run: its counters
+            c = self.run.counters
+            self.evaluations, self.validation_evaluations = c["evaluations"], c["validation_evaluations"]
+            self.generation = c["generation"]
+
+    def _run(self, run_dir, algorithm, params):
+        """The run directory's writer (None without run_dir); one line, nothing written, on a bad name."""
+        if run_dir is None:
+            if algorithm is not None or params is not None:
+                raise ValueError(
+                    f"algorithm={algorithm!r} and params= are not allowed without run_dir=: they name the "
+                    "run directory's algorithm"
+                )
+            return None
+        if algorithm is None:
+            raise ValueError(
+                "run_dir= needs algorithm=: the name the run is reported under (lower case, e.g. 'my-es')"
+            )
+        from cone_mj.experiment.problem_run import ProblemRun
+
+        return ProblemRun(run_dir, self.plan, algorithm, params, self.budget)
 
     @property
     def team_shape(self) -> tuple[int, int]:
@@ -110,8 +148,21 @@ class Problem:
                 f"evaluating {n} more teams is not allowed: {self.evaluations} of the budget of "
                 f"{self.budget} team evaluations are spent ({self.budget_left} left)"
             )
+        if self.run is not None:
+            self.run.start()  # config.yaml, versions.json at the first evaluate (or one line, nothing done)
+        started = time.perf_counter()
         result = self._evaluate(teams, self.training_seeds(n), f"generation {self.generation} (problem)")
+        seconds = time.perf_counter() - started
         self.evaluations += n
+        if self.run is not None:  # the batch's best team validated, as a built-in's candidate
+            best = teams[int(np.argmax(result.team_fitness))]
+            validation = self._validation(best) if self.plan.params.validation_lifetimes else None
+            counters = {
+                "evaluations": self.evaluations,
+                "validation_evaluations": self.validation_evaluations,
+                "generation": self.generation,
+            }
+            self.run.record(teams, result, validation, counters, seconds)
         self.generation += 1
         self.last_result = result
         return np.array(result.team_fitness, dtype=float)
@@ -119,13 +170,15 @@ class Problem:
     def validate(self, team) -> float:
         """A team's score as the built-ins choose their best team by: its mean team fitness on the run's
         validation lifetimes (core/seeds.validation_seeds; not counted against the budget)."""
-        team = self._team(team)
+        return float(np.mean(self._validation(self._team(team)).team_fitness))
+
+    def _validation(self, team: np.ndarray):
         seeds = validation_seeds(self.seed, self.plan.params.validation_lifetimes)
         if not len(seeds):
             raise ValueError("validation is off (method.params.validation_lifetimes=0): nothing to score on")
         result = self._evaluate(np.repeat(team[None], len(seeds), axis=0), seeds, "validation (problem)")
         self.validation_evaluations += len(seeds)
-        return float(np.mean(result.team_fitness))
+        return result
 
     def score(self, team) -> dict:
         """A team's held-out scoring, summary.json's `test`: fitness, capture fitness and the lifetimes with a
@@ -133,6 +186,33 @@ class Problem:
         from cone_mj.experiment.summary import team_test
 
         return team_test(self.plan, self._team(team))  # the runner's own held-out test of a run's best team
+
+    @property
+    def best_team(self) -> np.ndarray | None:
+        """The run's best team so far (run_dir= only): the candidate with the best validation score."""
+        return None if self.run is None else self.run.best_team
+
+    def save_state(self, state: dict) -> None:
+        """Save the algorithm's state (numpy arrays of numbers and JSON values, no pickle) with the Problem's
+        counters and best team: where a killed run resumes (`load_state()` of a Problem on its run_dir)."""
+        self._needs_run("save_state").save_state(state)
+
+    def load_state(self) -> dict | None:
+        """The algorithm's state of the checkpoint the run resumed from; None in a new run."""
+        return self._needs_run("load_state").state
+
+    def finish(self) -> dict:
+        """Write best_team.npz and summary.json (the best team's held-out `test`) and release the run
+        directory; the summary."""
+        run = self._needs_run("finish")
+        if run.best_team is None:
+            raise ValueError("finish() is not allowed before an evaluate(): there is no best team to test")
+        return run.finish(self.score(run.best_team))
+
+    def _needs_run(self, call: str):
+        if self.run is None:
+            raise ValueError(f"{call}() is not allowed without run_dir=: there is no run directory")
+        return self.run
 
     def checked(self, teams) -> np.ndarray:
         """Teams as float64 (n, n_predators, genes), each gene finite; one line naming the value otherwise."""
@@ -170,7 +250,10 @@ class Problem:
         return self._pool.evaluate(teams, seeds)
 
     def close(self) -> None:
-        """Stop the evaluation pool (a later evaluation starts it again)."""
+        """Stop the evaluation pool (a later evaluation starts it again); with run_dir=, release the run
+        directory: a new Problem on it continues the run."""
+        if self.run is not None:
+            self.run.close()
         if self._pool is not None:
             self._pool.close()
             self._pool = None
