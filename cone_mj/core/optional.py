@@ -11,6 +11,7 @@ PROVIDERS = {
     "stable_baselines3": ("stable-baselines3", "rl"),
     "torch": ("torch", "rl"),
     "ray": ("ray", "ray"),
+    "cma": ("cma", "es"),
 }
 
 
