@@ -107,12 +107,12 @@ def credits(plan, state, rules, rounds, evaluate):
                     }
                 )
             m.state.rng = np.random.default_rng([ROUND_SEED, r])
-            req = m.ask()
+            req = m.ask_batch()
             if shared is None:
                 shared = (req.teams, evaluate(req.teams, req.seeds))
             elif not np.array_equal(shared[0], req.teams):
                 raise RuntimeError("the rules drew different partners in one round")
-            m.tell(shared[1])
+            m.tell_batch(shared[1])
             out[rule].append(np.asarray(m.state.fitness, dtype=float).ravel().copy())
     return {rule: np.stack(v, axis=1) for rule, v in out.items()}
 

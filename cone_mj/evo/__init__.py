@@ -16,6 +16,7 @@ from cone_mj.evo.method import EvalRequest, Method, State
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.registry import default_population_size, make_method, method_names, methods
 from cone_mj.evo.specialization import specialization, switch_summary
+from cone_mj.evo.strategy import AskTell, Strategy, StrategyParams
 from cone_mj.evo.trainer import TrainResult, run, train
 
 
@@ -31,6 +32,7 @@ def __getattr__(name: str):
 
 __all__ = [
     "ALGORITHMS",
+    "AskTell",
     "CCGA",
     "CCGAParams",
     "CNE",
@@ -45,6 +47,8 @@ __all__ = [
     "METHOD_NAMES",
     "Method",
     "State",
+    "Strategy",
+    "StrategyParams",
     "TrainResult",
     "VARIANTS",
     "default_population_size",

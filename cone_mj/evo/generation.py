@@ -19,7 +19,7 @@ from cone_mj.evo.state import EvalRequest
 class Generation:
     """Where one generation's ask/tell stands and what its evaluations counted so far."""
 
-    phase: int = 0  # the evaluation phase the next ask() builds
+    phase: int = 0  # the evaluation phase the next ask_batch() builds
     pending: EvalRequest | None = None  # the batch asked and not yet told
     evaluated: bool = False  # every phase told: validate, then advance()
     summary: dict | None = None  # the method's _summarize(), once validation asked for it
@@ -44,7 +44,7 @@ class Generation:
         """The pending batch's EvalResult counted: evaluations, iterations, time and fitness."""
         req = self.pending
         if req is None:
-            raise RuntimeError("tell() without a pending ask()")
+            raise RuntimeError("tell_batch() without a pending ask_batch()")
         expected = (len(req.teams), n_predators)
         if np.shape(result.fitness) != expected:
             raise ValueError(f"result fitness has shape {np.shape(result.fitness)}, expected {expected}")
@@ -61,7 +61,7 @@ class Generation:
             self.max_capture = top if math.isnan(self.max_capture) else max(self.max_capture, top)
 
     def told(self) -> None:
-        """The pending batch is received: the next ask() builds the next phase."""
+        """The pending batch is received: the next ask_batch() builds the next phase."""
         self.pending = None
         self.phase += 1
 

@@ -1,7 +1,10 @@
-"""`Method`: one generation of a neuro-evolution method as ask/tell phases, then `advance()` breeds the next.
+"""`Method`: one generation of a neuro-evolution method as batches asked and told, then `advance()` breeds the
+next.
 
 One batch of teams per phase, so the world evaluator always sees large
-batches; the whole state round-trips through `state_dict()` without pickle.
+batches; the whole state round-trips through `state_dict()` without pickle. The runner drives the batches with
+their seeds and behaviour counts (`ask_batch`/`tell_batch`); `ask`/`tell` are the public ask/tell protocol
+(cone_mj/evo/strategy.py) that every method shares with the strategies written outside cone_mj.
 Where the generation in progress stands (phase, pending batch, counts) is evo/generation.py.
 """
 
@@ -18,12 +21,13 @@ from cone_mj.evo.credit import assign_participations, participation_credit
 from cone_mj.evo.generation import Generation
 from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams, check_saved_params
+from cone_mj.evo.public_face import PublicAskTell
 from cone_mj.evo.specialization import specialization
 from cone_mj.evo.state import EvalRequest, State, pool_trials, restore_fields, state_fields
 
 
-class Method:
-    """A neuro-evolution method: ask() batches, tell() results, advance() breeds."""
+class Method(PublicAskTell):
+    """A neuro-evolution method: ask_batch() batches, tell_batch() results, advance() breeds."""
 
     name: ClassVar[str] = ""  # the registry name (cone_mj.evo.registry); "" for an abstract base
     order: ClassVar[int] = 100  # place in listings (the paper's order: CNE, CCGA, MESP, CONE)
@@ -79,12 +83,12 @@ class Method:
         """Selection, recombination and mutation (and CONE's adaptation); extra record fields."""
         raise NotImplementedError
 
-    # -- ask / tell ----------------------------------------------------------------
-    def ask(self) -> EvalRequest | None:
+    # -- the batches the runner evaluates ------------------------------------------
+    def ask_batch(self) -> EvalRequest | None:
         """The next batch of this generation, or None once every phase is evaluated."""
         gen = self._generation
         if gen.pending is not None:
-            raise RuntimeError("tell() the result of the previous ask() before asking again")
+            raise RuntimeError("tell_batch() the result of the previous ask_batch() before asking again")
         if gen.evaluated:
             return None
         built = self._request(gen.phase)
@@ -100,8 +104,8 @@ class Method:
             seeds = evaluation_seeds(self.seed, self.state.generation, gen.phase, len(teams))
         return gen.asked(EvalRequest(phase_name, self.state.generation, np.ascontiguousarray(teams), seeds))
 
-    def tell(self, result) -> None:
-        """Take the EvalResult of the batch from the last ask()."""
+    def tell_batch(self, result) -> None:
+        """Take the EvalResult of the batch from the last ask_batch()."""
         gen = self._generation
         gen.count(result, self.params.n_predators)
         self.state.labels = tuple(result.labels)
@@ -119,7 +123,9 @@ class Method:
         generation's own score)."""
         gen = self._generation
         if not gen.evaluated:
-            raise RuntimeError("evaluate every batch of this generation (ask() until None) before validating")
+            raise RuntimeError(
+                "evaluate every batch of this generation (ask_batch() until None) before validating"
+            )
         if not self.params.validation_lifetimes:
             return None
         gen.summary = self._summarize()
@@ -139,10 +145,10 @@ class Method:
         return self.run_generation(lambda req: evaluate(req.teams, req.seeds))
 
     def run_generation(self, answer) -> dict:
-        """The generation loop: each `ask()` (and the validation) answered by `answer(request)`, then
+        """The generation loop: each `ask_batch()` (and the validation) answered by `answer(request)`, then
         advance()."""
-        while (req := self.ask()) is not None:
-            self.tell(answer(req))
+        while (req := self.ask_batch()) is not None:
+            self.tell_batch(answer(req))
         if (req := self.validation_request()) is not None:
             self.tell_validation(answer(req))
         return self.advance()
@@ -151,7 +157,9 @@ class Method:
         """Breed the next generation from the evaluated one; return this generation's record."""
         st, gen = self.state, self._generation
         if not gen.evaluated:
-            raise RuntimeError("evaluate every batch of this generation (ask() until None) before advance()")
+            raise RuntimeError(
+                "evaluate every batch of this generation (ask_batch() until None) before advance()"
+            )
         summary = gen.summary if gen.summary is not None else self._summarize()
         st.best_team, st.best_fitness = summary["team"], float(summary["best_fitness"])
         score = st.best_fitness if gen.validation is None else gen.validation  # the candidate's score
@@ -212,6 +220,8 @@ class Method:
         self._generation = Generation()
         self._participants = []  # phase 0's team indices, one per trial (credit=participations reads them)
         self._phase0_result = None  # phase 0's result, every trial's teams apart
+        self._next = None  # tell(): the next batch of the generation, built once it was told
+        self._open = None  # the batch of the last ask(), until it is told
 
     def _assign(self, index: tuple, result, teams, predators) -> None:
         """Genotypes at `index` take fitness and summaries of result[teams, predators]."""

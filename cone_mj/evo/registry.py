@@ -16,6 +16,8 @@ from functools import cache
 from cone_mj.core import checks, plugins
 from cone_mj.evo.method import Method
 from cone_mj.evo.params import EvoParams
+from cone_mj.evo.strategy import Strategy
+from cone_mj.evo.strategy_method import StrategyMethod, as_method
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,13 +53,28 @@ ENTRY_POINTS = "cone_mj.methods"  # the entry-point group of methods from other 
 _log = logging.getLogger(__name__)
 
 
+def _named(classes, where) -> list[type[Method]]:
+    """The named Method and Strategy classes among `classes` defined where `where(cls)` holds, a Strategy as
+    its Method face."""
+    out = []
+    for c in classes:
+        if not (inspect.isclass(c) and issubclass(c, (Method, Strategy)) and c.name and where(c)):
+            continue
+        if issubclass(c, Strategy):
+            out.append(as_method(c))
+        elif issubclass(c, Method) and not issubclass(c, StrategyMethod):
+            out.append(c)
+    return out
+
+
 def _builtin() -> list[type[Method]]:
-    """The named Method subclasses of cone_mj.evo (every module of the package is imported once to find
-    them)."""
+    """The named Method (and Strategy) subclasses of cone_mj.evo (every module of the package is imported
+    once to find them)."""
     package = importlib.import_module("cone_mj.evo")
     for info in pkgutil.iter_modules(package.__path__):
         importlib.import_module(f"cone_mj.evo.{info.name}")
-    return [c for c in _subclasses(Method) if c.name and c.__module__.startswith("cone_mj.evo.")]
+    found = [*_subclasses(Method), *_subclasses(Strategy)]
+    return _named(found, lambda c: c.__module__.startswith("cone_mj.evo."))
 
 
 def _outside() -> list[tuple[str, list[type[Method]]]]:
@@ -66,18 +83,13 @@ def _outside() -> list[tuple[str, list[type[Method]]]]:
     found = []
     for where, obj in plugins.entry_points(ENTRY_POINTS, _log):
         if inspect.ismodule(obj):
-            classes = [
-                c
-                for c in vars(obj).values()
-                if inspect.isclass(c) and issubclass(c, Method) and c.name and c.__module__ == obj.__name__
-            ]
-        elif inspect.isclass(obj) and issubclass(obj, Method) and obj.name:
-            classes = [obj]
+            classes = _named(vars(obj).values(), lambda c, m=obj.__name__: c.__module__ == m)
         else:
-            classes = []
+            classes = _named([obj], lambda c: True)
         if not classes:
             _log.warning(
-                "%s is skipped: it names neither a Method subclass with a name nor a module defining one",
+                "%s is skipped: it names no Method or Strategy subclass with a name, nor a module defining "
+                "one",
                 where,
             )
             continue

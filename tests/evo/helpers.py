@@ -46,9 +46,9 @@ class ScriptedEvaluator:
 def run_generation(method, evaluator):
     """One generation through ask/tell; returns (record, phases asked)."""
     phases = []
-    while (req := method.ask()) is not None:
+    while (req := method.ask_batch()) is not None:
         phases.append(req.phase)
-        method.tell(evaluator.evaluate(req.teams, req.seeds))
+        method.tell_batch(evaluator.evaluate(req.teams, req.seeds))
     return method.advance(), phases
 
 

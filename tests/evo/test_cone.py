@@ -239,24 +239,24 @@ def test_elite_evaluation_builds_ranked_controllers_and_overwrites_fitness():
             else 100 + 10 * np.arange(len(t))[:, None] + np.arange(2)[None, :]
         ),
     )
-    req = m.ask()
-    m.tell(ev.evaluate(req.teams, req.seeds))
+    req = m.ask_batch()
+    m.tell_batch(ev.evaluate(req.teams, req.seeds))
     before = m.state.fitness.copy()
     ranked = np.argsort(-before, axis=2, kind="stable")
-    elite_req = m.ask()
+    elite_req = m.ask_batch()
     assert elite_req.phase == "elites" and elite_req.teams.shape == (2, 2, 144)
     for k in range(2):
         for p in range(2):
             expect = np.stack([m.state.genomes[p, j, ranked[p, j, k]] for j in range(6)]).reshape(144)
             np.testing.assert_array_equal(elite_req.teams[k, p], expect)
-    m.tell(ev.evaluate(elite_req.teams, elite_req.seeds))
+    m.tell_batch(ev.evaluate(elite_req.teams, elite_req.seeds))
     after = m.state.fitness
     for p in range(2):
         for j in range(6):
             assert after[p, j, ranked[p, j, 0]] == 100 + p and after[p, j, ranked[p, j, 1]] == 110 + p
             rest = ranked[p, j, 2:]
             np.testing.assert_array_equal(after[p, j, rest], before[p, j, rest])  # non-elite untouched
-    assert m.ask() is None
+    assert m.ask_batch() is None
     record = m.advance()
     assert record["best_fitness"] == pytest.approx(110.5)  # the better elite team (k = 1)
     assert record["pop_best_fitness"] == [110.0, 111.0]

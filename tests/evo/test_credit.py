@@ -30,8 +30,8 @@ def _evaluated(name, seed=3, **params):
     """A method after one generation's evaluation (before breeding) and the phases it asked for."""
     m = make_method(name, seed=seed, **{**SMALL, **params})
     rec = Recorder(SyntheticTeamEvaluator(n_predators=3))
-    while (req := m.ask()) is not None:
-        m.tell(rec(req))
+    while (req := m.ask_batch()) is not None:
+        m.tell_batch(rec(req))
     return m, rec
 
 

@@ -80,13 +80,13 @@ def test_ccga_elite_evaluation_overwrites_the_selected_elite():
     """Team t re-evaluates the (t // n)-th elite of population (t + g) % n; only that genotype is credited."""
     m = make_method("ccga", n_predators=2, population_size=40, elite_evaluations=6)  # elite 10
     ev = ScriptedEvaluator(2, lambda t, s, c: np.random.default_rng(c).uniform(size=(len(t), 2)) + 100 * c)
-    req = m.ask()
-    m.tell(ev.evaluate(req.teams, req.seeds))
+    req = m.ask_batch()
+    m.tell_batch(ev.evaluate(req.teams, req.seeds))
     before = m.state.fitness.copy()
     ranked = np.argsort(-before, axis=1, kind="stable")
-    req = m.ask()
+    req = m.ask_batch()
     result = ev.evaluate(req.teams, req.seeds)
-    m.tell(result)
+    m.tell_batch(result)
     changed = m.state.fitness != before
     assert changed.sum() == 6
     for t in range(6):
@@ -107,7 +107,7 @@ def test_per_predator_fitness_is_credited_to_the_genotype_that_played_it():
     """Genotype of population i gets fitness[:, i] of its team (so the idle penalty works everywhere)."""
     for name in ("ccga", "mesp", "cone"):
         method = make_method(name, n_predators=N, population_size=P)
-        method.tell(ScriptedEvaluator(N, _tagged).evaluate(method.ask().teams, None))
+        method.tell_batch(ScriptedEvaluator(N, _tagged).evaluate(method.ask_batch().teams, None))
         f = method.state.fitness
         if name == "ccga":
             expected = 1000 * np.arange(N)[:, None] + np.arange(N * P).reshape(N, P)
@@ -115,21 +115,21 @@ def test_per_predator_fitness_is_credited_to_the_genotype_that_played_it():
             expected = 1000 * np.arange(N)[:, None, None] + np.arange(N * 60).reshape(N, 6, 10)
         np.testing.assert_array_equal(f, expected)
     cne = make_method("cne", n_predators=N, population_size=P)
-    cne.tell(ScriptedEvaluator(N, _tagged).evaluate(cne.ask().teams, None))
+    cne.tell_batch(ScriptedEvaluator(N, _tagged).evaluate(cne.ask_batch().teams, None))
     np.testing.assert_array_equal(cne.state.fitness, 1000 * np.mean(np.arange(N)) + np.arange(P))
 
 
 def test_evaluated_teams_follow_the_paper():
     """CNE copies one genotype; CCGA puts genotype r of population i at predator i; MESP at neuron j."""
     cne = make_method("cne", n_predators=N, population_size=P)
-    teams = cne.ask().teams
+    teams = cne.ask_batch().teams
     assert teams.shape == (P, N, 144) and np.all(teams == cne.state.genomes[:, None, :])
     ccga = make_method("ccga", n_predators=N, population_size=P)
-    teams = ccga.ask().teams
+    teams = ccga.ask_batch().teams
     for i in range(N):
         np.testing.assert_array_equal(teams[i * P : (i + 1) * P, i], ccga.state.genomes[i])
     mesp = make_method("mesp", n_predators=N, population_size=P)
-    teams = mesp.ask().teams.reshape(N, 6, 10, N, 6, 24)
+    teams = mesp.ask_batch().teams.reshape(N, 6, 10, N, 6, 24)
     g = mesp.state.genomes
     for i in range(N):
         for j in range(6):
@@ -172,14 +172,14 @@ def test_shared_starts_give_every_evaluation_of_a_generation_one_seed(name):
     task, generations = SyntheticTeamEvaluator(n_predators=2), []
     for _ in range(2):
         seeds = []
-        while (req := m.ask()) is not None:
+        while (req := m.ask_batch()) is not None:
             seeds.append(req.seeds)
-            m.tell(task.evaluate(req.teams, req.seeds))
+            m.tell_batch(task.evaluate(req.teams, req.seeds))
         m.advance()
         generations.append(np.unique(np.concatenate(seeds)))
     assert [len(g) for g in generations] == [1, 1] and generations[0][0] != generations[1][0]
     assert generations[0][0] == evaluation_seeds(4, 0, 0, 1)[0]
-    default = make_method(name, seed=4, n_predators=2, population_size=48).ask()
+    default = make_method(name, seed=4, n_predators=2, population_size=48).ask_batch()
     assert len(np.unique(default.seeds)) == len(default.seeds)  # the paper's way: a seed per evaluation
     with pytest.raises(ValueError, match="shared_starts=1 is not allowed: it must be True or False"):
         make_method(name, seed=4, n_predators=2, population_size=48, shared_starts=1)
@@ -206,7 +206,7 @@ def test_state_dict_resumes_exactly(name):
 
 def test_state_dict_only_between_generations():
     m = make_method("mesp", n_predators=2, population_size=48)
-    m.ask()
+    m.ask_batch()
     with pytest.raises(RuntimeError, match="between generations"):
         m.state_dict()
 
@@ -250,8 +250,8 @@ def test_keep_elite_preserves_the_elite():
     """keep_elite=True (not the paper's default) carries the elite over unmutated."""
     m = make_method("ccga", n_predators=2, population_size=40, keep_elite=True, mutation_p=1.0)
     ev = ScriptedEvaluator(2)
-    while (req := m.ask()) is not None:
-        m.tell(ev.evaluate(req.teams, req.seeds))
+    while (req := m.ask_batch()) is not None:
+        m.tell_batch(ev.evaluate(req.teams, req.seeds))
     order = np.argsort(-m.state.fitness[0], kind="stable")[:10]
     elite = m.state.genomes[0, order].copy()
     m.advance()

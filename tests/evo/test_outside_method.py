@@ -148,6 +148,9 @@ def test_a_broken_entry_point_is_one_line_and_the_others_still_register(tmp_path
         lines["a"].startswith("entry point a = broken_a ")
         and "ModuleNotFoundError: No module named" in lines["a"]
     )
-    assert "entry point b = broken_b:VALUE" in lines["b"] and "names neither a Method subclass" in lines["b"]
+    assert (
+        "entry point b = broken_b:VALUE" in lines["b"]
+        and "names no Method or Strategy subclass" in lines["b"]
+    )
     assert "entry point c = broken_c" in lines["c"] and "'cne' is taken by cone_mj.evo.cne.CNE" in lines["c"]
     assert "entry point d = broken_d:Loud" in lines["d"] and "'Loud' is not lower case" in lines["d"]

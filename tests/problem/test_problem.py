@@ -43,7 +43,7 @@ def test_the_layout_and_the_budget():
 def test_the_training_starts_are_a_built_in_methods_first_batch():
     for protocol in ("smoke", "lab"):  # lab: one shared start per generation
         p = cone_mj.Problem(protocol=protocol, seed=5)
-        request = p.plan.make_method().ask()
+        request = p.plan.make_method().ask_batch()
         assert np.array_equal(p.training_seeds(len(request.teams)), request.seeds), protocol
 
 
