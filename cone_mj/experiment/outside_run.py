@@ -98,6 +98,7 @@ class OutsideRun:
 
     def __init__(self, run_dir, plan, algorithm: str, kind: str, budget: int, params=None, columns=()):
         self.run_dir, self.plan = Path(run_dir), plan
+        self.ck_dir = self.run_dir / rundir.CHECKPOINT
         self.config = outside_config(plan.config, algorithm, kind, budget, {} if params is None else params)
         self.algorithm, self.kind = self.config["method"]["name"], kind
         self.columns = list(COLUMNS) + [c for c in columns if c not in COLUMNS]
@@ -107,10 +108,6 @@ class OutsideRun:
         self.elapsed_before = 0.0  # wall seconds of the segments before this one (resumed)
         self.segments = 1
         self.packages: tuple[str, ...] = ()  # extra packages recorded in versions.json (eval=warp's)
-
-    @property
-    def ck_dir(self) -> Path:
-        return self.run_dir / rundir.CHECKPOINT
 
     def start(self, packages: tuple[str, ...] = ()) -> tuple[dict, dict] | None:
         """Take the directory (its lock) and write config.yaml and versions.json, or continue the run there:
@@ -205,7 +202,8 @@ class OutsideRun:
                 raise ValueError(f"file {name!r} is not allowed: give a plain file name of no run file")
         fitness, generation, chosen = best or (None, -1, "the algorithm's choice")
         if best_team is not None:
-            write_team(self.run_dir, self.plan, best_team, fitness, generation, self.algorithm)
+            p = self.plan
+            write_team(self.run_dir, p, p.params, best_team, fitness, generation, self.algorithm)
         for name, data in files.items():
             rundir.atomic_write(self.run_dir / name, bytes(data))
         summary = self._summary(test, fitness, generation, chosen, best_team is not None, list(files))

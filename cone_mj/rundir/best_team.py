@@ -17,20 +17,19 @@ def write_best_team(run_dir: Path, setup, method) -> None:
     """Write the method's run-best team so far (fitness NaN while there is none) with the run's method, task
     and seed (`setup`: its Setup or Plan), whole or not at all."""
     st = method.state
-    write_team(run_dir, setup, st.run_best_team, st.run_best_fitness, st.run_best_generation, setup.method)
+    write_team(run_dir, setup, method.params, st.run_best_team, st.run_best_fitness, st.run_best_generation)
 
 
-def write_team(run_dir: Path, setup, team, fitness: float | None, generation: int, method: str) -> None:
-    """Write `team` as the run's best (fitness None: NaN) under the name `method` (an outside algorithm's, or
-    the setup's method), with the run's task, seed and genome layout, whole or not at all."""
-    p = setup.params
+def write_team(run_dir: Path, setup, p, team, fitness, generation: int, method: str | None = None) -> None:
+    """Write `team` as the run's best (fitness None: NaN) with the run's method (or `method`, an outside
+    algorithm's name), task and seed and the genome layout of the Params `p`, whole or not at all."""
     buf = io.BytesIO()
     np.savez(
         buf,
         team=np.asarray(team, dtype=float),
         fitness=np.float64(np.nan if fitness is None else fitness),
         generation=np.int64(generation),
-        method=np.array(method),
+        method=np.array(setup.method if method is None else method),
         task=np.array(setup.task.name),
         seed=np.int64(setup.seed),
         hidden_units=np.int64(p.hidden_units),
