@@ -213,3 +213,16 @@ def test_the_state_comes_back_without_pickle(tmp_path):
         back = p.load_state()
     assert np.array_equal(back["m"], state["m"]) and back["k"] == 3 and type(back["k"]) is int
     assert back["rng"] == {"s": 2**70} and back["t"] == [1, "a"]
+
+
+def test_with_validation_off_the_batchs_own_fitness_chooses(tmp_path):
+    off = {**FAST, "+method.params.validation_lifetimes": 0}
+    teams = np.random.default_rng(2).uniform(0, 1, size=(2, 6, 3, 144))
+    with cone_mj.Problem(protocol="smoke", run_dir=tmp_path / "r", algorithm="t", **off) as p:
+        best = [float(np.max(p.evaluate(b))) for b in teams]
+        s = p.finish()
+    assert p.validation_evaluations == 0 and s["best_chosen_by"] == "the generation's own score"
+    assert s["best_fitness"] == max(best) and [r["validation_fitness"] for r in rows(tmp_path / "r")] == [
+        "",
+        "",
+    ]
