@@ -45,8 +45,8 @@ check-lock:
 lock:
 	@$(PYTHON) lock/check.py --python-only
 	@[ -x $(VENV)/bin/uv ] || { $(PYTHON) -m venv $(VENV) && $(PY) -m pip install --quiet uv==$(UV_VERSION); }
-	$(VENV)/bin/uv pip compile pyproject.toml --extra dev --extra gpu --extra rl --extra es -c lock/pins.in --find-links /opt/wheels --universal --python-version 3.11 \
-		--upgrade --quiet -o $(LOCK)
+	$(VENV)/bin/uv pip compile pyproject.toml --extra dev --extra gpu --extra rl --extra es --extra docs \
+		-c lock/pins.in --find-links /opt/wheels --universal --python-version 3.11 --upgrade --quiet -o $(LOCK)
 	@echo "lock: wrote $(LOCK); run make setup, then make test (the golden run says whether results changed)"
 
 # Installs the EGL/Mesa libraries with apt-get when they are missing.
