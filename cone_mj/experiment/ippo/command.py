@@ -84,12 +84,13 @@ def run(argv: list[str]) -> dict:
     """Train, score and write one IPPO run; its summary."""
     from cone_mj.experiment.cli import validate
     from cone_mj.experiment.ippo.scoring import policy_test, sb3_actions
-    from cone_mj.experiment.ippo.training import train
+    from cone_mj.experiment.ippo.training import require, train
     from cone_mj.experiment.outside_run import OutsideRun
     from cone_mj.resolve.task import task_tag
     from cone_mj.rundir.files import stamp
 
     own, ppo, overrides = parse(argv)
+    require()
     _, plan = validate(overrides)  # UsageError (a ValueError): cone-mj's own line
     steps = checks.integer("steps", own.get("steps", default_steps(plan)), 1)
     worlds = checks.integer("worlds", own.get("worlds", WORLDS), 1, 4096)

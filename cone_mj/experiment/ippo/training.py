@@ -95,6 +95,15 @@ class Rows:
         return row
 
 
+def require() -> None:
+    """Import what training needs (the `rl` extra): a missing one is one line, before anything is written."""
+    with needs("cone_mj.experiment.ippo"):
+        import stable_baselines3  # noqa: F401
+        import torch  # noqa: F401
+
+        from cone_mj.experiment.ippo import agents  # noqa: F401
+
+
 def train(
     plan, steps: int, *, worlds: int = WORLDS, ppo: dict | None = None, record=None, rows: int | None = None
 ):
