@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import shutil
 import sys
 import tempfile
@@ -262,9 +263,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     asked = [t.strip() for t in args.tasks.split(",") if t.strip()] if args.tasks else None
-    command = " ".join(
-        [PROG, *args.runs, *(["--tasks", args.tasks] if args.tasks else []), "--out", args.out]
-    )
+    given = [*args.runs, *(["--tasks", args.tasks] if args.tasks else []), "--out", args.out]
+    command = f"{PROG} {shlex.join(given)}"
     try:
         out = write(args.runs, args.out, asked, command)
     except (LoadError, LeaderboardError) as e:

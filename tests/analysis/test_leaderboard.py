@@ -137,3 +137,11 @@ def test_bad_input_is_one_line_and_writes_nothing(folders, tmp_path, capsys):
     _one_line_exit_2(capsys, [str(folders[0]), "--tasks", "lab-team9", "--out", str(out)], need, out)
     need = "hold none of the leaderboard's tasks (lab-team2, lab-val3, search-team2)"
     _one_line_exit_2(capsys, [str(folders[0]), "--out", str(out)], need, out)
+    out.write_text("not a leaderboard")
+    capsys.readouterr()
+    assert main([str(folders[0]), "--out", str(out)]) == 2
+    assert (
+        capsys.readouterr().err
+        == f"{PROG}: error: --out {out}: it exists and is not a leaderboard's directory\n"
+    )
+    assert out.read_text() == "not a leaderboard"
