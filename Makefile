@@ -10,7 +10,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 LOCK   := lock/requirements.txt
 UV_VERSION := 0.13.15
 
-.PHONY: run test test-gpu setup check-lock lock bless system-deps bench lint clean
+.PHONY: run test test-gpu setup check-lock lock bless system-deps bench lint docs clean
 
 # the first run: CONE and CNE at protocol quick, the report with the baselines, the fittest team filmed
 run: setup
@@ -64,8 +64,17 @@ lint: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 
+# The documentation site (mkdocs.yml) into site/ with --strict: a broken link, a page missing from the nav
+# or an API name the code no longer has fails it. Without the docs extra: one line saying how to install it.
+DOCS_MISSING = $(shell $(PY) -c "import mkdocs, material, mkdocstrings_handlers.python" >/dev/null 2>&1 \
+	|| echo 1)
+DOCS_INSTALL := make docs needs the docs extra (mkdocs): run make setup, or pip install -e '.[docs]'
+docs: $(STAMP)
+	$(if $(DOCS_MISSING),$(error $(DOCS_INSTALL)))
+	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict --quiet
+
 clean:
-	rm -rf $(VENV) .pytest_cache .ruff_cache
+	rm -rf $(VENV) .pytest_cache .ruff_cache site
 
 # Re-blesses the golden runs (tests/golden/*.json) after a wanted change of numbers (docs/reproducibility.md).
 bless: setup
