@@ -65,6 +65,7 @@ nav:
       - scaling.md
   - The environment for other algorithms: contracts.md
   - Extending: extending.md
+  - Reinforcement learning: rl.md
   - Reproducibility: reproducibility.md
   - Performance: performance.md
   - Internals:

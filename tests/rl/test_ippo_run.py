@@ -91,6 +91,8 @@ def test_the_same_seed_trains_the_same_policy():
         (["worlds=0"], "worlds=0 is not allowed: it must be an integer in 1-4096"),
         (["ppo.lr=0.1"], "ppo.lr is not allowed: the PPO keys are ppo.n_steps, ppo.batch_size, "),
         (["ppo.n_steps=1.5"], "ppo.n_steps=1.5 is not allowed: it must be an integer >= 1"),
+        (["ppo.gamma=1.5"], "ppo.gamma=1.5 is not allowed: it must be a number in [0, 1]"),
+        (["task=validation", "task_id=1", "worlds=1", "ppo.n_steps=1"], "worlds=1 is not allowed with ppo"),
         (["ppo.net_arch=[64,0]"], "ppo.net_arch=[64, 0] is not allowed: give a list of layer sizes >= 1"),
         (["resume=x"], "resume= is not allowed: an IPPO run starts again in its run_dir (run_dir=DIR)"),
         (["protocol=nope"], "protocol=nope"),

@@ -10,6 +10,7 @@ for task.<it>=. Defaults: task=pursuit protocol=lab seed=0, as cone_mj.Problem's
 from __future__ import annotations
 
 import io
+import math
 import sys
 from pathlib import Path
 
@@ -77,7 +78,7 @@ def _checked_ppo(key: str, value, default):
         return value
     if isinstance(default, int):
         return checks.integer(key, value, 1)
-    return checks.real(key, value, 0.0)
+    return checks.real(key, value, 0.0, 1.0 if key in ("ppo.gamma", "ppo.gae_lambda") else math.inf)
 
 
 def run(argv: list[str]) -> dict:
@@ -94,6 +95,11 @@ def run(argv: list[str]) -> dict:
     _, plan = validate(overrides)  # UsageError (a ValueError): cone-mj's own line
     steps = checks.integer("steps", own.get("steps", default_steps(plan)), 1)
     worlds = checks.integer("worlds", own.get("worlds", WORLDS), 1, 4096)
+    rollout = worlds * plan.task.n_predators * {**PPO, **ppo}["n_steps"]
+    if rollout < 2:
+        raise ValueError(
+            f"worlds={worlds} is not allowed with ppo.n_steps=1 and one predator: PPO needs 2 steps"
+        )
     cfg = plan.config
     name = f"{stamp()}_{ALGORITHM}_{task_tag(cfg['task'])}_{cfg['protocol']['name']}_seed{plan.seed}"
     run_dir = Path(str(own.get("run_dir") or Path("runs") / name))
