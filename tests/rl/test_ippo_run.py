@@ -4,6 +4,7 @@ seed trains the same policy, bad command lines are one line with nothing written
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 
@@ -19,17 +20,17 @@ from cone_mj.experiment.ippo.command import default_steps, main  # noqa: E402
 from cone_mj.experiment.ippo.policy_file import POLICY, load_policy  # noqa: E402
 from cone_mj.experiment.ippo.scoring import policy_test, sb3_actions  # noqa: E402
 from cone_mj.experiment.ippo.training import train  # noqa: E402
-from tests.experiment.helpers import run  # noqa: E402
+from tests.experiment.helpers import metrics_without_wall_time, run  # noqa: E402
 
 # the built-in smoke run's world, one generation: the IPPO run is compared with it in one data set
 FAST = ["protocol=smoke", "protocol.iterations=20", "protocol.generations=1"]
-TINY = ["steps=240", "worlds=4", "ppo.n_steps=20", "ppo.batch_size=80", "ppo.n_epochs=1"]
+TINY = ["steps=240", "worlds=4", "ppo.n_steps=20", "ppo.batch_size=80", "ppo.n_epochs=1", "team_type=2"]
 
 
 @pytest.fixture(scope="module")
 def ippo_dir(tmp_path_factory):
     runs = tmp_path_factory.mktemp("runs")
-    assert main([*FAST, *TINY, "team_type=2", f"run_dir={runs / 'ippo0'}"]) == 0
+    assert main([*FAST, *TINY, f"run_dir={runs / 'ippo0'}"]) == 0
     return runs / "ippo0"
 
 
@@ -66,6 +67,21 @@ def test_the_report_reads_an_ippo_run_beside_a_built_in(ippo_dir, tmp_path, monk
     text = (tmp_path / "report/report.md").read_text()
     assert "Methods: cne, ippo." in text and "| ippo0 | ippo | team2 | 0 | yes |" in text
     assert "| team2 | cne | ippo |" in text  # compared with the built-in in the statistics
+
+
+def test_a_finished_run_dir_is_refused_and_a_killed_run_starts_again_in_its_own(ippo_dir, tmp_path, capsys):
+    assert main([*FAST, *TINY, f"run_dir={ippo_dir}"]) == 2
+    assert "holds a finished run (summary.json): give a new run_dir" in capsys.readouterr().err
+    killed = tmp_path / "killed"
+    shutil.copytree(ippo_dir, killed)
+    (killed / "summary.json").unlink()
+    (killed / POLICY).unlink()
+    with open(killed / "metrics.csv", "a") as f:
+        f.write("1,2.5,")  # killed while appending a row
+    assert main([*FAST, *TINY, f"run_dir={killed}"]) == 0  # no checkpoint: training starts from step 0
+    again, first = (yaml.safe_load((d / "summary.json").read_text()) for d in (killed, ippo_dir))
+    assert again["test"] == first["test"] and (killed / POLICY).is_file()
+    assert metrics_without_wall_time(killed) == metrics_without_wall_time(ippo_dir)
 
 
 def _weights(model) -> dict:

@@ -105,13 +105,13 @@ def run(argv: list[str]) -> dict:
     run_dir = Path(str(own.get("run_dir") or Path("runs") / name))
     settings = {"worlds": worlds, "ppo": {**PPO, **ppo}, "threads": 1}
     out = OutsideRun(run_dir, plan, ALGORITHM, "policy", steps, params=settings, columns=("env_steps",))
+    out.start(packages=PACKAGES)  # one line, nothing written, for a run_dir holding another run
     print(
         f"{PROG}: training {ALGORITHM} on {plan.task.name} (protocol {cfg['protocol']['name']}, "
         f"{cfg['prey']['file'] or cfg['prey']['name']} prey), seed {plan.seed}: {steps} environment steps, "
         f"{worlds} worlds x {plan.task.n_predators} predators, run directory {run_dir}",
         flush=True,
     )
-    out.start(packages=PACKAGES)
     try:
         model, info = train(plan, steps, worlds=worlds, ppo=ppo, record=out.record)
         test = policy_test(plan, sb3_actions(model.policy))
