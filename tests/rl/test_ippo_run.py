@@ -16,10 +16,10 @@ pytest.importorskip("stable_baselines3")
 
 from cone_mj.analysis.results import load_runs  # noqa: E402
 from cone_mj.experiment.cli import validate  # noqa: E402
-from cone_mj.experiment.ippo.command import default_steps, main  # noqa: E402
-from cone_mj.experiment.ippo.policy_file import POLICY, load_policy  # noqa: E402
-from cone_mj.experiment.ippo.scoring import policy_test, sb3_actions  # noqa: E402
-from cone_mj.experiment.ippo.training import train  # noqa: E402
+from cone_mj.experiment.ippo import default_steps, main  # noqa: E402
+from cone_mj.experiment.rl.policy_file import POLICY, load_policy  # noqa: E402
+from cone_mj.experiment.rl.scoring import policy_test, sb3_actions  # noqa: E402
+from cone_mj.experiment.rl.training import train  # noqa: E402
 from tests.experiment.helpers import metrics_without_wall_time, run  # noqa: E402
 
 # the built-in smoke run's world, one generation: the IPPO run is compared with it in one data set
@@ -130,7 +130,7 @@ def test_the_budget_is_a_third_of_a_built_in_runs_iterations():
 def test_without_stable_baselines3_training_is_one_line_naming_the_extra(tmp_path):
     code = (
         "import sys; sys.modules['stable_baselines3'] = None\n"
-        "from cone_mj.experiment.ippo.command import main\n"
+        "from cone_mj.experiment.ippo import main\n"
         "sys.exit(main(['protocol=smoke', 'steps=10', 'run_dir=' + sys.argv[1]]))\n"
     )
     out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "r")], capture_output=True, text=True)

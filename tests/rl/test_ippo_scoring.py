@@ -13,10 +13,10 @@ from cone_mj.control import PredatorNet  # noqa: E402
 from cone_mj.core.seeds import heldout_seeds  # noqa: E402
 from cone_mj.core.sensor_layout import LIGHT_ANGLES_DEG  # noqa: E402
 from cone_mj.experiment.cli import validate  # noqa: E402
-from cone_mj.experiment.ippo.agents import AgentsVecEnv  # noqa: E402
-from cone_mj.experiment.ippo.policy_file import load_policy  # noqa: E402
-from cone_mj.experiment.ippo.scoring import lifetimes_test, policy_test, sb3_actions  # noqa: E402
-from cone_mj.experiment.ippo.training import train  # noqa: E402
+from cone_mj.experiment.rl.agents import AgentsVecEnv  # noqa: E402
+from cone_mj.experiment.rl.policy_file import load_policy  # noqa: E402
+from cone_mj.experiment.rl.scoring import lifetimes_test, policy_test, sb3_actions  # noqa: E402
+from cone_mj.experiment.rl.training import train  # noqa: E402
 from cone_mj.experiment.summary import team_test  # noqa: E402
 
 # team type 2 in a small arena with the approach term, 2 epochs of 50 iterations: the light chaser below

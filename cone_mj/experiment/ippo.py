@@ -18,8 +18,8 @@ import yaml
 
 from cone_mj.core import checks, messages
 from cone_mj.core.optional import MissingDependency
-from cone_mj.experiment.ippo.policy_file import POLICY
-from cone_mj.experiment.ippo.training import PPO, WORLDS
+from cone_mj.experiment.rl.policy_file import POLICY
+from cone_mj.experiment.rl.training import PPO, WORLDS
 
 PROG = "python -m cone_mj.experiment.ippo"
 ALGORITHM = "ippo"
@@ -84,9 +84,9 @@ def _checked_ppo(key: str, value, default):
 def run(argv: list[str]) -> dict:
     """Train, score and write one IPPO run; its summary."""
     from cone_mj.experiment.cli import validate
-    from cone_mj.experiment.ippo.scoring import policy_test, sb3_actions
-    from cone_mj.experiment.ippo.training import require, train
     from cone_mj.experiment.outside_run import OutsideRun
+    from cone_mj.experiment.rl.scoring import policy_test, sb3_actions
+    from cone_mj.experiment.rl.training import require, train
     from cone_mj.resolve.task import task_tag
     from cone_mj.rundir.files import stamp
 
@@ -141,3 +141,7 @@ def main(argv: list[str] | None = None) -> int:
         f"captures in {t['lifetimes_with_capture']}/{t['lifetimes']}\nrun directory: {summary['run_dir']}"
     )
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

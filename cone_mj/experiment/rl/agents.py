@@ -16,7 +16,7 @@ import numpy as np
 
 from cone_mj.core.optional import needs
 from cone_mj.core.seeds import evaluation_seeds
-from cone_mj.experiment.ippo.scoring import agent_rows
+from cone_mj.experiment.rl.scoring import agent_rows
 
 with needs("cone_mj.experiment.ippo"):
     from gymnasium import spaces

@@ -16,7 +16,7 @@ import numpy as np
 
 from cone_mj.core.optional import needs
 from cone_mj.core.seeds import method_rng
-from cone_mj.experiment.ippo.scoring import policy_validation, sb3_actions
+from cone_mj.experiment.rl.scoring import policy_validation, sb3_actions
 
 WORLDS = 32  # worlds in the training batch (x n_predators agents)
 PPO = dict(  # SB3 PPO's keywords (ppo.<name>= on the command line); net_arch: the policy and value MLPs
@@ -101,7 +101,7 @@ def require() -> None:
         import stable_baselines3  # noqa: F401
         import torch  # noqa: F401
 
-        from cone_mj.experiment.ippo import agents  # noqa: F401
+        from cone_mj.experiment.rl import agents  # noqa: F401
 
 
 def train(
@@ -115,7 +115,7 @@ def train(
         from stable_baselines3.common.callbacks import BaseCallback
         from stable_baselines3.common.vec_env import VecNormalize
 
-        from cone_mj.experiment.ippo.agents import AgentsVecEnv
+        from cone_mj.experiment.rl.agents import AgentsVecEnv
 
     torch.set_num_threads(1)
     kwargs = {**PPO, **(ppo or {})}
