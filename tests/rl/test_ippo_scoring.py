@@ -10,7 +10,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from cone_mj.control import PredatorNet  # noqa: E402
-from cone_mj.core.seeds import heldout_seeds  # noqa: E402
+from cone_mj.core.seeds import evaluation_seeds, heldout_seeds  # noqa: E402
 from cone_mj.core.sensor_layout import LIGHT_ANGLES_DEG  # noqa: E402
 from cone_mj.experiment.cli import validate  # noqa: E402
 from cone_mj.experiment.rl.agents import AgentsVecEnv  # noqa: E402
@@ -104,6 +104,19 @@ def test_the_agents_are_supersuits_parameter_sharing_recipe(plan):
             terminated | truncated
         )
     assert dones.all()
+
+
+def test_training_lifetimes_are_the_run_seeds_training_seeds():
+    """World i's lifetime L is epochs 0.. of evaluation_seeds(seed, L, 0, worlds)[i], never held out."""
+    short = validate([*WORLD, "protocol.iterations=6", "seed=3"])[1]
+    env = AgentsVecEnv(short.factory, 4, 2, short.seed)
+    env.reset()
+    for lifetime in range(3):
+        seeds = evaluation_seeds(3, lifetime, 0, 4)
+        assert env.worlds.batch.seeds.tolist() == seeds.tolist()
+        assert not set(seeds.tolist()) & set(heldout_seeds(3).tolist())
+        for _ in range(12):  # two episodes of 6 iterations
+            env.step(np.zeros((12, 2), np.float32))
 
 
 @pytest.fixture(scope="module")
