@@ -75,5 +75,9 @@ nav:
       - api/index.md
       - api/cone_mj.md
       - api/env.md
+      - api/gym.md
+      - api/vector.md
+      - api/pettingzoo.md
       - api/evo.md
       - api/report.md
+      - api/analysis.md

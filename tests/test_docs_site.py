@@ -18,14 +18,17 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-# the API pages and the module each documents; cone_mj has no __all__ yet: its public names are these three
+# the API pages and the module each documents
 PAGES = {
     "api/cone_mj": "cone_mj",
     "api/env": "cone_mj.env",
+    "api/gym": "cone_mj.env.gym",
+    "api/vector": "cone_mj.env.vector",
+    "api/pettingzoo": "cone_mj.env.pettingzoo",
     "api/evo": "cone_mj.evo",
     "api/report": "cone_mj.report",
+    "api/analysis": "cone_mj.analysis.results",
 }
-TOP_LEVEL = ("Problem", "load", "make_vec")
 INSTALL = "make docs needs the docs extra (mkdocs): run make setup, or pip install -e '.[docs]'"
 
 
@@ -92,7 +95,7 @@ def test_the_site_builds_with_strict_and_has_every_page(site):
 @pytest.mark.parametrize("page", sorted(PAGES))
 def test_the_reference_lists_exactly_the_public_names(site, page):
     module = importlib.import_module(PAGES[page])
-    public = getattr(module, "__all__", TOP_LEVEL)
+    public = module.__all__
     parser = Headings()
     parser.feed((site / page / "index.html").read_text())
     names = [heading.rpartition(".")[2] for heading in parser.ids]
@@ -123,9 +126,9 @@ def test_the_hook_refuses_a_module_without_all_and_sees_guarded_imports():
         "docs_api", reason="the docs extra is not installed (make setup installs it)"
     )
     with pytest.raises(
-        docs_api.PluginError, match=r"^::: public cone_mj: the module has no __all__ to list$"
+        docs_api.PluginError, match=r"^::: public cone_mj.__main__: the module has no __all__ to list$"
     ):
-        docs_api.public_names("cone_mj")
+        docs_api.public_names("cone_mj.__main__")
     names, static = docs_api.public_names("cone_mj.evo")
     assert (
         "ALGORITHMS" in names and "ALGORITHMS" not in static and "CCGA" in static

@@ -23,6 +23,8 @@ from cone_mj.analysis.identity import RESULT_COLUMNS
 from cone_mj.analysis.run_frames import config_value, read_run
 from cone_mj.rundir.files import CONFIG
 
+__all__ = ["LoadError", "Runs", "load_run", "load_runs"]
+
 ID_COLUMNS = ("run", "sweep", *RESULT_COLUMNS, "complete", "path")
 
 

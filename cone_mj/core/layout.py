@@ -43,3 +43,18 @@ def controller_to_neurons(
     if genome.shape[-1] != hidden_units * neuron_genes:
         raise ValueError(f"genome must end in {hidden_units * neuron_genes} genes, got shape {genome.shape}")
     return genome.reshape(genome.shape[:-1] + (hidden_units, neuron_genes))
+
+
+WHEELS = ("left", "right")  # the predator net's outputs, in order (world/builder.py: the actuators)
+
+
+def gene_names() -> tuple[str, ...]:
+    """What each of a predator's genes is, in the order control/nets.PredatorNet reads them: hidden neuron k
+    is genes [24k, 24k + 24), its input weights from the IR sensors, the light sensors and the previous
+    hidden activations, then its weights to the two wheel outputs."""
+    inputs = (
+        [f"ir{i}" for i in range(N_IR)]
+        + [f"light{i}" for i in range(N_LIGHT)]
+        + [f"hidden{j}" for j in range(N_HIDDEN)]
+    )
+    return tuple(f"h{k}.{name}" for k in range(N_HIDDEN) for name in inputs + [f"to_{w}" for w in WHEELS])

@@ -21,6 +21,8 @@ with needs("cone_mj.env.gym"):
     from gymnasium import spaces
     from gymnasium.error import ResetNeeded
 
+__all__ = ["PursuitGymEnv"]
+
 
 def box(spec: specs.BoundedArray) -> spaces.Box:
     """A gymnasium Box of a bounded dm_env spec."""
@@ -30,7 +32,18 @@ def box(spec: specs.BoundedArray) -> spaces.Box:
 
 
 class PursuitGymEnv(gymnasium.Env):
-    """gymnasium.Env over cone_mj.load(task, **kwargs); observation a Dict of the dm_control keys."""
+    """A gymnasium.Env over cone_mj.load(task, **kwargs); its observation is a Dict of the dm_control keys.
+
+    Args:
+        task: the registered task (pursuit, validation).
+        render_mode: None, or "rgb_array" for `render()` frames.
+        render_size: the frames' width and height in pixels.
+        camera: the camera `render()` films from (the model's "top").
+        **kwargs (Any): cone_mj.load's: seed, prey, team_type or task_id and the world's settings.
+
+    Raises:
+        ValueError: another render_mode (and cone_mj.load's refusals of a bad task setting).
+    """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
@@ -53,6 +66,15 @@ class PursuitGymEnv(gymnasium.Env):
         self._ended = "before"  # why step() needs a reset first, or None while an episode runs
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start the next episode: the next epoch, or with a seed epoch 0 of that evaluation seed.
+
+        Args:
+            seed: restart the episode stream at epoch 0 of this evaluation seed; None: the next epoch.
+            options: not read (gymnasium's signature).
+
+        Returns:
+            (tuple[dict, dict]): the first observation and the info {"episode_index": the epoch}.
+        """
         super().reset(seed=seed)
         if seed is not None:
             self.env.task.reseed(seed)
@@ -61,6 +83,19 @@ class PursuitGymEnv(gymnasium.Env):
         return dict(ts.observation), {"episode_index": self.env.task.episode}
 
     def step(self, action):
+        """Command the predators' wheels for one iteration.
+
+        Args:
+            action (ArrayLike): (n_predators, 2) wheel commands in [-1, 1] (clipped beyond).
+
+        Returns:
+            (tuple[dict, float, bool, bool, dict]): observation, reward, terminated (a capture that ends the
+                epoch), truncated (the epoch's end) and an empty info.
+
+        Raises:
+            ResetNeeded: a step before reset() or after the episode ended.
+            ValueError: an action of another dtype or shape, or not finite (one line).
+        """
         if self._ended == "before":
             raise ResetNeeded("Cannot call env.step() before calling env.reset()")
         if self._ended:
@@ -76,6 +111,11 @@ class PursuitGymEnv(gymnasium.Env):
         return dict(ts.observation), float(ts.reward), terminated, truncated, {}
 
     def render(self):
+        """Film the current state from the camera (render_mode "rgb_array").
+
+        Returns:
+            (np.ndarray | None): the (render_size, render_size, 3) uint8 frame, or None without render_mode.
+        """
         if self.render_mode == "rgb_array":
             return self.env.physics.render(self._render_size, self._render_size, camera_id=self._camera)
         return None

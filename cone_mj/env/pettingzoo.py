@@ -25,18 +25,30 @@ with needs("cone_mj.env.pettingzoo"):
     from cone_mj.env.gym import box
     from cone_mj.env.suite import load
 
+__all__ = ["PursuitParallelEnv", "ResetNeeded"]
+
 AGENT_KEYS = ("ir", "light")  # the per-predator rows of the dm_control observation
 CALL = "env.step(actions)"
 OBSERVATIONS = ("box", "dict")
 
 
 class ResetNeeded(gymnasium.error.ResetNeeded, AssertionError):
-    """A call that needs reset() first: gymnasium's ResetNeeded and the AssertionError of PettingZoo's order
-    checks."""
+    """A call that needs reset() first: gymnasium's ResetNeeded and the AssertionError of PettingZoo's."""
 
 
 class PursuitParallelEnv(ParallelEnv):
-    """pettingzoo.ParallelEnv over cone_mj.load(task, **kwargs); observation="box" (default) or "dict"."""
+    """A pettingzoo.ParallelEnv over cone_mj.load(task, **kwargs): each predator `predator_i` is an agent.
+
+    Args:
+        task: the registered task (pursuit, validation).
+        observation: "box" (one (16,) array per agent, IR then light; `layout` names the slices) or "dict"
+            ({ir, light}).
+        render_mode: None only (the PettingZoo face does not render).
+        **kwargs (Any): cone_mj.load's: seed, prey, team_type or task_id and the world's settings.
+
+    Raises:
+        ValueError: another observation or a render_mode (one line).
+    """
 
     metadata = {"render_modes": [], "name": "cone_mj_pursuit_v0"}
 
@@ -75,9 +87,25 @@ class PursuitParallelEnv(ParallelEnv):
         self._last = None
 
     def observation_space(self, agent):
+        """The agent's observation space (every agent's is the same).
+
+        Args:
+            agent (str): the agent's name (predator_i).
+
+        Returns:
+            (gymnasium.spaces.Space): a Box (16,) in [0, 1], or the Dict {ir, light}.
+        """
         return self._obs_space
 
     def action_space(self, agent):
+        """The agent's action space: its (left, right) wheel commands, a Box (2,) in [-1, 1].
+
+        Args:
+            agent (str): the agent's name (predator_i).
+
+        Returns:
+            (gymnasium.spaces.Box): the space.
+        """
         return self._act_space
 
     def _split(self, observation) -> dict:
@@ -88,6 +116,15 @@ class PursuitParallelEnv(ParallelEnv):
         return {a: rows[i] for i, a in enumerate(self.possible_agents)}
 
     def reset(self, seed: int | None = None, options: dict | None = None):
+        """Start the next episode, every agent live: the next epoch, or with a seed epoch 0 of that seed.
+
+        Args:
+            seed: restart the episode stream at epoch 0 of this evaluation seed; None: the next epoch.
+            options: not read (PettingZoo's signature).
+
+        Returns:
+            (tuple[dict, dict]): each agent's observation and each agent's (empty) info.
+        """
         if seed is not None:
             self.env.task.reseed(seed)
         ts = self.env.reset()
@@ -95,6 +132,19 @@ class PursuitParallelEnv(ParallelEnv):
         return self._split(ts.observation), {a: {} for a in self.agents}
 
     def step(self, actions: dict):
+        """Command every live agent's wheels for one iteration; the team's reward goes to each agent.
+
+        Args:
+            actions: each live agent to its (2,) wheel commands in [-1, 1].
+
+        Returns:
+            (tuple[dict, dict, dict, dict, dict]): observations, rewards, terminations, truncations and
+                infos, each by agent; at the episode's end no agent is live.
+
+        Raises:
+            ResetNeeded: a step before reset() or after every agent is done.
+            ValueError: actions that are not a dict of every live agent's wheel commands (one line).
+        """
         if self._last is None:
             raise ResetNeeded("reset() needs to be called before step.")
         if not self.agents:
@@ -150,6 +200,14 @@ class PursuitParallelEnv(ParallelEnv):
         )
 
     def state(self) -> np.ndarray:
+        """Read the global state for centralised critics: the dm_control `state` observation.
+
+        Returns:
+            Every robot's pose and velocity, as the last reset() or step() observed them.
+
+        Raises:
+            ResetNeeded: a call before reset().
+        """
         if self._last is None:
             raise ResetNeeded("reset() needs to be called before state.")
         return np.asarray(self._last["state"])

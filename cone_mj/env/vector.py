@@ -31,16 +31,30 @@ with needs("cone_mj.make_vec (cone_mj.env.vector)"):
 
     from cone_mj.env.gym import box
 
+__all__ = ["PursuitVectorEnv"]
+
 CALL = "envs.step(actions)"
 INDEX = "episode_index"  # the info key of the epoch an environment reset into (SB3's adapter uses it too)
 
 
 class PursuitVectorEnv(VectorEnv):
-    """gymnasium.vector.VectorEnv over N environments of cone_mj.load(task, **kwargs), one BatchSim.
+    """A gymnasium.vector.VectorEnv over N environments of cone_mj.load(task, **kwargs) in one BatchSim.
 
-    seed: environment i's episode stream is seed + i (None: a random base); reset(seed=s) restarts
-    environment i at epoch 0 of seed s + i, reset(seed=[...]) each at its own, reset() goes on to each
-    one's next epoch, as SyncVectorEnv over PursuitGymEnv does. nthread: mujoco.batch's threads.
+    reset(seed=s) restarts environment i at epoch 0 of seed s + i, reset(seed=[...]) each at its own, reset()
+    goes on to each one's next epoch, as SyncVectorEnv over PursuitGymEnv does.
+
+    Args:
+        task: the registered task (pursuit, validation).
+        num_envs: the number of environments N.
+        seed: environment i's episode stream is seed + i; None: a random base.
+        prey (str | None): the prey policy, as cone_mj.load's.
+        nthread: mujoco.batch's threads.
+        render_mode: None only (the vector env does not render).
+        autoreset_mode (AutoresetMode): gymnasium's NEXT_STEP only.
+        **overrides (Any): the task's settings: team_type or task_id and the world's.
+
+    Raises:
+        ValueError: a render_mode, another autoreset_mode, or a bad seed or task setting (one line).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -90,6 +104,21 @@ class PursuitVectorEnv(VectorEnv):
             )
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
+        """Reset the environments (all, or those of options["reset_mask"]) into their next episodes.
+
+        Args:
+            seed: an integer s (environment i at epoch 0 of seed s + i), N seeds (int, or None for the next
+                epoch), or None: each environment's next epoch.
+            options: {"reset_mask": a (N,) bool array with a True}: only those environments reset.
+
+        Returns:
+            (tuple[dict, dict]): the observations (leading axis N) and the info {"episode_index": each
+                environment's epoch, "_episode_index": the mask of those reset}.
+
+        Raises:
+            ValueError: a seed that is not an integer or N seeds, or a bad reset_mask.
+            ClosedEnvironmentError: a call after close().
+        """
         self._check_open("reset")
         n = self.num_envs
         mask = np.ones(n, bool)
@@ -124,6 +153,20 @@ class PursuitVectorEnv(VectorEnv):
         return self.batch.observation(), {INDEX: self.batch.episode.copy(), f"_{INDEX}": mask}
 
     def step(self, actions):
+        """Step every environment one iteration; an environment whose episode ended resets instead.
+
+        Args:
+            actions (ArrayLike): (N, n_predators, 2) wheel commands in [-1, 1].
+
+        Returns:
+            (tuple[dict, np.ndarray, np.ndarray, np.ndarray, dict]): observations, rewards (N,),
+                terminated (N,), truncated (N,) and the info of the environments that reset.
+
+        Raises:
+            ResetNeeded: a step before reset().
+            ValueError: actions of another dtype or shape, or not finite (one line).
+            ClosedEnvironmentError: a call after close().
+        """
         self._check_open("step")
         if not self._started:
             raise ResetNeeded("Cannot call envs.step() before calling envs.reset()")
@@ -150,4 +193,5 @@ class PursuitVectorEnv(VectorEnv):
         return self.batch.observation(), rewards, terminated, truncated, infos
 
     def close_extras(self, **kwargs):
+        """Release the batch (gymnasium's close() calls it); later calls raise ClosedEnvironmentError."""
         self.batch = None

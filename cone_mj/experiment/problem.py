@@ -15,53 +15,31 @@ import time
 
 import numpy as np
 
-from cone_mj.core.layout import N_HIDDEN, N_IR, N_LIGHT
+from cone_mj.core.layout import gene_names
 from cone_mj.core.seeds import evaluation_seeds, validation_seeds
-from cone_mj.tasks.registry import selectors
-
-WHEELS = ("left", "right")  # the predator net's outputs, in order (world/builder.py: the actuators)
-
-
-def gene_names() -> tuple[str, ...]:
-    """What each of a predator's genes is, in the order control/nets.PredatorNet reads them: hidden neuron k
-    is genes [24k, 24k + 24), its input weights from the IR sensors, the light sensors and the previous
-    hidden activations, then its weights to the two wheel outputs."""
-    inputs = (
-        [f"ir{i}" for i in range(N_IR)]
-        + [f"light{i}" for i in range(N_LIGHT)]
-        + [f"hidden{j}" for j in range(N_HIDDEN)]
-    )
-    return tuple(f"h{k}.{name}" for k in range(N_HIDDEN) for name in inputs + [f"to_{w}" for w in WHEELS])
-
-
-def override(key: str, value) -> str:
-    """One keyword as a command-line override: `a__b` is `a.b`, a task family's selector is `task.<it>`, and
-    the value is written as Hydra reads it (None null, booleans true/false, lists [a,b])."""
-    key = key.replace("__", ".")
-    if key in selectors():
-        key = f"task.{key}"
-    return f"{key}={_hydra_value(value)}"
-
-
-def _hydra_value(value) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (list, tuple)):
-        return "[" + ",".join(_hydra_value(v) for v in value) + "]"
-    return str(value)
+from cone_mj.experiment.keywords import override
 
 
 class Problem:
     """Teams of predator genotypes scored as the built-in methods score theirs.
 
-    `Problem(task="pursuit", protocol="lab", seed=0, **overrides)`: the config `cone-mj task=... protocol=...
-    seed=... key=value ...` composes (overrides as keywords: `team_type=2`, `workers=0`, `task__options=...`
-    or `**{"protocol.iterations": 100}`); a bad one is the command line's one line (a ValueError). The
-    evaluation pool (eval=, workers=) starts at the first evaluation; `close()` it, or use `with`.
-    `run_dir=PATH, algorithm=NAME, params={...}`: the run directory it writes (or continues), `finish()`ed
-    with the best team's held-out test.
+    Its config is the one `cone-mj task=... protocol=... seed=... key=value ...` composes. The evaluation pool
+    (eval=, workers=) starts at the first evaluation: `close()` it, or use `with`.
+
+    Args:
+        task: the task, as `cone-mj task=` (pursuit, validation).
+        protocol: the protocol, as `cone-mj protocol=` (quick, lab, paper, ...).
+        seed (int): the run's seed: its training starts, validation and held-out lifetimes.
+        run_dir (str | Path | None): the run directory to write (or continue), `finish()`ed with the best
+            team's held-out test; None: nothing is written.
+        algorithm: the name the run is reported under (lower case, e.g. 'my-es'); only with run_dir.
+        params: the algorithm's own settings, recorded in the run directory; only with run_dir.
+        **overrides (Any): further overrides as keywords: `team_type=2`, `workers=0`, `task__options=...`
+            (`__` for a dot) or `**{"protocol.iterations": 100}`.
+
+    Raises:
+        ValueError: a bad override (the command line's one line, a UsageError); algorithm= or params=
+            without run_dir=; run_dir= without algorithm=.
     """
 
     def __init__(
@@ -76,6 +54,7 @@ class Problem:
         **overrides,
     ):
         from cone_mj.experiment.cli import validate
+        from cone_mj.experiment.problem_run import open_run
 
         self.overrides = [f"task={task}", f"protocol={protocol}", f"seed={seed}"]
         self.overrides += [override(k, v) for k, v in overrides.items()]
@@ -97,28 +76,11 @@ class Problem:
         self.generation = 0  # the generation whose training starts the next evaluate() uses
         self.last_result = None  # the EvalResult of the last evaluate(): per-predator fitness, behaviour
         self._pool = None
-        self.run = self._run(run_dir, algorithm, params)
+        self.run = open_run(run_dir, self.plan, algorithm, params, self.budget)
         if self.run is not None:  # a resumed run: its counters
             c = self.run.counters
             self.evaluations, self.validation_evaluations = c["evaluations"], c["validation_evaluations"]
             self.generation = c["generation"]
-
-    def _run(self, run_dir, algorithm, params):
-        """The run directory's writer (None without run_dir); one line, nothing written, on a bad name."""
-        if run_dir is None:
-            if algorithm is not None or params is not None:
-                raise ValueError(
-                    f"algorithm={algorithm!r} and params= are not allowed without run_dir=: they name the "
-                    "run directory's algorithm"
-                )
-            return None
-        if algorithm is None:
-            raise ValueError(
-                "run_dir= needs algorithm=: the name the run is reported under (lower case, e.g. 'my-es')"
-            )
-        from cone_mj.experiment.problem_run import ProblemRun
-
-        return ProblemRun(run_dir, self.plan, algorithm, params, self.budget)
 
     @property
     def team_shape(self) -> tuple[int, int]:
@@ -127,20 +89,39 @@ class Problem:
 
     @property
     def budget_left(self) -> int:
+        """The team evaluations left of the budget."""
         return self.budget - self.evaluations
 
     def training_seeds(self, n: int, generation: int | None = None) -> np.ndarray:
-        """The evaluation seeds (start positions, noise) of `n` teams in a generation (default the current
-        one): a built-in method's first batch of that generation, one shared seed under shared_starts."""
+        """The evaluation seeds (start positions, noise) of `n` teams in a generation.
+
+        They are a built-in method's first batch of that generation, one shared seed under shared_starts.
+
+        Args:
+            n: the number of teams.
+            generation: the generation; None: the current one (the next evaluate()'s).
+
+        Returns:
+            The (n,) seeds.
+        """
         g = self.generation if generation is None else int(generation)
         if self.plan.params.shared_starts:
             return np.repeat(evaluation_seeds(self.seed, g, 0, 1), n)
         return evaluation_seeds(self.seed, g, 0, n)
 
     def evaluate(self, teams) -> np.ndarray:
-        """The team fitness (n,) of teams (n, n_predators, genes) on this generation's training starts,
-        counted against the budget; then the next generation. Past the budget: a ValueError, nothing
-        evaluated."""
+        """Score teams on this generation's training starts, against the budget; then the next generation.
+
+        Args:
+            teams (ArrayLike): (n, n_predators, genes) floats, each gene finite.
+
+        Returns:
+            The team fitness (n,).
+
+        Raises:
+            ValueError: teams of another dtype or shape or with a non-finite gene, or more teams than the
+                budget has left (nothing is evaluated).
+        """
         teams = self.checked(teams)
         n = len(teams)
         if n > self.budget_left:
@@ -168,8 +149,19 @@ class Problem:
         return np.array(result.team_fitness, dtype=float)
 
     def validate(self, team) -> float:
-        """A team's score as the built-ins choose their best team by: its mean team fitness on the run's
-        validation lifetimes (core/seeds.validation_seeds; not counted against the budget)."""
+        """Score a team as the built-ins choose their best team, on the run's validation lifetimes.
+
+        The validation lifetimes (core/seeds.validation_seeds) are not counted against the budget.
+
+        Args:
+            team (ArrayLike): (n_predators, genes) floats.
+
+        Returns:
+            Its mean team fitness over the validation lifetimes.
+
+        Raises:
+            ValueError: a bad team, or validation off (method.params.validation_lifetimes=0).
+        """
         return float(np.mean(self._validation(self._team(team)).team_fitness))
 
     def _validation(self, team: np.ndarray):
@@ -181,8 +173,18 @@ class Problem:
         return result
 
     def score(self, team) -> dict:
-        """A team's held-out scoring, summary.json's `test`: fitness, capture fitness and the lifetimes with a
-        capture on the run's TEST_LIFETIMES held-out lifetimes (core/seeds.heldout_seeds)."""
+        """Score a team on the run's held-out lifetimes, as summary.json's `test`.
+
+        Args:
+            team (ArrayLike): (n_predators, genes) floats.
+
+        Returns:
+            Fitness, capture fitness and the lifetimes with a capture, on the TEST_LIFETIMES held-out
+            lifetimes (core/seeds.heldout_seeds).
+
+        Raises:
+            ValueError: a bad team.
+        """
         from cone_mj.experiment.summary import team_test
 
         return team_test(self.plan, self._team(team))  # the runner's own held-out test of a run's best team
@@ -193,17 +195,38 @@ class Problem:
         return None if self.run is None else self.run.best_team
 
     def save_state(self, state: dict) -> None:
-        """Save the algorithm's state (numpy arrays of numbers and JSON values, no pickle) with the Problem's
-        counters and best team: where a killed run resumes (`load_state()` of a Problem on its run_dir)."""
+        """Save the algorithm's state with the Problem's counters and best team: where a killed run resumes.
+
+        A Problem on the same run_dir gives it back with `load_state()`.
+
+        Args:
+            state: numpy arrays of numbers and JSON values (no pickle).
+
+        Raises:
+            ValueError: a Problem without run_dir=.
+        """
         self._needs_run("save_state").save_state(state)
 
     def load_state(self) -> dict | None:
-        """The algorithm's state of the checkpoint the run resumed from; None in a new run."""
+        """Read the algorithm's state of the checkpoint the run resumed from.
+
+        Returns:
+            The state `save_state()` saved, or None in a new run.
+
+        Raises:
+            ValueError: a Problem without run_dir=.
+        """
         return self._needs_run("load_state").state
 
     def finish(self) -> dict:
-        """Write best_team.npz and summary.json (the best team's held-out `test`) and release the run
-        directory; the summary."""
+        """Write best_team.npz and summary.json (the best team's held-out `test`); release the run directory.
+
+        Returns:
+            The summary.
+
+        Raises:
+            ValueError: a Problem without run_dir=, or no evaluate() yet.
+        """
         run = self._needs_run("finish")
         if run.best_team is None:
             raise ValueError("finish() is not allowed before an evaluate(): there is no best team to test")
@@ -215,7 +238,17 @@ class Problem:
         return self.run
 
     def checked(self, teams) -> np.ndarray:
-        """Teams as float64 (n, n_predators, genes), each gene finite; one line naming the value otherwise."""
+        """Check teams and give them as float64 (n, n_predators, genes).
+
+        Args:
+            teams (ArrayLike): (n, n_predators, genes) floats.
+
+        Returns:
+            The teams as a contiguous float64 array.
+
+        Raises:
+            ValueError: another dtype or shape, or a gene that is not finite (one line naming the value).
+        """
         return self._checked(np.asarray(teams), "teams", f"(n, {self.n_predators}, {self.genes}), n >= 1")
 
     def _team(self, team) -> np.ndarray:
@@ -250,8 +283,10 @@ class Problem:
         return self._pool.evaluate(teams, seeds)
 
     def close(self) -> None:
-        """Stop the evaluation pool (a later evaluation starts it again); with run_dir=, release the run
-        directory: a new Problem on it continues the run."""
+        """Stop the evaluation pool (a later evaluation starts it again) and release the run directory.
+
+        A new Problem on the run directory continues the run.
+        """
         if self.run is not None:
             self.run.close()
         if self._pool is not None:

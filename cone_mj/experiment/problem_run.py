@@ -51,6 +51,22 @@ def _scalar(value):
     raise TypeError(type(value).__name__)
 
 
+def open_run(run_dir, plan, algorithm: str | None, params, budget: int) -> ProblemRun | None:
+    """The run directory's writer (None without run_dir); one line, nothing written, on a bad name."""
+    if run_dir is None:
+        if algorithm is not None or params is not None:
+            raise ValueError(
+                f"algorithm={algorithm!r} and params= are not allowed without run_dir=: they name the "
+                "run directory's algorithm"
+            )
+        return None
+    if algorithm is None:
+        raise ValueError(
+            "run_dir= needs algorithm=: the name the run is reported under (lower case, e.g. 'my-es')"
+        )
+    return ProblemRun(run_dir, plan, algorithm, params, budget)
+
+
 class ProblemRun:
     """A Problem's run directory: its counters, its best team so far and the algorithm's saved state."""
 
