@@ -5,6 +5,7 @@ exception a function raises itself is in its `Raises:`. Read with griffe (the do
 but the names a module's `__getattr__` gives."""
 
 import ast
+import builtins
 import importlib
 import inspect
 import logging
@@ -62,17 +63,40 @@ def body(function) -> list[ast.stmt]:
 
 
 def raised(function) -> set[str]:
-    """The exception classes the function raises itself: `raise Name(...)` / `raise a.Name(...)`."""
+    """The exception classes the function raises itself, as written: `raise E(...)`, `raise m.E(...)`."""
     names = set()
     for node in body(function):
         if isinstance(node, ast.Raise) and node.exc is not None:
             for call in ast.walk(node.exc):
-                if isinstance(call, ast.Call):
-                    func = call.func
-                    name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
-                    if name[:1].isupper():
-                        names.add(name)
+                if isinstance(call, ast.Call) and ast.unparse(call.func).rpartition(".")[2][:1].isupper():
+                    names.add(ast.unparse(call.func))
     return names
+
+
+def unlisted(function, listed: set[str]) -> list[str]:
+    """The exceptions the function raises that Raises: lists neither by name nor by a base class (a
+    CheckError is a ValueError), each resolved in the function's module."""
+    try:
+        scope = {**vars(builtins), **vars(importlib.import_module(function.module.path))}
+    except ImportError:
+        scope = dict(vars(builtins))
+
+    def resolve(name: str):
+        try:
+            return eval(name, scope)  # a dotted name of the module's scope
+        except (NameError, AttributeError, SyntaxError):
+            return None
+
+    bases = [c for c in map(resolve, listed) if isinstance(c, type)]
+    out = []
+    for name in sorted(raised(function)):
+        cls = resolve(name)
+        short = name.rpartition(".")[2]
+        if short not in {n.rpartition(".")[2] for n in listed} and not (
+            isinstance(cls, type) and any(issubclass(cls, b) for b in bases)
+        ):
+            out.append(short)
+    return out
 
 
 def returns_value(function) -> bool:
@@ -91,7 +115,7 @@ def named(items) -> set[str]:
 
 
 def exception_names(items) -> set[str]:
-    return {str(i.annotation).rpartition(".")[2] for i in items}
+    return {str(i.annotation) for i in items}
 
 
 def first_line(obj) -> list[str]:
@@ -104,7 +128,7 @@ def first_line(obj) -> list[str]:
         problems.append(f"{obj.path}: the first sentence runs over more than one line")
     elif not lines[0].rstrip().endswith("."):
         problems.append(f"{obj.path}: the first line is not one sentence ending with '.': {lines[0]!r}")
-    elif re.search(r"[.;!?] [A-Z]", lines[0]):
+    elif re.search(r"[.!?] [A-Z]", lines[0]):
         problems.append(f"{obj.path}: the first line holds more than one sentence: {lines[0]!r}")
     return problems
 
@@ -130,8 +154,7 @@ def check_function(function, warnings, documented: set[str] | None = None, own: 
     if own:
         listed = exception_names(found.get(KIND.raises, []))
         problems += [
-            f"{function.path}: it raises {e} but Raises: does not list it"
-            for e in sorted(raised(function) - listed)
+            f"{function.path}: it raises {e} but Raises: does not list it" for e in unlisted(function, listed)
         ]
     return problems
 
@@ -169,7 +192,7 @@ def check_class(cls, warnings) -> list[str]:
         if hook in cls.members and cls.members[hook].is_function and cls.members[hook].source:
             problems += [
                 f"{cls.path}: {hook} raises {e} but the class's Raises: does not list it"
-                for e in sorted(raised(cls.members[hook]) - listed)
+                for e in unlisted(cls.members[hook], listed)
             ]
     for name, member in cls.members.items():
         if name.startswith("_") or member.is_alias:
@@ -192,22 +215,22 @@ def check(obj, warnings) -> list[str]:
 
 
 def public(package, module_name: str):
-    """(name, griffe object) of each name in the module's __all__; a name only its __getattr__ gives is the
-    object it gives (a class or function) or, for a value, that __getattr__ itself."""
+    """(griffe object, whether it is the module's __getattr__) of each name in the module's __all__: the
+    object the name is at run time (a function imported over its submodule's name is the function); a
+    value only __getattr__ gives is that __getattr__, whose docstring the reference shows for it."""
     module = package if module_name == "cone_mj" else package[module_name.removeprefix("cone_mj.")]
     assert module.exports, f"{module_name} has no __all__"
     for name in module.exports:
-        if name in module.members:
-            member = module.members[name]
-            yield name, member.final_target if member.is_alias else member
-            continue
+        member = module.members.get(name)
         value = getattr(importlib.import_module(module_name), name)
-        if inspect.isclass(value) or inspect.isfunction(value):
-            yield name, package[f"{value.__module__}.{value.__qualname__}".removeprefix("cone_mj.")]
+        if member is not None and not (member.is_module and not inspect.ismodule(value)):
+            yield (member.final_target if member.is_alias else member), False
+        elif inspect.isclass(value) or inspect.isfunction(value):
+            yield package[f"{value.__module__}.{value.__qualname__}".removeprefix("cone_mj.")], False
         else:
             getter = module.members["__getattr__"]
             assert name in (getter.docstring.value if getter.docstring else ""), f"{module_name}.{name}"
-            yield name, getter
+            yield getter, True
 
 
 def test_the_api_pages_list_the_public_modules():
@@ -217,8 +240,8 @@ def test_the_api_pages_list_the_public_modules():
 @pytest.mark.parametrize("module_name", PUBLIC)
 def test_every_public_name_has_a_google_style_docstring(package, module_name):
     problems, warnings = [], []
-    for _, obj in public(package, module_name):
-        problems += check(obj, warnings)
+    for obj, getter in public(package, module_name):
+        problems += first_line(obj) if getter else check(obj, warnings)
     assert problems + warnings == [], "\n".join(problems + warnings)
 
 

@@ -12,7 +12,7 @@ from cone_mj.rundir.files import CONFIG, HYDRA_DIR, METRICS
 
 
 class LoadError(ValueError):
-    """A path that is not a readable cone_mj run (or holds none); the message is one line naming it."""
+    """A path that is not a readable cone_mj run (or holds none): a ValueError of one line naming it."""
 
 
 def find_runs(path_or_glob: str | Path) -> list[Path]:

@@ -69,7 +69,18 @@ def write_report(
 
 
 def main(argv: list[str] | None = None) -> int:
-    """The command line; exit 0 with the report's path, 2 with one line on bad input."""
+    """Run `cone-mj-report SWEEP_DIR [--out DIR] [--no-baselines] [--no-behaviour]`: write a sweep's report.
+
+    It writes report.md, its figures and tidy CSVs of the runs in SWEEP_DIR (searched recursively, or a
+    glob) into --out (default SWEEP_DIR/report, ./report for a glob); --no-baselines skips the heuristic and
+    random teams, --no-behaviour the role and lesion tables.
+
+    Args:
+        argv: the arguments; None: the command line's.
+
+    Returns:
+        The exit code: 0 once the report's path is printed, 2 after one line on bad input.
+    """
     parser = argparse.ArgumentParser(
         prog=PROG,
         description="Turn cone_mj runs (a sweep directory, a run "

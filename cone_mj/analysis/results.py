@@ -30,7 +30,14 @@ ID_COLUMNS = ("run", "sweep", *RESULT_COLUMNS, "complete", "path")
 
 @dataclass
 class Runs:
-    """The tidy frames of a set of runs; `incomplete` lists the runs without summary.json."""
+    """The tidy frames of a set of runs, as `load_runs` gives them (the columns: docs/experiments.md).
+
+    Args:
+        runs: one row per run: its identity (ID_COLUMNS, the override keys) and summary.json flattened.
+        generations: one row per run and generation: metrics.csv without the per-population columns.
+        populations: one row per run, generation and population: the `pop<i>_<name>` columns in long form.
+        overrides: the keys given on the command line of any run (a column of every frame).
+    """
 
     runs: pd.DataFrame
     generations: pd.DataFrame
@@ -39,10 +46,12 @@ class Runs:
 
     @property
     def complete(self) -> pd.DataFrame:
+        """The rows of `runs` whose run wrote summary.json (it ran to its end)."""
         return self.runs[self.runs["complete"]]
 
     @property
     def incomplete(self) -> pd.DataFrame:
+        """The rows of `runs` without summary.json (stopped or still running)."""
         return self.runs[~self.runs["complete"]]
 
     @property
@@ -57,8 +66,24 @@ def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
 
 
 def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -> Runs:
-    """Every run under a directory (or glob) as tidy frames; LoadError (one line) on anything unreadable, or,
-    with `on_error(run_dir, message)`, that run left out and reported there."""
+    """Read every run directory under a directory (or a glob) as tidy frames.
+
+    A run directory is a folder with config.yaml next to Hydra's .hydra/, or any folder with config.yaml and
+    metrics.csv; a run without summary.json is read with `complete=False`.
+
+    Args:
+        path_or_glob: a sweep directory, a run directory, a folder tree of runs, or a glob.
+        progress: show a progress bar while reading.
+        on_error (Callable[[Path, str], None] | None): called with (run_dir, message) for a run that cannot
+            be read, which is then left out; None: such a run raises LoadError.
+
+    Returns:
+        The runs, generations and populations frames.
+
+    Raises:
+        LoadError: no run directories there, or one that is not a readable run of this version (one line
+            naming the path); with on_error, only when no run could be read.
+    """
     dirs = find_runs(path_or_glob)
     if progress:
         from cone_mj.core.progress import bar
@@ -118,7 +143,17 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
 
 
 def load_run(run_dir: str | Path) -> Runs:
-    """One run directory as tidy frames (the same shape as load_runs)."""
+    """Read one run directory as tidy frames (the same shape as load_runs).
+
+    Args:
+        run_dir: the run directory (it holds config.yaml).
+
+    Returns:
+        Its runs (one row), generations and populations frames.
+
+    Raises:
+        LoadError: not a cone_mj run directory, or not readable (one line naming the path).
+    """
     run_dir = Path(run_dir)
     if not (run_dir / CONFIG).is_file():
         raise LoadError(f"{run_dir}: not a cone_mj run directory (no {CONFIG})")

@@ -2,6 +2,9 @@
 built on the same world, sensor and capture code as the fast evaluator (gym and pettingzoo are imported on
 demand)."""
 
-from cone_mj.env.suite import Physics, PursuitEnvironment, PursuitTask, as_observation, check_action, load
+from cone_mj.env.actions import check_action
+from cone_mj.env.physics import Physics
+from cone_mj.env.suite import PursuitEnvironment, as_observation, load
+from cone_mj.env.task import PursuitTask
 
 __all__ = ["Physics", "PursuitEnvironment", "PursuitTask", "as_observation", "check_action", "load"]

@@ -65,3 +65,21 @@ def as_wheels(
             f"index {first}: every wheel command must be finite"
         )
     return cmd
+
+
+def check_action(action, n_predators: int) -> np.ndarray:
+    """Check a dm_control action: wheel commands (n_predators, 2) as float64.
+
+    Values outside [-1, 1] are clipped (as MuJoCo clamps a limited actuator), not refused.
+
+    Args:
+        action (ArrayLike): one (left, right) wheel command per predator.
+        n_predators: the team's size.
+
+    Returns:
+        The commands as a float64 (n_predators, 2) array.
+
+    Raises:
+        ValueError: another dtype or shape, or a value that is not finite (one line).
+    """
+    return as_wheels(action, (n_predators, 2))
