@@ -29,7 +29,17 @@ def method_rng(seed: int) -> np.random.Generator:
 
 
 def evaluation_seeds(seed: int, generation: int, phase: int, n: int) -> np.ndarray:
-    """uint64 seeds of the `n` evaluations of one phase of one generation (SeedSequence-derived)."""
+    """The uint64 seeds of the `n` evaluations of one phase of one generation (SeedSequence-derived).
+
+    Args:
+        seed: the run's seed.
+        generation: the generation.
+        phase: the evaluation phase of the generation (0: the first batch).
+        n: the number of evaluations.
+
+    Returns:
+        The (n,) uint64 seeds, each an evaluation's start positions and noise.
+    """
     ss = np.random.SeedSequence(seed, spawn_key=(EVAL_KEY, int(generation), int(phase)))
     return ss.generate_state(n, dtype=np.uint64) if n else np.zeros(0, dtype=np.uint64)
 

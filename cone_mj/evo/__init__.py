@@ -12,17 +12,20 @@ from cone_mj.evo.ccga import CCGA, CCGAParams
 from cone_mj.evo.cne import CNE, CNEParams
 from cone_mj.evo.cone import CONE, VARIANTS, CONEParams, CONEState
 from cone_mj.evo.mesp import MESP, MESPParams
-from cone_mj.evo.method import EvalRequest, Method, State
+from cone_mj.evo.method import Method
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.registry import default_population_size, make_method, method_names, methods
 from cone_mj.evo.specialization import specialization, switch_summary
+from cone_mj.evo.state import EvalRequest, State
 from cone_mj.evo.strategy import AskTell, Strategy, StrategyParams
 from cone_mj.evo.trainer import TrainResult, run, train
 
 
 def __getattr__(name: str):
-    """METHOD_NAMES and ALGORITHMS (name -> class, no variants), read from the registry when first asked for,
-    so importing the package loads no other package's entry points."""
+    """METHOD_NAMES (every registry name) and ALGORITHMS (name -> class, no variants), read when asked for.
+
+    They are read from the registry when first asked for, so importing the package loads no other
+    package's entry points."""
     if name == "METHOD_NAMES":
         return method_names()
     if name == "ALGORITHMS":

@@ -26,12 +26,24 @@ from cone_mj.evo.params import EvoParams
 
 @dataclasses.dataclass(frozen=True)
 class CCGAParams(EvoParams):
-    """CCGA settings: the shared ones plus the Sect. 3.7 elite evaluation."""
+    """CCGA settings: EvoParams's plus the Sect. 3.7 elite evaluation.
 
-    elite_evaluation: bool = True  # Sect. 3.7: re-evaluate elite genotypes next to random elites
-    elite_evaluations: int | None = None  # teams per generation; None: CONE's count, floor(f * (P // u))
-    elite_evaluation_overwrites: bool = True  # the re-evaluation replaces the elite genotype's fitness
-    credit: str = "focal"  # focal (the paper's text) | participations (ESP's rule); cone_mj.evo.credit
+    Args:
+        elite_evaluation: Sect. 3.7: re-evaluate elite genotypes next to random elites of the others.
+        elite_evaluations: the elite teams per generation; None: CONE's count, floor(f * (P // u)).
+        elite_evaluation_overwrites: the re-evaluation replaces the elite genotype's fitness.
+        credit: how a genotype is scored: "focal" (the paper's text: its own evaluation's team) or
+            "participations" (ESP's rule: the mean over every team it took part in; cone_mj.evo.credit).
+
+    Raises:
+        ValueError: a value outside its range, or more elite_evaluations than n_predators x the elite (one
+            line naming it).
+    """
+
+    elite_evaluation: bool = True
+    elite_evaluations: int | None = None
+    elite_evaluation_overwrites: bool = True
+    credit: str = "focal"
 
     def __post_init__(self):
         super().__post_init__()
@@ -53,11 +65,15 @@ class CCGAParams(EvoParams):
 
     @property
     def evaluations_per_generation(self) -> int:
+        """The team evaluations one generation spends: EvoParams's plus the elite teams."""
         return super().evaluations_per_generation + (self.elite_evaluations if self.elite_evaluation else 0)
 
 
 class CCGA(Method):
-    """Cooperative co-evolution of n complete controllers, one population per predator."""
+    """Cooperative co-evolution of n complete controllers, one population per predator.
+
+    Built as every Method: `CCGA(CCGAParams(...), seed=...)` or `CCGA(seed=..., **CCGAParams keywords)`.
+    """
 
     name = "ccga"
     order = 1

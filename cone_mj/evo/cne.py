@@ -21,7 +21,10 @@ from cone_mj.evo.specialization import specialization
 
 @dataclasses.dataclass(frozen=True)
 class CNEParams(EvoParams):
-    """CNE settings: the shared ones (population_size default 600, Table 3's total)."""
+    """CNE settings: EvoParams's, one population (population_size default 600, Table 3's total).
+
+    The keyword arguments are EvoParams's; credit is refused (CNE has no partners).
+    """
 
     refused: ClassVar[dict[str, str]] = {
         "credit": "CNE has no partners: each genotype is scored by its own homogeneous team, so there is one "
@@ -29,16 +32,27 @@ class CNEParams(EvoParams):
     }
 
     def population_for(self, scale: float = 1.0) -> int:
-        """One population that spends the whole budget (Table 3's total, 600, plus CONE's elite teams)."""
+        """One population that spends the whole budget (Table 3's total, 600, plus CONE's elite teams).
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The population size.
+        """
         return self._per_trials(self.budget(scale))
 
     @property
     def evaluations_per_generation(self) -> int:
+        """The team evaluations one generation spends: trials x population_size."""
         return self.trials * self.population_size
 
 
 class CNE(Method):
-    """Conventional neuro-evolution of one homogeneous team controller."""
+    """Conventional neuro-evolution of one homogeneous team controller.
+
+    Built as every Method: `CNE(CNEParams(...), seed=...)` or `CNE(seed=..., **CNEParams keywords)`.
+    """
 
     name = "cne"
     order = 0
@@ -46,6 +60,7 @@ class CNE(Method):
 
     @property
     def n_populations(self) -> int:
+        """One population: the team is homogeneous."""
         return 1
 
     def _genome_shape(self):

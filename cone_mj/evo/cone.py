@@ -17,7 +17,6 @@ import numpy as np
 
 from cone_mj.core import checks
 from cone_mj.evo.mesp import MESP, MESPParams
-from cone_mj.evo.method import State
 from cone_mj.evo.operators import breed_between, rank
 from cone_mj.evo.params import EvoParams
 from cone_mj.evo.regulation import (
@@ -32,29 +31,49 @@ from cone_mj.evo.regulation import (
     sdm_candidates,
 )
 from cone_mj.evo.specialization import specialization
+from cone_mj.evo.state import State
 
-VARIANTS = {  # Sect. 4.6 ablations as CONEParams overrides (SPEC §5, §10)
+VARIANTS = {
     "cone-1": {"use_gdm": False},
     "cone-2": {"use_sdm": False},
     "cone-3": {"use_gdm": False, "use_sdm": False},
     "cone-4": {"elite_evaluation": False},
 }
+"""The Sect. 4.6 ablations CONE-1..4 as CONEParams overrides (SPEC §5, §10): registry name -> fixed flags."""
 
 
 @dataclasses.dataclass(frozen=True)
 class CONEParams(MESPParams):
-    """CONE settings: MESP's plus the CONE mechanisms (Table 3; SPEC §5 and §10 for dGST, dSST)."""
+    """CONE settings: MESP's plus the CONE mechanisms (Table 3; SPEC §5 and §10 for dGST, dSST).
 
-    elite_evaluation: bool = True  # False = CONE-4
-    use_gdm: bool = True  # False = CONE-1 (every matched pair of SDM-similar populations recombines)
-    use_sdm: bool = True  # False = CONE-2 (every population pair is a candidate); both False = CONE-3
-    gst_window: int = 10  # V (Table 3)
-    sst_window: int = 20  # W (Table 3)
+    Args:
+        elite_evaluation: elite controller evaluation; False: CONE-4.
+        use_gdm: the genetic similarity test; False: CONE-1 (every matched pair of SDM-similar populations
+            recombines).
+        use_sdm: the behavioural similarity test; False: CONE-2 (every population pair is a candidate);
+            both False: CONE-3.
+        gst_window: V, the generations the GST adapts over (Table 3).
+        sst_window: W, the generations the SST adapts over (Table 3).
+        delta_gst: the GST's adaptation step.
+        delta_sst: the SST's adaptation step.
+        initial_gst: the GST to start from; None: U[0, 1] (Sect. 2.3).
+        initial_sst: the SST to start from; None: U[0, 1].
+        gdm: the genotype distance: "pairwise" (the mean over elite pairs) or "centroid".
+
+    Raises:
+        ValueError: a value outside its range (one line naming it).
+    """
+
+    elite_evaluation: bool = True
+    use_gdm: bool = True
+    use_sdm: bool = True
+    gst_window: int = 10
+    sst_window: int = 20
     delta_gst: float = 0.05
     delta_sst: float = 0.05
-    initial_gst: float | None = None  # None: U[0, 1] (Sect. 2.3)
+    initial_gst: float | None = None
     initial_sst: float | None = None
-    gdm: str = "pairwise"  # the genotype distance: pairwise (mean over elite pairs, today's) | centroid
+    gdm: str = "pairwise"
 
     def __post_init__(self):
         super().__post_init__()
@@ -70,13 +89,21 @@ class CONEParams(MESPParams):
                 checks.real(name, getattr(self, name), 0.0, 1.0)
 
     def population_for(self, scale: float = 1.0) -> int:
-        """The reference size (Table 3: 600 // n); without elite evaluation (CONE-4) MESP's rule."""
+        """The reference size (Table 3: 600 // n); without elite evaluation (CONE-4) MESP's rule.
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The population size.
+        """
         if not self.elite_evaluation:
             return super().population_for(scale)
         return EvoParams.population_for(self, scale)
 
     @property
     def evaluations_per_generation(self) -> int:
+        """The team evaluations one generation spends: MESP's plus the elite controller teams."""
         return super().evaluations_per_generation + (self.n_elite if self.elite_evaluation else 0)
 
     @property
@@ -87,17 +114,28 @@ class CONEParams(MESPParams):
 
 @dataclasses.dataclass
 class CONEState(State):
-    """MESP's state plus the thresholds and the recombination history they adapt on."""
+    """MESP's state plus the thresholds and the recombination history they adapt on.
+
+    Args:
+        gst: the genetic similarity threshold.
+        sst: the specialization similarity threshold.
+        rec_history: the recombinations between populations, one count per generation.
+        gst_window_start: the generation the GST window started at (it restarts after each adaptation).
+        sst_window_start: the generation the SST window started at.
+    """
 
     gst: float = 0.0
     sst: float = 0.0
     rec_history: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, np.int64))
-    gst_window_start: int = 0  # the GST window restarts after each adaptation
+    gst_window_start: int = 0
     sst_window_start: int = 0
 
 
 class CONE(MESP):
-    """Collective neuro-evolution; CONE-1..4 through CONEParams flags (see VARIANTS)."""
+    """Collective neuro-evolution; CONE-1..4 through CONEParams flags (see VARIANTS).
+
+    Built as every Method: `CONE(CONEParams(...), seed=...)` or `CONE(seed=..., **CONEParams keywords)`.
+    """
 
     name = "cone"
     order = 3

@@ -27,24 +27,42 @@ from cone_mj.evo.params import EvoParams
 
 @dataclasses.dataclass(frozen=True)
 class MESPParams(EvoParams):
-    """MESP settings: population_size is per population (Table 3: 100), split into hidden_units
-    sub-populations."""
+    """MESP settings: EvoParams's, population_size per population split into hidden_units sub-populations.
+
+    Args:
+        credit: how a genotype is scored: "focal" (the paper's text: its own evaluation's team) or
+            "participations" (ESP's rule: the mean over every team it took part in; cone_mj.evo.credit).
+
+    Raises:
+        ValueError: a value outside its range (one line naming it).
+    """
 
     neuron_subpopulations: ClassVar[bool] = True
-    credit: str = "focal"  # focal (the paper's text) | participations (ESP's rule); cone_mj.evo.credit
+    credit: str = "focal"
 
     def __post_init__(self):
         super().__post_init__()
         checks.choice("credit", self.credit, CREDIT)
 
     def population_for(self, scale: float = 1.0) -> int:
-        """Genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8; Table
-        3's 100 per population would give MESP half of CONE's evaluations)."""
+        """The genotypes per population that spend the budget without elite teams: budget / n (Sect. 3.8).
+
+        Table 3's 100 per population would give MESP half of CONE's evaluations.
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The population size.
+        """
         return self._per_trials(self.budget(scale) / self.n_predators)
 
 
 class MESP(Method):
-    """Enforced sub-populations of neurons, one population per predator."""
+    """Enforced sub-populations of neurons, one population per predator.
+
+    Built as every Method: `MESP(MESPParams(...), seed=...)` or `MESP(seed=..., **MESPParams keywords)`.
+    """
 
     name = "mesp"
     order = 2

@@ -5,7 +5,8 @@ One batch of teams per phase, so the world evaluator always sees large
 batches; the whole state round-trips through `state_dict()` without pickle. The runner drives the batches with
 their seeds and behaviour counts (`ask_batch`/`tell_batch`); `ask`/`tell` are the public ask/tell protocol
 (cone_mj/evo/strategy.py) that every method shares with the strategies written outside cone_mj.
-Where the generation in progress stands (phase, pending batch, counts) is evo/generation.py.
+Where the generation in progress stands (phase, pending batch, counts) is evo/generation.py; what a method
+does to its populations (initial state, fitness assigned, a group bred) evo/populations.py.
 """
 
 from __future__ import annotations
@@ -17,17 +18,25 @@ import numpy as np
 
 from cone_mj.core import checks
 from cone_mj.core.seeds import evaluation_seeds, method_rng, validation_seeds
-from cone_mj.evo.credit import assign_participations, participation_credit
 from cone_mj.evo.generation import Generation
-from cone_mj.evo.operators import burst_mutate, rank
 from cone_mj.evo.params import EvoParams, check_saved_params
+from cone_mj.evo.populations import Populations
 from cone_mj.evo.public_face import PublicAskTell
-from cone_mj.evo.specialization import specialization
-from cone_mj.evo.state import EvalRequest, State, pool_trials, restore_fields, state_fields
+from cone_mj.evo.state import EvalRequest, pool_trials, restore_fields, state_fields
 
 
-class Method(PublicAskTell):
-    """A neuro-evolution method: ask_batch() batches, tell_batch() results, advance() breeds."""
+class Method(PublicAskTell, Populations):
+    """A neuro-evolution method: ask_batch() batches, tell_batch() results, advance() breeds.
+
+    Args:
+        params: the method's Params (its `Params` class); None: built from `overrides`.
+        seed: the method's seed: every random number it draws (method_rng).
+        **overrides (Any): Params keywords, replacing those of `params` (or building it).
+
+    Raises:
+        ValueError: a parameter this method refuses, Params of another class, a bad seed or value (one
+            line naming it).
+    """
 
     name: ClassVar[str] = ""  # the registry name (cone_mj.evo.registry); "" for an abstract base
     order: ClassVar[int] = 100  # place in listings (the paper's order: CNE, CCGA, MESP, CONE)
@@ -63,6 +72,7 @@ class Method(PublicAskTell):
     # -- what each method provides -------------------------------------------------
     @property
     def n_populations(self) -> int:
+        """The populations the method evolves: one per predator."""
         return self.params.n_predators
 
     def _genome_shape(self) -> tuple[int, ...]:
@@ -85,7 +95,14 @@ class Method(PublicAskTell):
 
     # -- the batches the runner evaluates ------------------------------------------
     def ask_batch(self) -> EvalRequest | None:
-        """The next batch of this generation, or None once every phase is evaluated."""
+        """Ask for the next batch of this generation, with its evaluation seeds.
+
+        Returns:
+            The EvalRequest, or None once every phase is evaluated.
+
+        Raises:
+            RuntimeError: a previous batch not yet told.
+        """
         gen = self._generation
         if gen.pending is not None:
             raise RuntimeError("tell_batch() the result of the previous ask_batch() before asking again")
@@ -105,7 +122,11 @@ class Method(PublicAskTell):
         return gen.asked(EvalRequest(phase_name, self.state.generation, np.ascontiguousarray(teams), seeds))
 
     def tell_batch(self, result) -> None:
-        """Take the EvalResult of the batch from the last ask_batch()."""
+        """Take the EvalResult of the batch from the last ask_batch().
+
+        Args:
+            result (EvalResult): the evaluator's result of that batch (fitness and behaviour counts).
+        """
         gen = self._generation
         gen.count(result, self.params.n_predators)
         self.state.labels = tuple(result.labels)
@@ -118,9 +139,15 @@ class Method(PublicAskTell):
 
     # -- the candidate team, scored the same way for every method ----------------------------
     def validation_request(self) -> EvalRequest | None:
-        """After every phase: the team this method considers fittest, once per validation lifetime (fixed
-        seeds, apart from the evolution's), or None when validation_lifetimes is 0 (the run keeps the
-        generation's own score)."""
+        """Ask for the validation of the team this method holds fittest, after every phase is evaluated.
+
+        Returns:
+            The team once per validation lifetime (fixed seeds, apart from the evolution's), or None when
+            validation_lifetimes is 0 (the run keeps the generation's own score).
+
+        Raises:
+            RuntimeError: a batch of the generation not yet evaluated.
+        """
         gen = self._generation
         if not gen.evaluated:
             raise RuntimeError(
@@ -134,19 +161,38 @@ class Method(PublicAskTell):
         return EvalRequest("validation", self.state.generation, teams, seeds)
 
     def tell_validation(self, result) -> None:
-        """The candidate's validation result: its mean team fitness is the score the run's best team is chosen
-        by."""
+        """Take the candidate's validation result: its mean team fitness is the score of the run's best team.
+
+        Args:
+            result (EvalResult): the evaluator's result of validation_request()'s batch.
+
+        Raises:
+            RuntimeError: no validation_request() was asked.
+        """
         if self._generation.summary is None:
             raise RuntimeError("tell_validation() without a validation_request()")
         self._generation.count_validation(result)
 
     def step(self, evaluate) -> dict:
-        """One generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated; its record."""
+        """Run one generation with `evaluate(teams, seeds) -> EvalResult`, its candidate validated.
+
+        Args:
+            evaluate (Callable): evaluate(teams, seeds) -> EvalResult.
+
+        Returns:
+            The generation's record (metrics.csv's row).
+        """
         return self.run_generation(lambda req: evaluate(req.teams, req.seeds))
 
     def run_generation(self, answer) -> dict:
-        """The generation loop: each `ask_batch()` (and the validation) answered by `answer(request)`, then
-        advance()."""
+        """Run the generation loop: each ask_batch() (and the validation) answered, then advance().
+
+        Args:
+            answer (Callable): answer(request: EvalRequest) -> EvalResult.
+
+        Returns:
+            The generation's record.
+        """
         while (req := self.ask_batch()) is not None:
             self.tell_batch(answer(req))
         if (req := self.validation_request()) is not None:
@@ -154,7 +200,14 @@ class Method(PublicAskTell):
         return self.advance()
 
     def advance(self) -> dict:
-        """Breed the next generation from the evaluated one; return this generation's record."""
+        """Breed the next generation from the evaluated one.
+
+        Returns:
+            The evaluated generation's record (metrics.csv's row).
+
+        Raises:
+            RuntimeError: a batch of the generation not yet evaluated.
+        """
         st, gen = self.state, self._generation
         if not gen.evaluated:
             raise RuntimeError(
@@ -188,82 +241,13 @@ class Method(PublicAskTell):
         self._reset_generation()
         return record
 
-    # -- helpers shared by the methods ----------------------------------------------
-    def _initial_state(self, rng: np.random.Generator) -> State:
-        p = self.params
-        shape = self._genome_shape()
-        genomes = rng.uniform(p.init_low, p.init_high, size=shape)
-        team = np.zeros((p.n_predators, p.controller_genes))
-        return self._make_state(
-            generation=0,
-            rng=rng,
-            genomes=genomes,
-            fitness=np.full(shape[:-1], np.nan),
-            switches=np.zeros(shape[:-1], np.int64),
-            possible=np.zeros(shape[:-1], np.int64),
-            label=np.zeros(shape[:-1], np.int64),
-            labels=(),
-            total_evaluations=0,
-            best_team=team,
-            best_fitness=None,
-            run_best_team=team.copy(),
-            run_best_fitness=None,
-            run_best_generation=-1,
-            fitness_history=np.zeros((0, self.n_populations)),
-            s_history=np.zeros((0, self.n_populations)),
-        )
-
-    def _make_state(self, **fields) -> State:
-        return State(**fields)
-
+    # -- helpers shared by the methods: cone_mj/evo/populations.py ----------------------
     def _reset_generation(self) -> None:
         self._generation = Generation()
         self._participants = []  # phase 0's team indices, one per trial (credit=participations reads them)
         self._phase0_result = None  # phase 0's result, every trial's teams apart
         self._next = None  # tell(): the next batch of the generation, built once it was told
         self._open = None  # the batch of the last ask(), until it is told
-
-    def _assign(self, index: tuple, result, teams, predators) -> None:
-        """Genotypes at `index` take fitness and summaries of result[teams, predators]."""
-        st = self.state
-        st.fitness[index] = np.asarray(result.fitness)[teams, predators]
-        st.switches[index] = np.asarray(result.switches)[teams, predators]
-        st.possible[index] = np.asarray(result.possible)[teams, predators]
-        st.label[index] = np.argmax(np.asarray(result.label_counts)[teams, predators], axis=-1)
-
-    def _assign_participations(self, keys: np.ndarray, predators: np.ndarray) -> None:
-        """credit=participations: each genotype takes the mean over every phase-0 team it took part in (keys
-        (T, k) flat genotype indices over every trial; predators: the predator each plays);
-        cone_mj.evo.credit."""
-        assign_participations(
-            self.state, participation_credit(keys, predators, self._phase0_result, self.state.fitness.size)
-        )
-
-    def _genotype_spec(self, index: tuple) -> tuple[float, int]:
-        """(S, label index) of the evaluation that set the fitness of the genotype at `index`."""
-        st = self.state
-        return specialization(st.switches[index], st.possible[index]), int(st.label[index])
-
-    def _label_name(self, i: int) -> str:
-        labels = self.state.labels
-        return str(labels[i]) if 0 <= i < len(labels) else str(i)
-
-    def _next_group(self, genomes: np.ndarray, fitness: np.ndarray, children: np.ndarray) -> np.ndarray:
-        """A (sub-)population's next generation: the kept elite (if keep_elite) then mutated children."""
-        p = self.params
-        children = burst_mutate(
-            self.state.rng,
-            children,
-            p.mutation_p,
-            p.mutation_scale,
-            p.mutation_bound,
-            p.mutation_beyond,
-            p.gene_low,
-            p.gene_high,
-        )
-        if not p.keep_elite:
-            return children
-        return np.concatenate([genomes[rank(fitness)[: p.n_elite]], children])
 
     @property
     def n_children(self) -> int:
@@ -273,7 +257,14 @@ class Method(PublicAskTell):
 
     # -- exact resume without pickle --------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
-        """The state as numpy arrays and JSON-able scalars (Generator state as JSON text)."""
+        """Save the state as numpy arrays and JSON-able scalars (the Generator's state as JSON text).
+
+        Returns:
+            The state, for load_state_dict() (no pickle).
+
+        Raises:
+            RuntimeError: a call inside a generation (only between generations, after advance()).
+        """
         if self._generation.phase != 0 or self._generation.pending is not None:
             raise RuntimeError("state_dict() is only available between generations (after advance())")
         return {
@@ -284,7 +275,14 @@ class Method(PublicAskTell):
         }
 
     def load_state_dict(self, d: dict[str, Any]) -> None:
-        """Restore a `state_dict()` of the same method with the same parameters."""
+        """Restore a `state_dict()` of the same method with the same parameters.
+
+        Args:
+            d: the state_dict().
+
+        Raises:
+            ValueError: a state of another method, or saved with other parameters (one line naming them).
+        """
         if d.get("method") != self.name:
             raise ValueError(f"state of method {d.get('method')!r} cannot be loaded into {self.name!r}")
         check_saved_params(self.params, d["params"])

@@ -32,32 +32,55 @@ class BudgetShare:
 
 @dataclasses.dataclass(frozen=True)
 class EvoParams:
-    """Static settings shared by all methods; every default is SPEC §5 / Table 3."""
+    """Static settings shared by all methods; every default is SPEC §5 / Table 3.
+
+    Args:
+        n_predators: the team's size, one population per predator (CNE: one population).
+        population_size: genotypes per population; None (or a BudgetShare): the method's share of the equal
+            budget.
+        elite_fraction: the elite portion of each (sub-)population (Table 3; Sect. 3.3.4 says 20 %).
+        mutation_p: the burst mutation probability per gene.
+        mutation_scale: the Cauchy scale of a mutation.
+        mutation_bound: Table 3's mutation range [-bound, bound].
+        mutation_beyond: Cauchy draws beyond the bound: "redraw" or "clip".
+        gene_low: the lowest gene value (Table 3's weight range).
+        gene_high: the highest gene value.
+        init_low: the initial genes' lowest value (U[0, 1], Sects. 3.3.4.1, 3.3.7.1).
+        init_high: the initial genes' highest value.
+        bst: the behavioural specialization threshold (Table 3).
+        keep_elite: keep the elite; the paper's children replace the (sub-)population completely.
+        shared_starts: beyond the paper: every evaluation of a generation uses the same seed (start
+            positions), so selection compares teams on the same epochs instead of on their luck.
+        hidden_units: hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1).
+        neuron_genes: genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2).
+        trials: evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1;
+            ESP uses ~10); counted in the budget: the default population sizes shrink by this factor.
+        validation_lifetimes: beyond the paper: every generation the method's fittest team is scored on this
+            many fixed validation lifetimes and the run's best team is the candidate with the best score, the
+            same way for every method; 0: the best generation's own score.
+
+    Raises:
+        ValueError: a value outside its range, an inverted gene or init range, or a population too small
+            for its elite (one line naming it).
+    """
 
     n_predators: int
-    population_size: int | None = None  # genotypes per population; None (or a BudgetShare): the equal budget
-    elite_fraction: float = 0.25  # Table 3 (Sect. 3.3.4 says 20 %)
-    mutation_p: float = 0.05  # burst mutation probability per gene
-    mutation_scale: float = 0.3  # Cauchy scale
-    mutation_bound: float = 1.0  # Table 3 mutation range [-1, 1]
-    mutation_beyond: str = "redraw"  # Cauchy draws beyond the bound: redraw | clip
-    gene_low: float = -10.0  # Table 3 weight range
+    population_size: int | None = None
+    elite_fraction: float = 0.25
+    mutation_p: float = 0.05
+    mutation_scale: float = 0.3
+    mutation_bound: float = 1.0
+    mutation_beyond: str = "redraw"
+    gene_low: float = -10.0
     gene_high: float = 10.0
-    init_low: float = 0.0  # initialisation U[0, 1] (Sects. 3.3.4.1, 3.3.7.1)
+    init_low: float = 0.0
     init_high: float = 1.0
-    bst: float = 0.5  # behavioural specialization threshold (Table 3)
-    keep_elite: bool = False  # paper: children replace the (sub-)population completely
-    # beyond the paper: every evaluation of a generation uses the same seed (start positions), so selection
-    # compares teams on the same epochs instead of on their luck; False: each evaluation has its own seed
+    bst: float = 0.5
+    keep_elite: bool = False
     shared_starts: bool = False
-    hidden_units: int = N_HIDDEN  # hidden neurons per controller (predator 6; prey 5, Sect. 3.5.1)
-    neuron_genes: int = NEURON_GENES  # genes per hidden neuron (predator 24 = 22 in + 2 out; prey 10 = 8 + 2)
-    # evaluations per genotype, each with fresh random partners, fitness averaged (the paper: 1; ESP uses
-    # ~10); counted in the budget: the default population sizes shrink by this factor
+    hidden_units: int = N_HIDDEN
+    neuron_genes: int = NEURON_GENES
     trials: int = 1
-    # beyond the paper (which leaves it open): every generation the method's fittest team is scored as a team
-    # on this many fixed validation lifetimes, and the run's best team is the candidate with the best score,
-    # the same way for every method; 0: the best generation's own score, as before
     validation_lifetimes: int = 5
 
     method: ClassVar[str] = ""  # the registry name of the Method whose Params this is (set by Method)
@@ -105,8 +128,18 @@ class EvoParams:
 
     # -- population sizes: one evaluation budget per generation for every method (Sect. 3.8) ---------------
     def reference_population(self, scale: float = 1.0) -> int:
-        """CONE's genotypes per population (Table 3: 600 // n), x scale, in whole sub-populations of
-        hidden_units, never fewer than the elite needs: the unit every method's budget is made of."""
+        """CONE's genotypes per population (Table 3: 600 // n): the unit every method's budget is made of.
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The genotypes, x scale, in whole sub-populations of hidden_units and never fewer than the elite
+            needs.
+
+        Raises:
+            ValueError: an elite_fraction that keeps no genotype of a sub-population (a CheckError).
+        """
         u, f = self.hidden_units, self.elite_fraction
         groups = max(TOTAL_GENOTYPES // self.n_predators, u) // u
         if f * groups < 1:  # not even the paper's sub-population keeps an elite
@@ -119,14 +152,28 @@ class EvoParams:
         return u * max(groups, math.ceil(1.0 / f - 1e-9))
 
     def budget(self, scale: float = 1.0) -> int:
-        """Evaluations per generation of every method: CONE's, its populations' genotypes plus its elite
-        teams."""
+        """The evaluations per generation of every method: CONE's, its genotypes plus its elite teams.
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The team evaluations per generation.
+        """
         size = self.reference_population(scale)
         return self.n_predators * size + n_elite(size // self.hidden_units, self.elite_fraction)
 
     def population_for(self, scale: float = 1.0) -> int:
-        """This method's genotypes per population that spend the budget (CCGA: the reference size, whose
-        elite re-evaluations make up the difference); `trials` evaluations per genotype divide it."""
+        """The genotypes per population that spend this method's budget; `trials` divide it.
+
+        CCGA's is the reference size, whose elite re-evaluations make up the difference.
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The population size.
+        """
         return self._per_trials(self.reference_population(scale))
 
     def _per_trials(self, size: int) -> int:
@@ -182,6 +229,7 @@ class EvoParams:
 
     @property
     def gene_span(self) -> float:
+        """The width of the gene range, gene_high - gene_low."""
         return float(self.gene_high - self.gene_low)
 
 

@@ -103,8 +103,17 @@ def _entries(cls: type[Method]) -> list[MethodEntry]:
 
 @cache
 def methods() -> dict[str, MethodEntry]:
-    """name -> MethodEntry: the built-in methods in the paper's order, then the entry points' in (order,
-    name)."""
+    """List the registered methods: the built-ins in the paper's order, then the entry points' methods.
+
+    Entry points' methods come in (order, name) order; one whose name is not lower case or is taken is
+    skipped with a logged warning.
+
+    Returns:
+        Registry name -> MethodEntry (its class, its fixed parameters), variants included.
+
+    Raises:
+        RuntimeError: a built-in name registered twice.
+    """
     out: dict[str, MethodEntry] = {}
     for cls in sorted(_builtin(), key=lambda c: (c.order, c.name)):
         for entry in _entries(cls):
@@ -136,6 +145,11 @@ def methods() -> dict[str, MethodEntry]:
 
 
 def method_names() -> tuple[str, ...]:
+    """List every registered method name (cne, ccga, mesp, cone, cone-1..4, the entry points').
+
+    Returns:
+        The names, in the registry's order.
+    """
     return tuple(methods())
 
 
@@ -159,7 +173,20 @@ def _with_fixed(entry: MethodEntry, params: dict) -> dict:
 
 
 def make_method(name: str, seed: int = 0, **params) -> Method:
-    """A method by registered name (cne, ccga, mesp, cone, an ablation cone-1..cone-4, an entry point's)."""
+    """Build a method by registered name: cne, ccga, mesp, cone, an ablation cone-1..cone-4, an entry point's.
+
+    Args:
+        name: the registry name (any case).
+        seed: the method's seed.
+        **params (Any): its Params' keywords (n_predators=..., population_size=...).
+
+    Returns:
+        The Method (or the Strategy run as one).
+
+    Raises:
+        ValueError: an unknown name (one line naming the allowed ones), a parameter the name fixes, or a
+            bad parameter.
+    """
     entry = get(name)
     return entry.cls(seed=seed, **_with_fixed(entry, params))
 
@@ -173,6 +200,18 @@ def make_params(name: str, **params) -> EvoParams:
 
 
 def default_population_size(name: str, n_predators: int, **params) -> int:
-    """Genotypes per population of a registered method for n predators: its Params' share of the budget."""
+    """The genotypes per population of a registered method for n predators: its Params' share of the budget.
+
+    Args:
+        name: the registry name.
+        n_predators: the team's size.
+        **params (Any): further Params keywords (hidden_units, trials, ...).
+
+    Returns:
+        The population size.
+
+    Raises:
+        ValueError: an unknown name or a bad parameter (one line).
+    """
     entry = get(name)
     return entry.Params(n_predators=n_predators, **{**params, **entry.fixed}).population_size

@@ -29,11 +29,20 @@ def _is_epoch_list(seq) -> bool:
 
 
 def switch_summary(labels_seq, labels: Sequence | None = None):
-    """(A, N, counts) of a label sequence, or of a list of per-epoch sequences.
+    """Count the label changes A and the possible changes N of a label sequence, or of per-epoch sequences.
 
-    A counts changes between consecutive labels inside each epoch, N = sum of
-    (len - 1) over epochs. `counts` is a Counter of label -> iterations, or an
-    int array in the order of `labels` when `labels` is given.
+    A counts changes between consecutive labels inside each epoch, N = sum of (len - 1) over epochs.
+
+    Args:
+        labels_seq (Sequence): one lifetime's labels, or a list of per-epoch label sequences.
+        labels: the label names; None: `counts` is a Counter.
+
+    Returns:
+        (tuple[int, int, Counter | np.ndarray]): (A, N, counts): counts is a Counter of label ->
+            iterations, or an int array in the order of `labels` when given.
+
+    Raises:
+        ValueError: a label that is not among `labels`.
     """
     epochs = list(labels_seq) if _is_epoch_list(list(labels_seq)) else [labels_seq]
     switches = possible = 0
@@ -52,7 +61,15 @@ def switch_summary(labels_seq, labels: Sequence | None = None):
 
 
 def specialization(switches, possible):
-    """S = A / N elementwise; S = 1 (no evidence of specialization) where N = 0."""
+    """Compute the specialization S = A / N elementwise; S = 1 (no evidence of specialization) where N = 0.
+
+    Args:
+        switches (ArrayLike): A, the label changes.
+        possible (ArrayLike): N, the possible changes.
+
+    Returns:
+        (float | np.ndarray): S, a float for scalars; S < BST means specialized.
+    """
     a = np.asarray(switches, dtype=float)
     n = np.asarray(possible, dtype=float)
     s = np.divide(a, n, out=np.ones(np.broadcast(a, n).shape), where=n > 0)

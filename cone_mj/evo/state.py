@@ -11,7 +11,14 @@ from cone_mj.core.seeds import rng_from_json, rng_to_json
 
 @dataclasses.dataclass(frozen=True)
 class EvalRequest:
-    """One batch of teams to evaluate: (n_teams, n_predators, controller_genes) with a uint64 seed each."""
+    """One batch of teams to evaluate: (n_teams, n_predators, controller_genes) with a uint64 seed each.
+
+    Args:
+        phase: the evaluation phase's name (its context in messages and records).
+        generation: the generation it belongs to.
+        teams: the (n_teams, n_predators, controller_genes) teams.
+        seeds: the (n_teams,) uint64 evaluation seeds.
+    """
 
     phase: str
     generation: int
@@ -21,24 +28,43 @@ class EvalRequest:
 
 @dataclasses.dataclass
 class State:
-    """Evolving state common to all methods (exactly resumable through `Method.state_dict`)."""
+    """The evolving state common to all methods (exactly resumable through `Method.state_dict`).
+
+    Args:
+        generation: the generation being evaluated.
+        rng: the method's Generator (method_rng of its seed).
+        genomes: CNE (P, G), CCGA (n, P, G), MESP/CONE (n, u, m, L); G = u L (default 6 x 24).
+        fitness: each genotype's fitness, genomes.shape[:-1].
+        switches: A of the evaluation that gave each genotype its fitness.
+        possible: N of that evaluation.
+        label: the label index of that evaluation.
+        labels: the behaviour labels' names.
+        total_evaluations: the team evaluations so far.
+        best_team: (n, G) the team of the last evaluated generation.
+        best_fitness: its fitness; None before the first.
+        run_best_team: (n, G) the best team over the run so far.
+        run_best_fitness: its score; None before the first.
+        run_best_generation: the generation it was found in (-1 before the first).
+        fitness_history: (generations, n_pop) fitness of each population's fittest controller.
+        s_history: (generations, n_pop) S of each population's fittest controller.
+    """
 
     generation: int
     rng: np.random.Generator
-    genomes: np.ndarray  # CNE (P, G), CCGA (n, P, G), MESP/CONE (n, u, m, L); G = u L (default 6 x 24)
-    fitness: np.ndarray  # genomes.shape[:-1]
-    switches: np.ndarray  # A of the evaluation that gave each genotype its fitness
-    possible: np.ndarray  # N of that evaluation
-    label: np.ndarray  # label index of that evaluation
+    genomes: np.ndarray
+    fitness: np.ndarray
+    switches: np.ndarray
+    possible: np.ndarray
+    label: np.ndarray
     labels: tuple
     total_evaluations: int
-    best_team: np.ndarray  # (n, G) the team of the last evaluated generation
+    best_team: np.ndarray
     best_fitness: float | None
-    run_best_team: np.ndarray  # (n, G) best team over the run so far
+    run_best_team: np.ndarray
     run_best_fitness: float | None
     run_best_generation: int
-    fitness_history: np.ndarray  # (generations, n_pop) fitness of each population's fittest controller
-    s_history: np.ndarray  # (generations, n_pop) S of each population's fittest controller
+    fitness_history: np.ndarray
+    s_history: np.ndarray
 
 
 @dataclasses.dataclass

@@ -21,38 +21,69 @@ from cone_mj.evo.params import EvoParams
 class AskTell(Protocol):
     """What every method offers an outside loop: teams asked, their fitness told, its best team, its state."""
 
-    def ask(self) -> np.ndarray: ...
+    def ask(self) -> np.ndarray:
+        """Give the next teams to evaluate, (n, n_predators, controller_genes) floats."""
 
-    def tell(self, fitness) -> None: ...
+    def tell(self, fitness) -> None:
+        """Take the fitness of the last ask()'s teams, in their order.
+
+        Args:
+            fitness (ArrayLike): team fitness (n,), per-predator fitness (n, n_predators), or an EvalResult.
+        """
 
     @property
-    def best_team(self) -> np.ndarray | None: ...
+    def best_team(self) -> np.ndarray | None:
+        """The team the method holds fittest, (n_predators, controller_genes); None before any."""
 
-    def state_dict(self) -> dict[str, Any]: ...
+    def state_dict(self) -> dict[str, Any]:
+        """Save the method's state as numpy arrays and JSON values (no pickle); it resumes from it exactly."""
 
-    def load_state_dict(self, d: dict[str, Any]) -> None: ...
+    def load_state_dict(self, d: dict[str, Any]) -> None:
+        """Restore a state_dict(), so the method goes on exactly where it was saved.
+
+        Args:
+            d: a state_dict() of the same method and parameters.
+        """
 
 
 @dataclasses.dataclass(frozen=True)
 class StrategyParams(EvoParams):
-    """A strategy's settings: the shared ones, one batch of the equal budget per generation (as CNE's)."""
+    """A strategy's settings: EvoParams's, with one batch of the equal budget per generation (as CNE's).
+
+    The keyword arguments are EvoParams's; credit is refused (a strategy is told each team's fitness).
+    """
 
     refused: ClassVar[dict[str, str]] = {
         "credit": "a strategy is told each team's fitness, so there is one credit",
     }
 
     def population_for(self, scale: float = 1.0) -> int:
-        """Teams asked per generation: every method's budget (CONE's evaluations per generation)."""
+        """The teams asked per generation: every method's budget (CONE's evaluations per generation).
+
+        Args:
+            scale: protocol.population_scale, x the paper's populations.
+
+        Returns:
+            The teams per generation, in whole sub-populations and at least the elite.
+        """
         return self._per_trials(self.budget(scale))
 
     @property
     def evaluations_per_generation(self) -> int:
+        """The team evaluations one generation spends: trials x population_size."""
         return self.trials * self.population_size
 
 
 class Strategy:
-    """A method as ask/tell: override `ask()` and `tell(fitness)`; the runner does seeds, validation, records
-    and checkpoints. `state_dict()` saves every array, number, string and Generator attribute by default."""
+    """A method as ask/tell: override `ask()` and `tell(fitness)`; the runner does the rest.
+
+    The runner does seeds, validation, records and checkpoints; `state_dict()` saves every array, number,
+    string and Generator attribute by default. Set `name` (lower case) to register it.
+
+    Args:
+        params: the Params (StrategyParams or a subclass) the runner builds from the config.
+        seed: the method's seed; `self.rng` (method_rng(seed)) is its one source of random numbers.
+    """
 
     name: ClassVar[str] = ""  # the registry name, lower case ("" for an abstract base)
     order: ClassVar[int] = 100  # place in listings
@@ -74,15 +105,23 @@ class Strategy:
         return int(self.params.population_size)
 
     def ask(self) -> np.ndarray:
-        """This generation's teams, (n, n_predators, controller_genes) floats."""
+        """Give this generation's teams, (n, n_predators, controller_genes) floats (n = batch_size)."""
         raise NotImplementedError
 
     def tell(self, fitness: np.ndarray) -> None:
-        """The team fitness (n,) of the teams of the last ask(), in their order."""
+        """Take the team fitness of the last ask()'s teams.
+
+        Args:
+            fitness: the team fitness (n,), in the order the teams were asked.
+        """
         raise NotImplementedError
 
     def state_dict(self) -> dict[str, Any]:
-        """Every attribute but params and seed: arrays copied, Generators as JSON text, the rest as it is."""
+        """Save every attribute but params and seed: arrays copied, Generators as JSON text, the rest as is.
+
+        Returns:
+            The state, for load_state_dict().
+        """
         out = {}
         for key, value in vars(self).items():
             if key in ("params", "seed"):
@@ -98,7 +137,11 @@ class Strategy:
         return out
 
     def load_state_dict(self, d: dict[str, Any]) -> None:
-        """The attributes of a `state_dict()` back, Generators rebuilt from their JSON text."""
+        """Restore the attributes of a `state_dict()`, Generators rebuilt from their JSON text.
+
+        Args:
+            d: a state_dict() of the same strategy.
+        """
         for key, value in d.items():
             if isinstance(value, dict) and set(value) == {"generator"}:
                 value = rng_from_json(value["generator"])

@@ -19,13 +19,21 @@ from cone_mj.evo.method import Method
 
 @dataclasses.dataclass
 class TrainResult:
-    """Best team over the run and the per-generation history."""
+    """The best team over the run and the per-generation history, as `train` returns them.
 
-    best_team: np.ndarray  # (n_predators, controller_genes), default 144
+    Args:
+        best_team: the run's best team, (n_predators, controller_genes) (default 144 genes).
+        best_fitness: its score (its validation score when the method validates); NaN without one.
+        best_generation: the generation it was found in.
+        history: one record per generation trained (metrics.csv's row).
+        evaluations: the team evaluations over the method's life (resumed runs included).
+    """
+
+    best_team: np.ndarray
     best_fitness: float
     best_generation: int
     history: list[dict]
-    evaluations: int  # total over the method's life (resumed runs included)
+    evaluations: int
 
 
 def _evaluate(evaluator, request):
@@ -43,9 +51,21 @@ def train(
 ) -> TrainResult:
     """Run `generations` more generations of `method` on `evaluator`.
 
-    `callback(record, method)` runs after every generation (metrics flushing,
-    checkpoints through `method.state_dict()`). A method restored with
-    `load_state_dict` continues exactly where it stopped.
+    A method restored with `load_state_dict` continues exactly where it stopped.
+
+    Args:
+        method: the method to train.
+        evaluator (Any): anything with `evaluate(teams, seeds) -> EvalResult` (the world's, the synthetic
+            one, or an evaluation pool).
+        generations: the generations to run (0 or more).
+        callback: `callback(record, method)` after every generation (metrics flushing, checkpoints
+            through `method.state_dict()`).
+
+    Returns:
+        The run's best team and the records of the generations run.
+
+    Raises:
+        ValueError: a bad generations, or an evaluator for another team size than the method's.
     """
     checks.integer("generations", generations, 0)
     n = getattr(evaluator, "n_predators", method.params.n_predators)
@@ -74,7 +94,18 @@ def train(
 
 
 def run(name: str, evaluator, generations: int, seed: int = 0, **params) -> TrainResult:
-    """Build method `name` (cne, ccga, mesp, cone, cone-1..4) for the evaluator's team size and train it."""
+    """Build method `name` (cne, ccga, mesp, cone, cone-1..4) for the evaluator's team size and train it.
+
+    Args:
+        name: the registry name.
+        evaluator (Any): anything with `evaluate(teams, seeds) -> EvalResult` and `n_predators`.
+        generations: the generations to run.
+        seed: the method's seed.
+        **params (Any): the method's Params keywords (n_predators defaults to the evaluator's).
+
+    Returns:
+        The run's best team and its history.
+    """
     from cone_mj.evo.registry import make_method
 
     params.setdefault("n_predators", evaluator.n_predators)
