@@ -173,3 +173,14 @@ def test_every_command_of_the_readme_and_getting_started_runs(tmp_path):
             checked_or_run(where, argv, tmp_path)
             ran.append(argv[0])
     assert ran.count("cone-mj") >= 3 and "cone-mj-report" in ran and "make" in ran, ran
+
+
+def test_the_changelog_s_top_entry_is_this_version_and_says_what_a_user_can_do():
+    """CHANGELOG.md's first entry is the installed package's version (one version, one home)."""
+    from importlib import metadata
+
+    text = (ROOT / "CHANGELOG.md").read_text()
+    entries = re.findall(r"^## (\S+)", text, flags=re.M)
+    assert entries and entries[0] == metadata.version("cone_mj"), entries[:1]
+    top = text.split("\n## ", 2)[1]
+    assert top.count("\n- ") >= 3  # what a user can do now, item by item
