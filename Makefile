@@ -71,7 +71,7 @@ DOCS_MISSING = $(shell $(PY) -c "import mkdocs, material, mkdocstrings_handlers.
 DOCS_INSTALL := make docs needs the docs extra (mkdocs): run make setup, or pip install -e '.[docs]'
 docs: $(STAMP)
 	$(if $(DOCS_MISSING),$(error $(DOCS_INSTALL)))
-	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache site

@@ -139,6 +139,25 @@ def test_the_hook_refuses_a_module_without_all_and_sees_guarded_imports():
     )  # `with needs(...):`
 
 
+def test_a_name_bound_over_a_submodule_is_documented_as_the_name_s_object():
+    """cone_mj.evo.specialization is the function imported over the module of that name: the reference shows
+    the function, not the module's internal names."""
+    docs_api = pytest.importorskip(
+        "docs_api", reason="the docs extra is not installed (make setup installs it)"
+    )
+    page = docs_api.expand("::: public cone_mj.evo")
+    assert "::: cone_mj.evo.specialization.specialization\n" in page
+    assert "::: cone_mj.evo.specialization\n" not in page + "\n"
+    assert "::: cone_mj.evo.CCGA" in page
+
+
+def test_make_docs_builds_strict_without_hiding_the_warnings():
+    """--quiet hides the warnings that --strict counts, so `make docs` would pass a broken link."""
+    recipe = re.search(r"^docs:.*\n((?:\t.*\n)+)", (ROOT / "Makefile").read_text(), flags=re.M)
+    build = [line for line in recipe[1].splitlines() if "mkdocs build" in line]
+    assert build and "--strict" in build[0] and "--quiet" not in build[0] and " -q" not in build[0], build
+
+
 @pytest.mark.parametrize("python", ["missing", "without-site-packages"])
 def test_make_docs_without_mkdocs_is_one_line(tmp_path, python):
     venv = tmp_path / "venv"  # a venv make has not set up: its stamp is taken as made (-o), nothing installs

@@ -50,10 +50,18 @@ def public_names(module_name: str) -> tuple[list[str], set[str]]:
     raise PluginError(f"::: public {module_name}: the module has no __all__ to list")
 
 
+def _is_submodule(path: str) -> bool:
+    """Whether `path` also names a module (cone_mj.evo.specialization: the function imported over it)."""
+    try:
+        return importlib.util.find_spec(path) is not None
+    except ModuleNotFoundError:  # its parent is a module, not a package
+        return False
+
+
 def block(module_name: str, name: str, static: set[str]) -> str:
     """The markdown that documents MODULE.NAME; `static`: the names MODULE's source binds."""
     path = f"{module_name}.{name}"
-    if name in static:
+    if name in static and not _is_submodule(path):  # a name bound over a submodule is the name's object
         return f"::: {path}"
     module = importlib.import_module(module_name)
     obj = getattr(module, name)  # the module's __getattr__ gives it
