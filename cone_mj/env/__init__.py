@@ -4,7 +4,7 @@ demand)."""
 
 from cone_mj.env.actions import check_action
 from cone_mj.env.physics import Physics
+from cone_mj.env.pursuit_task import PursuitTask
 from cone_mj.env.suite import PursuitEnvironment, as_observation, load
-from cone_mj.env.task import PursuitTask
 
 __all__ = ["Physics", "PursuitEnvironment", "PursuitTask", "as_observation", "check_action", "load"]

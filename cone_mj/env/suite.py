@@ -16,7 +16,7 @@ from cone_mj.core import checks
 from cone_mj.core.layout import N_IR
 from cone_mj.core.seeds import fresh_seed
 from cone_mj.env.physics import Physics
-from cone_mj.env.task import PursuitTask
+from cone_mj.env.pursuit_task import PursuitTask
 from cone_mj.tasks.registry import get_task
 from cone_mj.world.world import Observation, World
 
