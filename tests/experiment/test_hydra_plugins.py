@@ -3,6 +3,7 @@ one line and no run directory."""
 
 import pytest
 
+from cone_mj.evo.registry import method_names
 from cone_mj.rundir import read_config
 
 from .helpers import SMOKE, cli, cli_process, run_dirs
@@ -112,8 +113,7 @@ def test_a_presets_axes_are_planned_before_the_first_job(tmp_path, monkeypatch, 
         capsys, "-m", "+experiment=fig15", *SMOKE, "seed=0", "task.team_type=2", "method=cone,cone-9"
     )
     assert code == 2 and err == (
-        "cone-mj: error: method=cone-9 is not allowed: choose one of cne, ccga, mesp, "
-        "cone, cone-1, cone-2, cone-3, cone-4\n"
+        f"cone-mj: error: method=cone-9 is not allowed: choose one of {', '.join(method_names())}\n"
     ), err
     code, out, err = cli(capsys, "-m", "+experiment=fig15", *SMOKE, "seed=0", "task.team_type=11")
     assert code == 2 and "task.team_type=11 is not allowed" in err and err.count("\n") == 1, err

@@ -73,7 +73,10 @@ def rows(run_dir: Path) -> list[dict]:
 
 
 def summary(run_dir: Path) -> dict:
+    """summary.json without the wall-clock fields and the source commit (a commit of the checkout while the
+    two runs ran moves it; the code is the same)."""
     data = json.loads((run_dir / "summary.json").read_text())
+    data["versions"] = {k: v for k, v in data.get("versions", {}).items() if k != "cone_mj_commit"}
     return {k: v for k, v in data.items() if k not in WALL_SUMMARY}
 
 
