@@ -22,13 +22,13 @@ with needs("cone_mj.experiment.ippo"):
     from gymnasium import spaces
     from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
-    import cone_mj
     from cone_mj.env.vector import PursuitVectorEnv
 
 
 def make_worlds(factory, n: int) -> PursuitVectorEnv:
-    """n environments of the evaluator factory's task and prey (experiment.plan's `factory`)."""
-    return cone_mj.make_vec(
+    """n environments of the evaluator factory's task and prey (experiment.plan's `factory`), as
+    cone_mj.make_vec builds them."""
+    return PursuitVectorEnv(
         factory.task, n, seed=0, prey=factory.prey, **dict(factory.selector), **dict(factory.overrides)
     )
 
