@@ -51,6 +51,8 @@ def job_key(config: dict) -> tuple:
     """What a campaign tells its jobs apart by, of the result keys: the method and the parameters given, the
     seed, the task tag, the protocol and its generations (credit=participations is another job)."""
     params = tuple(sorted((str(k), str(v)) for k, v in dict(config["method"].get("params") or {}).items()))
+    if config.get("outside"):  # an outside algorithm's budget is its own setting (IPPO's steps=)
+        params += (("outside.budget", str(config["outside"].get("budget"))),)
     return (
         config["method"]["name"],
         int(config["seed"]),

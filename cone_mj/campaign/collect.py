@@ -27,7 +27,7 @@ from cone_mj.rundir.files import OVERRIDES
 PROG = "cone-mj-collect"
 # what a committed run holds; each is small (best_team.npz: a few KB)
 NEEDED = (rundir.CONFIG, rundir.METRICS, rundir.SUMMARY, rundir.BEST_TEAM, rundir.VERSIONS)
-KEPT = (*NEEDED, OVERRIDES)
+KEPT = (*NEEDED, OVERRIDES)  # a method run's; a policy run keeps its policy file instead (needed())
 
 
 def name_of(config: dict) -> str:
@@ -42,16 +42,28 @@ def run_name(run_dir: Path) -> str:
     return name_of(run_config(run_dir))
 
 
+def needed(run_dir: Path) -> tuple[str, ...]:
+    """What a committed run of run_dir holds; a policy run (summary.json's `policy`, IPPO's) has its policy
+    file in place of a best team."""
+    try:
+        policy = json.loads((Path(run_dir) / rundir.SUMMARY).read_text()).get("policy")
+    except (OSError, ValueError, AttributeError):
+        policy = None
+    if not isinstance(policy, str) or Path(policy).name != policy or policy in ("", ".", ".."):
+        return NEEDED
+    return (*(f for f in NEEDED if f != rundir.BEST_TEAM), policy)
+
+
 def missing(run_dir: Path) -> list[str]:
     """The committed-run files a run directory lacks."""
-    return [f for f in NEEDED if not (Path(run_dir) / f).is_file()]
+    return [f for f in needed(run_dir) if not (Path(run_dir) / f).is_file()]
 
 
 def _same(a: Path, b: Path) -> bool:
     return all(
         (a / f).is_file() == (b / f).is_file()
         and (not (a / f).is_file() or filecmp.cmp(a / f, b / f, shallow=False))
-        for f in KEPT
+        for f in (*needed(a), OVERRIDES)
     )
 
 
@@ -96,11 +108,12 @@ def collect(sources: list[str | Path], into: str | Path) -> tuple[list[Path], li
 
 
 def _copy(run_dir: Path, into: Path, name: str) -> None:
-    """The run's KEPT files into into/name, whole or not at all (written aside, then renamed)."""
+    """The run's files to keep (needed() and its overrides) into into/name, whole or not at all (written
+    aside, then renamed)."""
     tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=into))
     os.chmod(tmp, 0o755)  # mkdtemp's 0700 would keep a committed run from others on a shared machine
     try:
-        for f in KEPT:
+        for f in (*needed(run_dir), OVERRIDES):
             if (run_dir / f).is_file():
                 (tmp / f).parent.mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(run_dir / f, tmp / f)

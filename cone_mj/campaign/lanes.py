@@ -11,7 +11,6 @@ import queue
 import shutil
 import signal
 import subprocess
-import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
@@ -114,9 +113,7 @@ def _run_and_collect(job: CampaignJob, state: str, run_dir: Path, logs: Path, q:
             # PYTHONSAFEPATH: `python -m` would otherwise put the working directory (the checkout, whose
             # cone_mj then shadows the worktree's) first on sys.path
             env["PYTHONPATH"], env["PYTHONSAFEPATH"] = str(q.code_of[job.commit]), "1"
-        cmd = (
-            job.command(run_dir) if state == "new" else [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
-        )
+        cmd = job.command(run_dir) if state == "new" else job.resume_command(run_dir)
         with open(logs / f"{job.experiment}_{job.name}.log", "a") as log:
             code = _call(cmd, env, log, q)
         q.say(f"{job.experiment}/{job.name} ended with exit code {code}")

@@ -17,7 +17,17 @@ from cone_mj.core.checks import is_run_seed, one_line
 from cone_mj.resolve.config_schema import migrate
 from cone_mj.rundir.files import HYDRA_DIR
 
-KEYS = {"overrides", "methods", "seeds", "commit", "verdict"}  # verdict: read by cone_mj.campaign.judge
+KEYS = {
+    "overrides",
+    "methods",
+    "seeds",
+    "commit",
+    "verdict",
+    "runner",
+}  # verdict: read by cone_mj.campaign.judge
+# what runs an experiment's jobs: cone-mj (the methods), or IPPO's command (methods: [ippo]; docs/rl.md)
+RUNNERS = ("cone-mj", "ippo")
+IPPO_MODULE = "cone_mj.experiment.ippo"
 VERDICT_KEYS = {"question", "focus", "against", "family", "margin"}
 # family: the comparisons each question's Bonferroni threshold divides 0.05 by
 FAMILY_KEYS = ("methods", "baselines")
@@ -40,8 +50,19 @@ class CampaignJob:
     name: str = ""  # <method>_<task tag>_seed<N>, as cone-mj-collect names the committed run
     # what a run directory must match to be this job's: analysis.identity.job_key of its config
     key: tuple = ()
+    runner: str = "cone-mj"  # RUNNERS
 
     def command(self, run_dir: Path) -> list[str]:
+        """The command line that starts this job into run_dir."""
+        if self.runner == "ippo":
+            return [
+                sys.executable,
+                "-m",
+                IPPO_MODULE,
+                *self.overrides,
+                f"seed={self.seed}",
+                f"run_dir={run_dir}",
+            ]
         return [
             sys.executable,
             "-m",
@@ -52,6 +73,12 @@ class CampaignJob:
             "workers=1",
             f"hydra.run.dir={run_dir}",
         ]
+
+    def resume_command(self, run_dir: Path) -> list[str]:
+        """The command line that continues this job's interrupted run_dir (an IPPO run starts again in it)."""
+        if self.runner == "ippo":
+            return self.command(run_dir)
+        return [sys.executable, "-m", "cone_mj", f"resume={run_dir}"]
 
 
 def read_spec(path: str | Path) -> dict[str, dict]:
@@ -79,6 +106,12 @@ def read_spec(path: str | Path) -> dict[str, dict]:
         for key in ("overrides", "methods"):
             if not isinstance(e[key], list) or not all(isinstance(v, str) for v in e[key]):
                 raise SpecError(f"{path}: experiment {name!r}: {key} must be a list of strings")
+        runner = e.get("runner", "cone-mj")
+        if runner not in RUNNERS or (runner == "ippo" and e["methods"] != ["ippo"]):
+            raise SpecError(
+                f"{path}: experiment {name!r}: runner={runner!r} is not allowed: give one of "
+                f"{', '.join(RUNNERS)} (runner ippo with methods: [ippo])"
+            )
         v = e.get("verdict")
         if v is not None:
             _check_verdict(path, name, v)
@@ -123,23 +156,33 @@ def _check_verdict(path: Path, name: str, v) -> None:
 def expand(spec: dict[str, dict]) -> list[CampaignJob]:
     """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
     from cone_mj.campaign.collect import name_of
-    from cone_mj.experiment.cli import UsageError, compose
-    from cone_mj.resolve.config_schema import to_plain
+    from cone_mj.experiment.cli import UsageError
 
     jobs = []
     for exp, e in spec.items():
         for seed in e["seeds"]:
             for method in e["methods"]:
-                overrides = tuple(e["overrides"])
+                overrides, runner = tuple(e["overrides"]), e.get("runner", "cone-mj")
                 try:
-                    config = to_plain(compose([*overrides, f"method={method}", f"seed={seed}"]))
-                except UsageError as err:
+                    config = _planned(runner, [*overrides, f"method={method}", f"seed={seed}"])
+                except (UsageError, ValueError) as err:
                     raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
                 commit = None if e.get("commit") is None else str(e["commit"])
-                jobs.append(
-                    CampaignJob(exp, method, seed, overrides, commit, name_of(config), job_key(config))
-                )
+                key = job_key(config)
+                jobs.append(CampaignJob(exp, method, seed, overrides, commit, name_of(config), key, runner))
     return jobs
+
+
+def _planned(runner: str, argv: list[str]) -> dict:
+    """The config a job's run will write: cone-mj's composed config, or IPPO's (no method=: cone's budget)."""
+    from cone_mj.experiment.cli import compose
+    from cone_mj.resolve.config_schema import to_plain
+
+    if runner == "ippo":
+        from cone_mj.experiment.ippo import planned_config
+
+        return planned_config([a for a in argv if a != "method=ippo"])
+    return to_plain(compose(argv))
 
 
 def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:

@@ -81,17 +81,11 @@ def _checked_ppo(key: str, value, default):
     return checks.real(key, value, 0.0, 1.0 if key in ("ppo.gamma", "ppo.gae_lambda") else math.inf)
 
 
-def run(argv: list[str]) -> dict:
-    """Train, score and write one IPPO run; its summary."""
+def prepare(argv: list[str]) -> tuple[dict, dict, object, int, int, dict]:
+    """A command line's own keys, PPO keywords, plan, steps, worlds and the settings config.yaml records."""
     from cone_mj.experiment.cli import validate
-    from cone_mj.experiment.outside_run import OutsideRun
-    from cone_mj.experiment.rl.scoring import policy_test, sb3_actions
-    from cone_mj.experiment.rl.training import require, train
-    from cone_mj.resolve.task import task_tag
-    from cone_mj.rundir.files import stamp
 
     own, ppo, overrides = parse(argv)
-    require()
     _, plan = validate(overrides)  # UsageError (a ValueError): cone-mj's own line
     steps = checks.integer("steps", own.get("steps", default_steps(plan)), 1)
     worlds = checks.integer("worlds", own.get("worlds", WORLDS), 1, 4096)
@@ -100,10 +94,30 @@ def run(argv: list[str]) -> dict:
         raise ValueError(
             f"worlds={worlds} is not allowed with ppo.n_steps=1 and one predator: PPO needs 2 steps"
         )
+    return own, ppo, plan, steps, worlds, {"worlds": worlds, "ppo": {**PPO, **ppo}, "threads": 1}
+
+
+def planned_config(argv: list[str]) -> dict:
+    """The config.yaml a command line's run writes, without training (a campaign's job key and name)."""
+    from cone_mj.experiment.outside_run import outside_config
+
+    _, _, plan, steps, _, settings = prepare(argv)
+    return outside_config(plan.config, ALGORITHM, "policy", steps, settings)
+
+
+def run(argv: list[str]) -> dict:
+    """Train, score and write one IPPO run; its summary."""
+    from cone_mj.experiment.outside_run import OutsideRun
+    from cone_mj.experiment.rl.scoring import policy_test, sb3_actions
+    from cone_mj.experiment.rl.training import require, train
+    from cone_mj.resolve.task import task_tag
+    from cone_mj.rundir.files import stamp
+
+    own, ppo, plan, steps, worlds, settings = prepare(argv)
+    require()
     cfg = plan.config
     name = f"{stamp()}_{ALGORITHM}_{task_tag(cfg['task'])}_{cfg['protocol']['name']}_seed{plan.seed}"
     run_dir = Path(str(own.get("run_dir") or Path("runs") / name))
-    settings = {"worlds": worlds, "ppo": {**PPO, **ppo}, "threads": 1}
     out = OutsideRun(run_dir, plan, ALGORITHM, "policy", steps, params=settings, columns=("env_steps",))
     out.start(packages=PACKAGES)  # one line, nothing written, for a run_dir holding another run
     print(
