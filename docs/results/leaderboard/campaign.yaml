@@ -5,8 +5,11 @@
 # regime campaigns: docs/results/regime/HOW.md). Then the board:
 #   python -m cone_mj.analysis.leaderboard docs/results/regime/runs docs/results/credit/runs \
 #       docs/results/leaderboard/runs --out docs/results/leaderboard
-# Seeds: 5 on lab team type 2 and lab validation task 3, 3 on the search arena (the issue's). Every job runs from
-# commit 942eecc, the first with method=cmaes and the public ask/tell protocol.
+# Seeds: 5 on lab team type 2 and lab validation task 3, 3 on the search arena (the issue's). The CMA-ES jobs run
+# from commit 942eecc (the first with method=cmaes), the IPPO jobs from a7ddaed (the first whose campaign queue
+# runs IPPO's command: runner: ippo); a queue started from code before a7ddaed refuses the `runner` key, so start
+# this file's queue from a7ddaed or later. IPPO's budget is its default (docs/rl.md): a built-in lab run's
+# environment iterations / 3, about the same core-hours.
 experiments:
   cmaes-lab-team2:  # separable CMA-ES over the whole team, lab, team type 2
     overrides: [protocol=lab]
@@ -23,3 +26,21 @@ experiments:
     methods: [cmaes]
     seeds: [0, 1, 2]
     commit: 942eecc
+  ippo-lab-team2:  # one PPO policy shared by the predators (stable-baselines3), lab, team type 2
+    overrides: [protocol=lab, task.team_type=2]
+    methods: [ippo]
+    seeds: [0, 1, 2, 3, 4]
+    runner: ippo
+    commit: a7ddaed
+  ippo-lab-val3:
+    overrides: [task=validation, task.task_id=3, protocol=lab]
+    methods: [ippo]
+    seeds: [0, 1, 2, 3, 4]
+    runner: ippo
+    commit: a7ddaed
+  ippo-search:
+    overrides: [protocol=search, task.team_type=2]
+    methods: [ippo]
+    seeds: [0, 1, 2]
+    runner: ippo
+    commit: a7ddaed
