@@ -1,19 +1,17 @@
 """`python -m cone_mj.analysis.leaderboard RUNS... --out DIR`: committed runs -> a leaderboard per task
 (README.md, leaderboard.csv, leaderboard.json), the same bytes every time from the same runs on one host.
 
-Built in a scratch directory next to `--out` and renamed into place, so a failure leaves nothing half-written;
-bad input ends with one line `python -m cone_mj.analysis.leaderboard: error: ...` and exit code 2.
+Each file is written whole or not at all (built first, then renamed into place), and the folder's other files
+(the campaign file, its runs) stay; bad input ends with one line `python -m cone_mj.analysis.leaderboard:
+error: ...` and exit code 2.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
 import shlex
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import pandas as pd
@@ -23,6 +21,7 @@ from cone_mj.analysis.discovery import LoadError, find_runs
 from cone_mj.analysis.leaderboard_tables import BENCHMARK, PLANNED, LeaderboardError
 from cone_mj.analysis.results import Runs, load_runs
 from cone_mj.core import messages
+from cone_mj.rundir.files import atomic_write
 
 PROG = "python -m cone_mj.analysis.leaderboard"
 FILES = ("README.md", "leaderboard.csv", "leaderboard.json")
@@ -227,27 +226,19 @@ def write(sources: list[str], out: str | Path, asked: list[str] | None = None, c
     if not out.parent.is_dir():
         raise LeaderboardError(f"--out {out}: its parent directory {out.parent} does not exist")
     board = build(sources, asked)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    old = None
-    try:
-        (tmp / FILES[0]).write_text(readme(board, command))
-        frame = pd.DataFrame([r for b in board["tasks"] for r in b["rows"]], columns=list(COLUMNS))
-        ints = ["rank", "n", "lifetimes_with_capture", "lifetimes"]
-        frame[ints] = frame[ints].astype("Int64")  # a "not run yet" row leaves them empty, not 1.0s
-        frame.to_csv(tmp / FILES[1], index=False)
-        (tmp / FILES[2]).write_text(json.dumps({"command": command, **board}, indent=1) + "\n")
-        if out.exists():  # the earlier leaderboard aside until the new one is in place
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
-            os.replace(out, old / out.name)
-        os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        if old is not None and not out.exists():
-            os.replace(old / out.name, out)
-        raise
-    finally:
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+    frame = pd.DataFrame([r for b in board["tasks"] for r in b["rows"]], columns=list(COLUMNS))
+    ints = ["rank", "n", "lifetimes_with_capture", "lifetimes"]
+    frame[ints] = frame[ints].astype("Int64")  # a "not run yet" row leaves them empty, not 1.0s
+    texts = (
+        readme(board, command),
+        frame.to_csv(index=False),
+        json.dumps({"command": command, **board}, indent=1) + "\n",
+    )
+    out.mkdir(exist_ok=True)
+    for name, text in zip(
+        FILES, texts, strict=True
+    ):  # each whole or not at all; the folder's other files stay
+        atomic_write(out / name, text.encode())
     return out
 
 

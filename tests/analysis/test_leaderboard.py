@@ -118,6 +118,10 @@ def test_the_files_are_written_and_regenerate_byte_identical(folders, tmp_path, 
     assert list(csv.columns) == list(leaderboard.COLUMNS) and len(csv) == 7  # smoke plans no cmaes row
     assert json.loads(first["leaderboard.json"])["tasks"][0]["rows"][0]["entry"] == csv["entry"][0]
     assert not any(p.name.startswith(".lb") for p in tmp_path.iterdir())  # no scratch directory left
+    (out / "campaign.yaml").write_text("experiments: {}\n")  # the campaign and its runs live beside it
+    (out / "runs").mkdir()
+    assert main(argv) == 0
+    assert (out / "campaign.yaml").read_text() == "experiments: {}\n" and (out / "runs").is_dir()
 
 
 def _one_line_exit_2(capsys, argv, needle, out):
