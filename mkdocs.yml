@@ -63,6 +63,7 @@ nav:
   - Running experiments:
       - experiments.md
       - scaling.md
+  - Reading results: reading-results.md
   - The environment for other algorithms: contracts.md
   - Extending: extending.md
   - Reinforcement learning: rl.md
