@@ -69,13 +69,18 @@ class Evaluator:
             )
         if len(seeds) != len(teams):
             raise ValueError(f"{len(seeds)} seeds for {len(teams)} teams: give one seed per team")
-        n_teams, n_ep = len(teams), self.n_epochs
+        return self.evaluate_controllers(lambda team_idx: PredatorNet(teams[team_idx]), seeds)
+
+    def evaluate_controllers(self, controllers, seeds: np.ndarray) -> EvalResult:
+        """One lifetime per seed of any batched predator controller: `controllers(team_idx)` drives a batch
+        of simulations, team_idx[b] the lifetime simulation b belongs to (a team's nets, a shared policy)."""
+        seeds = np.asarray(seeds, dtype=np.uint64).ravel()
+        n_teams, n_ep = len(seeds), self.n_epochs
         team_idx = np.repeat(np.arange(n_teams), n_ep)
         epoch_idx = np.tile(np.arange(n_ep), n_teams)
         parts = []
         for sl in self._chunks(len(team_idx)):
-            nets = PredatorNet(teams[team_idx[sl]])
-            parts.append(self.rollout(nets, seeds[team_idx[sl]], epoch_idx[sl]))
+            parts.append(self.rollout(controllers(team_idx[sl]), seeds[team_idx[sl]], epoch_idx[sl]))
         return self._summarise(parts, n_teams)
 
     def _chunks(self, n_sims: int) -> list[slice]:

@@ -30,15 +30,20 @@ def team_test(plan: Plan, team) -> dict:
     evaluator = plan.factory()
     seeds = heldout_seeds(plan.seed)
     teams = np.repeat(np.asarray(team, dtype=float)[None], len(seeds), axis=0)
-    res = evaluator.evaluate(teams, seeds)
-    capture = np.asarray(res.capture_fitness, dtype=float)
+    return held_out_fields(evaluator.evaluate(teams, seeds))
+
+
+def held_out_fields(result) -> dict:
+    """summary.json's `test` of an EvalResult of one team per held-out lifetime: fitness and capture
+    fitness (each lifetime's, in the order of its seeds)."""
+    capture = np.asarray(result.capture_fitness, dtype=float)
     return {
-        "lifetimes": len(seeds),
-        "fitness": float(np.mean(res.team_fitness)),
+        "lifetimes": len(capture),
+        "fitness": float(np.mean(result.team_fitness)),
         "capture_fitness": float(capture.mean()),
         "capture_fitness_sd": float(capture.std()),
         "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
-        "capture_per_lifetime": [float(v) for v in capture],  # in the order of heldout_seeds
+        "capture_per_lifetime": [float(v) for v in capture],
     }
 
 

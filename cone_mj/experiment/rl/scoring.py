@@ -50,25 +50,11 @@ def sb3_actions(policy) -> Policy:
 
 def lifetimes_test(plan, make_team: Callable[[int], object], seeds) -> dict:
     """The team `make_team(B)` (a batched controller of B simulations) on lifetimes `seeds` of the plan's
-    evaluator: summary.json's `test` fields, computed as team_test computes them for a genotype team."""
-    evaluator = plan.factory()
-    seeds = np.asarray(seeds, dtype=np.uint64)
-    n_ep, n_pred = evaluator.n_epochs, evaluator.n_predators
-    sim_seeds, epochs = np.repeat(seeds, n_ep), np.tile(np.arange(n_ep), len(seeds))
-    parts = []
-    for lo in range(0, len(sim_seeds), evaluator.max_sims):  # the evaluator's own cut (max_sims epochs)
-        sl = slice(lo, lo + evaluator.max_sims)
-        parts.append(evaluator.rollout(make_team(len(sim_seeds[sl])), sim_seeds[sl], epochs[sl]))
-    fit = np.concatenate([p.fitness for p in parts]).reshape(len(seeds), n_ep, n_pred)
-    capture = np.concatenate([p.capture for p in parts]).reshape(len(seeds), n_ep).mean(axis=1)
-    return {
-        "lifetimes": len(seeds),
-        "fitness": float(np.mean(fit.mean(axis=(1, 2)))),
-        "capture_fitness": float(capture.mean()),
-        "capture_fitness_sd": float(capture.std()),
-        "lifetimes_with_capture": int(np.count_nonzero(capture > 0)),
-        "capture_per_lifetime": [float(v) for v in capture],  # in the order of the seeds
-    }
+    evaluator: summary.json's `test` fields, as team_test computes them for a genotype team."""
+    from cone_mj.experiment.summary import held_out_fields
+
+    result = plan.factory().evaluate_controllers(lambda team_idx: make_team(len(team_idx)), seeds)
+    return held_out_fields(result)
 
 
 def policy_test(plan, policy: Policy) -> dict:
