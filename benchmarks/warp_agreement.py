@@ -14,8 +14,9 @@ and 7 (target: within 15 %), random teams' fitness ranks (target: Spearman
 >= 0.9) and the same seed twice (target: identical). Then eval=warp's device
 loop (the whole iteration on the device, issue 40) against eval=local and
 the host loop: trajectories of random nets in open space (1e-4 m over 50
-iterations), a trained team's capture score over --epochs epochs (15 %) and
---teams random teams' ranks (Spearman >= 0.9); --no-loop skips them.
+iterations), a trained team's and the heuristic predators' (--team-types)
+capture scores over --epochs epochs (15 %) and --teams random teams' ranks
+(Spearman >= 0.9); --no-loop skips them, --loop-only runs only them.
 """
 
 from __future__ import annotations
@@ -38,6 +39,23 @@ def versions() -> dict:
     from cone_mj.evaluate.warp_device import WARP_PACKAGES
 
     return run_versions(extra=WARP_PACKAGES)
+
+
+def heuristic_captures(args, physics: str, team_type: int, device: str) -> dict:
+    """The heuristic predators' capture score on the device loop, the host loop and eval=local, printed."""
+    h = loop_agree.loop_heuristic_captures(
+        team_type, physics, epochs=args.epochs, iterations=args.iterations, device=device
+    )
+    print(
+        f"{physics:6s} device loop, heuristic team type {team_type} over {h['epochs']} epochs: capture score "
+        f"local {h['local_mean']:.2f}, host loop {h['host_loop_mean']:.2f}, device loop "
+        f"{h['device_loop_mean']:.2f}: {h['device_loop_vs_local_relative_difference']:+.1%} against local, "
+        f"{h['device_loop_vs_host_loop_relative_difference']:+.1%} against the host loop (target 15 %); "
+        f"epochs with a capture {h['local_epochs_with_capture']:.2f} / "
+        f"{h['device_loop_epochs_with_capture']:.2f}",
+        flush=True,
+    )
+    return h
 
 
 def device_loop(args, device: str) -> list:
@@ -65,6 +83,7 @@ def device_loop(args, device: str) -> list:
             f"{c['device_loop_epochs_with_capture']:.2f}",
             flush=True,
         )
+        heuristic = [heuristic_captures(args, physics, t, device) for t in args.team_types]
         r = loop_agree.loop_rank_agreement(
             physics, teams=args.teams, iterations=args.iterations, device=device
         )
@@ -74,7 +93,9 @@ def device_loop(args, device: str) -> list:
             f"against local, {r['spearman_device_vs_host_loop']:.3f} against the host loop (target >= 0.9)",
             flush=True,
         )
-        rows.append({"physics": physics, "trajectories": t, "captures": c, "ranks": r})
+        rows.append(
+            {"physics": physics, "trajectories": t, "captures": c, "heuristic": heuristic, "ranks": r}
+        )
     return rows
 
 

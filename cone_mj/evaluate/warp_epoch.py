@@ -1,12 +1,15 @@
 """eval=warp's device loop: a batch of epochs with readings, commands and scores on the device throughout.
 
 Per batch the host uploads the genotypes, the start poses and the prey's
-noise seeds (3 copies up) and downloads one array of results (1 copy down);
+noise seeds (3 copies up; the heuristic has no genotypes, batched prey nets
+one more) and downloads one array of results (1 copy down);
 an iteration launches act, the substeps, the sensing pass, score and advance
 with no copy, and on CUDA replays them as one captured graph (the whole
-epoch as one graph where Warp has capture_while). Policies it has no kernel
-for (the heuristic predator, batched prey nets, other labellers) and traces
-run the host loop (rollout.run_epochs) instead.
+epoch as one graph where Warp has capture_while). The predators are evolved
+nets or the heuristic (no genotypes to upload), the prey the evolved net
+(shared, or batched: one net a world, uploaded with the batch) or the
+Braitenberg prey, the labeller the motor or the sensory one. Other policies
+and traces run the host loop (rollout.run_epochs) instead.
 """
 
 from __future__ import annotations
@@ -14,15 +17,14 @@ from __future__ import annotations
 import numpy as np
 
 from cone_mj.control import PredatorNet
-from cone_mj.control.braitenberg import BraitenbergPrey
-from cone_mj.control.nets import PreyNet
-from cone_mj.core.layout import N_IR
+from cone_mj.core.layout import CONTROLLER_GENES, PREY_HIDDEN, PREY_NEURON_GENES
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
 from cone_mj.evaluate.rollout import EpochResults
 from cone_mj.evaluate.warp_buffers import Buffers, allocate_buffers, read_results, reset_buffers
 from cone_mj.evaluate.warp_import import import_warp
 from cone_mj.evaluate.warp_kernels import kernels as K
-from cone_mj.tasks.behaviour import MotorLabeller, make_labeller
+from cone_mj.evaluate.warp_kernels.policy_args import PolicyArgs, batched, pack_prey, supported
+from cone_mj.tasks.behaviour import make_labeller
 from cone_mj.world import sensors
 
 wp, mjw = import_warp()
@@ -32,13 +34,22 @@ APPROACH = {"kth": K.KTH, "closest_k": K.CLOSEST_K}
 
 def supports(predators, prey, labeller, trace: bool = False) -> bool:
     """Whether the device loop has kernels for these policies (else eval=warp runs the host loop)."""
-    shared_net = isinstance(prey, PreyNet) and prey.w_hidden.ndim == 2
-    return (
-        not trace
-        and type(predators) is PredatorNet
-        and (shared_net or type(prey) is BraitenbergPrey)
-        and type(make_labeller(labeller)) is MotorLabeller
-    )
+    return not trace and supported(predators, prey, make_labeller(labeller))
+
+
+def check_batched_prey(prey, n: int) -> None:
+    """One line (ValueError) for batched prey nets the device cannot take for n epochs, before any upload."""
+    if len(prey.w_hidden) != n:
+        raise ValueError(
+            f"batched prey nets of {len(prey.w_hidden)} worlds are not allowed for a batch of {n} epochs: "
+            "give one prey net per epoch"
+        )
+    bad = sum(int(np.count_nonzero(~np.isfinite(w))) for w in (prey.w_hidden, prey.w_out))
+    if bad:
+        raise ValueError(
+            f"batched prey nets hold {bad} non-finite weights (NaN or inf): eval=warp uploads finite "
+            "genotypes only"
+        )
 
 
 def pack_genomes(predators: PredatorNet) -> np.ndarray:
@@ -58,8 +69,6 @@ class DeviceLoop:
         lay, cfg = world.layout, world.cfg
         npred, nprey = cfg.n_predators, cfg.n_prey
         top = np.array([cfg.wheel_speed(prey=n.startswith("prey")) for n in lay.names])
-        brait = prey if isinstance(prey, BraitenbergPrey) else BraitenbergPrey()
-        net = prey if isinstance(prey, PreyNet) else PreyNet(np.zeros((5, N_IR)), np.zeros((2, 5)))
         with wp.ScopedDevice(self.device):  # constants of the evaluator: uploaded once, not per batch
             c = {
                 "qpos_adr": lay.qpos_adr,
@@ -68,42 +77,47 @@ class DeviceLoop:
                 "contact_adr": lay.contact_adr.reshape(npred, nprey),
             }
             self._const = {k: wp.array(np.ascontiguousarray(v, dtype=np.int32)) for k, v in c.items()}
-            f32 = {
-                "top": top,
-                "light_angles": sensors.LIGHT_ANGLES,
-                "prey_w_hidden": net.w_hidden,
-                "prey_w_out": net.w_out,
-                "brait": np.stack([brait._left, brait._right, brait._rear]),
-            }
+            f32 = {"top": top, "light_angles": sensors.LIGHT_ANGLES}
             self._const.update(
                 {k: wp.array(np.ascontiguousarray(v, dtype=np.float32)) for k, v in f32.items()}
             )
-        self._brait = brait
+        self.policy = PolicyArgs(prey, self.labeller, self.device)
         self._free = int(cfg.physics == "wheels")
         self._buffers: dict[int, Buffers] = {}
+        self.use(PredatorNet(np.zeros((1, npred, CONTROLLER_GENES))))
 
     # -- set-up ----------------------------------------------------------------
+    def use(self, predators) -> None:
+        """The predator policy the next iterations run (its kind and parameters go to act)."""
+        self._predator_args = self.policy.predator_args(predators)
+
     def buffers(self, n: int) -> Buffers:
         """The device arrays of a batch of n worlds (allocated once per size, zeroed per batch on the
         device)."""
         if n not in self._buffers:
             npred, R, L = self.task.n_predators, self.world.cfg.n_robots, len(self.labeller.labels)
-            self._buffers[n] = allocate_buffers(n, npred, R, L, self.device)
+            self._buffers[n] = bufs = allocate_buffers(n, npred, R, L, self.device)
+            if self.policy.prey_batched:  # one prey net a world, uploaded with the batch
+                shape = (n, PREY_HIDDEN, PREY_NEURON_GENES)
+                bufs.arrays["prey_weights"] = wp.zeros(shape, dtype=wp.float32, device=self.device)
+            bufs.graph = {}  # captured graphs by predator policy
         return self._buffers[n]
 
     def _upload(self, dst, src: np.ndarray) -> None:
         dst.assign(src)
         self.copies["up"] += 1
 
-    def start(
-        self, sim, bufs: Buffers, genomes: np.ndarray, starts: np.ndarray, prey_seeds: np.ndarray
-    ) -> None:
-        """Reset every world on the device, upload genotypes, starts and seeds, sense the start."""
+    def start(self, sim, bufs: Buffers, genomes, starts: np.ndarray, prey_seeds: np.ndarray) -> None:
+        """Reset every world on the device, upload the genotypes (predators' and batched prey's; None: none),
+        starts and seeds, sense the start."""
         qpos = np.tile(self.world.model.qpos0, (sim.nsim, 1))
         self.world._pose.write(qpos, starts)
         with wp.ScopedDevice(self.device):
             mjw.reset_data(sim._m, sim._d)
-            self._upload(bufs.genomes, genomes)
+            if genomes is not None:
+                self._upload(bufs.genomes, genomes)
+            if self.policy.prey_batched:
+                self._upload(bufs.prey_weights, pack_prey(self.prey))
             self._upload(sim._d.qpos, qpos.astype(np.float32))
             self._upload(bufs.prey_seeds, prey_seeds)
             sim._d.qvel.zero_()
@@ -114,49 +128,15 @@ class DeviceLoop:
 
     # -- the iteration -----------------------------------------------------------
     def act(self, qpos, sensordata, ctrl, bufs: Buffers) -> None:
-        c, cfg, lab, b = self._const, self.world.cfg, self.labeller, self._brait
-        wp.launch(
-            K.act,
-            dim=(qpos.shape[0], cfg.n_robots),
-            device=self.device,
-            inputs=[
-                qpos,
-                sensordata,
-                ctrl,
-                c["qpos_adr"],
-                c["ir_adr"],
-                c["ctrl_idx"],
-                c["top"],
-                self._free,
-                cfg.n_predators,
-                cfg.n_prey,
-                cfg.sensor_range,
-                cfg.light_aperture / 2,
-                c["light_angles"],
-                bufs.genomes,
-                bufs.hidden,
-                K.PREY_NET if isinstance(self.prey, PreyNet) else K.PREY_BRAITENBERG,
-                c["prey_w_hidden"],
-                c["prey_w_out"],
-                c["brait"],
-                b._front[0],
-                b._front[1],
-                b.jitter,
-                bufs.prey_seeds,
-                bufs.clock,
-                lab.idle,
-                lab.arc,
-                bufs.done,
-                bufs.prev,
-                bufs.counts,
-                bufs.switches,
-                bufs.possible,
-                bufs.ir,
-                bufs.light,
-                bufs.command,
-                bufs.start_xy,
-            ],
-        )
+        c, cfg, P = self._const, self.world.cfg, self.policy
+        world = (qpos, sensordata, ctrl, c["qpos_adr"], c["ir_adr"], c["ctrl_idx"], c["top"], self._free)
+        sensing = (cfg.n_predators, cfg.n_prey, cfg.sensor_range, cfg.light_aperture / 2, c["light_angles"])
+        predators = (*self._predator_args, bufs.genomes, bufs.hidden)
+        prey = (P.prey_kind, P.prey_weights(bufs), P.prey_batched, *P.brait_args, bufs.prey_seeds)
+        labels = (bufs.clock, *P.label_args, bufs.done, bufs.prev, bufs.counts, bufs.switches, bufs.possible)
+        out = (bufs.ir, bufs.light, bufs.command, bufs.start_xy)
+        inputs = [*world, *sensing, *predators, *prey, *labels, *out]
+        wp.launch(K.act, dim=(qpos.shape[0], cfg.n_robots), device=self.device, inputs=inputs)
 
     def score(self, qpos, sensordata, bufs: Buffers) -> None:
         c, cfg, task = self._const, self.world.cfg, self.task
@@ -214,9 +194,10 @@ class DeviceLoop:
                 self.iteration(sim, bufs)
             return
         with wp.ScopedDevice(sim.device):
-            if bufs.graph is None:
-                bufs.graph = self._capture(sim, bufs)
-            kind, graph = bufs.graph
+            key = self._predator_args[:4]  # launch arguments are part of a graph: one graph per policy
+            if key not in bufs.graph:
+                bufs.graph[key] = self._capture(sim, bufs)
+            kind, graph = bufs.graph[key]
             for _ in range(1 if kind == "epoch" else T):
                 wp.capture_launch(graph)
 
@@ -234,14 +215,18 @@ class DeviceLoop:
         return "iteration", capture.graph
 
     # -- a batch ---------------------------------------------------------------
-    def run(self, sim, predators: PredatorNet, seeds: np.ndarray, epochs: np.ndarray) -> EpochResults:
+    def run(self, sim, predators, seeds: np.ndarray, epochs: np.ndarray) -> EpochResults:
         """Epoch epochs[b] of seed seeds[b] for each b (run_epochs' streams), on the device from start to
         scores."""
+        if batched(self.prey):
+            check_batched_prey(self.prey, len(seeds))
         streams = [epoch_streams(s, e) for s, e in zip(seeds, epochs, strict=True)]
         starts = np.stack([self.world.sample_starts(rng) for rng, _ in streams])
         noise = np.array([n for _, n in streams], dtype=np.uint64)
         bufs = self.buffers(sim.nsim)
-        self.start(sim, bufs, pack_genomes(predators), starts, prey_noise_seeds(noise))
+        self.use(predators)
+        genomes = pack_genomes(predators) if isinstance(predators, PredatorNet) else None
+        self.start(sim, bufs, genomes, starts, prey_noise_seeds(noise))
         self.loop(sim, bufs)
         return self.results(sim, bufs)
 

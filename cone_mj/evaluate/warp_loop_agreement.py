@@ -1,6 +1,7 @@
 """SPEC §11's checks of eval=warp's device loop (warp_epoch) against eval=local and the host loop (eval=warp
-before the device loop), on any Warp device: trajectories, capture statistics of a trained team, random teams'
-fitness ranks. The host code is the reference; the device runs float32 nets on float32 physics."""
+before the device loop), on any Warp device: trajectories, capture statistics of a trained team and of the
+heuristic predators, random teams' fitness ranks. The host code is the reference; the device runs float32
+controllers on float32 physics."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cone_mj.control import PredatorNet
+from cone_mj.control import HeuristicPredator, PredatorNet
 from cone_mj.control.prey import make_prey
 from cone_mj.core.layout import CONTROLLER_GENES
 from cone_mj.core.seeds import epoch_streams, prey_noise_seeds
@@ -115,6 +116,24 @@ def trained_team() -> np.ndarray:
         return f["team"]
 
 
+def _capture_scores(out: dict, task, predators, epochs: int, seed: int, device, nworld, engines) -> dict:
+    """Each engine's capture score of `predators` over epochs 0..epochs-1 of `seed` into out: the scores,
+    their mean, the share of epochs with a capture, and each pair's relative difference of the means."""
+    seeds, eps = np.full(epochs, seed, dtype=np.uint64), np.arange(epochs)
+    for name, ev in _engines(task, 1, device, nworld or epochs, engines).items():
+        cap = ev.rollout(predators, seeds, eps).capture
+        out[name] = cap.tolist()
+        out[f"{name}_mean"] = float(cap.mean())
+        out[f"{name}_epochs_with_capture"] = float((cap > 0).mean())
+    for a, b in (("host_loop", "local"), ("device_loop", "local"), ("device_loop", "host_loop")):
+        if a in engines and b in engines:
+            base = out[f"{b}_mean"]
+            out[f"{a}_vs_{b}_relative_difference"] = (
+                (out[f"{a}_mean"] - base) / base if base else float("nan")
+            )
+    return out
+
+
 def loop_capture_statistics(
     physics: str,
     *,
@@ -127,22 +146,31 @@ def loop_capture_statistics(
 ) -> dict:
     """The trained team's capture score per epoch (iterations with the prey immobilized) on eval=local, the
     host loop and the device loop: the same epochs (starts, noise) on all three, lab's task."""
-    task = lab_task(physics, iterations)
-    team = np.repeat(trained_team()[None], epochs, axis=0)
-    seeds, eps = np.full(epochs, seed, dtype=np.uint64), np.arange(epochs)
+    team = PredatorNet(np.repeat(trained_team()[None], epochs, axis=0))
     out = {"physics": physics, "epochs": epochs, "iterations": iterations, "team": TRAINED_TEAM}
-    for name, ev in _engines(task, 1, device, nworld or epochs, engines).items():
-        cap = ev.rollout(PredatorNet(team), seeds, eps).capture
-        out[name] = cap.tolist()
-        out[f"{name}_mean"] = float(cap.mean())
-        out[f"{name}_epochs_with_capture"] = float((cap > 0).mean())
-    for a, b in (("host_loop", "local"), ("device_loop", "local"), ("device_loop", "host_loop")):
-        if a in engines and b in engines:
-            base = out[f"{b}_mean"]
-            out[f"{a}_vs_{b}_relative_difference"] = (
-                (out[f"{a}_mean"] - base) / base if base else float("nan")
-            )
-    return out
+    return _capture_scores(out, lab_task(physics, iterations), team, epochs, seed, device, nworld, engines)
+
+
+def loop_heuristic_captures(
+    team_type: int,
+    physics: str,
+    *,
+    epochs: int = 100,
+    iterations: int = 300,
+    arena_side: float = 1.0,
+    seed: int = 0,
+    device: str = "cpu",
+    nworld: int | None = None,
+    engines=ENGINES,
+) -> dict:
+    """The heuristic predators' capture score per epoch on eval=local, the host loop and the device loop (its
+    kernels since issue 40): the same epochs on all three, warp_evaluation_agreement.capture_statistics'
+    task."""
+    task = get_task(
+        "pursuit", team_type=team_type, physics=physics, arena_side=arena_side, iterations=iterations
+    )
+    out = {"team_type": team_type, "physics": physics, "epochs": epochs, "iterations": iterations}
+    return _capture_scores(out, task, HeuristicPredator(), epochs, seed, device, nworld, engines)
 
 
 def loop_rank_agreement(

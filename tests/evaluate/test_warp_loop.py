@@ -48,36 +48,111 @@ def test_a_trained_team_captures_on_the_device_loop_as_on_eval_local(agree):
     assert abs(r["device_loop_epochs_with_capture"] - r["local_epochs_with_capture"]) <= 0.25, r
 
 
-def _evaluator(iterations=20, nworld=4, **opts):
+def test_the_heuristic_predators_capture_on_the_device_loop_as_on_eval_local(agree):
+    # 8 epochs resolve only gross errors (an epoch scores 0 or about 20-220); SPEC §11's 15 % is the
+    # benchmark's (benchmarks/warp_agreement.py --loop-only --team-types 2, --epochs 100 or more)
+    r = agree.loop_heuristic_captures(2, "planar", epochs=8, engines=("local", "device_loop"))
+    assert r["local_mean"] > 0 and r["device_loop_mean"] > 0, r
+    assert abs(r["device_loop_epochs_with_capture"] - r["local_epochs_with_capture"]) <= 0.25, r
+
+
+def _evaluator(iterations=20, nworld=4, prey=None, labeller=None, **opts):
     from cone_mj.evaluate.warp_evaluator import WarpEvaluator
     from cone_mj.tasks import get_task
 
     task = get_task("pursuit", team_type=2, physics="planar", arena_side=0.8, iterations=iterations, **opts)
-    return WarpEvaluator(task, n_epochs=1, device="cpu", nworld=nworld)
+    return WarpEvaluator(task, n_epochs=1, device="cpu", nworld=nworld, prey=prey, labeller=labeller)
 
 
-def test_a_batch_makes_3_uploads_and_1_download_whatever_its_iterations():
-    from cone_mj.control import PredatorNet
+def _batched_prey(n=4):
+    from cone_mj.control.nets import PreyNet
+
+    rng = np.random.default_rng(5)
+    return PreyNet(rng.uniform(-2, 2, (n, 5, 8)), rng.uniform(-2, 2, (n, 2, 5)))
+
+
+# predators, prey, labeller, uploads a batch: the nets' genotypes (none for the heuristic), the batched
+# prey's, the start poses and the noise seeds
+COPY_CASES = {
+    "nets": ("nets", None, None, 3),
+    "heuristic, batched prey nets, sensory labels": ("heuristic", "batched", "sensory", 3),
+    "heuristic, braitenberg prey": ("heuristic", "braitenberg", None, 2),
+}
+
+
+@pytest.mark.parametrize("case", list(COPY_CASES))
+def test_a_batch_makes_its_uploads_and_1_download_whatever_its_iterations(case):
+    from cone_mj.control import HeuristicPredator, PredatorNet
     from cone_mj.evaluate.warp_meter import HostMeter
 
+    kind, prey, labeller, uploads = COPY_CASES[case]
     nets = PredatorNet(np.random.default_rng(0).uniform(-1, 1, (4, 3, 144)))
+    predators = nets if kind == "nets" else HeuristicPredator()
     seeds, epochs = np.arange(4, dtype=np.uint64), np.zeros(4, dtype=int)
     launches = {}
     for iterations in (3, 12):
-        ev = _evaluator(iterations=iterations)
-        ev.rollout(nets, seeds, epochs)  # warm: kernels loaded, the batch and its buffers allocated
+        ev = _evaluator(
+            iterations=iterations, prey=_batched_prey() if prey == "batched" else prey, labeller=labeller
+        )
+        ev.rollout(predators, seeds, epochs)  # warm: kernels loaded, the batch and its buffers allocated
         loop = ev._device_loop
         before = dict(loop.copies)
         with HostMeter() as meter:
-            res = ev.rollout(nets, seeds, epochs)
-        assert {k: loop.copies[k] - before[k] for k in before} == {"up": 3, "down": 1}
-        assert (meter.counts["assign"], meter.counts["numpy"], meter.counts["copy"]) == (3, 1, 0), (
+            res = ev.rollout(predators, seeds, epochs)
+        assert {k: loop.copies[k] - before[k] for k in before} == {"up": uploads, "down": 1}
+        assert (meter.counts["assign"], meter.counts["numpy"], meter.counts["copy"]) == (uploads, 1, 0), (
             meter.counts
         )
         assert res.iterations == 4 * iterations
         launches[iterations] = meter.launches
-    per_iteration = (launches[12] - launches[3]) / 9  # the same launches every iteration, none of them copies
-    assert per_iteration == int(per_iteration) and per_iteration < 600, launches
+    per_iteration = (launches[12] - launches[3]) / 9  # none of them copies
+    # random nets touch nothing: the same launches every iteration; the heuristic reaches the prey, and MuJoCo
+    # Warp's solver iterates while in contact (its capture_while reads its flag in place on the CPU device)
+    assert per_iteration == int(per_iteration) or kind == "heuristic", launches
+    assert per_iteration < (600 if kind == "nets" else 700), launches
+
+
+def test_the_device_loop_takes_the_heuristic_batched_prey_and_both_labellers_not_traces_or_others():
+    from cone_mj.control import HeuristicPredator, PredatorNet
+    from cone_mj.control.braitenberg import BraitenbergPrey
+    from cone_mj.evaluate.warp_epoch import supports
+    from cone_mj.tasks.behaviour import MotorLabeller
+
+    nets, heuristic = PredatorNet(np.zeros((4, 3, 144))), HeuristicPredator()
+    for predators in (nets, heuristic):
+        for prey in (_batched_prey(), BraitenbergPrey()):
+            for labeller in ("motor", "sensory"):
+                assert supports(predators, prey, labeller)
+            assert not supports(predators, prey, None, trace=True)
+
+    class Labeller(MotorLabeller):  # a subclass may classify otherwise: the host loop runs it
+        pass
+
+    class Chaser(HeuristicPredator):
+        pass
+
+    assert not supports(nets, BraitenbergPrey(), Labeller())
+    assert not supports(Chaser(), BraitenbergPrey(), None)
+
+
+@pytest.mark.parametrize(
+    "n, nan, says",
+    [
+        (3, False, "batched prey nets of 3 worlds are not allowed for a batch of 4 epochs"),
+        (4, True, "batched prey nets hold 1 non-finite weights (NaN or inf)"),
+    ],
+)
+def test_batched_prey_nets_of_another_size_or_with_nan_are_one_line_before_any_upload(n, nan, says):
+    from cone_mj.control import HeuristicPredator
+
+    prey = _batched_prey(n)
+    if nan:
+        prey.w_out[2, 1, 3] = np.nan
+    ev = _evaluator(prey=prey)
+    with pytest.raises(ValueError) as e:
+        ev.rollout(HeuristicPredator(), np.arange(4, dtype=np.uint64), np.zeros(4, dtype=int))
+    assert says in str(e.value) and "\n" not in str(e.value)
+    assert ev._device_loop.copies == {"up": 0, "down": 0}
 
 
 def test_the_same_batch_twice_on_one_device_gives_the_same_results():

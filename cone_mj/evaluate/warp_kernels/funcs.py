@@ -114,24 +114,21 @@ def predator_net(
 
 @wp.func
 def prey_net(
-    w_hidden: wp.array2d(dtype=wp.float32),
-    w_out: wp.array2d(dtype=wp.float32),
-    ir: wp.array3d(dtype=wp.float32),
-    b: int,
-    r: int,
+    weights: wp.array3d(dtype=wp.float32), ir: wp.array3d(dtype=wp.float32), w: int, b: int, r: int
 ) -> wp.vec2:
-    """nets.PreyNet.act (one net shared by every prey): 8 IR -> 5 sigmoid -> 2 sigmoid, times 2 minus 1."""
+    """nets.PreyNet.act with net w (0: one net shared by every world, b: batched nets): 8 IR -> 5 sigmoid ->
+    2 sigmoid, times 2 minus 1. Neuron k is weights[w, k]: N_IR input weights, then its 2 output weights."""
     h = vec_prey()
     for k in range(PHID):
         s = float(0.0)
         for j in range(NIR):
-            s += w_hidden[k, j] * ir[b, r, j]
+            s += weights[w, k, j] * ir[b, r, j]
         h[k] = sigmoid(s)
     o0 = float(0.0)
     o1 = float(0.0)
     for k in range(PHID):
-        o0 += w_out[0, k] * h[k]
-        o1 += w_out[1, k] * h[k]
+        o0 += weights[w, k, NIR] * h[k]
+        o1 += weights[w, k, NIR + 1] * h[k]
     return wp.vec2(2.0 * sigmoid(o0) - 1.0, 2.0 * sigmoid(o1) - 1.0)
 
 

@@ -1,5 +1,6 @@
-"""The device loop's kernels: act (readings, nets, prey, labels, wheel commands), score (captures, fitness,
-idle), advance (the iteration counter) and gather (one row of results per world, downloaded once per batch).
+"""The device loop's kernels: act (readings, controllers, prey, labels, wheel commands), score (captures,
+fitness, idle), advance (the iteration counter) and gather (one row of results per world, downloaded once per
+batch).
 
 Every kernel reads and writes device arrays only, so an iteration launches
 them with no host copy, and on CUDA one graph replays it.
@@ -23,6 +24,7 @@ from cone_mj.evaluate.warp_kernels.funcs import (
     predator_net,
     prey_net,
 )
+from cone_mj.evaluate.warp_kernels.policies import LABEL_MOTOR, PRED_NET, SALT, heuristic, sensory_label
 
 wp, _ = import_warp()
 
@@ -53,19 +55,27 @@ def act(
     rng: float,
     half_aperture: float,
     light_angles: f32a,
+    pred_kind: int,
+    heuristic_range: float,
+    wall_threshold: float,
+    arrive: float,
+    ir_angles: f32a,
+    ir_front: i32a,
     genomes: wp.array4d(dtype=wp.float32),
     hidden: f32a3,
     prey_kind: int,
-    prey_w_hidden: f32a2,
-    prey_w_out: f32a2,
+    prey_weights: f32a3,
+    prey_batched: int,
     brait: f32a2,
     front0: int,
     front1: int,
     jitter: float,
     prey_seeds: wp.array(dtype=wp.uint64),
     clock: i32a,
+    label_kind: int,
     idle: float,
-    arc: float,
+    label_param: float,
+    light_front: i32a,
     done: i32a,
     prev: i32a2,
     counts: i32a3,
@@ -77,7 +87,8 @@ def act(
     start_xy: f32a3,
 ):
     """One robot of one world: its readings, its controller's commands into ctrl, and (predators) its
-    label."""
+    label. hidden: the predators' controller state (the net's hidden layer, or the heuristic's state);
+    label_param: the motor labeller's arc or the sensory labeller's turn."""
     b, r = wp.tid()
     t = clock[0]
     p = pose(qpos, b, qpos_adr[r], free)
@@ -93,8 +104,34 @@ def act(
                 q = pose(qpos, b, qpos_adr[npred + j], free)
                 best = wp.max(best, light_value(p, q[0], q[1], light_angles[s], half_aperture, rng))
             light[b, r, s] = best
-        c = predator_net(genomes, hidden, ir, light, b, r)
-        label = motor_label(c, idle, arc)
+        if pred_kind == PRED_NET:
+            c = predator_net(genomes, hidden, ir, light, b, r)
+        else:
+            seed = prey_seeds[b] ^ SALT
+            c = heuristic(
+                qpos,
+                qpos_adr,
+                free,
+                npred,
+                nprey,
+                hidden,
+                ir,
+                p,
+                seed,
+                t,
+                b,
+                r,
+                heuristic_range,
+                wall_threshold,
+                arrive,
+                ir_angles,
+                ir_front,
+            )
+        label = int(0)
+        if label_kind == LABEL_MOTOR:
+            label = motor_label(c, idle, label_param)
+        else:
+            label = sensory_label(c, light, b, r, idle, label_param, light_front)
         live = 1 - done[b]
         counts[b, r, label] += live
         if t > 0:
@@ -103,7 +140,7 @@ def act(
             possible[b, r] += live
         prev[b, r] = label
     elif prey_kind == PREY_NET:
-        c = prey_net(prey_w_hidden, prey_w_out, ir, b, r)
+        c = prey_net(prey_weights, ir, b * prey_batched, b, r)
     else:
         c = braitenberg(brait, front0, front1, jitter, ir, prey_seeds[b], b, r, r - npred, t)
     command[b, r, 0] = c[0]
