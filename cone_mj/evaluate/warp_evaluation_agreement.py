@@ -47,7 +47,7 @@ def capture_statistics(
     nworld: int | None = None,
 ) -> dict:
     """Heuristic predators' iterations immobilized per epoch (the paper's capture score) on the CPU and on
-    Warp.
+    Warp (its device loop; warp_loop_agreement.loop_heuristic_captures adds the host loop).
 
     The same epochs (starts, controller noise) on both, as benchmarks/capture_agreement.py runs them.
     """
