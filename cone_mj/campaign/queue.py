@@ -28,7 +28,15 @@ from pathlib import Path
 
 from cone_mj.campaign import in_flight, parking
 from cone_mj.campaign.lanes import PROG, Queue, Then, lane
-from cone_mj.campaign.spec_file import CampaignJob, SpecError, code_dirs, expand, read_spec, states
+from cone_mj.campaign.spec_file import (
+    WORKTREE_PREFIX,
+    CampaignJob,
+    SpecError,
+    code_dirs,
+    expand,
+    read_spec,
+    states,
+)
 from cone_mj.core import messages
 
 
@@ -87,6 +95,21 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
+def _pinned_code(spec: dict, work: Path, given: dict[str, Path], make) -> dict[str, Path]:
+    """commit -> its worktree, for every pinned commit of the spec, each made once before any lane starts
+    (their conf/ gives the jobs' keys) where `make` makes them; else the worktrees that exist."""
+    commits = [str(e["commit"]) for e in spec.values() if e.get("commit") is not None]
+    if make is None:  # nothing makes worktrees: the ones that exist (a job without one is refused later)
+        found = {c: given.get(c) or work / f"{WORKTREE_PREFIX}{c}" for c in commits}
+        return {c: Path(d) for c, d in found.items() if Path(d).is_dir()}
+    return code_dirs(commits, work, given, make)
+
+
+def _conf(code: Path | None) -> Path | None:
+    """A worktree's conf/ (what its commit composes), None without one (this checkout's)."""
+    return code / "conf" if code is not None and (code / "conf").is_dir() else None
+
+
 def main(
     argv: list[str] | None = None, code: Callable[[str], Path] | None = None, then: Then | None = None
 ) -> int:
@@ -116,13 +139,15 @@ def main(
         if work.exists() and not work.is_dir():
             raise SpecError(f"--work={args.work} is not allowed: it is a file, not a directory")
         given = _code(args.code)
-        jobs = expand(read_spec(spec_path))
+        spec = read_spec(spec_path)
+        code_of = _pinned_code(spec, work, given, code)
+        jobs = expand(spec, conf_of=lambda commit: _conf(code_of.get(commit)))
         if args.park:
             return _park(jobs, runs, work, parked)
         plan = states(jobs, runs, work, parked)
         todo = [t for t in plan if t[1] != "done"]
         pinned = [] if args.dry_run else [job.commit for job, _, _ in todo if job.commit is not None]
-        code_of = code_dirs(pinned, work, given, code, args.spec)  # each made once before any lane starts
+        code_of = code_dirs(pinned, work, {**given, **code_of}, code, args.spec)  # each todo job's code
     except SpecError as e:
         messages.error(str(e), PROG)
         return 2

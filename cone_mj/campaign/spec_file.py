@@ -153,8 +153,10 @@ def _check_verdict(path: Path, name: str, v) -> None:
         )
 
 
-def expand(spec: dict[str, dict]) -> list[CampaignJob]:
-    """Every job of the spec, experiment by experiment, seed-major; each composed once for its name."""
+def expand(spec: dict[str, dict], conf_of=None) -> list[CampaignJob]:
+    """Every job of the spec, experiment by experiment, seed-major; each composed once for its name, a pinned
+    job from its commit's conf/ (`conf_of(commit)`, None: this checkout's), since that is what its run
+    composes (a default changed since, e.g. MESP's credit, would otherwise give another key)."""
     from cone_mj.campaign.collect import name_of
     from cone_mj.experiment.cli import UsageError
 
@@ -163,18 +165,20 @@ def expand(spec: dict[str, dict]) -> list[CampaignJob]:
         for seed in e["seeds"]:
             for method in e["methods"]:
                 overrides, runner = tuple(e["overrides"]), e.get("runner", "cone-mj")
+                commit = None if e.get("commit") is None else str(e["commit"])
+                conf = conf_of(commit) if conf_of is not None and commit is not None else None
                 try:
-                    config = _planned(runner, [*overrides, f"method={method}", f"seed={seed}"])
+                    config = _planned(runner, [*overrides, f"method={method}", f"seed={seed}"], conf)
                 except (UsageError, ValueError) as err:
                     raise SpecError(f"experiment {exp!r}, method={method} seed={seed}: {err}") from None
-                commit = None if e.get("commit") is None else str(e["commit"])
                 key = job_key(config)
                 jobs.append(CampaignJob(exp, method, seed, overrides, commit, name_of(config), key, runner))
     return jobs
 
 
-def _planned(runner: str, argv: list[str]) -> dict:
-    """The config a job's run will write: cone-mj's composed config, or IPPO's (no method=: cone's budget)."""
+def _planned(runner: str, argv: list[str], conf: Path | None = None) -> dict:
+    """The config a job's run will write: cone-mj's composed config (from `conf`, a pinned commit's conf/),
+    or IPPO's (no method=: cone's budget)."""
     from cone_mj.experiment.cli import compose
     from cone_mj.resolve.config_schema import to_plain
 
@@ -182,7 +186,7 @@ def _planned(runner: str, argv: list[str]) -> dict:
         from cone_mj.experiment.ippo import planned_config
 
         return planned_config([a for a in argv if a != "method=ippo"])
-    return to_plain(compose(argv))
+    return to_plain(compose(argv, conf))
 
 
 def _run_dirs(root: Path | None) -> dict[tuple, list[Path]]:

@@ -50,13 +50,14 @@ def _check_not_a_sweep(overrides: list[str]) -> None:
 _COMPOSE_LOCK = threading.Lock()  # Hydra's GlobalHydra is one per process: threads compose one at a time
 
 
-def compose(overrides: list[str]):
-    """The composed config of one job (Hydra's compose API; threads take turns), or UsageError."""
+def compose(overrides: list[str], conf: Path | None = None):
+    """The composed config of one job (Hydra's compose API; threads take turns), or UsageError; `conf`
+    another checkout's conf/ (a campaign's pinned commit), else this one's."""
     with _COMPOSE_LOCK:
-        return _compose(overrides)
+        return _compose(overrides, conf)
 
 
-def _compose(overrides: list[str]):
+def _compose(overrides: list[str], conf: Path | None = None):
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
@@ -67,7 +68,8 @@ def _compose(overrides: list[str]):
     register()
     GlobalHydra.instance().clear()
     try:
-        with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3", job_name="cone_mj"):
+        where = str(conf_dir() if conf is None else conf)
+        with initialize_config_dir(config_dir=where, version_base="1.3", job_name="cone_mj"):
             return hydra_compose(CONFIG_NAME, overrides=list(overrides))
     except Exception as e:
         raise UsageError(hydra_error(e, list(overrides))) from None

@@ -261,3 +261,30 @@ def test_a_pinned_commit_without_its_worktree_is_one_line_naming_it_and_runs_not
     assert cq.main([str(spec), "--work", str(work), "--code", "abc1234"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--code=abc1234 is not allowed: it must be COMMIT=DIR" in err, err
+
+
+def test_a_pinned_jobs_key_is_composed_from_its_commits_conf(tmp_path, capsys):
+    """A pinned job runs its commit's conf/, so its key is that conf's: a finished MESP run under --work from
+    before participations became MESP's default (its config names no credit) is the job's to collect where the
+    worktree's conf/ says so; with this checkout's conf it would be another job's, and this one new."""
+    import shutil
+
+    from cone_mj.core.paths import conf_dir
+
+    spec = tmp_path / "campaign.yaml"
+    spec.write_text(PINNED.replace("methods: [cne]", "methods: [mesp]"))
+    work = tmp_path / "work"
+    worktree = fake_worktree(work / "src-abc1234")
+    run = fake_run(work / "tiny" / "mesp_team2_seed0", "mesp", 0, 1, finished=True)
+    config = rundir.read_config(run)
+    config["method"]["params"] = {}  # as the commit's conf/method/mesp.yaml composed it
+    (run / rundir.CONFIG).unlink()
+    rundir.write_config(run, config)
+    argv = [str(spec), "--work", str(work), "--dry-run"]
+    assert cq.main(argv) == 0
+    assert "new      tiny/mesp_team2_seed0" in capsys.readouterr().out  # the worktree has no conf/
+    shutil.copytree(conf_dir(), worktree / "conf")
+    (worktree / "conf" / "method" / "mesp.yaml").write_text("name: mesp\npopulation_size: null\nparams: {}\n")
+    assert cq.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "collect  tiny/mesp_team2_seed0" in out, out
