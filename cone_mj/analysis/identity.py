@@ -47,6 +47,31 @@ def result_columns(config: dict) -> dict:
     }
 
 
+METHOD_PARAMS = "method.params."  # the prefix of a method parameter's identity column
+
+
+def method_param(config: dict, name: str):
+    """The value of method parameter `name` a run used: its config's, else what the name fixes or the Params
+    default (credit: focal for a config written before conf/method gave participations), None for a method
+    without the parameter (CNE has no credit) or one cone_mj does not know."""
+    import dataclasses
+
+    from cone_mj.evo import registry
+
+    method = config["method"]
+    params = method.get("params") or {}
+    if name in params:
+        return params[name]
+    try:
+        entry = registry.get(method["name"])
+    except ValueError:
+        return None
+    if name in entry.fixed:
+        return entry.fixed[name]
+    field = {f.name: f for f in dataclasses.fields(entry.Params)}.get(name)
+    return None if field is None or field.default is dataclasses.MISSING else field.default
+
+
 def job_key(config: dict) -> tuple:
     """What a campaign tells its jobs apart by, of the result keys: the method and the parameters given, the
     seed, the task tag, the protocol and its generations (credit=participations is another job)."""

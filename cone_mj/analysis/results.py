@@ -19,11 +19,11 @@ import pandas as pd
 
 from cone_mj.analysis import protocol_keys
 from cone_mj.analysis.discovery import LoadError, find_runs
-from cone_mj.analysis.identity import RESULT_COLUMNS
+from cone_mj.analysis.identity import METHOD_PARAMS, RESULT_COLUMNS, method_param
 from cone_mj.analysis.run_frames import config_value, read_run
 from cone_mj.rundir.files import CONFIG
 
-__all__ = ["LoadError", "Runs", "load_run", "load_runs"]
+__all__ = ["LoadError", "Runs", "load_run", "everywhere", "load_runs", "splits"]
 
 ID_COLUMNS = ("run", "sweep", *RESULT_COLUMNS, "complete", "path")
 
@@ -56,8 +56,9 @@ class Runs:
 
     @property
     def swept(self) -> list[str]:
-        """The override keys whose value differs between runs (the axes of the sweep)."""
-        return [k for k in self.overrides if self.runs[k].astype(str).nunique() > 1]
+        """The override keys whose value differs between runs (the axes of the sweep; a method parameter only
+        where one method has two values: splits)."""
+        return [k for k in self.overrides if splits(self.runs, k)]
 
 
 def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
@@ -115,9 +116,12 @@ def load_runs(path_or_glob: str | Path, progress: bool = False, on_error=None) -
     # e.g. protocol.generations, which config.yaml keeps
     settings = [protocol_keys.settings(c) for c in configs]
     keys += [k for k in protocol_keys.varying([r["protocol"] for r in rows], settings) if k not in keys]
-    # a key another run was given: this run's config value
+    # a key another run was given: this run's config value; a method parameter: the value the run used (the
+    # default where its config names none), None for a method without it
     for row, config in zip(rows, configs, strict=True):
         for k in keys:
+            if k.startswith(METHOD_PARAMS):
+                row[k] = method_param(config, k.removeprefix(METHOD_PARAMS))
             row.setdefault(k, config_value(config, k))
     runs = pd.DataFrame(rows)
     for k in keys:  # a key one run was given is a column of every frame
@@ -158,3 +162,23 @@ def load_run(run_dir: str | Path) -> Runs:
     if not (run_dir / CONFIG).is_file():
         raise LoadError(f"{run_dir}: not a cone_mj run directory (no {CONFIG})")
     return load_runs(run_dir)
+
+
+def splits(frame: pd.DataFrame, key: str) -> bool:
+    """Whether a key's values split the data sets: any difference; a method parameter only where one method
+    has two values (CCGA's focal beside MESP's participations is each method's own, not two settings)."""
+    if not key.startswith(METHOD_PARAMS):
+        return frame[key].astype(str).nunique() > 1
+    return bool(len(frame) and (frame.groupby("method")[key].nunique() > 1).any())
+
+
+def everywhere(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """The runs of a method without a parameter that splits the data sets (None: CNE has no credit) in each
+    of its values, so they are compared with the methods of every data set."""
+    for k in keys:
+        values = list(dict.fromkeys(runs[k].dropna()))
+        alone = runs[k].isna()
+        if values and alone.any():
+            copies = [runs[alone].assign(**{k: v}) for v in values]
+            runs = pd.concat([runs[~alone], *copies], ignore_index=True)
+    return runs

@@ -204,7 +204,10 @@ def read_run(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]
     summary = _summary(run_dir)
     metrics = _metrics(run_dir, summary is not None)
     given = overrides(run_dir)
-    keys = list(given)
+    # the method parameters its config records are given too (conf/method's credit is on no command line)
+    keys = list(
+        dict.fromkeys([*given, *(f"method.params.{k}" for k in config["method"].get("params") or {})])
+    )
     ident = identity_columns(run_dir, config, summary is not None)
     for k, text in given.items():  # the config's value; a key that is no config value (+experiment=) its text
         value = config_value(config, k)

@@ -10,8 +10,9 @@ import pandas as pd
 from cone_mj.analysis import screen, stats
 from cone_mj.analysis.baselines import BASELINES, baseline_tests
 from cone_mj.analysis.discovery import natural
+from cone_mj.analysis.identity import METHOD_PARAMS
 from cone_mj.analysis.regulation_table import regulation_table
-from cone_mj.analysis.results import Runs
+from cone_mj.analysis.results import Runs, everywhere, splits
 
 FIG14 = ("cne", "ccga", "mesp", "cone")  # Sect. 4.5; methods not named here join this family
 FIG15 = ("cone", "cone-1", "cone-2", "cone-3", "cone-4")  # Sect. 4.6
@@ -70,7 +71,7 @@ def context_keys(runs: Runs) -> list[str]:
         if k not in CONTEXT and k not in not_context and not k.startswith(_NOT_CONTEXT_PREFIXES)
     ]
     frame = runs.runs
-    return [k for k in keys if k in frame and frame[k].astype(str).nunique() > 1]
+    return [k for k in keys if k in frame and splits(frame, k)]
 
 
 def families(methods: list[str]) -> list[tuple[str, list[str]]]:
@@ -121,8 +122,8 @@ def tests_of(
     within: list[str] | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """describe + pairwise tests of `value` among the runs of `family`, per task and context."""
-    data = runs[runs["method"].isin(family)]
     within = ["task_tag", *context] if within is None else within
+    data = everywhere(runs[runs["method"].isin(family)], [k for k in within if k.startswith(METHOD_PARAMS)])
     described = stats.describe(data, value, [*within, group] if group not in within else within)
     if group == "method":  # keep describe's natural order of the data sets, methods in the family's order
         rank = described["method"].map(family.index)

@@ -10,8 +10,16 @@ def series_of(frame: pd.DataFrame, context: list[str]) -> pd.Series:
     """Method plus the varying context (e.g. `cone [idle_exclusion=True]`), a line or bar per value."""
     if not context:
         return frame["method"].astype(str)
-    extra = frame[context].astype(str).apply(lambda r: ", ".join(f"{k}={v}" for k, v in r.items()), axis=1)
-    return with_context(frame["method"], extra)
+    extra = frame[context].apply(
+        lambda r: ", ".join(f"{k}={v}" for k, v in r.items() if not _absent(v, k)), axis=1
+    )
+    named = with_context(frame["method"], extra)
+    return named.where(extra != "", frame["method"].astype(str))
+
+
+def _absent(value, key: str) -> bool:
+    """A method parameter the method does not have (CNE's credit): left out of its name."""
+    return key.startswith("method.params.") and (value is None or value != value)
 
 
 def with_context(methods: pd.Series, context: str | pd.Series) -> pd.Series:

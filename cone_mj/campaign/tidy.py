@@ -17,7 +17,7 @@ import pandas as pd
 import yaml
 
 from cone_mj import rundir
-from cone_mj.analysis.identity import RESULT_COLUMNS, result_columns
+from cone_mj.analysis.identity import METHOD_PARAMS, RESULT_COLUMNS, result_columns
 from cone_mj.analysis.results import ID_COLUMNS
 from cone_mj.rundir.files import OVERRIDES, RECONSTRUCTED
 from cone_mj.tasks.registry import selectors
@@ -58,7 +58,8 @@ def _overrides(row: pd.Series, columns) -> list[str]:
     for c in columns:
         v = _plain(row[c])
         if _is_override(c) and v is not None:
-            out.append(f"{c}={str(v).lower() if isinstance(v, bool) else v}")
+            force = "++" if c.startswith(METHOD_PARAMS) else ""  # a parameter conf/method may not name
+            out.append(f"{force}{c}={str(v).lower() if isinstance(v, bool) else v}")
     return out
 
 

@@ -119,3 +119,32 @@ def test_no_runs_is_one_line(tmp_path):
         load_runs(tmp_path)
     with pytest.raises(LoadError, match="no such directory"):
         load_runs(tmp_path / "nope")
+
+
+def test_each_run_reads_the_credit_it_used_and_a_method_without_one_is_in_every_data_set(sweep, tmp_path):
+    """conf/method gives MESP and CONE credit=participations; a run whose config names no credit (written
+    before) used focal, and a focal copy beside the sweep splits MESP's data sets; CNE (no credit) and CCGA
+    (one value) are not split, and CNE is compared in each."""
+    import yaml
+
+    from cone_mj.analysis.sections import context_keys, tests_of
+
+    camp = tmp_path / "camp"
+    shutil.copytree(sweep, camp / "now")
+    (mesp,) = (camp / "now").glob("*_mesp_*")
+    old = shutil.copytree(mesp, camp / "before" / mesp.name)
+    config = yaml.safe_load((old / "config.yaml").read_text())
+    config["method"]["params"] = {}
+    (old / "config.yaml").write_text(yaml.safe_dump(config))
+    runs = load_runs(camp)
+    credit = runs.runs.groupby("method")["method.params.credit"].apply(lambda v: sorted(v.dropna()))
+    assert credit.to_dict() == {
+        "ccga": ["focal"],
+        "cne": [],
+        "cone": ["participations"],
+        "mesp": ["focal", "participations"],
+    }
+    assert "method.params.credit" in context_keys(runs) and "method.params.credit" in runs.swept
+    pairs = tests_of(runs.runs, ["cne", "mesp"], ["method.params.credit"], "test_fitness")[1]
+    assert sorted(pairs["method.params.credit"]) == ["focal", "participations"]  # cne vs mesp in each
+    assert not context_keys(load_runs(camp / "now"))  # each method's own credit is no second setting
