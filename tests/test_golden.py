@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
-# CONE on team type 2, seed 0, smoke scale, with lab's approach term so that every position counts
+# CONE on team type 2, seed 0, smoke scale, with lab's approach term so that every position counts (its default
+# credit, participations; planar-focal: the paper's focal credit)
 BASE = [
     "method=cone",
     "seed=0",
@@ -26,7 +27,12 @@ BASE = [
     "workers=0",
     "render=false",
 ]
-RUNS = {"wheels": [*BASE, "protocol.physics=wheels"], "planar": [*BASE, "protocol.physics=planar"]}
+RUNS = {
+    "wheels": [*BASE, "protocol.physics=wheels"],
+    "planar": [*BASE, "protocol.physics=planar"],
+    # the paper's literal credit (CONE's default before participations): every focal run stays as it was
+    "planar-focal": [*BASE, "protocol.physics=planar", "method.params.credit=focal"],
+}
 SUMMARY_KEYS = ("best_fitness", "best_generation", "test", "evaluations")
 
 

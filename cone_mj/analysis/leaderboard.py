@@ -74,9 +74,11 @@ mean). What each column is:
   (docs/results/regime/README.md), so these compare costs roughly; the team evaluations are exact.
 - **seeds**: the run seeds; a seed fixes the run and its held-out lifetimes.
 
-A setting in brackets (`mesp (credit=participations)`, `cone (generations=150)`) is a method parameter or
-protocol value that differs from the protocol's preset (conf/protocol/NAME.yaml): its runs are a row of
-their own, never pooled with the method's. The **heuristic team** (every predator the hand-written chaser)
+A setting in brackets (`mesp (credit=focal)`, `cone (generations=150)`) is a method parameter or protocol
+value that differs from its preset (conf/method/NAME.yaml, conf/protocol/NAME.yaml): its runs are a row of
+their own, never pooled with the method's. `credit=focal` is the paper's literal reading of a genotype's
+credit, which MESP's and CONE's runs written before `participations` became their default used
+(docs/algorithms.md, "Credit"). The **heuristic team** (every predator the hand-written chaser)
 and **random teams** (genotypes drawn from the initial gene range) are `cone_mj.analysis.baselines`, as in
 `cone-mj-report`: scored on each seed's held-out lifetimes while this was generated, here on {cpu} (numpy
 {simd}); the heuristic team's search scores move on an AVX-512 host unless numpy is held to X86_V3

@@ -14,6 +14,7 @@ import yaml
 
 from cone_mj.analysis import stats
 from cone_mj.analysis.baselines import baseline_rows
+from cone_mj.analysis.identity import method_param
 from cone_mj.analysis.results import Runs
 from cone_mj.analysis.run_frames import run_config
 from cone_mj.analysis.teams import setup_of
@@ -53,11 +54,25 @@ def _preset(protocol: str) -> dict:
     return _flat(yaml.safe_load(path.read_text()) or {}) if path.is_file() else {}
 
 
+@functools.cache
+def _method_preset(method: str) -> dict:
+    """conf/method/<method>.yaml's params ({} for a method cone_mj does not ship)."""
+    from cone_mj.core.paths import conf_dir
+
+    path = conf_dir() / "method" / f"{method}.yaml"
+    return dict((yaml.safe_load(path.read_text()) or {}).get("params") or {}) if path.is_file() else {}
+
+
 def settings(config: dict) -> dict:
-    """What sets a run apart from its method at its protocol's preset: method.params, a population size, and
-    the protocol values (and a top-level idle_exclusion) that differ from conf/protocol/<name>.yaml."""
+    """What sets a run apart from its method at its presets: the method parameters it used that differ from
+    conf/method/<name>.yaml's (a run whose config names no credit used focal), a population size, and the
+    protocol values (and a top-level idle_exclusion) that differ from conf/protocol/<name>.yaml."""
     method, protocol = config["method"], config["protocol"]
-    out = dict(sorted((method.get("params") or {}).items()))
+    given, preset = method.get("params") or {}, _method_preset(method["name"])
+    used = {k: method_param(config, k) for k in sorted({*given, *preset})}
+    out = {
+        k: v for k, v in used.items() if (k in given or v is not None) and (k not in preset or preset[k] != v)
+    }
     if method.get("population_size") is not None:
         out["population_size"] = method["population_size"]
     preset = _preset(protocol["name"])

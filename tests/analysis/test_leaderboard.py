@@ -30,8 +30,8 @@ def _copy(run, dest, config=None, test=None, **summary):
 
 @pytest.fixture(scope="module")
 def folders(sweep, tmp_path_factory):
-    """runs/: cne on seeds 0-4 (2 workers, half an hour each), ccga and mesp on seed 0, mesp with
-    credit=participations, an outside run `ippo` with a budget of environment steps; again/: a repeat of cne
+    """runs/: cne on seeds 0-4 (2 workers, half an hour each), ccga and mesp (focal: its config names no
+    credit) on seed 0, mesp with credit=participations (the default), an outside run `ippo` with a budget of environment steps; again/: a repeat of cne
     seed 0."""
     root = tmp_path_factory.mktemp("board")
     runs, again = root / "runs", root / "again"
@@ -45,9 +45,10 @@ def folders(sweep, tmp_path_factory):
             by["cne"], runs / f"cne_team2_seed{seed}", {"seed": seed, "workers": 2}, test, wall_seconds=1800.0
         )
     _copy(by["ccga"], runs / "ccga_team2_seed0")
-    _copy(by["mesp"], runs / "mesp_team2_seed0")
-    credit = yaml.safe_load((by["mesp"] / "config.yaml").read_text())["method"]
-    credit["params"] = {"credit": "participations"}
+    method = yaml.safe_load((by["mesp"] / "config.yaml").read_text())["method"]
+    # a config that names no credit (written before participations became MESP's default) used focal
+    _copy(by["mesp"], runs / "mesp_team2_seed0", {"method": {**method, "params": {}}})
+    credit = {**method, "params": {"credit": "participations"}}
     _copy(by["mesp"], runs / "mesp-credit_team2_seed0", {"method": credit}, {"capture_fitness": 7.5})
     outside = {"kind": "rl", "budget": 200000, "budget_unit": "environment steps", "reference_method": "cne"}
     ippo = {"name": "ippo", "population_size": None, "params": {}}
@@ -69,7 +70,7 @@ def test_the_rows_are_one_per_method_and_setting_with_the_baselines_and_the_miss
     assert task["settings"] == "generations=2, iterations=20"  # what every run shares is the caption
     rows = {r["entry"]: r for r in task["rows"]}
     assert sorted(rows) == sorted(
-        ["cne", "ccga", "mesp", "mesp (credit=participations)", "ippo", "heuristic", "random", "cmaes"]
+        ["cne", "ccga", "mesp (credit=focal)", "mesp", "ippo", "heuristic", "random", "cmaes"]
     )
     assert rows["cmaes"]["status"] == "not run yet" and task["rows"][-1]["entry"] == "cmaes"  # ippo has a run
     assert rows["heuristic"]["status"] == rows["random"]["status"] == "baseline"

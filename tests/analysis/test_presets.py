@@ -42,11 +42,9 @@ def test_a_preset_states_its_size_and_every_method_and_task_plans(name):
         (axes["method"][0], t) for t in axes[task_key]
     ]
     for method, task in probes:  # plan (without running) every method and every task of the preset
-        config = {
-            **base,
-            "method": {**base["method"], "name": method},
-            "task": {**base["task"], task_key.split(".")[1]: int(task)},
-        }
+        # each job composes its method's group (conf/method: MESP's and CONE's credit), as the sweep does
+        composed = to_plain(compose([f"+experiment={name}", f"method={method}"]))
+        config = {**composed, "task": {**composed["task"], task_key.split(".")[1]: int(task)}}
         assert plan(config).method == method
     if name == "validation":
         assert base["task"]["name"] == "validation"
