@@ -106,6 +106,10 @@ def from_tidy(report_dir: str | Path, into: str | Path) -> list[Path]:
             raise ValueError(f"{run} already exists: rebuild into an empty folder")
         overrides = _overrides(row, runs.columns)
         config = _config(overrides)
+        # a method parameter the row does not name was none of its run's (a runs.csv from before MESP's
+        # credit was named reads as focal), whatever conf/method gives today
+        params = config["method"].get("params") or {}
+        config["method"]["params"] = {k: v for k, v in params.items() if _plain(row.get(METHOD_PARAMS + k))}
         got = {**result_columns(config), **{s: config["task"].get(s) for s in selectors()}}
         # the rebuilt run must read back with its row's identity: every result column, the task's selectors
         # too

@@ -245,3 +245,34 @@ def test_the_report_names_runs_relative_to_the_working_directory(collected, tmp_
         report([str(root / "runs"), "--out", str(tmp_path / "rep2"), "--no-baselines", "--no-behaviour"]) == 0
     )
     assert all(p.startswith(str(root)) for p in pd.read_csv(tmp_path / "rep2" / "runs.csv")["path"])
+
+
+def test_a_tidy_row_that_names_no_credit_is_rebuilt_as_focal(sweep, tmp_path, capsys):
+    """A runs.csv written before MESP's and CONE's credit became participations has no credit column: its
+    rebuilt runs name no credit and read as focal, not as today's conf/method default; a row that names its
+    credit keeps it."""
+    from cone_mj.analysis.identity import method_param
+    from cone_mj.analysis.run_frames import run_config
+
+    rep = tmp_path / "rep"
+    assert report([str(sweep), "--out", str(rep), "--no-baselines", "--no-behaviour"]) == 0
+    runs = pd.read_csv(rep / "runs.csv")
+    named = runs.set_index("method")["method.params.credit"]
+    assert (named["mesp"], named["cone"], named["ccga"]) == ("participations", "participations", "focal")
+    into, old = tmp_path / "rebuilt", tmp_path / "old"
+    assert collect.main(["--from-tidy", str(rep), "--into", str(into)]) == 0
+    old.mkdir()
+    for f in rep.glob("*.csv"):
+        shutil.copy(f, old / f.name)
+    runs.drop(columns=["method.params.credit"]).to_csv(old / "runs.csv", index=False)
+    assert collect.main(["--from-tidy", str(old), "--into", str(tmp_path / "rebuilt-old")]) == 0
+    configs = {c["method"]["name"]: c for c in map(run_config, (tmp_path / "rebuilt-old").iterdir())}
+    assert all(c["method"]["params"] == {} for c in configs.values())  # as the run's config was then
+    assert {m: method_param(c, "credit") for m, c in configs.items()} == {
+        "cne": None,
+        "ccga": "focal",
+        "mesp": "focal",
+        "cone": "focal",
+    }
+    now = load_runs(into).runs.set_index("method")["method.params.credit"]
+    assert now["mesp"] == now["cone"] == "participations" and now["ccga"] == "focal"
