@@ -1,8 +1,8 @@
 """eval=warp's device loop: a batch of epochs with readings, commands and scores on the device throughout.
 
-Per batch the host uploads the genotypes, the start poses and the prey's
-noise seeds (3 copies up; the heuristic has no genotypes, batched prey nets
-one more) and downloads one array of results (1 copy down);
+Per batch the host uploads the start poses, the prey's noise seeds and the
+genotypes (the predators' nets, batched prey nets) packed in one array (1 copy
+up; warp_buffers.Staging) and downloads one array of results (1 copy down);
 an iteration launches act, the substeps, the sensing pass, score and advance
 with no copy, and on CUDA replays them as one captured graph (the whole
 epoch as one graph where Warp has capture_while). The predators are evolved
@@ -96,30 +96,28 @@ class DeviceLoop:
         device)."""
         if n not in self._buffers:
             npred, R, L = self.task.n_predators, self.world.cfg.n_robots, len(self.labeller.labels)
-            self._buffers[n] = bufs = allocate_buffers(n, npred, R, L, self.device)
-            if self.policy.prey_batched:  # one prey net a world, uploaded with the batch
-                shape = (n, PREY_HIDDEN, PREY_NEURON_GENES)
-                bufs.arrays["prey_weights"] = wp.zeros(shape, dtype=wp.float32, device=self.device)
+            prey = (PREY_HIDDEN, PREY_NEURON_GENES) if self.policy.prey_batched else None  # one net a world
+            nq = self.world.model.nq
+            self._buffers[n] = bufs = allocate_buffers(n, npred, R, L, self.device, nq, prey)
             bufs.graph = {}  # captured graphs by predator policy
         return self._buffers[n]
 
-    def _upload(self, dst, src: np.ndarray) -> None:
-        dst.assign(src)
-        self.copies["up"] += 1
-
     def start(self, sim, bufs: Buffers, genomes, starts: np.ndarray, prey_seeds: np.ndarray) -> None:
-        """Reset every world on the device, upload the genotypes (predators' and batched prey's; None: none),
-        starts and seeds, sense the start."""
+        """Reset every world on the device, upload the starts, seeds and genotypes (predators' and batched
+        prey's; None: none) in one copy, sense the start."""
         qpos = np.tile(self.world.model.qpos0, (sim.nsim, 1))
         self.world._pose.write(qpos, starts)
+        st = bufs.staging
+        end = max(st.put("qpos", qpos), st.put("prey_seeds", prey_seeds))
+        if self.policy.prey_batched:
+            end = st.put("prey_weights", pack_prey(self.prey))
+        if genomes is not None:
+            end = st.put("genomes", genomes)
         with wp.ScopedDevice(self.device):
             mjw.reset_data(sim._m, sim._d)
-            if genomes is not None:
-                self._upload(bufs.genomes, genomes)
-            if self.policy.prey_batched:
-                self._upload(bufs.prey_weights, pack_prey(self.prey))
-            self._upload(sim._d.qpos, qpos.astype(np.float32))
-            self._upload(bufs.prey_seeds, prey_seeds)
+            st.upload(end)
+            self.copies["up"] += 1
+            wp.copy(sim._d.qpos, st.views["qpos"])  # within the device
             sim._d.qvel.zero_()
             sim._d.ctrl.zero_()
             reset_buffers(bufs)

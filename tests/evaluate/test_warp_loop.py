@@ -71,21 +71,21 @@ def _batched_prey(n=4):
     return PreyNet(rng.uniform(-2, 2, (n, 5, 8)), rng.uniform(-2, 2, (n, 2, 5)))
 
 
-# predators, prey, labeller, uploads a batch: the nets' genotypes (none for the heuristic), the batched
-# prey's, the start poses and the noise seeds
+# predators, prey, labeller: whatever a batch holds (the nets' genotypes or none for the heuristic, batched
+# prey nets, the start poses and the noise seeds), it goes up in one copy
 COPY_CASES = {
-    "nets": ("nets", None, None, 3),
-    "heuristic, batched prey nets, sensory labels": ("heuristic", "batched", "sensory", 3),
-    "heuristic, braitenberg prey": ("heuristic", "braitenberg", None, 2),
+    "nets": ("nets", None, None),
+    "heuristic, batched prey nets, sensory labels": ("heuristic", "batched", "sensory"),
+    "heuristic, braitenberg prey": ("heuristic", "braitenberg", None),
 }
 
 
 @pytest.mark.parametrize("case", list(COPY_CASES))
-def test_a_batch_makes_its_uploads_and_1_download_whatever_its_iterations(case):
+def test_a_batch_makes_1_upload_and_1_download_whatever_its_iterations(case):
     from cone_mj.control import HeuristicPredator, PredatorNet
     from cone_mj.evaluate.warp_meter import HostMeter
 
-    kind, prey, labeller, uploads = COPY_CASES[case]
+    kind, prey, labeller = COPY_CASES[case]
     nets = PredatorNet(np.random.default_rng(0).uniform(-1, 1, (4, 3, 144)))
     predators = nets if kind == "nets" else HeuristicPredator()
     seeds, epochs = np.arange(4, dtype=np.uint64), np.zeros(4, dtype=int)
@@ -99,8 +99,8 @@ def test_a_batch_makes_its_uploads_and_1_download_whatever_its_iterations(case):
         before = dict(loop.copies)
         with HostMeter() as meter:
             res = ev.rollout(predators, seeds, epochs)
-        assert {k: loop.copies[k] - before[k] for k in before} == {"up": uploads, "down": 1}
-        assert (meter.counts["assign"], meter.counts["numpy"], meter.counts["copy"]) == (uploads, 1, 0), (
+        assert {k: loop.copies[k] - before[k] for k in before} == {"up": 1, "down": 1}
+        assert (meter.counts["assign"], meter.counts["numpy"], meter.counts["copy"]) == (1, 1, 0), (
             meter.counts
         )
         assert res.iterations == 4 * iterations
