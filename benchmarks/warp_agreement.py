@@ -41,6 +41,15 @@ def versions() -> dict:
     return run_versions(extra=WARP_PACKAGES)
 
 
+def versus(c: dict, a: str, b: str) -> str:
+    """a's capture score against b's: the relative difference, its 95 % paired interval and the verdict."""
+    low, high = c[f"{a}_vs_{b}_interval"]
+    return (
+        f"{c[f'{a}_vs_{b}_relative_difference']:+.1%} [{low:+.1%}, {high:+.1%}] against "
+        f"{b.replace('_', ' ')}: {c[f'{a}_vs_{b}_within_15']}"
+    )
+
+
 def heuristic_captures(args, physics: str, team_type: int, device: str) -> dict:
     """The heuristic predators' capture score on the device loop, the host loop and eval=local, printed."""
     h = loop_agree.loop_heuristic_captures(
@@ -49,8 +58,8 @@ def heuristic_captures(args, physics: str, team_type: int, device: str) -> dict:
     print(
         f"{physics:6s} device loop, heuristic team type {team_type} over {h['epochs']} epochs: capture score "
         f"local {h['local_mean']:.2f}, host loop {h['host_loop_mean']:.2f}, device loop "
-        f"{h['device_loop_mean']:.2f}: {h['device_loop_vs_local_relative_difference']:+.1%} against local, "
-        f"{h['device_loop_vs_host_loop_relative_difference']:+.1%} against the host loop (target 15 %); "
+        f"{h['device_loop_mean']:.2f}: {versus(h, 'device_loop', 'local')}, "
+        f"{versus(h, 'device_loop', 'host_loop')} (target 15 %); "
         f"epochs with a capture {h['local_epochs_with_capture']:.2f} / "
         f"{h['device_loop_epochs_with_capture']:.2f}",
         flush=True,
@@ -76,8 +85,7 @@ def device_loop(args, device: str) -> list:
             f"{physics:6s} device loop, trained team over {c['epochs']} epochs: capture score local "
             f"{c['local_mean']:.2f}, host loop {c['host_loop_mean']:.2f}, device loop "
             f"{c['device_loop_mean']:.2f}: "
-            f"{c['device_loop_vs_local_relative_difference']:+.1%} against local, "
-            f"{c['device_loop_vs_host_loop_relative_difference']:+.1%} against the host loop (target 15 %); "
+            f"{versus(c, 'device_loop', 'local')}, {versus(c, 'device_loop', 'host_loop')} (target 15 %); "
             "epochs "
             f"with a capture {c['local_epochs_with_capture']:.2f} / "
             f"{c['device_loop_epochs_with_capture']:.2f}",

@@ -27,6 +27,29 @@ from cone_mj.world.world import World
 # A CONE team of lab (planar, team type 2, 0.8 m, 300 iterations, approach 0.3) after 150 generations: it
 # captures
 TRAINED_TEAM = "docs/results/regime/runs/h3-lab150/cone_team2_seed0/best_team.npz"
+CAPTURE_MARGIN = 0.15  # SPEC §11: capture statistics within 15 %
+
+
+def relative_difference_interval(a, b, level: float = 0.95) -> list[float]:
+    """The 95 % paired bootstrap interval (BCa, over epochs: both engines ran the same starts) of
+    (mean(a) - mean(b)) / mean(b)."""
+    from scipy.stats import bootstrap
+
+    def rel(x, y, axis=-1):
+        return (x.mean(axis=axis) - y.mean(axis=axis)) / y.mean(axis=axis)
+
+    data = (np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    ci = bootstrap(data, rel, paired=True, vectorized=True, confidence_level=level, rng=0).confidence_interval
+    return [float(ci.low), float(ci.high)]
+
+
+def within_margin(interval, margin: float = CAPTURE_MARGIN) -> str:
+    """ "within" when the whole interval lies inside +-margin, "outside" when none of it does, else
+    "undecided" (more epochs would tell)."""
+    low, high = interval
+    if -margin <= low and high <= margin:
+        return "within"
+    return "outside" if low > margin or high < -margin else "undecided"
 
 
 def _host_iteration(world, task, sim, nets, prey, t) -> None:
@@ -131,6 +154,9 @@ def _capture_scores(out: dict, task, predators, epochs: int, seed: int, device, 
             out[f"{a}_vs_{b}_relative_difference"] = (
                 (out[f"{a}_mean"] - base) / base if base else float("nan")
             )
+            interval = relative_difference_interval(out[a], out[b]) if base else [float("nan")] * 2
+            out[f"{a}_vs_{b}_interval"] = interval
+            out[f"{a}_vs_{b}_within_15"] = within_margin(interval)
     return out
 
 

@@ -178,3 +178,19 @@ def test_a_bad_genotype_batch_is_one_line_before_any_upload(bad, says):
         ev.evaluate(teams, np.arange(2, dtype=np.uint64))
     assert says in str(e.value) and "\n" not in str(e.value)
     assert ev._device_loop.copies == {"up": 0, "down": 0}
+
+
+def test_a_capture_agreement_is_within_outside_or_undecided_by_its_paired_interval():
+    from cone_mj.evaluate.warp_loop_agreement import relative_difference_interval, within_margin
+
+    rng = np.random.default_rng(3)
+    b = rng.exponential(20.0, 400)
+    near = b * 1.05 + rng.normal(0, 0.5, 400)  # paired and 5 % above: a narrow interval about +5 %
+    low, high = relative_difference_interval(near, b)
+    assert low < (near.mean() - b.mean()) / b.mean() < high and high - low < 0.05
+    assert within_margin([low, high]) == "within"
+    far = b * 1.4 + rng.normal(0, 0.5, 400)
+    assert within_margin(relative_difference_interval(far, b)) == "outside"
+    unpaired = rng.exponential(20.0, 30)  # 30 independent epochs: too few to tell 15 %
+    assert within_margin(relative_difference_interval(unpaired, b[:30])) == "undecided"
+    assert within_margin([-0.2, -0.16]) == "outside" and within_margin([-0.15, 0.15]) == "within"
