@@ -1,0 +1,5 @@
+- protocol=lab
+- +method.params.credit=participations
+- method=mesp
+- seed=4
+- workers=1
