@@ -1,0 +1,5 @@
+- protocol=lab
+- +method.params.credit=participations
+- method=cone
+- seed=4
+- workers=1
