@@ -42,12 +42,15 @@ def versions() -> dict:
 
 
 def versus(c: dict, a: str, b: str) -> str:
-    """a's capture score against b's: the relative difference, its 95 % paired interval and the verdict."""
-    low, high = c[f"{a}_vs_{b}_interval"]
-    return (
-        f"{c[f'{a}_vs_{b}_relative_difference']:+.1%} [{low:+.1%}, {high:+.1%}] against "
-        f"{b.replace('_', ' ')}: {c[f'{a}_vs_{b}_within_15']}"
-    )
+    """a's capture score against b's, then the share of epochs with a capture: each relative difference,
+    its 95 % paired interval and the verdict against 15 %."""
+
+    def one(tag: str) -> str:
+        low, high = c[f"{a}_vs_{b}{tag}_interval"]
+        diff = c[f"{a}_vs_{b}{tag}_relative_difference"]
+        return f"{diff:+.1%} [{low:+.1%}, {high:+.1%}]: {c[f'{a}_vs_{b}{tag}_within_15']}"
+
+    return f"against {b.replace('_', ' ')} {one('')} (epochs with a capture {one('_share')})"
 
 
 def heuristic_captures(args, physics: str, team_type: int, device: str) -> dict:

@@ -148,15 +148,25 @@ def _capture_scores(out: dict, task, predators, epochs: int, seed: int, device, 
         out[name] = cap.tolist()
         out[f"{name}_mean"] = float(cap.mean())
         out[f"{name}_epochs_with_capture"] = float((cap > 0).mean())
+    return compare_engines(out, engines)
+
+
+def compare_engines(out: dict, engines=ENGINES) -> dict:
+    """Each pair of engines' capture scores in out (per epoch, the same epochs), compared: the relative
+    difference of the means, its 95 % paired interval and its verdict against 15 %, for the score and for
+    the share of epochs with a capture (`_share_`). Also rereads a saved benchmark's rows."""
     for a, b in (("host_loop", "local"), ("device_loop", "local"), ("device_loop", "host_loop")):
-        if a in engines and b in engines:
-            base = out[f"{b}_mean"]
-            out[f"{a}_vs_{b}_relative_difference"] = (
-                (out[f"{a}_mean"] - base) / base if base else float("nan")
-            )
-            interval = relative_difference_interval(out[a], out[b]) if base else [float("nan")] * 2
-            out[f"{a}_vs_{b}_interval"] = interval
-            out[f"{a}_vs_{b}_within_15"] = within_margin(interval)
+        if a not in engines or b not in engines:
+            continue
+        for tag, x, y in (
+            ("", np.asarray(out[a], dtype=float), np.asarray(out[b], dtype=float)),
+            ("_share", (np.asarray(out[a]) > 0).astype(float), (np.asarray(out[b]) > 0).astype(float)),
+        ):
+            base = y.mean()
+            out[f"{a}_vs_{b}{tag}_relative_difference"] = (x.mean() - base) / base if base else float("nan")
+            interval = relative_difference_interval(x, y) if base else [float("nan")] * 2
+            out[f"{a}_vs_{b}{tag}_interval"] = interval
+            out[f"{a}_vs_{b}{tag}_within_15"] = within_margin(interval)
     return out
 
 
