@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
-# CONE on team type 2, seed 0, smoke scale, with lab's approach term so that every position counts (its default
-# credit, participations; planar-focal: the paper's focal credit)
+# CONE on team type 2, seed 0, smoke scale, with lab's approach term so that every position counts (its
+# default credit, participations; planar-focal: the paper's focal credit)
 BASE = [
     "method=cone",
     "seed=0",

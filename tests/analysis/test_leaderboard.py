@@ -31,8 +31,8 @@ def _copy(run, dest, config=None, test=None, **summary):
 @pytest.fixture(scope="module")
 def folders(sweep, tmp_path_factory):
     """runs/: cne on seeds 0-4 (2 workers, half an hour each), ccga and mesp (focal: its config names no
-    credit) on seed 0, mesp with credit=participations (the default), an outside run `ippo` with a budget of environment steps; again/: a repeat of cne
-    seed 0."""
+    credit) on seed 0, mesp with credit=participations (the default), an outside run `ippo` with a budget of
+    environment steps; again/: a repeat of cne seed 0."""
     root = tmp_path_factory.mktemp("board")
     runs, again = root / "runs", root / "again"
     by = {
