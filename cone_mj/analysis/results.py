@@ -56,8 +56,10 @@ class Runs:
 
     @property
     def swept(self) -> list[str]:
-        """The override keys whose value differs between runs (the axes of the sweep; a method parameter only
-        where one method has two values: splits)."""
+        """The override keys whose value differs between runs: the axes of the sweep.
+
+        A method parameter counts only where one method has two values (splits).
+        """
         return [k for k in self.overrides if splits(self.runs, k)]
 
 
@@ -165,16 +167,32 @@ def load_run(run_dir: str | Path) -> Runs:
 
 
 def splits(frame: pd.DataFrame, key: str) -> bool:
-    """Whether a key's values split the data sets: any difference; a method parameter only where one method
-    has two values (CCGA's focal beside MESP's participations is each method's own, not two settings)."""
+    """Whether a key's values split the runs into data sets compared apart.
+
+    Args:
+        frame: the runs' rows (runs.csv's shape).
+        key: an identity or override column of frame.
+
+    Returns:
+        True where its values differ; for a method parameter, only where one method has two values (CCGA's
+        focal beside MESP's participations is each method's own rule, not two settings).
+    """
     if not key.startswith(METHOD_PARAMS):
         return frame[key].astype(str).nunique() > 1
     return bool(len(frame) and (frame.groupby("method")[key].nunique() > 1).any())
 
 
 def everywhere(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
-    """The runs of a method without a parameter that splits the data sets (None: CNE has no credit) in each
-    of its values, so they are compared with the methods of every data set."""
+    """The runs of a method without a splitting parameter copied into each of its values.
+
+    Args:
+        runs: the runs' rows.
+        keys: method parameter columns that split the data sets.
+
+    Returns:
+        runs, where a run holds None in a key (CNE has no credit) once per value the others hold, so it is
+        compared with the methods of every data set.
+    """
     for k in keys:
         values = list(dict.fromkeys(runs[k].dropna()))
         alone = runs[k].isna()

@@ -204,10 +204,11 @@ def read_run(run_dir: Path) -> tuple[dict, pd.DataFrame, pd.DataFrame, list[str]
     summary = _summary(run_dir)
     metrics = _metrics(run_dir, summary is not None)
     given = overrides(run_dir)
-    # the method parameters its config records are given too (conf/method's credit is on no command line)
-    keys = list(
-        dict.fromkeys([*given, *(f"method.params.{k}" for k in config["method"].get("params") or {})])
-    )
+    # the method parameters its config records are given too (conf/method's credit is on no command line);
+    # a structured one (an outside algorithm's dict of settings) is no setting a data set splits on
+    params = config["method"].get("params") or {}
+    scalar = [f"method.params.{k}" for k, v in params.items() if not isinstance(v, (dict, list))]
+    keys = list(dict.fromkeys([*given, *scalar]))
     ident = identity_columns(run_dir, config, summary is not None)
     for k, text in given.items():  # the config's value; a key that is no config value (+experiment=) its text
         value = config_value(config, k)

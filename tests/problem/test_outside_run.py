@@ -58,7 +58,7 @@ def test_the_config_is_the_plans_with_the_algorithm_and_the_outside_block(plan, 
         "budget": 5000,
         "budget_unit": "environment steps",
         "reference_method": "cone",
-        "reference_params": {},
+        "reference_params": {"credit": "participations"},  # conf/method/cone.yaml names its credit
     }
     assert {k: v for k, v in written.items() if k not in ("method", "outside")} == {
         k: v for k, v in plan.config.items() if k != "method"

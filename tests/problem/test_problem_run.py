@@ -118,7 +118,7 @@ def test_the_run_directory_holds_the_built_ins_files(uninterrupted):
         "budget": 146,
         "budget_unit": "team evaluations",
         "reference_method": "cone",
-        "reference_params": {},
+        "reference_params": {"credit": "participations"},  # conf/method/cone.yaml names its credit
     }
     assert s["validation_evaluations"] == 6 * 5 and s["best_chosen_by"] == "validation on 5 lifetimes"
     with cone_mj.Problem(protocol="smoke", seed=0, protocol__approach_weight=0.3, **FAST) as p:

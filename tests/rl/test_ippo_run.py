@@ -42,7 +42,7 @@ def test_training_writes_the_run_directory_with_the_policy_beside_it(ippo_dir):
         "budget": 240,
         "budget_unit": "environment steps",
         "reference_method": "cone",
-        "reference_params": {},
+        "reference_params": {"credit": "participations"},  # conf/method/cone.yaml names its credit
     }
     summary = yaml.safe_load((ippo_dir / "summary.json").read_text())
     assert summary["env_steps"] == 240 and summary["agent_steps"] == 720  # 3 predators act in each step
