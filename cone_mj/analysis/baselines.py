@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cone_mj.analysis.identity import RESULT_COLUMNS
+from cone_mj.analysis.identity import METHOD_PARAMS, RESULT_COLUMNS
 
 BASELINES = ("heuristic", "random")
 
@@ -94,13 +94,17 @@ def baseline_rows(runs: pd.DataFrame, context: list[str], setup_of) -> pd.DataFr
     """
     done = runs[runs["complete"].astype(bool)]
     keys = [k for k in dict.fromkeys([*SHARED, *context]) if k in done.columns]
+    # a baseline has no method parameter: one row a seed, None there, so results.everywhere puts it in each
+    # data set a parameter makes (grouped by it, CNE's runs and MESP's would score the seed twice)
+    params = [k for k in keys if k.startswith(METHOD_PARAMS)]
+    keys = [k for k in keys if k not in params]
     rows = []
     for _, group in done.groupby(keys, sort=False, dropna=False):
         first = group.iloc[0]
         setup = setup_of(Path(first["path"]))
         for kind in BASELINES:
             test = score(kind, setup)
-            row = {k: first[k] for k in keys}
+            row = {**{k: first[k] for k in keys}, **dict.fromkeys(params)}
             row.update(
                 run=f"{kind}_{first['task_tag']}_seed{first['seed']}",
                 sweep="",

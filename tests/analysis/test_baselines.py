@@ -59,3 +59,27 @@ def test_one_baseline_row_per_data_set_and_seed(sweep):
 def test_an_unknown_baseline_is_one_line(cone_run):
     with pytest.raises(ValueError, match="baseline 'chaser' is not allowed: choose from heuristic, random"):
         baselines.rollout("chaser", setup_of(cone_run), [1])
+
+
+def test_a_seed_is_scored_once_whatever_method_parameter_splits_the_runs(monkeypatch):
+    """CNE (no credit) and MESP under two credits share seed 0: one row a baseline, once in each data set."""
+    import pandas as pd
+
+    from cone_mj.analysis.identity import RESULT_COLUMNS
+    from cone_mj.analysis.results import everywhere
+
+    scored = []
+    monkeypatch.setattr(
+        baselines, "score", lambda kind, setup: scored.append(kind) or {"capture_fitness": 1.0}
+    )
+    key = "method.params.credit"
+    base = {c: "x" for c in RESULT_COLUMNS} | {"task_tag": "team2", "seed": 0, "complete": True, "path": "r"}
+    runs = pd.DataFrame(
+        [base | {"method": "cne", key: None}]
+        + [base | {"method": "mesp", key: credit} for credit in ("focal", "participations")]
+    )
+    rows = baselines.baseline_rows(runs, [key], setup_of=lambda path: None)
+    assert sorted(scored) == ["heuristic", "random"] and len(rows) == 2 and rows[key].isna().all()
+    both = everywhere(pd.concat([runs, rows], ignore_index=True), [key])
+    per_set = both[both["method"] == "heuristic"].groupby(key).size()
+    assert per_set.to_dict() == {"focal": 1, "participations": 1}
