@@ -4,8 +4,8 @@
 
 For each physics and team type: the fast CPU evaluator (mujoco.batch, one
 thread, --cpu-sims epochs) in world-iterations per CPU-second, then the
-Warp evaluator at each nworld (one process: the device steps and senses,
-the host runs the controllers, scoring and labels) in world-iterations per
+Warp evaluator at each nworld (one process, its default device loop: the
+whole iteration on the device, the host sampling and packing each batch) in world-iterations per
 wall-second and per CPU-second, with the shares of device, copies and host
 and the host's CPU time per world-iteration (which caps one process
 whatever the device), until nworld no longer fits in the device's memory
@@ -339,8 +339,8 @@ def main(argv=None):
             f"paper run, {row['physics']} team type {row['team_type']}: Warp at nworld {b['nworld']} {held}; "
             "the "
             f"CPU evaluator {row['cpu_core_hours_paper_run']:,.0f} core-hours; one {device} = "
-            f"{b['cores_equivalent']:.2f} CPU cores; the host's controllers and scoring alone cap one "
-            "process at "
+            f"{b['cores_equivalent']:.2f} CPU cores; the host's own work (outside the device and the copies) "
+            "caps one process at "
             f"{1e6 / max(b['host_cpu_us_per_world_iteration'], 1e-9):,.0f} world-iterations/s"
         )
         row["best"] = {
