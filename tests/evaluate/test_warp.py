@@ -62,13 +62,18 @@ def test_scripted_captures_are_decided_as_on_the_cpu(physics, physics_agree):
 
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_heuristic_predators_capture_on_warp_as_on_the_cpu(physics, evaluation_agree):
-    # A handful of epochs resolves only gross errors: an epoch scores 0 or about 200 iterations immobilized,
-    # and at 4 epochs two paired standard errors are 14-175 % of the mean (benchmarks/results/warp_agreement_
-    # cpu_device.json). SPEC §11's 15 % is the benchmark's, at 100 epochs of each of team types 1, 2 and 7.
-    stats = [evaluation_agree.capture_statistics(t, physics, epochs=4, iterations=300) for t in (2, 7)]
+    # 32 epochs of each of team types 2 and 7 resolve only gross errors: an epoch scores 0 or about 200
+    # iterations immobilized and the engines' epochs diverge, so the pooled share of epochs with a capture has
+    # a standard error of about 0.09 and the mean about 30 % (4 epochs, the size before the heuristic ran on
+    # the device loop, failed on noise alone: 21 against 124). SPEC §11's 15 % is the benchmark's
+    # (benchmarks/warp_agreement.py, 100 epochs or more).
+    stats = [evaluation_agree.capture_statistics(t, physics, epochs=32, iterations=300) for t in (2, 7)]
     cpu, warp = sum(s["cpu_mean"] for s in stats), sum(s["warp_mean"] for s in stats)
-    assert cpu > 0 and warp > 0, stats
-    assert abs(warp - cpu) <= 0.5 * cpu, [(s["team_type"], s["cpu"], s["warp"]) for s in stats]
+    share = {k: np.mean([s[f"{k}_epochs_with_capture"] for s in stats]) for k in ("cpu", "warp")}
+    seen = [(s["team_type"], s["cpu_mean"], s["warp_mean"]) for s in stats], share
+    assert cpu > 0 and warp > 0, seen
+    assert abs(share["warp"] - share["cpu"]) <= 0.2, seen
+    assert 0.5 <= warp / cpu <= 2.0, seen
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
