@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cmaes
+- seed=0
+- workers=1
