@@ -36,5 +36,6 @@ def save(fig, path: Path) -> Path:
 
 
 def short(context: str) -> str:
-    """A context as a caption: its keys without the `protocol.` prefix."""
-    return context.replace("protocol.", "")
+    """A context as a caption: its keys without the `protocol.` and `method.params.` prefixes (a bar group's
+    caption is as wide as its bars: `method.params.credit=participations` ran into its neighbour's)."""
+    return context.replace("protocol.", "").replace("method.params.", "")

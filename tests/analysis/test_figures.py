@@ -83,6 +83,27 @@ def test_bars_group_by_task_and_context_with_one_legend_entry_per_method_outside
     bar_figures.plt.close(fig)
 
 
+def test_bar_groups_captions_of_method_parameters_do_not_run_into_each_other():
+    # the credit campaign's Fig. 14: `method.params.credit=participations` under three bars ran into its
+    # neighbour's caption
+    rows = [("team2", "cne", 100.0), ("team2", "heuristic", 60.0), ("team2", "random", 0.0)] + [
+        ("team2", f"{m} [method.params.credit={c}]", 40.0)
+        for c in ("focal", "participations")
+        for m in ("ccga", "mesp", "cone")
+    ]
+    t = pd.DataFrame([{"task_tag": a, "series": b, "mean": v, "sd": 1.0} for a, b, v in rows])
+    fig = bar_figures.bars_figure(
+        t, None, list(t["series"]), "capture", "title", by="series", baselines=("heuristic", "random")
+    )
+    ax = fig.axes[0]
+    fig.canvas.draw()
+    labels = ax.get_xticklabels()
+    assert [x.get_text() for x in labels][1:] == ["team2\ncredit=focal", "team2\ncredit=participations"]
+    boxes = [x.get_window_extent() for x in labels]
+    assert not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1 :])
+    bar_figures.plt.close(fig)
+
+
 def test_learning_curves_draw_a_row_per_context_with_plain_method_names(monkeypatch, tmp_path):
     made = []
     monkeypatch.setattr(generation_figures, "save", lambda fig, path: made.append(fig) or path)
