@@ -68,7 +68,12 @@ def _yaml_error(e: BaseException) -> str | None:
 
 def hydra_error(e: BaseException, overrides: list[str]) -> str:
     """One line for an exception of Hydra's composition or of the planner, from its attributes."""
-    from hydra.errors import HydraException, MissingConfigException, OverrideParseException
+    from hydra.errors import (
+        ConfigCompositionException,
+        HydraException,
+        MissingConfigException,
+        OverrideParseException,
+    )
     from omegaconf.errors import ConfigAttributeError, ConfigKeyError, ValidationError
 
     from cone_mj.experiment.groups import group_options, ordered
@@ -101,6 +106,41 @@ def hydra_error(e: BaseException, overrides: list[str]) -> str:
         value = override_value(overrides, key)
         shown = value if value is not None else repr(cause.value)
         return f"{key}={shown} is not allowed: {_type_reason(key, value)}"
+    if isinstance(e, ConfigCompositionException):
+        set_already = appended_over_a_set_parameter(overrides)
+        if set_already is not None:
+            return set_already
     if isinstance(e, HydraException):
         return one_line(e)
     raise e
+
+
+def appended_over_a_set_parameter(overrides: list[str]) -> str | None:
+    """One line for `+method.params.KEY=V` where the chosen method's conf file already sets KEY (Hydra refuses
+    to append over it in a line that names no fix, and its exception has no fields): drop the `+`."""
+    from omegaconf import OmegaConf
+
+    from cone_mj.core.paths import conf_dir
+
+    def plain(path):
+        return OmegaConf.to_container(OmegaConf.load(path)) if path.is_file() else {}
+
+    chosen = next(
+        (
+            d["method"]
+            for d in plain(conf_dir() / "config.yaml")["defaults"]
+            if isinstance(d, dict) and "method" in d
+        ),
+        "",
+    )
+    for method in (override_value(overrides, "method") or chosen).split(","):  # a sweep's a,b too
+        params = plain(conf_dir() / "method" / f"{method}.yaml").get("params") or {}
+        for o in overrides:
+            k, sep, v = o.partition("=")
+            name = k.removeprefix("+method.params.")
+            if sep and name != k and name in params:
+                return (
+                    f"method.params.{name} is already set by method={method} (to {params[name]}): "
+                    f"override it without the +, method.params.{name}={v}"
+                )
+    return None

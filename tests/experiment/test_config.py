@@ -159,6 +159,19 @@ BAD = [
     ),
     (["+method.params.zzz=1"], "method.params.zzz is not a parameter of cone"),
     (["method.params.bst=0.4"], "add a new entry with +method.params.bst=0.4"),
+    (
+        ["method=mesp", "+method.params.credit=focal"],
+        "method.params.credit is already set by method=mesp (to participations): override it without the +, "
+        "method.params.credit=focal",
+    ),
+    (
+        ["-m", "method=ccga,mesp", "+method.params.credit=focal"],
+        "method.params.credit is already set by method=mesp (to participations)",
+    ),
+    (
+        ["+method.params.credit=focal"],
+        "method.params.credit is already set by method=cone (to participations): override it without the +",
+    ),
     (["method=cone-1", "+method.params.use_gdm=true"], "cone-1 fixes use_gdm"),
     (["+task.options.speed=2"], "unknown task option 'speed'"),
     (
