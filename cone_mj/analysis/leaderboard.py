@@ -161,10 +161,25 @@ def _left_out(left: list[tuple[str, str]], repeats: list[tuple[str, str]]) -> li
     return out
 
 
-def _wrapped(command: str) -> str:
-    """The command as a shell reads it, `--out` on a line of its own when the whole is over 100 characters."""
-    head, sep, tail = command.rpartition(" --out ")
-    return f"{head} \\\n    --out {tail}" if sep and len(command) > 100 else command
+def _wrapped(command: str, width: int = 100) -> str:
+    """The command as a shell reads it, over lines of at most `width` characters where it is longer (`\\`
+    continuations, `--out DIR` kept together); a word longer than a line stands alone."""
+    if len(command) <= width:
+        return command
+    words = [shlex.quote(w) for w in shlex.split(command)]
+    units = []  # a flag and its value go on one line
+    for w in words:
+        if units and units[-1].startswith("--") and " " not in units[-1]:
+            units[-1] += f" {w}"
+        else:
+            units.append(w)
+    lines = [units[0]]
+    for u in units[1:]:
+        if len(lines[-1]) + len(u) + 3 > width:  # " " + u + " \\"
+            lines.append(f"    {u}")
+        else:
+            lines[-1] += f" {u}"
+    return " \\\n".join(lines)
 
 
 def _relative(path: str, here: Path) -> str:

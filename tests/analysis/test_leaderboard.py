@@ -3,6 +3,7 @@ and settings): its rows, an IQM computed by hand, the baselines, an outside run'
 output when regenerated, and bad input in one line."""
 
 import json
+import shlex
 import shutil
 
 import numpy as np
@@ -103,6 +104,17 @@ def test_an_outside_run_counts_its_own_budget_and_a_repeat_is_left_out(board, fo
     assert left["count"] == 1 and left["runs"].endswith("again") and left["why"].endswith(f"{folders[0]}")
 
 
+def test_a_long_command_is_quoted_over_lines_a_shell_reads_as_the_same_words():
+    words = ["python", "-m", "cone_mj.analysis.leaderboard", *(f"docs/results/{n}/runs" for n in "abcdefgh")]
+    command = shlex.join([*words, "my runs", "--out", "docs/results/leaderboard"])
+    text = leaderboard._wrapped(command)
+    lines = text.split("\n")
+    assert len(lines) > 1 and all(len(line) <= 100 for line in lines), text
+    assert lines[-1].endswith("--out docs/results/leaderboard")  # a flag keeps its value
+    assert shlex.split(text.replace("\\\n", " ")) == shlex.split(command)
+    assert leaderboard._wrapped("python -m x --out y") == "python -m x --out y"
+
+
 def test_the_files_are_written_and_regenerate_byte_identical(folders, tmp_path, capsys):
     out = tmp_path / "lb"
     argv = [*map(str, folders), "--tasks", "smoke-team2", "--out", str(out)]
@@ -113,7 +125,7 @@ def test_the_files_are_written_and_regenerate_byte_identical(folders, tmp_path, 
     text = first["README.md"].decode()
     command = f"{PROG} {folders[0]} {folders[1]} --tasks smoke-team2 --out {out}"
     assert json.loads(first["leaderboard.json"])["command"] == command  # the README's, maybe over two lines
-    assert f"```bash\n{command}\n```" in text.replace(" \\\n    --out", " --out")
+    assert f"```bash\n{command}\n```" in text.replace(" \\\n    ", " ")
     assert "| cne | 20.00 [" in text and "| **heuristic** |" in text and "| cmaes | not run yet |" not in text
     csv = pd.read_csv(out / "leaderboard.csv")
     assert list(csv.columns) == list(leaderboard.COLUMNS) and len(csv) == 7  # smoke plans no cmaes row
