@@ -21,6 +21,9 @@ def assets_dir() -> Path:
     return _root("assets")
 
 
+CONFIG_NAME = "config"  # Hydra's primary config, conf/config.yaml
+
+
 def conf_dir() -> Path:
     """The conf/ folder (Hydra config groups)."""
     return _root("conf")

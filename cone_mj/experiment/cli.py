@@ -22,14 +22,13 @@ from pathlib import Path
 
 from cone_mj.core import versions
 from cone_mj.core.checks import error_line
+from cone_mj.core.paths import CONFIG_NAME
 from cone_mj.experiment import callbacks, config_dir, stopping
 from cone_mj.experiment.command import MULTIRUN_FLAGS, SHOWS, Command
 from cone_mj.experiment.errors import PROG, UsageError, hydra_error
 from cone_mj.experiment.errors import report as _error
 from cone_mj.rundir.files import HYDRA_DIR
 from cone_mj.rundir.files import MULTIRUN as MULTIRUN_FILE
-
-CONFIG_NAME = "config"
 
 
 def _check_not_a_sweep(overrides: list[str]) -> None:

@@ -120,7 +120,7 @@ def appended_over_a_set_parameter(overrides: list[str]) -> str | None:
     to append over it in a line that names no fix, and its exception has no fields): drop the `+`."""
     from omegaconf import OmegaConf
 
-    from cone_mj.core.paths import conf_dir
+    from cone_mj.core.paths import CONFIG_NAME, conf_dir
 
     def plain(path):
         return OmegaConf.to_container(OmegaConf.load(path)) if path.is_file() else {}
@@ -128,7 +128,7 @@ def appended_over_a_set_parameter(overrides: list[str]) -> str | None:
     chosen = next(
         (
             d["method"]
-            for d in plain(conf_dir() / "config.yaml")["defaults"]
+            for d in plain(conf_dir() / f"{CONFIG_NAME}.yaml")["defaults"]
             if isinstance(d, dict) and "method" in d
         ),
         "",
