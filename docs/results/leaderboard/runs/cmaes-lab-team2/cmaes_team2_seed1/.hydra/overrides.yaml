@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cmaes
+- seed=1
+- workers=1
