@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cmaes
+- seed=2
+- workers=1
