@@ -1,0 +1,5 @@
+- protocol=lab
+- +method.params.credit=participations
+- method=ccga
+- seed=4
+- workers=1
