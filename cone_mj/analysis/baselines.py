@@ -125,11 +125,13 @@ def baseline_tests(
 ) -> pd.DataFrame:
     """Each method of `family` against each baseline present, per data set of `within`: stats.pair_test's
     tests at a Bonferroni threshold over these method-baseline comparisons (the methods' own pairwise tests
-    keep theirs)."""
+    keep theirs). The baselines and a method without a splitting parameter are in each of its data sets, as
+    in the methods' own tests."""
     from cone_mj.analysis import stats
+    from cone_mj.analysis.results import everywhere
 
     rows = []
-    data = stats.fittest(runs, value)
+    data = stats.fittest(everywhere(runs, [k for k in within if k.startswith(METHOD_PARAMS)]), value)
     for key, block in stats._groups(data, within):
         present = set(block["method"])
         pairs = [(m, b) for m in family if m in present for b in BASELINES if b in present]

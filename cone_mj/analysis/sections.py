@@ -175,13 +175,8 @@ def stats_section(runs: Runs, context: list[str]) -> tuple[list[str], dict]:
                 lines += ["\n", table(pairs)]
             else:
                 lines += ["\n(no pair of methods with complete runs to compare)\n"]
-            params = [
-                k for k in context if k.startswith(METHOD_PARAMS)
-            ]  # baselines and CNE: in each data set
             against = (
-                baseline_tests(everywhere(runs.runs, params), family, value, ["task_tag", *context])
-                if shown != family
-                else None
+                baseline_tests(runs.runs, family, value, ["task_tag", *context]) if shown != family else None
             )
             if against is not None and not against.empty:
                 csvs[f"baseline_tests_{name}_{value}.csv"] = against
