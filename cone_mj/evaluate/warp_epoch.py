@@ -107,12 +107,13 @@ class DeviceLoop:
         prey's; None: none) in one copy, sense the start."""
         qpos = np.tile(self.world.model.qpos0, (sim.nsim, 1))
         self.world._pose.write(qpos, starts)
-        st = bufs.staging
-        end = max(st.put("qpos", qpos), st.put("prey_seeds", prey_seeds))
+        inputs = {"qpos": qpos, "prey_seeds": prey_seeds}
         if self.policy.prey_batched:
-            end = st.put("prey_weights", pack_prey(self.prey))
+            inputs["prey_weights"] = pack_prey(self.prey)
         if genomes is not None:
-            end = st.put("genomes", genomes)
+            inputs["genomes"] = genomes
+        st = bufs.staging
+        end = max(st.put(name, values) for name, values in inputs.items())  # the slots up to the last filled
         with wp.ScopedDevice(self.device):
             mjw.reset_data(sim._m, sim._d)
             st.upload(end)
