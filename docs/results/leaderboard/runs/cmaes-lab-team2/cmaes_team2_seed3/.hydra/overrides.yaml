@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cmaes
+- seed=3
+- workers=1
