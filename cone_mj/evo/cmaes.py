@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from typing import ClassVar
 
 import numpy as np
@@ -24,6 +25,12 @@ from cone_mj.evo.params import EvoParams
 from cone_mj.evo.specialization import specialization
 from cone_mj.evo.state import State
 
+# cma's diagonal update warns when a coordinate of its evolution path or a step lies beyond ~7.4 sd
+# ("elements of z2[k] are larger than 55"): a gene moving one way for many generations, normal for separable
+# CMA-ES on this task (lab seed 3 warned 39 times from generation 23, its resume's replay included). It is
+# cma's own diagnostic, nothing a user can act on, and it buried the progress lines, so this one message is
+# silenced; nothing computed changes.
+_CMA_Z2 = r"elements of z2\[k\] are larger than 55"
 _NO_MUTATION = "CMA-ES samples its Gaussian (sigma0 sets the first step size): there is no burst mutation"
 
 
@@ -127,7 +134,10 @@ class CMAES(Method):
         state.genomes = np.array(self._asked, dtype=float).reshape(self._genome_shape())
 
     def _tell(self, fitness: np.ndarray) -> None:
-        self._es.tell(self._asked, (-np.asarray(fitness, dtype=float)).tolist())  # cma minimizes
+        """Tell the ES its population's fitness (negated: cma minimizes), without cma's z2 diagnostic."""
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message=_CMA_Z2, category=UserWarning)
+            self._es.tell(self._asked, (-np.asarray(fitness, dtype=float)).tolist())
 
     def _request(self, phase):
         if phase > 0:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -85,6 +86,32 @@ def test_genes_stay_in_the_gene_range():
         run_generation(m, outward)
         assert -1.0 <= m.state.genomes.min() and m.state.genomes.max() <= 1.0
     assert np.abs(m.state.genomes).max() > 0.99  # pushed against the bounds, not beyond
+
+
+class _WarningES:
+    """Stands for cma's ES at its tell: warns as cma's diagonal update does, then as anything else might."""
+
+    def __init__(self, other):
+        self.other = other
+
+    def tell(self, solutions, values):
+        warnings.warn(
+            "elements of z2[k] are larger than 55: [(k, idx, values)]=[(0, [207], [57.6])]", stacklevel=1
+        )
+        if self.other:
+            warnings.warn("a warning cone_mj does not know", stacklevel=1)
+
+
+def test_cmas_z2_diagnostic_is_silenced_and_other_warnings_are_not():
+    m = make_method("cmaes", seed=0, **SMALL)
+    m._es = _WarningES(other=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any warning that escapes the tell fails the test
+        m._tell(np.zeros(SMALL["population_size"]))
+    m._es = _WarningES(other=True)
+    with pytest.warns(UserWarning, match="does not know") as caught:
+        m._tell(np.zeros(SMALL["population_size"]))
+    assert [str(w.message) for w in caught] == ["a warning cone_mj does not know"]
 
 
 def test_a_seed_gives_one_run_whatever_numpys_global_generator_does():
