@@ -22,6 +22,7 @@ from cone_mj import rundir
 from cone_mj.core import messages
 from cone_mj.core.checks import error_line
 from cone_mj.core.progress import Progress
+from cone_mj.evaluate.pools.local import refuse_in_a_starting_worker
 from cone_mj.experiment import loggers, stopping
 from cone_mj.experiment.plan import Plan
 from cone_mj.experiment.pool_choice import POOLS
@@ -60,6 +61,7 @@ def run_experiment(
     (None: only when stderr is a terminal). The run directory is locked for the whole run: a second
     process on it stops at once with a RunError, before it reads or writes anything.
     """
+    refuse_in_a_starting_worker()  # an unguarded script's worker: one line, before it touches the run
     run_dir = Path(run_dir)
     if resume:
         rundir.read_config(run_dir)  # one line when it is not a run directory

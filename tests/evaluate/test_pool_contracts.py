@@ -3,6 +3,8 @@
 import functools
 import os
 import signal
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -11,6 +13,7 @@ import pytest
 from cone_mj.evaluate.pools import local, shared
 from cone_mj.evaluate.pools.local import EvaluationPool
 from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
+from tests.experiment.helpers import ROOT
 
 FACTORY = SyntheticTeamEvaluator.factory(n_predators=2, n_epochs=2, n_iterations=10)
 
@@ -84,3 +87,39 @@ def test_a_local_ray_is_capped_like_the_local_pool():
 
     with pytest.raises(ValueError, match=r"workers=1000 is not allowed: at most "):
         RayEvaluationPool(FACTORY, n_workers=1000)
+
+
+UNGUARDED = {
+    "pool": """
+import numpy as np
+from cone_mj.evaluate.pools.local import EvaluationPool
+from cone_mj.evaluate.synthetic import SyntheticTeamEvaluator
+
+pool = EvaluationPool(SyntheticTeamEvaluator.factory(n_predators=2, n_epochs=2, n_iterations=10), n_workers=1)
+pool.evaluate(np.zeros((2, 2, 144)), np.arange(2))
+""",
+    "problem": """
+import numpy as np
+import cone_mj
+
+with cone_mj.Problem(protocol="smoke", seed=0, workers=1, run_dir="runs/mine", algorithm="mine") as p:
+    p.evaluate(np.zeros((1, *p.team_shape)))
+""",
+}
+
+
+@pytest.mark.parametrize("script", sorted(UNGUARDED))
+def test_a_script_without_a_main_guard_is_told_the_guard_in_one_line(script, tmp_path):
+    """Spawned workers import the main script: an unguarded one that starts a pool (or a Problem with a run
+    directory) gets one line naming the guard from the worker and the pool, not multiprocessing's page of
+    bootstrapping advice or a lock error from the parent's own run directory."""
+    (tmp_path / "mine.py").write_text(UNGUARDED[script])
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run(
+        [sys.executable, "mine.py"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 1
+    lines = done.stderr.strip().splitlines()
+    assert lines[0] == f"cone_mj: {local.UNGUARDED_MAIN}"  # the worker's one line
+    assert lines[-1].endswith(f"evaluation worker 0 failed to build its evaluator: {local.UNGUARDED_MAIN}")
+    assert "bootstrapping" not in done.stderr and "in use by another" not in done.stderr

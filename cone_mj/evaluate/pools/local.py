@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import sys
 import time
 from collections.abc import Callable
 from contextlib import contextmanager
@@ -55,6 +56,21 @@ def _single_threaded_env():
 
 
 STDLIB_START_METHODS = ("spawn", "forkserver", "fork")
+UNGUARDED_MAIN_EXIT = 87  # a worker's exit code when it found itself re-running the main script's pool
+UNGUARDED_MAIN = (
+    "a spawned evaluation worker re-ran the main script's top level, which starts the work again: put the "
+    'script\'s work under `if __name__ == "__main__":` (spawned workers import the main script), or give '
+    "workers=0"
+)
+
+
+def refuse_in_a_starting_worker() -> None:
+    """In a spawned worker still importing the main script (an unguarded script that starts a pool, a Problem
+    or a run), one line and a known exit code, not multiprocessing's page of bootstrapping advice or a lock
+    error from the parent's own run directory; the parent's pool names the fix."""
+    if getattr(mp.current_process(), "_inheriting", False):  # what multiprocessing's own check reads
+        print(f"cone_mj: {UNGUARDED_MAIN}", file=sys.stderr)
+        raise SystemExit(UNGUARDED_MAIN_EXIT)
 
 
 @contextmanager
@@ -121,6 +137,7 @@ class EvaluationPool(Closing):
             raise ValueError(
                 f"start_method={start_method!r} is not allowed: use one of {', '.join(STDLIB_START_METHODS)}"
             )
+        refuse_in_a_starting_worker()
         ctx = mp.get_context(start_method)
         with _single_threaded_env(), _stdlib_start_method():
             for _ in range(self.n_workers):
@@ -149,6 +166,8 @@ class EvaluationPool(Closing):
             if msg is not None:
                 tb = msg[1].strip()
                 detail = f"{tb.splitlines()[-1]}\n{tb}"
+            elif ready and proc.exitcode == UNGUARDED_MAIN_EXIT:
+                detail = UNGUARDED_MAIN
             elif ready:
                 detail = (
                     f"it exited with code {proc.exitcode} before it was ready (its own error is on "
