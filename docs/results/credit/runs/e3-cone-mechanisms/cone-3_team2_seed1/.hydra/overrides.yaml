@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cone-3
+- seed=1
+- workers=1
