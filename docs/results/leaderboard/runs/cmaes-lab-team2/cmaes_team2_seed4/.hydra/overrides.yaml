@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cmaes
+- seed=4
+- workers=1
