@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cone-4
+- seed=1
+- workers=1
