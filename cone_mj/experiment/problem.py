@@ -17,7 +17,6 @@ import numpy as np
 
 from cone_mj.core.layout import gene_names
 from cone_mj.core.seeds import evaluation_seeds, validation_seeds
-from cone_mj.evaluate.pools.local import refuse_in_a_starting_worker
 from cone_mj.experiment.keywords import override
 
 
@@ -57,7 +56,6 @@ class Problem:
         from cone_mj.experiment.cli import validate
         from cone_mj.experiment.problem_run import open_run
 
-        refuse_in_a_starting_worker()  # an unguarded script's worker: one line, before it opens the run
         self.overrides = [f"task={task}", f"protocol={protocol}", f"seed={seed}"]
         self.overrides += [override(k, v) for k, v in overrides.items()]
         _, self.plan = validate(self.overrides)  # UsageError (a ValueError): the command line's one line

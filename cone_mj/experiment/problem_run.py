@@ -13,6 +13,7 @@ import json
 import numpy as np
 
 from cone_mj import rundir
+from cone_mj.evaluate.pools.local import refuse_in_a_starting_worker
 from cone_mj.experiment.outside_run import OutsideRun
 from cone_mj.experiment.pool_choice import POOLS
 
@@ -64,6 +65,7 @@ def open_run(run_dir, plan, algorithm: str | None, params, budget: int) -> Probl
         raise ValueError(
             "run_dir= needs algorithm=: the name the run is reported under (lower case, e.g. 'my-es')"
         )
+    refuse_in_a_starting_worker()  # an unguarded script's worker: one line, not the parent's run's lock error
     return ProblemRun(run_dir, plan, algorithm, params, budget)
 
 

@@ -89,3 +89,16 @@ def test_a_sha256_repository_gives_its_longer_hash(tmp_path):
     _git(root, "add", ".")
     _git(root, "commit", "-q", "-m", "c")
     assert len(_head(root)) == 64 and source_commit(root) == _head(root)
+
+
+def test_within_a_test_the_commit_a_run_records_holds_still(repo):
+    """tests/conftest.py: a commit made to the checkout while a test runs (a campaign queue committing to it)
+    does not reach what the test's runs record, so a run and its resume agree; this module's own import of
+    source_commit is the library function itself and sees the new commit."""
+    from cone_mj.core import commit
+
+    first = commit.source_commit(repo / "pkg")
+    (repo / "pkg" / "g.py").write_text("y = 1\n")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-q", "-m", "a queue's commit")
+    assert commit.source_commit(repo / "pkg") == first != _head(repo) == source_commit(repo / "pkg")
