@@ -1,0 +1,4 @@
+- protocol=lab
+- method=cone-4
+- seed=4
+- workers=1
