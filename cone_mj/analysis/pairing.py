@@ -1,6 +1,6 @@
-"""Runs paired by construction, found from their configs and metrics (never declared): the same method and
-seed with the same starts (task, protocol, arena, population), one of them possibly continued from the
-other."""
+"""Runs paired by construction, found from their configs and metrics (never declared): the same method (or
+an ablation of it, as CONE-3 of CONE) and seed with the same starts (task, protocol, arena, population), one of
+them possibly continued from the other."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from cone_mj.evo.registry import methods
 from cone_mj.rundir import METRICS
 from cone_mj.rundir.metrics import WALL_COLUMNS
 
@@ -17,8 +18,16 @@ STARTS = ("method", "seed", "task_tag", "protocol", "protocol.arena_side", "popu
 CONTINUED, SHARED_STARTS = "continued", "shared starts"
 
 
+def base_method(name: str) -> str:
+    """The method a registered ablation fixes parameters of (CONE-3 -> CONE), else the name itself: an
+    ablation draws its initial population and lifetimes from the seed exactly as its method does."""
+    entry = methods().get(str(name))
+    return entry.cls.name if entry is not None and entry.fixed else str(name)
+
+
 def _key(row: pd.Series, columns: list[str]) -> tuple:
-    return tuple("" if pd.isna(row[c]) else str(row[c]) for c in columns)
+    cell = {c: "" if pd.isna(row[c]) else str(row[c]) for c in columns}
+    return tuple(base_method(cell[c]) if c == "method" else cell[c] for c in columns)
 
 
 def _metrics(path) -> pd.DataFrame | None:

@@ -183,3 +183,16 @@ def test_runs_continued_from_others_are_detected_and_tested_paired(tmp_path):
     assert pairing.pair(h3, lab, "test_capture_fitness")[2] == "shared starts"
     other = lab.assign(method="mesp")
     assert pairing.pair(h3, other, "test_capture_fitness") is None  # another method: independent
+
+
+def test_an_ablation_is_paired_with_its_method_by_seed(tmp_path):
+    """CONE-3 and CONE-4 draw CONE's initial population and lifetimes from the seed (E3), so the same seeds
+    pair (shared starts); an ablation of CONE and MESP stay independent."""
+    lab = _continued_runs(tmp_path)
+    lab = lab[lab["series"] == "cone [lab]"]
+    ablation = lab.assign(method="cone-3", series="cone-3", test_capture_fitness=[1.0, 2.0, 4.0])
+    assert pairing.base_method("cone-3") == "cone" and pairing.base_method("mesp") == "mesp"
+    paired = pairing.pair(ablation, lab, "test_capture_fitness")
+    assert paired[2] == "shared starts" and list(paired[0]) == [1.0, 2.0, 4.0]
+    assert pairing.pair(ablation, lab.assign(method="mesp"), "test_capture_fitness") is None
+    assert pairing.base_method("not-a-method") == "not-a-method"
