@@ -1,0 +1,6 @@
+- task=validation
+- task.task_id=3
+- protocol=lab
+- method=cmaes
+- seed=3
+- workers=1
