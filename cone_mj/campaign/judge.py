@@ -4,10 +4,10 @@ SPEC is the campaign.yaml; an experiment with a `verdict` block ({question, focu
 family {methods: N, baselines: M}, the comparisons each question's Bonferroni threshold divides 0.05 by;
 margin {value: m}, the equivalence tests' margin in the value's units; both required) is judged on the
 report's runs.csv and baselines.csv (cone-mj-report's tidy runs and the baselines' rows): its runs are those
-committed under `runs/<experiment>/`, `against` names another folder of runs/ whose methods are the rivals
-(else the experiment's own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv and prints one line per
-verdict; `--value` judges another column (e.g. test_fitness, the training fitness on the held-out lifetimes)
-into DIR/verdicts_<value>.*, beside the capture verdicts, not over them.
+committed under `runs/<experiment>/`, `against` names another folder of runs/ (or a list of them) whose
+methods are the rivals (else the experiment's own methods are). Writes DIR/verdicts.md and DIR/verdicts.csv
+and prints one line per verdict; `--value` judges another column (e.g. test_fitness, the training fitness on
+the held-out lifetimes) into DIR/verdicts_<value>.*, beside the capture verdicts, not over them.
 """
 
 from __future__ import annotations
@@ -56,6 +56,20 @@ def rows_of(runs: pd.DataFrame, folder: str) -> pd.DataFrame:
     return pd.concat([mine, base[base.apply(matches, axis=1)]], ignore_index=True)
 
 
+def folders(against: str | list[str]) -> list[str]:
+    """The experiment folders a verdict's `against` names: one, or a list of them."""
+    return [against] if isinstance(against, str) else list(against)
+
+
+def rivals_of(runs: pd.DataFrame, name: str, folder: str) -> pd.DataFrame:
+    """The rivals from one folder, each series named with it, e.g. `cone [lab-team2]`, apart from the
+    experiment's own cone; SpecError when the report holds none."""
+    rivals = rows_of(runs, folder)
+    if rivals.empty:
+        raise SpecError(f"experiment {name!r}: against={folder!r} has no runs in the report")
+    return rivals.assign(series=with_context(rivals["method"], folder))
+
+
 @dataclasses.dataclass
 class Judged:
     name: str  # the experiment
@@ -95,11 +109,10 @@ def judge_all(spec: dict, runs: pd.DataFrame, value: str) -> list[Judged]:
         if not block:
             continue
         data = rows_of(runs, name)
-        rivals = rows_of(runs, block["against"]) if block.get("against") else None
-        if rivals is not None and rivals.empty:
-            raise SpecError(f"experiment {name!r}: against={block['against']!r} has no runs in the report")
-        if rivals is not None:  # e.g. `cone [lab-team2]`, apart from the experiment's own cone
-            rivals = rivals.assign(series=with_context(rivals["method"], block["against"]))
+        rivals = None
+        if block.get("against"):
+            found = [rivals_of(runs, name, f) for f in folders(block["against"])]
+            rivals = pd.concat(found, ignore_index=True)
         try:
             v = verdicts.judge(
                 data,

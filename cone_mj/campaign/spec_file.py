@@ -124,14 +124,22 @@ def read_spec(path: str | Path) -> dict[str, dict]:
 
 
 def _check_verdict(path: Path, name: str, v) -> None:
-    """A verdict block: question, focus, against strings; family {methods, baselines} positive integers;
-    margin {value column: a positive number} (TOST's); SpecError naming what is wrong."""
+    """A verdict block: question, focus strings; against an experiment folder or a list of them; family
+    {methods, baselines} positive integers; margin {value column: a positive number} (TOST's); SpecError
+    naming what is wrong."""
     where = f"{path}: experiment {name!r}: verdict"
     if not isinstance(v, dict) or set(v) - VERDICT_KEYS:
         raise SpecError(f"{where}={v!r} is not allowed: a mapping of {', '.join(sorted(VERDICT_KEYS))}")
-    text = {k: x for k, x in v.items() if k in ("question", "focus", "against")}
-    if not all(isinstance(x, str) for x in text.values()):
-        raise SpecError(f"{where}={v!r} is not allowed: question, focus and against are strings")
+    text = [x for k, x in v.items() if k in ("question", "focus")]
+    against = v.get("against", "")
+    folders = isinstance(against, str) or (
+        isinstance(against, list) and against and all(isinstance(x, str) and x for x in against)
+    )
+    if not folders or not all(isinstance(x, str) for x in text):
+        raise SpecError(
+            f"{where}={v!r} is not allowed: question and focus are strings, against a folder or a list of "
+            "them"
+        )
     family, margin = v.get("family"), v.get("margin")
     if family is not None and (
         not isinstance(family, dict)

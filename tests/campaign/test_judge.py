@@ -178,6 +178,20 @@ def test_the_family_table_holds_the_rivals_among_themselves(report, capsys):
     assert "| cne | mesp | 3 |" in h2 and "| cone | mesp | 3 |" in h2
 
 
+def test_against_a_list_of_folders_takes_each_folders_rivals(report, capsys):
+    """E4's `against: [lab-team2, e1-participations]`: the rivals of both folders, each series named with its
+    folder, the focus paired with each folder's own CONE by seed."""
+    spec = report.parent / "campaign.yaml"
+    old, new = "against: lab, family: {methods: 2", "against: [lab, h1], family: {methods: 4"
+    text = spec.read_text().replace(old, new)
+    spec.write_text(text)
+    assert main([str(spec), "--report", str(report)]) == 0
+    h3 = capsys.readouterr().out.splitlines()[1]
+    for rival in ("cne [lab]", "cone [lab] (paired t", "cone [h1]", "cne [h1]"):
+        assert rival in h3
+    assert "| cone | cone [h1] | 4 |" in (report / "verdicts.md").read_text()
+
+
 def test_baselines_are_matched_by_their_held_out_lifetimes(report):
     runs = pd.concat(
         [pd.read_csv(report / "runs.csv"), pd.read_csv(report / "baselines.csv")], ignore_index=True
@@ -204,6 +218,20 @@ def test_baselines_are_matched_by_their_held_out_lifetimes(report):
             "experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {against: nowhere, "
             "family: {methods: 1, baselines: 1}, margin: {test_capture_fitness: 10, test_fitness: 10}}}}",
             "against='nowhere' has no runs in the report",
+        ),
+        (
+            "experiments: {a: {overrides: [], methods: [cone], seeds: [0], "
+            "verdict: {against: [lab, nowhere], family: {methods: 1, baselines: 1}, "
+            "margin: {test_capture_fitness: 10, test_fitness: 10}}}}",
+            "against='nowhere' has no runs in the report",
+        ),
+        (
+            "experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {against: [lab, 3]}}}",
+            "is not allowed: question and focus are strings, against a folder or a list of them",
+        ),
+        (
+            "experiments: {a: {overrides: [], methods: [cone], seeds: [0], verdict: {against: []}}}",
+            "is not allowed: question and focus are strings, against a folder or a list of them",
         ),
         (
             "experiments: {a: {overrides: [], methods: [cone], seeds: [0], "
