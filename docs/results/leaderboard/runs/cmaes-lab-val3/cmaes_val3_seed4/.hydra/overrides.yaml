@@ -1,0 +1,6 @@
+- task=validation
+- task.task_id=3
+- protocol=lab
+- method=cmaes
+- seed=4
+- workers=1
