@@ -1,0 +1,8 @@
+- protocol=lab
+- +method.params.credit=participations
+- +method.params.gdm=centroid
+- +method.params.gst_window=5
+- +method.params.sst_window=10
+- method=cone
+- seed=4
+- workers=1
