@@ -1,6 +1,6 @@
 """Runs paired by construction, found from their configs and metrics (never declared): the same method (or
-an ablation of it, as CONE-3 of CONE) and seed with the same starts (task, protocol, arena, population), one of
-them possibly continued from the other."""
+an ablation of it, as CONE-3 of CONE) and seed with the same starts (task, protocol, arena, population), one
+of them possibly continued from the other."""
 
 from __future__ import annotations
 
