@@ -1,0 +1,4 @@
+- protocol=search
+- method=cmaes
+- seed=0
+- workers=1
