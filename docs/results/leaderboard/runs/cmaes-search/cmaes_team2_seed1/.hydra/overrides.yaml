@@ -1,0 +1,4 @@
+- protocol=search
+- method=cmaes
+- seed=1
+- workers=1
