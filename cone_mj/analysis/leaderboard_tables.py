@@ -56,11 +56,15 @@ def _preset(protocol: str) -> dict:
 
 @functools.cache
 def _method_preset(method: str) -> dict:
-    """conf/method/<method>.yaml's params ({} for a method cone_mj does not ship)."""
+    """conf/method/<method>.yaml's params, an outside algorithm's cone_mj ships (IPPO's) its defaults, {} for
+    a method cone_mj does not ship."""
+    from cone_mj.core.outside_presets import PRESETS
     from cone_mj.core.paths import conf_dir
 
     path = conf_dir() / "method" / f"{method}.yaml"
-    return dict((yaml.safe_load(path.read_text()) or {}).get("params") or {}) if path.is_file() else {}
+    if not path.is_file():
+        return dict(PRESETS.get(method, {}))
+    return dict((yaml.safe_load(path.read_text()) or {}).get("params") or {})
 
 
 def settings(config: dict) -> dict:

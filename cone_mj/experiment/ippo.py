@@ -18,6 +18,7 @@ import yaml
 
 from cone_mj.core import checks, messages
 from cone_mj.core.optional import MissingDependency
+from cone_mj.core.outside_presets import IPPO_THREADS
 from cone_mj.experiment.rl.policy_file import POLICY
 from cone_mj.experiment.rl.training import PPO, WORLDS
 
@@ -94,7 +95,7 @@ def prepare(argv: list[str]) -> tuple[dict, dict, object, int, int, dict]:
         raise ValueError(
             f"worlds={worlds} is not allowed with ppo.n_steps=1 and one predator: PPO needs 2 steps"
         )
-    return own, ppo, plan, steps, worlds, {"worlds": worlds, "ppo": {**PPO, **ppo}, "threads": 1}
+    return own, ppo, plan, steps, worlds, {"worlds": worlds, "ppo": {**PPO, **ppo}, "threads": IPPO_THREADS}
 
 
 def planned_config(argv: list[str]) -> dict:

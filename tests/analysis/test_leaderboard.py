@@ -162,3 +162,19 @@ def test_bad_input_is_one_line_and_writes_nothing(folders, tmp_path, capsys):
         == f"{PROG}: error: --out {out}: it exists and is not a leaderboard's directory\n"
     )
     assert out.read_text() == "not a leaderboard"
+
+
+def test_an_ippo_run_at_its_defaults_is_labelled_by_its_name_alone():
+    """IPPO's config.yaml records every PPO keyword; at the defaults the trainer runs with, its row is `ippo`,
+    and only what differs from them names a setting."""
+    from cone_mj.analysis.leaderboard_tables import settings
+    from cone_mj.core.outside_presets import IPPO_PPO
+
+    ppo = {**IPPO_PPO, "learning_rate": 0.0003, "net_arch": [64, 64]}
+    config = {
+        "method": {"name": "ippo", "params": {"worlds": 32, "ppo": ppo, "threads": 1}},
+        "protocol": {"name": "lab", "generations": 50},
+    }
+    assert settings(config) == {}
+    config["method"]["params"]["ppo"] = {**ppo, "n_steps": 128}
+    assert list(settings(config)) == ["ppo"]

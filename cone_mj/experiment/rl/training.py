@@ -15,23 +15,11 @@ import time
 import numpy as np
 
 from cone_mj.core.optional import needs
+from cone_mj.core.outside_presets import IPPO_PPO, IPPO_WORLDS
 from cone_mj.core.seeds import method_rng
 from cone_mj.experiment.rl.scoring import policy_validation, sb3_actions
 
-WORLDS = 32  # worlds in the training batch (x n_predators agents)
-PPO = dict(  # SB3 PPO's keywords (ppo.<name>= on the command line); net_arch: the policy and value MLPs
-    n_steps=256,
-    batch_size=4096,
-    n_epochs=5,
-    learning_rate=3e-4,
-    gamma=0.99,
-    gae_lambda=0.95,
-    clip_range=0.2,
-    ent_coef=0.0,
-    vf_coef=0.5,
-    max_grad_norm=0.5,
-    net_arch=[64, 64],
-)
+WORLDS, PPO = IPPO_WORLDS, IPPO_PPO  # the batch's worlds and SB3 PPO's keywords (ppo.<name>=)
 
 
 def sb3_seed(seed: int) -> int:
