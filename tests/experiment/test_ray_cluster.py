@@ -6,6 +6,7 @@ The tests run in order (one cluster: 2 nodes, then the head alone, then none).""
 
 from __future__ import annotations
 
+import re
 import threading
 import time
 
@@ -77,10 +78,9 @@ def test_a_node_killed_mid_generation_changes_nothing(cluster, local, tmp_path, 
     err = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
     assert killed == [1] and summary["complete"]
     assert len(err) == 1, err
-    assert (
-        err[0].startswith("cone-mj: warning: Ray actor 1 on node ")
-        and "was lost (its node or process died)" in err[0]
-    )
+    # which actor the worker node holds is Ray's placement (actor 0 or 1), not cone_mj's
+    assert re.match(r"cone-mj: warning: Ray actor [01] on node ", err[0]), err[0]
+    assert "was lost (its node or process died)" in err[0]
     assert (
         "of generation 1 (genotypes): they are evaluated again on the 1 actor left (the same results)"
         in err[0]
