@@ -38,8 +38,9 @@ experiments:
     methods: [cone]
     seeds: [0, 1, 2, 3, 4]
     commit: 2b362b2
-    # against both references: E4 changes the credit rule too, so E1's CONE (participations, pairwise, V = 10,
-    # W = 20; the same seeds and starts) is the rival that isolates the regulation (added before seeds 3-4 were in)
+    # against both references: E4 changes the credit rule too, so E1's CONE (participations, pairwise,
+    # V = 10, W = 20; the same seeds and starts) is the rival that isolates the regulation (added before
+    # seeds 3-4 were in)
     verdict: {question: "does CONE with its regulation on the run's time scale beat CONE (lab-team2, focal; E1,
                          participations)?", focus: cone, against: [lab-team2, e1-participations],
               family: {methods: 6, baselines: 2}, margin: {test_capture_fitness: 10, test_fitness: 10}}
